@@ -2,6 +2,11 @@
 // dispatch integrates `dispatch.cycles` mesh cycles from `dispatch.first_cycle`;
 // the state and the accumulators stay in `states` between dispatches.
 
+// Specialisation (src/backend/gpu/mod.rs, sweep_pipeline): the Lyapunov shadow
+// and the decimated series are compiled in only when a sweep asks for them.
+override SHADOW: bool = false;
+override SERIES: bool = false;
+
 struct MemberState {
     s: State,
     counts: array<u32, 3>,
@@ -18,8 +23,15 @@ struct MemberState {
     // Mesh cycles integrated so far: the host checks it, so a dispatch cut
     // short (llvmpipe's loop cap) is an error, not a silently wrong record.
     cycles_done: u32,
+    // Lyapunov shadow: Σ ln(d/d0), averaged cycles, failed flag.
+    lyapunov_sum: f32,
+    lyapunov_cycles: u32,
+    lyapunov_failed: u32,
+    // Running sum of the current block of the decimated series.
+    block_sum: f32,
     pad_0: u32,
     pad_1: u32,
+    shadow: State,
 }
 
 struct DispatchInfo {
@@ -28,6 +40,10 @@ struct DispatchInfo {
     transient: u32,
     member_count: u32,
     poincare_k: u32,
+    lyapunov_from: u32,
+    lyapunov_separation: f32,
+    series_decimation: u32,
+    series_len: u32,
     pad_0: u32,
     pad_1: u32,
     pad_2: u32,
@@ -39,9 +55,12 @@ struct DispatchInfo {
 @group(0) @binding(3) var<uniform> dispatch: DispatchInfo;
 // Stage tables, 2N + 1 entries each, at τ = j/(2N).
 @group(0) @binding(4) var<storage, read> stage_tables: array<StageEntry>;
+// Decimated DTE series, dispatch.series_len block means per member.
+@group(0) @binding(5) var<storage, read_write> series: array<f32>;
 
 // Mirror: sweep::records::RawAccumulator::record.
-fn accumulate(acc: ptr<function, MemberState>, member: u32, step: u32, snapshot: MeshSnapshot) {
+// `recorded` is the cycle's index among the recorded cycles.
+fn accumulate(acc: ptr<function, MemberState>, member: u32, recorded: u32, step: u32, snapshot: MeshSnapshot) {
     var slot = 1u;
     if (snapshot.state == MESH_TOOTH_SURFACE) {
         slot = 0u;
@@ -61,6 +80,40 @@ fn accumulate(acc: ptr<function, MemberState>, member: u32, step: u32, snapshot:
         poincare[member * dispatch.poincare_k + slot_k] = vec2<f32>(snapshot.dte_um, snapshot.dte_rate);
         (*acc).poincare_seen += 1u;
     }
+    let d = dispatch.series_decimation;
+    if (SERIES && d > 0u) {
+        (*acc).block_sum += snapshot.dte_um;
+        if ((step + 1u) % d == 0u) {
+            let per_cycle = p.steps_per_cycle / d;
+            series[member * dispatch.series_len + recorded * per_cycle + step / d] = (*acc).block_sum / f32(d);
+            (*acc).block_sum = 0.0;
+        }
+    }
+}
+
+// Mirror: analysis::lyapunov::scaled_difference: a − b with the free rotation
+// (m, m') zeroed and the rates divided by 2π.
+fn scaled_difference(a: State, b: State) -> State {
+    let r = 1.0 / TWO_PI;
+    return State(a[0] - b[0], (a[1] - b[1]) * vec4<f32>(1.0, 0.0, r, r), (a[2] - b[2]) * vec4<f32>(r, r, r, 0.0));
+}
+
+// Mirror: analysis::lyapunov::Shadow::renormalise: measures the separation,
+// adds ln(d/d0) when `averaging`, pulls the shadow back to d0.
+fn renormalise(acc: ptr<function, MemberState>, reference: State, averaging: bool) {
+    let d = scaled_difference((*acc).shadow, reference);
+    let distance = sqrt(dot(d[0], d[0]) + dot(d[1], d[1]) + dot(d[2], d[2]));
+    if (!bounded((*acc).shadow) || !(distance > 0.0 && distance <= F32_MAX)) {
+        (*acc).lyapunov_failed = 1u;
+        return;
+    }
+    if (averaging) {
+        (*acc).lyapunov_sum += log(distance / dispatch.lyapunov_separation);
+        (*acc).lyapunov_cycles += 1u;
+    }
+    let k = dispatch.lyapunov_separation / distance;
+    let pull = State(d[0] * k, d[1] * k * vec4<f32>(1.0, 0.0, TWO_PI, TWO_PI), d[2] * k * vec4<f32>(TWO_PI, TWO_PI, TWO_PI, 0.0));
+    (*acc).shadow = State(reference[0] + pull[0], reference[1] + pull[1], reference[2] + pull[2]);
 }
 
 @compute @workgroup_size(WORKGROUP_SIZE)
@@ -79,6 +132,12 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>) {
         let cycle = dispatch.first_cycle + c;
         wm_cycle_phase(cycle);
         let recording = cycle >= dispatch.transient;
+        // The shadow starts r + d0 from the reference (Shadow::start).
+        if (SHADOW && cycle == dispatch.lyapunov_from) {
+            acc.shadow = s;
+            acc.shadow[1].x += dispatch.lyapunov_separation;
+        }
+        let shadowing = SHADOW && cycle >= dispatch.lyapunov_from && acc.lyapunov_failed == 0u;
         let row = p.stage_table * (2u * p.steps_per_cycle + 1u);
         var start = excitation(phase(0u, 0.0), stage_tables[row]);
         for (var k = 0u; k < p.steps_per_cycle; k++) {
@@ -86,8 +145,11 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>) {
             let end = excitation(phase(k, 1.0), stage_tables[row + 2u * k + 2u]);
             let ex = StepExcitation(start, mid, end);
             let result = rk4_step(s, ex);
+            if (shadowing) {
+                acc.shadow = rk4_step(acc.shadow, ex).next;
+            }
             if (recording) {
-                accumulate(&acc, member, k, result.snapshot);
+                accumulate(&acc, member, cycle - dispatch.transient, k, result.snapshot);
             }
             s = result.next;
             start = ex.end;
@@ -96,6 +158,9 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>) {
             acc.diverged = 1u;
             acc.diverged_cycle = cycle;
             break;
+        }
+        if (shadowing) {
+            renormalise(&acc, s, recording);
         }
         acc.cycles_done += 1u;
     }

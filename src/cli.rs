@@ -171,13 +171,22 @@ pub struct SweepArgs {
     /// Write the MCAP record of the sweep here.
     #[arg(long, value_name = "FILE.mcap")]
     pub out: Option<PathBuf>,
-    /// Write PNG plots of a sweep along one axis into this directory:
-    /// bifurcation diagrams, meshing-state shares and LDMF against the axis.
+    /// Write PNG plots into this directory: along one axis bifurcation
+    /// diagrams, meshing-state shares, LDMF, LLE and the spectrum waterfall;
+    /// over two axes a map per metric.
     #[arg(long, value_name = "DIR")]
     pub plot: Option<PathBuf>,
     /// Poincaré points kept per member (the last K).
     #[arg(long, value_name = "K", default_value_t = 100)]
     pub poincare: u32,
+    /// Also estimate each member's largest Lyapunov exponent (a shadow
+    /// trajectory per member, renormalised once per mesh period).
+    #[arg(long)]
+    pub lyapunov: bool,
+    /// Keep each member's decimated DTE series for its spectrum even when the
+    /// grid sweeps more than one axis (1D sweeps always keep it).
+    #[arg(long)]
+    pub spectrum: bool,
     #[command(flatten)]
     pub run: RunFlags,
     /// Members per chunk at most (the backend's limits apply too).
@@ -202,6 +211,12 @@ pub struct BenchArgs {
     /// Peak f32 rate of the GPU in GFLOP/s, when the tool does not know the adapter.
     #[arg(long, value_name = "GFLOPS")]
     pub peak_gflops: Option<f64>,
+    /// Also time the analyses: the bare integration (no Poincaré points, no
+    /// series, no shadow) against the sweep's analyses (100 Poincaré points,
+    /// the decimated DTE series, class and spectrum on the host) and against
+    /// those with the Lyapunov shadow.
+    #[arg(long)]
+    pub analyses: bool,
 }
 
 /// Bad input: reported on one line, exit code 2, nothing written.

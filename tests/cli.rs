@@ -447,3 +447,252 @@ fn inspect_summarises_a_file_and_reports_truncation_and_corruption() {
     );
     assert!(String::from_utf8_lossy(&bad.stdout).contains("TRUNCATED OR CORRUPT"));
 }
+
+fn javascript_reader_available() -> bool {
+    let js = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/readers/js");
+    js.join("node_modules/@mcap/core").is_dir()
+        && Command::new("node")
+            .arg("--version")
+            .status()
+            .map(|s| s.success())
+            .unwrap_or(false)
+}
+
+/// Whether the JavaScript reader (@mcap/core) can run; GEARSWEEP_REQUIRE_NODE
+/// makes its absence a failure (CI sets it after `npm ci`).
+fn javascript_reader_or_skip() -> bool {
+    if javascript_reader_available() {
+        return true;
+    }
+    assert!(
+        std::env::var("GEARSWEEP_REQUIRE_NODE").is_err(),
+        "GEARSWEEP_REQUIRE_NODE is set but node or tests/readers/js/node_modules is missing (npm ci --prefix tests/readers/js)"
+    );
+    eprintln!("skipped: node with tests/readers/js/node_modules not found (npm ci --prefix tests/readers/js)");
+    false
+}
+
+/// The JSON the @mcap/core reader prints for `path`.
+fn read_with_javascript(path: &Path) -> Value {
+    let reader = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/readers/js/read_mcap.mjs");
+    let read = Command::new("node")
+        .arg(&reader)
+        .arg(path)
+        .output()
+        .expect("node runs");
+    assert!(
+        read.status.success(),
+        "JavaScript reader failed: {}",
+        String::from_utf8_lossy(&read.stderr)
+    );
+    serde_json::from_str(&String::from_utf8(read.stdout).expect("utf-8"))
+        .expect("the reader prints JSON")
+}
+
+/// Channels and message counts as the JavaScript reader lists them.
+fn javascript_counts(json: &Value) -> std::collections::BTreeMap<String, f64> {
+    json["channels"]
+        .as_array()
+        .expect("channels")
+        .iter()
+        .filter(|c| at(c, &["count"]) > 0.0)
+        .map(|c| {
+            assert_eq!(c["count"], c["decoded"], "every message decodes: {c}");
+            (
+                c["topic"].as_str().expect("topic").to_string(),
+                at(c, &["count"]),
+            )
+        })
+        .collect()
+}
+
+fn python_counts(json: &Value) -> std::collections::BTreeMap<String, f64> {
+    json["counts"]
+        .as_object()
+        .expect("counts")
+        .iter()
+        .map(|(topic, n)| (topic.clone(), n.as_f64().expect("count")))
+        .collect()
+}
+
+/// A 2D sweep on the CPU backend, read back by both independent readers: the
+/// member count, every map's raw values (foxglove.Grid) and a member's
+/// Poincaré points equal an in-process run of the same members, the images
+/// have one pixel per member, and both readers list the same channels and counts.
+#[test]
+fn two_axis_sweep_maps_replay_in_independent_readers() {
+    use gearsweep::backend::cpu::sweep_member;
+    use gearsweep::model::{Config, Variant};
+    use gearsweep::sweep::maps::MapMetric;
+    use gearsweep::sweep::{jobs, Grid, RunPlan};
+
+    if !python_reader_or_skip() {
+        return;
+    }
+    let dir = scratch("map-read");
+    let out = dir.join("map.mcap");
+    let (speeds, ras) = (vec![3000.0, 5000.0, 8000.0], vec![0.8, 1.6]);
+    let output = gearsweep(&[
+        "sweep",
+        "--backend",
+        "cpu",
+        "--speed",
+        "3000,5000,8000",
+        "--ra",
+        "0.8,1.6",
+        "--transient",
+        "150",
+        "--cycles",
+        "40",
+        "--poincare",
+        "30",
+        "--lyapunov",
+        "--out",
+        out.to_str().expect("utf-8"),
+    ]);
+    assert!(
+        output.status.success(),
+        "{}",
+        String::from_utf8_lossy(&output.stderr)
+    );
+    let json = read_with_python(&out);
+    assert_eq!(at(&json, &["counts", "/sweep/member"]), 6.0);
+
+    let mut base = Config::default();
+    base.run.transient_cycles = 150;
+    base.run.recorded_cycles = 40;
+    let grid = Grid::new(
+        vec![Variant::Improved],
+        speeds.clone(),
+        ras.clone(),
+        vec![base.surface.dim_1],
+        &base,
+    )
+    .expect("grid");
+    let plan = RunPlan::new(&base, 30, 100).with_lyapunov(&base, true);
+    let tolerance = base.run.poincare_tolerance;
+    for job in jobs(&grid, &base, 0..grid.len()) {
+        let record = sweep_member::<f64>(&job, &plan);
+        let metrics = record.metrics(tolerance, &base.analysis);
+        let ix = speeds
+            .iter()
+            .position(|&s| s == job.spec.speed_rpm)
+            .expect("speed");
+        let iy = ras.iter().position(|&r| r == job.spec.ra_um).expect("ra");
+        let cell = iy * speeds.len() + ix;
+        let expected = [
+            (
+                MapMetric::Class,
+                metrics.class.code(base.analysis.period_limit) as f64,
+            ),
+            (MapMetric::Lle, metrics.lle_per_second),
+            (MapMetric::Ldmf, metrics.ldmf),
+            (MapMetric::BackShare, metrics.back_share),
+            (MapMetric::DtePp, metrics.dte_pp_um),
+            (MapMetric::AlphaPp, metrics.alpha_pp_deg),
+        ];
+        for (metric, value) in expected {
+            let topic = format!("/map/improved/{}/grid", metric.name());
+            let grid = &json["grids"][&topic];
+            assert_eq!(at(grid, &["column_count"]), 3.0, "{topic}");
+            assert_eq!(at(grid, &["rows"]), 2.0, "{topic}");
+            assert_eq!(
+                grid["values"][cell]
+                    .as_f64()
+                    .expect("a value in every cell"),
+                value,
+                "{topic} at member {}",
+                job.spec.index
+            );
+            let image = &json["images"][&format!("/map/improved/{}/image", metric.name())];
+            assert_eq!(
+                at(image, &["bytes"]),
+                18.0,
+                "{topic}: rgb8, one pixel per member"
+            );
+        }
+        let points: Vec<f64> = json["members"][&job.spec.index.to_string()]["poincare_dte_um"]
+            .as_array()
+            .expect("points")
+            .iter()
+            .map(|v| v.as_f64().expect("number"))
+            .collect();
+        let own: Vec<f64> = record.poincare.iter().map(|p| p.0).collect();
+        assert_eq!(points, own, "Poincaré points of member {}", job.spec.index);
+    }
+    assert_eq!(json["schemas"]["/map/improved/lle/grid"], "foxglove.Grid");
+    assert_eq!(
+        json["schemas"]["/map/improved/lle/image"],
+        "foxglove.RawImage"
+    );
+    assert_eq!(json["schemas"]["/log"], "foxglove.Log");
+
+    if javascript_reader_or_skip() {
+        let js = read_with_javascript(&out);
+        assert_eq!(javascript_counts(&js), python_counts(&json));
+    }
+}
+
+/// A 1D sweep puts each member's messages at its swept value in seconds and
+/// the first log line at 0 s, so a Plot panel's time axis is the speed; both
+/// readers list the same channels and counts for it and for a `simulate` file.
+#[test]
+fn one_axis_sweep_log_times_are_the_swept_value_and_both_readers_agree() {
+    if !python_reader_or_skip() {
+        return;
+    }
+    let dir = scratch("line-read");
+    let out = dir.join("line.mcap");
+    let output = gearsweep(&[
+        "sweep",
+        "--backend",
+        "cpu",
+        "--speed",
+        "3000:5000:1000",
+        "--transient",
+        "20",
+        "--cycles",
+        "16",
+        "--poincare",
+        "5",
+        "--out",
+        out.to_str().expect("utf-8"),
+    ]);
+    assert!(
+        output.status.success(),
+        "{}",
+        String::from_utf8_lossy(&output.stderr)
+    );
+    let json = read_with_python(&out);
+    assert_eq!(at(&json, &["counts", "/sweep/bifurcation"]), 15.0);
+    assert_eq!(at(&json, &["counts", "/sweep/spectrum"]), 3.0);
+    for topic in ["/sweep/member", "/sweep/bifurcation"] {
+        let range = &json["log_time_range_ns"][topic];
+        assert_eq!(range[0].as_f64(), Some(3000e9), "{topic}");
+        assert_eq!(range[1].as_f64(), Some(5000e9), "{topic}");
+    }
+    assert_eq!(json["log_time_range_ns"]["/log"][0].as_f64(), Some(0.0));
+
+    let sim = dir.join("run.mcap");
+    let run = gearsweep(&[
+        "simulate",
+        "--transient",
+        "10",
+        "--cycles",
+        "20",
+        "--out",
+        sim.to_str().expect("utf-8"),
+    ]);
+    assert!(run.status.success());
+    if javascript_reader_or_skip() {
+        for path in [&out, &sim] {
+            let js = read_with_javascript(path);
+            assert_eq!(
+                javascript_counts(&js),
+                python_counts(&read_with_python(path)),
+                "{}",
+                path.display()
+            );
+        }
+    }
+}

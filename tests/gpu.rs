@@ -311,3 +311,45 @@ fn records_do_not_depend_on_chunk_size_dispatch_length_or_order() {
         "reversing the members and 11-cycle dispatches changed the records"
     );
 }
+
+/// The kernel's Lyapunov shadow against the CPU f64 one (same d0, alignment
+/// and averaging): the signs agree on clearly periodic members (2000 and
+/// 3000 rpm, about −100 and −30 /s) and a clearly chaotic one (4000 rpm, about
+/// +400 /s), and on the periodic ones the values agree within 15 % (measured:
+/// 3 % and 1 %); the chaotic value is only a statistic (f32 and f64 part ways
+/// within a few hundred cycles).
+#[test]
+fn gpu_lyapunov_shadow_matches_the_cpu_reference() {
+    let Some(ctx) = context() else { return };
+    let base = common::config(Variant::Improved, 2000.0);
+    let grid = Grid::new(
+        vec![Variant::Improved],
+        vec![2000.0, 3000.0, 4000.0],
+        vec![base.surface.ra_1_um],
+        vec![base.surface.dim_1],
+        &base,
+    )
+    .expect("grid");
+    let plan = RunPlan::new(&base, 100, 100).with_lyapunov(&base, true);
+    let jobs = all_jobs(&grid, &base);
+    let gpu = ctx.integrate(&jobs, &plan, &|_| {}).expect("integrates");
+    for (job, candidate) in jobs.iter().zip(&gpu) {
+        let reference = sweep_member::<f64>(job, &plan);
+        let (g, c) = (
+            candidate.lyapunov.expect("GPU estimate"),
+            reference.lyapunov.expect("CPU estimate"),
+        );
+        eprintln!(
+            "{} rpm: GPU {:.2} /s, CPU {:.2} /s over {} cycles",
+            job.spec.speed_rpm, g.per_second, c.per_second, g.cycles
+        );
+        assert_eq!(g.cycles, c.cycles);
+        if job.spec.speed_rpm < 3500.0 {
+            assert!(c.per_second < 0.0 && g.per_second < 0.0);
+            assert!((g.per_second - c.per_second).abs() < 0.15 * c.per_second.abs());
+        } else {
+            let threshold = base.analysis.chaos_lle_per_cycle;
+            assert!(c.per_cycle > threshold && g.per_cycle > threshold);
+        }
+    }
+}

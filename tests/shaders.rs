@@ -84,6 +84,12 @@ const MIRRORS: &[(&str, &str, &str)] = &[
     ("wm_cycle_phase", "src/model/backlash.rs", "wm_cycle_phase"),
     ("bounded", "src/integrate/mod.rs", "bounded"),
     ("accumulate", "src/sweep/records.rs", "record"),
+    (
+        "scaled_difference",
+        "src/analysis/lyapunov.rs",
+        "scaled_difference",
+    ),
+    ("renormalise", "src/analysis/lyapunov.rs", "renormalise"),
 ];
 
 #[test]

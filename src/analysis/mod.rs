@@ -3,6 +3,7 @@
 //! Poincaré points once per mesh period with their count of distinct points, and
 //! the DTE's frequency spectrum, and the largest Lyapunov exponent.
 
+pub mod classify;
 pub mod lyapunov;
 pub mod spectrum;
 pub mod trajectory;

@@ -1,11 +1,16 @@
 //! Frequency spectrum of the DTE over the recorded cycles (DESIGN §4): the
 //! amplitude of each Fourier component of q − mean(q), at frequencies in units
 //! of the mesh frequency. With M recorded cycles of N steps the resolution is
-//! f_m / M, and the frequencies k/M (k = 0 … orders·M) are evaluated exactly by
-//! a direct DFT (no windowing: a periodic response puts its lines on bins).
+//! f_m / M, and the frequencies k/M (k = 0 … orders·M) are the bins of one
+//! FFT of the series (no windowing: a periodic response puts its lines on bins).
+
+use rustfft::num_complex::Complex;
+use rustfft::FftPlanner;
 
 /// The one-sided amplitude spectrum of `samples` (N per mesh cycle, whole
 /// cycles): (f / f_m, amplitude in the samples' unit) for f/f_m up to `orders`.
+/// One FFT of the whole series (rustfft, any length), so its bins are exactly
+/// the k/M of a direct DFT.
 pub fn amplitude_spectrum(samples: &[f64], steps_per_cycle: u32, orders: f64) -> Vec<(f64, f64)> {
     let n = samples.len();
     if n == 0 {
@@ -13,24 +18,18 @@ pub fn amplitude_spectrum(samples: &[f64], steps_per_cycle: u32, orders: f64) ->
     }
     let cycles = n as f64 / steps_per_cycle as f64;
     let mean = samples.iter().sum::<f64>() / n as f64;
-    let bins = (orders * cycles).floor() as usize;
-    (0..=bins)
-        .map(|k| {
-            // Phase advance per sample for f = k / M × f_m: 2π k / n, applied by
-            // rotating a unit phasor (f64 rounding grows as n ε: 1e-11 here).
-            let (step_sin, step_cos) = (-std::f64::consts::TAU * k as f64 / n as f64).sin_cos();
-            let (mut c, mut s) = (1.0, 0.0);
-            let (mut re, mut im) = (0.0, 0.0);
-            for &q in samples {
-                re += (q - mean) * c;
-                im += (q - mean) * s;
-                (c, s) = (c * step_cos - s * step_sin, c * step_sin + s * step_cos);
-            }
+    let bins = ((orders * cycles).floor() as usize).min(n / 2);
+    let mut buffer: Vec<Complex<f64>> = samples
+        .iter()
+        .map(|&q| Complex::new(q - mean, 0.0))
+        .collect();
+    FftPlanner::new().plan_fft_forward(n).process(&mut buffer);
+    buffer[..=bins]
+        .iter()
+        .enumerate()
+        .map(|(k, c)| {
             let scale = if k == 0 { 1.0 } else { 2.0 };
-            (
-                k as f64 / cycles,
-                scale * (re * re + im * im).sqrt() / n as f64,
-            )
+            (k as f64 / cycles, scale * c.norm() / n as f64)
         })
         .collect()
 }

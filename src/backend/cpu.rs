@@ -3,6 +3,7 @@
 
 use rayon::prelude::*;
 
+use crate::analysis::lyapunov::run_with_shadow;
 use crate::analysis::{Record, Trajectory};
 use crate::integrate::{initial_state, run, Diverged};
 use crate::model::{Config, Params, Real};
@@ -53,24 +54,33 @@ pub fn sweep_member_from<T: Real>(
     perturbation_um: f64,
 ) -> MemberRecord {
     let params = Params::<T>::new(&job.config);
-    let mut acc = RawAccumulator::new(plan.poincare_k as usize);
+    let mut acc = RawAccumulator::for_plan(plan);
     let mut start = initial_state(&params);
     start[4] += T::c(perturbation_um);
-    let outcome = run(
-        &params,
-        start,
-        plan.transient_cycles as u64,
-        plan.recorded_cycles as u64,
-        |sample| acc.record(sample.step, sample.snapshot),
-    );
-    if let Err(diverged) = outcome {
-        acc.diverged_cycle = Some(diverged.cycle);
+    let (transient, recorded) = (plan.transient_cycles as u64, plan.recorded_cycles as u64);
+    let outcome = match plan.lyapunov {
+        Some(shadow_plan) => {
+            run_with_shadow(&params, start, transient, recorded, shadow_plan, |sample| {
+                acc.record(sample.step, sample.snapshot)
+            })
+            .map(|(_, shadow)| (!shadow.failed).then_some((shadow.log_sum, shadow.cycles)))
+        }
+        None => run(&params, start, transient, recorded, |sample| {
+            acc.record(sample.step, sample.snapshot)
+        })
+        .map(|_| None),
+    };
+    match outcome {
+        Ok(lyapunov) => acc.lyapunov_sum = lyapunov,
+        Err(diverged) => acc.diverged_cycle = Some(diverged.cycle),
     }
     MemberRecord::new(
         job.spec,
         &acc,
+        plan,
         params.static_force_n.to_f64(),
         params.velocity_to_m_per_s(),
+        params.period_s,
     )
 }
 

@@ -82,14 +82,18 @@ struct Measurement {
     member_steps: f64,
 }
 
+/// Times a sweep of `grid`; with `analyse`, the sink also does the host-side
+/// analyses of `gearsweep sweep` (class, metrics, spectrum) for every record.
 fn time_backend(
     backend: &mut dyn Backend,
     grid: &Grid,
     base: &Config,
     plan: &RunPlan,
+    analyse: bool,
 ) -> Result<Measurement> {
     let clock = Instant::now();
     let mut count = 0u64;
+    let mut checksum = 0.0;
     run_sweep(
         grid,
         base,
@@ -97,11 +101,17 @@ fn time_backend(
         backend,
         None,
         &|_| {},
-        |_| -> Result<()> {
+        |record| -> Result<()> {
             count += 1;
+            if analyse {
+                let metrics = record.metrics(base.run.poincare_tolerance, &base.analysis);
+                let spectrum = record.spectrum(base.analysis.spectrum_max_order);
+                checksum += metrics.ldmf + spectrum.len() as f64;
+            }
             Ok(())
         },
     )?;
+    std::hint::black_box(checksum);
     let seconds = clock.elapsed().as_secs_f64();
     Ok(Measurement {
         seconds,
@@ -124,6 +134,60 @@ fn report(label: &str, adapter: &str, m: &Measurement, peak_gflops: Option<f64>)
         rate * TRANSCENDENTALS_PER_STEP / 1e9
     );
     rate
+}
+
+/// The cost of the analyses on `backend`, against its bare integration
+/// (`plain`, timed with the plan's 16 Poincaré points): times the bare kernel
+/// (K = 0, no series, no shadow), the sweep's analyses (K = 100, the DTE
+/// series, host-side class and spectrum) and those with the Lyapunov shadow.
+fn analyses_overhead(
+    backend: &mut dyn Backend,
+    grid: &Grid,
+    base: &Config,
+    plan: &RunPlan,
+    plain: &Measurement,
+) -> Result<()> {
+    let bare_plan = RunPlan {
+        poincare_k: 0,
+        ..*plan
+    };
+    let analyses_plan = RunPlan {
+        poincare_k: 100,
+        ..*plan
+    }
+    .with_series(base, true);
+    let shadow_plan = analyses_plan.with_lyapunov(base, true);
+    // Warm-up outside the timing: each specialisation of the kernel compiles on first use.
+    let warm = jobs(grid, base, 0..grid.len().min(64));
+    for p in [&bare_plan, &analyses_plan, &shadow_plan] {
+        backend.integrate(
+            &warm,
+            &RunPlan {
+                transient_cycles: 1,
+                recorded_cycles: 1,
+                ..*p
+            },
+            &|_| {},
+        )?;
+    }
+    let bare = time_backend(backend, grid, base, &bare_plan, false)?;
+    let analyses = time_backend(backend, grid, base, &analyses_plan, true)?;
+    let shadow = time_backend(backend, grid, base, &shadow_plan, true)?;
+    let first = shadow_plan
+        .lyapunov
+        .map(|l| l.start_cycle(plan.transient_cycles as u64))
+        .unwrap_or(0);
+    println!(
+        "       analyses: bare {:.2} s (16 Poincaré points: {:.2} s); with the analyses {:.2} s = bare + {:.1} %; with the Lyapunov shadow too {:.2} s = {:.2}× the analyses without it (shadow from cycle {first} of {})",
+        bare.seconds,
+        plain.seconds,
+        analyses.seconds,
+        100.0 * (analyses.seconds / bare.seconds - 1.0),
+        shadow.seconds,
+        shadow.seconds / analyses.seconds,
+        plan.total_cycles()
+    );
+    Ok(())
 }
 
 pub fn run(args: &BenchArgs) -> Result<()> {
@@ -153,9 +217,12 @@ pub fn run(args: &BenchArgs) -> Result<()> {
     let mut cpu_rate = None;
     if matches!(args.backend, BackendChoice::Auto | BackendChoice::Cpu) {
         let mut cpu = CpuBackend;
-        let m = time_backend(&mut cpu, &grid, &base, &plan)?;
+        let m = time_backend(&mut cpu, &grid, &base, &plan, false)?;
         // The reference is scalar f64: its peak is one lane per FMA port.
         cpu_rate = Some(report("cpu", &cpu.info().adapter, &m, cpu_peak_gflops(1.0)));
+        if args.analyses {
+            analyses_overhead(&mut cpu, &grid, &base, &plan, &m)?;
+        }
     }
     if matches!(args.backend, BackendChoice::Auto | BackendChoice::Gpu) {
         match GpuContext::new()? {
@@ -172,7 +239,7 @@ pub fn run(args: &BenchArgs) -> Result<()> {
                     },
                     &|_| {},
                 )?;
-                let m = time_backend(&mut gpu, &grid, &base, &plan)?;
+                let m = time_backend(&mut gpu, &grid, &base, &plan, false)?;
                 let name = gpu.context.summary.name.clone();
                 let peak = args
                     .peak_gflops
@@ -191,6 +258,9 @@ pub fn run(args: &BenchArgs) -> Result<()> {
                 );
                 if let Some(cpu) = cpu_rate {
                     println!("  gpu / cpu: {:.2}×", rate / cpu);
+                }
+                if args.analyses {
+                    analyses_overhead(&mut gpu, &grid, &base, &plan, &m)?;
                 }
             }
             None if args.backend == BackendChoice::Gpu => {

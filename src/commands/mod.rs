@@ -20,27 +20,30 @@ pub fn command_line() -> String {
 
 /// The backend DESIGN §6 asks for: `auto` takes a GPU adapter when wgpu finds
 /// one (a real one before a software one) and otherwise the CPU, with a one-line
-/// notice; `gpu` without an adapter is a usage error.
-pub fn select_backend(choice: BackendChoice) -> anyhow::Result<Box<dyn Backend>> {
+/// notice (printed, and returned for the record's log); `gpu` without an
+/// adapter is a usage error.
+pub fn select_backend(choice: BackendChoice) -> anyhow::Result<(Box<dyn Backend>, Option<String>)> {
+    let fallback = |notice: String| {
+        eprintln!("notice: {notice}");
+        Ok((Box::new(CpuBackend) as Box<dyn Backend>, Some(notice)))
+    };
     match choice {
-        BackendChoice::Cpu => Ok(Box::new(CpuBackend)),
+        BackendChoice::Cpu => Ok((Box::new(CpuBackend), None)),
         BackendChoice::Gpu => match GpuContext::new()? {
-            Some(context) => Ok(Box::new(GpuBackend { context })),
+            Some(context) => Ok((Box::new(GpuBackend { context }), None)),
             None => Err(UsageError(
                 "invalid parameter --backend = gpu: allowed only where wgpu finds a GPU adapter, and it finds none (see `gearsweep devices`; for lavapipe install mesa-vulkan-drivers libvulkan1)".to_string(),
             )
             .into()),
         },
         BackendChoice::Auto => match GpuContext::new() {
-            Ok(Some(context)) => Ok(Box::new(GpuBackend { context })),
+            Ok(Some(context)) => Ok((Box::new(GpuBackend { context }), None)),
             Ok(None) => {
-                eprintln!("notice: no GPU adapter found; running on the CPU backend (f64)");
-                Ok(Box::new(CpuBackend))
+                fallback("no GPU adapter found; running on the CPU backend (f64)".to_string())
             }
-            Err(error) => {
-                eprintln!("notice: the GPU adapter cannot run the kernel ({error}); running on the CPU backend (f64)");
-                Ok(Box::new(CpuBackend))
-            }
+            Err(error) => fallback(format!(
+                "the GPU adapter cannot run the kernel ({error}); running on the CPU backend (f64)"
+            )),
         },
     }
 }

@@ -7,13 +7,18 @@ use std::time::Instant;
 use anyhow::{bail, Result};
 use rayon::prelude::*;
 
+use gearsweep::analysis::classify::ResponseClass;
 use gearsweep::backend::cpu::{reference_twins, sweep_member};
 use gearsweep::model::Variant;
-use gearsweep::output::plot::{sweep_plots, SweepPoint};
+use gearsweep::output::foxglove::LogLevel;
+use gearsweep::output::plot::{map_plots, sweep_plots, SweepPoint};
 use gearsweep::output::run_file::{now_utc, Provenance};
 use gearsweep::output::sweep_file::SweepRecorder;
 use gearsweep::sweep::check::{check_indices, compare, MemberCheck, Tolerances};
-use gearsweep::sweep::{jobs, parse_axis, run_sweep, Grid, MemberRecord, RunPlan, SweepAxis};
+use gearsweep::sweep::maps::MapCollector;
+use gearsweep::sweep::{
+    jobs, parse_axis, run_sweep, Grid, MemberRecord, MemberSpec, RunPlan, SweepAxis,
+};
 
 use super::{command_line, progress_bar, select_backend};
 use crate::cli::{self, SweepArgs, UsageError};
@@ -42,12 +47,25 @@ pub fn run(args: &SweepArgs) -> Result<()> {
         ))
         .into());
     }
-    let plan = RunPlan::new(&base, args.poincare, args.dispatch_cycles);
-    let mut backend = select_backend(args.backend)?;
+    let swept = grid.swept_axes();
+    // A 1D sweep (or a single member) keeps the DTE series for its spectra.
+    let one_axis = match swept.as_slice() {
+        [axis] => Some(*axis),
+        [] => Some(SweepAxis::Speed),
+        _ => None,
+    };
+    let time_axis = match swept.as_slice() {
+        [axis] => Some(*axis),
+        _ => None,
+    };
+    let plan = RunPlan::new(&base, args.poincare, args.dispatch_cycles)
+        .with_lyapunov(&base, args.lyapunov)
+        .with_series(&base, one_axis.is_some() || args.spectrum);
+    let (mut backend, notice) = select_backend(args.backend)?;
     let info = backend.info();
     let total_steps = grid.len() * plan.member_steps();
     println!(
-        "gearsweep sweep: {} members ({} models × {} speeds × {} Ra × {} D), {} + {} cycles × {} steps = {:.3e} member-steps",
+        "gearsweep sweep: {} members ({} models × {} speeds × {} Ra × {} D), {} + {} cycles × {} steps = {:.3e} member-steps{}",
         grid.len(),
         grid.models.len(),
         grid.speeds_rpm.len(),
@@ -56,7 +74,8 @@ pub fn run(args: &SweepArgs) -> Result<()> {
         plan.transient_cycles,
         plan.recorded_cycles,
         plan.steps_per_cycle,
-        total_steps as f64
+        total_steps as f64,
+        if plan.lyapunov.is_some() { ", with the Lyapunov shadow" } else { "" }
     );
     println!(
         "  backend {}: {} ({})",
@@ -74,25 +93,41 @@ pub fn run(args: &SweepArgs) -> Result<()> {
         check_indices(grid.len(), args.check).into_iter().collect()
     };
     let tolerance = base.run.poincare_tolerance;
+    let limits = base.analysis.clone();
     let mut recorder = match &args.out {
-        Some(path) => Some(SweepRecorder::create(path, &base)?),
+        Some(path) => Some(SweepRecorder::create(path, &base, time_axis)?),
         None => None,
     };
+    if let Some(recorder) = recorder.as_mut() {
+        recorder.log(
+            LogLevel::Info,
+            0,
+            format!(
+                "sweep of {} members on {} ({}, {})",
+                grid.len(),
+                info.backend,
+                info.adapter,
+                info.precision
+            ),
+        )?;
+        if let Some(notice) = &notice {
+            recorder.log(LogLevel::Warning, 0, notice.clone())?;
+        }
+    }
     let mut kept: BTreeMap<u64, MemberRecord> = BTreeMap::new();
-    let mut diverged = 0u64;
-    // Plots of a sweep along one axis keep each member's Poincaré q.
-    let plot_axis = match grid.swept_axes().as_slice() {
-        [axis] => Some(*axis),
-        [] => Some(SweepAxis::Speed),
-        _ => None,
-    };
-    if args.plot.is_some() && plot_axis.is_none() {
-        println!("  notice: --plot draws sweeps along one axis; this grid sweeps {} (maps come with the analyses)", grid.swept_axes().len());
+    let mut diverged: Vec<MemberSpec> = Vec::new();
+    let mut shadow_failed = 0u64;
+    let mut maps = MapCollector::new(&grid, limits.period_limit);
+    if args.plot.is_some() && one_axis.is_none() && maps.is_none() {
+        println!(
+            "  notice: --plot draws sweeps along one axis and maps over two; this grid sweeps {}",
+            swept.len()
+        );
     }
     let mut plot_points: Vec<SweepPoint> = Vec::new();
-    // Along a speed axis: each member's meshing-state shares, for the contact summary.
-    let speed_sweep = grid.swept_axes() == [SweepAxis::Speed];
-    let mut contact: Vec<(Variant, f64, [f64; 3])> = Vec::new();
+    // Along one axis: each member's class and shares, for the summary.
+    let mut along: Vec<(Variant, f64, [f64; 3], ResponseClass)> = Vec::new();
+    let mut classes: BTreeMap<String, u64> = BTreeMap::new();
     let bar = progress_bar(total_steps);
     let outcome = run_sweep(
         &grid,
@@ -102,31 +137,62 @@ pub fn run(args: &SweepArgs) -> Result<()> {
         args.chunk,
         &|n| bar.inc(n),
         |record| -> Result<()> {
+            let spec = record.spec;
+            let metrics = record.metrics(tolerance, &limits);
+            *classes.entry(class_group(metrics.class)).or_default() += 1;
             if record.diverged() {
-                diverged += 1;
+                diverged.push(spec);
+            } else if record.lyapunov_requested && record.lyapunov.is_none() {
+                shadow_failed += 1;
             }
             if let Some(recorder) = recorder.as_mut() {
-                recorder.write_member(&record, &plan, tolerance)?;
+                recorder.write_member(&record, &plan)?;
+                if record.diverged() && diverged.len() <= MAX_LOGGED_MEMBERS {
+                    let t = recorder.log_time(&spec);
+                    recorder.log(
+                        LogLevel::Warning,
+                        t,
+                        format!(
+                            "member {} ({} model, {} rpm, Ra {} µm, D {}) diverged in mesh cycle {}",
+                            spec.index,
+                            spec.model.name(),
+                            spec.speed_rpm,
+                            spec.ra_um,
+                            spec.dim,
+                            record.diverged_cycle.unwrap_or(0)
+                        ),
+                    )?;
+                }
             }
-            if speed_sweep {
-                contact.push((record.spec.model, record.spec.speed_rpm, record.shares()));
+            if let Some(maps) = maps.as_mut() {
+                maps.add(&spec, &metrics);
             }
-            if let (Some(_), Some(axis)) = (&args.plot, plot_axis) {
-                let spec = &record.spec;
-                plot_points.push(SweepPoint {
-                    model: spec.model,
-                    x: match axis {
-                        SweepAxis::Speed => spec.speed_rpm,
-                        SweepAxis::Ra => spec.ra_um,
-                        SweepAxis::Dim => spec.dim,
-                    },
-                    poincare_q: record.poincare.iter().map(|p| p.0).collect(),
-                    shares: record.shares(),
-                    ldmf: record.ldmf(),
-                });
+            if let Some(axis) = one_axis {
+                along.push((
+                    spec.model,
+                    axis.value(&spec),
+                    record.shares(),
+                    metrics.class,
+                ));
+                if args.plot.is_some() {
+                    plot_points.push(SweepPoint {
+                        model: spec.model,
+                        x: axis.value(&spec),
+                        poincare_q: record.poincare.iter().map(|p| p.0).collect(),
+                        shares: record.shares(),
+                        ldmf: record.ldmf(),
+                        lle_per_second: record.lyapunov.map(|l| l.per_second),
+                        spectrum: record
+                            .spectrum(limits.spectrum_max_order)
+                            .iter()
+                            .map(|s| s.1 as f32)
+                            .collect(),
+                        order_step: 1.0 / plan.recorded_cycles as f64,
+                    });
+                }
             }
-            if checked.contains(&record.spec.index) {
-                kept.insert(record.spec.index, record);
+            if checked.contains(&spec.index) {
+                kept.insert(spec.index, record);
             }
             Ok(())
         },
@@ -140,12 +206,37 @@ pub fn run(args: &SweepArgs) -> Result<()> {
     }
     let seconds = clock.elapsed().as_secs_f64();
     println!(
-        "  integrated in {seconds:.1} s: {:.3e} member-steps/s; {diverged} member(s) diverged",
-        total_steps as f64 / seconds
+        "  integrated in {seconds:.1} s: {:.3e} member-steps/s; {} member(s) diverged",
+        total_steps as f64 / seconds,
+        diverged.len()
     );
+    let counts: Vec<String> = classes.iter().map(|(c, n)| format!("{c} {n}")).collect();
+    println!("  response classes: {}", counts.join(", "));
+    if shadow_failed > 0 {
+        println!("  warning: the Lyapunov shadow left the physical bound for {shadow_failed} member(s): no LLE for them");
+    }
+    if let Some(recorder) = recorder.as_mut() {
+        if diverged.len() > MAX_LOGGED_MEMBERS {
+            recorder.log(
+                LogLevel::Warning,
+                0,
+                format!(
+                    "{} members diverged in all (the first {MAX_LOGGED_MEMBERS} are logged one by one)",
+                    diverged.len()
+                ),
+            )?;
+        }
+        if shadow_failed > 0 {
+            recorder.log(
+                LogLevel::Warning,
+                0,
+                format!("the Lyapunov shadow left the physical bound for {shadow_failed} member(s): no LLE for them"),
+            )?;
+        }
+    }
 
-    if speed_sweep {
-        print_contact_summary(&grid.models, &contact);
+    if let Some(axis) = one_axis {
+        print_axis_summary(&grid.models, axis, &along);
     }
 
     let mut failures = 0;
@@ -173,12 +264,23 @@ pub fn run(args: &SweepArgs) -> Result<()> {
                 .get(&reference.spec.index)
                 .expect("invariant: every checked member was kept");
             let check = compare(candidate, reference, twins, &tol);
-            print_check_row(reference, &check);
+            print_check_row(reference, candidate, &check);
             if !check.passed {
                 failures += 1;
             }
             if let Some(recorder) = recorder.as_mut() {
                 recorder.write_check(&reference.spec, &check, &tol)?;
+                if !check.passed {
+                    let t = recorder.log_time(&reference.spec);
+                    recorder.log(
+                        LogLevel::Error,
+                        t,
+                        format!(
+                            "check failed: member {} differs from the CPU f64 reference beyond the tolerances",
+                            reference.spec.index
+                        ),
+                    )?;
+                }
             }
         }
         if failures == 0 {
@@ -195,8 +297,11 @@ pub fn run(args: &SweepArgs) -> Result<()> {
         }
     }
 
-    if let (Some(recorder), Some(path)) = (recorder, &args.out) {
-        let (members, checks) = (recorder.members_written, recorder.checks_written);
+    let maps = maps.map(|m| m.maps()).unwrap_or_default();
+    if let (Some(mut recorder), Some(path)) = (recorder, &args.out) {
+        for map in &maps {
+            recorder.write_map(map)?;
+        }
         let provenance = Provenance {
             command_line: command_line(),
             backend: info.backend.clone(),
@@ -205,16 +310,24 @@ pub fn run(args: &SweepArgs) -> Result<()> {
             start_time,
             end_time: now_utc(),
         };
+        let (members, checks, logs, map_count) = (
+            recorder.members_written,
+            recorder.checks_written,
+            recorder.logs_written,
+            recorder.maps_written,
+        );
         recorder.finish(&provenance)?;
-        println!("  wrote {} ({members} /sweep/member, {members} /sweep/poincare, {checks} /sweep/check)", path.display());
+        println!(
+            "  wrote {} ({members} members, {checks} checks, {logs} log lines, {map_count} maps)",
+            path.display()
+        );
     }
-    if let (Some(dir), Some(axis)) = (&args.plot, plot_axis) {
-        let label = match axis {
-            SweepAxis::Speed => "gear 1 speed (rpm)",
-            SweepAxis::Ra => "roughness Ra (µm)",
-            SweepAxis::Dim => "fractal dimension D",
+    if let Some(dir) = &args.plot {
+        let written = match one_axis {
+            Some(axis) => sweep_plots(dir, axis.label(), &plot_points)?,
+            None => map_plots(dir, &maps, limits.period_limit)?,
         };
-        for path in sweep_plots(dir, label, &plot_points)? {
+        for path in written {
             println!("  wrote {}", path.display());
         }
     }
@@ -222,6 +335,47 @@ pub fn run(args: &SweepArgs) -> Result<()> {
         bail!("the CPU reference check failed for {failures} member(s)");
     }
     Ok(())
+}
+
+/// Diverged members logged one by one at most; the rest are counted.
+const MAX_LOGGED_MEMBERS: usize = 100;
+
+/// The class for the printed counts: every period-n is counted under its n.
+fn class_group(class: ResponseClass) -> String {
+    class.name()
+}
+
+/// Per model along the axis: the first value classed chaotic, how the classes
+/// split, and along speed the contact summary.
+fn print_axis_summary(
+    models: &[Variant],
+    axis: SweepAxis,
+    along: &[(Variant, f64, [f64; 3], ResponseClass)],
+) {
+    for &model in models {
+        let mut rows: Vec<&(Variant, f64, [f64; 3], ResponseClass)> =
+            along.iter().filter(|c| c.0 == model).collect();
+        rows.sort_by(|a, b| a.1.total_cmp(&b.1));
+        let onset = rows
+            .iter()
+            .find(|c| c.3 == ResponseClass::Chaotic)
+            .map(|c| format!("first chaotic at {} {}", c.1, axis_unit(axis)))
+            .unwrap_or_else(|| "no member classed chaotic".to_string());
+        println!("  {}: {onset}", model.name());
+    }
+    if axis == SweepAxis::Speed {
+        let contact: Vec<(Variant, f64, [f64; 3])> =
+            along.iter().map(|c| (c.0, c.1, c.2)).collect();
+        print_contact_summary(models, &contact);
+    }
+}
+
+fn axis_unit(axis: SweepAxis) -> &'static str {
+    match axis {
+        SweepAxis::Speed => "rpm",
+        SweepAxis::Ra => "µm Ra",
+        SweepAxis::Dim => "(D)",
+    }
 }
 
 /// Per model along the speed axis: up to which speed the teeth never leave the
@@ -273,7 +427,7 @@ fn print_check_header(count: usize, tol: &Tolerances) {
     );
 }
 
-fn print_check_row(reference: &MemberRecord, check: &MemberCheck) {
+fn print_check_row(reference: &MemberRecord, candidate: &MemberRecord, check: &MemberCheck) {
     let s = &reference.spec;
     let opt = |v: Option<f64>| {
         v.map(|x| format!("{x:.2e}"))
@@ -289,7 +443,7 @@ fn print_check_row(reference: &MemberRecord, check: &MemberCheck) {
         "chaotic"
     };
     println!(
-        "    {:>7}  {:<11} {:>8} {:>5} {:>5}  {:<8} {:>9} {:>9.2e} {:>9.2e} {:>9}  {}",
+        "    {:>7}  {:<11} {:>8} {:>5} {:>5}  {:<8} {:>9} {:>9.2e} {:>9.2e} {:>9}  {}{}",
         s.index,
         s.model.name(),
         s.speed_rpm,
@@ -300,6 +454,13 @@ fn print_check_row(reference: &MemberRecord, check: &MemberCheck) {
         check.share_error,
         check.ldmf_error,
         opt(check.spread_error),
-        if check.passed { "pass" } else { "FAIL" }
+        if check.passed { "pass" } else { "FAIL" },
+        match (candidate.lyapunov, reference.lyapunov) {
+            (Some(c), Some(r)) => format!(
+                "  (LLE {:.1} /s here, {:.1} /s on the reference)",
+                c.per_second, r.per_second
+            ),
+            _ => String::new(),
+        }
     );
 }

@@ -266,6 +266,42 @@ impl Default for RunConfig {
     }
 }
 
+/// The analyses of a run or a sweep member (DESIGN §4, docs/MODEL.md
+/// "Analyses"): none of these is in the paper.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct AnalysisConfig {
+    /// Largest n of a period-n response (distinct Poincaré points, within
+    /// `run.poincare_tolerance`); more points are quasi-periodic or chaotic.
+    pub period_limit: u32,
+    /// Lyapunov shadow: separation from the reference in the scaled state, µm.
+    pub lyapunov_separation_um: f64,
+    /// Lyapunov shadow: cycles before the recording in which the separation
+    /// aligns with the most expanding direction (renormalised, not averaged).
+    pub lyapunov_align_cycles: u32,
+    /// A non-periodic member with an LLE above this (per mesh period) is chaotic.
+    pub chaos_lle_per_cycle: f64,
+    /// Decimated DTE series kept for a sweep's spectra: samples per mesh period
+    /// (block means of steps_per_cycle / this steps; must divide it).
+    pub spectrum_samples_per_cycle: u32,
+    /// Sweeps keep the spectrum up to this multiple of the mesh frequency
+    /// (at most half `spectrum_samples_per_cycle`).
+    pub spectrum_max_order: f64,
+}
+
+impl Default for AnalysisConfig {
+    fn default() -> Self {
+        AnalysisConfig {
+            period_limit: 32,
+            lyapunov_separation_um: 1.0e-3,
+            lyapunov_align_cycles: 50,
+            chaos_lle_per_cycle: 0.01,
+            spectrum_samples_per_cycle: 16,
+            spectrum_max_order: 4.0,
+        }
+    }
+}
+
 /// The whole configuration, as read from TOML (every field optional).
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
@@ -277,6 +313,7 @@ pub struct Config {
     pub surface: SurfaceConfig,
     pub friction: FrictionConfig,
     pub run: RunConfig,
+    pub analysis: AnalysisConfig,
 }
 
 /// Checks `value` with `ok`; names the parameter and the allowed range otherwise.
@@ -421,6 +458,48 @@ impl Config {
             r.poincare_tolerance,
             r.poincare_tolerance > 0.0 && r.poincare_tolerance < 1.0,
             "0 < tolerance < 1",
+        )?;
+
+        let a = &self.analysis;
+        if a.period_limit < 1 || a.period_limit > 1000 {
+            return Err(ModelError::invalid(
+                "analysis.period_limit",
+                a.period_limit,
+                "1 to 1000",
+            ));
+        }
+        check(
+            "analysis.lyapunov_separation_um",
+            a.lyapunov_separation_um,
+            a.lyapunov_separation_um > 0.0 && a.lyapunov_separation_um <= 1.0,
+            "0 < d0 <= 1 um",
+        )?;
+        check(
+            "analysis.chaos_lle_per_cycle",
+            a.chaos_lle_per_cycle,
+            a.chaos_lle_per_cycle >= 0.0,
+            ">= 0 (finite)",
+        )?;
+        let samples = a.spectrum_samples_per_cycle;
+        if samples < 2 || r.steps_per_cycle % samples != 0 {
+            return Err(ModelError::invalid(
+                "analysis.spectrum_samples_per_cycle",
+                samples,
+                &format!(
+                    ">= 2 and dividing run.steps_per_cycle = {}",
+                    r.steps_per_cycle
+                ),
+            ));
+        }
+
+        check(
+            "analysis.spectrum_max_order",
+            a.spectrum_max_order,
+            a.spectrum_max_order > 0.0 && a.spectrum_max_order <= samples as f64 / 2.0,
+            &format!(
+                "0 < order <= analysis.spectrum_samples_per_cycle / 2 = {}",
+                samples / 2
+            ),
         )?;
 
         let geometry = GearGeometry::new(g);

@@ -1,5 +1,7 @@
 //! Output: the MCAP record of a run (protobuf with schemas, DESIGN §5) and PNG plots.
 
+pub mod colour;
+pub mod foxglove;
 pub mod plot;
 pub mod recorder;
 pub mod run_file;

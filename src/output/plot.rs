@@ -8,7 +8,9 @@ use anyhow::{anyhow, Result};
 use plotters::prelude::*;
 use plotters::style::FontStyle;
 
+use super::colour::{class_legend, Scale};
 use crate::analysis::Trajectory;
+use crate::sweep::maps::MetricMap;
 
 const FONT: &str = "sans-serif";
 static FONT_BYTES: &[u8] = include_bytes!("../../assets/DejaVuSans.ttf");
@@ -291,6 +293,12 @@ pub struct SweepPoint {
     /// Tooth-surface, separation, back-contact shares.
     pub shares: [f64; 3],
     pub ldmf: f64,
+    /// Largest Lyapunov exponent, 1/s (with `--lyapunov`).
+    pub lle_per_second: Option<f64>,
+    /// DTE amplitude spectrum, µm, bin k at f/f_m = k × `order_step` (empty
+    /// without a series).
+    pub spectrum: Vec<f32>,
+    pub order_step: f64,
 }
 
 const MODEL_COLORS: [RGBColor; 3] = [
@@ -395,5 +403,238 @@ pub fn sweep_plots(
         &series,
     )?;
     written.push(path);
+    if points.iter().any(|p| p.lle_per_second.is_some()) {
+        let series: Vec<Series<'_>> = models
+            .iter()
+            .map(|&model| Series {
+                name: model.name(),
+                points: points
+                    .iter()
+                    .filter(|p| p.model == model)
+                    .filter_map(|p| p.lle_per_second.map(|l| (p.x, l)))
+                    .collect(),
+                color: model_color(model),
+                marker_px: None,
+            })
+            .collect();
+        let path = dir.join("lyapunov.png");
+        xy_plot(
+            &path,
+            "Largest Lyapunov exponent (> 0: chaotic)",
+            axis_label,
+            "largest Lyapunov exponent (1/s)",
+            &series,
+        )?;
+        written.push(path);
+    }
+    for &model in &models {
+        let members: Vec<&SweepPoint> = points
+            .iter()
+            .filter(|p| p.model == model && !p.spectrum.is_empty())
+            .collect();
+        if members.len() < 2 {
+            continue;
+        }
+        let path = dir.join(format!("waterfall_{}.png", model.name()));
+        waterfall(&path, model, axis_label, &members)?;
+        written.push(path);
+    }
+    Ok(written)
+}
+
+/// Rows of a waterfall at most (bins are max-pooled into rows beyond it).
+const WATERFALL_ROWS: usize = 600;
+/// Decades of amplitude below the largest that the waterfall's colours span.
+const WATERFALL_DECADES: f64 = 3.0;
+
+/// The DTE spectrum of every member against the swept value (the paper's
+/// "three-dimensional spectrum" seen from above): log10 amplitude in colour.
+fn waterfall(
+    path: &Path,
+    model: crate::model::Variant,
+    axis_label: &str,
+    members: &[&SweepPoint],
+) -> Result<()> {
+    let bins = members.iter().map(|m| m.spectrum.len()).min().unwrap_or(0);
+    let pool = bins.div_ceil(WATERFALL_ROWS).max(1);
+    let rows = bins.div_ceil(pool);
+    let order_step = members[0].order_step * pool as f64;
+    let xs: Vec<f64> = members.iter().map(|m| m.x).collect();
+    let ys: Vec<f64> = (0..rows).map(|r| (r as f64 + 0.5) * order_step).collect();
+    let mut values = vec![f64::NAN; rows * xs.len()];
+    for (ix, m) in members.iter().enumerate() {
+        for r in 0..rows {
+            let amplitude = m.spectrum[r * pool..((r + 1) * pool).min(bins)]
+                .iter()
+                .fold(0.0f32, |a, &b| a.max(b)) as f64;
+            values[r * xs.len() + ix] = amplitude.max(f64::MIN_POSITIVE).log10();
+        }
+    }
+    let hi = values.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    let scale = Scale::Linear {
+        lo: hi - WATERFALL_DECADES,
+        hi,
+    };
+    heatmap(
+        path,
+        &format!(
+            "DTE spectrum against the swept parameter, {} model",
+            model.name()
+        ),
+        axis_label,
+        "frequency f / f_m",
+        (&xs, &ys),
+        &values,
+        &scale,
+        "log10 DTE amplitude (µm)",
+    )
+}
+
+/// Cell edges of centres `v` (midpoints; the ends mirror their neighbours).
+fn edges(v: &[f64]) -> Vec<f64> {
+    if v.len() == 1 {
+        return vec![v[0] - 0.5, v[0] + 0.5];
+    }
+    let mut e = Vec::with_capacity(v.len() + 1);
+    e.push(v[0] - 0.5 * (v[1] - v[0]));
+    for w in v.windows(2) {
+        e.push(0.5 * (w[0] + w[1]));
+    }
+    e.push(v[v.len() - 1] + 0.5 * (v[v.len() - 1] - v[v.len() - 2]));
+    e
+}
+
+/// A map: `values[iy * xs.len() + ix]` coloured by `scale` over cells centred
+/// on (xs, ys), with a colour bar (or the class legend) on the right.
+#[allow(clippy::too_many_arguments)]
+pub fn heatmap(
+    path: &Path,
+    title: &str,
+    x_label: &str,
+    y_label: &str,
+    (xs, ys): (&[f64], &[f64]),
+    values: &[f64],
+    scale: &Scale,
+    colour_label: &str,
+) -> Result<()> {
+    register_font();
+    let plot_error = |e: &dyn std::fmt::Display| anyhow!("cannot draw {}: {e}", path.display());
+    let root = BitMapBackend::new(path, (1400, 800)).into_drawing_area();
+    root.fill(&WHITE).map_err(|e| plot_error(&e))?;
+    let (main, side) = root.split_horizontally(1150);
+    let (xe, ye) = (edges(xs), edges(ys));
+    let x_range = (xe[0], xe[xe.len() - 1]);
+    let y_range = (ye[0], ye[ye.len() - 1]);
+    let mut chart = ChartBuilder::on(&main)
+        .caption(title, (FONT, 28))
+        .margin(20)
+        .x_label_area_size(70)
+        .y_label_area_size(110)
+        .build_cartesian_2d(x_range.0..x_range.1, y_range.0..y_range.1)
+        .map_err(|e| plot_error(&e))?;
+    let x_digits = label_digits(x_range);
+    let y_digits = label_digits(y_range);
+    let x_format = move |v: &f64| format!("{v:.x_digits$}");
+    let y_format = move |v: &f64| format!("{v:.y_digits$}");
+    chart
+        .configure_mesh()
+        .disable_mesh()
+        .x_label_formatter(&x_format)
+        .y_label_formatter(&y_format)
+        .x_desc(x_label)
+        .y_desc(y_label)
+        .label_style((FONT, 20))
+        .axis_desc_style((FONT, 24))
+        .draw()
+        .map_err(|e| plot_error(&e))?;
+    let nx = xs.len();
+    chart
+        .draw_series((0..ys.len()).flat_map(|iy| {
+            let (xe, ye) = (&xe, &ye);
+            (0..nx).map(move |ix| {
+                let [r, g, b] = scale.colour(values[iy * nx + ix]);
+                Rectangle::new(
+                    [(xe[ix], ye[iy]), (xe[ix + 1], ye[iy + 1])],
+                    RGBColor(r, g, b).filled(),
+                )
+            })
+        }))
+        .map_err(|e| plot_error(&e))?;
+    match scale.range() {
+        Some((lo, hi)) => {
+            let mut bar = ChartBuilder::on(&side)
+                .margin_top(70)
+                .margin_bottom(90)
+                .margin_right(10)
+                .y_label_area_size(110)
+                .build_cartesian_2d(0.0..1.0, lo..hi)
+                .map_err(|e| plot_error(&e))?;
+            let digits = label_digits((lo, hi));
+            let format = move |v: &f64| format!("{v:.digits$}");
+            bar.configure_mesh()
+                .disable_mesh()
+                .disable_x_axis()
+                .y_label_formatter(&format)
+                .y_desc(colour_label)
+                .label_style((FONT, 18))
+                .axis_desc_style((FONT, 20))
+                .draw()
+                .map_err(|e| plot_error(&e))?;
+            const STEPS: usize = 200;
+            bar.draw_series((0..STEPS).map(|i| {
+                let v0 = lo + (hi - lo) * i as f64 / STEPS as f64;
+                let v1 = lo + (hi - lo) * (i + 1) as f64 / STEPS as f64;
+                let [r, g, b] = scale.colour(0.5 * (v0 + v1));
+                Rectangle::new([(0.0, v0), (1.0, v1)], RGBColor(r, g, b).filled())
+            }))
+            .map_err(|e| plot_error(&e))?;
+        }
+        None => {
+            let Scale::Classes { period_limit } = *scale else {
+                unreachable!("invariant: only class scales have no range")
+            };
+            for (i, (label, [r, g, b])) in class_legend(period_limit).into_iter().enumerate() {
+                let y = 100 + 40 * i as i32;
+                side.draw(&Rectangle::new(
+                    [(10, y), (40, y + 28)],
+                    RGBColor(r, g, b).filled(),
+                ))
+                .map_err(|e| plot_error(&e))?;
+                side.draw(&Text::new(label, (50, y + 4), (FONT, 20)))
+                    .map_err(|e| plot_error(&e))?;
+            }
+        }
+    }
+    root.present().map_err(|e| plot_error(&e))?;
+    Ok(())
+}
+
+/// Every map as a PNG, `map_<model>_<metric>.png`.
+pub fn map_plots(
+    dir: &Path,
+    maps: &[MetricMap],
+    period_limit: u32,
+) -> Result<Vec<std::path::PathBuf>> {
+    std::fs::create_dir_all(dir)
+        .map_err(|e| anyhow!("cannot create plot directory {}: {e}", dir.display()))?;
+    let mut written = Vec::new();
+    for map in maps {
+        let path = dir.join(format!(
+            "map_{}_{}.png",
+            map.model.name(),
+            map.metric.name()
+        ));
+        heatmap(
+            &path,
+            &format!("{}, {} model", map.metric.label(), map.model.name()),
+            map.x_axis.label(),
+            map.y_axis.label(),
+            (&map.xs, &map.ys),
+            &map.values,
+            &Scale::of(map, period_limit),
+            map.metric.label(),
+        )?;
+        written.push(path);
+    }
     Ok(written)
 }

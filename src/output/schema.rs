@@ -34,6 +34,7 @@ pub trait Schema: Message + Sized {
 pub fn field_type(keyword: &str) -> Type {
     match keyword {
         "double" => Type::Double,
+        "float" => Type::Float,
         "uint64" => Type::Uint64,
         "uint32" => Type::Uint32,
         "int32" => Type::Int32,
@@ -195,6 +196,49 @@ proto_message! {
         alpha_max_deg: f64 = "21" as double,
         steps_per_cycle: u32 = "22" as uint32,
         recorded_cycles: u32 = "23" as uint32,
+        /// "period-n", "quasi-periodic", "chaotic", "aperiodic" (no LLE), "diverged", "unknown".
+        class: String = "24" as string,
+        /// n of a period-n member, 0 otherwise.
+        period: u32 = "25" as uint32,
+        /// The class as a number (the class map's value): ResponseClass::code.
+        class_code: u32 = "26" as uint32,
+        lyapunov_computed: bool = "27" as bool,
+        /// Largest Lyapunov exponent per mesh period and per second (0 if not computed).
+        lyapunov_per_cycle: f64 = "28" as double,
+        lyapunov_per_second: f64 = "29" as double,
+        lyapunov_cycles: u64 = "30" as uint64,
+        /// Strongest line of the DTE spectrum (f/f_m, µm); 0 without a series.
+        spectrum_peak_order: f64 = "31" as double,
+        spectrum_peak_um: f64 = "32" as double,
+        /// The swept value this member sits at along a 1D sweep's axis (its log time in s).
+        x: f64 = "33" as double,
+    }
+}
+
+proto_message! {
+    /// `/sweep/spectrum`: one member's DTE amplitude spectrum (1D sweeps, or `--spectrum`).
+    MemberSpectrum {
+        index: u64 = "1" as uint64,
+        model: String = "2" as string,
+        speed_rpm: f64 = "3" as double,
+        ra_um: f64 = "4" as double,
+        dim: f64 = "5" as double,
+        /// Bin k is at f / f_m = k × order_step.
+        order_step: f64 = "6" as double,
+        amplitude_um: Vec<f32> = "7" as repeated float,
+    }
+}
+
+proto_message! {
+    /// `/sweep/bifurcation`: one Poincaré point of one member of a 1D sweep, at
+    /// log time = the swept value in seconds, so a Plot panel draws the diagram.
+    BifurcationPoint {
+        index: u64 = "1" as uint64,
+        model: String = "2" as string,
+        /// The swept value.
+        x: f64 = "3" as double,
+        dte_um: f64 = "4" as double,
+        dte_rate_m_per_s: f64 = "5" as double,
     }
 }
 

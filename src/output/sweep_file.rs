@@ -1,21 +1,37 @@
-//! The MCAP record of a sweep, streamed member by member: `/sweep/member` and
-//! `/sweep/poincare` per member, `/sweep/check` per checked member, the resolved
-//! configuration as the attachment `config.toml`, provenance as metadata. Log
-//! time of a member's messages: its grid index in milliseconds, so a Plot panel
-//! against log time runs along the grid's order.
+//! The MCAP record of a sweep, streamed member by member (docs/OUTPUT.md):
+//! `/sweep/member` and `/sweep/poincare` per member, `/sweep/spectrum` per
+//! member with a DTE series, `/sweep/bifurcation` per Poincaré point of a 1D
+//! sweep, `/sweep/check` per checked member, `/log` (foxglove.Log) for notices
+//! and warnings, and per 2D map and metric a foxglove.RawImage and a
+//! foxglove.Grid; the resolved configuration as the attachment `config.toml`,
+//! provenance as metadata.
+//!
+//! Log times: along a 1D sweep a member's messages sit at its swept value in
+//! seconds (2000 rpm → 2000 s), and the first `/log` line at 0 s, so a Plot
+//! panel's time axis reads as the swept parameter; otherwise at its grid index
+//! in milliseconds. Maps sit at 0 s, so they show as soon as a file opens.
 
+use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
 use anyhow::Result;
 
+use super::colour::{map_pixels, Scale};
+use super::foxglove::{
+    log_line, Grid, LogLevel, PackedElementField, Pose, Quaternion, RawImage, Timestamp, Vector2,
+    Vector3, NUMERIC_FLOAT64,
+};
 use super::recorder::{Channel, Recorder};
 use super::run_file::Provenance;
-use super::schema::{CheckResult, MemberPoincare, MemberSummary};
+use super::schema::{BifurcationPoint, CheckResult, MemberPoincare, MemberSpectrum, MemberSummary};
+use crate::analysis::spectrum::strongest_lines;
+use crate::model::params::AnalysisConfig;
 use crate::model::Config;
 use crate::sweep::check::{MemberCheck, Tolerances};
-use crate::sweep::{MemberRecord, MemberSpec, RunPlan};
+use crate::sweep::maps::MetricMap;
+use crate::sweep::{MemberRecord, MemberSpec, RunPlan, SweepAxis};
 
-/// Nanoseconds of log time per grid index.
+/// Nanoseconds of log time per grid index (sweeps along more than one axis).
 pub const NS_PER_MEMBER: u64 = 1_000_000;
 
 /// An open sweep file.
@@ -23,17 +39,36 @@ pub struct SweepRecorder {
     recorder: Recorder,
     member: Channel,
     poincare: Channel,
+    spectrum: Channel,
+    bifurcation: Channel,
     check: Channel,
+    log: Channel,
+    /// Map channels by topic, added as maps are written.
+    maps: BTreeMap<String, Channel>,
+    /// The axis of a 1D sweep, whose value is the log time.
+    time_axis: Option<SweepAxis>,
+    analysis: AnalysisConfig,
+    poincare_tolerance: f64,
     pub members_written: u64,
     pub checks_written: u64,
+    pub logs_written: u64,
+    pub maps_written: u64,
 }
 
 impl SweepRecorder {
-    pub fn create(path: &Path, config: &Config) -> Result<SweepRecorder> {
+    /// `time_axis`: the swept axis of a 1D sweep (None otherwise).
+    pub fn create(
+        path: &Path,
+        config: &Config,
+        time_axis: Option<SweepAxis>,
+    ) -> Result<SweepRecorder> {
         let mut recorder = Recorder::create(path)?;
         let member = recorder.channel::<MemberSummary>("/sweep/member")?;
         let poincare = recorder.channel::<MemberPoincare>("/sweep/poincare")?;
+        let spectrum = recorder.channel::<MemberSpectrum>("/sweep/spectrum")?;
+        let bifurcation = recorder.channel::<BifurcationPoint>("/sweep/bifurcation")?;
         let check = recorder.channel::<CheckResult>("/sweep/check")?;
+        let log = recorder.channel::<super::foxglove::Log>("/log")?;
         recorder.attach(
             "config.toml",
             "application/toml",
@@ -44,21 +79,49 @@ impl SweepRecorder {
             recorder,
             member,
             poincare,
+            spectrum,
+            bifurcation,
             check,
+            log,
+            maps: BTreeMap::new(),
+            time_axis,
+            analysis: config.analysis.clone(),
+            poincare_tolerance: config.run.poincare_tolerance,
             members_written: 0,
             checks_written: 0,
+            logs_written: 0,
+            maps_written: 0,
         })
     }
 
-    pub fn write_member(
-        &mut self,
-        record: &MemberRecord,
-        plan: &RunPlan,
-        poincare_tolerance: f64,
-    ) -> Result<()> {
+    /// Log time of a member's messages.
+    pub fn log_time(&self, spec: &MemberSpec) -> u64 {
+        match self.time_axis {
+            Some(axis) => (axis.value(spec) * 1e9).round().max(0.0) as u64,
+            None => spec.index * NS_PER_MEMBER,
+        }
+    }
+
+    /// One `/log` line.
+    pub fn log(&mut self, level: LogLevel, time_ns: u64, message: String) -> Result<()> {
+        self.recorder
+            .write(self.log, time_ns, &log_line(level, time_ns, message))?;
+        self.logs_written += 1;
+        Ok(())
+    }
+
+    pub fn write_member(&mut self, record: &MemberRecord, plan: &RunPlan) -> Result<()> {
         let spec = &record.spec;
-        let t = spec.index * NS_PER_MEMBER;
+        let t = self.log_time(spec);
+        let x = self.time_axis.map_or(spec.index as f64, |a| a.value(spec));
         let shares = record.shares();
+        let class = record.class(self.poincare_tolerance, &self.analysis);
+        let spectrum = record.spectrum(self.analysis.spectrum_max_order);
+        let peak = strongest_lines(&spectrum, 1)
+            .first()
+            .copied()
+            .unwrap_or((0.0, 0.0));
+        let lyapunov = record.lyapunov;
         let summary = MemberSummary {
             index: spec.index,
             model: spec.model.name().to_string(),
@@ -74,7 +137,7 @@ impl SweepRecorder {
             dte_max_um: record.dte_max_um,
             dte_pp_um: record.dte_pp_um(),
             alpha_pp_deg: record.alpha_pp_deg(),
-            poincare_distinct: record.poincare_distinct(poincare_tolerance) as u32,
+            poincare_distinct: record.poincare_distinct(self.poincare_tolerance) as u32,
             diverged: record.diverged(),
             diverged_cycle: record.diverged_cycle.unwrap_or(0),
             dte_rate_min_m_per_s: record.dte_rate_min_m_per_s,
@@ -83,6 +146,16 @@ impl SweepRecorder {
             alpha_max_deg: record.alpha_max_rad.to_degrees(),
             steps_per_cycle: plan.steps_per_cycle,
             recorded_cycles: plan.recorded_cycles,
+            class: class.name(),
+            period: class.period(),
+            class_code: class.code(self.analysis.period_limit),
+            lyapunov_computed: lyapunov.is_some(),
+            lyapunov_per_cycle: lyapunov.map_or(0.0, |l| l.per_cycle),
+            lyapunov_per_second: lyapunov.map_or(0.0, |l| l.per_second),
+            lyapunov_cycles: lyapunov.map_or(0, |l| l.cycles),
+            spectrum_peak_order: peak.0,
+            spectrum_peak_um: peak.1,
+            x,
         };
         self.recorder.write(self.member, t, &summary)?;
         let points = MemberPoincare {
@@ -95,6 +168,30 @@ impl SweepRecorder {
             dte_rate_m_per_s: record.poincare.iter().map(|p| p.1).collect(),
         };
         self.recorder.write(self.poincare, t, &points)?;
+        if !spectrum.is_empty() {
+            let message = MemberSpectrum {
+                index: spec.index,
+                model: spec.model.name().to_string(),
+                speed_rpm: spec.speed_rpm,
+                ra_um: spec.ra_um,
+                dim: spec.dim,
+                order_step: 1.0 / plan.recorded_cycles as f64,
+                amplitude_um: spectrum.iter().map(|s| s.1 as f32).collect(),
+            };
+            self.recorder.write(self.spectrum, t, &message)?;
+        }
+        if self.time_axis.is_some() {
+            for &(q, v) in &record.poincare {
+                let point = BifurcationPoint {
+                    index: spec.index,
+                    model: spec.model.name().to_string(),
+                    x,
+                    dte_um: q,
+                    dte_rate_m_per_s: v,
+                };
+                self.recorder.write(self.bifurcation, t, &point)?;
+            }
+        }
         self.members_written += 1;
         Ok(())
     }
@@ -121,10 +218,72 @@ impl SweepRecorder {
             passed: check.passed,
             tolerances: format!("{tolerances:?}"),
         };
-        self.recorder
-            .write(self.check, spec.index * NS_PER_MEMBER, &message)?;
+        let t = self.log_time(spec);
+        self.recorder.write(self.check, t, &message)?;
         self.checks_written += 1;
         Ok(())
+    }
+
+    /// `/map/<model>/<metric>/image` (rgb8, one pixel per member, the largest
+    /// y on top) and `/map/<model>/<metric>/grid` (the f64 values, cell size
+    /// the axis steps, origin at the first member's cell corner), at 0 s.
+    pub fn write_map(&mut self, map: &MetricMap) -> Result<()> {
+        let base = format!("/map/{}/{}", map.model.name(), map.metric.name());
+        let scale = Scale::of(map, self.analysis.period_limit);
+        let (nx, ny) = (map.xs.len(), map.ys.len());
+        let image = RawImage {
+            timestamp: Some(Timestamp::from_ns(0)),
+            width: nx as u32,
+            height: ny as u32,
+            encoding: "rgb8".to_string(),
+            step: 3 * nx as u32,
+            data: map_pixels(map, &scale),
+            frame_id: "map".to_string(),
+        };
+        let image_channel = self.map_channel::<RawImage>(format!("{base}/image"))?;
+        self.recorder.write(image_channel, 0, &image)?;
+        let step = |v: &[f64]| if v.len() > 1 { v[1] - v[0] } else { 1.0 };
+        let (dx, dy) = (step(&map.xs), step(&map.ys));
+        let grid = Grid {
+            timestamp: Some(Timestamp::from_ns(0)),
+            frame_id: "map".to_string(),
+            pose: Some(Pose {
+                position: Some(Vector3 {
+                    x: map.xs[0] - dx / 2.0,
+                    y: map.ys[0] - dy / 2.0,
+                    z: 0.0,
+                }),
+                orientation: Some(Quaternion {
+                    x: 0.0,
+                    y: 0.0,
+                    z: 0.0,
+                    w: 1.0,
+                }),
+            }),
+            column_count: nx as u32,
+            cell_size: Some(Vector2 { x: dx, y: dy }),
+            row_stride: 8 * nx as u32,
+            cell_stride: 8,
+            fields: vec![PackedElementField {
+                name: map.metric.name().to_string(),
+                offset: 0,
+                r#type: NUMERIC_FLOAT64,
+            }],
+            data: map.values.iter().flat_map(|v| v.to_le_bytes()).collect(),
+        };
+        let grid_channel = self.map_channel::<Grid>(format!("{base}/grid"))?;
+        self.recorder.write(grid_channel, 0, &grid)?;
+        self.maps_written += 1;
+        Ok(())
+    }
+
+    fn map_channel<M: super::schema::Schema>(&mut self, topic: String) -> Result<Channel> {
+        if let Some(channel) = self.maps.get(&topic) {
+            return Ok(*channel);
+        }
+        let channel = self.recorder.channel::<M>(&topic)?;
+        self.maps.insert(topic, channel);
+        Ok(channel)
     }
 
     /// Writes provenance, the summary, and renames the file into place.
@@ -248,6 +407,10 @@ pub fn read_sweep_records(path: &Path) -> Result<(Vec<MemberRecord>, (u32, u32))
                 alpha_min_rad: m.alpha_min_deg.to_radians(),
                 alpha_max_rad: m.alpha_max_deg.to_radians(),
                 diverged_cycle: m.diverged.then_some(m.diverged_cycle),
+                lyapunov: None,
+                lyapunov_requested: false,
+                series: Vec::new(),
+                series_per_cycle: 0,
             })
         })
         .collect();

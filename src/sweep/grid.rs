@@ -16,6 +16,24 @@ pub enum SweepAxis {
 }
 
 impl SweepAxis {
+    /// An axis label with its unit.
+    pub fn label(self) -> &'static str {
+        match self {
+            SweepAxis::Speed => "gear 1 speed (rpm)",
+            SweepAxis::Ra => "roughness Ra (µm)",
+            SweepAxis::Dim => "fractal dimension D",
+        }
+    }
+
+    /// The member's value on this axis.
+    pub fn value(self, spec: &MemberSpec) -> f64 {
+        match self {
+            SweepAxis::Speed => spec.speed_rpm,
+            SweepAxis::Ra => spec.ra_um,
+            SweepAxis::Dim => spec.dim,
+        }
+    }
+
     pub fn flag(self) -> &'static str {
         match self {
             SweepAxis::Speed => "--speed",
@@ -29,6 +47,21 @@ const AXIS_SYNTAX: &str =
     "A:B:STEP (inclusive, A <= B, STEP > 0) or a comma-separated list of numbers";
 /// More values than this on one axis is a typing error, not a sweep.
 pub const MAX_AXIS_VALUES: usize = 10_000_000;
+
+/// `v` rounded to 12 significant digits: 0.4 + 28 × 0.1 is 3.2, not
+/// 3.1999999999999997 (no typed range asks for more digits).
+fn twelve_digits(v: f64) -> f64 {
+    if v == 0.0 || !v.is_finite() {
+        return v;
+    }
+    let scale = 10f64.powi(11 - v.abs().log10().floor() as i32);
+    let rounded = (v * scale).round() / scale;
+    if rounded.is_finite() {
+        rounded
+    } else {
+        v
+    }
+}
 
 /// Parses one axis: `A:B:STEP`, `A,B,C` or a single number.
 pub fn parse_axis(axis: SweepAxis, text: &str) -> Result<Vec<f64>, ModelError> {
@@ -60,7 +93,7 @@ pub fn parse_axis(axis: SweepAxis, text: &str) -> Result<Vec<f64>, ModelError> {
             ));
         }
         Ok((0..count_f as usize)
-            .map(|i| start + i as f64 * step)
+            .map(|i| twelve_digits(start + i as f64 * step))
             .collect())
     } else {
         let values: Result<Vec<f64>, _> = text.split(',').map(number).collect();
@@ -155,6 +188,33 @@ impl Grid {
     }
 
     /// The axes with more than one value, in grid order.
+    /// The values of `axis`.
+    pub fn values(&self, axis: SweepAxis) -> &[f64] {
+        match axis {
+            SweepAxis::Speed => &self.speeds_rpm,
+            SweepAxis::Ra => &self.ras_um,
+            SweepAxis::Dim => &self.dims,
+        }
+    }
+
+    /// Where member `index` sits along `axis` (0-based).
+    pub fn position(&self, index: u64, axis: SweepAxis) -> usize {
+        let nd = self.dims.len() as u64;
+        let nr = self.ras_um.len() as u64;
+        let ns = self.speeds_rpm.len() as u64;
+        (match axis {
+            SweepAxis::Dim => index % nd,
+            SweepAxis::Ra => (index / nd) % nr,
+            SweepAxis::Speed => (index / (nd * nr)) % ns,
+        }) as usize
+    }
+
+    /// Which model of `models` member `index` runs.
+    pub fn model_position(&self, index: u64) -> usize {
+        let per_model = (self.dims.len() * self.ras_um.len() * self.speeds_rpm.len()) as u64;
+        (index / per_model) as usize
+    }
+
     pub fn swept_axes(&self) -> Vec<SweepAxis> {
         let mut axes = Vec::new();
         if self.speeds_rpm.len() > 1 {

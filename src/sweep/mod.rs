@@ -4,15 +4,17 @@
 
 pub mod check;
 pub mod grid;
+pub mod maps;
 pub mod records;
 
 pub use grid::{member_config, parse_axis, Grid, MemberSpec, SweepAxis};
 pub use records::{MemberRecord, RawAccumulator};
 
+use crate::analysis::lyapunov::ShadowPlan;
 use crate::model::Config;
 
 /// How every member of a sweep is integrated.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub struct RunPlan {
     pub transient_cycles: u32,
     pub recorded_cycles: u32,
@@ -21,6 +23,11 @@ pub struct RunPlan {
     pub poincare_k: u32,
     /// Mesh cycles per GPU dispatch (bounds the length of one dispatch).
     pub dispatch_cycles: u32,
+    /// The Lyapunov shadow (`--lyapunov`), if any.
+    pub lyapunov: Option<ShadowPlan>,
+    /// Samples per mesh period of the decimated DTE series kept for spectra
+    /// (block means); 0 keeps none.
+    pub series_per_cycle: u32,
 }
 
 impl RunPlan {
@@ -31,7 +38,37 @@ impl RunPlan {
             steps_per_cycle: config.run.steps_per_cycle,
             poincare_k,
             dispatch_cycles: dispatch_cycles.max(1),
+            lyapunov: None,
+            series_per_cycle: 0,
         }
+    }
+
+    /// With the Lyapunov shadow of `config.analysis`.
+    pub fn with_lyapunov(mut self, config: &Config, on: bool) -> RunPlan {
+        self.lyapunov = on.then(|| ShadowPlan::new(config));
+        self
+    }
+
+    /// With the decimated DTE series of `config.analysis`.
+    pub fn with_series(mut self, config: &Config, on: bool) -> RunPlan {
+        self.series_per_cycle = if on {
+            config.analysis.spectrum_samples_per_cycle
+        } else {
+            0
+        };
+        self
+    }
+
+    /// Steps averaged into one series sample (0 without a series).
+    pub fn series_decimation(&self) -> u32 {
+        self.steps_per_cycle
+            .checked_div(self.series_per_cycle)
+            .unwrap_or(0)
+    }
+
+    /// Samples of the decimated series of one member.
+    pub fn series_len(&self) -> usize {
+        self.series_per_cycle as usize * self.recorded_cycles as usize
     }
 
     pub fn total_cycles(&self) -> u64 {

@@ -4,7 +4,12 @@
 //! The GPU mirror of [`Accumulator::record`] is `accumulate` in shaders/sweep.wgsl.
 
 use super::grid::MemberSpec;
+use super::RunPlan;
+use crate::analysis::classify::{classify, ResponseClass};
+use crate::analysis::lyapunov::Lyapunov;
+use crate::analysis::spectrum::amplitude_spectrum;
 use crate::analysis::trajectory::distinct_points;
+use crate::model::params::AnalysisConfig;
 use crate::model::{MeshSnapshot, MeshState, Real};
 
 /// Running statistics of one member, in the units of the right-hand side
@@ -27,9 +32,26 @@ pub struct RawAccumulator {
     pub poincare_seen: u64,
     /// Cycle in which the member left the physical bound, if it did.
     pub diverged_cycle: Option<u64>,
+    /// Steps averaged into one sample of the decimated DTE series (0: none).
+    pub series_decimation: u32,
+    /// Running sum of the current series block, µm.
+    pub block_sum: f64,
+    /// Block means of q over the recorded cycles, µm.
+    pub series: Vec<f64>,
+    /// Lyapunov shadow: Σ ln(d/d0) and the averaged cycles; None without a
+    /// shadow or when it failed.
+    pub lyapunov_sum: Option<(f64, u64)>,
 }
 
 impl RawAccumulator {
+    /// An empty accumulator for `plan`.
+    pub fn for_plan(plan: &RunPlan) -> RawAccumulator {
+        let mut acc = RawAccumulator::new(plan.poincare_k as usize);
+        acc.series_decimation = plan.series_decimation();
+        acc.series.reserve(plan.series_len());
+        acc
+    }
+
     pub fn new(poincare_k: usize) -> RawAccumulator {
         RawAccumulator {
             counts: [0; 3],
@@ -43,6 +65,10 @@ impl RawAccumulator {
             poincare_ring: vec![(0.0, 0.0); poincare_k],
             poincare_seen: 0,
             diverged_cycle: None,
+            series_decimation: 0,
+            block_sum: 0.0,
+            series: Vec::new(),
+            lyapunov_sum: None,
         }
     }
 
@@ -68,6 +94,14 @@ impl RawAccumulator {
             let k = self.poincare_ring.len() as u64;
             self.poincare_ring[(self.poincare_seen % k) as usize] = (q, rate);
             self.poincare_seen += 1;
+        }
+        let d = self.series_decimation;
+        if d > 0 {
+            self.block_sum += q;
+            if (step + 1) % d == 0 {
+                self.series.push(self.block_sum / d as f64);
+                self.block_sum = 0.0;
+            }
         }
     }
 
@@ -103,16 +137,39 @@ pub struct MemberRecord {
     pub alpha_min_rad: f64,
     pub alpha_max_rad: f64,
     pub diverged_cycle: Option<u64>,
+    /// Largest Lyapunov exponent, when the plan ran the shadow and it held.
+    pub lyapunov: Option<Lyapunov>,
+    /// Whether the plan ran the shadow (so a None above means it failed).
+    pub lyapunov_requested: bool,
+    /// Decimated DTE (block means, µm), `series_per_cycle` per recorded cycle.
+    pub series: Vec<f64>,
+    pub series_per_cycle: u32,
+}
+
+/// The per-member numbers a map can colour, in output units.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct MemberMetrics {
+    pub class: ResponseClass,
+    /// 1/s; NaN when not estimated.
+    pub lle_per_second: f64,
+    pub ldmf: f64,
+    pub back_share: f64,
+    pub dte_pp_um: f64,
+    pub alpha_pp_deg: f64,
 }
 
 impl MemberRecord {
     /// Converts a backend's accumulator; `to_m_per_s` converts µm per mesh period.
+    /// `period_s` is the mesh period, for the LLE per second.
     pub fn new(
         spec: MemberSpec,
         raw: &RawAccumulator,
+        plan: &RunPlan,
         static_force_n: f64,
         to_m_per_s: f64,
+        period_s: f64,
     ) -> MemberRecord {
+        let diverged = raw.diverged_cycle.is_some();
         MemberRecord {
             spec,
             poincare: raw
@@ -130,7 +187,51 @@ impl MemberRecord {
             alpha_min_rad: raw.alpha_min_rad,
             alpha_max_rad: raw.alpha_max_rad,
             diverged_cycle: raw.diverged_cycle,
+            lyapunov: raw
+                .lyapunov_sum
+                .filter(|_| !diverged)
+                .and_then(|(sum, cycles)| Lyapunov::from_sum(sum, cycles, period_s)),
+            lyapunov_requested: plan.lyapunov.is_some(),
+            series: if diverged {
+                Vec::new()
+            } else {
+                raw.series.clone()
+            },
+            series_per_cycle: plan.series_per_cycle,
         }
+    }
+
+    /// The response class (crate::analysis::classify).
+    pub fn class(&self, poincare_tolerance: f64, limits: &AnalysisConfig) -> ResponseClass {
+        if self.diverged() {
+            return ResponseClass::Diverged;
+        }
+        classify(
+            self.poincare_distinct(poincare_tolerance),
+            self.lyapunov.map(|l| l.per_cycle),
+            limits,
+        )
+    }
+
+    pub fn metrics(&self, poincare_tolerance: f64, limits: &AnalysisConfig) -> MemberMetrics {
+        MemberMetrics {
+            class: self.class(poincare_tolerance, limits),
+            lle_per_second: self.lyapunov.map(|l| l.per_second).unwrap_or(f64::NAN),
+            ldmf: self.ldmf(),
+            back_share: self.shares()[2],
+            dte_pp_um: self.dte_pp_um(),
+            alpha_pp_deg: self.alpha_pp_deg(),
+        }
+    }
+
+    /// The DTE amplitude spectrum of the decimated series up to `orders` × f_m
+    /// (at most its Nyquist limit): (f/f_m, µm). Empty without a series.
+    pub fn spectrum(&self, orders: f64) -> Vec<(f64, f64)> {
+        if self.series.is_empty() {
+            return Vec::new();
+        }
+        let nyquist = self.series_per_cycle as f64 / 2.0;
+        amplitude_spectrum(&self.series, self.series_per_cycle, orders.min(nyquist))
     }
 
     pub fn diverged(&self) -> bool {

@@ -106,19 +106,31 @@ gpu_struct! {
         diverged: u32,
         diverged_cycle: u32,
         cycles_done: u32,
+        lyapunov_sum: f32,
+        lyapunov_cycles: u32,
+        lyapunov_failed: u32,
+        block_sum: f32,
         pad_0: u32,
         pad_1: u32,
+        shadow: [f32; STATE_DIM],
     }
 }
 
 gpu_struct! {
     /// `DispatchInfo` in shaders/sweep.wgsl (a uniform: 16-byte multiple).
+    /// lyapunov_from: first cycle of the shadow (u32::MAX: none);
+    /// lyapunov_separation: d0 (µm, scaled state); series_decimation: steps
+    /// per series sample (0: no series); series_len: samples per member.
     DispatchInfoGpu {
         first_cycle: u32,
         cycles: u32,
         transient: u32,
         member_count: u32,
         poincare_k: u32,
+        lyapunov_from: u32,
+        lyapunov_separation: f32,
+        series_decimation: u32,
+        series_len: u32,
         pad_0: u32,
         pad_1: u32,
         pad_2: u32,
@@ -126,8 +138,8 @@ gpu_struct! {
 }
 
 const _: () = assert!(std::mem::size_of::<MemberParamsGpu>() == (52 + 4 * MAX_WM_TERMS) * 4);
-const _: () = assert!(std::mem::size_of::<MemberStateGpu>() == 28 * 4);
-const _: () = assert!(std::mem::size_of::<DispatchInfoGpu>() == 32);
+const _: () = assert!(std::mem::size_of::<MemberStateGpu>() == 44 * 4);
+const _: () = assert!(std::mem::size_of::<DispatchInfoGpu>() == 48);
 
 /// Codes shared with the shader header.
 pub fn wave_code(wave: StiffnessWave) -> u32 {

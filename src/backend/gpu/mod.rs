@@ -103,10 +103,34 @@ pub struct GpuContext {
     limits: wgpu::Limits,
     module: wgpu::ShaderModule,
     pipeline_layout: wgpu::PipelineLayout,
-    pipeline: wgpu::ComputePipeline,
+    /// The sweep pipeline per (shadow, series) specialisation, built on first use.
+    pipelines: Mutex<std::collections::HashMap<(bool, bool), wgpu::ComputePipeline>>,
     layout: wgpu::BindGroupLayout,
     /// The first uncaptured device error, if any (validation, out of memory, loss).
     fault: Arc<Mutex<Option<String>>>,
+}
+
+/// The sweep kernel specialised by its override constants SHADOW and SERIES
+/// (shaders/sweep.wgsl): the driver compiles the unused paths out, which
+/// matters on llvmpipe, where a branch not taken still costs its body.
+fn sweep_pipeline(
+    device: &wgpu::Device,
+    layout: &wgpu::PipelineLayout,
+    module: &wgpu::ShaderModule,
+    (shadow, series): (bool, bool),
+) -> wgpu::ComputePipeline {
+    let flag = |on: bool| if on { 1.0 } else { 0.0 };
+    device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
+        label: Some("gearsweep sweep pipeline"),
+        layout: Some(layout),
+        module,
+        entry_point: Some("main"),
+        compilation_options: wgpu::PipelineCompilationOptions {
+            constants: &[("SHADOW", flag(shadow)), ("SERIES", flag(series))],
+            ..Default::default()
+        },
+        cache: None,
+    })
 }
 
 fn storage_entry(binding: u32, read_only: bool) -> wgpu::BindGroupLayoutEntry {
@@ -171,6 +195,7 @@ impl GpuContext {
                 storage_entry(1, false),
                 storage_entry(2, false),
                 storage_entry(4, true),
+                storage_entry(5, false),
                 wgpu::BindGroupLayoutEntry {
                     binding: 3,
                     visibility: wgpu::ShaderStages::COMPUTE,
@@ -188,14 +213,7 @@ impl GpuContext {
             bind_group_layouts: &[Some(&layout)],
             immediate_size: 0,
         });
-        let pipeline = device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
-            label: Some("gearsweep sweep pipeline"),
-            layout: Some(&pipeline_layout),
-            module: &module,
-            entry_point: Some("main"),
-            compilation_options: Default::default(),
-            cache: None,
-        });
+        let pipeline = sweep_pipeline(&device, &pipeline_layout, &module, (false, false));
         if let Some(error) = pollster::block_on(scope.pop()) {
             return Err(BackendError::Device(format!(
                 "the kernel does not build on {}: {error}",
@@ -209,15 +227,15 @@ impl GpuContext {
             limits,
             module,
             pipeline_layout,
-            pipeline,
+            pipelines: Mutex::new([((false, false), pipeline)].into_iter().collect()),
             layout,
             fault,
         })
     }
 
     /// The kernel's bind group: params, states, Poincaré rings, dispatch info,
-    /// stage tables (bindings 0–4 of shaders/sweep.wgsl).
-    fn bind_group(&self, label: &str, buffers: [&wgpu::Buffer; 5]) -> wgpu::BindGroup {
+    /// stage tables, series (bindings 0–5 of shaders/sweep.wgsl).
+    fn bind_group(&self, label: &str, buffers: [&wgpu::Buffer; 6]) -> wgpu::BindGroup {
         let entries: Vec<wgpu::BindGroupEntry> = buffers
             .iter()
             .enumerate()
@@ -231,6 +249,28 @@ impl GpuContext {
             layout: &self.layout,
             entries: &entries,
         })
+    }
+
+    /// The pipeline `plan` needs (with or without the shadow and the series).
+    fn pipeline(&self, plan: &RunPlan) -> Result<wgpu::ComputePipeline, BackendError> {
+        let key = (plan.lyapunov.is_some(), plan.series_per_cycle > 0);
+        let mut pipelines = self
+            .pipelines
+            .lock()
+            .map_err(|_| BackendError::Device("pipeline cache poisoned".to_string()))?;
+        if let Some(pipeline) = pipelines.get(&key) {
+            return Ok(pipeline.clone());
+        }
+        let scope = self.device.push_error_scope(wgpu::ErrorFilter::Validation);
+        let pipeline = sweep_pipeline(&self.device, &self.pipeline_layout, &self.module, key);
+        if let Some(error) = pollster::block_on(scope.pop()) {
+            return Err(BackendError::Device(format!(
+                "the kernel does not build on {}: {error}",
+                self.summary.name
+            )));
+        }
+        pipelines.insert(key, pipeline.clone());
+        Ok(pipeline)
     }
 
     fn check_fault(&self) -> Result<(), BackendError> {
@@ -375,9 +415,11 @@ impl GpuContext {
             bytemuck::cast_slice(&layout::stage_table(&job.config)),
             wgpu::BufferUsages::empty(),
         );
+        let series_buffer = storage("probe series", &[0u8; 4], wgpu::BufferUsages::empty());
         let info = DispatchInfoGpu {
             first_cycle: cycle,
             cycles: steps,
+            lyapunov_from: u32::MAX,
             ..DispatchInfoGpu::zeroed()
         };
         let dispatch_buffer = self
@@ -395,6 +437,7 @@ impl GpuContext {
                 &out_buffer,
                 &dispatch_buffer,
                 &table_buffer,
+                &series_buffer,
             ],
         );
         let mut encoder = self
@@ -459,6 +502,8 @@ impl GpuContext {
         }
         let k = plan.poincare_k as u64;
         let poincare_bytes = (n as u64 * k * 8).max(8);
+        let series_len = plan.series_len() as u64;
+        let series_bytes = (n as u64 * series_len * 4).max(4);
         let scope = self.device.push_error_scope(wgpu::ErrorFilter::OutOfMemory);
         let params_buffer = self
             .device
@@ -477,6 +522,12 @@ impl GpuContext {
         let poincare_buffer = self.device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("gearsweep poincare"),
             size: poincare_bytes,
+            usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_SRC,
+            mapped_at_creation: false,
+        });
+        let series_buffer = self.device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("gearsweep series"),
+            size: series_bytes,
             usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_SRC,
             mapped_at_creation: false,
         });
@@ -506,8 +557,10 @@ impl GpuContext {
                 &poincare_buffer,
                 &dispatch_buffer,
                 &table_buffer,
+                &series_buffer,
             ],
         );
+        let pipeline = self.pipeline(plan)?;
         let workgroups = (n as u32).div_ceil(WORKGROUP_SIZE);
         let total = plan.total_cycles() as u32;
         let dispatch_cycles = self.dispatch_cycles(plan, &params);
@@ -520,6 +573,10 @@ impl GpuContext {
                 transient: plan.transient_cycles,
                 member_count: n as u32,
                 poincare_k: plan.poincare_k,
+                lyapunov_from: lyapunov_from(plan),
+                lyapunov_separation: plan.lyapunov.map_or(0.0, |l| l.separation_um as f32),
+                series_decimation: plan.series_decimation(),
+                series_len: series_len as u32,
                 ..DispatchInfoGpu::zeroed()
             };
             self.queue
@@ -532,7 +589,7 @@ impl GpuContext {
                     label: Some("gearsweep sweep"),
                     timestamp_writes: None,
                 });
-                pass.set_pipeline(&self.pipeline);
+                pass.set_pipeline(&pipeline);
                 pass.set_bind_group(0, &bind_group, &[]);
                 pass.dispatch_workgroups(workgroups, 1, 1);
             }
@@ -556,23 +613,43 @@ impl GpuContext {
             )));
         }
         let rings: Vec<[f32; 2]> = self.read_back(&poincare_buffer, poincare_bytes)?;
+        let series: Vec<f32> = if series_len > 0 {
+            self.read_back(&series_buffer, series_bytes)?
+        } else {
+            Vec::new()
+        };
+        let len = series_len as usize;
         Ok(jobs
             .iter()
             .zip(&states)
             .enumerate()
             .map(|(i, (job, state))| {
                 let ring = &rings[i * k as usize..(i + 1) * k as usize];
-                let raw = raw_accumulator(state, ring);
+                let samples = series.get(i * len..(i + 1) * len).unwrap_or(&[]);
+                let raw = raw_accumulator(state, ring, samples, plan);
                 let geometry = GearGeometry::new(&job.config.gear);
                 let static_force_n = job.config.load.input_torque_n_m / geometry.rb1_m;
-                let to_m_per_s = 1.0 / (UM_PER_M * mesh_period_s(&job.config));
-                MemberRecord::new(job.spec, &raw, static_force_n, to_m_per_s)
+                let period_s = mesh_period_s(&job.config);
+                let to_m_per_s = 1.0 / (UM_PER_M * period_s);
+                MemberRecord::new(job.spec, &raw, plan, static_force_n, to_m_per_s, period_s)
             })
             .collect())
     }
 }
 
-fn raw_accumulator(state: &MemberStateGpu, ring: &[[f32; 2]]) -> RawAccumulator {
+/// The cycle the shadow starts in, u32::MAX without one.
+fn lyapunov_from(plan: &RunPlan) -> u32 {
+    plan.lyapunov.map_or(u32::MAX, |l| {
+        l.start_cycle(plan.transient_cycles as u64) as u32
+    })
+}
+
+fn raw_accumulator(
+    state: &MemberStateGpu,
+    ring: &[[f32; 2]],
+    series: &[f32],
+    plan: &RunPlan,
+) -> RawAccumulator {
     RawAccumulator {
         counts: state.counts.map(u64::from),
         max_force_n: state.max_force_n as f64,
@@ -585,6 +662,11 @@ fn raw_accumulator(state: &MemberStateGpu, ring: &[[f32; 2]]) -> RawAccumulator 
         poincare_ring: ring.iter().map(|p| (p[0] as f64, p[1] as f64)).collect(),
         poincare_seen: state.poincare_seen as u64,
         diverged_cycle: (state.diverged != 0).then_some(state.diverged_cycle as u64),
+        series_decimation: plan.series_decimation(),
+        block_sum: state.block_sum as f64,
+        series: series.iter().map(|&q| q as f64).collect(),
+        lyapunov_sum: (plan.lyapunov.is_some() && state.lyapunov_failed == 0)
+            .then_some((state.lyapunov_sum as f64, state.lyapunov_cycles as u64)),
     }
 }
 

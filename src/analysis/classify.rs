@@ -1,0 +1,83 @@
+//! The response class of a trajectory (DESIGN §4) from its Poincaré set and,
+//! when it was estimated, its largest Lyapunov exponent:
+//!
+//! - period-n: n ≤ `analysis.period_limit` distinct Poincaré points (within
+//!   `run.poincare_tolerance` of the recorded ranges);
+//! - otherwise, with an LLE: chaotic when it exceeds
+//!   `analysis.chaos_lle_per_cycle` per mesh period, quasi-periodic when not;
+//! - without an LLE: aperiodic. A few hundred Poincaré points do not tell a
+//!   torus from a strange attractor reliably: the 0–1 test for chaos
+//!   (Gottwald & Melbourne 2009) gives K ≈ 0.9 — "chaotic" — on the section
+//!   of a quasi-periodic torus with harmonics at 100 and 200 points and only
+//!   settles near 0 from about 600 (docs/MODEL.md). `--lyapunov` decides.
+
+use crate::model::params::AnalysisConfig;
+
+/// What kind of motion a member settles into.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ResponseClass {
+    /// n distinct Poincaré points.
+    Periodic(u32),
+    QuasiPeriodic,
+    Chaotic,
+    /// Not periodic, and no LLE to tell quasi-periodic from chaotic.
+    Aperiodic,
+    /// Left the physical bound: no class.
+    Diverged,
+    /// No Poincaré points kept and no LLE: nothing to classify from.
+    Unknown,
+}
+
+impl ResponseClass {
+    /// "period-3", "quasi-periodic", "chaotic", "diverged".
+    pub fn name(&self) -> String {
+        match self {
+            ResponseClass::Periodic(n) => format!("period-{n}"),
+            ResponseClass::QuasiPeriodic => "quasi-periodic".to_string(),
+            ResponseClass::Chaotic => "chaotic".to_string(),
+            ResponseClass::Aperiodic => "aperiodic".to_string(),
+            ResponseClass::Diverged => "diverged".to_string(),
+            ResponseClass::Unknown => "unknown".to_string(),
+        }
+    }
+
+    /// One number per class, for maps: n for period-n, then
+    /// period_limit + 1 quasi-periodic, + 2 chaotic, + 3 aperiodic,
+    /// + 4 diverged; 0 unknown.
+    pub fn code(&self, period_limit: u32) -> u32 {
+        match self {
+            ResponseClass::Periodic(n) => *n,
+            ResponseClass::QuasiPeriodic => period_limit + 1,
+            ResponseClass::Chaotic => period_limit + 2,
+            ResponseClass::Aperiodic => period_limit + 3,
+            ResponseClass::Diverged => period_limit + 4,
+            ResponseClass::Unknown => 0,
+        }
+    }
+
+    /// The period n, 0 for a non-periodic class.
+    pub fn period(&self) -> u32 {
+        match self {
+            ResponseClass::Periodic(n) => *n,
+            _ => 0,
+        }
+    }
+}
+
+/// Classifies a trajectory from its count of distinct Poincaré points (0
+/// when none were kept) and, if estimated, its LLE per mesh period.
+pub fn classify(
+    distinct: usize,
+    lle_per_cycle: Option<f64>,
+    limits: &AnalysisConfig,
+) -> ResponseClass {
+    if distinct >= 1 && distinct <= limits.period_limit as usize {
+        return ResponseClass::Periodic(distinct as u32);
+    }
+    match lle_per_cycle {
+        Some(lle) if lle > limits.chaos_lle_per_cycle => ResponseClass::Chaotic,
+        Some(_) => ResponseClass::QuasiPeriodic,
+        None if distinct == 0 => ResponseClass::Unknown,
+        None => ResponseClass::Aperiodic,
+    }
+}

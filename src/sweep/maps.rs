@@ -1,0 +1,148 @@
+//! 2D maps of per-member metrics over the two swept axes of a grid (DESIGN §4):
+//! one map per model and metric, values row-major with rows along the second
+//! axis (the layout of foxglove.Grid). Holds one small row of numbers per
+//! member, not its record.
+
+use super::grid::{Grid, SweepAxis};
+use super::records::MemberMetrics;
+use super::MemberSpec;
+use crate::model::Variant;
+
+/// What a map colours.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum MapMetric {
+    /// Response class code (ResponseClass::code).
+    Class,
+    /// Largest Lyapunov exponent, 1/s.
+    Lle,
+    Ldmf,
+    BackShare,
+    DtePp,
+    AlphaPp,
+}
+
+impl MapMetric {
+    pub const ALL: [MapMetric; 6] = [
+        MapMetric::Class,
+        MapMetric::Lle,
+        MapMetric::Ldmf,
+        MapMetric::BackShare,
+        MapMetric::DtePp,
+        MapMetric::AlphaPp,
+    ];
+
+    /// Name in topics and file names.
+    pub fn name(self) -> &'static str {
+        match self {
+            MapMetric::Class => "class",
+            MapMetric::Lle => "lle",
+            MapMetric::Ldmf => "ldmf",
+            MapMetric::BackShare => "back_share",
+            MapMetric::DtePp => "dte_pp",
+            MapMetric::AlphaPp => "alpha_pp",
+        }
+    }
+
+    /// Colour-bar label with the unit.
+    pub fn label(self) -> &'static str {
+        match self {
+            MapMetric::Class => "response class",
+            MapMetric::Lle => "largest Lyapunov exponent (1/s)",
+            MapMetric::Ldmf => "LDMF = max Fp / Fs",
+            MapMetric::BackShare => "back-contact share",
+            MapMetric::DtePp => "DTE peak-to-peak (µm)",
+            MapMetric::AlphaPp => "pressure angle peak-to-peak (°)",
+        }
+    }
+
+    fn index(self) -> usize {
+        MapMetric::ALL
+            .iter()
+            .position(|m| *m == self)
+            .expect("invariant: ALL lists every metric")
+    }
+}
+
+/// One metric over the two axes for one model.
+#[derive(Clone, Debug, PartialEq)]
+pub struct MetricMap {
+    pub model: Variant,
+    pub metric: MapMetric,
+    pub x_axis: SweepAxis,
+    pub y_axis: SweepAxis,
+    pub xs: Vec<f64>,
+    pub ys: Vec<f64>,
+    /// values[iy * xs.len() + ix]; NaN where a member has no value.
+    pub values: Vec<f64>,
+}
+
+impl MetricMap {
+    pub fn at(&self, ix: usize, iy: usize) -> f64 {
+        self.values[iy * self.xs.len() + ix]
+    }
+}
+
+/// Collects the metrics of a grid that sweeps exactly two axes.
+pub struct MapCollector {
+    grid: Grid,
+    x_axis: SweepAxis,
+    y_axis: SweepAxis,
+    period_limit: u32,
+    /// Per model: per cell, the metrics in MapMetric::ALL order.
+    cells: Vec<Vec<[f64; 6]>>,
+}
+
+impl MapCollector {
+    /// None unless `grid` sweeps exactly two axes.
+    pub fn new(grid: &Grid, period_limit: u32) -> Option<MapCollector> {
+        let [x_axis, y_axis] = grid.swept_axes()[..] else {
+            return None;
+        };
+        let cells = grid.values(x_axis).len() * grid.values(y_axis).len();
+        Some(MapCollector {
+            grid: grid.clone(),
+            x_axis,
+            y_axis,
+            period_limit,
+            cells: vec![vec![[f64::NAN; 6]; cells]; grid.models.len()],
+        })
+    }
+
+    pub fn add(&mut self, spec: &MemberSpec, metrics: &MemberMetrics) {
+        let nx = self.grid.values(self.x_axis).len();
+        let ix = self.grid.position(spec.index, self.x_axis);
+        let iy = self.grid.position(spec.index, self.y_axis);
+        let model = self.grid.model_position(spec.index);
+        self.cells[model][iy * nx + ix] = [
+            metrics.class.code(self.period_limit) as f64,
+            metrics.lle_per_second,
+            metrics.ldmf,
+            metrics.back_share,
+            metrics.dte_pp_um,
+            metrics.alpha_pp_deg,
+        ];
+    }
+
+    /// Every map with at least one value (the LLE only with `--lyapunov`).
+    pub fn maps(&self) -> Vec<MetricMap> {
+        let mut maps = Vec::new();
+        for (m, cells) in self.cells.iter().enumerate() {
+            for metric in MapMetric::ALL {
+                let values: Vec<f64> = cells.iter().map(|c| c[metric.index()]).collect();
+                if values.iter().all(|v| v.is_nan()) {
+                    continue;
+                }
+                maps.push(MetricMap {
+                    model: self.grid.models[m],
+                    metric,
+                    x_axis: self.x_axis,
+                    y_axis: self.y_axis,
+                    xs: self.grid.values(self.x_axis).to_vec(),
+                    ys: self.grid.values(self.y_axis).to_vec(),
+                    values,
+                });
+            }
+        }
+        maps
+    }
+}

@@ -1,0 +1,130 @@
+//! The per-member analyses of a sweep: the response class, the decimated DTE
+//! series and its spectrum, and the 2D map layout.
+
+mod common;
+
+use gearsweep::analysis::classify::{classify, ResponseClass};
+use gearsweep::backend::cpu::{simulate, sweep_member};
+use gearsweep::model::params::AnalysisConfig;
+use gearsweep::model::{Config, Variant};
+use gearsweep::sweep::maps::{MapCollector, MapMetric};
+use gearsweep::sweep::{jobs, Grid, RunPlan};
+
+#[test]
+fn classes_follow_the_stated_rules() {
+    let limits = AnalysisConfig::default();
+    assert_eq!(classify(3, None, &limits), ResponseClass::Periodic(3));
+    assert_eq!(
+        classify(32, Some(1.0), &limits),
+        ResponseClass::Periodic(32)
+    );
+    assert_eq!(classify(33, Some(0.5), &limits), ResponseClass::Chaotic);
+    assert_eq!(
+        classify(33, Some(0.0), &limits),
+        ResponseClass::QuasiPeriodic
+    );
+    assert_eq!(
+        classify(33, Some(limits.chaos_lle_per_cycle), &limits),
+        ResponseClass::QuasiPeriodic,
+        "the threshold itself is not chaotic"
+    );
+    assert_eq!(classify(33, None, &limits), ResponseClass::Aperiodic);
+    assert_eq!(classify(0, None, &limits), ResponseClass::Unknown);
+    // Codes keep the classes apart on a map.
+    let codes: Vec<u32> = [
+        ResponseClass::Periodic(1),
+        ResponseClass::Periodic(32),
+        ResponseClass::QuasiPeriodic,
+        ResponseClass::Chaotic,
+        ResponseClass::Aperiodic,
+        ResponseClass::Diverged,
+    ]
+    .iter()
+    .map(|c| c.code(32))
+    .collect();
+    assert_eq!(codes, vec![1, 32, 33, 34, 35, 36]);
+}
+
+/// The sweep's decimated series is the block mean of the CPU trajectory's q
+/// over `steps_per_cycle / spectrum_samples_per_cycle` steps, sample for
+/// sample (both f64, one integration).
+#[test]
+fn decimated_series_is_the_block_mean_of_the_trajectory() {
+    let mut config = common::config(Variant::Improved, 5000.0);
+    config.run.transient_cycles = 30;
+    config.run.recorded_cycles = 12;
+    let trajectory = simulate::<f64>(&config).expect("bounded");
+    let grid = Grid::new(
+        vec![Variant::Improved],
+        vec![5000.0],
+        vec![config.surface.ra_1_um],
+        vec![config.surface.dim_1],
+        &config,
+    )
+    .expect("grid");
+    let job = &jobs(&grid, &config, 0..1)[0];
+    let plan = RunPlan::new(&config, 4, 100).with_series(&config, true);
+    let record = sweep_member::<f64>(job, &plan);
+    let per = (config.run.steps_per_cycle / config.analysis.spectrum_samples_per_cycle) as usize;
+    let expected: Vec<f64> = trajectory
+        .records
+        .chunks(per)
+        .map(|block| block.iter().map(|r| r.dte_um).sum::<f64>() / per as f64)
+        .collect();
+    assert_eq!(record.series.len(), 12 * 16);
+    for (i, (a, b)) in record.series.iter().zip(&expected).enumerate() {
+        assert!(
+            (a - b).abs() < 1e-9 * b.abs().max(1.0),
+            "sample {i}: {a} vs {b}"
+        );
+    }
+    // A period-1 response at 5000 rpm: the strongest line is the mesh frequency
+    // (or its harmonic), and bins sit at k / recorded cycles.
+    let spectrum = record.spectrum(4.0);
+    assert_eq!(spectrum.len(), 4 * 12 + 1);
+    assert!((spectrum[12].0 - 1.0).abs() < 1e-12);
+}
+
+/// A map cell holds the metrics of the member at that (x, y), whatever the
+/// order the records arrive in.
+#[test]
+fn map_cells_follow_the_axes() {
+    let mut config = Config::default();
+    config.run.transient_cycles = 5;
+    config.run.recorded_cycles = 30;
+    let speeds = vec![3000.0, 6000.0, 9000.0];
+    let dims = vec![1.1, 1.5];
+    let grid = Grid::new(
+        vec![Variant::Compared, Variant::Improved],
+        speeds.clone(),
+        vec![config.surface.ra_1_um],
+        dims.clone(),
+        &config,
+    )
+    .expect("grid");
+    let plan = RunPlan::new(&config, 10, 100);
+    let mut collector = MapCollector::new(&grid, 32).expect("two swept axes");
+    let mut all = jobs(&grid, &config, 0..grid.len());
+    all.reverse();
+    let records: Vec<_> = all.iter().map(|j| sweep_member::<f64>(j, &plan)).collect();
+    for r in &records {
+        collector.add(&r.spec, &r.metrics(1e-3, &config.analysis));
+    }
+    let maps = collector.maps();
+    // No LLE without the shadow: five metrics per model.
+    assert_eq!(maps.len(), 2 * 5);
+    for map in maps.iter().filter(|m| m.metric == MapMetric::Ldmf) {
+        assert_eq!(
+            (map.xs.clone(), map.ys.clone()),
+            (speeds.clone(), dims.clone())
+        );
+        for r in records.iter().filter(|r| r.spec.model == map.model) {
+            let ix = speeds
+                .iter()
+                .position(|&s| s == r.spec.speed_rpm)
+                .expect("x");
+            let iy = dims.iter().position(|&d| d == r.spec.dim).expect("y");
+            assert_eq!(map.at(ix, iy), r.ldmf());
+        }
+    }
+}
