@@ -23,6 +23,15 @@ pub enum Command {
     Simulate(SimulateArgs),
     /// Integrate a grid of speed × Ra × D × model members on the GPU (WGSL) or the CPU.
     Sweep(SweepArgs),
+    /// Join the shards of one sweep (`sweep --shard K/N`) into one file, after
+    /// checking that they belong to one sweep, are disjoint and complete
+    Merge {
+        /// The merged file.
+        out: PathBuf,
+        /// The shard files, in any order.
+        #[arg(required = true)]
+        inputs: Vec<PathBuf>,
+    },
     /// Compare two sweep files member by member with the check's tolerances
     /// (e.g. a GPU sweep against the same sweep on the CPU backend).
     Compare {
@@ -195,6 +204,32 @@ pub struct SweepArgs {
     /// Mesh cycles per GPU dispatch at most (software adapters use fewer).
     #[arg(long, value_name = "N", default_value_t = 100)]
     pub dispatch_cycles: u32,
+    /// Run only shard K of N (0 <= K < N): the K-th of N contiguous blocks of
+    /// the grid, for cluster job arrays; `gearsweep merge` joins the shards.
+    #[arg(long, value_name = "K/N")]
+    pub shard: Option<String>,
+    /// Continue the interrupted sweep in FILE (same configuration, axes and
+    /// flags): integrate only the members it lacks and complete FILE.
+    #[arg(long, value_name = "FILE.mcap")]
+    pub resume: Option<PathBuf>,
+}
+
+/// `--shard K/N` as (k, n), 0 <= k < n.
+pub fn parse_shard(text: &str) -> Result<(u64, u64), UsageError> {
+    let bad = || {
+        UsageError(format!(
+            "invalid parameter --shard = {text}: allowed K/N with integers 0 <= K < N (e.g. 0/4)"
+        ))
+    };
+    let (k, n) = text.split_once('/').ok_or_else(bad)?;
+    let (k, n): (u64, u64) = (
+        k.trim().parse().map_err(|_| bad())?,
+        n.trim().parse().map_err(|_| bad())?,
+    );
+    if n == 0 || k >= n {
+        return Err(bad());
+    }
+    Ok((k, n))
 }
 
 #[derive(Args, Debug)]
@@ -223,6 +258,11 @@ pub struct BenchArgs {
 #[derive(Debug, thiserror::Error)]
 #[error("{0}")]
 pub struct UsageError(pub String);
+
+/// A run stopped by Ctrl-C or SIGTERM after saving its work: exit code 130.
+#[derive(Debug, thiserror::Error)]
+#[error("{0}")]
+pub struct Interrupted(pub String);
 
 impl From<ModelError> for UsageError {
     fn from(error: ModelError) -> Self {

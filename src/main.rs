@@ -1,4 +1,5 @@
-//! gearsweep: parse, run, map errors to exit codes (2 for bad input, 1 otherwise).
+//! gearsweep: parse, run, map errors to exit codes (2 for bad input, 130 for
+//! an interrupted sweep that saved its work, 1 otherwise).
 
 mod cli;
 mod commands;
@@ -8,7 +9,7 @@ use std::process::ExitCode;
 use anyhow::Result;
 use clap::Parser;
 
-use cli::{Cli, Command, UsageError};
+use cli::{Cli, Command, Interrupted, UsageError};
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
@@ -18,6 +19,9 @@ fn main() -> ExitCode {
             if let Some(usage) = error.downcast_ref::<UsageError>() {
                 eprintln!("error: {usage}");
                 ExitCode::from(2)
+            } else if let Some(stopped) = error.downcast_ref::<Interrupted>() {
+                eprintln!("{stopped}");
+                ExitCode::from(130)
             } else {
                 eprintln!("error: {error:#}");
                 ExitCode::from(1)
@@ -35,6 +39,7 @@ fn run(cli: Cli) -> Result<()> {
             candidate,
         } => commands::compare::run(&reference, &candidate),
         Command::Inspect { file } => commands::inspect::run(&file),
+        Command::Merge { out, inputs } => commands::merge::run(&out, &inputs),
         Command::Devices => commands::devices::run(),
         Command::Bench(args) => commands::bench::run(&args),
         Command::Config { config } => {

@@ -314,42 +314,45 @@ fn records_do_not_depend_on_chunk_size_dispatch_length_or_order() {
 
 /// The kernel's Lyapunov shadow against the CPU f64 one (same d0, alignment
 /// and averaging): the signs agree on clearly periodic members (2000 and
-/// 3000 rpm, about −100 and −30 /s) and a clearly chaotic one (4000 rpm, about
-/// +400 /s), and on the periodic ones the values agree within 15 % (measured:
-/// 3 % and 1 %); the chaotic value is only a statistic (f32 and f64 part ways
-/// within a few hundred cycles).
+/// 3000 rpm, about −100 and −34 /s; 10450 rpm at Ra 1.6 µm, about −51 /s,
+/// the member where a 1e-3 µm separation made the kernel's estimate +2409 /s,
+/// docs/MODEL.md) and a clearly chaotic one (4000 rpm, about +400 /s), and on
+/// the periodic ones the values agree within 10 % (measured: 0.2 %, 0.03 %,
+/// 4 %); the chaotic value is only a statistic (f32 and f64 part ways within
+/// a few hundred cycles).
 #[test]
 fn gpu_lyapunov_shadow_matches_the_cpu_reference() {
     let Some(ctx) = context() else { return };
     let base = common::config(Variant::Improved, 2000.0);
-    let grid = Grid::new(
-        vec![Variant::Improved],
-        vec![2000.0, 3000.0, 4000.0],
-        vec![base.surface.ra_1_um],
-        vec![base.surface.dim_1],
-        &base,
-    )
-    .expect("grid");
-    let plan = RunPlan::new(&base, 100, 100).with_lyapunov(&base, true);
-    let jobs = all_jobs(&grid, &base);
-    let gpu = ctx.integrate(&jobs, &plan, &|_| {}).expect("integrates");
-    for (job, candidate) in jobs.iter().zip(&gpu) {
-        let reference = sweep_member::<f64>(job, &plan);
+    let members = [(2000.0, 0.8), (3000.0, 0.8), (10450.0, 1.6), (4000.0, 0.8)];
+    for (speed, ra) in members {
+        let grid = Grid::new(
+            vec![Variant::Improved],
+            vec![speed],
+            vec![ra],
+            vec![base.surface.dim_1],
+            &base,
+        )
+        .expect("grid");
+        let plan = RunPlan::new(&base, 100, 100).with_lyapunov(&base, true);
+        let jobs = all_jobs(&grid, &base);
+        let candidate = &ctx.integrate(&jobs, &plan, &|_| {}).expect("integrates")[0];
+        let reference = sweep_member::<f64>(&jobs[0], &plan);
         let (g, c) = (
             candidate.lyapunov.expect("GPU estimate"),
             reference.lyapunov.expect("CPU estimate"),
         );
         eprintln!(
-            "{} rpm: GPU {:.2} /s, CPU {:.2} /s over {} cycles",
-            job.spec.speed_rpm, g.per_second, c.per_second, g.cycles
+            "{speed} rpm, Ra {ra}: GPU {:.2} /s, CPU {:.2} /s over {} cycles",
+            g.per_second, c.per_second, g.cycles
         );
         assert_eq!(g.cycles, c.cycles);
-        if job.spec.speed_rpm < 3500.0 {
-            assert!(c.per_second < 0.0 && g.per_second < 0.0);
-            assert!((g.per_second - c.per_second).abs() < 0.15 * c.per_second.abs());
-        } else {
+        if speed == 4000.0 {
             let threshold = base.analysis.chaos_lle_per_cycle;
             assert!(c.per_cycle > threshold && g.per_cycle > threshold);
+        } else {
+            assert!(c.per_second < 0.0 && g.per_second < 0.0);
+            assert!((g.per_second - c.per_second).abs() < 0.10 * c.per_second.abs());
         }
     }
 }

@@ -8,7 +8,8 @@ use crate::analysis::{Record, Trajectory};
 use crate::integrate::{initial_state, run, Diverged};
 use crate::model::{Config, Params, Real};
 use crate::sweep::{
-    Backend, BackendError, BackendInfo, MemberJob, MemberRecord, RawAccumulator, RunPlan,
+    stop_requested, Backend, BackendError, BackendInfo, MemberJob, MemberRecord, RawAccumulator,
+    RunPlan,
 };
 
 /// Integrates the configured transient and records the configured cycles.
@@ -124,13 +125,21 @@ impl Backend for CpuBackend {
         plan: &RunPlan,
         progress: &(dyn Fn(u64) + Sync),
     ) -> Result<Vec<MemberRecord>, BackendError> {
-        Ok(jobs
+        // A stop request skips the members not yet started and drops the chunk.
+        let records: Option<Vec<MemberRecord>> = jobs
             .par_iter()
             .map(|job| {
+                if stop_requested() {
+                    return None;
+                }
                 let record = sweep_member::<f64>(job, plan);
                 progress(plan.member_steps());
-                record
+                Some(record)
             })
-            .collect())
+            .collect();
+        match records {
+            Some(records) if !stop_requested() => Ok(records),
+            _ => Err(BackendError::Stopped),
+        }
     }
 }

@@ -227,7 +227,7 @@ pub fn run(args: &BenchArgs) -> Result<()> {
     if matches!(args.backend, BackendChoice::Auto | BackendChoice::Gpu) {
         match GpuContext::new()? {
             Some(context) => {
-                let mut gpu = GpuBackend { context };
+                let mut gpu = GpuBackend::new(context);
                 // Warm-up outside the timing: the driver compiles the kernel on first use.
                 let warm = jobs(&grid, &base, 0..grid.len().min(64));
                 gpu.integrate(

@@ -4,6 +4,7 @@ pub mod bench;
 pub mod compare;
 pub mod devices;
 pub mod inspect;
+pub mod merge;
 pub mod simulate;
 pub mod sweep;
 
@@ -30,14 +31,14 @@ pub fn select_backend(choice: BackendChoice) -> anyhow::Result<(Box<dyn Backend>
     match choice {
         BackendChoice::Cpu => Ok((Box::new(CpuBackend), None)),
         BackendChoice::Gpu => match GpuContext::new()? {
-            Some(context) => Ok((Box::new(GpuBackend { context }), None)),
+            Some(context) => Ok((Box::new(GpuBackend::new(context)), None)),
             None => Err(UsageError(
                 "invalid parameter --backend = gpu: allowed only where wgpu finds a GPU adapter, and it finds none (see `gearsweep devices`; for lavapipe install mesa-vulkan-drivers libvulkan1)".to_string(),
             )
             .into()),
         },
         BackendChoice::Auto => match GpuContext::new() {
-            Ok(Some(context)) => Ok((Box::new(GpuBackend { context }), None)),
+            Ok(Some(context)) => Ok((Box::new(GpuBackend::new(context)), None)),
             Ok(None) => {
                 fallback("no GPU adapter found; running on the CPU backend (f64)".to_string())
             }

@@ -42,6 +42,12 @@ impl Variant {
             Variant::Improved => "improved",
         }
     }
+    /// The variant of a [`Variant::name`].
+    pub fn from_name(name: &str) -> Option<Variant> {
+        [Variant::Traditional, Variant::Compared, Variant::Improved]
+            .into_iter()
+            .find(|v| v.name() == name)
+    }
 }
 
 /// Bad input: names the parameter, its value and the allowed range.
@@ -293,7 +299,7 @@ impl Default for AnalysisConfig {
     fn default() -> Self {
         AnalysisConfig {
             period_limit: 32,
-            lyapunov_separation_um: 1.0e-3,
+            lyapunov_separation_um: 0.1,
             lyapunov_align_cycles: 50,
             chaos_lle_per_cycle: 0.01,
             spectrum_samples_per_cycle: 16,

@@ -60,6 +60,11 @@ impl Recorder {
 
     /// Writes one message with log_time = publish_time = `time_ns`.
     pub fn write<M: Schema>(&mut self, channel: Channel, time_ns: u64, message: &M) -> Result<()> {
+        self.write_raw(channel, time_ns, &message.encode_to_vec())
+    }
+
+    /// Writes an already encoded message (copied from another file).
+    pub fn write_raw(&mut self, channel: Channel, time_ns: u64, data: &[u8]) -> Result<()> {
         self.sequence = self.sequence.wrapping_add(1);
         let header = mcap::records::MessageHeader {
             channel_id: channel.0,
@@ -68,7 +73,7 @@ impl Recorder {
             publish_time: time_ns,
         };
         self.writer
-            .write_to_known_channel(&header, &message.encode_to_vec())
+            .write_to_known_channel(&header, data)
             .context("cannot write an MCAP message")
     }
 

@@ -286,9 +286,69 @@ impl SweepRecorder {
         Ok(channel)
     }
 
-    /// Writes provenance, the summary, and renames the file into place.
-    pub fn finish(mut self, provenance: &Provenance) -> Result<PathBuf> {
+    /// Copies every message of `path` but its maps (which are recomputed over
+    /// the whole grid) verbatim, with its log time, and hands each member's
+    /// summary to `member`. Returns the members copied.
+    pub fn copy_from(
+        &mut self,
+        path: &Path,
+        mut member: impl FnMut(&MemberSummary),
+    ) -> Result<u64> {
+        use anyhow::Context;
+        use prost::Message;
+        let bytes =
+            std::fs::read(path).with_context(|| format!("cannot read {}", path.display()))?;
+        let mut copied = 0;
+        for message in mcap::MessageStream::new(&bytes)? {
+            let message =
+                message.with_context(|| format!("{} is truncated or corrupt", path.display()))?;
+            let channel = match message.channel.topic.as_str() {
+                "/sweep/member" => {
+                    member(&MemberSummary::decode(&message.data[..])?);
+                    copied += 1;
+                    self.member
+                }
+                "/sweep/poincare" => self.poincare,
+                "/sweep/spectrum" => self.spectrum,
+                "/sweep/bifurcation" => self.bifurcation,
+                "/sweep/check" => {
+                    self.checks_written += 1;
+                    self.check
+                }
+                "/log" => {
+                    self.logs_written += 1;
+                    self.log
+                }
+                _ => continue,
+            };
+            self.recorder
+                .write_raw(channel, message.log_time, &message.data)?;
+        }
+        self.members_written += copied;
+        Ok(copied)
+    }
+
+    /// Writes provenance and the `sweep` metadata (identity, part, status,
+    /// members), the summary, and renames the file into place.
+    pub fn finish(
+        mut self,
+        provenance: &Provenance,
+        identity: &SweepIdentity,
+        part: Part,
+        status: Status,
+    ) -> Result<PathBuf> {
         self.recorder.metadata("provenance", provenance.entries())?;
+        let mut entries = identity.entries();
+        entries.insert(
+            "part".to_string(),
+            match part {
+                Part::All => "all".to_string(),
+                Part::Shard(k, n) => format!("shard {k}/{n}"),
+            },
+        );
+        entries.insert("status".to_string(), status.name().to_string());
+        entries.insert("members".to_string(), self.members_written.to_string());
+        self.recorder.metadata("sweep", entries)?;
         self.recorder.finish()
     }
 
@@ -367,11 +427,8 @@ pub fn read_sweep_records(path: &Path) -> Result<(Vec<MemberRecord>, (u32, u32))
     let records: Result<Vec<MemberRecord>> = summaries
         .into_values()
         .map(|m| {
-            let model = match m.model.as_str() {
-                "traditional" => crate::model::Variant::Traditional,
-                "compared" => crate::model::Variant::Compared,
-                _ => crate::model::Variant::Improved,
-            };
+            let model = crate::model::Variant::from_name(&m.model)
+                .with_context(|| format!("unknown model {:?} in /sweep/member", m.model))?;
             let spec = MemberSpec {
                 index: m.index,
                 model,
@@ -415,4 +472,249 @@ pub fn read_sweep_records(path: &Path) -> Result<(Vec<MemberRecord>, (u32, u32))
         })
         .collect();
     Ok((records?, plan))
+}
+
+/// What makes sweep files parts of one sweep: the resolved configuration, the
+/// grid's axes and what the plan keeps per member. Written as the metadata
+/// record `sweep`, with the file's part of the grid and its status.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SweepIdentity {
+    pub config_toml: String,
+    pub models: Vec<String>,
+    pub speeds_rpm: Vec<f64>,
+    pub ras_um: Vec<f64>,
+    pub dims: Vec<f64>,
+    pub poincare_k: u32,
+    pub lyapunov: bool,
+    pub series_per_cycle: u32,
+}
+
+/// Numbers as text that reads back to the same f64.
+fn list(values: &[f64]) -> String {
+    values
+        .iter()
+        .map(|v| format!("{v:?}"))
+        .collect::<Vec<_>>()
+        .join(",")
+}
+
+fn parse_list(text: &str) -> Option<Vec<f64>> {
+    text.split(',').map(|v| v.parse().ok()).collect()
+}
+
+impl SweepIdentity {
+    /// The grid this identity describes.
+    pub fn grid(&self) -> Result<(crate::sweep::Grid, Config)> {
+        use anyhow::Context;
+        let config = Config::from_toml(&self.config_toml).context("unreadable configuration")?;
+        let models = self
+            .models
+            .iter()
+            .map(|m| {
+                crate::model::Variant::from_name(m).with_context(|| format!("unknown model {m:?}"))
+            })
+            .collect::<Result<Vec<_>>>()?;
+        let grid = crate::sweep::Grid::new(
+            models,
+            self.speeds_rpm.clone(),
+            self.ras_um.clone(),
+            self.dims.clone(),
+            &config,
+        )
+        .map_err(|e| anyhow::anyhow!("{e}"))?;
+        Ok((grid, config))
+    }
+
+    pub fn new(grid: &crate::sweep::Grid, base: &Config, plan: &RunPlan) -> SweepIdentity {
+        SweepIdentity {
+            config_toml: base.to_toml(),
+            models: grid.models.iter().map(|m| m.name().to_string()).collect(),
+            speeds_rpm: grid.speeds_rpm.clone(),
+            ras_um: grid.ras_um.clone(),
+            dims: grid.dims.clone(),
+            poincare_k: plan.poincare_k,
+            lyapunov: plan.lyapunov.is_some(),
+            series_per_cycle: plan.series_per_cycle,
+        }
+    }
+
+    fn entries(&self) -> BTreeMap<String, String> {
+        [
+            ("models", self.models.join(",")),
+            ("speeds_rpm", list(&self.speeds_rpm)),
+            ("ras_um", list(&self.ras_um)),
+            ("dims", list(&self.dims)),
+            ("poincare_k", self.poincare_k.to_string()),
+            ("lyapunov", self.lyapunov.to_string()),
+            ("series_per_cycle", self.series_per_cycle.to_string()),
+        ]
+        .into_iter()
+        .map(|(k, v)| (k.to_string(), v))
+        .collect()
+    }
+
+    fn from_entries(
+        entries: &BTreeMap<String, String>,
+        config_toml: String,
+    ) -> Option<SweepIdentity> {
+        let get = |k: &str| entries.get(k).map(String::as_str);
+        Some(SweepIdentity {
+            config_toml,
+            models: get("models")?.split(',').map(str::to_string).collect(),
+            speeds_rpm: parse_list(get("speeds_rpm")?)?,
+            ras_um: parse_list(get("ras_um")?)?,
+            dims: parse_list(get("dims")?)?,
+            poincare_k: get("poincare_k")?.parse().ok()?,
+            lyapunov: get("lyapunov")?.parse().ok()?,
+            series_per_cycle: get("series_per_cycle")?.parse().ok()?,
+        })
+    }
+
+    /// What differs from `other`, one phrase per difference (empty: the same sweep).
+    pub fn differences(&self, other: &SweepIdentity) -> Vec<String> {
+        let mut out = Vec::new();
+        if self.config_toml != other.config_toml {
+            let line = self
+                .config_toml
+                .lines()
+                .zip(other.config_toml.lines())
+                .find(|(a, b)| a != b)
+                .map(|(a, b)| format!(" (`{a}` against `{b}`)"))
+                .unwrap_or_default();
+            out.push(format!("the configuration{line}"));
+        }
+        let mut differ = |name: &str, same: bool| {
+            if !same {
+                out.push(name.to_string());
+            }
+        };
+        differ("the models", self.models == other.models);
+        differ("the speeds", self.speeds_rpm == other.speeds_rpm);
+        differ("the Ra values", self.ras_um == other.ras_um);
+        differ("the D values", self.dims == other.dims);
+        differ("--poincare", self.poincare_k == other.poincare_k);
+        differ("--lyapunov", self.lyapunov == other.lyapunov);
+        differ(
+            "the DTE series (--spectrum)",
+            self.series_per_cycle == other.series_per_cycle,
+        );
+        out
+    }
+}
+
+/// Which part of the grid a file was asked to hold.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Part {
+    All,
+    /// Shard k of n (0-based).
+    Shard(u64, u64),
+}
+
+/// How a sweep file ended.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Status {
+    Complete,
+    /// Stopped (Ctrl-C, SIGTERM) with the completed members kept.
+    Interrupted,
+}
+
+impl Status {
+    fn name(self) -> &'static str {
+        match self {
+            Status::Complete => "complete",
+            Status::Interrupted => "interrupted",
+        }
+    }
+}
+
+/// A sweep file's identity, part, status and the members it holds.
+#[derive(Clone, Debug)]
+pub struct SweepParts {
+    pub identity: SweepIdentity,
+    /// The `provenance` metadata.
+    pub provenance: BTreeMap<String, String>,
+    pub part: Part,
+    pub status: Status,
+    pub members: std::collections::BTreeSet<u64>,
+}
+
+/// Reads the `sweep` metadata, the configuration and the member indices of a
+/// sweep file; an error names what is missing or damaged.
+pub fn read_sweep_parts(path: &Path) -> Result<SweepParts> {
+    use anyhow::{bail, Context};
+    use prost::Message;
+    let bytes = std::fs::read(path).with_context(|| format!("cannot read {}", path.display()))?;
+    let mut config_toml = None;
+    let mut entries = None;
+    let mut provenance = BTreeMap::new();
+    for record in mcap::read::LinearReader::new(&bytes)
+        .with_context(|| format!("{} is not an MCAP file", path.display()))?
+    {
+        match record.with_context(|| format!("{} is truncated or corrupt", path.display()))? {
+            mcap::records::Record::Attachment { header, data, .. }
+                if header.name == "config.toml" =>
+            {
+                config_toml = Some(String::from_utf8_lossy(&data).to_string());
+            }
+            mcap::records::Record::Metadata(m) if m.name == "sweep" => entries = Some(m.metadata),
+            mcap::records::Record::Metadata(m) if m.name == "provenance" => provenance = m.metadata,
+            _ => {}
+        }
+    }
+    let (Some(config_toml), Some(entries)) = (config_toml, entries) else {
+        bail!(
+            "{} is not a finished gearsweep sweep file (no configuration or `sweep` metadata)",
+            path.display()
+        );
+    };
+    let identity = SweepIdentity::from_entries(&entries, config_toml)
+        .with_context(|| format!("{}: unreadable `sweep` metadata", path.display()))?;
+    let part = match entries.get("part").map(String::as_str) {
+        Some("all") => Part::All,
+        Some(text) => {
+            let (k, n) = text
+                .strip_prefix("shard ")
+                .and_then(|s| s.split_once('/'))
+                .and_then(|(k, n)| Some((k.parse().ok()?, n.parse().ok()?)))
+                .with_context(|| format!("{}: unreadable part {text:?}", path.display()))?;
+            Part::Shard(k, n)
+        }
+        None => bail!("{}: no part in the `sweep` metadata", path.display()),
+    };
+    let status = match entries.get("status").map(String::as_str) {
+        Some("complete") => Status::Complete,
+        Some("interrupted") => Status::Interrupted,
+        other => bail!("{}: unknown status {other:?}", path.display()),
+    };
+    let mut members = std::collections::BTreeSet::new();
+    for message in mcap::MessageStream::new(&bytes)? {
+        let message =
+            message.with_context(|| format!("{} is truncated or corrupt", path.display()))?;
+        if message.channel.topic == "/sweep/member" {
+            members.insert(MemberSummary::decode(&message.data[..])?.index);
+        }
+    }
+    Ok(SweepParts {
+        identity,
+        provenance,
+        part,
+        status,
+        members,
+    })
+}
+
+/// The per-member map values of a `/sweep/member` summary, in MapMetric::ALL order.
+pub fn summary_map_row(m: &MemberSummary) -> [f64; 6] {
+    [
+        m.class_code as f64,
+        if m.lyapunov_computed {
+            m.lyapunov_per_second
+        } else {
+            f64::NAN
+        },
+        m.ldmf,
+        m.back_share,
+        m.dte_pp_um,
+        m.alpha_pp_deg,
+    ]
 }

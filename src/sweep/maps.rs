@@ -109,11 +109,7 @@ impl MapCollector {
     }
 
     pub fn add(&mut self, spec: &MemberSpec, metrics: &MemberMetrics) {
-        let nx = self.grid.values(self.x_axis).len();
-        let ix = self.grid.position(spec.index, self.x_axis);
-        let iy = self.grid.position(spec.index, self.y_axis);
-        let model = self.grid.model_position(spec.index);
-        self.cells[model][iy * nx + ix] = [
+        let row = [
             metrics.class.code(self.period_limit) as f64,
             metrics.lle_per_second,
             metrics.ldmf,
@@ -121,6 +117,16 @@ impl MapCollector {
             metrics.dte_pp_um,
             metrics.alpha_pp_deg,
         ];
+        self.add_row(spec.index, row);
+    }
+
+    /// Member `index`'s values in MapMetric::ALL order (as read back from a file).
+    pub fn add_row(&mut self, index: u64, row: [f64; 6]) {
+        let nx = self.grid.values(self.x_axis).len();
+        let ix = self.grid.position(index, self.x_axis);
+        let iy = self.grid.position(index, self.y_axis);
+        let model = self.grid.model_position(index);
+        self.cells[model][iy * nx + ix] = row;
     }
 
     /// Every map with at least one value (the LLE only with `--lyapunov`).

@@ -99,13 +99,29 @@ pub struct BackendInfo {
     pub precision: String,
 }
 
-/// A backend failed in a way that is not the input's fault.
+/// A backend failed in a way that is not the input's fault, or was stopped.
 #[derive(Debug, thiserror::Error)]
 pub enum BackendError {
     #[error("GPU: {0}")]
     Device(String),
     #[error("{0}")]
     Unsupported(String),
+    /// [`request_stop`] was called (Ctrl-C, SIGTERM): the chunk was dropped.
+    #[error("interrupted")]
+    Stopped,
+}
+
+static STOP: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(false);
+
+/// Asks every backend to drop the chunk in flight and return
+/// [`BackendError::Stopped`] (called from the signal handler).
+pub fn request_stop() {
+    STOP.store(true, std::sync::atomic::Ordering::SeqCst);
+}
+
+/// Whether a stop was requested; backends poll it between members or dispatches.
+pub fn stop_requested() -> bool {
+    STOP.load(std::sync::atomic::Ordering::SeqCst)
 }
 
 /// Integrates chunks of members. Records come back in the order of `jobs`.
@@ -124,7 +140,17 @@ pub trait Backend {
 
 /// Jobs for members `range` of `grid`.
 pub fn jobs(grid: &Grid, base: &Config, range: std::ops::Range<u64>) -> Vec<MemberJob> {
-    range
+    jobs_for(grid, base, range)
+}
+
+/// Jobs for the members `indices` of `grid`, in that order.
+pub fn jobs_for(
+    grid: &Grid,
+    base: &Config,
+    indices: impl IntoIterator<Item = u64>,
+) -> Vec<MemberJob> {
+    indices
+        .into_iter()
         .map(|index| {
             let spec = grid.member(index);
             MemberJob {
@@ -145,6 +171,59 @@ pub fn run_sweep<E: From<BackendError>>(
     backend: &mut dyn Backend,
     chunk_limit: Option<usize>,
     progress: &(dyn Fn(u64) + Sync),
+    sink: impl FnMut(MemberRecord) -> Result<(), E>,
+) -> Result<(), E> {
+    let all = Selection::Range(0..grid.len());
+    run_members(grid, base, plan, backend, &all, chunk_limit, progress, sink)
+}
+
+/// Which members of a grid a run integrates.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Selection {
+    /// A contiguous block of indices (the whole grid, or a shard).
+    Range(std::ops::Range<u64>),
+    /// Sorted indices (what a resumed sweep still lacks).
+    Indices(Vec<u64>),
+}
+
+impl Selection {
+    pub fn len(&self) -> u64 {
+        match self {
+            Selection::Range(r) => r.end - r.start,
+            Selection::Indices(v) => v.len() as u64,
+        }
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    /// Members `from..to` of the selection (positions, not indices).
+    fn slice(&self, from: u64, to: u64) -> Vec<u64> {
+        match self {
+            Selection::Range(r) => (r.start + from..r.start + to).collect(),
+            Selection::Indices(v) => v[from as usize..to as usize].to_vec(),
+        }
+    }
+}
+
+/// Shard `k` of `n` (0-based): the k-th of n contiguous, near-equal blocks of
+/// the grid's indices; the n shards are disjoint and cover the grid.
+pub fn shard_range(members: u64, k: u64, n: u64) -> std::ops::Range<u64> {
+    let bound = |i: u64| ((members as u128 * i as u128) / n as u128) as u64;
+    bound(k)..bound(k + 1)
+}
+
+/// As [`run_sweep`], for the members of `selection` only, in its order.
+#[allow(clippy::too_many_arguments)]
+pub fn run_members<E: From<BackendError>>(
+    grid: &Grid,
+    base: &Config,
+    plan: &RunPlan,
+    backend: &mut dyn Backend,
+    selection: &Selection,
+    chunk_limit: Option<usize>,
+    progress: &(dyn Fn(u64) + Sync),
     mut sink: impl FnMut(MemberRecord) -> Result<(), E>,
 ) -> Result<(), E> {
     let chunk = backend
@@ -152,9 +231,13 @@ pub fn run_sweep<E: From<BackendError>>(
         .min(chunk_limit.unwrap_or(usize::MAX))
         .max(1) as u64;
     let mut start = 0;
-    while start < grid.len() {
-        let end = (start + chunk).min(grid.len());
-        let records = backend.integrate(&jobs(grid, base, start..end), plan, progress)?;
+    while start < selection.len() {
+        if stop_requested() {
+            return Err(BackendError::Stopped.into());
+        }
+        let end = (start + chunk).min(selection.len());
+        let jobs = jobs_for(grid, base, selection.slice(start, end));
+        let records = backend.integrate(&jobs, plan, progress)?;
         for record in records {
             sink(record)?;
         }

@@ -566,6 +566,9 @@ impl GpuContext {
         let dispatch_cycles = self.dispatch_cycles(plan, &params);
         let mut first = 0u32;
         while first < total {
+            if crate::sweep::stop_requested() {
+                return Err(BackendError::Stopped);
+            }
             let cycles = dispatch_cycles.min(total - first);
             let info = DispatchInfoGpu {
                 first_cycle: first,
@@ -673,6 +676,21 @@ fn raw_accumulator(
 /// The sweep backend over a [`GpuContext`].
 pub struct GpuBackend {
     pub context: GpuContext,
+    /// Fault injection for the tests of a device fault: fail every chunk after
+    /// this many have succeeded.
+    pub fault: Option<u32>,
+}
+
+impl GpuBackend {
+    /// The backend, with the fault-injection hook read from
+    /// `GEARSWEEP_INJECT_DEVICE_FAULT=N` (N chunks succeed, then every chunk
+    /// fails as a lost device would).
+    pub fn new(context: GpuContext) -> GpuBackend {
+        let fault = std::env::var("GEARSWEEP_INJECT_DEVICE_FAULT")
+            .ok()
+            .and_then(|v| v.parse().ok());
+        GpuBackend { context, fault }
+    }
 }
 
 impl Backend for GpuBackend {
@@ -698,6 +716,14 @@ impl Backend for GpuBackend {
         plan: &RunPlan,
         progress: &(dyn Fn(u64) + Sync),
     ) -> Result<Vec<MemberRecord>, BackendError> {
+        if let Some(fault) = self.fault.as_mut() {
+            if *fault == 0 {
+                return Err(BackendError::Device(
+                    "injected device fault (GEARSWEEP_INJECT_DEVICE_FAULT)".to_string(),
+                ));
+            }
+            *fault -= 1;
+        }
         self.context.integrate(jobs, plan, progress)
     }
 }

@@ -1,0 +1,182 @@
+//! `gearsweep merge OUT IN…`: joins the shards of one sweep (`sweep --shard
+//! K/N`) into one file. It refuses shards of different sweeps, overlapping or
+//! incomplete shards, and says what is missing; the merged members are the
+//! shards' messages copied verbatim, so they equal the unsharded sweep's.
+
+use std::collections::BTreeSet;
+use std::path::{Path, PathBuf};
+
+use anyhow::Result;
+
+use gearsweep::output::foxglove::LogLevel;
+use gearsweep::output::run_file::{now_utc, Provenance};
+use gearsweep::output::sweep_file::{
+    read_sweep_parts, summary_map_row, Part, Status, SweepParts, SweepRecorder,
+};
+use gearsweep::sweep::maps::MapCollector;
+use gearsweep::sweep::{shard_range, SweepAxis};
+
+use super::command_line;
+use crate::cli::UsageError;
+
+/// Index ranges of `missing`, at most `limit`, as "a–b" text.
+fn ranges(missing: &[u64], limit: usize) -> String {
+    let mut out: Vec<String> = Vec::new();
+    let mut i = 0;
+    while i < missing.len() && out.len() < limit {
+        let start = missing[i];
+        while i + 1 < missing.len() && missing[i + 1] == missing[i] + 1 {
+            i += 1;
+        }
+        out.push(if missing[i] == start {
+            start.to_string()
+        } else {
+            format!("{start}–{}", missing[i])
+        });
+        i += 1;
+    }
+    if i < missing.len() {
+        out.push("…".to_string());
+    }
+    out.join(", ")
+}
+
+pub fn run(out: &Path, inputs: &[PathBuf]) -> Result<()> {
+    let bad = |path: &Path, why: String| -> anyhow::Error {
+        UsageError(format!("invalid parameter IN = {}: {why}", path.display())).into()
+    };
+    let mut shards: Vec<(PathBuf, SweepParts)> = Vec::new();
+    for path in inputs {
+        let parts = read_sweep_parts(path).map_err(|e| bad(path, format!("{e:#}")))?;
+        shards.push((path.clone(), parts));
+    }
+    let (first_path, first) = shards[0].clone();
+    let first_path = &first_path;
+    let first = &first;
+    for (path, parts) in &shards[1..] {
+        let differences = parts.identity.differences(&first.identity);
+        if !differences.is_empty() {
+            return Err(bad(
+                path,
+                format!(
+                    "it belongs to another sweep than {} (it differs in {})",
+                    first_path.display(),
+                    differences.join(", ")
+                ),
+            ));
+        }
+    }
+    let (grid, config) = first
+        .identity
+        .grid()
+        .map_err(|e| bad(first_path, format!("{e:#}")))?;
+    let n = match first.part {
+        Part::Shard(_, n) => n,
+        Part::All => {
+            return Err(bad(
+                first_path,
+                "it is a whole sweep, not a shard (--shard K/N)".to_string(),
+            ))
+        }
+    };
+    let mut seen_shards = BTreeSet::new();
+    for (path, parts) in &shards {
+        let Part::Shard(k, m) = parts.part else {
+            return Err(bad(path, "it is a whole sweep, not a shard".to_string()));
+        };
+        if m != n {
+            return Err(bad(
+                path,
+                format!("it is shard {k}/{m}, the others are of {n}"),
+            ));
+        }
+        if !seen_shards.insert(k) {
+            return Err(bad(path, format!("shard {k}/{n} is given twice")));
+        }
+        let range = shard_range(grid.len(), k, n);
+        if let Some(outside) = parts.members.iter().find(|i| !range.contains(i)) {
+            return Err(bad(
+                path,
+                format!("member {outside} is outside shard {k}/{n} ({range:?})"),
+            ));
+        }
+        let lacking: Vec<u64> = range.filter(|i| !parts.members.contains(i)).collect();
+        if !lacking.is_empty() || parts.status != Status::Complete {
+            return Err(bad(
+                path,
+                format!(
+                    "shard {k}/{n} is {} and lacks {} members ({}); finish it with `gearsweep sweep … --shard {k}/{n} --resume {}`",
+                    if parts.status == Status::Interrupted { "interrupted" } else { "incomplete" },
+                    lacking.len(),
+                    ranges(&lacking, 5),
+                    path.display()
+                ),
+            ));
+        }
+    }
+    let absent: Vec<u64> = (0..n).filter(|k| !seen_shards.contains(k)).collect();
+    if !absent.is_empty() {
+        let members: Vec<u64> = absent
+            .iter()
+            .flat_map(|&k| shard_range(grid.len(), k, n))
+            .collect();
+        return Err(UsageError(format!(
+            "invalid parameter IN: the shards are incomplete: {} of {n} missing (shard {}), members {} of {}",
+            absent.len(),
+            absent.iter().map(|k| format!("{k}/{n}")).collect::<Vec<_>>().join(", "),
+            ranges(&members, 5),
+            grid.len()
+        ))
+        .into());
+    }
+
+    shards.sort_by_key(|(_, p)| match p.part {
+        Part::Shard(k, _) => k,
+        Part::All => 0,
+    });
+    let time_axis = match grid.swept_axes().as_slice() {
+        [axis] => Some(*axis),
+        _ => None::<SweepAxis>,
+    };
+    let start_time = now_utc();
+    let mut recorder = SweepRecorder::create(out, &config, time_axis)?;
+    let mut maps = MapCollector::new(&grid, config.analysis.period_limit);
+    for (path, _) in &shards {
+        recorder.copy_from(path, |summary| {
+            if let Some(maps) = maps.as_mut() {
+                maps.add_row(summary.index, summary_map_row(summary));
+            }
+        })?;
+    }
+    recorder.log(
+        LogLevel::Info,
+        0,
+        format!("merged {n} shards of {} members", grid.len()),
+    )?;
+    for map in maps.map(|m| m.maps()).unwrap_or_default() {
+        recorder.write_map(&map)?;
+    }
+    let field = |name: &str| -> String {
+        let mut values: Vec<String> = shards
+            .iter()
+            .filter_map(|(_, p)| p.provenance.get(name).cloned())
+            .collect();
+        values.dedup();
+        values.join(" | ")
+    };
+    let provenance = Provenance {
+        command_line: command_line(),
+        backend: field("backend"),
+        adapter: field("adapter"),
+        precision: field("precision"),
+        start_time,
+        end_time: now_utc(),
+    };
+    let members = recorder.members_written;
+    recorder.finish(&provenance, &first.identity, Part::All, Status::Complete)?;
+    println!(
+        "gearsweep merge: {n} shards, {members} members, into {}",
+        out.display()
+    );
+    Ok(())
+}

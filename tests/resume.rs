@@ -1,0 +1,324 @@
+//! Long sweeps that survive: an interrupted sweep keeps a valid file with its
+//! completed members and resumes to the uninterrupted records; shards merge
+//! to the unsharded records; a device fault falls back to the CPU without
+//! losing chunks; the same configuration gives the same records.
+
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+use std::time::Duration;
+
+use gearsweep::output::schema::{MemberPoincare, MemberSummary};
+use prost::Message;
+
+fn gearsweep(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_gearsweep"))
+        .args(args)
+        .env("XDG_RUNTIME_DIR", std::env::temp_dir())
+        .output()
+        .expect("the binary runs")
+}
+
+fn scratch(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("gearsweep-resume-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).expect("temp dir");
+    dir
+}
+
+fn text(output: &Output) -> String {
+    format!(
+        "{}{}",
+        String::from_utf8_lossy(&output.stdout),
+        String::from_utf8_lossy(&output.stderr)
+    )
+}
+
+/// Every `/sweep/member` and `/sweep/poincare` message's bytes by (topic, index).
+fn member_messages(path: &Path) -> BTreeMap<(String, u64), Vec<u8>> {
+    let bytes = std::fs::read(path).expect("file");
+    let mut out = BTreeMap::new();
+    for message in mcap::MessageStream::new(&bytes).expect("an MCAP file") {
+        let message = message.expect("readable");
+        let index = match message.channel.topic.as_str() {
+            "/sweep/member" => {
+                MemberSummary::decode(&message.data[..])
+                    .expect("decodes")
+                    .index
+            }
+            "/sweep/poincare" => {
+                MemberPoincare::decode(&message.data[..])
+                    .expect("decodes")
+                    .index
+            }
+            _ => continue,
+        };
+        out.insert(
+            (message.channel.topic.clone(), index),
+            message.data.to_vec(),
+        );
+    }
+    out
+}
+
+fn log_lines(path: &Path) -> Vec<String> {
+    let bytes = std::fs::read(path).expect("file");
+    mcap::MessageStream::new(&bytes)
+        .expect("an MCAP file")
+        .filter_map(|m| m.ok())
+        .filter(|m| m.channel.topic == "/log")
+        .map(|m| String::from_utf8_lossy(&m.data).to_string())
+        .collect()
+}
+
+/// A small CPU sweep: 29 speeds, the default transient (about 0.2 s a member).
+const SWEEP: &[&str] = &[
+    "sweep",
+    "--backend",
+    "cpu",
+    "--speed",
+    "2000:9000:250",
+    "--cycles",
+    "40",
+    "--poincare",
+    "20",
+    "--chunk",
+    "2",
+];
+
+fn sweep(extra: &[&str]) -> Output {
+    let args: Vec<&str> = SWEEP.iter().chain(extra).copied().collect();
+    gearsweep(&args)
+}
+
+#[test]
+fn interrupted_then_resumed_sweep_equals_the_uninterrupted_one() {
+    let dir = scratch("interrupt");
+    let full = dir.join("full.mcap");
+    let run = sweep(&["--out", full.to_str().expect("utf-8")]);
+    assert!(run.status.success(), "{}", text(&run));
+
+    let part = dir.join("part.mcap");
+    let args: Vec<&str> = SWEEP
+        .iter()
+        .copied()
+        .chain(["--out", part.to_str().expect("utf-8")])
+        .collect();
+    let child = Command::new(env!("CARGO_BIN_EXE_gearsweep"))
+        .args(&args)
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .expect("starts");
+    std::thread::sleep(Duration::from_millis(1500));
+    let signal = Command::new("kill")
+        .args(["-INT", &child.id().to_string()])
+        .status()
+        .expect("kill runs");
+    assert!(signal.success());
+    let stopped = child.wait_with_output().expect("ends");
+    assert_eq!(stopped.status.code(), Some(130), "{}", text(&stopped));
+    assert!(text(&stopped).contains("--resume"), "{}", text(&stopped));
+
+    // A finished, readable file with some, not all, members.
+    let kept = member_messages(&part);
+    let all = member_messages(&full);
+    assert!(
+        !kept.is_empty() && kept.len() < all.len(),
+        "kept {} of {}",
+        kept.len(),
+        all.len()
+    );
+    for (key, bytes) in &kept {
+        assert_eq!(
+            Some(bytes),
+            all.get(key),
+            "{key:?} as in the uninterrupted run"
+        );
+    }
+    let inspect = gearsweep(&["inspect", part.to_str().expect("utf-8")]);
+    assert!(inspect.status.success(), "{}", text(&inspect));
+    assert!(
+        log_lines(&part).iter().any(|l| l.contains("interrupted")),
+        "the interruption is in /log"
+    );
+
+    // Another configuration is refused, and the file is left as it was.
+    let before = std::fs::read(&part).expect("file");
+    let other = sweep(&[
+        "--resume",
+        part.to_str().expect("utf-8"),
+        "--transient",
+        "100",
+    ]);
+    assert_eq!(other.status.code(), Some(2), "{}", text(&other));
+    assert!(
+        text(&other).contains("--resume") && text(&other).contains("configuration"),
+        "{}",
+        text(&other)
+    );
+    assert_eq!(std::fs::read(&part).expect("file"), before);
+
+    let resumed = sweep(&["--resume", part.to_str().expect("utf-8")]);
+    assert!(resumed.status.success(), "{}", text(&resumed));
+    assert_eq!(
+        member_messages(&part),
+        all,
+        "resumed records equal the uninterrupted ones"
+    );
+}
+
+#[test]
+fn shards_merge_into_the_unsharded_records() {
+    let dir = scratch("shards");
+    let quick = ["--transient", "100"];
+    let full = dir.join("full.mcap");
+    let run = sweep(&[&quick[..], &["--out", full.to_str().expect("utf-8")]].concat());
+    assert!(run.status.success(), "{}", text(&run));
+    let shard = |k: usize| dir.join(format!("shard_{k}.mcap"));
+    for k in 0..4 {
+        let spec = format!("{k}/4");
+        let path = shard(k);
+        let out = sweep(
+            &[
+                &quick[..],
+                &["--shard", &spec, "--out", path.to_str().expect("utf-8")],
+            ]
+            .concat(),
+        );
+        assert!(out.status.success(), "{}", text(&out));
+    }
+    let merged = dir.join("merged.mcap");
+    let paths: Vec<String> = [3, 0, 2, 1]
+        .iter()
+        .map(|&k| shard(k).to_str().expect("utf-8").to_string())
+        .collect();
+    let mut args = vec!["merge", merged.to_str().expect("utf-8")];
+    args.extend(paths.iter().map(String::as_str));
+    let out = gearsweep(&args);
+    assert!(out.status.success(), "{}", text(&out));
+    assert_eq!(member_messages(&merged), member_messages(&full));
+
+    // A missing shard is named; a shard of another sweep is refused.
+    let missing = gearsweep(&[
+        "merge",
+        dir.join("bad.mcap").to_str().expect("utf-8"),
+        &paths[0],
+        &paths[1],
+        &paths[3],
+    ]);
+    assert_eq!(missing.status.code(), Some(2), "{}", text(&missing));
+    assert!(text(&missing).contains("shard 2/4"), "{}", text(&missing));
+    assert!(!dir.join("bad.mcap").exists());
+    let other = dir.join("other.mcap");
+    let out = sweep(&[
+        "--transient",
+        "101",
+        "--shard",
+        "2/4",
+        "--out",
+        other.to_str().expect("utf-8"),
+    ]);
+    assert!(out.status.success(), "{}", text(&out));
+    let mixed = gearsweep(&[
+        "merge",
+        dir.join("bad.mcap").to_str().expect("utf-8"),
+        &paths[0],
+        &paths[1],
+        other.to_str().expect("utf-8"),
+        &paths[3],
+    ]);
+    assert_eq!(mixed.status.code(), Some(2), "{}", text(&mixed));
+    assert!(text(&mixed).contains("another sweep"), "{}", text(&mixed));
+}
+
+fn gpu_available() -> bool {
+    let out = gearsweep(&["devices"]);
+    let found =
+        out.status.success() && !String::from_utf8_lossy(&out.stdout).contains("no GPU adapter");
+    if !found {
+        assert!(
+            std::env::var("GEARSWEEP_REQUIRE_GPU").is_err(),
+            "GEARSWEEP_REQUIRE_GPU is set but no adapter is found"
+        );
+        eprintln!("skipped: no GPU adapter");
+    }
+    found
+}
+
+/// A device that fails after two chunks (the fault-injection hook): the
+/// sweep finishes on the CPU, keeps the GPU's chunks, and says so on the
+/// terminal and in /log.
+#[test]
+fn a_device_fault_falls_back_to_the_cpu_and_keeps_completed_chunks() {
+    if !gpu_available() {
+        return;
+    }
+    let dir = scratch("fault");
+    let out = dir.join("fault.mcap");
+    let run = Command::new(env!("CARGO_BIN_EXE_gearsweep"))
+        .args([
+            "sweep",
+            "--backend",
+            "gpu",
+            "--speed",
+            "3000:6000:500",
+            "--transient",
+            "50",
+            "--cycles",
+            "20",
+            "--chunk",
+            "2",
+            "--check",
+            "0",
+            "--out",
+            out.to_str().expect("utf-8"),
+        ])
+        .env("GEARSWEEP_INJECT_DEVICE_FAULT", "2")
+        .env("XDG_RUNTIME_DIR", std::env::temp_dir())
+        .output()
+        .expect("runs");
+    assert!(run.status.success(), "{}", text(&run));
+    assert!(text(&run).contains("device fault"), "{}", text(&run));
+    assert_eq!(member_messages(&out).len(), 2 * 7, "every member kept");
+    assert!(log_lines(&out).iter().any(|l| l.contains("device fault")));
+}
+
+/// The same configuration and backend give byte-identical member records.
+#[test]
+fn records_are_deterministic_per_backend() {
+    let dir = scratch("determinism");
+    let mut backends = vec!["cpu"];
+    if gpu_available() {
+        backends.push("gpu");
+    }
+    for backend in backends {
+        let paths: Vec<PathBuf> = (0..2)
+            .map(|i| dir.join(format!("{backend}_{i}.mcap")))
+            .collect();
+        for path in &paths {
+            let run = gearsweep(&[
+                "sweep",
+                "--backend",
+                backend,
+                "--speed",
+                "2000:8000:1500",
+                "--ra",
+                "0.8,2.4",
+                "--transient",
+                "60",
+                "--cycles",
+                "20",
+                "--lyapunov",
+                "--check",
+                "0",
+                "--out",
+                path.to_str().expect("utf-8"),
+            ]);
+            assert!(run.status.success(), "{}", text(&run));
+        }
+        let (a, b) = (member_messages(&paths[0]), member_messages(&paths[1]));
+        assert_eq!(a.len(), 2 * 10);
+        assert_eq!(a, b, "{backend}: two runs differ");
+    }
+}
