@@ -23,7 +23,13 @@ pub fn amplitude_spectrum(samples: &[f64], steps_per_cycle: u32, orders: f64) ->
         .iter()
         .map(|&q| Complex::new(q - mean, 0.0))
         .collect();
-    FftPlanner::new().plan_fft_forward(n).process(&mut buffer);
+    // One planner per thread: it caches the plan of each length, and a
+    // sweep's members share one length.
+    thread_local! {
+        static PLANNER: std::cell::RefCell<FftPlanner<f64>> = std::cell::RefCell::new(FftPlanner::new());
+    }
+    let fft = PLANNER.with(|planner| planner.borrow_mut().plan_fft_forward(n));
+    fft.process(&mut buffer);
     buffer[..=bins]
         .iter()
         .enumerate()

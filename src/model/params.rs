@@ -288,7 +288,8 @@ pub struct AnalysisConfig {
     /// A non-periodic member with an LLE above this (per mesh period) is chaotic.
     pub chaos_lle_per_cycle: f64,
     /// Decimated DTE series kept for a sweep's spectra: samples per mesh period
-    /// (block means of steps_per_cycle / this steps; must divide it).
+    /// (block means of steps_per_cycle / this steps; the largest divisor of
+    /// steps_per_cycle not above this is used).
     pub spectrum_samples_per_cycle: u32,
     /// Sweeps keep the spectrum up to this multiple of the mesh frequency
     /// (at most half `spectrum_samples_per_cycle`).
@@ -487,17 +488,13 @@ impl Config {
             ">= 0 (finite)",
         )?;
         let samples = a.spectrum_samples_per_cycle;
-        if samples < 2 || r.steps_per_cycle % samples != 0 {
+        if samples < 2 {
             return Err(ModelError::invalid(
                 "analysis.spectrum_samples_per_cycle",
                 samples,
-                &format!(
-                    ">= 2 and dividing run.steps_per_cycle = {}",
-                    r.steps_per_cycle
-                ),
+                ">= 2",
             ));
         }
-
         check(
             "analysis.spectrum_max_order",
             a.spectrum_max_order,

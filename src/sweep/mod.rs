@@ -49,10 +49,19 @@ impl RunPlan {
         self
     }
 
-    /// With the decimated DTE series of `config.analysis`.
+    /// With the decimated DTE series of `config.analysis`: the largest divisor
+    /// of the steps per cycle not above `spectrum_samples_per_cycle` samples
+    /// per cycle (16 of 128 by default), so blocks never straddle a cycle.
     pub fn with_series(mut self, config: &Config, on: bool) -> RunPlan {
+        let wanted = config
+            .analysis
+            .spectrum_samples_per_cycle
+            .min(self.steps_per_cycle);
         self.series_per_cycle = if on {
-            config.analysis.spectrum_samples_per_cycle
+            (1..=wanted)
+                .rev()
+                .find(|d| self.steps_per_cycle % d == 0)
+                .unwrap_or(1)
         } else {
             0
         };

@@ -214,6 +214,7 @@ impl GpuContext {
             immediate_size: 0,
         });
         let pipeline = sweep_pipeline(&device, &pipeline_layout, &module, (false, false));
+        // (The other specialisations compile on first use.)
         if let Some(error) = pollster::block_on(scope.pop()) {
             return Err(BackendError::Device(format!(
                 "the kernel does not build on {}: {error}",
@@ -251,9 +252,8 @@ impl GpuContext {
         })
     }
 
-    /// The pipeline `plan` needs (with or without the shadow and the series).
-    fn pipeline(&self, plan: &RunPlan) -> Result<wgpu::ComputePipeline, BackendError> {
-        let key = (plan.lyapunov.is_some(), plan.series_per_cycle > 0);
+    /// The pipeline with or without the shadow and the series.
+    fn pipeline(&self, key: (bool, bool)) -> Result<wgpu::ComputePipeline, BackendError> {
         let mut pipelines = self
             .pipelines
             .lock()
@@ -560,16 +560,30 @@ impl GpuContext {
                 &series_buffer,
             ],
         );
-        let pipeline = self.pipeline(plan)?;
         let workgroups = (n as u32).div_ceil(WORKGROUP_SIZE);
         let total = plan.total_cycles() as u32;
         let dispatch_cycles = self.dispatch_cycles(plan, &params);
+        // Dispatches end where the shadow starts and where the recording
+        // starts, so each runs the specialisation it needs: the transient
+        // pays for neither the shadow nor the series.
+        let shadow_from = lyapunov_from(plan);
+        let series_from = if plan.series_per_cycle > 0 {
+            plan.transient_cycles
+        } else {
+            u32::MAX
+        };
         let mut first = 0u32;
         while first < total {
             if crate::sweep::stop_requested() {
                 return Err(BackendError::Stopped);
             }
-            let cycles = dispatch_cycles.min(total - first);
+            let mut cycles = dispatch_cycles.min(total - first);
+            for boundary in [shadow_from, series_from] {
+                if first < boundary && first + cycles > boundary {
+                    cycles = boundary - first;
+                }
+            }
+            let pipeline = self.pipeline((first >= shadow_from, first >= series_from))?;
             let info = DispatchInfoGpu {
                 first_cycle: first,
                 cycles,
