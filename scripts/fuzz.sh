@@ -1,0 +1,85 @@
+#!/usr/bin/env bash
+# Fuzzes the configuration parser and the sweep-axis parser with cargo-fuzz
+# (libFuzzer): target `config` in fuzz/fuzz_targets/config.rs feeds arbitrary
+# bytes to Config::from_toml + validate + the to_toml round trip, and the first
+# line to parse_axis for --speed, --ra and --dim. The property: never a panic,
+# always a valid result or a clear error.
+#
+# Run:   scripts/fuzz.sh [SECONDS]        (default 60 seconds of fuzzing)
+#
+# How long: the first run installs cargo-fuzz (`cargo install cargo-fuzz
+# --locked`, a few minutes) if `cargo fuzz` is missing, then builds the crate
+# and all its dependencies with sanitizer instrumentation on the nightly
+# toolchain into fuzz/target (several minutes the first time, seconds after),
+# then fuzzes for SECONDS. This is NOT part of .ci/run (too slow to build
+# there); it is a separate, manual step.
+#
+# The seeds in fuzz/seeds/config/ are copied to a scratch corpus outside the
+# repository (removed at exit; set FUZZ_CORPUS=DIR to keep and grow one).
+# A crash leaves its input under fuzz/artifacts/config/ (git-ignored); replay
+# it with `cargo +nightly fuzz run config fuzz/artifacts/config/crash-...`
+# from fuzz/. Exits non-zero on any crash, and prints one closing line with
+# the number of runs executed.
+set -euo pipefail
+cd "$(dirname "$0")/../fuzz"
+export CARGO_TERM_COLOR=never
+
+seconds="${1:-60}"
+if ! [[ "$seconds" =~ ^[1-9][0-9]*$ ]]; then
+    echo "usage: scripts/fuzz.sh [SECONDS]  (a positive whole number, default 60)" >&2
+    exit 2
+fi
+
+echo "== nightly toolchain"
+if ! cargo +nightly --version >/dev/null 2>&1; then
+    rustup toolchain install nightly --profile minimal
+fi
+cargo +nightly --version
+
+echo "== cargo-fuzz"
+if ! cargo +nightly fuzz --version >/dev/null 2>&1; then
+    echo "cargo fuzz is missing: installing it (takes a few minutes)"
+    cargo install cargo-fuzz --locked
+fi
+cargo +nightly fuzz --version
+
+if [[ -n "${FUZZ_CORPUS:-}" ]]; then
+    corpus="$FUZZ_CORPUS"
+    mkdir -p "$corpus"
+else
+    corpus="$(mktemp -d "${TMPDIR:-/tmp}/gearsweep-fuzz-corpus.XXXXXX")"
+fi
+log="$(mktemp "${TMPDIR:-/tmp}/gearsweep-fuzz-log.XXXXXX")"
+cleanup() {
+    rm -f "$log"
+    if [[ -z "${FUZZ_CORPUS:-}" ]]; then rm -rf "$corpus"; fi
+}
+trap cleanup EXIT
+cp seeds/config/* "$corpus"/
+
+echo "== build (fuzz/target)"
+build_start=$SECONDS
+cargo +nightly fuzz build config
+echo "build: $((SECONDS - build_start)) s"
+
+echo "== fuzz config for ${seconds} s (corpus $corpus)"
+run_start=$SECONDS
+set +e
+cargo +nightly fuzz run config "$corpus" -- \
+    -max_total_time="$seconds" -print_final_stats=1 2>&1 | tee "$log"
+status=${PIPESTATUS[0]}
+set -e
+elapsed=$((SECONDS - run_start))
+
+# libFuzzer: "Done N runs in S second(s)" on a clean finish, and
+# "stat::number_of_executed_units: N" (from -print_final_stats) either way.
+runs="$(sed -n 's/^Done \([0-9]\+\) runs in.*/\1/p' "$log" | tail -n 1)"
+fuzzed="$(sed -n 's/^Done [0-9]\+ runs in \([0-9]\+\) second.*/\1/p' "$log" | tail -n 1)"
+if [[ -z "$runs" ]]; then
+    runs="$(sed -n 's/^stat::number_of_executed_units: *\([0-9]\+\).*/\1/p' "$log" | tail -n 1)"
+fi
+if [[ "$status" -ne 0 ]]; then
+    echo "fuzz: config FAILED (exit $status) after ${runs:-?} runs (${elapsed} s with the rebuild check); the input is under fuzz/artifacts/config/"
+    exit 1
+fi
+echo "fuzz: config: ${runs:-?} runs in ${fuzzed:-?} s of fuzzing (${elapsed} s with the rebuild check), no crash"
