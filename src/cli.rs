@@ -23,6 +23,8 @@ pub enum Command {
     Simulate(SimulateArgs),
     /// Integrate a grid of speed × Ra × D × model members on the GPU (WGSL) or the CPU.
     Sweep(SweepArgs),
+    /// Regenerate the paper's Figs. 4–7 and the reproduction report
+    Paper(PaperArgs),
     /// Join the shards of one sweep (`sweep --shard K/N`) into one file, after
     /// checking that they belong to one sweep, are disjoint and complete
     Merge {
@@ -230,6 +232,25 @@ pub fn parse_shard(text: &str) -> Result<(u64, u64), UsageError> {
         return Err(bad());
     }
     Ok((k, n))
+}
+
+#[derive(Args, Debug)]
+pub struct PaperArgs {
+    /// Which figure: 4, 5, 6, 7 or all (all also writes REPRODUCTION.md).
+    #[arg(long, default_value = "all")]
+    pub fig: String,
+    /// Output directory.
+    #[arg(long, value_name = "DIR", default_value = "results/paper")]
+    pub out: PathBuf,
+    /// Backend of the Fig. 4 sweep (Figs. 5–7 are single runs on the CPU reference).
+    #[arg(long, value_enum, default_value = "auto")]
+    pub backend: BackendChoice,
+    /// Speed step of the Fig. 4 sweep, rpm (the paper's: 20).
+    #[arg(long, value_name = "RPM", default_value_t = 20.0)]
+    pub speed_step: f64,
+    /// Highest speed of the Fig. 4 sweep, rpm (the paper's: 15000).
+    #[arg(long, value_name = "RPM", default_value_t = 15000.0)]
+    pub speed_max: f64,
 }
 
 #[derive(Args, Debug)]

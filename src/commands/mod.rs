@@ -5,6 +5,7 @@ pub mod compare;
 pub mod devices;
 pub mod inspect;
 pub mod merge;
+pub mod paper;
 pub mod simulate;
 pub mod sweep;
 

@@ -75,6 +75,17 @@ fn time_ns(time_s: f64) -> u64 {
     (time_s * 1.0e9).round() as u64
 }
 
+/// One run of a file that holds several (`gearsweep paper`'s figures).
+pub struct SimulationRun<'a> {
+    /// Topic prefix without dots, e.g. "traditional": `/traditional/gear/state`;
+    /// empty for a file of one run.
+    pub label: &'a str,
+    pub config: &'a Config,
+    pub trajectory: &'a Trajectory,
+    pub summary: &'a Summary,
+    pub lyapunov: Option<Lyapunov>,
+}
+
 /// Writes the run to `path` (via `<path>.partial`); returns the final path.
 pub fn write_simulation(
     path: &Path,
@@ -84,15 +95,31 @@ pub fn write_simulation(
     lyapunov: Option<Lyapunov>,
     provenance: &Provenance,
 ) -> Result<PathBuf> {
-    let mut recorder = Recorder::create(path)?;
-    match fill(
-        &mut recorder,
+    let run = SimulationRun {
+        label: "",
         config,
         trajectory,
         summary,
         lyapunov,
-        provenance,
-    ) {
+    };
+    write_simulations(path, &[run], provenance)
+}
+
+/// Writes several runs to one file, each under `/<label>/…` with its
+/// configuration as the attachment `config_<label>.toml`.
+pub fn write_simulations(
+    path: &Path,
+    runs: &[SimulationRun<'_>],
+    provenance: &Provenance,
+) -> Result<PathBuf> {
+    let mut recorder = Recorder::create(path)?;
+    let filled = recorder
+        .metadata("provenance", provenance.entries())
+        .and_then(|()| {
+            runs.iter()
+                .try_for_each(|run| fill(&mut recorder, run, &provenance.precision))
+        });
+    match filled {
         Ok(()) => recorder.finish(),
         Err(error) => {
             recorder.abandon();
@@ -101,18 +128,18 @@ pub fn write_simulation(
     }
 }
 
-fn fill(
-    recorder: &mut Recorder,
-    config: &Config,
-    trajectory: &Trajectory,
-    summary: &Summary,
-    lyapunov: Option<Lyapunov>,
-    provenance: &Provenance,
-) -> Result<()> {
-    let state_channel = recorder.channel::<GearState>("/gear/state")?;
-    let poincare_channel = recorder.channel::<PoincarePoint>("/gear/poincare")?;
-    let summary_channel = recorder.channel::<RunSummary>("/run/summary")?;
-    let spectrum_channel = recorder.channel::<DteSpectrum>("/run/spectrum")?;
+fn fill(recorder: &mut Recorder, run: &SimulationRun<'_>, precision: &str) -> Result<()> {
+    let (config, trajectory, summary, lyapunov) =
+        (run.config, run.trajectory, run.summary, run.lyapunov);
+    let prefix = if run.label.is_empty() {
+        String::new()
+    } else {
+        format!("/{}", run.label)
+    };
+    let state_channel = recorder.channel::<GearState>(&format!("{prefix}/gear/state"))?;
+    let poincare_channel = recorder.channel::<PoincarePoint>(&format!("{prefix}/gear/poincare"))?;
+    let summary_channel = recorder.channel::<RunSummary>(&format!("{prefix}/run/summary"))?;
+    let spectrum_channel = recorder.channel::<DteSpectrum>(&format!("{prefix}/run/spectrum"))?;
     let first_ns = trajectory
         .records
         .first()
@@ -124,13 +151,17 @@ fn fill(
         .map(|r| time_ns(r.time_s))
         .unwrap_or(0);
 
+    let attachment = if run.label.is_empty() {
+        "config.toml".to_string()
+    } else {
+        format!("config_{}.toml", run.label)
+    };
     recorder.attach(
-        "config.toml",
+        &attachment,
         "application/toml",
         config.to_toml().as_bytes(),
         first_ns,
     )?;
-    recorder.metadata("provenance", provenance.entries())?;
 
     for r in &trajectory.records {
         let s = &r.state;
@@ -189,7 +220,7 @@ fn fill(
         back_share: summary.back_share,
         ldmf: summary.ldmf,
         poincare_distinct: summary.poincare_distinct as u32,
-        precision: provenance.precision.clone(),
+        precision: precision.to_string(),
         lyapunov_computed: lyapunov.is_some(),
         lyapunov_per_cycle: lyapunov.map(|l| l.per_cycle).unwrap_or(0.0),
         lyapunov_per_second: lyapunov.map(|l| l.per_second).unwrap_or(0.0),
