@@ -161,43 +161,88 @@ fn at(json: &Value, keys: &[&str]) -> f64 {
     }
 }
 
-fn python_reader_available() -> bool {
-    Command::new("python3")
-        .args(["-c", "import mcap, mcap_protobuf, google.protobuf"])
-        .status()
-        .map(|s| s.success())
-        .unwrap_or(false)
+/// An independent MCAP reader the tests run on the tool's files: without it
+/// a test skips with a notice, unless `required_by` is set in the
+/// environment (CI sets it), which makes its absence a failure.
+struct Reader {
+    program: &'static str,
+    /// Relative to the crate root.
+    script: &'static str,
+    /// Arguments of `program` that succeed when the reader can run.
+    probe: &'static [&'static str],
+    /// Directory that must exist (installed packages), if any.
+    installed: Option<&'static str>,
+    required_by: &'static str,
+    install: &'static str,
 }
 
-/// Whether the Python reader can run; without it the test skips with a notice,
-/// unless GEARSWEEP_REQUIRE_PYTHON is set, which makes its absence a failure.
-fn python_reader_or_skip() -> bool {
-    if python_reader_available() {
-        return true;
+/// Python `mcap` with protobuf decoding through the schema in the file.
+const PYTHON: Reader = Reader {
+    program: "python3",
+    script: "tests/readers/read_mcap.py",
+    probe: &["-c", "import mcap, mcap_protobuf, google.protobuf"],
+    installed: None,
+    required_by: "GEARSWEEP_REQUIRE_PYTHON",
+    install: "pip install mcap mcap-protobuf-support protobuf",
+};
+
+/// npm's @mcap/core (what Foxglove reads with) and protobufjs.
+const JAVASCRIPT: Reader = Reader {
+    program: "node",
+    script: "tests/readers/js/read_mcap.mjs",
+    probe: &["--version"],
+    installed: Some("tests/readers/js/node_modules/@mcap/core"),
+    required_by: "GEARSWEEP_REQUIRE_NODE",
+    install: "npm ci --prefix tests/readers/js",
+};
+
+impl Reader {
+    fn available(&self) -> bool {
+        let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+        self.installed.is_none_or(|dir| root.join(dir).is_dir())
+            && Command::new(self.program)
+                .args(self.probe)
+                .status()
+                .map(|s| s.success())
+                .unwrap_or(false)
     }
-    assert!(
-        std::env::var("GEARSWEEP_REQUIRE_PYTHON").is_err(),
-        "GEARSWEEP_REQUIRE_PYTHON is set but python3 cannot import mcap, mcap_protobuf"
-    );
-    eprintln!("skipped: python3 with mcap and mcap-protobuf-support not found (pip install mcap mcap-protobuf-support protobuf)");
-    false
-}
 
-/// The JSON summary the independent Python reader prints for `path`.
-fn read_with_python(path: &Path) -> Value {
-    let reader = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/readers/read_mcap.py");
-    let read = Command::new("python3")
-        .arg(&reader)
-        .arg(path)
-        .output()
-        .expect("python runs");
-    assert!(
-        read.status.success(),
-        "reader failed: {}",
-        String::from_utf8_lossy(&read.stderr)
-    );
-    serde_json::from_str(&String::from_utf8(read.stdout).expect("utf-8"))
-        .expect("the reader prints JSON")
+    fn or_skip(&self) -> bool {
+        if self.available() {
+            return true;
+        }
+        assert!(
+            std::env::var(self.required_by).is_err(),
+            "{} is set but {} cannot run {} ({})",
+            self.required_by,
+            self.program,
+            self.script,
+            self.install
+        );
+        eprintln!(
+            "skipped: {} cannot run {} ({})",
+            self.program, self.script, self.install
+        );
+        false
+    }
+
+    /// The JSON the reader prints for `path`.
+    fn read(&self, path: &Path) -> Value {
+        let script = Path::new(env!("CARGO_MANIFEST_DIR")).join(self.script);
+        let read = Command::new(self.program)
+            .arg(&script)
+            .arg(path)
+            .output()
+            .expect("the reader runs");
+        assert!(
+            read.status.success(),
+            "{} failed: {}",
+            self.script,
+            String::from_utf8_lossy(&read.stderr)
+        );
+        serde_json::from_str(&String::from_utf8(read.stdout).expect("utf-8"))
+            .expect("the reader prints JSON")
+    }
 }
 
 /// Value of a `label  value` line of the printed summary.
@@ -215,7 +260,7 @@ fn printed(stdout: &str, label: &str) -> f64 {
 
 #[test]
 fn mcap_reads_back_through_an_independent_reader() {
-    if !python_reader_or_skip() {
+    if !PYTHON.or_skip() {
         return;
     }
     let dir = scratch("mcap");
@@ -241,7 +286,7 @@ fn mcap_reads_back_through_an_independent_reader() {
     );
     let stdout = String::from_utf8_lossy(&output.stdout).to_string();
 
-    let json = read_with_python(&out);
+    let json = PYTHON.read(&out);
 
     // Counts against what the run printed and the run length.
     let states = (cycles * 128) as f64;
@@ -318,7 +363,7 @@ fn sweep_rejects_bad_axes_with_exit_2_and_no_file() {
 
 #[test]
 fn cpu_sweep_file_reads_back_through_the_independent_reader() {
-    if !python_reader_or_skip() {
+    if !PYTHON.or_skip() {
         return;
     }
     let dir = scratch("sweep-read");
@@ -345,7 +390,7 @@ fn cpu_sweep_file_reads_back_through_the_independent_reader() {
         "{}",
         String::from_utf8_lossy(&output.stderr)
     );
-    let json = read_with_python(&out);
+    let json = PYTHON.read(&out);
     assert_eq!(at(&json, &["counts", "/sweep/member"]), 6.0);
     assert_eq!(at(&json, &["counts", "/sweep/poincare"]), 6.0);
     assert_eq!(json["schemas"]["/sweep/member"], "gearsweep.MemberSummary");
@@ -448,47 +493,6 @@ fn inspect_summarises_a_file_and_reports_truncation_and_corruption() {
     assert!(String::from_utf8_lossy(&bad.stdout).contains("TRUNCATED OR CORRUPT"));
 }
 
-fn javascript_reader_available() -> bool {
-    let js = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/readers/js");
-    js.join("node_modules/@mcap/core").is_dir()
-        && Command::new("node")
-            .arg("--version")
-            .status()
-            .map(|s| s.success())
-            .unwrap_or(false)
-}
-
-/// Whether the JavaScript reader (@mcap/core) can run; GEARSWEEP_REQUIRE_NODE
-/// makes its absence a failure (CI sets it after `npm ci`).
-fn javascript_reader_or_skip() -> bool {
-    if javascript_reader_available() {
-        return true;
-    }
-    assert!(
-        std::env::var("GEARSWEEP_REQUIRE_NODE").is_err(),
-        "GEARSWEEP_REQUIRE_NODE is set but node or tests/readers/js/node_modules is missing (npm ci --prefix tests/readers/js)"
-    );
-    eprintln!("skipped: node with tests/readers/js/node_modules not found (npm ci --prefix tests/readers/js)");
-    false
-}
-
-/// The JSON the @mcap/core reader prints for `path`.
-fn read_with_javascript(path: &Path) -> Value {
-    let reader = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/readers/js/read_mcap.mjs");
-    let read = Command::new("node")
-        .arg(&reader)
-        .arg(path)
-        .output()
-        .expect("node runs");
-    assert!(
-        read.status.success(),
-        "JavaScript reader failed: {}",
-        String::from_utf8_lossy(&read.stderr)
-    );
-    serde_json::from_str(&String::from_utf8(read.stdout).expect("utf-8"))
-        .expect("the reader prints JSON")
-}
-
 /// Channels and message counts as the JavaScript reader lists them.
 fn javascript_counts(json: &Value) -> std::collections::BTreeMap<String, f64> {
     json["channels"]
@@ -526,7 +530,7 @@ fn two_axis_sweep_maps_replay_in_independent_readers() {
     use gearsweep::sweep::maps::MapMetric;
     use gearsweep::sweep::{jobs, Grid, RunPlan};
 
-    if !python_reader_or_skip() {
+    if !PYTHON.or_skip() {
         return;
     }
     let dir = scratch("map-read");
@@ -555,7 +559,7 @@ fn two_axis_sweep_maps_replay_in_independent_readers() {
         "{}",
         String::from_utf8_lossy(&output.stderr)
     );
-    let json = read_with_python(&out);
+    let json = PYTHON.read(&out);
     assert_eq!(at(&json, &["counts", "/sweep/member"]), 6.0);
 
     let mut base = Config::default();
@@ -627,8 +631,8 @@ fn two_axis_sweep_maps_replay_in_independent_readers() {
     );
     assert_eq!(json["schemas"]["/log"], "foxglove.Log");
 
-    if javascript_reader_or_skip() {
-        let js = read_with_javascript(&out);
+    if JAVASCRIPT.or_skip() {
+        let js = JAVASCRIPT.read(&out);
         assert_eq!(javascript_counts(&js), python_counts(&json));
     }
 }
@@ -638,7 +642,7 @@ fn two_axis_sweep_maps_replay_in_independent_readers() {
 /// readers list the same channels and counts for it and for a `simulate` file.
 #[test]
 fn one_axis_sweep_log_times_are_the_swept_value_and_both_readers_agree() {
-    if !python_reader_or_skip() {
+    if !PYTHON.or_skip() {
         return;
     }
     let dir = scratch("line-read");
@@ -663,7 +667,7 @@ fn one_axis_sweep_log_times_are_the_swept_value_and_both_readers_agree() {
         "{}",
         String::from_utf8_lossy(&output.stderr)
     );
-    let json = read_with_python(&out);
+    let json = PYTHON.read(&out);
     assert_eq!(at(&json, &["counts", "/sweep/bifurcation"]), 15.0);
     assert_eq!(at(&json, &["counts", "/sweep/spectrum"]), 3.0);
     for topic in ["/sweep/member", "/sweep/bifurcation"] {
@@ -684,12 +688,12 @@ fn one_axis_sweep_log_times_are_the_swept_value_and_both_readers_agree() {
         sim.to_str().expect("utf-8"),
     ]);
     assert!(run.status.success());
-    if javascript_reader_or_skip() {
+    if JAVASCRIPT.or_skip() {
         for path in [&out, &sim] {
-            let js = read_with_javascript(path);
+            let js = JAVASCRIPT.read(path);
             assert_eq!(
                 javascript_counts(&js),
-                python_counts(&read_with_python(path)),
+                python_counts(&PYTHON.read(path)),
                 "{}",
                 path.display()
             );

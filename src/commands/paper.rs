@@ -21,7 +21,7 @@ use gearsweep::output::run_file::{now_utc, write_simulations, Provenance, Simula
 use gearsweep::output::sweep_file::{Part, Status, SweepIdentity, SweepRecorder};
 use gearsweep::sweep::{parse_axis, run_sweep, Grid, RunPlan, SweepAxis};
 
-use super::{command_line, progress_bar, select_backend};
+use super::{command_line, progress_bar, provenance, select_backend};
 use crate::cli::{PaperArgs, UsageError};
 
 const MODELS: [Variant; 3] = [Variant::Traditional, Variant::Compared, Variant::Improved];
@@ -270,14 +270,7 @@ fn fig4(ctx: &Context4<'_>, claims: &mut Vec<Claim>) -> Result<()> {
         },
     )?;
     bar.finish_and_clear();
-    let provenance = Provenance {
-        command_line: command_line(),
-        backend: info.backend.clone(),
-        adapter: info.adapter.clone(),
-        precision: info.precision.clone(),
-        start_time,
-        end_time: now_utc(),
-    };
+    let provenance = provenance(&info, start_time);
     recorder.finish(
         &provenance,
         &SweepIdentity::new(&grid, &base, &plan),

@@ -14,7 +14,7 @@ use gearsweep::backend::cpu::{reference_twins, sweep_member, CpuBackend};
 use gearsweep::model::Variant;
 use gearsweep::output::foxglove::LogLevel;
 use gearsweep::output::plot::{map_plots, sweep_plots, SweepPoint};
-use gearsweep::output::run_file::{now_utc, Provenance};
+use gearsweep::output::run_file::now_utc;
 use gearsweep::output::sweep_file::{
     read_sweep_parts, summary_map_row, Part, Status, SweepIdentity, SweepRecorder,
 };
@@ -25,7 +25,7 @@ use gearsweep::sweep::{
     MemberRecord, MemberSpec, RunPlan, Selection, SweepAxis,
 };
 
-use super::{command_line, progress_bar, select_backend};
+use super::{progress_bar, provenance, select_backend};
 use crate::cli::{self, Interrupted, SweepArgs, UsageError};
 
 /// Beyond this many members a sweep is a typing error.
@@ -404,14 +404,7 @@ pub fn run(args: &SweepArgs) -> Result<()> {
         for map in &maps {
             recorder.write_map(map)?;
         }
-        let provenance = Provenance {
-            command_line: command_line(),
-            backend: info.backend.clone(),
-            adapter: info.adapter.clone(),
-            precision: info.precision.clone(),
-            start_time,
-            end_time: now_utc(),
-        };
+        let provenance = provenance(&info, start_time);
         let (members, checks, logs, map_count) = (
             recorder.members_written,
             recorder.checks_written,
@@ -617,14 +610,7 @@ fn finish_interrupted(
             grid.len()
         ),
     )?;
-    let provenance = Provenance {
-        command_line: command_line(),
-        backend: info.backend.clone(),
-        adapter: info.adapter.clone(),
-        precision: info.precision.clone(),
-        start_time,
-        end_time: now_utc(),
-    };
+    let provenance = provenance(&info, start_time);
     recorder.finish(&provenance, identity, part, Status::Interrupted)?;
     Err(Interrupted(format!(
         "interrupted: kept {members} of {} members in {} (continue with --resume {})",
