@@ -610,7 +610,7 @@ fn finish_interrupted(
             grid.len()
         ),
     )?;
-    let provenance = provenance(&info, start_time);
+    let provenance = provenance(info, start_time);
     recorder.finish(&provenance, identity, part, Status::Interrupted)?;
     Err(Interrupted(format!(
         "interrupted: kept {members} of {} members in {} (continue with --resume {})",
