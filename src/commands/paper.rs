@@ -1176,18 +1176,17 @@ fn sensitivity(
     }
 
     let mut text = format!(
-        "## Values the paper leaves out
-
-The chaos onset and the first back contact depend on values the paper does not give (docs/MODEL.md, \"Values the paper leaves out\"). The improved model along speed ({step} rpm steps), with the defaults but for the one value varied; the paper's values are 3340 rpm (chaos) and 6080 rpm (back contact). Maps over speed × A_e: `sensitivity/map_ste_amplitude_class.png`, `sensitivity/map_ste_amplitude_back_share.png`.
-
-| value varied | chaos onset | first back contact |
-|---|---|---|
-"
+        "## Values the paper leaves out\n\n\
+The chaos onset and the first back contact depend on values the paper does not give \
+(docs/MODEL.md, \"Values the paper leaves out\"). The improved model along speed ({step} rpm \
+steps), with the defaults but for the one value varied; the paper's values are 3340 rpm (chaos) \
+and 6080 rpm (back contact). Maps over speed × A_e: `sensitivity/map_ste_amplitude_class.png`, \
+`sensitivity/map_ste_amplitude_back_share.png`.\n\n\
+| value varied | chaos onset | first back contact |\n|---|---|---|\n"
     );
     for (ae, l) in &lines {
         text.push_str(&format!(
-            "| A_e = {ae} µm{} | {} | {} |
-",
+            "| A_e = {ae} µm{} | {} | {} |\n",
             if *ae == 20.0 { " (default)" } else { "" },
             rpm(l.onset),
             rpm(l.back)
@@ -1195,8 +1194,7 @@ The chaos onset and the first back contact depend on values the paper does not g
     }
     for (label, l) in &alt_lines {
         text.push_str(&format!(
-            "| {label} | {} | {} |
-",
+            "| {label} | {} | {} |\n",
             rpm(l.onset),
             rpm(l.back)
         ));
@@ -1226,10 +1224,9 @@ The chaos onset and the first back contact depend on values the paper does not g
         )
         .collect();
     text.push_str(&format!(
-        "
-Within one step ({step} rpm) of either of the paper's values: {}.
-
-",
+        "\nA step of {step} rpm can step over a window narrower than it, so a row need not show \
+Fig. 4's narrow features (compare the default's first back contact there). \
+Within one step ({step} rpm) of either of the paper's values: {}.\n\n",
         if matching.is_empty() {
             "none of these".to_string()
         } else {
