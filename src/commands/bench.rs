@@ -83,7 +83,7 @@ struct Measurement {
 }
 
 /// Times a sweep of `grid`; with `analyse`, the sink also does the host-side
-/// analyses of `gearsweep sweep` (class, metrics, spectrum) for every record.
+/// analyses of `gearsweep sweep` (`MemberRecord::analyse`) for every record.
 fn time_backend(
     backend: &mut dyn Backend,
     grid: &Grid,
@@ -104,9 +104,8 @@ fn time_backend(
         |record| -> Result<()> {
             count += 1;
             if analyse {
-                let metrics = record.metrics(base.run.poincare_tolerance, &base.analysis);
-                let spectrum = record.spectrum(base.analysis.spectrum_max_order);
-                checksum += metrics.ldmf + spectrum.len() as f64;
+                let analysed = record.analyse(base.run.poincare_tolerance, &base.analysis);
+                checksum += analysed.metrics.ldmf + analysed.spectrum.len() as f64;
             }
             Ok(())
         },

@@ -240,8 +240,9 @@ fn fig4(ctx: &Context4<'_>, claims: &mut Vec<Claim>) -> Result<()> {
         None,
         &|n| bar.inc(n),
         |record| -> Result<()> {
-            recorder.write_member(&record, &plan)?;
-            let metrics = record.metrics(tolerance, &base.analysis);
+            let analysed = record.analyse(tolerance, &base.analysis);
+            recorder.write_member(&record, &analysed, &plan)?;
+            let metrics = analysed.metrics;
             rows.push(Row {
                 model: record.spec.model,
                 speed: record.spec.speed_rpm,
@@ -252,20 +253,12 @@ fn fig4(ctx: &Context4<'_>, claims: &mut Vec<Claim>) -> Result<()> {
                 rate_pp: record.dte_rate_max_m_per_s - record.dte_rate_min_m_per_s,
                 alpha_pp: record.alpha_pp_deg(),
             });
-            points.push(SweepPoint {
-                model: record.spec.model,
-                x: record.spec.speed_rpm,
-                poincare_q: record.poincare.iter().map(|p| p.0).collect(),
-                shares: record.shares(),
-                ldmf: record.ldmf(),
-                lle_per_second: record.lyapunov.map(|l| l.per_second),
-                spectrum: record
-                    .spectrum(base.analysis.spectrum_max_order)
-                    .iter()
-                    .map(|s| s.1 as f32)
-                    .collect(),
-                order_step: 1.0 / plan.recorded_cycles as f64,
-            });
+            points.push(SweepPoint::new(
+                &record,
+                &analysed,
+                record.spec.speed_rpm,
+                &plan,
+            ));
             Ok(())
         },
     )?;

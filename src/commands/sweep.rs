@@ -225,7 +225,8 @@ pub fn run(args: &SweepArgs) -> Result<()> {
                     recorder.log(LogLevel::Warning, 0, notice)?;
                 }
             }
-            let metrics = record.metrics(tolerance, &limits);
+            let analysed = record.analyse(tolerance, &limits);
+            let metrics = analysed.metrics;
             *classes.entry(class_group(metrics.class)).or_default() += 1;
             if record.diverged() {
                 diverged.push(spec);
@@ -233,7 +234,7 @@ pub fn run(args: &SweepArgs) -> Result<()> {
                 shadow_failed += 1;
             }
             if let Some(recorder) = recorder.as_mut() {
-                recorder.write_member(&record, &plan)?;
+                recorder.write_member(&record, &analysed, &plan)?;
                 if record.diverged() && diverged.len() <= MAX_LOGGED_MEMBERS {
                     let t = recorder.log_time(&spec);
                     recorder.log(
@@ -262,20 +263,12 @@ pub fn run(args: &SweepArgs) -> Result<()> {
                     metrics.class,
                 ));
                 if args.plot.is_some() {
-                    plot_points.push(SweepPoint {
-                        model: spec.model,
-                        x: axis.value(&spec),
-                        poincare_q: record.poincare.iter().map(|p| p.0).collect(),
-                        shares: record.shares(),
-                        ldmf: record.ldmf(),
-                        lle_per_second: record.lyapunov.map(|l| l.per_second),
-                        spectrum: record
-                            .spectrum(limits.spectrum_max_order)
-                            .iter()
-                            .map(|s| s.1 as f32)
-                            .collect(),
-                        order_step: 1.0 / plan.recorded_cycles as f64,
-                    });
+                    plot_points.push(SweepPoint::new(
+                        &record,
+                        &analysed,
+                        axis.value(&spec),
+                        &plan,
+                    ));
                 }
             }
             if checked.contains(&spec.index) {

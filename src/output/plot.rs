@@ -5,6 +5,7 @@ use std::path::Path;
 use std::sync::Once;
 
 use anyhow::{anyhow, Result};
+use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
 use plotters::style::FontStyle;
 
@@ -71,6 +72,47 @@ fn label_digits((lo, hi): (f64, f64)) -> usize {
     }
 }
 
+type Chart<'a, 'b> =
+    ChartContext<'a, BitMapBackend<'b>, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
+
+/// A chart over `ranges` with a caption (title, font size, y label area
+/// width), axis descriptions and tick labels with the decimals that tell ten
+/// ticks apart, and grid lines with `grid`.
+fn labelled_chart<'a, 'b>(
+    area: &'a DrawingArea<BitMapBackend<'b>, plotters::coord::Shift>,
+    (title, title_size, y_area): (&str, u32, u32),
+    (x_range, y_range): ((f64, f64), (f64, f64)),
+    (x_label, y_label): (&str, &str),
+    grid: bool,
+    path: &Path,
+) -> Result<Chart<'a, 'b>> {
+    let plot_error = |e: &dyn std::fmt::Display| anyhow!("cannot draw {}: {e}", path.display());
+    let mut chart = ChartBuilder::on(area)
+        .caption(title, (FONT, title_size))
+        .margin(20)
+        .x_label_area_size(70)
+        .y_label_area_size(y_area)
+        .build_cartesian_2d(x_range.0..x_range.1, y_range.0..y_range.1)
+        .map_err(|e| plot_error(&e))?;
+    let x_digits = label_digits(x_range);
+    let y_digits = label_digits(y_range);
+    let x_format = move |v: &f64| format!("{v:.x_digits$}");
+    let y_format = move |v: &f64| format!("{v:.y_digits$}");
+    let mut mesh = chart.configure_mesh();
+    if !grid {
+        mesh.disable_mesh();
+    }
+    mesh.x_label_formatter(&x_format)
+        .y_label_formatter(&y_format)
+        .x_desc(x_label)
+        .y_desc(y_label)
+        .label_style((FONT, 20))
+        .axis_desc_style((FONT, 24))
+        .draw()
+        .map_err(|e| plot_error(&e))?;
+    Ok(chart)
+}
+
 /// Draws `series` into a 1200×800 PNG with a title, axis labels and a legend.
 pub fn xy_plot(
     path: &Path,
@@ -84,27 +126,14 @@ pub fn xy_plot(
     let root = BitMapBackend::new(path, (1200, 800)).into_drawing_area();
     let plot_error = |e: &dyn std::fmt::Display| anyhow!("cannot draw {}: {e}", path.display());
     root.fill(&WHITE).map_err(|e| plot_error(&e))?;
-    let mut chart = ChartBuilder::on(&root)
-        .caption(title, (FONT, 30))
-        .margin(20)
-        .x_label_area_size(70)
-        .y_label_area_size(130)
-        .build_cartesian_2d(x_range.0..x_range.1, y_range.0..y_range.1)
-        .map_err(|e| plot_error(&e))?;
-    let x_digits = label_digits(x_range);
-    let y_digits = label_digits(y_range);
-    let x_format = move |v: &f64| format!("{v:.x_digits$}");
-    let y_format = move |v: &f64| format!("{v:.y_digits$}");
-    chart
-        .configure_mesh()
-        .x_label_formatter(&x_format)
-        .y_label_formatter(&y_format)
-        .x_desc(x_label)
-        .y_desc(y_label)
-        .label_style((FONT, 20))
-        .axis_desc_style((FONT, 24))
-        .draw()
-        .map_err(|e| plot_error(&e))?;
+    let mut chart = labelled_chart(
+        &root,
+        (title, 30, 130),
+        (x_range, y_range),
+        (x_label, y_label),
+        true,
+        path,
+    )?;
     for s in series {
         let color = s.color;
         match s.marker_px {
@@ -299,6 +328,27 @@ pub struct SweepPoint {
     /// without a series).
     pub spectrum: Vec<f32>,
     pub order_step: f64,
+}
+
+impl SweepPoint {
+    /// The member at `x` along the swept axis, from its record and analyses.
+    pub fn new(
+        record: &crate::sweep::MemberRecord,
+        analysed: &crate::sweep::MemberAnalysis,
+        x: f64,
+        plan: &crate::sweep::RunPlan,
+    ) -> SweepPoint {
+        SweepPoint {
+            model: record.spec.model,
+            x,
+            poincare_q: record.poincare.iter().map(|p| p.0).collect(),
+            shares: record.shares(),
+            ldmf: record.ldmf(),
+            lle_per_second: record.lyapunov.map(|l| l.per_second),
+            spectrum: analysed.spectrum.iter().map(|s| s.1 as f32).collect(),
+            order_step: 1.0 / plan.recorded_cycles as f64,
+        }
+    }
 }
 
 const MODEL_COLORS: [RGBColor; 3] = [
@@ -525,28 +575,14 @@ pub fn heatmap(
     let (xe, ye) = (edges(xs), edges(ys));
     let x_range = (xe[0], xe[xe.len() - 1]);
     let y_range = (ye[0], ye[ye.len() - 1]);
-    let mut chart = ChartBuilder::on(&main)
-        .caption(title, (FONT, 28))
-        .margin(20)
-        .x_label_area_size(70)
-        .y_label_area_size(110)
-        .build_cartesian_2d(x_range.0..x_range.1, y_range.0..y_range.1)
-        .map_err(|e| plot_error(&e))?;
-    let x_digits = label_digits(x_range);
-    let y_digits = label_digits(y_range);
-    let x_format = move |v: &f64| format!("{v:.x_digits$}");
-    let y_format = move |v: &f64| format!("{v:.y_digits$}");
-    chart
-        .configure_mesh()
-        .disable_mesh()
-        .x_label_formatter(&x_format)
-        .y_label_formatter(&y_format)
-        .x_desc(x_label)
-        .y_desc(y_label)
-        .label_style((FONT, 20))
-        .axis_desc_style((FONT, 24))
-        .draw()
-        .map_err(|e| plot_error(&e))?;
+    let mut chart = labelled_chart(
+        &main,
+        (title, 28, 110),
+        (x_range, y_range),
+        (x_label, y_label),
+        false,
+        path,
+    )?;
     let nx = xs.len();
     chart
         .draw_series((0..ys.len()).flat_map(|iy| {

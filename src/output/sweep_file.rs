@@ -29,7 +29,7 @@ use crate::model::params::AnalysisConfig;
 use crate::model::Config;
 use crate::sweep::check::{MemberCheck, Tolerances};
 use crate::sweep::maps::MetricMap;
-use crate::sweep::{MemberRecord, MemberSpec, RunPlan, SweepAxis};
+use crate::sweep::{MemberAnalysis, MemberRecord, MemberSpec, RunPlan, SweepAxis};
 
 /// Nanoseconds of log time per grid index (sweeps along more than one axis).
 pub const NS_PER_MEMBER: u64 = 1_000_000;
@@ -48,7 +48,6 @@ pub struct SweepRecorder {
     /// The axis of a 1D sweep, whose value is the log time.
     time_axis: Option<SweepAxis>,
     analysis: AnalysisConfig,
-    poincare_tolerance: f64,
     pub members_written: u64,
     pub checks_written: u64,
     pub logs_written: u64,
@@ -86,7 +85,6 @@ impl SweepRecorder {
             maps: BTreeMap::new(),
             time_axis,
             analysis: config.analysis.clone(),
-            poincare_tolerance: config.run.poincare_tolerance,
             members_written: 0,
             checks_written: 0,
             logs_written: 0,
@@ -110,14 +108,20 @@ impl SweepRecorder {
         Ok(())
     }
 
-    pub fn write_member(&mut self, record: &MemberRecord, plan: &RunPlan) -> Result<()> {
+    /// One member's messages; `analysed` is its `MemberRecord::analyse`.
+    pub fn write_member(
+        &mut self,
+        record: &MemberRecord,
+        analysed: &MemberAnalysis,
+        plan: &RunPlan,
+    ) -> Result<()> {
         let spec = &record.spec;
         let t = self.log_time(spec);
         let x = self.time_axis.map_or(spec.index as f64, |a| a.value(spec));
         let shares = record.shares();
-        let class = record.class(self.poincare_tolerance, &self.analysis);
-        let spectrum = record.spectrum(self.analysis.spectrum_max_order);
-        let peak = strongest_lines(&spectrum, 1)
+        let class = analysed.metrics.class;
+        let spectrum = &analysed.spectrum;
+        let peak = strongest_lines(spectrum, 1)
             .first()
             .copied()
             .unwrap_or((0.0, 0.0));
@@ -137,7 +141,7 @@ impl SweepRecorder {
             dte_max_um: record.dte_max_um,
             dte_pp_um: record.dte_pp_um(),
             alpha_pp_deg: record.alpha_pp_deg(),
-            poincare_distinct: record.poincare_distinct(self.poincare_tolerance) as u32,
+            poincare_distinct: analysed.distinct as u32,
             diverged: record.diverged(),
             diverged_cycle: record.diverged_cycle.unwrap_or(0),
             dte_rate_min_m_per_s: record.dte_rate_min_m_per_s,

@@ -8,7 +8,7 @@ pub mod maps;
 pub mod records;
 
 pub use grid::{member_config, parse_axis, Grid, MemberSpec, SweepAxis};
-pub use records::{MemberRecord, RawAccumulator};
+pub use records::{MemberAnalysis, MemberRecord, RawAccumulator};
 
 use crate::analysis::lyapunov::ShadowPlan;
 use crate::model::Config;

@@ -146,6 +146,16 @@ pub struct MemberRecord {
     pub series_per_cycle: u32,
 }
 
+/// A member's host-side analyses (MemberRecord::analyse).
+#[derive(Clone, Debug, PartialEq)]
+pub struct MemberAnalysis {
+    /// Distinct Poincaré points (within `run.poincare_tolerance`).
+    pub distinct: usize,
+    pub metrics: MemberMetrics,
+    /// DTE amplitude spectrum up to `analysis.spectrum_max_order` (f/f_m, µm).
+    pub spectrum: Vec<(f64, f64)>,
+}
+
 /// The per-member numbers a map can colour, in output units.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct MemberMetrics {
@@ -201,21 +211,31 @@ impl MemberRecord {
         }
     }
 
-    /// The response class (crate::analysis::classify).
-    pub fn class(&self, poincare_tolerance: f64, limits: &AnalysisConfig) -> ResponseClass {
-        if self.diverged() {
-            return ResponseClass::Diverged;
+    /// Every host-side analysis of the member, each done once: what the
+    /// record, the maps and the plots share.
+    pub fn analyse(&self, poincare_tolerance: f64, limits: &AnalysisConfig) -> MemberAnalysis {
+        let distinct = self.poincare_distinct(poincare_tolerance);
+        MemberAnalysis {
+            distinct,
+            metrics: self.metrics_from(distinct, limits),
+            spectrum: self.spectrum(limits.spectrum_max_order),
         }
-        classify(
-            self.poincare_distinct(poincare_tolerance),
-            self.lyapunov.map(|l| l.per_cycle),
-            limits,
-        )
     }
 
     pub fn metrics(&self, poincare_tolerance: f64, limits: &AnalysisConfig) -> MemberMetrics {
+        self.metrics_from(self.poincare_distinct(poincare_tolerance), limits)
+    }
+
+    /// The metrics for `distinct` Poincaré points; the class by
+    /// crate::analysis::classify.
+    fn metrics_from(&self, distinct: usize, limits: &AnalysisConfig) -> MemberMetrics {
+        let class = if self.diverged() {
+            ResponseClass::Diverged
+        } else {
+            classify(distinct, self.lyapunov.map(|l| l.per_cycle), limits)
+        };
         MemberMetrics {
-            class: self.class(poincare_tolerance, limits),
+            class,
             lle_per_second: self.lyapunov.map(|l| l.per_second).unwrap_or(f64::NAN),
             ldmf: self.ldmf(),
             back_share: self.shares()[2],
