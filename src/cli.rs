@@ -4,7 +4,9 @@ use std::path::{Path, PathBuf};
 
 use clap::{Args, Parser, Subcommand, ValueEnum};
 
+use gearsweep::backend::BackendKind;
 use gearsweep::model::{Config, ModelError, Variant};
+use gearsweep::sweep::SweepOptions;
 
 #[derive(Parser, Debug)]
 #[command(
@@ -156,6 +158,16 @@ pub enum BackendChoice {
     Cpu,
 }
 
+impl BackendChoice {
+    pub fn kind(self) -> BackendKind {
+        match self {
+            BackendChoice::Auto => BackendKind::Auto,
+            BackendChoice::Gpu => BackendKind::Gpu,
+            BackendChoice::Cpu => BackendKind::Cpu,
+        }
+    }
+}
+
 #[derive(Args, Debug)]
 pub struct SweepArgs {
     /// TOML configuration; every field optional over the defaults.
@@ -214,6 +226,19 @@ pub struct SweepArgs {
     /// flags): integrate only the members it lacks and complete FILE.
     #[arg(long, value_name = "FILE.mcap")]
     pub resume: Option<PathBuf>,
+}
+
+impl SweepArgs {
+    /// What the flags add to the configuration's `[run]` table.
+    pub fn options(&self) -> SweepOptions {
+        SweepOptions {
+            poincare_k: self.poincare,
+            dispatch_cycles: self.dispatch_cycles,
+            lyapunov: self.lyapunov,
+            spectrum: self.spectrum,
+            chunk_limit: self.chunk,
+        }
+    }
 }
 
 /// `--shard K/N` as (k, n), 0 <= k < n.

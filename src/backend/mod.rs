@@ -1,5 +1,10 @@
-//! Backends that integrate trajectories: `cpu`, the f64 (or f32) reference, and
-//! `gpu`, the WGSL ensemble kernel.
+//! Backends that integrate trajectories: `cpu`, the f64 (or f32) reference,
+//! `gpu`, the WGSL ensemble kernel, and `fallback`, which opens one of them
+//! and moves a sweep to the CPU when the device fails.
 
 pub mod cpu;
+pub mod fallback;
 pub mod gpu;
+pub mod reference_check;
+
+pub use fallback::{open, BackendKind, FallbackBackend, OpenError};

@@ -9,8 +9,7 @@ pub mod paper;
 pub mod simulate;
 pub mod sweep;
 
-use gearsweep::backend::cpu::CpuBackend;
-use gearsweep::backend::gpu::{GpuBackend, GpuContext};
+use gearsweep::backend::{FallbackBackend, OpenError};
 use gearsweep::sweep::Backend;
 
 use crate::cli::{BackendChoice, UsageError};
@@ -36,34 +35,30 @@ pub fn command_line() -> String {
     std::env::args().collect::<Vec<_>>().join(" ")
 }
 
-/// The backend DESIGN §6 asks for: `auto` takes a GPU adapter when wgpu finds
-/// one (a real one before a software one) and otherwise the CPU, with a one-line
-/// notice (printed, and returned for the record's log); `gpu` without an
-/// adapter is a usage error.
-pub fn select_backend(choice: BackendChoice) -> anyhow::Result<(Box<dyn Backend>, Option<String>)> {
-    let fallback = |notice: String| {
-        eprintln!("notice: {notice}");
-        Ok((Box::new(CpuBackend) as Box<dyn Backend>, Some(notice)))
-    };
-    match choice {
-        BackendChoice::Cpu => Ok((Box::new(CpuBackend), None)),
-        BackendChoice::Gpu => match GpuContext::new()? {
-            Some(context) => Ok((Box::new(GpuBackend::new(context)), None)),
-            None => Err(UsageError(
-                "invalid parameter --backend = gpu: allowed only where wgpu finds a GPU adapter, and it finds none (see `gearsweep devices`; for lavapipe install mesa-vulkan-drivers libvulkan1)".to_string(),
-            )
-            .into()),
-        },
-        BackendChoice::Auto => match GpuContext::new() {
-            Ok(Some(context)) => Ok((Box::new(GpuBackend::new(context)), None)),
-            Ok(None) => {
-                fallback("no GPU adapter found; running on the CPU backend (f64)".to_string())
+/// Opens the backend `choice` asks for (`gearsweep::backend::open`, with the
+/// fall-back to the CPU on a device fault); the notice of an `auto` that
+/// found no usable adapter is printed and returned for the record's log; `gpu`
+/// without an adapter is a usage error.
+pub fn open_backend(choice: BackendChoice) -> anyhow::Result<(FallbackBackend, Option<String>)> {
+    match gearsweep::backend::open(choice.kind()) {
+        Ok((backend, notice)) => {
+            if let Some(notice) = &notice {
+                eprintln!("notice: {notice}");
             }
-            Err(error) => fallback(format!(
-                "the GPU adapter cannot run the kernel ({error}); running on the CPU backend (f64)"
-            )),
-        },
+            Ok((backend, notice))
+        }
+        Err(OpenError::NoAdapter) => Err(UsageError(
+            "invalid parameter --backend = gpu: allowed only where wgpu finds a GPU adapter, and it finds none (see `gearsweep devices`; for lavapipe install mesa-vulkan-drivers libvulkan1)".to_string(),
+        )
+        .into()),
+        Err(error) => Err(error.into()),
     }
+}
+
+/// [`open_backend`], boxed.
+pub fn select_backend(choice: BackendChoice) -> anyhow::Result<(Box<dyn Backend>, Option<String>)> {
+    let (backend, notice) = open_backend(choice)?;
+    Ok((Box::new(backend), notice))
 }
 
 /// A progress bar over member-steps on stderr, hidden when stderr is not a terminal.

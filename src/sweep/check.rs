@@ -213,3 +213,33 @@ impl CheckReport {
         self.checks.iter().filter(|c| !c.passed).count()
     }
 }
+
+/// The sweep's records of the members to check (a sink): every member of
+/// `wanted` that the run integrates is kept until the check.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Kept {
+    pub wanted: std::collections::BTreeSet<u64>,
+    pub records: std::collections::BTreeMap<u64, MemberRecord>,
+}
+
+impl Kept {
+    /// Keeps the members of `wanted`.
+    pub fn new(wanted: std::collections::BTreeSet<u64>) -> Kept {
+        Kept {
+            wanted,
+            records: Default::default(),
+        }
+    }
+}
+
+impl super::Sink for Kept {
+    fn accept(&mut self, members: &[super::Analysed]) -> Result<(), super::SweepError> {
+        for member in members {
+            let index = member.record.spec.index;
+            if self.wanted.contains(&index) {
+                self.records.insert(index, member.record.clone());
+            }
+        }
+        Ok(())
+    }
+}

@@ -152,3 +152,12 @@ impl MapCollector {
         maps
     }
 }
+
+impl super::Sink for MapCollector {
+    fn accept(&mut self, members: &[super::Analysed]) -> Result<(), super::SweepError> {
+        for member in members {
+            self.add(&member.record.spec, &member.analysis.metrics);
+        }
+        Ok(())
+    }
+}

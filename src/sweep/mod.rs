@@ -5,9 +5,12 @@
 pub mod check;
 pub mod grid;
 pub mod maps;
+pub mod pipeline;
 pub mod records;
+pub mod resources;
 
 pub use grid::{member_config, parse_axis, Grid, MemberSpec, SweepAxis};
+pub use pipeline::{Analysed, Outcome, Sink, Sweep, SweepError, SweepOptions, SweepTable, Tally};
 pub use records::{MemberAnalysis, MemberRecord, RawAccumulator};
 
 use crate::analysis::lyapunov::ShadowPlan;
@@ -145,6 +148,11 @@ pub trait Backend {
         plan: &RunPlan,
         progress: &(dyn Fn(u64) + Sync),
     ) -> Result<Vec<MemberRecord>, BackendError>;
+    /// Notices since the last call (e.g. a device fault and the fall-back to
+    /// the CPU), for the run's log.
+    fn take_notices(&mut self) -> Vec<String> {
+        Vec::new()
+    }
 }
 
 /// Jobs for members `range` of `grid`.
@@ -171,8 +179,9 @@ pub fn jobs_for(
 }
 
 /// Runs the whole grid in chunks of at most `chunk_limit` members (and what the
-/// backend takes), handing each record to `sink` as its chunk completes; only
-/// one chunk's records are held at a time.
+/// backend takes), handing each raw record (no host analyses) to `sink` as its
+/// chunk completes: the loop of [`pipeline::Sweep::run`], for callers that
+/// want the bare records (benches, tests).
 pub fn run_sweep<E: From<BackendError>>(
     grid: &Grid,
     base: &Config,
@@ -180,10 +189,66 @@ pub fn run_sweep<E: From<BackendError>>(
     backend: &mut dyn Backend,
     chunk_limit: Option<usize>,
     progress: &(dyn Fn(u64) + Sync),
-    sink: impl FnMut(MemberRecord) -> Result<(), E>,
+    mut sink: impl FnMut(MemberRecord) -> Result<(), E>,
 ) -> Result<(), E> {
     let all = Selection::Range(0..grid.len());
-    run_members(grid, base, plan, backend, &all, chunk_limit, progress, sink)
+    let chunks = Chunks::new(grid, base, plan, &all, backend, chunk_limit);
+    for jobs in chunks {
+        if stop_requested() {
+            return Err(BackendError::Stopped.into());
+        }
+        for record in backend.integrate(&jobs, plan, progress)? {
+            sink(record)?;
+        }
+    }
+    Ok(())
+}
+
+/// The jobs of `selection`, chunk by chunk, each at most what the backend
+/// takes for the plan and `chunk_limit`.
+pub struct Chunks<'a> {
+    grid: &'a Grid,
+    base: &'a Config,
+    selection: &'a Selection,
+    chunk: u64,
+    start: u64,
+}
+
+impl<'a> Chunks<'a> {
+    pub fn new(
+        grid: &'a Grid,
+        base: &'a Config,
+        plan: &RunPlan,
+        selection: &'a Selection,
+        backend: &dyn Backend,
+        chunk_limit: Option<usize>,
+    ) -> Chunks<'a> {
+        let chunk = backend
+            .max_chunk_members(plan)
+            .min(chunk_limit.unwrap_or(usize::MAX))
+            .max(1) as u64;
+        Chunks {
+            grid,
+            base,
+            selection,
+            chunk,
+            start: 0,
+        }
+    }
+}
+
+impl Iterator for Chunks<'_> {
+    type Item = Vec<MemberJob>;
+
+    fn next(&mut self) -> Option<Vec<MemberJob>> {
+        if self.start >= self.selection.len() {
+            return None;
+        }
+        let end = (self.start + self.chunk).min(self.selection.len());
+        let jobs = jobs_for(self.grid, self.base, self.selection.slice(self.start, end));
+        self.start = end;
+        Some(jobs)
+    }
 }
 
 /// Which members of a grid a run integrates.
@@ -221,36 +286,4 @@ impl Selection {
 pub fn shard_range(members: u64, k: u64, n: u64) -> std::ops::Range<u64> {
     let bound = |i: u64| ((members as u128 * i as u128) / n as u128) as u64;
     bound(k)..bound(k + 1)
-}
-
-/// As [`run_sweep`], for the members of `selection` only, in its order.
-#[allow(clippy::too_many_arguments)]
-pub fn run_members<E: From<BackendError>>(
-    grid: &Grid,
-    base: &Config,
-    plan: &RunPlan,
-    backend: &mut dyn Backend,
-    selection: &Selection,
-    chunk_limit: Option<usize>,
-    progress: &(dyn Fn(u64) + Sync),
-    mut sink: impl FnMut(MemberRecord) -> Result<(), E>,
-) -> Result<(), E> {
-    let chunk = backend
-        .max_chunk_members(plan)
-        .min(chunk_limit.unwrap_or(usize::MAX))
-        .max(1) as u64;
-    let mut start = 0;
-    while start < selection.len() {
-        if stop_requested() {
-            return Err(BackendError::Stopped.into());
-        }
-        let end = (start + chunk).min(selection.len());
-        let jobs = jobs_for(grid, base, selection.slice(start, end));
-        let records = backend.integrate(&jobs, plan, progress)?;
-        for record in records {
-            sink(record)?;
-        }
-        start = end;
-    }
-    Ok(())
 }

@@ -1,0 +1,128 @@
+//! Choosing a backend (DESIGN §6 of the project brief, docs/ARCHITECTURE.md)
+//! and surviving a device fault: [`open`] takes a GPU adapter when wgpu finds
+//! one and the CPU otherwise, with a notice; [`FallbackBackend`] re-runs a
+//! chunk whose device failed on the CPU reference and keeps the CPU for the
+//! rest of the sweep. One process opens one backend (one GPU context) and
+//! passes it down.
+
+use super::cpu::CpuBackend;
+use super::gpu::{GpuBackend, GpuContext};
+use crate::sweep::{Backend, BackendError, BackendInfo, MemberJob, MemberRecord, RunPlan};
+
+/// Which backend a caller asks for.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum BackendKind {
+    /// A GPU adapter (a real one before a software one), else the CPU with a notice.
+    Auto,
+    /// A GPU adapter or an error.
+    Gpu,
+    /// The CPU f64 reference on every core.
+    Cpu,
+}
+
+/// No backend of the kind asked for.
+#[derive(Debug, thiserror::Error)]
+pub enum OpenError {
+    /// `BackendKind::Gpu` where wgpu finds no adapter.
+    #[error("wgpu finds no GPU adapter (see `gearsweep devices`; for lavapipe install mesa-vulkan-drivers libvulkan1)")]
+    NoAdapter,
+    #[error(transparent)]
+    Backend(#[from] BackendError),
+}
+
+/// Opens the backend `kind` asks for, wrapped in a [`FallbackBackend`]. With
+/// `Auto` and no usable adapter, the CPU backend, and the notice that says so.
+pub fn open(kind: BackendKind) -> Result<(FallbackBackend, Option<String>), OpenError> {
+    let (primary, notice): (Box<dyn Backend>, Option<String>) = match kind {
+        BackendKind::Cpu => (Box::new(CpuBackend), None),
+        BackendKind::Gpu => match GpuContext::new()? {
+            Some(context) => (Box::new(GpuBackend::new(context)), None),
+            None => return Err(OpenError::NoAdapter),
+        },
+        BackendKind::Auto => match GpuContext::new() {
+            Ok(Some(context)) => (Box::new(GpuBackend::new(context)), None),
+            Ok(None) => (
+                Box::new(CpuBackend),
+                Some("no GPU adapter found; running on the CPU backend (f64)".to_string()),
+            ),
+            Err(error) => (
+                Box::new(CpuBackend),
+                Some(format!(
+                    "the GPU adapter cannot run the kernel ({error}); running on the CPU backend (f64)"
+                )),
+            ),
+        },
+    };
+    Ok((FallbackBackend::new(primary), notice))
+}
+
+/// The chosen backend, falling back to the CPU reference for the rest of the
+/// sweep when the device fails (lost, out of memory, a kernel that does not
+/// build): the failed chunk is re-run on the CPU, completed chunks are kept,
+/// and a notice says so ([`Backend::take_notices`]).
+pub struct FallbackBackend {
+    primary: Box<dyn Backend>,
+    cpu: Option<CpuBackend>,
+    notices: Vec<String>,
+}
+
+impl FallbackBackend {
+    pub fn new(primary: Box<dyn Backend>) -> FallbackBackend {
+        FallbackBackend {
+            primary,
+            cpu: None,
+            notices: Vec::new(),
+        }
+    }
+
+    /// Whether a device fault moved the sweep to the CPU.
+    pub fn fell_back(&self) -> bool {
+        self.cpu.is_some()
+    }
+}
+
+impl Backend for FallbackBackend {
+    fn info(&self) -> BackendInfo {
+        let mut info = self.primary.info();
+        if self.cpu.is_some() {
+            info.backend = format!("{}, then cpu after a device fault", info.backend);
+            info.precision = format!("{}, then f64", info.precision);
+        }
+        info
+    }
+
+    fn max_chunk_members(&self, plan: &RunPlan) -> usize {
+        match &self.cpu {
+            Some(cpu) => cpu.max_chunk_members(plan),
+            None => self.primary.max_chunk_members(plan),
+        }
+    }
+
+    fn integrate(
+        &mut self,
+        jobs: &[MemberJob],
+        plan: &RunPlan,
+        progress: &(dyn Fn(u64) + Sync),
+    ) -> Result<Vec<MemberRecord>, BackendError> {
+        if let Some(cpu) = self.cpu.as_mut() {
+            return cpu.integrate(jobs, plan, progress);
+        }
+        match self.primary.integrate(jobs, plan, progress) {
+            Err(BackendError::Device(error)) => {
+                self.notices.push(format!(
+                    "device fault ({error}); members from {} on run on the CPU backend (f64)",
+                    jobs.first().map(|j| j.spec.index).unwrap_or(0)
+                ));
+                let cpu = self.cpu.insert(CpuBackend);
+                cpu.integrate(jobs, plan, progress)
+            }
+            other => other,
+        }
+    }
+
+    fn take_notices(&mut self) -> Vec<String> {
+        let mut notices = std::mem::take(&mut self.notices);
+        notices.extend(self.primary.take_notices());
+        notices
+    }
+}

@@ -1,0 +1,66 @@
+//! "The CPU reference checks their output": the members a sweep kept
+//! ([`Kept`]) re-run on the CPU f64 reference, with their perturbed twins, and
+//! compared with [`crate::sweep::check::compare`].
+
+use rayon::prelude::*;
+
+use super::cpu::{reference_twins, sweep_member};
+use crate::sweep::check::{check_indices, compare, Kept, MemberCheck, Tolerances};
+use crate::sweep::{jobs_for, MemberRecord, Selection, Sweep};
+
+/// One checked member: the reference record and the comparison.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Checked {
+    pub reference: MemberRecord,
+    /// The sweep's record of the member.
+    pub candidate: MemberRecord,
+    pub check: MemberCheck,
+}
+
+/// The tolerances of the check of `sweep`.
+pub fn tolerances(sweep: &Sweep) -> Tolerances {
+    Tolerances::new(
+        sweep.plan.steps_per_cycle,
+        sweep.plan.recorded_cycles,
+        sweep.plan.poincare_k,
+        sweep.base.run.poincare_tolerance,
+    )
+}
+
+/// The `n` members spread over the whole grid (first and last included) that
+/// this run of `sweep` integrates.
+pub fn members_to_check(sweep: &Sweep, n: usize) -> std::collections::BTreeSet<u64> {
+    let all = check_indices(sweep.grid.len(), n);
+    match &sweep.selection {
+        Selection::Range(range) => all.into_iter().filter(|i| range.contains(i)).collect(),
+        Selection::Indices(indices) => {
+            let set: std::collections::BTreeSet<u64> = indices.iter().copied().collect();
+            all.into_iter().filter(|i| set.contains(i)).collect()
+        }
+    }
+}
+
+/// Re-runs every kept member on the CPU f64 reference (members in parallel)
+/// and compares; in member order.
+pub fn check_kept(sweep: &Sweep, kept: &Kept, tol: &Tolerances) -> Vec<Checked> {
+    let jobs = jobs_for(&sweep.grid, &sweep.base, kept.records.keys().copied());
+    let references: Vec<(MemberRecord, Vec<MemberRecord>)> = jobs
+        .par_iter()
+        .map(|job| {
+            let twins = reference_twins(job, &sweep.plan, &tol.perturbations_um);
+            (sweep_member::<f64>(job, &sweep.plan), twins)
+        })
+        .collect();
+    references
+        .into_iter()
+        .map(|(reference, twins)| {
+            let candidate = kept.records[&reference.spec.index].clone();
+            let check = compare(&candidate, &reference, &twins, tol);
+            Checked {
+                reference,
+                candidate,
+                check,
+            }
+        })
+        .collect()
+}

@@ -1,0 +1,332 @@
+//! The sweep as a library value: a [`Sweep`] (grid, base configuration, run
+//! plan, which members) is run against a [`Backend`] into [`Sink`]s, chunk by
+//! chunk. Every caller — the `sweep` and `paper` commands, a calibration, the
+//! Python package, a test — builds a `Sweep` and chooses its sinks: the MCAP
+//! recorder and the plots (in `crate::output::sweep_run`), the map collector
+//! ([`super::maps::MapCollector`]), the members kept for the reference check
+//! ([`super::check::Kept`]), the class counts ([`Tally`]) or the in-memory
+//! [`SweepTable`]. Knows nothing of wgpu or files.
+//!
+//! ```text
+//! Sweep::new(grid, base, options) ─► sweep.run(backend, sinks, progress)
+//!   per chunk: backend.integrate(jobs) ─► MemberRecord::analyse (once)
+//!              ─► every sink's notice(..) for the backend's notices
+//!              ─► every sink's accept(&[Analysed])
+//! ```
+
+use std::collections::BTreeMap;
+
+use rayon::prelude::*;
+
+use super::grid::{Grid, MemberSpec, SweepAxis};
+use super::records::{MemberAnalysis, MemberRecord};
+use super::{stop_requested, Backend, BackendError, Chunks, RunPlan, Selection};
+use crate::analysis::classify::ResponseClass;
+use crate::model::{Config, Variant};
+
+/// Beyond this many members a sweep is a typing error.
+pub const MAX_MEMBERS: u64 = 1_000_000_000;
+
+/// What a run keeps per member and how it is cut into work, beyond the
+/// configuration's `[run]` table (what `gearsweep sweep`'s flags add).
+#[derive(Clone, Debug, PartialEq)]
+pub struct SweepOptions {
+    /// Poincaré points kept per member (the last K).
+    pub poincare_k: u32,
+    /// Mesh cycles per GPU dispatch at most.
+    pub dispatch_cycles: u32,
+    /// Run the Lyapunov shadow of `config.analysis`.
+    pub lyapunov: bool,
+    /// Keep the decimated DTE series for spectra even when more than one axis
+    /// is swept (a sweep along one axis always keeps it).
+    pub spectrum: bool,
+    /// Members per chunk at most (the backend's own limit applies too).
+    pub chunk_limit: Option<usize>,
+}
+
+impl Default for SweepOptions {
+    /// The `sweep` command's defaults: 100 Poincaré points, 100 cycles per
+    /// dispatch, no shadow, series only along one axis, the backend's chunks.
+    fn default() -> SweepOptions {
+        SweepOptions {
+            poincare_k: 100,
+            dispatch_cycles: 100,
+            lyapunov: false,
+            spectrum: false,
+            chunk_limit: None,
+        }
+    }
+}
+
+/// A sweep that cannot be set up.
+#[derive(Debug, thiserror::Error)]
+pub enum SetupError {
+    #[error("invalid parameter grid size = {members} members: allowed at most {MAX_MEMBERS}")]
+    TooLarge { members: u64 },
+}
+
+/// A sweep that stopped with an error (an interruption is not one: see
+/// [`Outcome`]).
+#[derive(Debug, thiserror::Error)]
+pub enum SweepError {
+    #[error(transparent)]
+    Backend(BackendError),
+    #[error(transparent)]
+    Output(#[from] crate::output::OutputError),
+}
+
+impl From<BackendError> for SweepError {
+    fn from(error: BackendError) -> SweepError {
+        SweepError::Backend(error)
+    }
+}
+
+/// How a run ended.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Outcome {
+    /// Every selected member was integrated and handed to the sinks.
+    Complete,
+    /// A stop was requested ([`super::request_stop`]): the chunk in flight was
+    /// dropped; the sinks hold every completed chunk.
+    Interrupted,
+}
+
+/// One member's record with its host-side analyses, as the sinks receive it.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Analysed {
+    pub record: MemberRecord,
+    pub analysis: MemberAnalysis,
+}
+
+/// Receives the members of a sweep chunk by chunk, in the order of the
+/// sweep's selection.
+pub trait Sink {
+    fn accept(&mut self, members: &[Analysed]) -> Result<(), SweepError>;
+    /// A backend notice (e.g. a device fault and the fall-back to the CPU),
+    /// delivered before the chunk it concerns.
+    fn notice(&mut self, _text: &str) -> Result<(), SweepError> {
+        Ok(())
+    }
+}
+
+/// A grid of members, the configuration they share and how each is integrated.
+#[derive(Clone, Debug)]
+pub struct Sweep {
+    pub grid: Grid,
+    pub base: Config,
+    pub plan: RunPlan,
+    /// The members this run integrates (the whole grid, a shard, or what a
+    /// resumed file lacks).
+    pub selection: Selection,
+    pub chunk_limit: Option<usize>,
+}
+
+impl Sweep {
+    /// The whole grid; a sweep along one axis (or of one member) keeps the DTE
+    /// series for its spectra.
+    pub fn new(grid: Grid, base: Config, options: &SweepOptions) -> Result<Sweep, SetupError> {
+        if grid.len() > MAX_MEMBERS {
+            return Err(SetupError::TooLarge {
+                members: grid.len(),
+            });
+        }
+        let along_one = grid.swept_axes().len() <= 1;
+        let plan = RunPlan::new(&base, options.poincare_k, options.dispatch_cycles)
+            .with_lyapunov(&base, options.lyapunov)
+            .with_series(&base, along_one || options.spectrum);
+        Ok(Sweep {
+            selection: Selection::Range(0..grid.len()),
+            grid,
+            base,
+            plan,
+            chunk_limit: options.chunk_limit,
+        })
+    }
+
+    /// This sweep for the members of `selection` only.
+    pub fn with_selection(mut self, selection: Selection) -> Sweep {
+        self.selection = selection;
+        self
+    }
+
+    /// The axis of a sweep along one axis; speed for a single member; None
+    /// over two or more axes.
+    pub fn one_axis(&self) -> Option<SweepAxis> {
+        match self.grid.swept_axes().as_slice() {
+            [axis] => Some(*axis),
+            [] => Some(SweepAxis::Speed),
+            _ => None,
+        }
+    }
+
+    /// The swept axis of a sweep along exactly one axis (the record's time axis).
+    pub fn time_axis(&self) -> Option<SweepAxis> {
+        match self.grid.swept_axes().as_slice() {
+            [axis] => Some(*axis),
+            _ => None,
+        }
+    }
+
+    /// RK4 steps of every selected member together.
+    pub fn total_steps(&self) -> u64 {
+        self.selection.len() * self.plan.member_steps()
+    }
+
+    /// Integrates the selected members in chunks of at most what `backend`
+    /// and `chunk_limit` take, analyses each record once and hands every
+    /// chunk to every sink; only one chunk is held at a time. `progress` is
+    /// called with member-steps done.
+    pub fn run(
+        &self,
+        backend: &mut dyn Backend,
+        sinks: &mut [&mut dyn Sink],
+        progress: &(dyn Fn(u64) + Sync),
+    ) -> Result<Outcome, SweepError> {
+        let tolerance = self.base.run.poincare_tolerance;
+        let limits = &self.base.analysis;
+        let chunks = Chunks::new(
+            &self.grid,
+            &self.base,
+            &self.plan,
+            &self.selection,
+            backend,
+            self.chunk_limit,
+        );
+        for jobs in chunks {
+            if stop_requested() {
+                return Ok(Outcome::Interrupted);
+            }
+            let integrated = backend.integrate(&jobs, &self.plan, progress);
+            for text in backend.take_notices() {
+                for sink in sinks.iter_mut() {
+                    sink.notice(&text)?;
+                }
+            }
+            let records = match integrated {
+                Ok(records) => records,
+                Err(BackendError::Stopped) => return Ok(Outcome::Interrupted),
+                Err(error) => return Err(error.into()),
+            };
+            let members: Vec<Analysed> = records
+                .into_par_iter()
+                .map(|record| Analysed {
+                    analysis: record.analyse(tolerance, limits),
+                    record,
+                })
+                .collect();
+            for sink in sinks.iter_mut() {
+                sink.accept(&members)?;
+            }
+        }
+        Ok(Outcome::Complete)
+    }
+}
+
+/// Counts of a run: members per response class (every period-n under its
+/// n), the members that diverged, and those whose Lyapunov shadow failed.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Tally {
+    pub classes: BTreeMap<String, u64>,
+    pub diverged: Vec<MemberSpec>,
+    pub shadow_failed: u64,
+}
+
+impl Sink for Tally {
+    fn accept(&mut self, members: &[Analysed]) -> Result<(), SweepError> {
+        for Analysed { record, analysis } in members {
+            *self
+                .classes
+                .entry(analysis.metrics.class.name())
+                .or_default() += 1;
+            if record.diverged() {
+                self.diverged.push(record.spec);
+            } else if record.lyapunov_requested && record.lyapunov.is_none() {
+                self.shadow_failed += 1;
+            }
+        }
+        Ok(())
+    }
+}
+
+/// A sweep's results in memory, one entry per member in the order they
+/// arrived (grid order for a whole grid), as columns a caller reads as arrays.
+/// Values a member does not have are NaN (the LLE without `lyapunov`, or of a
+/// member whose shadow failed).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct SweepTable {
+    pub index: Vec<u64>,
+    pub model: Vec<Variant>,
+    pub speed_rpm: Vec<f64>,
+    pub ra_um: Vec<f64>,
+    pub dim: Vec<f64>,
+    pub class: Vec<ResponseClass>,
+    /// Distinct Poincaré points (within `run.poincare_tolerance`).
+    pub distinct: Vec<usize>,
+    pub lle_per_cycle: Vec<f64>,
+    pub lle_per_second: Vec<f64>,
+    /// max F_p / F_s (Eq. 30).
+    pub ldmf: Vec<f64>,
+    /// Tooth-surface contact, separation, back contact: shares of the steps.
+    pub shares: Vec<[f64; 3]>,
+    pub dte_pp_um: Vec<f64>,
+    pub alpha_pp_deg: Vec<f64>,
+    /// Mesh cycle of divergence, if the member diverged.
+    pub diverged_cycle: Vec<Option<u64>>,
+    /// The last K Poincaré points (q µm, q' m/s) in cycle order.
+    pub poincare: Vec<Vec<(f64, f64)>>,
+    /// DTE amplitude spectrum (f/f_m, µm); empty without a series.
+    pub spectrum: Vec<Vec<(f64, f64)>>,
+}
+
+impl SweepTable {
+    pub fn len(&self) -> usize {
+        self.index.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.index.is_empty()
+    }
+
+    /// Row of grid member `index`, if it arrived.
+    pub fn row_of(&self, index: u64) -> Option<usize> {
+        self.index.iter().position(|&i| i == index)
+    }
+}
+
+impl Sink for SweepTable {
+    fn accept(&mut self, members: &[Analysed]) -> Result<(), SweepError> {
+        for Analysed { record, analysis } in members {
+            let spec = &record.spec;
+            self.index.push(spec.index);
+            self.model.push(spec.model);
+            self.speed_rpm.push(spec.speed_rpm);
+            self.ra_um.push(spec.ra_um);
+            self.dim.push(spec.dim);
+            self.class.push(analysis.metrics.class);
+            self.distinct.push(analysis.distinct);
+            self.lle_per_cycle
+                .push(record.lyapunov.map_or(f64::NAN, |l| l.per_cycle));
+            self.lle_per_second.push(analysis.metrics.lle_per_second);
+            self.ldmf.push(analysis.metrics.ldmf);
+            self.shares.push(record.shares());
+            self.dte_pp_um.push(analysis.metrics.dte_pp_um);
+            self.alpha_pp_deg.push(analysis.metrics.alpha_pp_deg);
+            self.diverged_cycle.push(record.diverged_cycle);
+            self.poincare.push(record.poincare.clone());
+            self.spectrum.push(analysis.spectrum.clone());
+        }
+        Ok(())
+    }
+}
+
+/// Every member's record and analyses, in arrival order (what a caller that
+/// needs the whole records, e.g. a reproduction report, keeps).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Collected(pub Vec<Analysed>);
+
+impl Sink for Collected {
+    fn accept(&mut self, members: &[Analysed]) -> Result<(), SweepError> {
+        self.0.extend_from_slice(members);
+        Ok(())
+    }
+}
