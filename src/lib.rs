@@ -4,8 +4,12 @@
 //! Ren, "Chaos analysis of single-stage spur gear system considering backlash
 //! fractal". See `docs/MODEL.md` for the model as implemented.
 //!
-//! Rooms: [`model`] holds every equation, [`integrate`] the fixed-step RK4 and the
-//! run loop, [`analysis`] the per-trajectory statistics, [`output`] MCAP and plots.
+//! Rooms (docs/ARCHITECTURE.md: what each may import): [`model`] holds every
+//! equation, [`integrate`] the fixed-step RK4 and the run loop, [`analysis`] the
+//! per-trajectory statistics, [`sweep`] grids, run plans, member records and the
+//! sweep pipeline (a [`sweep::Sweep`] run against a [`sweep::Backend`] into
+//! [`sweep::Sink`]s), [`backend`] the CPU reference, the WGSL kernel and the
+//! fall-back between them, [`output`] MCAP files, their readers and plots.
 
 pub mod analysis;
 pub mod backend;

@@ -1,4 +1,4 @@
-//! Choosing a backend (DESIGN §6 of the project brief, docs/ARCHITECTURE.md)
+//! Choosing a backend (docs/ARCHITECTURE.md, "The data path of one sweep")
 //! and surviving a device fault: [`open`] takes a GPU adapter when wgpu finds
 //! one and the CPU otherwise, with a notice; [`FallbackBackend`] re-runs a
 //! chunk whose device failed on the CPU reference and keeps the CPU for the
