@@ -97,7 +97,11 @@ fn results_do_not_depend_on_the_chunk_limit() {
                 .map(|m| m.values.iter().map(|v| v.to_bits()).collect())
                 .collect()
         };
-        assert_eq!(bits(&whole_maps), bits(&chunked_maps), "maps, chunk limit {limit}");
+        assert_eq!(
+            bits(&whole_maps),
+            bits(&chunked_maps),
+            "maps, chunk limit {limit}"
+        );
     }
 }
 
@@ -171,19 +175,28 @@ fn a_device_fault_moves_the_rest_to_the_cpu_without_losing_a_member() {
         .expect("the fall-back keeps the sweep going");
     assert_eq!(outcome, Outcome::Complete);
     assert!(backend.fell_back());
-    assert!(backend.info().backend.contains("then cpu after a device fault"));
+    assert!(backend
+        .info()
+        .backend
+        .contains("then cpu after a device fault"));
     assert_eq!(collected, reference, "every member, as the CPU computes it");
     // Chunks of 4: two succeed, the third fails and is re-run on the CPU,
     // whose notice comes before that chunk; the CPU's own chunks follow.
     assert_eq!(journal.events[..2], ["chunk from 0", "chunk from 4"]);
     assert!(
-        journal.events[2].starts_with("notice: device fault (device lost); members from 8 on run on the CPU backend"),
+        journal.events[2].starts_with(
+            "notice: device fault (device lost); members from 8 on run on the CPU backend"
+        ),
         "{:?}",
         journal.events
     );
     assert_eq!(journal.events[3], "chunk from 8");
     assert_eq!(
-        journal.events.iter().filter(|e| e.starts_with("notice")).count(),
+        journal
+            .events
+            .iter()
+            .filter(|e| e.starts_with("notice"))
+            .count(),
         1,
         "one notice: {:?}",
         journal.events
@@ -206,5 +219,9 @@ fn a_sink_error_stops_the_run_and_is_returned() {
         .run(&mut CpuBackend, &mut [&mut journal, &mut Full], &|_| {})
         .expect_err("the sink fails");
     assert_eq!(error.to_string(), "the sink is full");
-    assert_eq!(journal.events, ["chunk from 0"], "no chunk after the failure");
+    assert_eq!(
+        journal.events,
+        ["chunk from 0"],
+        "no chunk after the failure"
+    );
 }

@@ -168,7 +168,12 @@ struct Sinks {
 }
 
 impl Sinks {
-    fn new(setup: &Setup, args: &SweepArgs, info: &BackendInfo, notice: Option<String>) -> Result<Sinks> {
+    fn new(
+        setup: &Setup,
+        args: &SweepArgs,
+        info: &BackendInfo,
+        notice: Option<String>,
+    ) -> Result<Sinks> {
         let sweep = &setup.sweep;
         let kept = if info.backend == "cpu" {
             if args.check > 0 {
@@ -226,7 +231,8 @@ impl Sinks {
     }
 
     fn list(&mut self) -> Vec<&mut dyn Sink> {
-        let mut list: Vec<&mut dyn Sink> = vec![&mut self.terminal, &mut self.tally, &mut self.kept];
+        let mut list: Vec<&mut dyn Sink> =
+            vec![&mut self.terminal, &mut self.tally, &mut self.kept];
         if let Some(record) = self.record.as_mut() {
             list.push(record);
         }

@@ -8,7 +8,9 @@ use std::path::Path;
 use super::foxglove::LogLevel;
 use super::plot::SweepPoint;
 use super::run_file::Provenance;
-use super::sweep_file::{read_sweep_parts, summary_map_row, Part, Status, SweepIdentity, SweepRecorder};
+use super::sweep_file::{
+    read_sweep_parts, summary_map_row, Part, Status, SweepIdentity, SweepRecorder,
+};
 use super::OutputError;
 use crate::backend::reference_check::Checked;
 use crate::sweep::check::Tolerances;
@@ -83,7 +85,11 @@ impl RecordSink {
     }
 
     /// `/sweep/check` per checked member, and an error line per failure.
-    pub fn write_checks(&mut self, checks: &[Checked], tol: &Tolerances) -> Result<(), OutputError> {
+    pub fn write_checks(
+        &mut self,
+        checks: &[Checked],
+        tol: &Tolerances,
+    ) -> Result<(), OutputError> {
         for Checked {
             reference, check, ..
         } in checks
@@ -192,7 +198,7 @@ impl Sink for PlotPoints {
 #[derive(Debug, thiserror::Error)]
 pub enum ResumeError {
     #[error("{0:#}")]
-    Unreadable(anyhow::Error),
+    Unreadable(#[from] OutputError),
     /// The file holds another sweep; the phrases name what differs.
     #[error("it holds another sweep (it differs in {}); resume with the configuration, axes and flags it was started with", .0.join(", "))]
     Different(Vec<String>),
@@ -201,7 +207,7 @@ pub enum ResumeError {
 /// The members of `part` of `sweep` that the file `path` lacks; refuses a
 /// file of another sweep or another part.
 pub fn resume_selection(path: &Path, sweep: &Sweep, part: Part) -> Result<Selection, ResumeError> {
-    let parts = read_sweep_parts(path).map_err(|e| ResumeError::Unreadable(e.into()))?;
+    let parts = read_sweep_parts(path).map_err(OutputError::from)?;
     let identity = SweepIdentity::new(&sweep.grid, &sweep.base, &sweep.plan);
     let mut differences = parts.identity.differences(&identity);
     if parts.part != part {

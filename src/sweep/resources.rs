@@ -113,7 +113,11 @@ pub fn gigabytes(bytes: u64) -> String {
 /// The estimate of `sweep` (recording to `out`, plotting with `plot`), or
 /// the refusal when it would not fit in the available memory or on the disk
 /// of `out`.
-pub fn check_resources(sweep: &Sweep, plot: bool, out: Option<&Path>) -> Result<Estimate, ResourceError> {
+pub fn check_resources(
+    sweep: &Sweep,
+    plot: bool,
+    out: Option<&Path>,
+) -> Result<Estimate, ResourceError> {
     let members = sweep.selection.len();
     let memory = members * memory_bytes_per_member(sweep, plot);
     if let Some(available) = available_memory_bytes() {
