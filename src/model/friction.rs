@@ -21,6 +21,17 @@ pub enum FrictionLaw {
     Xu2007,
 }
 
+impl FrictionLaw {
+    /// The GPU kernel's code for the law (`LAW_*` in the generated WGSL header,
+    /// `MemberParams.friction_law`).
+    pub fn code(self) -> u32 {
+        match self {
+            FrictionLaw::Constant => 0,
+            FrictionLaw::Xu2007 => 1,
+        }
+    }
+}
+
 /// How F_p is shared between the ε' pairs of Eq. 24.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
@@ -29,6 +40,17 @@ pub enum LoadSharing {
     Equal,
     /// Each pair carries the full F_p, as Eq. 24 is printed.
     Full,
+}
+
+impl LoadSharing {
+    /// The GPU kernel's code for the sharing (`SHARING_*` in the generated WGSL
+    /// header, `MemberParams.load_sharing`).
+    pub fn code(self) -> u32 {
+        match self {
+            LoadSharing::Equal => 0,
+            LoadSharing::Full => 1,
+        }
+    }
 }
 
 /// Xu et al. (2007) coefficients b1..b9 (their Table 3).

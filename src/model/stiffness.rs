@@ -18,6 +18,17 @@ pub enum StiffnessWave {
     Harmonic,
 }
 
+impl StiffnessWave {
+    /// The GPU kernel's code for the wave (`WAVE_*` in the generated WGSL
+    /// header, `MemberParams.stiffness_wave`).
+    pub fn code(self) -> u32 {
+        match self {
+            StiffnessWave::Rectangular => 0,
+            StiffnessWave::Harmonic => 1,
+        }
+    }
+}
+
 /// Number of tooth pairs in contact at phase τ_c of the mesh cycle: pair j (j = 0
 /// entered at τ_c = 0, j = 1 one base pitch earlier, …) is in contact while
 /// τ_c + j < ε.
