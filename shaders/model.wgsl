@@ -1,79 +1,15 @@
 // The gear-pair model of Yu, Wang and Ren in f32: the WGSL mirror of src/model,
 // function for function and in the same order (stiffness, geometry, backlash,
 // friction, rhs). Units: µm, mesh periods, N. The constants (STATE_DIM,
-// MAX_WM_TERMS, codes, TWO_PI) come from the header the Rust side generates
-// (src/backend/gpu/shader.rs); `p` is the invocation's private copy of its
+// MAX_WM_TERMS, codes, TWO_PI), the State alias and the buffer structs come from
+// the header the Rust side generates (src/backend/gpu/shader.rs, layout.rs); `p` is the invocation's private copy of its
 // member's parameters and `cycle_phase` the WM phases at the current cycle start.
 //
 // Loops are kept to the cycle, step and WM-group loops: Mesa's llvmpipe caps the
 // loop iterations of one invocation (65,535), and the host sizes each dispatch
 // to stay below that cap (shader.rs, loop_iterations_per_cycle).
 
-struct MemberParams {
-    dynamic_geometry: u32,
-    friction_enabled: u32,
-    steps_per_cycle: u32,
-    max_pairs: u32,
-    stiffness_wave: u32,
-    damping_in_contact_only: u32,
-    friction_law: u32,
-    load_sharing: u32,
-    wm_groups: u32,
-    rb1_um: f32,
-    rb2_um: f32,
-    centre_distance_um: f32,
-    base_sum_um: f32,
-    line_of_action_um: f32,
-    alpha0: f32,
-    sin_alpha0: f32,
-    cos_alpha0: f32,
-    tan_alpha0: f32,
-    approach_2_um: f32,
-    base_pitch_um: f32,
-    contact_ratio: f32,
-    stiffness_amplitude: f32,
-    km_n_per_um: f32,
-    c1_n_per_um_tau: f32,
-    ste_amplitude_um: f32,
-    backlash_half_um: f32,
-    kh_n_per_um: f32,
-    ch_n_per_um_tau: f32,
-    clearance_half_um: f32,
-    static_force_n: f32,
-    acc_x1: f32,
-    acc_x2: f32,
-    acc_u1: f32,
-    acc_u2: f32,
-    acc_mean: f32,
-    friction_coefficient: f32,
-    friction_max_coefficient: f32,
-    sign_smoothing: f32,
-    xu_prefactor: f32,
-    xu_log10_viscosity: f32,
-    xu_b2: f32,
-    xu_b3: f32,
-    xu_b4: f32,
-    xu_b5: f32,
-    xu_b6: f32,
-    xu_b8: f32,
-    xu_hertz_factor: f32,
-    omega_1_m_per_um: f32,
-    omega_2_m_per_um: f32,
-    // Row of the member's stage table (host f64 values at the 2N + 1 stage
-    // phases), and whether the WM heights and e(τ) are instead computed here
-    // (the time argument, whose phases change every cycle).
-    stage_table: u32,
-    wm_in_kernel: u32,
-    pad_0: u32,
-    // Per WM term, four terms to a vec4 (wm_groups of them; unused terms have
-    // zero weight): phase advance per mesh cycle as a 32-bit fraction of a turn
-    // (exact reduction in integer arithmetic), wavenumber per mesh period (rad),
-    // corrected weights φ λ^{(D−2)i} (µm) of both gears.
-    wm_cycle_advance: array<vec4<u32>, WM_GROUPS>,
-    wm_wavenumber: array<vec4<f32>, WM_GROUPS>,
-    wm_weight_1: array<vec4<f32>, WM_GROUPS>,
-    wm_weight_2: array<vec4<f32>, WM_GROUPS>,
-}
+// struct MemberParams: generated from layout::MemberParamsGpu (src/backend/gpu/layout.rs) into the header.
 
 var<private> p: MemberParams;
 var<private> cycle_phase: array<vec4<f32>, WM_GROUPS>;
@@ -263,8 +199,7 @@ fn tooth_friction(tau_c: f32, mesh_force_n: f32, line_of_action_um: f32) -> Fric
 
 // ---- right-hand side (src/model/rhs.rs) ----
 
-// [x1, y1, x2, y2], [r, m, x1', y1'], [x2', y2', r', m'] (the Rust State's order).
-alias State = array<vec4<f32>, 3>;
+// alias State ([x1, y1, x2, y2], [r, m, x1', y1'], [x2', y2', r', m']): generated from layout::StateGpu into the header.
 
 struct MeshSnapshot {
     alpha: f32,
@@ -288,12 +223,7 @@ struct Excitation {
     stiffness: f32,
 }
 
-// One entry of a stage table: model::rhs::excitation evaluated by the host in
-// f64 at τ = j/(2N): (z1, z2, e, de/dτ) and (k1, 0, 0, 0).
-struct StageEntry {
-    heights_ste: vec4<f32>,
-    stiffness: vec4<f32>,
-}
+// struct StageEntry (z1, z2, e, de/dτ; k1): generated from layout::StageEntryGpu into the header.
 
 // Mirror: model::rhs::excitation, read from the stage table. The WM heights of
 // the time argument change every cycle and are summed here instead.

@@ -7,47 +7,9 @@
 override SHADOW: bool = false;
 override SERIES: bool = false;
 
-struct MemberState {
-    s: State,
-    counts: array<u32, 3>,
-    max_force_n: f32,
-    dte_min_um: f32,
-    dte_max_um: f32,
-    rate_min: f32,
-    rate_max: f32,
-    alpha_min_rad: f32,
-    alpha_max_rad: f32,
-    poincare_seen: u32,
-    diverged: u32,
-    diverged_cycle: u32,
-    // Mesh cycles integrated so far: the host checks it, so a dispatch cut
-    // short (llvmpipe's loop cap) is an error, not a silently wrong record.
-    cycles_done: u32,
-    // Lyapunov shadow: Σ ln(d/d0), averaged cycles, failed flag.
-    lyapunov_sum: f32,
-    lyapunov_cycles: u32,
-    lyapunov_failed: u32,
-    // Running sum of the current block of the decimated series.
-    block_sum: f32,
-    pad_0: u32,
-    pad_1: u32,
-    shadow: State,
-}
+// struct MemberState: generated from layout::MemberStateGpu (src/backend/gpu/layout.rs) into the header.
 
-struct DispatchInfo {
-    first_cycle: u32,
-    cycles: u32,
-    transient: u32,
-    member_count: u32,
-    poincare_k: u32,
-    lyapunov_from: u32,
-    lyapunov_separation: f32,
-    series_decimation: u32,
-    series_len: u32,
-    pad_0: u32,
-    pad_1: u32,
-    pad_2: u32,
-}
+// struct DispatchInfo: generated from layout::DispatchInfoGpu (src/backend/gpu/layout.rs) into the header.
 
 @group(0) @binding(0) var<storage, read> params: array<MemberParams>;
 @group(0) @binding(1) var<storage, read_write> states: array<MemberState>;

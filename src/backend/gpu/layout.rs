@@ -1,36 +1,183 @@
 //! Host mirrors of the WGSL buffer structs: one `#[repr(C)]` Pod struct per GPU
-//! buffer element, each with a compile-time size assertion and a table of its
-//! field offsets that the tests compare with naga's layout of the WGSL struct.
+//! buffer element, each with a compile-time size assertion, a table of its field
+//! offsets, and the WGSL declaration generated from the same field list. The
+//! shader header (`shader::header`) holds every generated declaration, so no
+//! struct is written twice; the tests compare naga's layout of the generated
+//! text with the Rust offsets.
 
 use bytemuck::{Pod, Zeroable};
 
-use crate::model::friction::{FrictionLaw, LoadSharing};
-use crate::model::stiffness::StiffnessWave;
 use crate::model::{Params, STATE_DIM};
 
 /// WM terms the shader holds per member, four to a vec4 group.
 pub const MAX_WM_TERMS: usize = 48;
 pub const WM_GROUPS: usize = MAX_WM_TERMS / 4;
 
+/// A host type's WGSL spelling: the type a generated struct declares a field as.
+pub trait WgslType {
+    /// The WGSL type, e.g. `array<vec4<f32>, 12>`.
+    fn wgsl() -> String;
+}
+
+impl WgslType for f32 {
+    fn wgsl() -> String {
+        "f32".to_string()
+    }
+}
+
+impl WgslType for u32 {
+    fn wgsl() -> String {
+        "u32".to_string()
+    }
+}
+
+impl WgslType for i32 {
+    fn wgsl() -> String {
+        "i32".to_string()
+    }
+}
+
+impl<T: WgslType, const N: usize> WgslType for [T; N] {
+    fn wgsl() -> String {
+        format!("array<{}, {N}>", T::wgsl())
+    }
+}
+
+/// WGSL `vec4<T>` (16 bytes, 16-byte aligned): the view a field declares with
+/// `as`, over four host scalars.
+#[repr(C, align(16))]
+pub struct Vec4<T>(pub [T; 4]);
+
+impl<T: WgslType> WgslType for Vec4<T> {
+    fn wgsl() -> String {
+        format!("vec4<{}>", T::wgsl())
+    }
+}
+
+/// WGSL `State`, the header's alias `array<vec4<f32>, STATE_DIM / 4>` (three
+/// vec4 rows in the Rust State's order): the view of a host `[f32; STATE_DIM]`.
+#[repr(C)]
+pub struct StateGpu(pub [Vec4<f32>; STATE_DIM / 4]);
+
+const _: () = assert!(STATE_DIM % 4 == 0);
+
+impl WgslType for StateGpu {
+    fn wgsl() -> String {
+        "State".to_string()
+    }
+}
+
+impl StateGpu {
+    /// The alias declaration in the header.
+    pub fn wgsl_alias() -> String {
+        format!(
+            "// Generated from layout::StateGpu: [x1, y1, x2, y2], [r, m, x1', y1'], [x2', y2', r', m'].\n\
+             alias State = {};\n",
+            <[Vec4<f32>; STATE_DIM / 4]>::wgsl()
+        )
+    }
+}
+
+/// A generated struct as the tests see it: WGSL name, host size (bytes), host
+/// field offsets (bytes) and the WGSL declaration.
+#[derive(Clone, Debug)]
+pub struct GeneratedStruct {
+    pub wgsl_name: &'static str,
+    pub size_bytes: usize,
+    pub fields: &'static [(&'static str, usize)],
+    pub declaration: String,
+}
+
+/// `gpu_struct! { RustName as WgslName { field: HostType [as WgslView], … } }`:
+/// the repr(C) Pod struct, its offset table and its WGSL declaration. A field's
+/// WGSL type is its host type's [`WgslType`], or that of the view after `as`
+/// (same size, its alignment holding at the field's offset; e.g. `[f32; 48] as
+/// [Vec4<f32>; 12]`: vec4 groups in WGSL, a flat array on the host). Field doc
+/// comments are copied into the WGSL text.
 macro_rules! gpu_struct {
-    ($(#[$meta:meta])* $name:ident { $($field:ident : $ty:ty),* $(,)? }) => {
+    (@wgsl $ty:ty) => {
+        <$ty as WgslType>::wgsl()
+    };
+    (@wgsl $ty:ty, $view:ty) => {
+        <$view as WgslType>::wgsl()
+    };
+    (@view_fits $name:ident $field:ident $ty:ty) => {};
+    (@view_fits $name:ident $field:ident $ty:ty, $view:ty) => {
+        assert!(
+            std::mem::size_of::<$ty>() == std::mem::size_of::<$view>(),
+            "a WGSL view must have its host field's size"
+        );
+        assert!(
+            std::mem::offset_of!($name, $field) % std::mem::align_of::<$view>() == 0,
+            "a WGSL view's alignment must hold at its host field's offset"
+        );
+    };
+    (
+        $(#[$meta:meta])*
+        $name:ident as $wgsl_name:ident {
+            $($(#[doc = $doc:literal])* $field:ident : $ty:ty $(as $view:ty)?),* $(,)?
+        }
+    ) => {
         $(#[$meta])*
         #[repr(C)]
         #[derive(Clone, Copy, Debug, PartialEq, Pod, Zeroable)]
         pub struct $name {
-            $(pub $field: $ty,)*
+            $($(#[doc = $doc])* pub $field: $ty,)*
         }
+
         impl $name {
             /// (field name, byte offset), in declaration order.
             pub const FIELDS: &'static [(&'static str, usize)] =
                 &[$((stringify!($field), std::mem::offset_of!($name, $field))),*];
+
+            /// The struct's name in WGSL.
+            pub const WGSL_NAME: &'static str = stringify!($wgsl_name);
+
+            /// The WGSL declaration, fields in the host order.
+            pub fn wgsl_struct() -> String {
+                let mut text = format!(
+                    "// Generated from layout::{} (src/backend/gpu/layout.rs).\nstruct {} {{\n",
+                    stringify!($name),
+                    stringify!($wgsl_name),
+                );
+                $(
+                    $(text.push_str(&format!("    //{}\n", $doc));)*
+                    text.push_str(&format!(
+                        "    {}: {},\n",
+                        stringify!($field),
+                        gpu_struct!(@wgsl $ty $(, $view)?)
+                    ));
+                )*
+                text.push_str("}\n");
+                text
+            }
+
+            /// The struct as the tests see it.
+            pub fn generated() -> GeneratedStruct {
+                GeneratedStruct {
+                    wgsl_name: Self::WGSL_NAME,
+                    size_bytes: std::mem::size_of::<$name>(),
+                    fields: Self::FIELDS,
+                    declaration: Self::wgsl_struct(),
+                }
+            }
         }
+
+        impl WgslType for $name {
+            fn wgsl() -> String {
+                stringify!($wgsl_name).to_string()
+            }
+        }
+
+        const _: () = {
+            $(gpu_struct!(@view_fits $name $field $ty $(, $view)?);)*
+        };
     };
 }
 
 gpu_struct! {
-    /// `MemberParams` in shaders/model.wgsl: the derived constants of one member.
-    MemberParamsGpu {
+    /// `MemberParams` (read by shaders/model.wgsl): the derived constants of one member.
+    MemberParamsGpu as MemberParams {
         dynamic_geometry: u32,
         friction_enabled: u32,
         steps_per_cycle: u32,
@@ -80,20 +227,30 @@ gpu_struct! {
         xu_hertz_factor: f32,
         omega_1_m_per_um: f32,
         omega_2_m_per_um: f32,
+        /// Row of the member's stage table (host f64 values at the 2N + 1 stage
+        /// phases).
         stage_table: u32,
+        /// Whether the WM heights and e(τ) are instead computed in the kernel
+        /// (the time argument, whose phases change every cycle).
         wm_in_kernel: u32,
         pad_0: u32,
-        wm_cycle_advance: [u32; MAX_WM_TERMS],
-        wm_wavenumber: [f32; MAX_WM_TERMS],
-        wm_weight_1: [f32; MAX_WM_TERMS],
-        wm_weight_2: [f32; MAX_WM_TERMS],
+        /// Per WM term, four terms to a vec4 (wm_groups of them; unused terms
+        /// have zero weight): phase advance per mesh cycle as a 32-bit fraction
+        /// of a turn (exact reduction in integer arithmetic).
+        wm_cycle_advance: [u32; MAX_WM_TERMS] as [Vec4<u32>; WM_GROUPS],
+        /// Wavenumber per mesh period (rad).
+        wm_wavenumber: [f32; MAX_WM_TERMS] as [Vec4<f32>; WM_GROUPS],
+        /// Corrected weights φ λ^{(D−2)i} (µm) of gear 1.
+        wm_weight_1: [f32; MAX_WM_TERMS] as [Vec4<f32>; WM_GROUPS],
+        /// Corrected weights φ λ^{(D−2)i} (µm) of gear 2.
+        wm_weight_2: [f32; MAX_WM_TERMS] as [Vec4<f32>; WM_GROUPS],
     }
 }
 
 gpu_struct! {
-    /// `MemberState` in shaders/sweep.wgsl: state and accumulators of one member.
-    MemberStateGpu {
-        s: [f32; STATE_DIM],
+    /// `MemberState` (read by shaders/sweep.wgsl): state and accumulators of one member.
+    MemberStateGpu as MemberState {
+        s: [f32; STATE_DIM] as StateGpu,
         counts: [u32; 3],
         max_force_n: f32,
         dte_min_um: f32,
@@ -105,31 +262,36 @@ gpu_struct! {
         poincare_seen: u32,
         diverged: u32,
         diverged_cycle: u32,
+        /// Mesh cycles integrated so far: the host checks it, so a dispatch cut
+        /// short (llvmpipe's loop cap) is an error, not a silently wrong record.
         cycles_done: u32,
+        /// Lyapunov shadow: Σ ln(d/d0), averaged cycles, failed flag.
         lyapunov_sum: f32,
         lyapunov_cycles: u32,
         lyapunov_failed: u32,
+        /// Running sum of the current block of the decimated series (µm).
         block_sum: f32,
         pad_0: u32,
         pad_1: u32,
-        shadow: [f32; STATE_DIM],
+        shadow: [f32; STATE_DIM] as StateGpu,
     }
 }
 
 gpu_struct! {
-    /// `DispatchInfo` in shaders/sweep.wgsl (a uniform: 16-byte multiple).
-    /// lyapunov_from: first cycle of the shadow (u32::MAX: none);
-    /// lyapunov_separation: d0 (µm, scaled state); series_decimation: steps
-    /// per series sample (0: no series); series_len: samples per member.
-    DispatchInfoGpu {
+    /// `DispatchInfo` (read by shaders/sweep.wgsl; a uniform: 16-byte multiple).
+    DispatchInfoGpu as DispatchInfo {
         first_cycle: u32,
         cycles: u32,
         transient: u32,
         member_count: u32,
         poincare_k: u32,
+        /// First cycle of the Lyapunov shadow (u32::MAX: none).
         lyapunov_from: u32,
+        /// d0 (µm, scaled state).
         lyapunov_separation: f32,
+        /// Steps per series sample (0: no series).
         series_decimation: u32,
+        /// Series samples per member.
         series_len: u32,
         pad_0: u32,
         pad_1: u32,
@@ -140,28 +302,6 @@ gpu_struct! {
 const _: () = assert!(std::mem::size_of::<MemberParamsGpu>() == (52 + 4 * MAX_WM_TERMS) * 4);
 const _: () = assert!(std::mem::size_of::<MemberStateGpu>() == 44 * 4);
 const _: () = assert!(std::mem::size_of::<DispatchInfoGpu>() == 48);
-
-/// Codes shared with the shader header.
-pub fn wave_code(wave: StiffnessWave) -> u32 {
-    match wave {
-        StiffnessWave::Rectangular => 0,
-        StiffnessWave::Harmonic => 1,
-    }
-}
-
-pub fn law_code(law: FrictionLaw) -> u32 {
-    match law {
-        FrictionLaw::Constant => 0,
-        FrictionLaw::Xu2007 => 1,
-    }
-}
-
-pub fn sharing_code(sharing: LoadSharing) -> u32 {
-    match sharing {
-        LoadSharing::Equal => 0,
-        LoadSharing::Full => 1,
-    }
-}
 
 /// Too many WM terms for the shader's fixed arrays.
 #[derive(Debug, thiserror::Error)]
@@ -186,10 +326,10 @@ impl MemberParamsGpu {
         out.friction_enabled = p.variant.friction_enabled() as u32;
         out.steps_per_cycle = p.steps_per_cycle;
         out.max_pairs = p.max_pairs;
-        out.stiffness_wave = wave_code(p.stiffness_wave);
+        out.stiffness_wave = p.stiffness_wave.code();
         out.damping_in_contact_only = p.damping_in_contact_only as u32;
-        out.friction_law = law_code(p.friction_law);
-        out.load_sharing = sharing_code(p.load_sharing);
+        out.friction_law = p.friction_law.code();
+        out.load_sharing = p.load_sharing.code();
         // The roll argument's heights come from the stage table: no WM sums here.
         let time_argument = p.wm_argument == crate::model::backlash::WmArgument::Time;
         out.wm_groups = if time_argument {
@@ -252,14 +392,37 @@ impl MemberParamsGpu {
     }
 }
 
-/// `StageEntry` in shaders/model.wgsl, one per stage phase.
-#[repr(C)]
-#[derive(Clone, Copy, Debug, PartialEq, Pod, Zeroable)]
-pub struct StageEntryGpu {
-    /// z1, z2 (µm), e (µm), de/dτ (µm per mesh period).
-    pub heights_ste: [f32; 4],
-    /// k1 (N/µm), then padding.
-    pub stiffness: [f32; 4],
+gpu_struct! {
+    /// `StageEntry` (read by shaders/model.wgsl), one per stage phase:
+    /// model::rhs::excitation evaluated by the host in f64 at τ = j/(2N).
+    StageEntryGpu as StageEntry {
+        /// z1, z2 (µm), e (µm), de/dτ (µm per mesh period).
+        heights_ste: [f32; 4] as Vec4<f32>,
+        /// k1 (N/µm), then padding.
+        stiffness: [f32; 4] as Vec4<f32>,
+    }
+}
+
+const _: () = assert!(std::mem::size_of::<StageEntryGpu>() == 32);
+
+/// Every generated struct, in the order of the header.
+pub fn generated_structs() -> Vec<GeneratedStruct> {
+    vec![
+        MemberParamsGpu::generated(),
+        StageEntryGpu::generated(),
+        MemberStateGpu::generated(),
+        DispatchInfoGpu::generated(),
+    ]
+}
+
+/// The WGSL declarations the header carries: the `State` alias, then every
+/// generated struct.
+pub fn wgsl_declarations() -> String {
+    let mut text = StateGpu::wgsl_alias();
+    for generated in generated_structs() {
+        text.push_str(&generated.declaration);
+    }
+    text
 }
 
 /// A member's stage table: `model::excitation` in f64 at τ = j/(2N), j = 0..=2N
