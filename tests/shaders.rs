@@ -1,9 +1,13 @@
 //! The WGSL side without a GPU: every module parses and validates with naga,
-//! every mirrored function exists in both the shader and the Rust sources, and
-//! the host buffer structs match naga's layout of the WGSL structs.
+//! every mirrored function exists in both the shader and the Rust sources, the
+//! buffer structs are generated from the host structs only (never also written
+//! by hand), and naga's layout of the generated WGSL matches the Rust offsets.
 
-use gearsweep::backend::gpu::layout::{DispatchInfoGpu, MemberParamsGpu, MemberStateGpu};
-use gearsweep::backend::gpu::shader::{kernel_source, modules};
+use gearsweep::backend::gpu::layout::{generated_structs, GeneratedStruct, StateGpu};
+use gearsweep::backend::gpu::shader::{
+    code_constants, header, kernel_source, mesh_state_constants, modules, INTEGRATE_WGSL,
+    MODEL_WGSL, SWEEP_WGSL,
+};
 
 fn parse_and_validate(name: &str, source: &str) -> (naga::Module, naga::valid::ModuleInfo) {
     let module = naga::front::wgsl::parse_str(source)
@@ -140,42 +144,127 @@ fn naga_struct_layout(module: &naga::Module, name: &str) -> (u32, Vec<(String, u
     }
 }
 
-#[test]
-fn host_structs_match_naga_layout() {
-    let (module, _) = parse_and_validate("kernel", &kernel_source());
-    type Fields = &'static [(&'static str, usize)];
-    let cases: &[(&str, usize, Fields)] = &[
-        (
-            "MemberParams",
-            std::mem::size_of::<MemberParamsGpu>(),
-            MemberParamsGpu::FIELDS,
-        ),
-        (
-            "MemberState",
-            std::mem::size_of::<MemberStateGpu>(),
-            MemberStateGpu::FIELDS,
-        ),
-        (
-            "DispatchInfo",
-            std::mem::size_of::<DispatchInfoGpu>(),
-            DispatchInfoGpu::FIELDS,
-        ),
-    ];
-    for (name, size, fields) in cases {
-        let (span, members) = naga_struct_layout(&module, name);
+/// naga's layout of `generated.wgsl_name` in `module` equals the host's size,
+/// field names, field order and offsets.
+fn assert_layout_matches(module: &naga::Module, generated: &GeneratedStruct, source: &str) {
+    let name = generated.wgsl_name;
+    let (span, members) = naga_struct_layout(module, name);
+    assert_eq!(
+        span as usize, generated.size_bytes,
+        "{source} {name}: WGSL size {span}, Rust size {}",
+        generated.size_bytes
+    );
+    assert_eq!(
+        members.len(),
+        generated.fields.len(),
+        "{source} {name}: field count"
+    );
+    for ((wgsl_name, wgsl_offset), (rust_name, rust_offset)) in
+        members.iter().zip(generated.fields.iter())
+    {
+        assert_eq!(wgsl_name, rust_name, "{source} {name}: field order");
         assert_eq!(
-            span as usize, *size,
-            "{name}: WGSL size {span}, Rust size {size}"
+            *wgsl_offset as usize, *rust_offset,
+            "{source} {name}.{wgsl_name}: offset"
         );
-        assert_eq!(members.len(), fields.len(), "{name}: field count");
-        for ((wgsl_name, wgsl_offset), (rust_name, rust_offset)) in
-            members.iter().zip(fields.iter())
-        {
-            assert_eq!(wgsl_name, rust_name, "{name}: field order");
-            assert_eq!(
-                *wgsl_offset as usize, *rust_offset,
-                "{name}.{wgsl_name}: offset"
+    }
+}
+
+#[test]
+fn generated_structs_have_the_host_layout() {
+    // The header alone is a module: the generated text's layout, struct by struct.
+    let header = header();
+    let (module, _) = parse_and_validate("header", &header);
+    let expected = ["MemberParams", "StageEntry", "MemberState", "DispatchInfo"];
+    let generated = generated_structs();
+    let names: Vec<&str> = generated.iter().map(|g| g.wgsl_name).collect();
+    assert_eq!(names, expected, "the structs the shaders use");
+    for generated in &generated {
+        let (declaration, _) = parse_and_validate(
+            generated.wgsl_name,
+            &format!("{}{}", StateGpu::wgsl_alias(), generated.declaration),
+        );
+        assert_layout_matches(&declaration, generated, "declaration");
+        assert_layout_matches(&module, generated, "header");
+    }
+}
+
+#[test]
+fn host_structs_match_naga_layout_in_the_kernel() {
+    let (module, _) = parse_and_validate("kernel", &kernel_source());
+    for generated in generated_structs() {
+        assert_layout_matches(&module, &generated, "kernel");
+    }
+}
+
+/// Whether `source` declares `struct name` or `alias name` (whitespace-separated
+/// tokens, so `MemberParamsX` does not count).
+fn declares(source: &str, keyword: &str, name: &str) -> bool {
+    let tokens: Vec<&str> = source
+        .split(|c: char| !(c.is_alphanumeric() || c == '_'))
+        .filter(|t| !t.is_empty())
+        .collect();
+    tokens.windows(2).any(|w| w[0] == keyword && w[1] == name)
+}
+
+#[test]
+fn no_generated_struct_is_also_written_by_hand() {
+    let sources = [
+        ("model.wgsl", MODEL_WGSL),
+        ("integrate.wgsl", INTEGRATE_WGSL),
+        ("sweep.wgsl", SWEEP_WGSL),
+    ];
+    for (file, text) in sources {
+        // Comments may name the generated struct; only code counts.
+        let code: String = text
+            .lines()
+            .map(|line| line.split("//").next().unwrap_or(""))
+            .collect::<Vec<_>>()
+            .join("\n");
+        for generated in generated_structs() {
+            assert!(
+                !declares(&code, "struct", generated.wgsl_name),
+                "shaders/{file} declares struct {} by hand: it is generated from the Rust struct",
+                generated.wgsl_name
             );
         }
+        assert!(
+            !declares(&code, "alias", "State"),
+            "shaders/{file} declares alias State by hand: it is generated from layout::StateGpu"
+        );
+        for (name, _) in code_constants() {
+            assert!(
+                !declares(&code, "const", name),
+                "shaders/{file} declares const {name} by hand"
+            );
+        }
+        for (name, _) in mesh_state_constants() {
+            assert!(
+                !declares(&code, "const", name),
+                "shaders/{file} declares const {name} by hand"
+            );
+        }
+    }
+}
+
+#[test]
+fn code_constants_are_distinct_within_each_family() {
+    let codes = code_constants();
+    for (name, code) in &codes {
+        let family = name.split('_').next().unwrap_or(name);
+        let clashes = codes
+            .iter()
+            .filter(|(other, other_code)| {
+                other.split('_').next() == Some(family) && other_code == code
+            })
+            .count();
+        assert_eq!(clashes, 1, "{name}: code {code} reused in {family}_*");
+    }
+    let header = header();
+    for (name, code) in codes {
+        assert!(
+            header.contains(&format!("const {name}: u32 = {code}u;")),
+            "{name} missing from the header"
+        );
     }
 }
