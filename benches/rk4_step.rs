@@ -12,7 +12,7 @@ use gearsweep::model::backlash::wm_cycle_phase;
 use gearsweep::model::{excitation, Config, Params, Real, State, Variant};
 
 fn on_attractor<T: Real>(p: &Params<T>) -> State<T> {
-    run(p, initial_state(p), 200, 0, |_| {}).expect("the default run is bounded")
+    run(p, initial_state(p), 200, 0, None, |_| {}).expect("the default run is bounded")
 }
 
 fn bench_precision<T: Real>(c: &mut Criterion, name: &str) {

@@ -164,7 +164,7 @@ fn dte_after(config: &Config, steps: u32, cycles: u64) -> f64 {
     start[2] = 0.3;
     start[3] = 0.9;
     let mut last = None;
-    let end = run(&p, start, cycles, 1, |s| {
+    let end = run(&p, start, cycles, 1, None, |s| {
         if last.is_none() {
             last = Some(s.snapshot.dte_um);
         }
@@ -248,7 +248,7 @@ fn damped_unforced_run_never_gains_energy() {
     start[4] = 60.0; // r: teeth pressed 35 µm beyond the 25 µm half backlash
     start[8] = 50.0; // x2' (µm per mesh period)
     let mut energies = Vec::new();
-    run(&p, start, 0, 200, |s| {
+    run(&p, start, 0, 200, None, |s| {
         let record = Record::new(s.cycle, s.step, s.state, s.snapshot, &p);
         energies.push(energy(&record, &config, &p));
     })

@@ -135,11 +135,11 @@ fn f32_and_f64_agree_over_a_short_horizon() {
         let cycles = 4;
         let mut q64 = Vec::new();
         let mut q32 = Vec::new();
-        run(&p64, initial_state(&p64), 0, cycles, |s| {
+        run(&p64, initial_state(&p64), 0, cycles, None, |s| {
             q64.push(s.snapshot.dte_um)
         })
         .expect("bounded");
-        run(&p32, initial_state(&p32), 0, cycles, |s| {
+        run(&p32, initial_state(&p32), 0, cycles, None, |s| {
             q32.push(s.snapshot.dte_um as f64)
         })
         .expect("bounded");

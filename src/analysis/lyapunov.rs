@@ -3,7 +3,8 @@
 //! period their separation d in a scaled state is measured, ln(d/d0)
 //! accumulated and the shadow pulled back to distance d0 along the same
 //! direction. Jacobians are never formed: the backlash and clearance make the
-//! vector field non-smooth (DESIGN §3). The shadow starts `align_cycles`
+//! vector field non-smooth, so a Jacobian is wrong at every contact switch
+//! (docs/MODEL.md, "Largest Lyapunov exponent"). The shadow starts `align_cycles`
 //! before the recording, so that the separation has turned into the most
 //! expanding direction before it is averaged.
 //!
@@ -12,13 +13,11 @@
 //! free rigid-body rotation m, m' (which does not feed back into the forces and
 //! has a zero exponent) is left out and copied from the reference.
 //!
-//! Both backends run this: the CPU through [`run_with_shadow`], the GPU kernel
-//! through its mirror `renormalise` in shaders/sweep.wgsl.
+//! Both backends run this: the CPU through [`crate::integrate::run`] with a
+//! [`Shadow`], the GPU kernel through its mirror `renormalise` in
+//! shaders/sweep.wgsl.
 
-use crate::integrate::{
-    advance_cycle, bounded, initial_state, Diverged, Sample, POSITION_BOUND_UM,
-};
-use crate::model::backlash::wm_cycle_phase;
+use crate::integrate::{bounded, initial_state, run};
 use crate::model::{Config, Params, Real, State};
 
 /// Indices of the free rotation, left out of the separation.
@@ -72,11 +71,15 @@ impl ShadowPlan {
     }
 }
 
-/// The shadow of one reference trajectory and its running sum.
+/// The shadow of one reference trajectory, when it starts, and its running
+/// sum. [`crate::integrate::run`] advances it beside the reference, under the
+/// same excitation, from its start cycle on.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Shadow<T: Real> {
     pub state: State<T>,
     separation: T,
+    /// The cycle at whose start the shadow is placed d0 from the reference.
+    start_cycle: u64,
     /// Σ ln(d/d0) over the averaged renormalisations.
     pub log_sum: f64,
     /// Averaged renormalisations.
@@ -100,16 +103,40 @@ fn scaled_difference<T: Real>(a: &State<T>, b: &State<T>) -> State<T> {
 }
 
 impl<T: Real> Shadow<T> {
-    /// The shadow of `reference`: r moved by d0 (along the DTE direction).
-    pub fn start(reference: &State<T>, separation_um: f64) -> Shadow<T> {
-        let mut state = *reference;
-        state[4] += T::c(separation_um);
+    /// The shadow of a run with `transient` cycles, to start at `plan`'s start
+    /// cycle; until then its state is zero.
+    pub fn new(plan: ShadowPlan, transient: u64) -> Shadow<T> {
         Shadow {
-            state,
-            separation: T::c(separation_um),
+            state: State::<T>::zeros(),
+            separation: T::c(plan.separation_um),
+            start_cycle: plan.start_cycle(transient),
             log_sum: 0.0,
             cycles: 0,
             failed: false,
+        }
+    }
+
+    /// At the start of mesh cycle `cycle`: the state to advance beside
+    /// `reference` through it, or None before the start cycle and after a
+    /// failure. At the start cycle the shadow is placed at `reference` with r
+    /// moved by d0 (along the DTE direction).
+    pub(crate) fn cycle_start(
+        &mut self,
+        cycle: u64,
+        reference: &State<T>,
+    ) -> Option<&mut State<T>> {
+        if cycle == self.start_cycle {
+            self.state = *reference;
+            self.state[4] += self.separation;
+        }
+        (cycle >= self.start_cycle && !self.failed).then_some(&mut self.state)
+    }
+
+    /// At the end of mesh cycle `cycle`, from the start cycle on: renormalises
+    /// against `reference`, averaging when `recording`.
+    pub(crate) fn cycle_end(&mut self, cycle: u64, reference: &State<T>, recording: bool) {
+        if cycle >= self.start_cycle {
+            self.renormalise(reference, recording);
         }
     }
 
@@ -148,68 +175,21 @@ impl<T: Real> Shadow<T> {
     }
 }
 
-/// As [`crate::integrate::run`], with a shadow from `plan`'s start cycle whose
-/// renormalisations over the recorded cycles are averaged. Returns the final
-/// state and the shadow (its estimate is None if it failed).
-pub fn run_with_shadow<T: Real>(
-    p: &Params<T>,
-    start: State<T>,
-    transient: u64,
-    recorded: u64,
-    plan: ShadowPlan,
-    mut observe: impl FnMut(Sample<'_, T>),
-) -> Result<(State<T>, Shadow<T>), Diverged> {
-    let mut state = start;
-    let first = plan.start_cycle(transient);
-    let mut shadow = Shadow::start(&state, plan.separation_um);
-    let mut phases = Vec::with_capacity(p.wm_wavenumber.len());
-    for cycle in 0..transient + recorded {
-        wm_cycle_phase(cycle, p, &mut phases);
-        let recording = cycle >= transient;
-        let mut observer = |step, state: &State<T>, snapshot: &_| {
-            if recording {
-                observe(Sample {
-                    cycle,
-                    step,
-                    state,
-                    snapshot,
-                });
-            }
-        };
-        if cycle == first {
-            shadow = Shadow::start(&state, plan.separation_um);
-        }
-        if cycle >= first && !shadow.failed {
-            advance_cycle(
-                &mut [&mut state, &mut shadow.state],
-                &phases,
-                p,
-                &mut observer,
-            );
-        } else {
-            advance_cycle(&mut [&mut state], &phases, p, &mut observer);
-        }
-        if !bounded(&state) {
-            return Err(Diverged {
-                cycle,
-                bound_um: POSITION_BOUND_UM,
-            });
-        }
-        if cycle >= first {
-            shadow.renormalise(&state, recording);
-        }
-    }
-    Ok((state, shadow))
-}
-
 /// The largest Lyapunov exponent of `config`'s run, averaged over `cycles`
 /// mesh cycles after its transient, in f64. None if the reference diverges or
 /// the shadow fails.
 pub fn largest_lyapunov(config: &Config, cycles: u64) -> Option<Lyapunov> {
     let p = Params::<f64>::new(config);
     let transient = config.run.transient_cycles as u64;
-    let plan = ShadowPlan::new(config);
-    let (_, shadow) =
-        run_with_shadow(&p, initial_state(&p), transient, cycles, plan, |_| {}).ok()?;
+    let mut shadow = Shadow::new(ShadowPlan::new(config), transient);
+    run(
+        &p,
+        initial_state(&p),
+        transient,
+        cycles,
+        Some(&mut shadow),
+        |_| {},
+    )
+    .ok()?;
     shadow.estimate(p.period_s)
 }

@@ -3,7 +3,7 @@
 
 use rayon::prelude::*;
 
-use crate::analysis::lyapunov::run_with_shadow;
+use crate::analysis::lyapunov::Shadow;
 use crate::analysis::{Record, Trajectory};
 use crate::integrate::{initial_state, run, Diverged};
 use crate::model::{Config, Params, Real};
@@ -23,6 +23,7 @@ pub fn simulate<T: Real>(config: &Config) -> Result<Trajectory, Diverged> {
         initial_state(&params),
         config.run.transient_cycles as u64,
         recorded,
+        None,
         |sample| {
             records.push(Record::new(
                 sample.cycle,
@@ -59,20 +60,23 @@ pub fn sweep_member_from<T: Real>(
     let mut start = initial_state(&params);
     start[4] += T::c(perturbation_um);
     let (transient, recorded) = (plan.transient_cycles as u64, plan.recorded_cycles as u64);
-    let outcome = match plan.lyapunov {
-        Some(shadow_plan) => {
-            run_with_shadow(&params, start, transient, recorded, shadow_plan, |sample| {
-                acc.record(sample.step, sample.snapshot)
-            })
-            .map(|(_, shadow)| (!shadow.failed).then_some((shadow.log_sum, shadow.cycles)))
-        }
-        None => run(&params, start, transient, recorded, |sample| {
-            acc.record(sample.step, sample.snapshot)
-        })
-        .map(|_| None),
-    };
+    let mut shadow = plan
+        .lyapunov
+        .map(|shadow_plan| Shadow::new(shadow_plan, transient));
+    let outcome = run(
+        &params,
+        start,
+        transient,
+        recorded,
+        shadow.as_mut(),
+        |sample| acc.record(sample.step, sample.snapshot),
+    );
     match outcome {
-        Ok(lyapunov) => acc.lyapunov_sum = lyapunov,
+        Ok(_) => {
+            acc.lyapunov_sum = shadow
+                .filter(|shadow| !shadow.failed)
+                .map(|shadow| (shadow.log_sum, shadow.cycles))
+        }
         Err(diverged) => acc.diverged_cycle = Some(diverged.cycle),
     }
     MemberRecord::new(

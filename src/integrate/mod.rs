@@ -1,7 +1,9 @@
 //! Fixed-step classical RK4 with a whole number of steps per mesh period, and the
 //! run loop shared by every backend: a transient of whole mesh cycles, then the
-//! recorded cycles, with the WM phases reduced exactly at each cycle start.
+//! recorded cycles, with the WM phases reduced exactly at each cycle start, and
+//! optionally a Lyapunov shadow trajectory beside it.
 
+use crate::analysis::lyapunov::Shadow;
 use crate::model::backlash::wm_cycle_phase;
 use crate::model::{evaluate, excitation, rhs, Excitation, MeshSnapshot, Params, Real, State};
 
@@ -97,12 +99,16 @@ pub fn bounded<T: Real>(state: &State<T>) -> bool {
 }
 
 /// Integrates `transient` cycles, then `recorded` cycles, calling `observe` at every
-/// step of the recorded cycles. Returns the final state.
+/// step of the recorded cycles. With a `shadow`, advances it beside the state
+/// from its start cycle on, under the same excitation, and renormalises it at
+/// each cycle end (the largest Lyapunov exponent, [`crate::analysis::lyapunov`]);
+/// the state does not depend on it. Returns the final state.
 pub fn run<T: Real>(
     p: &Params<T>,
     start: State<T>,
     transient: u64,
     recorded: u64,
+    mut shadow: Option<&mut Shadow<T>>,
     mut observe: impl FnMut(Sample<'_, T>),
 ) -> Result<State<T>, Diverged> {
     let mut state = start;
@@ -110,26 +116,36 @@ pub fn run<T: Real>(
     for cycle in 0..transient + recorded {
         wm_cycle_phase(cycle, p, &mut cycle_phase);
         let recording = cycle >= transient;
-        advance_cycle(
-            &mut [&mut state],
-            &cycle_phase,
-            p,
-            |step, state, snapshot| {
-                if recording {
-                    observe(Sample {
-                        cycle,
-                        step,
-                        state,
-                        snapshot,
-                    });
-                }
-            },
-        );
+        let mut observer = |step, state: &State<T>, snapshot: &MeshSnapshot<T>| {
+            if recording {
+                observe(Sample {
+                    cycle,
+                    step,
+                    state,
+                    snapshot,
+                });
+            }
+        };
+        match shadow
+            .as_deref_mut()
+            .and_then(|shadow| shadow.cycle_start(cycle, &state))
+        {
+            Some(shadow_state) => advance_cycle(
+                &mut [&mut state, shadow_state],
+                &cycle_phase,
+                p,
+                &mut observer,
+            ),
+            None => advance_cycle(&mut [&mut state], &cycle_phase, p, &mut observer),
+        }
         if !bounded(&state) {
             return Err(Diverged {
                 cycle,
                 bound_um: POSITION_BOUND_UM,
             });
+        }
+        if let Some(shadow) = shadow.as_deref_mut() {
+            shadow.cycle_end(cycle, &state, recording);
         }
     }
     Ok(state)
