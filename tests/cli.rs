@@ -4,26 +4,14 @@
 
 mod common;
 
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::path::Path;
+use std::process::Command;
 
 use gearsweep::backend::cpu;
 use gearsweep::model::Variant;
 use serde_json::Value;
 
-fn gearsweep(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_gearsweep"))
-        .args(args)
-        .output()
-        .expect("the binary runs")
-}
-
-fn scratch(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("gearsweep-cli-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).expect("temp dir");
-    dir
-}
+use common::{gearsweep, scratch, text};
 
 fn assert_rejected(args: &[&str], names: &str, out: &Path) {
     let output = gearsweep(args);
@@ -279,11 +267,7 @@ fn mcap_reads_back_through_an_independent_reader() {
         "--out",
         out.to_str().expect("utf-8"),
     ]);
-    assert!(
-        output.status.success(),
-        "{}",
-        String::from_utf8_lossy(&output.stderr)
-    );
+    assert!(output.status.success(), "{}", text(&output));
     let stdout = String::from_utf8_lossy(&output.stdout).to_string();
 
     let json = PYTHON.read(&out);
@@ -385,11 +369,7 @@ fn cpu_sweep_file_reads_back_through_the_independent_reader() {
         "--out",
         out.to_str().expect("utf-8"),
     ]);
-    assert!(
-        output.status.success(),
-        "{}",
-        String::from_utf8_lossy(&output.stderr)
-    );
+    assert!(output.status.success(), "{}", text(&output));
     let json = PYTHON.read(&out);
     assert_eq!(at(&json, &["counts", "/sweep/member"]), 6.0);
     assert_eq!(at(&json, &["counts", "/sweep/poincare"]), 6.0);
@@ -424,11 +404,7 @@ fn sweep_plot_writes_the_one_axis_figures() {
         "--plot",
         plots.to_str().expect("utf-8"),
     ]);
-    assert!(
-        output.status.success(),
-        "{}",
-        String::from_utf8_lossy(&output.stderr)
-    );
+    assert!(output.status.success(), "{}", text(&output));
     for name in [
         "bifurcation_traditional",
         "bifurcation_compared",
@@ -455,21 +431,17 @@ fn inspect_summarises_a_file_and_reports_truncation_and_corruption() {
         "--out",
         out.to_str().expect("utf-8"),
     ]);
-    assert!(
-        run.status.success(),
-        "{}",
-        String::from_utf8_lossy(&run.stderr)
-    );
+    assert!(run.status.success(), "{}", text(&run));
     let ok = gearsweep(&["inspect", out.to_str().expect("utf-8")]);
-    let text = String::from_utf8_lossy(&ok.stdout).to_string();
-    assert!(ok.status.success(), "{text}");
+    let listing = String::from_utf8_lossy(&ok.stdout).to_string();
+    assert!(ok.status.success(), "{listing}");
     assert!(
-        text.contains("/gear/state") && text.contains("5120 messages"),
-        "{text}"
+        listing.contains("/gear/state") && listing.contains("5120 messages"),
+        "{listing}"
     );
     assert!(
-        text.contains("backend: cpu") && text.contains("config.toml"),
-        "{text}"
+        listing.contains("backend: cpu") && listing.contains("config.toml"),
+        "{listing}"
     );
 
     let bytes = std::fs::read(&out).expect("file");
@@ -554,11 +526,7 @@ fn two_axis_sweep_maps_replay_in_independent_readers() {
         "--out",
         out.to_str().expect("utf-8"),
     ]);
-    assert!(
-        output.status.success(),
-        "{}",
-        String::from_utf8_lossy(&output.stderr)
-    );
+    assert!(output.status.success(), "{}", text(&output));
     let json = PYTHON.read(&out);
     assert_eq!(at(&json, &["counts", "/sweep/member"]), 6.0);
 
@@ -662,11 +630,7 @@ fn one_axis_sweep_log_times_are_the_swept_value_and_both_readers_agree() {
         "--out",
         out.to_str().expect("utf-8"),
     ]);
-    assert!(
-        output.status.success(),
-        "{}",
-        String::from_utf8_lossy(&output.stderr)
-    );
+    assert!(output.status.success(), "{}", text(&output));
     let json = PYTHON.read(&out);
     assert_eq!(at(&json, &["counts", "/sweep/bifurcation"]), 15.0);
     assert_eq!(at(&json, &["counts", "/sweep/spectrum"]), 3.0);

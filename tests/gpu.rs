@@ -4,30 +4,11 @@
 
 mod common;
 
-use std::sync::OnceLock;
-
 use gearsweep::backend::cpu::{reference_twins, sweep_member};
-use gearsweep::backend::gpu::GpuContext;
 use gearsweep::model::backlash::{surface_heights, wm_cycle_phase, WmArgument};
 use gearsweep::model::{Config, Params, Variant};
 use gearsweep::sweep::check::{compare, Tolerances};
-use gearsweep::sweep::{
-    jobs, run_sweep, Backend, BackendError, Grid, MemberJob, MemberRecord, RunPlan,
-};
-
-fn context() -> Option<&'static GpuContext> {
-    static CONTEXT: OnceLock<Option<GpuContext>> = OnceLock::new();
-    let context =
-        CONTEXT.get_or_init(|| GpuContext::new().expect("an adapter that wgpu finds must open"));
-    if context.is_none() {
-        assert!(
-            std::env::var("GEARSWEEP_REQUIRE_GPU").is_err(),
-            "GEARSWEEP_REQUIRE_GPU is set but wgpu finds no adapter (install mesa-vulkan-drivers libvulkan1)"
-        );
-        eprintln!("skipped: no GPU adapter (install mesa-vulkan-drivers libvulkan1 for lavapipe)");
-    }
-    context.as_ref()
-}
+use gearsweep::sweep::{jobs, run_sweep, BackendError, Grid, MemberJob, MemberRecord, RunPlan};
 
 fn plan(
     config: &Config,
@@ -46,40 +27,11 @@ fn all_jobs(grid: &Grid, base: &Config) -> Vec<MemberJob> {
     jobs(grid, base, 0..grid.len())
 }
 
-/// The GPU as a sweep backend over the shared context.
-struct SharedGpu(&'static GpuContext);
-
-impl Backend for SharedGpu {
-    fn info(&self) -> gearsweep::sweep::BackendInfo {
-        gearsweep::sweep::BackendInfo {
-            backend: "gpu".into(),
-            adapter: self.0.summary.name.clone(),
-            precision: "f32".into(),
-        }
-    }
-    fn max_chunk_members(&self, plan: &RunPlan) -> usize {
-        self.0.max_chunk_members(plan)
-    }
-    fn integrate(
-        &mut self,
-        jobs: &[MemberJob],
-        plan: &RunPlan,
-        progress: &(dyn Fn(u64) + Sync),
-    ) -> Result<Vec<MemberRecord>, BackendError> {
-        self.0.integrate(jobs, plan, progress)
-    }
-}
-
-/// 16 √n ε32 × scale: the random-walk bound of f32 rounding over n steps used
-/// in tests/nonlinearities.rs, here between two f32 implementations whose
-/// transcendentals differ by a few ulp.
-fn f32_bound(steps: u64, scale: f64) -> f64 {
-    16.0 * (steps as f64).sqrt() * f32::EPSILON as f64 * scale
-}
-
 #[test]
 fn gpu_f32_matches_cpu_f32_over_a_short_horizon() {
-    let Some(gpu) = context() else { return };
+    let Some(gpu) = common::gpu_context() else {
+        return;
+    };
     for argument in [WmArgument::Roll, WmArgument::Time] {
         let mut base = common::config(Variant::Improved, 8000.0);
         base.surface.wm_argument = argument;
@@ -104,9 +56,10 @@ fn gpu_f32_matches_cpu_f32_over_a_short_horizon() {
                 .dte_rate_min_m_per_s
                 .abs()
                 .max(c.dte_rate_max_m_per_s.abs());
-            let tol_q = f32_bound(steps, q_scale);
-            let tol_v = f32_bound(steps, v_scale);
-            let tol_f = f32_bound(steps, c.max_force_n.abs());
+            // Two f32 implementations whose transcendentals differ by a few ulp.
+            let tol_q = common::f32_rounding_bound(steps, q_scale);
+            let tol_v = common::f32_rounding_bound(steps, v_scale);
+            let tol_f = common::f32_rounding_bound(steps, c.max_force_n.abs());
             let what = format!(
                 "{argument:?} {:?} {} rpm Ra {} D {}",
                 job.spec.model, job.spec.speed_rpm, job.spec.ra_um, job.spec.dim
@@ -173,7 +126,9 @@ fn gpu_f32_matches_cpu_f32_over_a_short_horizon() {
 
 #[test]
 fn gpu_matches_cpu_f64_in_periodic_and_chaotic_regimes() {
-    let Some(gpu) = context() else { return };
+    let Some(gpu) = common::gpu_context() else {
+        return;
+    };
     let base = common::config(Variant::Improved, 8000.0);
     let members = [
         (Variant::Improved, 8000.0),
@@ -223,7 +178,9 @@ fn gpu_matches_cpu_f64_in_periodic_and_chaotic_regimes() {
 
 #[test]
 fn fractal_term_late_in_a_run_matches_f64() {
-    let Some(gpu) = context() else { return };
+    let Some(gpu) = common::gpu_context() else {
+        return;
+    };
     let cycle = 2300u32;
     for argument in [WmArgument::Time, WmArgument::Roll] {
         for dim in [1.1, 1.5, 1.9] {
@@ -264,7 +221,9 @@ fn fractal_term_late_in_a_run_matches_f64() {
 
 #[test]
 fn records_do_not_depend_on_chunk_size_dispatch_length_or_order() {
-    let Some(gpu) = context() else { return };
+    let Some(gpu) = common::gpu_context() else {
+        return;
+    };
     let base = common::config(Variant::Improved, 8000.0);
     let models = vec![Variant::Traditional, Variant::Compared, Variant::Improved];
     let grid = Grid::new(
@@ -281,7 +240,7 @@ fn records_do_not_depend_on_chunk_size_dispatch_length_or_order() {
         .expect("runs");
 
     let mut chunked = Vec::new();
-    let mut backend = SharedGpu(gpu);
+    let mut backend = common::SharedGpu(gpu);
     run_sweep(
         &grid,
         &base,
@@ -322,7 +281,9 @@ fn records_do_not_depend_on_chunk_size_dispatch_length_or_order() {
 /// a few hundred cycles).
 #[test]
 fn gpu_lyapunov_shadow_matches_the_cpu_reference() {
-    let Some(ctx) = context() else { return };
+    let Some(ctx) = common::gpu_context() else {
+        return;
+    };
     let base = common::config(Variant::Improved, 2000.0);
     let members = [(2000.0, 0.8), (3000.0, 0.8), (10450.0, 1.6), (4000.0, 0.8)];
     for (speed, ra) in members {

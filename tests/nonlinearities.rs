@@ -144,11 +144,9 @@ fn f32_and_f64_agree_over_a_short_horizon() {
         })
         .expect("bounded");
         let scale = q64.iter().fold(0.0f64, |m, q| m.max(q.abs()));
-        // Each step rounds the state to ε32 relative in each of its 4 RK4 stages;
-        // unbiased rounding accumulates like a random walk, σ ≈ 4 √n ε32 max|q|,
-        // over a few cycles in which the dynamics barely expand. Bound: 4σ.
-        let steps = q64.len() as f64;
-        let tolerance = 16.0 * steps.sqrt() * f32::EPSILON as f64 * scale;
+        // Over a few cycles the dynamics barely expand: the random walk of f32 rounding.
+        let steps = q64.len();
+        let tolerance = common::f32_rounding_bound(steps as u64, scale);
         let worst = q64
             .iter()
             .zip(&q32)

@@ -3,6 +3,8 @@
 //! to the unsharded records; a device fault falls back to the CPU without
 //! losing chunks; the same configuration gives the same records.
 
+mod common;
+
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
@@ -11,28 +13,7 @@ use std::time::Duration;
 use gearsweep::output::schema::{MemberPoincare, MemberSummary};
 use prost::Message;
 
-fn gearsweep(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_gearsweep"))
-        .args(args)
-        .env("XDG_RUNTIME_DIR", std::env::temp_dir())
-        .output()
-        .expect("the binary runs")
-}
-
-fn scratch(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("gearsweep-resume-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).expect("temp dir");
-    dir
-}
-
-fn text(output: &Output) -> String {
-    format!(
-        "{}{}",
-        String::from_utf8_lossy(&output.stdout),
-        String::from_utf8_lossy(&output.stderr)
-    )
-}
+use common::{gearsweep, gearsweep_command, gpu_available, scratch, text};
 
 /// Every `/sweep/member` and `/sweep/poincare` message's bytes by (topic, index).
 fn member_messages(path: &Path) -> BTreeMap<(String, u64), Vec<u8>> {
@@ -104,7 +85,7 @@ fn interrupted_then_resumed_sweep_equals_the_uninterrupted_one() {
         .copied()
         .chain(["--out", part.to_str().expect("utf-8")])
         .collect();
-    let child = Command::new(env!("CARGO_BIN_EXE_gearsweep"))
+    let child = gearsweep_command()
         .args(&args)
         .stdout(std::process::Stdio::piped())
         .stderr(std::process::Stdio::piped())
@@ -232,20 +213,6 @@ fn shards_merge_into_the_unsharded_records() {
     assert!(text(&mixed).contains("another sweep"), "{}", text(&mixed));
 }
 
-fn gpu_available() -> bool {
-    let out = gearsweep(&["devices"]);
-    let found =
-        out.status.success() && !String::from_utf8_lossy(&out.stdout).contains("no GPU adapter");
-    if !found {
-        assert!(
-            std::env::var("GEARSWEEP_REQUIRE_GPU").is_err(),
-            "GEARSWEEP_REQUIRE_GPU is set but no adapter is found"
-        );
-        eprintln!("skipped: no GPU adapter");
-    }
-    found
-}
-
 /// A device that fails after two chunks (the fault-injection hook): the
 /// sweep finishes on the CPU, keeps the GPU's chunks, and says so on the
 /// terminal and in /log.
@@ -256,7 +223,7 @@ fn a_device_fault_falls_back_to_the_cpu_and_keeps_completed_chunks() {
     }
     let dir = scratch("fault");
     let out = dir.join("fault.mcap");
-    let run = Command::new(env!("CARGO_BIN_EXE_gearsweep"))
+    let run = gearsweep_command()
         .args([
             "sweep",
             "--backend",
@@ -275,7 +242,6 @@ fn a_device_fault_falls_back_to_the_cpu_and_keeps_completed_chunks() {
             out.to_str().expect("utf-8"),
         ])
         .env("GEARSWEEP_INJECT_DEVICE_FAULT", "2")
-        .env("XDG_RUNTIME_DIR", std::env::temp_dir())
         .output()
         .expect("runs");
     assert!(run.status.success(), "{}", text(&run));

@@ -1,7 +1,16 @@
-//! Shared helpers of the integration tests.
+//! Shared helpers of the integration tests: configurations, the `gearsweep`
+//! binary and scratch directories, and the GPU (through the binary or as one
+//! in-process context). Every test binary that declares `mod common;` compiles
+//! all of them and uses some, hence the `dead_code` allowance.
 #![allow(dead_code)]
 
+use std::path::PathBuf;
+use std::process::{Command, Output};
+use std::sync::OnceLock;
+
+use gearsweep::backend::gpu::GpuContext;
 use gearsweep::model::{Config, Variant};
+use gearsweep::sweep::{Backend, BackendError, BackendInfo, MemberJob, MemberRecord, RunPlan};
 
 /// The defaults with the given model and speed, validated.
 pub fn config(model: Variant, speed_rpm: f64) -> Config {
@@ -23,4 +32,111 @@ pub fn linear_config(speed_rpm: f64) -> Config {
     config.surface.ra_2_um = 0.0;
     config.validate().expect("linear configuration is valid");
     config
+}
+
+/// Bound on the f32 rounding error of a quantity of size `scale` after `steps`
+/// RK4 steps: each step rounds the state to ε32 relative in each of its 4
+/// stages; unbiased rounding accumulates like a random walk, σ ≈ 4 √n ε32
+/// scale, over horizons in which the dynamics barely expand. Bound: 4σ.
+pub fn f32_rounding_bound(steps: u64, scale: f64) -> f64 {
+    16.0 * (steps as f64).sqrt() * f32::EPSILON as f64 * scale
+}
+
+/// The `gearsweep` binary of this build, with a runtime directory for the
+/// Vulkan loader (the caller's XDG_RUNTIME_DIR, else the temporary directory)
+/// so that a GPU path does not fail or complain for the want of one.
+pub fn gearsweep_command() -> Command {
+    let mut command = Command::new(env!("CARGO_BIN_EXE_gearsweep"));
+    if std::env::var_os("XDG_RUNTIME_DIR").is_none() {
+        command.env("XDG_RUNTIME_DIR", std::env::temp_dir());
+    }
+    command
+}
+
+/// Runs the binary with `args` to completion.
+pub fn gearsweep(args: &[&str]) -> Output {
+    gearsweep_command()
+        .args(args)
+        .output()
+        .expect("the binary runs")
+}
+
+/// What a run printed, stdout then stderr: for assertion messages and for
+/// searching a notice that may go to either.
+pub fn text(output: &Output) -> String {
+    format!(
+        "{}{}",
+        String::from_utf8_lossy(&output.stdout),
+        String::from_utf8_lossy(&output.stderr)
+    )
+}
+
+/// An empty directory of its own for test `name` of this test binary and
+/// process, under the temporary directory.
+pub fn scratch(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!(
+        "gearsweep-{}-{}-{name}",
+        env!("CARGO_CRATE_NAME"),
+        std::process::id()
+    ));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).expect("temp dir");
+    dir
+}
+
+/// Without an adapter a GPU test prints a notice and passes, unless
+/// GEARSWEEP_REQUIRE_GPU is set, under which it fails.
+fn skip_without_gpu(found: bool, what: &str) -> bool {
+    if !found {
+        assert!(
+            std::env::var("GEARSWEEP_REQUIRE_GPU").is_err(),
+            "GEARSWEEP_REQUIRE_GPU is set but {what} (install mesa-vulkan-drivers libvulkan1)"
+        );
+        eprintln!("skipped: {what} (install mesa-vulkan-drivers libvulkan1 for lavapipe)");
+    }
+    found
+}
+
+/// Whether the binary finds a GPU adapter (`gearsweep devices`).
+pub fn gpu_available() -> bool {
+    let out = gearsweep(&["devices"]);
+    let found =
+        out.status.success() && !String::from_utf8_lossy(&out.stdout).contains("no GPU adapter");
+    skip_without_gpu(found, "the binary finds no GPU adapter")
+}
+
+/// The process's one GPU context, opened on first use; None without an adapter.
+pub fn gpu_context() -> Option<&'static GpuContext> {
+    static CONTEXT: OnceLock<Option<GpuContext>> = OnceLock::new();
+    let context = CONTEXT
+        .get_or_init(|| GpuContext::new().expect("an adapter that wgpu finds must open"))
+        .as_ref();
+    skip_without_gpu(context.is_some(), "wgpu finds no GPU adapter");
+    context
+}
+
+/// The GPU as a sweep backend over the shared context.
+pub struct SharedGpu(pub &'static GpuContext);
+
+impl Backend for SharedGpu {
+    fn info(&self) -> BackendInfo {
+        BackendInfo {
+            backend: "gpu".into(),
+            adapter: self.0.summary.name.clone(),
+            precision: "f32".into(),
+        }
+    }
+
+    fn max_chunk_members(&self, plan: &RunPlan) -> usize {
+        self.0.max_chunk_members(plan)
+    }
+
+    fn integrate(
+        &mut self,
+        jobs: &[MemberJob],
+        plan: &RunPlan,
+        progress: &(dyn Fn(u64) + Sync),
+    ) -> Result<Vec<MemberRecord>, BackendError> {
+        self.0.integrate(jobs, plan, progress)
+    }
 }
