@@ -8,7 +8,7 @@ mod common;
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
-use std::time::Duration;
+use std::time::Instant;
 
 use gearsweep::output::schema::{MemberPoincare, MemberSummary};
 use prost::Message;
@@ -76,8 +76,12 @@ fn sweep(extra: &[&str]) -> Output {
 fn interrupted_then_resumed_sweep_equals_the_uninterrupted_one() {
     let dir = scratch("interrupt");
     let full = dir.join("full.mcap");
+    let started = Instant::now();
     let run = sweep(&["--out", full.to_str().expect("utf-8")]);
     assert!(run.status.success(), "{}", text(&run));
+    // Interrupted halfway through the time the whole sweep took, so that some,
+    // not all, members are done however loaded the machine is.
+    let halfway = started.elapsed() / 2;
 
     let part = dir.join("part.mcap");
     let args: Vec<&str> = SWEEP
@@ -91,7 +95,7 @@ fn interrupted_then_resumed_sweep_equals_the_uninterrupted_one() {
         .stderr(std::process::Stdio::piped())
         .spawn()
         .expect("starts");
-    std::thread::sleep(Duration::from_millis(1500));
+    std::thread::sleep(halfway);
     let signal = Command::new("kill")
         .args(["-INT", &child.id().to_string()])
         .status()
