@@ -1,56 +1,13 @@
-//! Sweep orchestration on the CPU backend: axis syntax, grid order, the check's
-//! member choice, and records that do not depend on chunking or order and agree
-//! with `simulate`'s summary.
+//! Sweep orchestration on the CPU backend: grid order, the check's member
+//! choice, and records that do not depend on chunking or order and agree with
+//! `simulate`'s summary. The axis syntax is tested in tests/units.rs.
 
 mod common;
 
 use gearsweep::backend::cpu::{self, sweep_member, CpuBackend};
 use gearsweep::model::Variant;
 use gearsweep::sweep::check::check_indices;
-use gearsweep::sweep::{
-    jobs, parse_axis, run_sweep, Backend, BackendError, Grid, MemberJob, RunPlan, SweepAxis,
-};
-
-#[test]
-fn axes_parse_inclusive_ranges_and_lists() {
-    assert_eq!(
-        parse_axis(SweepAxis::Speed, "2000:15000:20")
-            .expect("range")
-            .len(),
-        651
-    );
-    assert_eq!(
-        parse_axis(SweepAxis::Ra, "0.4:3.2:0.1")
-            .expect("range")
-            .len(),
-        29
-    );
-    let ra = parse_axis(SweepAxis::Ra, "0.4:3.2:0.1").expect("range");
-    assert!(
-        (ra[28] - 3.2).abs() < 1e-9,
-        "the end is included: {}",
-        ra[28]
-    );
-    assert_eq!(
-        parse_axis(SweepAxis::Dim, "1.1,1.5,1.9").expect("list"),
-        vec![1.1, 1.5, 1.9]
-    );
-    assert_eq!(
-        parse_axis(SweepAxis::Speed, "8000").expect("single"),
-        vec![8000.0]
-    );
-    for bad in [
-        "", "1:2", "3:1:1", "1:2:0", "1:2:-1", "a", "1,,2", "1:2:3:4", "nan", "inf:5:1",
-    ] {
-        let error = parse_axis(SweepAxis::Speed, bad)
-            .expect_err(bad)
-            .to_string();
-        assert!(
-            error.contains("--speed") && error.contains("A:B:STEP"),
-            "{bad}: {error}"
-        );
-    }
-}
+use gearsweep::sweep::{jobs, run_sweep, Backend, BackendError, Grid, MemberJob, RunPlan};
 
 #[test]
 fn grid_values_are_validated_and_ordered_model_speed_ra_dim() {
