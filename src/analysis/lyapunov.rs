@@ -118,18 +118,23 @@ impl<T: Real> Shadow<T> {
 
     /// At the start of mesh cycle `cycle`: the state to advance beside
     /// `reference` through it, or None before the start cycle and after a
-    /// failure. At the start cycle the shadow is placed at `reference` with r
-    /// moved by d0 (along the DTE direction).
+    /// failure.
     pub(crate) fn cycle_start(
         &mut self,
         cycle: u64,
         reference: &State<T>,
     ) -> Option<&mut State<T>> {
         if cycle == self.start_cycle {
-            self.state = *reference;
-            self.state[4] += self.separation;
+            self.start(reference);
         }
         (cycle >= self.start_cycle && !self.failed).then_some(&mut self.state)
+    }
+
+    /// Places the shadow at `reference` with r moved by d0 (along the DTE
+    /// direction). Mirror: the shadow's start in `main` of shaders/sweep.wgsl.
+    fn start(&mut self, reference: &State<T>) {
+        self.state = *reference;
+        self.state[4] += self.separation;
     }
 
     /// At the end of mesh cycle `cycle`, from the start cycle on: renormalises
