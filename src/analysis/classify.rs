@@ -1,5 +1,6 @@
-//! The response class of a trajectory (DESIGN §4) from its Poincaré set and,
-//! when it was estimated, its largest Lyapunov exponent:
+//! The response class of a trajectory (docs/MODEL.md, "Analyses of a sweep")
+//! from its Poincaré set and, when it was estimated, its largest Lyapunov
+//! exponent:
 //!
 //! - period-n: n ≤ `analysis.period_limit` distinct Poincaré points (within
 //!   `run.poincare_tolerance` of the recorded ranges);

@@ -1,8 +1,9 @@
-//! Frequency spectrum of the DTE over the recorded cycles (DESIGN §4): the
-//! amplitude of each Fourier component of q − mean(q), at frequencies in units
-//! of the mesh frequency. With M recorded cycles of N steps the resolution is
-//! f_m / M, and the frequencies k/M (k = 0 … orders·M) are the bins of one
-//! FFT of the series (no windowing: a periodic response puts its lines on bins).
+//! Frequency spectrum of the DTE over the recorded cycles (docs/MODEL.md,
+//! "Analyses of a sweep"): the amplitude of each Fourier component of
+//! q − mean(q), at frequencies in units of the mesh frequency. With M recorded
+//! cycles of N steps the resolution is f_m / M, and the frequencies k/M
+//! (k = 0 … orders·M) are the bins of one FFT of the series (no windowing: a
+//! periodic response puts its lines on bins).
 
 use rustfft::num_complex::Complex;
 use rustfft::FftPlanner;

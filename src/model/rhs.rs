@@ -36,7 +36,8 @@ pub const STATE_DIM: usize = 12;
 /// r = u1 − u2 and m the inertia-weighted mean rotation (module docs).
 pub type State<T> = SVector<T, STATE_DIM>;
 
-/// Meshing state from q against the dynamic half backlash b1 (DESIGN §4).
+/// Meshing state from q against the dynamic half backlash b1 (docs/MODEL.md,
+/// "Recorded quantities").
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum MeshState {
     /// q > b1: drive-side tooth-surface contact.

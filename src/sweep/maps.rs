@@ -1,7 +1,8 @@
-//! 2D maps of per-member metrics over the two swept axes of a grid (DESIGN §4):
-//! one map per model and metric, values row-major with rows along the second
-//! axis (the layout of foxglove.Grid). Holds one small row of numbers per
-//! member, not its record.
+//! 2D maps of per-member metrics over the two swept axes of a grid
+//! (docs/MODEL.md, "Analyses of a sweep"; the layout in docs/OUTPUT.md): one
+//! map per model and metric, values row-major with rows along the second axis
+//! (the layout of foxglove.Grid). Holds one small row of numbers per member,
+//! not its record.
 
 use super::grid::{Grid, SweepAxis};
 use super::records::MemberMetrics;

@@ -184,7 +184,8 @@ impl GpuContext {
         // groups ≤ WM_GROUPS (checked by MemberParamsGpu::new), member < member_count
         // ≤ the buffers' length, Poincaré slots < K, meshing-state slots < 3 — and
         // every loop is bounded by a count the host sets. Dropping wgpu's runtime
-        // bounds checks and loop bounding is worth ~X on llvmpipe (docs/PERFORMANCE.md).
+        // bounds checks and loop bounding made no measurable difference on
+        // lavapipe (docs/PERFORMANCE.md); it stays because the indices are safe.
         let module = unsafe {
             device.create_shader_module_trusted(descriptor, wgpu::ShaderRuntimeChecks::unchecked())
         };
