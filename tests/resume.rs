@@ -3,36 +3,17 @@
 //! to the unsharded records; a device fault falls back to the CPU without
 //! losing chunks; the same configuration gives the same records.
 
+mod common;
+
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
-use std::time::Duration;
+use std::time::Instant;
 
 use gearsweep::output::schema::{MemberPoincare, MemberSummary};
 use prost::Message;
 
-fn gearsweep(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_gearsweep"))
-        .args(args)
-        .env("XDG_RUNTIME_DIR", std::env::temp_dir())
-        .output()
-        .expect("the binary runs")
-}
-
-fn scratch(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("gearsweep-resume-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).expect("temp dir");
-    dir
-}
-
-fn text(output: &Output) -> String {
-    format!(
-        "{}{}",
-        String::from_utf8_lossy(&output.stdout),
-        String::from_utf8_lossy(&output.stderr)
-    )
-}
+use common::{gearsweep, gearsweep_command, gpu_available, scratch, text};
 
 /// Every `/sweep/member` and `/sweep/poincare` message's bytes by (topic, index).
 fn member_messages(path: &Path) -> BTreeMap<(String, u64), Vec<u8>> {
@@ -95,8 +76,12 @@ fn sweep(extra: &[&str]) -> Output {
 fn interrupted_then_resumed_sweep_equals_the_uninterrupted_one() {
     let dir = scratch("interrupt");
     let full = dir.join("full.mcap");
+    let started = Instant::now();
     let run = sweep(&["--out", full.to_str().expect("utf-8")]);
     assert!(run.status.success(), "{}", text(&run));
+    // Interrupted halfway through the time the whole sweep took, so that some,
+    // not all, members are done however loaded the machine is.
+    let halfway = started.elapsed() / 2;
 
     let part = dir.join("part.mcap");
     let args: Vec<&str> = SWEEP
@@ -104,13 +89,13 @@ fn interrupted_then_resumed_sweep_equals_the_uninterrupted_one() {
         .copied()
         .chain(["--out", part.to_str().expect("utf-8")])
         .collect();
-    let child = Command::new(env!("CARGO_BIN_EXE_gearsweep"))
+    let child = gearsweep_command()
         .args(&args)
         .stdout(std::process::Stdio::piped())
         .stderr(std::process::Stdio::piped())
         .spawn()
         .expect("starts");
-    std::thread::sleep(Duration::from_millis(1500));
+    std::thread::sleep(halfway);
     let signal = Command::new("kill")
         .args(["-INT", &child.id().to_string()])
         .status()
@@ -232,20 +217,6 @@ fn shards_merge_into_the_unsharded_records() {
     assert!(text(&mixed).contains("another sweep"), "{}", text(&mixed));
 }
 
-fn gpu_available() -> bool {
-    let out = gearsweep(&["devices"]);
-    let found =
-        out.status.success() && !String::from_utf8_lossy(&out.stdout).contains("no GPU adapter");
-    if !found {
-        assert!(
-            std::env::var("GEARSWEEP_REQUIRE_GPU").is_err(),
-            "GEARSWEEP_REQUIRE_GPU is set but no adapter is found"
-        );
-        eprintln!("skipped: no GPU adapter");
-    }
-    found
-}
-
 /// A device that fails after two chunks (the fault-injection hook): the
 /// sweep finishes on the CPU, keeps the GPU's chunks, and says so on the
 /// terminal and in /log.
@@ -256,7 +227,7 @@ fn a_device_fault_falls_back_to_the_cpu_and_keeps_completed_chunks() {
     }
     let dir = scratch("fault");
     let out = dir.join("fault.mcap");
-    let run = Command::new(env!("CARGO_BIN_EXE_gearsweep"))
+    let run = gearsweep_command()
         .args([
             "sweep",
             "--backend",
@@ -275,7 +246,6 @@ fn a_device_fault_falls_back_to_the_cpu_and_keeps_completed_chunks() {
             out.to_str().expect("utf-8"),
         ])
         .env("GEARSWEEP_INJECT_DEVICE_FAULT", "2")
-        .env("XDG_RUNTIME_DIR", std::env::temp_dir())
         .output()
         .expect("runs");
     assert!(run.status.success(), "{}", text(&run));
