@@ -4,7 +4,7 @@ use std::path::{Path, PathBuf};
 
 use clap::{Args, Parser, Subcommand, ValueEnum};
 
-use gearsweep::model::{Config, ModelError, Variant};
+use gearsweep::model::{Config, InvalidParameter, ModelError, Variant};
 
 #[derive(Parser, Debug)]
 #[command(
@@ -219,8 +219,10 @@ pub struct SweepArgs {
 /// `--shard K/N` as (k, n), 0 <= k < n.
 pub fn parse_shard(text: &str) -> Result<(u64, u64), UsageError> {
     let bad = || {
-        UsageError(format!(
-            "invalid parameter --shard = {text}: allowed K/N with integers 0 <= K < N (e.g. 0/4)"
+        UsageError::from(InvalidParameter::new(
+            "--shard",
+            text,
+            "K/N with integers 0 <= K < N (e.g. 0/4)",
         ))
     };
     let (k, n) = text.split_once('/').ok_or_else(bad)?;
@@ -285,6 +287,12 @@ pub struct UsageError(pub String);
 #[error("{0}")]
 pub struct Interrupted(pub String);
 
+impl From<InvalidParameter> for UsageError {
+    fn from(error: InvalidParameter) -> Self {
+        UsageError(error.to_string())
+    }
+}
+
 impl From<ModelError> for UsageError {
     fn from(error: ModelError) -> Self {
         UsageError(error.to_string())
@@ -319,20 +327,13 @@ pub fn resolve_sweep_base(args: &SweepArgs) -> Result<Config, UsageError> {
     let mut config = load_config(args.config.as_deref())?;
     finish_run_flags(&mut config, &args.run, [&args.out, &args.plot])?;
     if args.poincare > 100_000 {
-        return Err(UsageError(format!(
-            "invalid parameter --poincare = {}: allowed 0 to 100000",
-            args.poincare
-        )));
+        return Err(InvalidParameter::new("--poincare", args.poincare, "0 to 100000").into());
     }
     if args.dispatch_cycles == 0 {
-        return Err(UsageError(
-            "invalid parameter --dispatch-cycles = 0: allowed >= 1".to_string(),
-        ));
+        return Err(InvalidParameter::new("--dispatch-cycles", 0, ">= 1").into());
     }
     if args.chunk == Some(0) {
-        return Err(UsageError(
-            "invalid parameter --chunk = 0: allowed >= 1".to_string(),
-        ));
+        return Err(InvalidParameter::new("--chunk", 0, ">= 1").into());
     }
     Ok(config)
 }
@@ -391,10 +392,11 @@ fn check_writable_parent(flag: &str, path: &Path) -> Result<(), UsageError> {
     if parent.is_dir() {
         Ok(())
     } else {
-        Err(UsageError(format!(
-            "invalid parameter {flag} = {}: allowed a path whose directory {} exists",
+        Err(InvalidParameter::new(
+            flag,
             path.display(),
-            parent.display()
-        )))
+            format_args!("a path whose directory {} exists", parent.display()),
+        )
+        .into())
     }
 }

@@ -13,13 +13,15 @@
 //! α and β (Eqs. 8, 18) are algebraic functions of the state.
 
 pub mod backlash;
+pub mod error;
 pub mod friction;
 pub mod geometry;
 pub mod params;
 pub mod rhs;
 pub mod stiffness;
 
-pub use params::{Config, ModelError, Params, Variant};
+pub use error::{InvalidParameter, ModelError, Requirement};
+pub use params::{Config, Params, Variant};
 pub use rhs::{evaluate, excitation, rhs, Excitation, MeshSnapshot, MeshState, State, STATE_DIM};
 
 use nalgebra::RealField;

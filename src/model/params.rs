@@ -5,6 +5,7 @@
 use serde::{Deserialize, Serialize};
 
 use super::backlash::{wm_correction, wm_term_count, WmArgument};
+use super::error::{InvalidParameter, ModelError};
 use super::friction::{FrictionLaw, LoadSharing, XuCoefficients};
 use super::geometry::GearGeometry;
 use super::stiffness::StiffnessWave;
@@ -47,27 +48,6 @@ impl Variant {
         [Variant::Traditional, Variant::Compared, Variant::Improved]
             .into_iter()
             .find(|v| v.name() == name)
-    }
-}
-
-/// Bad input: names the parameter, its value and the allowed range.
-#[derive(Debug, thiserror::Error, PartialEq)]
-pub enum ModelError {
-    #[error("invalid parameter {name} = {value}: allowed {allowed}")]
-    InvalidParameter {
-        name: String,
-        value: String,
-        allowed: String,
-    },
-}
-
-impl ModelError {
-    pub fn invalid(name: &str, value: impl std::fmt::Display, allowed: &str) -> Self {
-        ModelError::InvalidParameter {
-            name: name.to_string(),
-            value: value.to_string(),
-            allowed: allowed.to_string(),
-        }
     }
 }
 
@@ -324,23 +304,23 @@ pub struct Config {
 }
 
 /// Checks `value` with `ok`; names the parameter and the allowed range otherwise.
-fn check(name: &str, value: f64, ok: bool, allowed: &str) -> Result<(), ModelError> {
+fn check(name: &str, value: f64, ok: bool, allowed: &str) -> Result<(), InvalidParameter> {
     if value.is_finite() && ok {
         Ok(())
     } else {
-        Err(ModelError::invalid(name, value, allowed))
+        Err(InvalidParameter::new(name, value, allowed))
     }
 }
 
-fn positive(name: &str, value: f64) -> Result<(), ModelError> {
+fn positive(name: &str, value: f64) -> Result<(), InvalidParameter> {
     check(name, value, value > 0.0, "> 0 (finite)")
 }
 
-fn non_negative(name: &str, value: f64) -> Result<(), ModelError> {
+fn non_negative(name: &str, value: f64) -> Result<(), InvalidParameter> {
     check(name, value, value >= 0.0, ">= 0 (finite)")
 }
 
-fn fractal_dimension(name: &str, value: f64) -> Result<(), ModelError> {
+fn fractal_dimension(name: &str, value: f64) -> Result<(), InvalidParameter> {
     check(name, value, value > 1.0 && value < 2.0, "1 < D < 2")
 }
 
@@ -360,7 +340,7 @@ impl Config {
         let g = &self.gear;
         if g.teeth_1 < 8 || g.teeth_2 < 8 {
             let bad = g.teeth_1.min(g.teeth_2);
-            return Err(ModelError::invalid("gear.teeth", bad, ">= 8"));
+            return Err(InvalidParameter::new("gear.teeth", bad, ">= 8").into());
         }
         positive("gear.module_mm", g.module_mm)?;
         check(
@@ -407,18 +387,14 @@ impl Config {
             "1 < lambda <= 10",
         )?;
         if s.wm_terms > 200 {
-            return Err(ModelError::invalid(
-                "surface.wm_terms",
-                s.wm_terms,
-                "0 (auto) to 200",
-            ));
+            return Err(
+                InvalidParameter::new("surface.wm_terms", s.wm_terms, "0 (auto) to 200").into(),
+            );
         }
         if s.wm_ra_samples < 1024 {
-            return Err(ModelError::invalid(
-                "surface.wm_ra_samples",
-                s.wm_ra_samples,
-                ">= 1024",
-            ));
+            return Err(
+                InvalidParameter::new("surface.wm_ra_samples", s.wm_ra_samples, ">= 1024").into(),
+            );
         }
 
         let f = &self.friction;
@@ -447,18 +423,20 @@ impl Config {
         let r = &self.run;
         positive("run.speed_rpm (--speed)", r.speed_rpm)?;
         if r.steps_per_cycle < 4 {
-            return Err(ModelError::invalid(
+            return Err(InvalidParameter::new(
                 "run.steps_per_cycle (--steps-per-cycle)",
                 r.steps_per_cycle,
                 ">= 4",
-            ));
+            )
+            .into());
         }
         if r.recorded_cycles < 1 {
-            return Err(ModelError::invalid(
+            return Err(InvalidParameter::new(
                 "run.recorded_cycles (--cycles)",
                 r.recorded_cycles,
                 ">= 1",
-            ));
+            )
+            .into());
         }
         check(
             "run.poincare_tolerance",
@@ -469,11 +447,12 @@ impl Config {
 
         let a = &self.analysis;
         if a.period_limit < 1 || a.period_limit > 1000 {
-            return Err(ModelError::invalid(
+            return Err(InvalidParameter::new(
                 "analysis.period_limit",
                 a.period_limit,
                 "1 to 1000",
-            ));
+            )
+            .into());
         }
         check(
             "analysis.lyapunov_separation_um",
@@ -489,11 +468,12 @@ impl Config {
         )?;
         let samples = a.spectrum_samples_per_cycle;
         if samples < 2 {
-            return Err(ModelError::invalid(
+            return Err(InvalidParameter::new(
                 "analysis.spectrum_samples_per_cycle",
                 samples,
                 ">= 2",
-            ));
+            )
+            .into());
         }
         check(
             "analysis.spectrum_max_order",

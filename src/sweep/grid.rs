@@ -2,7 +2,7 @@
 //! lists, their product as members in a fixed order (model, speed, Ra, D; the
 //! last varies fastest), and each member's configuration.
 
-use crate::model::{Config, ModelError, Variant};
+use crate::model::{Config, InvalidParameter, ModelError, Variant};
 
 /// A swept parameter.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -65,7 +65,7 @@ fn twelve_digits(v: f64) -> f64 {
 
 /// Parses one axis: `A:B:STEP`, `A,B,C` or a single number.
 pub fn parse_axis(axis: SweepAxis, text: &str) -> Result<Vec<f64>, ModelError> {
-    let bad = || ModelError::invalid(axis.flag(), text, AXIS_SYNTAX);
+    let bad = || ModelError::from(InvalidParameter::new(axis.flag(), text, AXIS_SYNTAX));
     let number = |s: &str| -> Result<f64, ModelError> {
         let v: f64 = s.trim().parse().map_err(|_| bad())?;
         if v.is_finite() {
@@ -86,11 +86,12 @@ pub fn parse_axis(axis: SweepAxis, text: &str) -> Result<Vec<f64>, ModelError> {
         // Inclusive: tolerate rounding in (end − start)/step.
         let count_f = ((end - start) / step + 1e-9).floor() + 1.0;
         if count_f > MAX_AXIS_VALUES as f64 {
-            return Err(ModelError::invalid(
+            return Err(InvalidParameter::new(
                 axis.flag(),
                 text,
                 "at most 10,000,000 values per axis",
-            ));
+            )
+            .into());
         }
         Ok((0..count_f as usize)
             .map(|i| twelve_digits(start + i as f64 * step))
