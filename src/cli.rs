@@ -80,7 +80,7 @@ impl Precision {
 pub struct SimulateArgs {
     /// Model variant [default: improved, or the config file's run.model].
     #[arg(long, value_enum)]
-    pub model: Option<Variant>,
+    pub model: Option<VariantArg>,
     /// Input speed of gear 1, rpm [default: 8000].
     #[arg(long, value_name = "RPM", allow_negative_numbers = true)]
     pub speed: Option<f64>,
@@ -108,6 +108,27 @@ pub struct SimulateArgs {
     /// (a shadow trajectory, renormalised once per mesh period; f64).
     #[arg(long)]
     pub lyapunov: bool,
+}
+
+/// `--model` of `simulate`: a [`Variant`] as typed (the model knows nothing of clap).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum VariantArg {
+    /// Fractal backlash, constant α = α0, β = 0, fixed centre distance.
+    Traditional,
+    /// Traditional + dynamic centre distance, time-varying α and β (Eqs. 7, 8, 13, 18).
+    Compared,
+    /// Compared + tooth friction (Eqs. 24–26).
+    Improved,
+}
+
+impl From<VariantArg> for Variant {
+    fn from(arg: VariantArg) -> Variant {
+        match arg {
+            VariantArg::Traditional => Variant::Traditional,
+            VariantArg::Compared => Variant::Compared,
+            VariantArg::Improved => Variant::Improved,
+        }
+    }
 }
 
 /// The integration flags `simulate` and `sweep` share.
@@ -342,7 +363,7 @@ pub fn resolve_sweep_base(args: &SweepArgs) -> Result<Config, UsageError> {
 pub fn resolve_simulate(args: &SimulateArgs) -> Result<Config, UsageError> {
     let mut config = load_config(args.config.as_deref())?;
     if let Some(model) = args.model {
-        config.run.model = model;
+        config.run.model = model.into();
     }
     if let Some(speed) = args.speed {
         config.run.speed_rpm = speed;

@@ -15,7 +15,7 @@ use super::Real;
 pub const UM_PER_M: f64 = 1.0e6;
 
 /// The three model variants of the paper, switches over one code path.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, clap::ValueEnum)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Variant {
     /// Fractal backlash, constant α = α0, β = 0, fixed centre distance.
