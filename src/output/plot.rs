@@ -4,12 +4,12 @@
 use std::path::Path;
 use std::sync::Once;
 
-use anyhow::{anyhow, Result};
 use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
 use plotters::style::FontStyle;
 
 use super::colour::{class_legend, Scale};
+use super::OutputError;
 use crate::analysis::Trajectory;
 use crate::sweep::maps::MetricMap;
 
@@ -85,8 +85,8 @@ fn labelled_chart<'a, 'b>(
     (x_label, y_label): (&str, &str),
     grid: bool,
     path: &Path,
-) -> Result<Chart<'a, 'b>> {
-    let plot_error = |e: &dyn std::fmt::Display| anyhow!("cannot draw {}: {e}", path.display());
+) -> Result<Chart<'a, 'b>, OutputError> {
+    let plot_error = |e: &dyn std::fmt::Display| draw_error(path, e);
     let mut chart = ChartBuilder::on(area)
         .caption(title, (FONT, title_size))
         .margin(20)
@@ -120,11 +120,11 @@ pub fn xy_plot(
     x_label: &str,
     y_label: &str,
     series: &[Series<'_>],
-) -> Result<()> {
+) -> Result<(), OutputError> {
     register_font();
     let (x_range, y_range) = bounds(series);
     let root = BitMapBackend::new(path, (1200, 800)).into_drawing_area();
-    let plot_error = |e: &dyn std::fmt::Display| anyhow!("cannot draw {}: {e}", path.display());
+    let plot_error = |e: &dyn std::fmt::Display| draw_error(path, e);
     root.fill(&WHITE).map_err(|e| plot_error(&e))?;
     let mut chart = labelled_chart(
         &root,
@@ -192,9 +192,8 @@ pub fn simulation_plots(
     label: &str,
     trajectory: &Trajectory,
     spectrum: &[(f64, f64)],
-) -> Result<Vec<std::path::PathBuf>> {
-    std::fs::create_dir_all(dir)
-        .map_err(|e| anyhow!("cannot create plot directory {}: {e}", dir.display()))?;
+) -> Result<Vec<std::path::PathBuf>, OutputError> {
+    create_plot_directory(dir)?;
     let records = &trajectory.records;
     let last_cycle = records.last().map(|r| r.cycle).unwrap_or(0);
     let first_shown = (last_cycle + 1).saturating_sub(HISTORY_CYCLES);
@@ -372,9 +371,8 @@ pub fn sweep_plots(
     dir: &Path,
     axis_label: &str,
     points: &[SweepPoint],
-) -> Result<Vec<std::path::PathBuf>> {
-    std::fs::create_dir_all(dir)
-        .map_err(|e| anyhow!("cannot create plot directory {}: {e}", dir.display()))?;
+) -> Result<Vec<std::path::PathBuf>, OutputError> {
+    create_plot_directory(dir)?;
     let mut models: Vec<crate::model::Variant> = Vec::new();
     for p in points {
         if !models.contains(&p.model) {
@@ -504,7 +502,7 @@ fn waterfall(
     model: crate::model::Variant,
     axis_label: &str,
     members: &[&SweepPoint],
-) -> Result<()> {
+) -> Result<(), OutputError> {
     let bins = members.iter().map(|m| m.spectrum.len()).min().unwrap_or(0);
     let pool = bins.div_ceil(WATERFALL_ROWS).max(1);
     let rows = bins.div_ceil(pool);
@@ -566,9 +564,9 @@ pub fn heatmap(
     values: &[f64],
     scale: &Scale,
     colour_label: &str,
-) -> Result<()> {
+) -> Result<(), OutputError> {
     register_font();
-    let plot_error = |e: &dyn std::fmt::Display| anyhow!("cannot draw {}: {e}", path.display());
+    let plot_error = |e: &dyn std::fmt::Display| draw_error(path, e);
     let root = BitMapBackend::new(path, (1400, 800)).into_drawing_area();
     root.fill(&WHITE).map_err(|e| plot_error(&e))?;
     let (main, side) = root.split_horizontally(1150);
@@ -650,9 +648,8 @@ pub fn map_plots(
     dir: &Path,
     maps: &[MetricMap],
     period_limit: u32,
-) -> Result<Vec<std::path::PathBuf>> {
-    std::fs::create_dir_all(dir)
-        .map_err(|e| anyhow!("cannot create plot directory {}: {e}", dir.display()))?;
+) -> Result<Vec<std::path::PathBuf>, OutputError> {
+    create_plot_directory(dir)?;
     let mut written = Vec::new();
     for map in maps {
         let path = dir.join(format!(
@@ -673,4 +670,19 @@ pub fn map_plots(
         written.push(path);
     }
     Ok(written)
+}
+
+/// plotters' error while drawing `path`.
+fn draw_error(path: &Path, error: &dyn std::fmt::Display) -> OutputError {
+    OutputError::Draw {
+        path: path.to_path_buf(),
+        message: error.to_string(),
+    }
+}
+
+fn create_plot_directory(dir: &Path) -> Result<(), OutputError> {
+    std::fs::create_dir_all(dir).map_err(|error| OutputError::CreatePlotDirectory {
+        path: dir.to_path_buf(),
+        error,
+    })
 }

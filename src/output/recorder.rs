@@ -9,9 +9,8 @@ use std::fs::File;
 use std::io::BufWriter;
 use std::path::{Path, PathBuf};
 
-use anyhow::{Context, Result};
-
 use super::schema::Schema;
+use super::OutputError;
 
 /// An open MCAP file being written.
 pub struct Recorder {
@@ -26,17 +25,19 @@ pub struct Recorder {
 pub struct Channel(u16);
 
 impl Recorder {
-    pub fn create(target: &Path) -> Result<Recorder> {
+    pub fn create(target: &Path) -> Result<Recorder, OutputError> {
         let mut partial = target.as_os_str().to_owned();
         partial.push(".partial");
         let partial = PathBuf::from(partial);
-        let file = File::create(&partial)
-            .with_context(|| format!("cannot create {}", partial.display()))?;
+        let file = File::create(&partial).map_err(|error| OutputError::Create {
+            path: partial.clone(),
+            error,
+        })?;
         let writer = mcap::WriteOptions::new()
             .profile("")
             .library(concat!("gearsweep ", env!("CARGO_PKG_VERSION")))
             .create(BufWriter::new(file))
-            .context("cannot start the MCAP file")?;
+            .map_err(mcap_write("start the MCAP file"))?;
         Ok(Recorder {
             writer,
             partial,
@@ -46,25 +47,35 @@ impl Recorder {
     }
 
     /// Adds the schema of `M` and a protobuf channel on `topic`.
-    pub fn channel<M: Schema>(&mut self, topic: &str) -> Result<Channel> {
+    pub fn channel<M: Schema>(&mut self, topic: &str) -> Result<Channel, OutputError> {
         let schema = self
             .writer
             .add_schema(&M::full_name(), "protobuf", &M::file_descriptor_set())
-            .context("cannot add an MCAP schema")?;
+            .map_err(mcap_write("add an MCAP schema"))?;
         let id = self
             .writer
             .add_channel(schema, topic, "protobuf", &BTreeMap::new())
-            .context("cannot add an MCAP channel")?;
+            .map_err(mcap_write("add an MCAP channel"))?;
         Ok(Channel(id))
     }
 
     /// Writes one message with log_time = publish_time = `time_ns`.
-    pub fn write<M: Schema>(&mut self, channel: Channel, time_ns: u64, message: &M) -> Result<()> {
+    pub fn write<M: Schema>(
+        &mut self,
+        channel: Channel,
+        time_ns: u64,
+        message: &M,
+    ) -> Result<(), OutputError> {
         self.write_raw(channel, time_ns, &message.encode_to_vec())
     }
 
     /// Writes an already encoded message (copied from another file).
-    pub fn write_raw(&mut self, channel: Channel, time_ns: u64, data: &[u8]) -> Result<()> {
+    pub fn write_raw(
+        &mut self,
+        channel: Channel,
+        time_ns: u64,
+        data: &[u8],
+    ) -> Result<(), OutputError> {
         self.sequence = self.sequence.wrapping_add(1);
         let header = mcap::records::MessageHeader {
             channel_id: channel.0,
@@ -74,7 +85,7 @@ impl Recorder {
         };
         self.writer
             .write_to_known_channel(&header, data)
-            .context("cannot write an MCAP message")
+            .map_err(mcap_write("write an MCAP message"))
     }
 
     pub fn attach(
@@ -83,7 +94,7 @@ impl Recorder {
         media_type: &str,
         data: &[u8],
         time_ns: u64,
-    ) -> Result<()> {
+    ) -> Result<(), OutputError> {
         let attachment = mcap::Attachment {
             log_time: time_ns,
             create_time: time_ns,
@@ -93,24 +104,28 @@ impl Recorder {
         };
         self.writer
             .attach(&attachment)
-            .context("cannot write an MCAP attachment")
+            .map_err(mcap_write("write an MCAP attachment"))
     }
 
-    pub fn metadata(&mut self, name: &str, entries: BTreeMap<String, String>) -> Result<()> {
+    pub fn metadata(
+        &mut self,
+        name: &str,
+        entries: BTreeMap<String, String>,
+    ) -> Result<(), OutputError> {
         let metadata = mcap::records::Metadata {
             name: name.to_string(),
             metadata: entries,
         };
         self.writer
             .write_metadata(&metadata)
-            .context("cannot write MCAP metadata")
+            .map_err(mcap_write("write MCAP metadata"))
     }
 
     /// Writes the summary, flushes and renames `<name>.partial` to `<name>`.
-    pub fn finish(mut self) -> Result<PathBuf> {
+    pub fn finish(mut self) -> Result<PathBuf, OutputError> {
         self.writer
             .finish()
-            .context("cannot finish the MCAP file")?;
+            .map_err(mcap_write("finish the MCAP file"))?;
         let Recorder {
             writer,
             partial,
@@ -118,15 +133,15 @@ impl Recorder {
             ..
         } = self;
         let mut inner = writer.into_inner();
-        std::io::Write::flush(&mut inner).context("cannot flush the MCAP file")?;
+        std::io::Write::flush(&mut inner).map_err(|error| OutputError::Flush { error })?;
         drop(inner);
-        std::fs::rename(&partial, &target).with_context(|| {
-            format!(
-                "cannot rename {} to {}",
-                partial.display(),
-                target.display()
-            )
-        })?;
+        if let Err(error) = std::fs::rename(&partial, &target) {
+            return Err(OutputError::Rename {
+                from: partial,
+                to: target,
+                error,
+            });
+        }
         Ok(target)
     }
 
@@ -136,4 +151,9 @@ impl Recorder {
         drop(self);
         let _ = std::fs::remove_file(partial);
     }
+}
+
+/// The error of a failed MCAP writer call: `cannot {action}: {error}`.
+fn mcap_write(action: &'static str) -> impl FnOnce(mcap::McapError) -> OutputError {
+    move |error| OutputError::McapWrite { action, error }
 }

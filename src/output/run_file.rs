@@ -7,7 +7,7 @@
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
-use anyhow::Result;
+use super::OutputError;
 
 use super::recorder::Recorder;
 use super::schema::{DteSpectrum, GearState, PoincarePoint, RunSummary};
@@ -94,7 +94,7 @@ pub fn write_simulation(
     summary: &Summary,
     lyapunov: Option<Lyapunov>,
     provenance: &Provenance,
-) -> Result<PathBuf> {
+) -> Result<PathBuf, OutputError> {
     let run = SimulationRun {
         label: "",
         config,
@@ -111,7 +111,7 @@ pub fn write_simulations(
     path: &Path,
     runs: &[SimulationRun<'_>],
     provenance: &Provenance,
-) -> Result<PathBuf> {
+) -> Result<PathBuf, OutputError> {
     let mut recorder = Recorder::create(path)?;
     let filled = recorder
         .metadata("provenance", provenance.entries())
@@ -128,7 +128,11 @@ pub fn write_simulations(
     }
 }
 
-fn fill(recorder: &mut Recorder, run: &SimulationRun<'_>, precision: &str) -> Result<()> {
+fn fill(
+    recorder: &mut Recorder,
+    run: &SimulationRun<'_>,
+    precision: &str,
+) -> Result<(), OutputError> {
     let (config, trajectory, summary, lyapunov) =
         (run.config, run.trajectory, run.summary, run.lyapunov);
     let prefix = if run.label.is_empty() {

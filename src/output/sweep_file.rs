@@ -14,8 +14,6 @@
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
-use anyhow::Result;
-
 use super::colour::{map_pixels, Scale};
 use super::foxglove::{
     log_line, Grid, LogLevel, PackedElementField, Pose, Quaternion, RawImage, Timestamp, Vector2,
@@ -24,6 +22,7 @@ use super::foxglove::{
 use super::recorder::{Channel, Recorder};
 use super::run_file::Provenance;
 use super::schema::{BifurcationPoint, CheckResult, MemberPoincare, MemberSpectrum, MemberSummary};
+use super::OutputError;
 use crate::analysis::spectrum::strongest_lines;
 use crate::model::params::AnalysisConfig;
 use crate::model::Config;
@@ -60,7 +59,7 @@ impl SweepRecorder {
         path: &Path,
         config: &Config,
         time_axis: Option<SweepAxis>,
-    ) -> Result<SweepRecorder> {
+    ) -> Result<SweepRecorder, OutputError> {
         let mut recorder = Recorder::create(path)?;
         let member = recorder.channel::<MemberSummary>("/sweep/member")?;
         let poincare = recorder.channel::<MemberPoincare>("/sweep/poincare")?;
@@ -101,7 +100,12 @@ impl SweepRecorder {
     }
 
     /// One `/log` line.
-    pub fn log(&mut self, level: LogLevel, time_ns: u64, message: String) -> Result<()> {
+    pub fn log(
+        &mut self,
+        level: LogLevel,
+        time_ns: u64,
+        message: String,
+    ) -> Result<(), OutputError> {
         self.recorder
             .write(self.log, time_ns, &log_line(level, time_ns, message))?;
         self.logs_written += 1;
@@ -114,7 +118,7 @@ impl SweepRecorder {
         record: &MemberRecord,
         analysed: &MemberAnalysis,
         plan: &RunPlan,
-    ) -> Result<()> {
+    ) -> Result<(), OutputError> {
         let spec = &record.spec;
         let t = self.log_time(spec);
         let x = self.time_axis.map_or(spec.index as f64, |a| a.value(spec));
@@ -205,7 +209,7 @@ impl SweepRecorder {
         spec: &MemberSpec,
         check: &MemberCheck,
         tolerances: &Tolerances,
-    ) -> Result<()> {
+    ) -> Result<(), OutputError> {
         let message = CheckResult {
             index: spec.index,
             model: spec.model.name().to_string(),
@@ -231,7 +235,7 @@ impl SweepRecorder {
     /// `/map/<model>/<metric>/image` (rgb8, one pixel per member, the largest
     /// y on top) and `/map/<model>/<metric>/grid` (the f64 values, cell size
     /// the axis steps, origin at the first member's cell corner), at 0 s.
-    pub fn write_map(&mut self, map: &MetricMap) -> Result<()> {
+    pub fn write_map(&mut self, map: &MetricMap) -> Result<(), OutputError> {
         let base = format!("/map/{}/{}", map.model.name(), map.metric.name());
         let scale = Scale::of(map, self.analysis.period_limit);
         let (nx, ny) = (map.xs.len(), map.ys.len());
@@ -281,7 +285,10 @@ impl SweepRecorder {
         Ok(())
     }
 
-    fn map_channel<M: super::schema::Schema>(&mut self, topic: String) -> Result<Channel> {
+    fn map_channel<M: super::schema::Schema>(
+        &mut self,
+        topic: String,
+    ) -> Result<Channel, OutputError> {
         if let Some(channel) = self.maps.get(&topic) {
             return Ok(*channel);
         }
@@ -297,15 +304,12 @@ impl SweepRecorder {
         &mut self,
         path: &Path,
         mut member: impl FnMut(&MemberSummary),
-    ) -> Result<u64> {
-        use anyhow::Context;
+    ) -> Result<u64, OutputError> {
         use prost::Message;
-        let bytes =
-            std::fs::read(path).with_context(|| format!("cannot read {}", path.display()))?;
+        let bytes = read(path)?;
         let mut copied = 0;
         for message in mcap::MessageStream::new(&bytes)? {
-            let message =
-                message.with_context(|| format!("{} is truncated or corrupt", path.display()))?;
+            let message = message.map_err(damaged(path))?;
             let channel = match message.channel.topic.as_str() {
                 "/sweep/member" => {
                     member(&MemberSummary::decode(&message.data[..])?);
@@ -340,7 +344,7 @@ impl SweepRecorder {
         identity: &SweepIdentity,
         part: Part,
         status: Status,
-    ) -> Result<PathBuf> {
+    ) -> Result<PathBuf, OutputError> {
         self.recorder.metadata("provenance", provenance.entries())?;
         let mut entries = identity.entries();
         entries.insert(
@@ -372,9 +376,8 @@ pub struct SweepFile {
 }
 
 /// Reads `/sweep/member` with its `/sweep/poincare` and the configuration.
-pub fn read_sweep_file(path: &Path) -> Result<SweepFile> {
-    let bytes =
-        std::fs::read(path).map_err(|e| anyhow::anyhow!("cannot read {}: {e}", path.display()))?;
+pub fn read_sweep_file(path: &Path) -> Result<SweepFile, OutputError> {
+    let bytes = read(path)?;
     let mut config = None;
     for record in mcap::read::LinearReader::new(&bytes)? {
         if let Ok(mcap::records::Record::Attachment { header, data, .. }) = record {
@@ -396,28 +399,33 @@ pub fn read_sweep_file(path: &Path) -> Result<SweepFile> {
 /// Member records read back from a sweep file (`/sweep/member` with its
 /// `/sweep/poincare`), in grid order, with the file's (steps per cycle, recorded
 /// cycles). LDMF is kept as max F_p with F_s = 1.
-pub fn read_sweep_records(path: &Path) -> Result<(Vec<MemberRecord>, (u32, u32))> {
-    use anyhow::Context;
+pub fn read_sweep_records(path: &Path) -> Result<(Vec<MemberRecord>, (u32, u32)), OutputError> {
     use prost::Message;
     use std::collections::BTreeMap;
 
-    let bytes = std::fs::read(path).with_context(|| format!("cannot read {}", path.display()))?;
+    let bytes = read(path)?;
     let mut summaries: BTreeMap<u64, MemberSummary> = BTreeMap::new();
     let mut points: BTreeMap<u64, MemberPoincare> = BTreeMap::new();
-    let stream = mcap::MessageStream::new(&bytes)
-        .with_context(|| format!("{} is not an MCAP file", path.display()))?;
+    let stream = mcap::MessageStream::new(&bytes).map_err(not_mcap(path))?;
     for message in stream {
-        let message =
-            message.with_context(|| format!("{} is truncated or corrupt", path.display()))?;
+        let message = message.map_err(damaged(path))?;
         match message.channel.topic.as_str() {
             "/sweep/member" => {
-                let m = MemberSummary::decode(&message.data[..])
-                    .context("undecodable /sweep/member")?;
+                let m = MemberSummary::decode(&message.data[..]).map_err(|error| {
+                    OutputError::Undecodable {
+                        topic: "/sweep/member",
+                        error,
+                    }
+                })?;
                 summaries.insert(m.index, m);
             }
             "/sweep/poincare" => {
-                let m = MemberPoincare::decode(&message.data[..])
-                    .context("undecodable /sweep/poincare")?;
+                let m = MemberPoincare::decode(&message.data[..]).map_err(|error| {
+                    OutputError::Undecodable {
+                        topic: "/sweep/poincare",
+                        error,
+                    }
+                })?;
                 points.insert(m.index, m);
             }
             _ => {}
@@ -428,11 +436,14 @@ pub fn read_sweep_records(path: &Path) -> Result<(Vec<MemberRecord>, (u32, u32))
         .next()
         .map(|m| (m.steps_per_cycle, m.recorded_cycles))
         .unwrap_or((128, 300));
-    let records: Result<Vec<MemberRecord>> = summaries
+    let records: Result<Vec<MemberRecord>, OutputError> = summaries
         .into_values()
         .map(|m| {
-            let model = crate::model::Variant::from_name(&m.model)
-                .with_context(|| format!("unknown model {:?} in /sweep/member", m.model))?;
+            let model = crate::model::Variant::from_name(&m.model).ok_or_else(|| {
+                OutputError::UnknownMemberModel {
+                    model: m.model.clone(),
+                }
+            })?;
             let spec = MemberSpec {
                 index: m.index,
                 model,
@@ -508,16 +519,17 @@ fn parse_list(text: &str) -> Option<Vec<f64>> {
 
 impl SweepIdentity {
     /// The grid this identity describes.
-    pub fn grid(&self) -> Result<(crate::sweep::Grid, Config)> {
-        use anyhow::Context;
-        let config = Config::from_toml(&self.config_toml).context("unreadable configuration")?;
+    pub fn grid(&self) -> Result<(crate::sweep::Grid, Config), OutputError> {
+        let config = Config::from_toml(&self.config_toml)
+            .map_err(|error| OutputError::UnreadableConfiguration { error })?;
         let models = self
             .models
             .iter()
             .map(|m| {
-                crate::model::Variant::from_name(m).with_context(|| format!("unknown model {m:?}"))
+                crate::model::Variant::from_name(m)
+                    .ok_or_else(|| OutputError::UnknownModel { model: m.clone() })
             })
-            .collect::<Result<Vec<_>>>()?;
+            .collect::<Result<Vec<_>, _>>()?;
         let grid = crate::sweep::Grid::new(
             models,
             self.speeds_rpm.clone(),
@@ -525,7 +537,7 @@ impl SweepIdentity {
             self.dims.clone(),
             &config,
         )
-        .map_err(|e| anyhow::anyhow!("{e}"))?;
+        .map_err(OutputError::Grid)?;
         Ok((grid, config))
     }
 
@@ -644,17 +656,14 @@ pub struct SweepParts {
 
 /// Reads the `sweep` metadata, the configuration and the member indices of a
 /// sweep file; an error names what is missing or damaged.
-pub fn read_sweep_parts(path: &Path) -> Result<SweepParts> {
-    use anyhow::{bail, Context};
+pub fn read_sweep_parts(path: &Path) -> Result<SweepParts, OutputError> {
     use prost::Message;
-    let bytes = std::fs::read(path).with_context(|| format!("cannot read {}", path.display()))?;
+    let bytes = read(path)?;
     let mut config_toml = None;
     let mut entries = None;
     let mut provenance = BTreeMap::new();
-    for record in mcap::read::LinearReader::new(&bytes)
-        .with_context(|| format!("{} is not an MCAP file", path.display()))?
-    {
-        match record.with_context(|| format!("{} is truncated or corrupt", path.display()))? {
+    for record in mcap::read::LinearReader::new(&bytes).map_err(not_mcap(path))? {
+        match record.map_err(damaged(path))? {
             mcap::records::Record::Attachment { header, data, .. }
                 if header.name == "config.toml" =>
             {
@@ -665,14 +674,12 @@ pub fn read_sweep_parts(path: &Path) -> Result<SweepParts> {
             _ => {}
         }
     }
+    let path_buf = || path.to_path_buf();
     let (Some(config_toml), Some(entries)) = (config_toml, entries) else {
-        bail!(
-            "{} is not a finished gearsweep sweep file (no configuration or `sweep` metadata)",
-            path.display()
-        );
+        return Err(OutputError::UnfinishedSweep { path: path_buf() });
     };
     let identity = SweepIdentity::from_entries(&entries, config_toml)
-        .with_context(|| format!("{}: unreadable `sweep` metadata", path.display()))?;
+        .ok_or_else(|| OutputError::UnreadableSweepMetadata { path: path_buf() })?;
     let part = match entries.get("part").map(String::as_str) {
         Some("all") => Part::All,
         Some(text) => {
@@ -680,20 +687,27 @@ pub fn read_sweep_parts(path: &Path) -> Result<SweepParts> {
                 .strip_prefix("shard ")
                 .and_then(|s| s.split_once('/'))
                 .and_then(|(k, n)| Some((k.parse().ok()?, n.parse().ok()?)))
-                .with_context(|| format!("{}: unreadable part {text:?}", path.display()))?;
+                .ok_or_else(|| OutputError::UnreadablePart {
+                    path: path_buf(),
+                    part: text.to_string(),
+                })?;
             Part::Shard(k, n)
         }
-        None => bail!("{}: no part in the `sweep` metadata", path.display()),
+        None => return Err(OutputError::NoPart { path: path_buf() }),
     };
     let status = match entries.get("status").map(String::as_str) {
         Some("complete") => Status::Complete,
         Some("interrupted") => Status::Interrupted,
-        other => bail!("{}: unknown status {other:?}", path.display()),
+        other => {
+            return Err(OutputError::UnknownStatus {
+                path: path_buf(),
+                status: other.map(str::to_string),
+            })
+        }
     };
     let mut members = std::collections::BTreeSet::new();
     for message in mcap::MessageStream::new(&bytes)? {
-        let message =
-            message.with_context(|| format!("{} is truncated or corrupt", path.display()))?;
+        let message = message.map_err(damaged(path))?;
         if message.channel.topic == "/sweep/member" {
             members.insert(MemberSummary::decode(&message.data[..])?.index);
         }
@@ -705,6 +719,30 @@ pub fn read_sweep_parts(path: &Path) -> Result<SweepParts> {
         status,
         members,
     })
+}
+
+/// The bytes of `path`.
+fn read(path: &Path) -> Result<Vec<u8>, OutputError> {
+    std::fs::read(path).map_err(|error| OutputError::Read {
+        path: path.to_path_buf(),
+        error,
+    })
+}
+
+/// The error of a record of `path` that ends early or fails its CRC.
+fn damaged(path: &Path) -> impl Fn(mcap::McapError) -> OutputError + '_ {
+    move |error| OutputError::Damaged {
+        path: path.to_path_buf(),
+        error,
+    }
+}
+
+/// The error of `path` when it does not open as MCAP.
+fn not_mcap(path: &Path) -> impl Fn(mcap::McapError) -> OutputError + '_ {
+    move |error| OutputError::NotMcap {
+        path: path.to_path_buf(),
+        error,
+    }
 }
 
 /// The per-member map values of a `/sweep/member` summary, in MapMetric::ALL order.
