@@ -11,7 +11,7 @@ use anyhow::Result;
 
 use gearsweep::backend::cpu::CpuBackend;
 use gearsweep::backend::gpu::{GpuBackend, GpuContext};
-use gearsweep::model::{Config, Variant};
+use gearsweep::model::{Config, InvalidParameter, Requirement, Variant};
 use gearsweep::sweep::{jobs, run_sweep, Backend, Grid, RunPlan};
 
 use crate::cli::{BackendChoice, BenchArgs, UsageError};
@@ -191,9 +191,10 @@ fn analyses_overhead(
 
 pub fn run(args: &BenchArgs) -> Result<()> {
     if args.members == 0 || args.cycles < 2 {
-        return Err(UsageError(
-            "invalid parameter --members/--cycles: allowed members >= 1, cycles >= 2".to_string(),
-        )
+        return Err(UsageError::from(InvalidParameter::of_several(
+            "--members/--cycles",
+            Requirement::Allowed("members >= 1, cycles >= 2".to_string()),
+        ))
         .into());
     }
     let base = bench_config(args.cycles);
@@ -263,9 +264,11 @@ pub fn run(args: &BenchArgs) -> Result<()> {
                 }
             }
             None if args.backend == BackendChoice::Gpu => {
-                return Err(UsageError(
-                    "invalid parameter --backend = gpu: wgpu finds no GPU adapter".to_string(),
-                )
+                return Err(UsageError::from(InvalidParameter::refused(
+                    "--backend",
+                    "gpu",
+                    "wgpu finds no GPU adapter",
+                ))
                 .into());
             }
             None => println!("  gpu  no adapter found (see `gearsweep devices`)"),

@@ -8,6 +8,7 @@ use anyhow::{bail, Result};
 use rayon::prelude::*;
 
 use gearsweep::backend::cpu::{reference_twins, sweep_member};
+use gearsweep::model::InvalidParameter;
 use gearsweep::output::sweep_file::read_sweep_file;
 use gearsweep::sweep::check::{compare, Tolerances};
 use gearsweep::sweep::{member_config, MemberJob, RunPlan};
@@ -24,12 +25,16 @@ pub fn run(reference_path: &Path, candidate_path: &Path) -> Result<()> {
             .zip(&candidate)
             .any(|(a, b)| a.spec != b.spec)
     {
-        return Err(UsageError(format!(
-            "invalid parameter CANDIDATE = {}: allowed a sweep of the same grid as {} ({} vs {} members)",
-            candidate_path.display(),
+        let allowed = format!(
+            "a sweep of the same grid as {} ({} vs {} members)",
             reference_path.display(),
             candidate.len(),
             reference.len()
+        );
+        return Err(UsageError::from(InvalidParameter::new(
+            "CANDIDATE",
+            candidate_path.display(),
+            allowed,
         ))
         .into());
     }

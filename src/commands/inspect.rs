@@ -7,6 +7,8 @@ use std::path::Path;
 
 use anyhow::{bail, Result};
 
+use gearsweep::model::InvalidParameter;
+
 use crate::cli::UsageError;
 
 /// Messages per topic readable from the start of the file, and the error that
@@ -29,9 +31,10 @@ fn scan(bytes: &[u8]) -> (BTreeMap<String, u64>, Option<String>) {
 
 pub fn run(path: &Path) -> Result<()> {
     let bytes = std::fs::read(path).map_err(|e| {
-        UsageError(format!(
-            "invalid parameter FILE = {}: cannot read it ({e})",
-            path.display()
+        UsageError::from(InvalidParameter::refused(
+            "FILE",
+            path.display(),
+            format_args!("cannot read it ({e})"),
         ))
     })?;
     println!("{}: {} bytes", path.display(), bytes.len());

@@ -8,6 +8,7 @@ use std::path::{Path, PathBuf};
 
 use anyhow::Result;
 
+use gearsweep::model::{InvalidParameter, Requirement};
 use gearsweep::output::foxglove::LogLevel;
 use gearsweep::output::run_file::{now_utc, Provenance};
 use gearsweep::output::sweep_file::{
@@ -43,7 +44,7 @@ fn ranges(missing: &[u64], limit: usize) -> String {
 
 pub fn run(out: &Path, inputs: &[PathBuf]) -> Result<()> {
     let bad = |path: &Path, why: String| -> anyhow::Error {
-        UsageError(format!("invalid parameter IN = {}: {why}", path.display())).into()
+        UsageError::from(InvalidParameter::refused("IN", path.display(), why)).into()
     };
     let mut shards: Vec<(PathBuf, SweepParts)> = Vec::new();
     for path in inputs {
@@ -120,12 +121,20 @@ pub fn run(out: &Path, inputs: &[PathBuf]) -> Result<()> {
             .iter()
             .flat_map(|&k| shard_range(grid.len(), k, n))
             .collect();
-        return Err(UsageError(format!(
-            "invalid parameter IN: the shards are incomplete: {} of {n} missing (shard {}), members {} of {}",
+        let why = format!(
+            "the shards are incomplete: {} of {n} missing (shard {}), members {} of {}",
             absent.len(),
-            absent.iter().map(|k| format!("{k}/{n}")).collect::<Vec<_>>().join(", "),
+            absent
+                .iter()
+                .map(|k| format!("{k}/{n}"))
+                .collect::<Vec<_>>()
+                .join(", "),
             ranges(&members, 5),
             grid.len()
+        );
+        return Err(UsageError::from(InvalidParameter::of_several(
+            "IN",
+            Requirement::Refused(why),
         ))
         .into());
     }
