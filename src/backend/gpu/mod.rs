@@ -19,8 +19,16 @@ use crate::model::Params;
 use crate::sweep::{
     Backend, BackendError, BackendInfo, MemberJob, MemberRecord, RawAccumulator, RunPlan,
 };
-use layout::{DispatchInfoGpu, MemberParamsGpu, MemberStateGpu};
+use layout::{DispatchInfoGpu, MemberParamsGpu, MemberStateGpu, TooManyWmTerms};
 use shader::WORKGROUP_SIZE;
+
+/// A member the kernel cannot hold is unsupported, not a device fault (the
+/// sweep falls back to the CPU only for the latter).
+impl From<TooManyWmTerms> for BackendError {
+    fn from(error: TooManyWmTerms) -> Self {
+        BackendError::Unsupported(error.to_string())
+    }
+}
 
 /// An adapter as `gearsweep devices` lists it.
 #[derive(Clone, Debug)]
@@ -377,8 +385,7 @@ impl GpuContext {
         cycle: u32,
     ) -> Result<Vec<(f32, f32)>, BackendError> {
         let p = Params::<f32>::new(&job.config);
-        let params =
-            [MemberParamsGpu::new(&p).map_err(|e| BackendError::Unsupported(e.to_string()))?];
+        let params = [MemberParamsGpu::new(&p)?];
         let steps = p.steps_per_cycle;
         let pipeline = self
             .device
@@ -478,8 +485,7 @@ impl GpuContext {
         let mut tables: Vec<layout::StageEntryGpu> = Vec::new();
         for job in jobs {
             let p = Params::<f32>::new(&job.config);
-            let mut member =
-                MemberParamsGpu::new(&p).map_err(|e| BackendError::Unsupported(e.to_string()))?;
+            let mut member = MemberParamsGpu::new(&p)?;
             let next = table_rows.len() as u32;
             member.stage_table = *table_rows
                 .entry(layout::stage_table_key(&member))
