@@ -380,7 +380,10 @@ pub fn read_sweep_file(path: &Path) -> Result<SweepFile, OutputError> {
     let bytes = read(path)?;
     let mut config = None;
     for record in mcap::read::LinearReader::new(&bytes)? {
-        if let Ok(mcap::records::Record::Attachment { header, data, .. }) = record {
+        // The reader repeats its error at a damaged record: stop there.
+        if let mcap::records::Record::Attachment { header, data, .. } =
+            record.map_err(damaged(path))?
+        {
             if header.name == "config.toml" {
                 config = std::str::from_utf8(&data)
                     .ok()
