@@ -5,7 +5,7 @@ use std::path::{Path, PathBuf};
 use clap::{Args, Parser, Subcommand, ValueEnum};
 
 use gearsweep::backend::BackendKind;
-use gearsweep::model::{Config, ModelError, Variant};
+use gearsweep::model::{Config, InvalidParameter, ModelError, Variant};
 use gearsweep::sweep::SweepOptions;
 
 #[derive(Parser, Debug)]
@@ -82,7 +82,7 @@ impl Precision {
 pub struct SimulateArgs {
     /// Model variant [default: improved, or the config file's run.model].
     #[arg(long, value_enum)]
-    pub model: Option<Variant>,
+    pub model: Option<VariantArg>,
     /// Input speed of gear 1, rpm [default: 8000].
     #[arg(long, value_name = "RPM", allow_negative_numbers = true)]
     pub speed: Option<f64>,
@@ -110,6 +110,27 @@ pub struct SimulateArgs {
     /// (a shadow trajectory, renormalised once per mesh period; f64).
     #[arg(long)]
     pub lyapunov: bool,
+}
+
+/// `--model` of `simulate`: a [`Variant`] as typed (the model knows nothing of clap).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum VariantArg {
+    /// Fractal backlash, constant α = α0, β = 0, fixed centre distance.
+    Traditional,
+    /// Traditional + dynamic centre distance, time-varying α and β (Eqs. 7, 8, 13, 18).
+    Compared,
+    /// Compared + tooth friction (Eqs. 24–26).
+    Improved,
+}
+
+impl From<VariantArg> for Variant {
+    fn from(arg: VariantArg) -> Variant {
+        match arg {
+            VariantArg::Traditional => Variant::Traditional,
+            VariantArg::Compared => Variant::Compared,
+            VariantArg::Improved => Variant::Improved,
+        }
+    }
 }
 
 /// The integration flags `simulate` and `sweep` share.
@@ -244,8 +265,10 @@ impl SweepArgs {
 /// `--shard K/N` as (k, n), 0 <= k < n.
 pub fn parse_shard(text: &str) -> Result<(u64, u64), UsageError> {
     let bad = || {
-        UsageError(format!(
-            "invalid parameter --shard = {text}: allowed K/N with integers 0 <= K < N (e.g. 0/4)"
+        UsageError::from(InvalidParameter::new(
+            "--shard",
+            text,
+            "K/N with integers 0 <= K < N (e.g. 0/4)",
         ))
     };
     let (k, n) = text.split_once('/').ok_or_else(bad)?;
@@ -310,6 +333,12 @@ pub struct UsageError(pub String);
 #[error("{0}")]
 pub struct Interrupted(pub String);
 
+impl From<InvalidParameter> for UsageError {
+    fn from(error: InvalidParameter) -> Self {
+        UsageError(error.to_string())
+    }
+}
+
 impl From<ModelError> for UsageError {
     fn from(error: ModelError) -> Self {
         UsageError(error.to_string())
@@ -344,20 +373,13 @@ pub fn resolve_sweep_base(args: &SweepArgs) -> Result<Config, UsageError> {
     let mut config = load_config(args.config.as_deref())?;
     finish_run_flags(&mut config, &args.run, [&args.out, &args.plot])?;
     if args.poincare > 100_000 {
-        return Err(UsageError(format!(
-            "invalid parameter --poincare = {}: allowed 0 to 100000",
-            args.poincare
-        )));
+        return Err(InvalidParameter::new("--poincare", args.poincare, "0 to 100000").into());
     }
     if args.dispatch_cycles == 0 {
-        return Err(UsageError(
-            "invalid parameter --dispatch-cycles = 0: allowed >= 1".to_string(),
-        ));
+        return Err(InvalidParameter::new("--dispatch-cycles", 0, ">= 1").into());
     }
     if args.chunk == Some(0) {
-        return Err(UsageError(
-            "invalid parameter --chunk = 0: allowed >= 1".to_string(),
-        ));
+        return Err(InvalidParameter::new("--chunk", 0, ">= 1").into());
     }
     Ok(config)
 }
@@ -366,7 +388,7 @@ pub fn resolve_sweep_base(args: &SweepArgs) -> Result<Config, UsageError> {
 pub fn resolve_simulate(args: &SimulateArgs) -> Result<Config, UsageError> {
     let mut config = load_config(args.config.as_deref())?;
     if let Some(model) = args.model {
-        config.run.model = model;
+        config.run.model = model.into();
     }
     if let Some(speed) = args.speed {
         config.run.speed_rpm = speed;
@@ -416,10 +438,11 @@ fn check_writable_parent(flag: &str, path: &Path) -> Result<(), UsageError> {
     if parent.is_dir() {
         Ok(())
     } else {
-        Err(UsageError(format!(
-            "invalid parameter {flag} = {}: allowed a path whose directory {} exists",
+        Err(InvalidParameter::new(
+            flag,
             path.display(),
-            parent.display()
-        )))
+            format_args!("a path whose directory {} exists", parent.display()),
+        )
+        .into())
     }
 }

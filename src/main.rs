@@ -10,6 +10,7 @@ use anyhow::Result;
 use clap::Parser;
 
 use cli::{Cli, Command, Interrupted, UsageError};
+use gearsweep::model::{InvalidParameter, ModelError};
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
@@ -18,6 +19,12 @@ fn main() -> ExitCode {
         Err(error) => {
             if let Some(usage) = error.downcast_ref::<UsageError>() {
                 eprintln!("error: {usage}");
+                ExitCode::from(2)
+            } else if let Some(invalid) = error.downcast_ref::<InvalidParameter>() {
+                eprintln!("error: {invalid}");
+                ExitCode::from(2)
+            } else if let Some(invalid) = error.downcast_ref::<ModelError>() {
+                eprintln!("error: {invalid}");
                 ExitCode::from(2)
             } else if let Some(stopped) = error.downcast_ref::<Interrupted>() {
                 eprintln!("{stopped}");

@@ -10,6 +10,7 @@ pub mod simulate;
 pub mod sweep;
 
 use gearsweep::backend::{FallbackBackend, OpenError};
+use gearsweep::model::InvalidParameter;
 use gearsweep::sweep::Backend;
 
 use crate::cli::{BackendChoice, UsageError};
@@ -47,9 +48,11 @@ pub fn open_backend(choice: BackendChoice) -> anyhow::Result<(FallbackBackend, O
             }
             Ok((backend, notice))
         }
-        Err(OpenError::NoAdapter) => Err(UsageError(
-            "invalid parameter --backend = gpu: allowed only where wgpu finds a GPU adapter, and it finds none (see `gearsweep devices`; for lavapipe install mesa-vulkan-drivers libvulkan1)".to_string(),
-        )
+        Err(OpenError::NoAdapter) => Err(UsageError::from(InvalidParameter::new(
+            "--backend",
+            "gpu",
+            "only where wgpu finds a GPU adapter, and it finds none (see `gearsweep devices`; for lavapipe install mesa-vulkan-drivers libvulkan1)",
+        ))
         .into()),
         Err(error) => Err(error.into()),
     }

@@ -11,7 +11,7 @@ use anyhow::{bail, Result};
 use gearsweep::analysis::classify::ResponseClass;
 use gearsweep::backend::reference_check::{check_kept, members_to_check, tolerances, Checked};
 use gearsweep::backend::FallbackBackend;
-use gearsweep::model::Variant;
+use gearsweep::model::{InvalidParameter, Variant};
 use gearsweep::output::foxglove::LogLevel;
 use gearsweep::output::plot::{map_plots, sweep_plots};
 use gearsweep::output::run_file::now_utc;
@@ -50,7 +50,7 @@ fn setup(args: &SweepArgs) -> Result<Setup> {
     let dims = axis(SweepAxis::Dim, &args.dim, base.surface.dim_1)?;
     let grid =
         Grid::new(args.model.variants(), speeds, ras, dims, &base).map_err(UsageError::from)?;
-    let sweep = Sweep::new(grid, base, &args.options()).map_err(|e| UsageError(e.to_string()))?;
+    let sweep = Sweep::new(grid, base, &args.options()).map_err(UsageError::from)?;
     let part = match &args.shard {
         Some(text) => {
             let (k, n) = cli::parse_shard(text)?;
@@ -60,10 +60,13 @@ fn setup(args: &SweepArgs) -> Result<Setup> {
     };
     let out = match (&args.out, &args.resume) {
         (Some(out), Some(resume)) if out != resume => {
-            return Err(UsageError(format!(
-                "invalid parameter --out = {}: a resumed sweep completes its own file (--resume {}); leave --out out",
+            return Err(UsageError::from(InvalidParameter::refused(
+                "--out",
                 out.display(),
-                resume.display()
+                format!(
+                    "a resumed sweep completes its own file (--resume {}); leave --out out",
+                    resume.display()
+                ),
             ))
             .into())
         }
@@ -71,10 +74,7 @@ fn setup(args: &SweepArgs) -> Result<Setup> {
     };
     let selection = match &args.resume {
         Some(path) => resume_selection(path, &sweep, part).map_err(|e| {
-            UsageError(format!(
-                "invalid parameter --resume = {}: {e}",
-                path.display()
-            ))
+            UsageError::from(InvalidParameter::refused("--resume", path.display(), e))
         })?,
         None => Selection::Range(match part {
             Part::All => 0..sweep.grid.len(),
@@ -255,7 +255,7 @@ pub fn run(args: &SweepArgs) -> Result<()> {
     let info = backend.info();
     print_header(&setup, &info, args);
     let estimate = check_resources(&setup.sweep, args.plot.is_some(), setup.out.as_deref())
-        .map_err(|e| UsageError(e.to_string()))?;
+        .map_err(UsageError::from)?;
     if setup.out.is_some() {
         println!(
             "  estimate: about {} of record, {} of memory for the members' summaries",

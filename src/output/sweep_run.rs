@@ -132,9 +132,7 @@ impl Sink for RecordSink {
     fn accept(&mut self, members: &[Analysed]) -> Result<(), SweepError> {
         for Analysed { record, analysis } in members {
             let spec = record.spec;
-            self.recorder
-                .write_member(record, analysis, &self.plan)
-                .map_err(OutputError::from)?;
+            self.recorder.write_member(record, analysis, &self.plan)?;
             if record.diverged() {
                 self.diverged += 1;
                 if self.diverged <= MAX_LOGGED_MEMBERS {
@@ -153,7 +151,7 @@ impl Sink for RecordSink {
                                 record.diverged_cycle.unwrap_or(0)
                             ),
                         )
-                        .map_err(OutputError::from)?;
+                        ?;
                 }
             }
         }
@@ -207,7 +205,7 @@ pub enum ResumeError {
 /// The members of `part` of `sweep` that the file `path` lacks; refuses a
 /// file of another sweep or another part.
 pub fn resume_selection(path: &Path, sweep: &Sweep, part: Part) -> Result<Selection, ResumeError> {
-    let parts = read_sweep_parts(path).map_err(OutputError::from)?;
+    let parts = read_sweep_parts(path)?;
     let identity = SweepIdentity::new(&sweep.grid, &sweep.base, &sweep.plan);
     let mut differences = parts.identity.differences(&identity);
     if parts.part != part {

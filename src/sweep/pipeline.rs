@@ -22,7 +22,7 @@ use super::grid::{Grid, MemberSpec, SweepAxis};
 use super::records::{MemberAnalysis, MemberRecord};
 use super::{stop_requested, Backend, BackendError, Chunks, RunPlan, Selection};
 use crate::analysis::classify::ResponseClass;
-use crate::model::{Config, Variant};
+use crate::model::{Config, InvalidParameter, Variant};
 
 /// Beyond this many members a sweep is a typing error.
 pub const MAX_MEMBERS: u64 = 1_000_000_000;
@@ -56,13 +56,6 @@ impl Default for SweepOptions {
             chunk_limit: None,
         }
     }
-}
-
-/// A sweep that cannot be set up.
-#[derive(Debug, thiserror::Error)]
-pub enum SetupError {
-    #[error("invalid parameter grid size = {members} members: allowed at most {MAX_MEMBERS}")]
-    TooLarge { members: u64 },
 }
 
 /// A sweep that stopped with an error (an interruption is not one: see
@@ -124,11 +117,17 @@ pub struct Sweep {
 impl Sweep {
     /// The whole grid; a sweep along one axis (or of one member) keeps the DTE
     /// series for its spectra.
-    pub fn new(grid: Grid, base: Config, options: &SweepOptions) -> Result<Sweep, SetupError> {
+    pub fn new(
+        grid: Grid,
+        base: Config,
+        options: &SweepOptions,
+    ) -> Result<Sweep, InvalidParameter> {
         if grid.len() > MAX_MEMBERS {
-            return Err(SetupError::TooLarge {
-                members: grid.len(),
-            });
+            return Err(InvalidParameter::new(
+                "grid size",
+                format!("{} members", grid.len()),
+                format!("at most {MAX_MEMBERS}"),
+            ));
         }
         let along_one = grid.swept_axes().len() <= 1;
         let plan = RunPlan::new(&base, options.poincare_k, options.dispatch_cycles)

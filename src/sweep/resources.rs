@@ -6,6 +6,7 @@
 use std::path::Path;
 
 use super::pipeline::Sweep;
+use crate::model::InvalidParameter;
 
 /// The estimate of one run.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -14,26 +15,6 @@ pub struct Estimate {
     pub record_bytes: u64,
     /// Host bytes of the per-member summaries held until the run ends.
     pub memory_bytes: u64,
-}
-
-/// A sweep the machine cannot hold.
-#[derive(Debug, thiserror::Error)]
-pub enum ResourceError {
-    #[error("invalid parameter grid size = {members} members: the run would hold about {} in memory{}, and {} is available; split it with --shard K/N", gigabytes(*.needed), if *.plot { " (with --plot: drop it, or split the sweep)" } else { "" }, gigabytes(*.available))]
-    Memory {
-        members: u64,
-        needed: u64,
-        available: u64,
-        plot: bool,
-    },
-    #[error("invalid parameter --out = {}: the record of {members} members needs about {}, and {} has {} free", .path.display(), gigabytes(*.needed), .dir.display(), gigabytes(*.free))]
-    Disk {
-        path: std::path::PathBuf,
-        dir: std::path::PathBuf,
-        members: u64,
-        needed: u64,
-        free: u64,
-    },
 }
 
 /// Bytes of the MCAP record per member (messages with their record and index
@@ -117,17 +98,25 @@ pub fn check_resources(
     sweep: &Sweep,
     plot: bool,
     out: Option<&Path>,
-) -> Result<Estimate, ResourceError> {
+) -> Result<Estimate, InvalidParameter> {
     let members = sweep.selection.len();
     let memory = members * memory_bytes_per_member(sweep, plot);
     if let Some(available) = available_memory_bytes() {
         if memory > available {
-            return Err(ResourceError::Memory {
-                members,
-                needed: memory,
-                available,
-                plot: plot && sweep.one_axis().is_some(),
-            });
+            return Err(InvalidParameter::refused(
+                "grid size",
+                format!("{members} members"),
+                format!(
+                    "the run would hold about {} in memory{}, and {} is available; split it with --shard K/N",
+                    gigabytes(memory),
+                    if plot && sweep.one_axis().is_some() {
+                        " (with --plot: drop it, or split the sweep)"
+                    } else {
+                        ""
+                    },
+                    gigabytes(available)
+                ),
+            ));
         }
     }
     let Some(path) = out else {
@@ -143,13 +132,16 @@ pub fn check_resources(
     };
     if let Some(free) = free_disk_bytes(&dir) {
         if record > free {
-            return Err(ResourceError::Disk {
-                path: path.to_path_buf(),
-                dir,
-                members,
-                needed: record,
-                free,
-            });
+            return Err(InvalidParameter::refused(
+                "--out",
+                path.display(),
+                format!(
+                    "the record of {members} members needs about {}, and {} has {} free",
+                    gigabytes(record),
+                    dir.display(),
+                    gigabytes(free)
+                ),
+            ));
         }
     }
     Ok(Estimate {
