@@ -474,83 +474,60 @@ impl GpuContext {
         plan: &RunPlan,
         progress: &(dyn Fn(u64) + Sync),
     ) -> Result<Vec<MemberRecord>, BackendError> {
-        let n = jobs.len();
-        if n == 0 {
+        if jobs.is_empty() {
             return Ok(Vec::new());
         }
-        let mut params = Vec::with_capacity(n);
-        let mut states = Vec::with_capacity(n);
-        // Members with the same surface and step count share one stage table.
-        let mut table_rows: std::collections::HashMap<Vec<u32>, u32> =
-            std::collections::HashMap::new();
-        let mut tables: Vec<layout::StageEntryGpu> = Vec::new();
-        for job in jobs {
-            let p = Params::<f32>::new(&job.config);
-            let mut member = MemberParamsGpu::new(&p)?;
-            let next = table_rows.len() as u32;
-            member.stage_table = *table_rows
-                .entry(layout::stage_table_key(&member))
-                .or_insert_with(|| {
-                    tables.extend(layout::stage_table(&job.config));
-                    next
-                });
-            params.push(member);
-            let start = crate::integrate::initial_state(&p);
-            let mut state = MemberStateGpu::zeroed();
-            state.s.copy_from_slice(start.as_slice());
-            state.dte_min_um = f32::MAX;
-            state.dte_max_um = -f32::MAX;
-            state.rate_min = f32::MAX;
-            state.rate_max = -f32::MAX;
-            state.alpha_min_rad = f32::MAX;
-            state.alpha_max_rad = -f32::MAX;
-            state.max_force_n = -f32::MAX;
-            states.push(state);
-        }
-        let k = plan.poincare_k as u64;
-        let poincare_bytes = (n as u64 * k * 8).max(8);
-        let series_len = plan.series_len() as u64;
-        let series_bytes = (n as u64 * series_len * 4).max(4);
+        let upload = Upload::new(jobs)?;
+        let buffers = self.allocate(&upload, plan)?;
+        self.dispatch_all(&buffers, &upload.params, plan, progress)?;
+        self.read_records(&buffers, jobs, plan)
+    }
+
+    /// The chunk's buffers, inside an out-of-memory error scope.
+    fn allocate(&self, upload: &Upload, plan: &RunPlan) -> Result<ChunkBuffers, BackendError> {
+        let n = upload.params.len() as u64;
+        let poincare_bytes = (n * plan.poincare_k as u64 * 8).max(8);
+        let series_bytes = (n * plan.series_len() as u64 * 4).max(4);
         let scope = self.device.push_error_scope(wgpu::ErrorFilter::OutOfMemory);
-        let params_buffer = self
-            .device
-            .create_buffer_init(&wgpu::util::BufferInitDescriptor {
-                label: Some("gearsweep params"),
-                contents: bytemuck::cast_slice(&params),
-                usage: wgpu::BufferUsages::STORAGE,
-            });
-        let state_buffer = self
-            .device
-            .create_buffer_init(&wgpu::util::BufferInitDescriptor {
-                label: Some("gearsweep states"),
-                contents: bytemuck::cast_slice(&states),
-                usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_SRC,
-            });
-        let poincare_buffer = self.device.create_buffer(&wgpu::BufferDescriptor {
-            label: Some("gearsweep poincare"),
-            size: poincare_bytes,
-            usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_SRC,
-            mapped_at_creation: false,
-        });
-        let series_buffer = self.device.create_buffer(&wgpu::BufferDescriptor {
-            label: Some("gearsweep series"),
-            size: series_bytes,
-            usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_SRC,
-            mapped_at_creation: false,
-        });
-        let table_buffer = self
-            .device
-            .create_buffer_init(&wgpu::util::BufferInitDescriptor {
-                label: Some("gearsweep stage tables"),
-                contents: bytemuck::cast_slice(&tables),
-                usage: wgpu::BufferUsages::STORAGE,
-            });
-        let dispatch_buffer = self.device.create_buffer(&wgpu::BufferDescriptor {
-            label: Some("gearsweep dispatch"),
-            size: std::mem::size_of::<DispatchInfoGpu>() as u64,
-            usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
-            mapped_at_creation: false,
-        });
+        let init = |label, contents: &[u8], usage| {
+            self.device
+                .create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                    label: Some(label),
+                    contents,
+                    usage,
+                })
+        };
+        let empty = |label, size, usage| {
+            self.device.create_buffer(&wgpu::BufferDescriptor {
+                label: Some(label),
+                size,
+                usage,
+                mapped_at_creation: false,
+            })
+        };
+        let read_back = wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_SRC;
+        let params = init(
+            "gearsweep params",
+            bytemuck::cast_slice(&upload.params),
+            wgpu::BufferUsages::STORAGE,
+        );
+        let states = init(
+            "gearsweep states",
+            bytemuck::cast_slice(&upload.states),
+            read_back,
+        );
+        let poincare = empty("gearsweep poincare", poincare_bytes, read_back);
+        let series = empty("gearsweep series", series_bytes, read_back);
+        let tables = init(
+            "gearsweep stage tables",
+            bytemuck::cast_slice(&upload.tables),
+            wgpu::BufferUsages::STORAGE,
+        );
+        let dispatch = empty(
+            "gearsweep dispatch",
+            std::mem::size_of::<DispatchInfoGpu>() as u64,
+            wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+        );
         if let Some(error) = pollster::block_on(scope.pop()) {
             return Err(BackendError::Device(format!(
                 "cannot allocate the chunk's buffers: {error}"
@@ -558,21 +535,34 @@ impl GpuContext {
         }
         let bind_group = self.bind_group(
             "gearsweep sweep bind group",
-            [
-                &params_buffer,
-                &state_buffer,
-                &poincare_buffer,
-                &dispatch_buffer,
-                &table_buffer,
-                &series_buffer,
-            ],
+            [&params, &states, &poincare, &dispatch, &tables, &series],
         );
+        Ok(ChunkBuffers {
+            members: upload.params.len(),
+            states,
+            poincare,
+            poincare_bytes,
+            series,
+            series_bytes,
+            dispatch,
+            bind_group,
+        })
+    }
+
+    /// Every dispatch of the chunk. Dispatches end where the shadow starts and
+    /// where the recording starts, so each runs the specialisation it needs:
+    /// the transient pays for neither the shadow nor the series.
+    fn dispatch_all(
+        &self,
+        buffers: &ChunkBuffers,
+        params: &[MemberParamsGpu],
+        plan: &RunPlan,
+        progress: &(dyn Fn(u64) + Sync),
+    ) -> Result<(), BackendError> {
+        let n = buffers.members;
         let workgroups = (n as u32).div_ceil(WORKGROUP_SIZE);
         let total = plan.total_cycles() as u32;
-        let dispatch_cycles = self.dispatch_cycles(plan, &params);
-        // Dispatches end where the shadow starts and where the recording
-        // starts, so each runs the specialisation it needs: the transient
-        // pays for neither the shadow nor the series.
+        let dispatch_cycles = self.dispatch_cycles(plan, params);
         let shadow_from = lyapunov_from(plan);
         let series_from = if plan.series_per_cycle > 0 {
             plan.transient_cycles
@@ -600,11 +590,11 @@ impl GpuContext {
                 lyapunov_from: lyapunov_from(plan),
                 lyapunov_separation: plan.lyapunov.map_or(0.0, |l| l.separation_um as f32),
                 series_decimation: plan.series_decimation(),
-                series_len: series_len as u32,
+                series_len: plan.series_len() as u32,
                 ..DispatchInfoGpu::zeroed()
             };
             self.queue
-                .write_buffer(&dispatch_buffer, 0, bytemuck::bytes_of(&info));
+                .write_buffer(&buffers.dispatch, 0, bytemuck::bytes_of(&info));
             let mut encoder = self
                 .device
                 .create_command_encoder(&wgpu::CommandEncoderDescriptor { label: None });
@@ -614,7 +604,7 @@ impl GpuContext {
                     timestamp_writes: None,
                 });
                 pass.set_pipeline(&pipeline);
-                pass.set_bind_group(0, &bind_group, &[]);
+                pass.set_bind_group(0, &buffers.bind_group, &[]);
                 pass.dispatch_workgroups(workgroups, 1, 1);
             }
             self.queue.submit([encoder.finish()]);
@@ -622,8 +612,21 @@ impl GpuContext {
             progress(n as u64 * cycles as u64 * plan.steps_per_cycle as u64);
             first += cycles;
         }
+        Ok(())
+    }
+
+    /// The accumulators read back as records; a member that stopped short of
+    /// the plan's cycles without diverging is a device error.
+    fn read_records(
+        &self,
+        buffers: &ChunkBuffers,
+        jobs: &[MemberJob],
+        plan: &RunPlan,
+    ) -> Result<Vec<MemberRecord>, BackendError> {
+        let n = buffers.members;
+        let total = plan.total_cycles() as u32;
         let states: Vec<MemberStateGpu> = self.read_back(
-            &state_buffer,
+            &buffers.states,
             (n * std::mem::size_of::<MemberStateGpu>()) as u64,
         )?;
         if let Some((i, state)) = states
@@ -636,19 +639,20 @@ impl GpuContext {
                 jobs[i].spec.index, state.cycles_done
             )));
         }
-        let rings: Vec<[f32; 2]> = self.read_back(&poincare_buffer, poincare_bytes)?;
-        let series: Vec<f32> = if series_len > 0 {
-            self.read_back(&series_buffer, series_bytes)?
+        let rings: Vec<[f32; 2]> = self.read_back(&buffers.poincare, buffers.poincare_bytes)?;
+        let len = plan.series_len();
+        let series: Vec<f32> = if len > 0 {
+            self.read_back(&buffers.series, buffers.series_bytes)?
         } else {
             Vec::new()
         };
-        let len = series_len as usize;
+        let k = plan.poincare_k as usize;
         Ok(jobs
             .iter()
             .zip(&states)
             .enumerate()
             .map(|(i, (job, state))| {
-                let ring = &rings[i * k as usize..(i + 1) * k as usize];
+                let ring = &rings[i * k..(i + 1) * k];
                 let samples = series.get(i * len..(i + 1) * len).unwrap_or(&[]);
                 let raw = raw_accumulator(state, ring, samples, plan);
                 let geometry = GearGeometry::new(&job.config.gear);
@@ -659,6 +663,65 @@ impl GpuContext {
             })
             .collect())
     }
+}
+
+/// What a chunk uploads: each member's derived constants and initial state,
+/// and the stage tables, one per distinct surface and step count.
+struct Upload {
+    params: Vec<MemberParamsGpu>,
+    states: Vec<MemberStateGpu>,
+    tables: Vec<layout::StageEntryGpu>,
+}
+
+impl Upload {
+    fn new(jobs: &[MemberJob]) -> Result<Upload, BackendError> {
+        let mut params = Vec::with_capacity(jobs.len());
+        let mut states = Vec::with_capacity(jobs.len());
+        // Members with the same surface and step count share one stage table.
+        let mut table_rows: std::collections::HashMap<Vec<u32>, u32> =
+            std::collections::HashMap::new();
+        let mut tables: Vec<layout::StageEntryGpu> = Vec::new();
+        for job in jobs {
+            let p = Params::<f32>::new(&job.config);
+            let mut member = MemberParamsGpu::new(&p)?;
+            let next = table_rows.len() as u32;
+            member.stage_table = *table_rows
+                .entry(layout::stage_table_key(&member))
+                .or_insert_with(|| {
+                    tables.extend(layout::stage_table(&job.config));
+                    next
+                });
+            params.push(member);
+            let start = crate::integrate::initial_state(&p);
+            let mut state = MemberStateGpu::zeroed();
+            state.s.copy_from_slice(start.as_slice());
+            state.dte_min_um = f32::MAX;
+            state.dte_max_um = -f32::MAX;
+            state.rate_min = f32::MAX;
+            state.rate_max = -f32::MAX;
+            state.alpha_min_rad = f32::MAX;
+            state.alpha_max_rad = -f32::MAX;
+            state.max_force_n = -f32::MAX;
+            states.push(state);
+        }
+        Ok(Upload {
+            params,
+            states,
+            tables,
+        })
+    }
+}
+
+/// The device buffers of one chunk and their bind group.
+struct ChunkBuffers {
+    members: usize,
+    states: wgpu::Buffer,
+    poincare: wgpu::Buffer,
+    poincare_bytes: u64,
+    series: wgpu::Buffer,
+    series_bytes: u64,
+    dispatch: wgpu::Buffer,
+    bind_group: wgpu::BindGroup,
 }
 
 /// The cycle the shadow starts in, u32::MAX without one.
