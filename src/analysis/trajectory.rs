@@ -129,6 +129,21 @@ pub fn distinct_points(points: &[(f64, f64)], scale: (f64, f64), tolerance: f64)
     representatives.len()
 }
 
+/// The spread of a Poincaré set: the standard deviation of its q (the first
+/// coordinate, µm), over the points as given (1/n); 0 for an empty set.
+///
+/// ```text
+/// spread = sqrt( (1/n) Σ (q_i − q̄)² ),   q̄ = (1/n) Σ q_i
+/// ```
+pub fn poincare_spread(points: &[(f64, f64)]) -> f64 {
+    let n = points.len().max(1) as f64;
+    let mean = points.iter().fold(0.0, |sum, p| sum + p.0) / n;
+    let squares = points
+        .iter()
+        .fold(0.0, |sum, p| sum + (p.0 - mean) * (p.0 - mean));
+    (squares / n).sqrt()
+}
+
 impl Trajectory {
     pub fn poincare(&self) -> Vec<(f64, f64)> {
         self.records
@@ -168,5 +183,18 @@ impl Trajectory {
                 SPECTRUM_ORDERS,
             ),
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::poincare_spread;
+
+    #[test]
+    fn poincare_spread_is_the_population_std_of_q() {
+        // q = 1, 3: mean 2, deviations ±1; q' does not enter.
+        assert_eq!(poincare_spread(&[(1.0, 5.0), (3.0, -7.0)]), 1.0);
+        assert_eq!(poincare_spread(&[(4.0, 1.0); 3]), 0.0);
+        assert_eq!(poincare_spread(&[]), 0.0);
     }
 }

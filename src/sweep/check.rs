@@ -3,6 +3,7 @@
 //! sweep's records, with tolerances derived below and printed with the report.
 
 use super::records::MemberRecord;
+use crate::analysis::trajectory::poincare_spread;
 
 /// Tolerances of the check and where they come from.
 #[derive(Clone, Debug, PartialEq)]
@@ -116,19 +117,6 @@ fn relative(a: f64, b: f64) -> f64 {
     (a - b).abs() / b.abs().max(1e-300)
 }
 
-/// Standard deviation of the Poincaré points' q, µm.
-fn poincare_std(record: &MemberRecord) -> f64 {
-    let n = record.poincare.len().max(1) as f64;
-    let mean = record.poincare.iter().map(|p| p.0).sum::<f64>() / n;
-    (record
-        .poincare
-        .iter()
-        .map(|p| (p.0 - mean).powi(2))
-        .sum::<f64>()
-        / n)
-        .sqrt()
-}
-
 fn share_difference(a: &MemberRecord, b: &MemberRecord) -> f64 {
     let (sa, sb) = (a.shares(), b.shares());
     (0..3).map(|i| (sa[i] - sb[i]).abs()).fold(0.0, f64::max)
@@ -186,8 +174,9 @@ pub fn compare(
         // Statistics, each within its stated tolerance or within the factor of
         // the twins' largest difference from the reference.
         let k = tol.reproducibility_factor;
-        let spread = relative(poincare_std(candidate), poincare_std(reference));
-        let twin_spread = worst(&|t| relative(poincare_std(t), poincare_std(reference)));
+        let spread_of = |r: &MemberRecord| poincare_spread(&r.poincare);
+        let spread = relative(spread_of(candidate), spread_of(reference));
+        let twin_spread = worst(&|t| relative(spread_of(t), spread_of(reference)));
         let twin_share = worst(&|t| share_difference(t, reference));
         let twin_ldmf = worst(&|t| relative(t.ldmf(), reference.ldmf()));
         check.spread_error = Some(spread);

@@ -2,6 +2,7 @@
 //! the records streamed out chunk by chunk. Knows nothing of wgpu or files: a
 //! [`Backend`] integrates a chunk, a sink takes the records.
 
+pub mod along;
 pub mod check;
 pub mod grid;
 pub mod maps;
