@@ -12,4 +12,5 @@ pub mod backend;
 pub mod integrate;
 pub mod model;
 pub mod output;
+pub mod paper;
 pub mod sweep;
