@@ -4,8 +4,7 @@
 
 use super::score::{counting_threshold, increasing, score, Claim, Measured, PaperError, Verdict};
 use super::statements::{
-    statements_of, Figure, Measure, PaperValue, Source, Statement, Tolerance, FIG4_FIRST_SPEED_RPM,
-    FIG67,
+    statements_of, Figure, Measure, Source, Statement, Tolerance, FIG4_FIRST_SPEED_RPM, FIG67,
 };
 use crate::analysis::classify::ResponseClass;
 use crate::analysis::lyapunov::Lyapunov;
@@ -209,13 +208,11 @@ pub fn claims(evidence: &Evidence<'_>) -> Result<Vec<Claim>, PaperError> {
 
 /// The paper's `n`-th number of `statement` (NaN for a relation).
 fn paper_number(statement: &Statement, n: usize) -> f64 {
-    match statement.paper {
-        PaperValue::Numbers(values) => values.get(n).copied().unwrap_or(f64::NAN),
-        _ => f64::NAN,
-    }
+    statement.numbers().get(n).copied().unwrap_or(f64::NAN)
 }
 
-fn rpm(v: Option<f64>) -> String {
+/// "3340 rpm", or "none".
+pub fn rpm(v: Option<f64>) -> String {
     v.map(|s| format!("{s} rpm"))
         .unwrap_or_else(|| "none".to_string())
 }

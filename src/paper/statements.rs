@@ -250,6 +250,16 @@ pub struct Statement {
     pub measure: Measure,
 }
 
+impl Statement {
+    /// The paper's numbers (none for a class or a relation).
+    pub fn numbers(&self) -> &'static [f64] {
+        match self.paper {
+            PaperValue::Numbers(values) => values,
+            PaperValue::Class(_) | PaperValue::Relation => &[],
+        }
+    }
+}
+
 const T: Variant = Variant::Traditional;
 const C: Variant = Variant::Compared;
 const I: Variant = Variant::Improved;
@@ -599,7 +609,6 @@ pub const STATEMENTS: &[Statement] = &[
         tolerance: Tolerance::Relative(0.05),
         same_trend: SameTrend::SameDirection,
         measure: Measure::DtePpAlong(Series::Dim),
-        ..TREND
     },
     Statement {
         id: "fig6.alpha_amplitude",
@@ -612,7 +621,6 @@ pub const STATEMENTS: &[Statement] = &[
         tolerance: Tolerance::Relative(0.05),
         same_trend: SameTrend::SameDirection,
         measure: Measure::AlphaPpAlong(Series::Dim),
-        ..TREND
     },
     Statement {
         id: "fig6.poincare_disperse",
@@ -634,7 +642,6 @@ pub const STATEMENTS: &[Statement] = &[
         tolerance: Tolerance::Relative(0.1),
         same_trend: SameTrend::SignsAndIncreasing,
         measure: Measure::LleAlong(Series::Ra),
-        ..TREND
     },
     Statement {
         id: "fig7.alpha_rises",

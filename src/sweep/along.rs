@@ -61,7 +61,7 @@ impl FullSurface {
 /// `model`.
 pub fn full_surface_to(points: &[AxisPoint], model: Variant) -> FullSurface {
     let along = ascending(points, model);
-    match along.iter().position(|p| !(p.shares[0] >= 1.0)) {
+    match along.iter().position(|p| p.shares[0] < 1.0) {
         Some(0) => FullSurface::NotAtFirst,
         Some(lost) => FullSurface::UpTo(along[lost - 1].value),
         None => along

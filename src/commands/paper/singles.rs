@@ -1,0 +1,187 @@
+//! Figs. 5–7: single runs on the CPU reference (f64) with their plots and one
+//! MCAP per figure, and the claims of Figs. 5–7 and conclusion 3 scored from
+//! them (gearsweep::paper).
+
+use std::path::Path;
+
+use anyhow::{Context, Result};
+
+use gearsweep::analysis::classify::{classify, ResponseClass};
+use gearsweep::analysis::lyapunov::{largest_lyapunov, Lyapunov};
+use gearsweep::analysis::{Summary, Trajectory};
+use gearsweep::backend::cpu;
+use gearsweep::model::{Config, Variant};
+use gearsweep::output::plot::simulation_plots;
+use gearsweep::output::run_file::{now_utc, write_simulations, Provenance, SimulationRun};
+use gearsweep::paper::statements::{FIG5_SPEED_RPM, FIG67};
+use gearsweep::paper::{claims, Claim, Evidence, SingleRun};
+
+use super::MODELS;
+use crate::cli::UsageError;
+use crate::commands::command_line;
+
+/// One single run of Figs. 5–7 with its summary, class and LLE.
+pub(super) struct Single {
+    label: String,
+    config: Config,
+    trajectory: Trajectory,
+    summary: Summary,
+    lyapunov: Option<Lyapunov>,
+    class: ResponseClass,
+}
+
+impl Single {
+    /// The run as the statements read it.
+    pub(super) fn measured(&self) -> SingleRun {
+        SingleRun::new(
+            self.config.run.model,
+            &self.summary,
+            self.lyapunov,
+            self.class,
+            self.config.run.poincare_tolerance,
+        )
+    }
+}
+
+fn single(label: &str, config: Config) -> Result<Single> {
+    config.validate().map_err(|e| UsageError(e.to_string()))?;
+    let trajectory = cpu::simulate::<f64>(&config)?;
+    let summary = trajectory.summary(config.run.poincare_tolerance);
+    let lyapunov = largest_lyapunov(&config, config.run.recorded_cycles as u64);
+    let class = classify(
+        summary.poincare_distinct,
+        lyapunov.map(|l| l.per_cycle),
+        &config.analysis,
+    );
+    Ok(Single {
+        label: label.to_string(),
+        config,
+        trajectory,
+        summary,
+        lyapunov,
+        class,
+    })
+}
+
+/// Plots per run in `dir/<label>/` and one MCAP `dir/<name>.mcap` of all runs.
+fn write_singles(dir: &Path, name: &str, runs: &[Single]) -> Result<()> {
+    std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
+    let start_time = now_utc();
+    for run in runs {
+        let title = format!(
+            "{} model, {} rpm, Ra {} µm, D {}",
+            run.config.run.model.name(),
+            run.config.run.speed_rpm,
+            run.config.surface.ra_1_um,
+            run.config.surface.dim_1
+        );
+        simulation_plots(
+            &dir.join(&run.label),
+            &title,
+            &run.trajectory,
+            &run.summary.spectrum,
+        )?;
+    }
+    let records: Vec<SimulationRun<'_>> = runs
+        .iter()
+        .map(|r| SimulationRun {
+            label: &r.label,
+            config: &r.config,
+            trajectory: &r.trajectory,
+            summary: &r.summary,
+            lyapunov: r.lyapunov,
+        })
+        .collect();
+    let provenance = Provenance {
+        command_line: command_line(),
+        backend: "cpu".to_string(),
+        adapter: "none (CPU reference, f64)".to_string(),
+        precision: "f64".to_string(),
+        start_time,
+        end_time: now_utc(),
+    };
+    write_simulations(&dir.join(format!("{name}.mcap")), &records, &provenance)?;
+    Ok(())
+}
+
+fn measured(runs: &[Single]) -> Vec<SingleRun> {
+    runs.iter().map(Single::measured).collect()
+}
+
+/// Fig. 5: the three models at 8000 rpm.
+pub(super) fn fig5(out: &Path) -> Result<Vec<Claim>> {
+    println!("  Fig. 5: the three models at {FIG5_SPEED_RPM} rpm (CPU reference)");
+    let runs: Vec<Single> = MODELS
+        .iter()
+        .map(|&m| {
+            let mut c = Config::default();
+            c.run.model = m;
+            c.run.speed_rpm = FIG5_SPEED_RPM;
+            single(m.name(), c)
+        })
+        .collect::<Result<_>>()?;
+    write_singles(&out.join("fig5"), "fig5", &runs)?;
+    Ok(claims(&Evidence::Fig5(&measured(&runs)))?)
+}
+
+/// The configuration of Figs. 6 and 7: b0 = 10 µm, T_M = 30 N m, ξ = 0.1,
+/// 7500 rpm, improved model.
+fn fig67_config(ra: f64, dim: f64) -> Config {
+    let mut c = Config::default();
+    c.run.model = Variant::Improved;
+    c.run.speed_rpm = FIG67.speed_rpm;
+    c.mesh.backlash_half_um = FIG67.backlash_half_um;
+    c.load.input_torque_n_m = FIG67.input_torque_n_m;
+    c.mesh.damping_ratio = FIG67.damping_ratio;
+    c.surface.ra_1_um = ra;
+    c.surface.ra_2_um = ra;
+    c.surface.dim_1 = dim;
+    c.surface.dim_2 = dim;
+    c
+}
+
+fn label(prefix: &str, v: f64) -> String {
+    format!("{prefix}_{}", format!("{v}").replace('.', "_"))
+}
+
+/// Fig. 6: D = 1.1, 1.5, 1.9 at 7500 rpm; the runs as the statements read
+/// them (for conclusion 3) and the claims.
+pub(super) fn fig6(out: &Path) -> Result<(Vec<SingleRun>, Vec<Claim>)> {
+    let [d0, d1, d2] = FIG67.fig6_dims;
+    println!(
+        "  Fig. 6: D = {d0}, {d1}, {d2} at {} rpm (CPU reference)",
+        FIG67.speed_rpm
+    );
+    let runs: Vec<Single> = FIG67
+        .fig6_dims
+        .iter()
+        .map(|&d| single(&label("d", d), fig67_config(FIG67.fig6_ra_um, d)))
+        .collect::<Result<_>>()?;
+    write_singles(&out.join("fig6"), "fig6", &runs)?;
+    let runs = measured(&runs);
+    let claims = claims(&Evidence::Fig6(&runs))?;
+    Ok((runs, claims))
+}
+
+/// Fig. 7: Ra = 0.8, 1.6, 3.2 µm at 7500 rpm; as [`fig6`].
+pub(super) fn fig7(out: &Path) -> Result<(Vec<SingleRun>, Vec<Claim>)> {
+    let [r0, r1, r2] = FIG67.fig7_ras_um;
+    println!(
+        "  Fig. 7: Ra = {r0}, {r1}, {r2} µm at {} rpm (CPU reference)",
+        FIG67.speed_rpm
+    );
+    let runs: Vec<Single> = FIG67
+        .fig7_ras_um
+        .iter()
+        .map(|&ra| single(&label("ra", ra), fig67_config(ra, FIG67.fig7_dim)))
+        .collect::<Result<_>>()?;
+    write_singles(&out.join("fig7"), "fig7", &runs)?;
+    let runs = measured(&runs);
+    let claims = claims(&Evidence::Fig7(&runs))?;
+    Ok((runs, claims))
+}
+
+/// Conclusion 3 from the runs of Figs. 6 (`dims`) and 7 (`ras`).
+pub(super) fn conclusion3(dims: &[SingleRun], ras: &[SingleRun]) -> Result<Vec<Claim>> {
+    Ok(claims(&Evidence::Figs6And7 { dims, ras })?)
+}
