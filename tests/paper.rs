@@ -4,11 +4,13 @@
 //! results/paper/numbers.json calls reproduced or the same trend, so a change
 //! that breaks one fails here. (A narrower step would step over narrow
 //! features: at 40 rpm the improved model's back-contact window at 3540 rpm
-//! falls between two speeds.)
+//! falls between two speeds.) Every run writes the statements of the library's
+//! table (gearsweep::paper), in its order, with the paper's text from it.
 
 use std::path::Path;
 use std::process::Command;
 
+use gearsweep::paper::statements::{statements_of, Source};
 use serde_json::Value;
 
 fn gearsweep(args: &[&str]) -> std::process::Output {
@@ -23,6 +25,49 @@ fn claims(path: &Path) -> Vec<Value> {
     let text =
         std::fs::read_to_string(path).unwrap_or_else(|_| panic!("{} missing", path.display()));
     serde_json::from_str(&text).expect("numbers.json is JSON")
+}
+
+/// The claims of a run are the table's statements of `sources`, in order,
+/// with the table's figure, kind, text and paper value.
+fn assert_claims_follow_the_table(claims: &[Value], sources: &[Source]) {
+    let table: Vec<_> = sources.iter().flat_map(|&s| statements_of(s)).collect();
+    assert_eq!(claims.len(), table.len());
+    for (claim, statement) in claims.iter().zip(table) {
+        assert_eq!(claim["id"], statement.id);
+        assert_eq!(claim["figure"], statement.figure.label());
+        assert_eq!(
+            claim["kind"],
+            serde_json::to_value(statement.kind).expect("kind")
+        );
+        assert_eq!(claim["statement"], statement.text);
+        assert_eq!(claim["paper"], statement.paper_text);
+    }
+}
+
+#[test]
+fn fig5_on_the_cpu_writes_the_tables_fig5_statements() {
+    let out = std::env::temp_dir().join(format!("gearsweep-paper-fig5-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&out);
+    let run = gearsweep(&[
+        "paper",
+        "--fig",
+        "5",
+        "--backend",
+        "cpu",
+        "--out",
+        out.to_str().expect("utf-8"),
+    ]);
+    assert!(
+        run.status.success(),
+        "{}{}",
+        String::from_utf8_lossy(&run.stdout),
+        String::from_utf8_lossy(&run.stderr)
+    );
+    let written = claims(&out.join("numbers.json"));
+    assert_claims_follow_the_table(&written, &[Source::Fig5]);
+    let stdout = String::from_utf8_lossy(&run.stdout);
+    assert_eq!(stdout.matches("  [").count(), written.len(), "{stdout}");
+    let _ = std::fs::remove_dir_all(&out);
 }
 
 #[test]
@@ -58,6 +103,7 @@ fn reduced_fig4_keeps_the_reports_trend_verdicts() {
         String::from_utf8_lossy(&run.stderr)
     );
     let reduced = claims(&out.join("numbers.json"));
+    assert_claims_follow_the_table(&reduced, &[Source::Fig4]);
     let mut compared = 0;
     let holds = |c: &Value| c["verdict"] == "reproduced" || c["verdict"] == "same_trend";
     for claim in committed
