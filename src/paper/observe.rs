@@ -319,7 +319,7 @@ fn observe_sweep(statement: &Statement, sweep: &Fig4Sweep<'_>) -> Option<Observa
             Observation::new(Measured::holds(holds), ours, reasons)
         }
         Measure::FullSurfaceTo(model) => {
-            let to = along::full_surface_to(&sweep.points(), model).last_full();
+            let to = along::full_surface_to(&sweep.points(), model).and_then(|f| f.last_full());
             let first = FIG4_FIRST_SPEED_RPM;
             let ours = to
                 .map(|v| format!("{first}–{v} rpm"))

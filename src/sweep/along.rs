@@ -38,7 +38,7 @@ pub fn chaos_onset(points: &[AxisPoint], model: Variant) -> Option<f64> {
 /// How far 100 % tooth-surface contact reaches from the first value.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum FullSurface {
-    /// Contact is already lost (or there is no point) at the first value.
+    /// Contact is already lost at the first value.
     NotAtFirst,
     /// Full contact from the first value up to this one; lost at the next.
     UpTo(f64),
@@ -58,16 +58,15 @@ impl FullSurface {
 }
 
 /// The run of 100 % tooth-surface contact (share 1) from the first value of
-/// `model`.
-pub fn full_surface_to(points: &[AxisPoint], model: Variant) -> FullSurface {
+/// `model`; `None` when there is no point of `model` (a shard without it).
+pub fn full_surface_to(points: &[AxisPoint], model: Variant) -> Option<FullSurface> {
     let along = ascending(points, model);
-    match along.iter().position(|p| p.shares[0] < 1.0) {
+    let last = along.last()?;
+    Some(match along.iter().position(|p| p.shares[0] < 1.0) {
         Some(0) => FullSurface::NotAtFirst,
         Some(lost) => FullSurface::UpTo(along[lost - 1].value),
-        None => along
-            .last()
-            .map_or(FullSurface::NotAtFirst, |p| FullSurface::WholeAxis(p.value)),
-    }
+        None => FullSurface::WholeAxis(last.value),
+    })
 }
 
 /// Where back contact first appears, and its share of the steps there.
@@ -164,15 +163,22 @@ mod tests {
     #[test]
     fn full_surface_tells_not_at_first_from_up_to_from_whole_axis() {
         let lost_at_3 = [periodic(2.0), chaotic(3.0), periodic(1.0), periodic(4.0)];
-        assert_eq!(full_surface_to(&lost_at_3, M), FullSurface::UpTo(2.0));
+        assert_eq!(full_surface_to(&lost_at_3, M), Some(FullSurface::UpTo(2.0)));
         assert_eq!(FullSurface::UpTo(2.0).last_full(), Some(2.0));
         let lost_at_1 = [periodic(2.0), chaotic(1.0)];
-        assert_eq!(full_surface_to(&lost_at_1, M), FullSurface::NotAtFirst);
+        assert_eq!(
+            full_surface_to(&lost_at_1, M),
+            Some(FullSurface::NotAtFirst)
+        );
         assert_eq!(FullSurface::NotAtFirst.last_full(), None);
         let never_lost = [periodic(2.0), periodic(1.0)];
-        assert_eq!(full_surface_to(&never_lost, M), FullSurface::WholeAxis(2.0));
+        assert_eq!(
+            full_surface_to(&never_lost, M),
+            Some(FullSurface::WholeAxis(2.0))
+        );
         assert_eq!(FullSurface::WholeAxis(2.0).last_full(), Some(2.0));
-        assert_eq!(full_surface_to(&[], M), FullSurface::NotAtFirst);
+        assert_eq!(full_surface_to(&[], M), None);
+        assert_eq!(full_surface_to(&never_lost, Variant::Compared), None);
     }
 
     #[test]
@@ -277,13 +283,14 @@ mod tests {
         fn full_surface_holds_up_to_its_value_and_not_at_the_next(points in axis()) {
             let full = |p: &AxisPoint| p.shares[0] >= 1.0;
             match full_surface_to(&points, M) {
-                FullSurface::NotAtFirst => prop_assert!(points.first().is_none_or(|p| !full(p))),
-                FullSurface::UpTo(v) => {
+                None => prop_assert!(points.is_empty()),
+                Some(FullSurface::NotAtFirst) => prop_assert!(points.first().is_some_and(|p| !full(p))),
+                Some(FullSurface::UpTo(v)) => {
                     prop_assert!(points.iter().filter(|p| p.value <= v).all(full));
                     let next = points.iter().find(|p| p.value > v);
                     prop_assert!(next.is_some_and(|p| !full(p)));
                 }
-                FullSurface::WholeAxis(v) => {
+                Some(FullSurface::WholeAxis(v)) => {
                     prop_assert!(points.iter().all(full));
                     prop_assert_eq!(Some(v), points.last().map(|p| p.value));
                 }
