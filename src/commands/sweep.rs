@@ -8,7 +8,6 @@ use std::time::Instant;
 
 use anyhow::{bail, Result};
 
-use gearsweep::analysis::classify::ResponseClass;
 use gearsweep::backend::reference_check::{check_kept, members_to_check, tolerances, Checked};
 use gearsweep::backend::FallbackBackend;
 use gearsweep::model::{InvalidParameter, Variant};
@@ -17,6 +16,9 @@ use gearsweep::output::plot::{map_plots, sweep_plots};
 use gearsweep::output::run_file::now_utc;
 use gearsweep::output::sweep_file::{Part, Status, SweepIdentity};
 use gearsweep::output::sweep_run::{resume_selection, PlotPoints, RecordSink};
+use gearsweep::sweep::along::{
+    chaos_onset, first_back_contact, full_surface_to, AxisPoint, AxisPoints, FullSurface,
+};
 use gearsweep::sweep::check::{Kept, MemberCheck, Tolerances};
 use gearsweep::sweep::maps::MapCollector;
 use gearsweep::sweep::resources::{check_resources, gigabytes};
@@ -135,32 +137,11 @@ impl Sink for Terminal {
     }
 }
 
-/// Each member's model, swept value, shares and class, for the summary of a
-/// sweep along one axis.
-struct Along {
-    axis: SweepAxis,
-    points: Vec<(Variant, f64, [f64; 3], ResponseClass)>,
-}
-
-impl Sink for Along {
-    fn accept(&mut self, members: &[Analysed]) -> Result<(), SweepError> {
-        for Analysed { record, analysis } in members {
-            self.points.push((
-                record.spec.model,
-                self.axis.value(&record.spec),
-                record.shares(),
-                analysis.metrics.class,
-            ));
-        }
-        Ok(())
-    }
-}
-
 /// Every sink a `sweep` run may feed.
 struct Sinks {
     record: Option<RecordSink>,
     maps: Option<MapCollector>,
-    along: Option<Along>,
+    along: Option<AxisPoints>,
     plots: Option<PlotPoints>,
     kept: Kept,
     tally: Tally,
@@ -217,10 +198,7 @@ impl Sinks {
         Ok(Sinks {
             record,
             maps,
-            along: one_axis.map(|axis| Along {
-                axis,
-                points: Vec::new(),
-            }),
+            along: one_axis.map(AxisPoints::new),
             plots: one_axis
                 .filter(|_| args.plot.is_some())
                 .map(|axis| PlotPoints::new(axis, sweep.plan)),
@@ -423,27 +401,37 @@ fn finish_interrupted(
 }
 
 /// Per model along the axis: the first value classed chaotic, and along
-/// speed the contact summary.
-fn print_axis_summary(
-    models: &[Variant],
-    axis: SweepAxis,
-    along: &[(Variant, f64, [f64; 3], ResponseClass)],
-) {
+/// speed up to which speed the teeth never leave the drive flank and where back
+/// contact first appears (and its share).
+fn print_axis_summary(models: &[Variant], axis: SweepAxis, points: &[AxisPoint]) {
     for &model in models {
-        let mut rows: Vec<&(Variant, f64, [f64; 3], ResponseClass)> =
-            along.iter().filter(|c| c.0 == model).collect();
-        rows.sort_by(|a, b| a.1.total_cmp(&b.1));
-        let onset = rows
-            .iter()
-            .find(|c| c.3 == ResponseClass::Chaotic)
-            .map(|c| format!("first chaotic at {} {}", c.1, axis_unit(axis)))
+        let onset = chaos_onset(points, model)
+            .map(|v| format!("first chaotic at {v} {}", axis_unit(axis)))
             .unwrap_or_else(|| "no member classed chaotic".to_string());
         println!("  {}: {onset}", model.name());
     }
-    if axis == SweepAxis::Speed {
-        let contact: Vec<(Variant, f64, [f64; 3])> =
-            along.iter().map(|c| (c.0, c.1, c.2)).collect();
-        print_contact_summary(models, &contact);
+    if axis != SweepAxis::Speed {
+        return;
+    }
+    for &model in models {
+        let full_to = match full_surface_to(points, model) {
+            Some(FullSurface::NotAtFirst) => "below the first speed".to_string(),
+            Some(FullSurface::UpTo(v)) => format!("up to {v} rpm"),
+            Some(FullSurface::WholeAxis(_)) | None => "over the whole sweep".to_string(),
+        };
+        let back = first_back_contact(points, model)
+            .map(|b| {
+                format!(
+                    "first back contact at {} rpm ({:.4} % of the steps)",
+                    b.value,
+                    100.0 * b.share
+                )
+            })
+            .unwrap_or_else(|| "no back contact".to_string());
+        println!(
+            "  {}: full tooth-surface contact {full_to}; {back}",
+            model.name()
+        );
     }
 }
 
@@ -452,37 +440,6 @@ fn axis_unit(axis: SweepAxis) -> &'static str {
         SweepAxis::Speed => "rpm",
         SweepAxis::Ra => "µm Ra",
         SweepAxis::Dim => "(D)",
-    }
-}
-
-/// Per model along the speed axis: up to which speed the teeth never leave the
-/// drive flank, and where back contact first appears (and its share).
-fn print_contact_summary(models: &[Variant], contact: &[(Variant, f64, [f64; 3])]) {
-    for &model in models {
-        let mut rows: Vec<&(Variant, f64, [f64; 3])> =
-            contact.iter().filter(|c| c.0 == model).collect();
-        rows.sort_by(|a, b| a.1.total_cmp(&b.1));
-        let lost = rows.iter().position(|c| c.2[0] < 1.0);
-        let full_to = match lost {
-            Some(0) => "below the first speed".to_string(),
-            Some(i) => format!("up to {} rpm", rows[i - 1].1),
-            None => "over the whole sweep".to_string(),
-        };
-        let back = rows
-            .iter()
-            .find(|c| c.2[2] > 0.0)
-            .map(|c| {
-                format!(
-                    "first back contact at {} rpm ({:.4} % of the steps)",
-                    c.1,
-                    100.0 * c.2[2]
-                )
-            })
-            .unwrap_or_else(|| "no back contact".to_string());
-        println!(
-            "  {}: full tooth-surface contact {full_to}; {back}",
-            model.name()
-        );
     }
 }
 

@@ -25,6 +25,34 @@ pub struct SweepRow {
     pub alpha_pp_deg: f64,
 }
 
+impl SweepRow {
+    /// The row of a member of a sweep along speed.
+    pub fn of(member: &crate::sweep::Analysed) -> SweepRow {
+        let record = &member.record;
+        SweepRow {
+            point: AxisPoint::of(member, crate::sweep::SweepAxis::Speed),
+            ldmf: record.ldmf(),
+            dte_pp_um: record.dte_pp_um(),
+            dte_rate_pp_m_per_s: record.dte_rate_max_m_per_s - record.dte_rate_min_m_per_s,
+            alpha_pp_deg: record.alpha_pp_deg(),
+        }
+    }
+}
+
+/// The rows of a sweep along speed, collected as a pipeline sink.
+#[derive(Clone, Debug, Default)]
+pub struct SweepRows(pub Vec<SweepRow>);
+
+impl crate::sweep::Sink for SweepRows {
+    fn accept(
+        &mut self,
+        members: &[crate::sweep::Analysed],
+    ) -> Result<(), crate::sweep::SweepError> {
+        self.0.extend(members.iter().map(SweepRow::of));
+        Ok(())
+    }
+}
+
 /// The Fig. 4 sweep.
 #[derive(Clone, Copy, Debug)]
 pub struct Fig4Sweep<'a> {

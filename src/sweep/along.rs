@@ -19,6 +19,43 @@ pub struct AxisPoint {
     pub class: ResponseClass,
 }
 
+impl AxisPoint {
+    /// The member `analysed` at its value on `axis`.
+    pub fn of(analysed: &super::Analysed, axis: super::SweepAxis) -> AxisPoint {
+        let record = &analysed.record;
+        AxisPoint {
+            model: record.spec.model,
+            value: axis.value(&record.spec),
+            shares: record.shares(),
+            class: analysed.analysis.metrics.class,
+        }
+    }
+}
+
+/// The points of a sweep along `axis`, collected as a pipeline sink.
+#[derive(Clone, Debug, PartialEq)]
+pub struct AxisPoints {
+    pub axis: super::SweepAxis,
+    pub points: Vec<AxisPoint>,
+}
+
+impl AxisPoints {
+    pub fn new(axis: super::SweepAxis) -> AxisPoints {
+        AxisPoints {
+            axis,
+            points: Vec::new(),
+        }
+    }
+}
+
+impl super::Sink for AxisPoints {
+    fn accept(&mut self, members: &[super::Analysed]) -> Result<(), super::SweepError> {
+        self.points
+            .extend(members.iter().map(|m| AxisPoint::of(m, self.axis)));
+        Ok(())
+    }
+}
+
 /// The points of `model` in ascending value (a stable sort: equal values keep
 /// their order).
 pub fn ascending(points: &[AxisPoint], model: Variant) -> Vec<&AxisPoint> {

@@ -142,6 +142,14 @@ impl Sweep {
         })
     }
 
+    /// The whole grid with a plan of the caller's own (e.g. no DTE series
+    /// along an axis whose spectra are not wanted).
+    pub fn from_plan(grid: Grid, base: Config, plan: RunPlan) -> Result<Sweep, InvalidParameter> {
+        let mut sweep = Sweep::new(grid, base, &SweepOptions::default())?;
+        sweep.plan = plan;
+        Ok(sweep)
+    }
+
     /// This sweep for the members of `selection` only.
     pub fn with_selection(mut self, selection: Selection) -> Sweep {
         self.selection = selection;

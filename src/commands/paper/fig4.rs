@@ -4,16 +4,17 @@
 
 use std::path::Path;
 
-use anyhow::{Context, Result};
+use anyhow::{bail, Context, Result};
 
 use gearsweep::model::Config;
 use gearsweep::output::plot::{sweep_plots, SweepPoint};
 use gearsweep::output::run_file::now_utc;
-use gearsweep::output::sweep_file::{Part, Status, SweepIdentity, SweepRecorder};
+use gearsweep::output::sweep_file::{Part, Status, SweepIdentity};
+use gearsweep::output::sweep_run::{PlotPoints, RecordSink};
+use gearsweep::paper::observe::SweepRows;
 use gearsweep::paper::statements::FIG4_FIRST_SPEED_RPM;
 use gearsweep::paper::{claims, Claim, Evidence, Fig4Sweep, SweepRow};
-use gearsweep::sweep::along::AxisPoint;
-use gearsweep::sweep::{parse_axis, run_sweep, Backend, Grid, RunPlan, SweepAxis};
+use gearsweep::sweep::{parse_axis, Backend, Grid, Outcome, Sweep, SweepAxis, SweepOptions};
 
 use super::MODELS;
 use crate::cli::UsageError;
@@ -38,7 +39,7 @@ pub(super) fn fig4(settings: &Fig4Settings<'_>, backend: &mut dyn Backend) -> Re
             settings.speed_max, settings.speed_step
         ),
     )
-    .map_err(|e| UsageError(e.to_string()))?;
+    .map_err(UsageError::from)?;
     let grid = Grid::new(
         MODELS.to_vec(),
         speeds,
@@ -46,82 +47,65 @@ pub(super) fn fig4(settings: &Fig4Settings<'_>, backend: &mut dyn Backend) -> Re
         vec![base.surface.dim_1],
         &base,
     )
-    .map_err(|e| UsageError(e.to_string()))?;
-    let plan = RunPlan::new(&base, 100, 100)
-        .with_lyapunov(&base, true)
-        .with_series(&base, true);
+    .map_err(UsageError::from)?;
+    let options = SweepOptions {
+        poincare_k: 100,
+        dispatch_cycles: 100,
+        lyapunov: true,
+        spectrum: true,
+        chunk_limit: None,
+    };
+    let sweep = Sweep::new(grid, base, &options).map_err(UsageError::from)?;
     let info = backend.info();
     println!(
         "  Fig. 4: {} members (3 models × {} speeds) on {} ({})",
-        grid.len(),
-        grid.speeds_rpm.len(),
+        sweep.grid.len(),
+        sweep.grid.speeds_rpm.len(),
         info.backend,
         info.adapter
     );
-    let (rows, points) = fig4_records(&grid, &base, &plan, backend, &dir.join("fig4.mcap"))?;
+    let (rows, points) = fig4_records(&sweep, backend, &dir.join("fig4.mcap"))?;
     sweep_plots(&dir, SweepAxis::Speed.label(), &points)?;
     let sweep = Fig4Sweep {
         rows: &rows,
         speed_step_rpm: settings.speed_step,
-        chaos_lle_per_cycle: base.analysis.chaos_lle_per_cycle,
+        chaos_lle_per_cycle: sweep.base.analysis.chaos_lle_per_cycle,
     };
     Ok(claims(&Evidence::Fig4(sweep))?)
 }
 
-/// The Fig. 4 sweep itself: every member of `grid` on `backend` into the MCAP
-/// at `path` and, in memory, the rows the claims read and the points the
+/// The Fig. 4 sweep itself: every member of `sweep` on `backend` into the
+/// MCAP at `path` and, in memory, the rows the claims read and the points the
 /// plots draw.
 fn fig4_records(
-    grid: &Grid,
-    base: &Config,
-    plan: &RunPlan,
+    sweep: &Sweep,
     backend: &mut dyn Backend,
     path: &Path,
 ) -> Result<(Vec<SweepRow>, Vec<SweepPoint>)> {
     let info = backend.info();
     let start_time = now_utc();
-    let mut recorder = SweepRecorder::create(path, base, Some(SweepAxis::Speed))?;
-    let mut rows = Vec::new();
-    let mut points = Vec::new();
-    let tolerance = base.run.poincare_tolerance;
-    let bar = progress_bar(grid.len() * plan.member_steps());
-    run_sweep(
-        grid,
-        base,
-        plan,
-        backend,
-        None,
-        &|n| bar.inc(n),
-        |record| -> Result<()> {
-            let analysed = record.analyse(tolerance, &base.analysis);
-            recorder.write_member(&record, &analysed, plan)?;
-            rows.push(SweepRow {
-                point: AxisPoint {
-                    model: record.spec.model,
-                    value: record.spec.speed_rpm,
-                    shares: record.shares(),
-                    class: analysed.metrics.class,
-                },
-                ldmf: record.ldmf(),
-                dte_pp_um: record.dte_pp_um(),
-                dte_rate_pp_m_per_s: record.dte_rate_max_m_per_s - record.dte_rate_min_m_per_s,
-                alpha_pp_deg: record.alpha_pp_deg(),
-            });
-            points.push(SweepPoint::new(
-                &record,
-                &analysed,
-                record.spec.speed_rpm,
-                plan,
-            ));
-            Ok(())
-        },
-    )?;
+    let mut record = RecordSink::create(path, sweep)?;
+    let mut rows = SweepRows::default();
+    let mut points = PlotPoints::new(SweepAxis::Speed, sweep.plan);
+    let bar = progress_bar(sweep.total_steps());
+    let outcome = sweep.run(backend, &mut [&mut record, &mut rows, &mut points], &|n| {
+        bar.inc(n)
+    });
     bar.finish_and_clear();
-    recorder.finish(
+    match outcome {
+        Ok(Outcome::Complete) => {}
+        Ok(Outcome::Interrupted) => bail!("the Fig. 4 sweep was interrupted"),
+        Err(error) => {
+            record.recorder.abandon();
+            return Err(error.into());
+        }
+    }
+    record.finish(
+        &[],
         &provenance(&info, start_time),
-        &SweepIdentity::new(grid, base, plan),
+        &SweepIdentity::new(&sweep.grid, &sweep.base, &sweep.plan),
         Part::All,
         Status::Complete,
     )?;
-    Ok((rows, points))
+    Ok((rows.0, points.points))
 }

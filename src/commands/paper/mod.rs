@@ -17,7 +17,7 @@ use std::time::Instant;
 
 use anyhow::{Context, Result};
 
-use gearsweep::model::Variant;
+use gearsweep::model::{InvalidParameter, Variant};
 use gearsweep::paper::{Claim, SingleRun};
 
 use super::select_backend;
@@ -28,16 +28,18 @@ const MODELS: [Variant; 3] = [Variant::Traditional, Variant::Compared, Variant::
 /// The figures `--fig` asks for, after checking `--speed-max` and `--speed-step`.
 fn figures(args: &PaperArgs) -> Result<Vec<u32>> {
     if !(args.speed_max > 2000.0 && args.speed_max <= 1.0e5) {
-        return Err(UsageError(format!(
-            "invalid parameter --speed-max = {}: allowed 2000 < max <= 100000 rpm",
-            args.speed_max
+        return Err(UsageError::from(InvalidParameter::new(
+            "--speed-max",
+            args.speed_max,
+            "2000 < max <= 100000 rpm",
         ))
         .into());
     }
     if !(args.speed_step > 0.0 && args.speed_step.is_finite() && args.speed_step <= 1000.0) {
-        return Err(UsageError(format!(
-            "invalid parameter --speed-step = {}: allowed 0 < step <= 1000 rpm",
-            args.speed_step
+        return Err(UsageError::from(InvalidParameter::new(
+            "--speed-step",
+            args.speed_step,
+            "0 < step <= 1000 rpm",
         ))
         .into());
     }
@@ -45,10 +47,9 @@ fn figures(args: &PaperArgs) -> Result<Vec<u32>> {
         "all" => Ok(vec![4, 5, 6, 7]),
         f => match f.parse::<u32>() {
             Ok(n @ 4..=7) => Ok(vec![n]),
-            _ => Err(UsageError(format!(
-                "invalid parameter --fig = {f}: allowed 4, 5, 6, 7 or all"
-            ))
-            .into()),
+            _ => {
+                Err(UsageError::from(InvalidParameter::new("--fig", f, "4, 5, 6, 7 or all")).into())
+            }
         },
     }
 }

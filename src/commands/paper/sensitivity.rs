@@ -15,8 +15,8 @@ use gearsweep::output::plot::heatmap;
 use gearsweep::paper::observe::rpm;
 use gearsweep::paper::statement;
 use gearsweep::paper::statements::{FIG4_FIRST_SPEED_RPM, FIG4_LAST_SPEED_RPM};
-use gearsweep::sweep::along::{chaos_onset, first_back_contact, AxisPoint};
-use gearsweep::sweep::{parse_axis, run_sweep, Backend, Grid, RunPlan, SweepAxis};
+use gearsweep::sweep::along::{chaos_onset, first_back_contact, AxisPoints};
+use gearsweep::sweep::{parse_axis, Backend, Grid, Outcome, RunPlan, Sweep, SweepAxis};
 
 use crate::cli::UsageError;
 
@@ -36,7 +36,7 @@ struct Line {
 }
 
 fn improved_line(config: &Config, speeds: &[f64], backend: &mut dyn Backend) -> Result<Line> {
-    config.validate().map_err(|e| UsageError(e.to_string()))?;
+    config.validate().map_err(UsageError::from)?;
     let grid = Grid::new(
         vec![Variant::Improved],
         speeds.to_vec(),
@@ -44,27 +44,16 @@ fn improved_line(config: &Config, speeds: &[f64], backend: &mut dyn Backend) -> 
         vec![config.surface.dim_1],
         config,
     )
-    .map_err(|e| UsageError(e.to_string()))?;
+    .map_err(UsageError::from)?;
+    // No DTE series: the study reads classes and shares, not spectra.
     let plan = RunPlan::new(config, 100, 100).with_lyapunov(config, true);
-    let mut points: Vec<AxisPoint> = Vec::new();
-    run_sweep(
-        &grid,
-        config,
-        &plan,
-        backend,
-        None,
-        &|_| {},
-        |record| -> Result<()> {
-            let metrics = record.metrics(config.run.poincare_tolerance, &config.analysis);
-            points.push(AxisPoint {
-                model: record.spec.model,
-                value: record.spec.speed_rpm,
-                shares: record.shares(),
-                class: metrics.class,
-            });
-            Ok(())
-        },
-    )?;
+    let sweep = Sweep::from_plan(grid, config.clone(), plan).map_err(UsageError::from)?;
+    let mut along = AxisPoints::new(SweepAxis::Speed);
+    match sweep.run(backend, &mut [&mut along], &|_| {})? {
+        Outcome::Complete => {}
+        Outcome::Interrupted => anyhow::bail!("the sensitivity sweep was interrupted"),
+    }
+    let mut points = along.points;
     points.sort_by(|a, b| a.value.total_cmp(&b.value));
     Ok(Line {
         onset: chaos_onset(&points, Variant::Improved),
@@ -103,7 +92,7 @@ pub(super) fn sensitivity(
         SweepAxis::Speed,
         &format!("{FIG4_FIRST_SPEED_RPM}:{FIG4_LAST_SPEED_RPM}:{step}"),
     )
-    .map_err(|e| UsageError(e.to_string()))?;
+    .map_err(UsageError::from)?;
     let amplitudes: Vec<f64> = (1..=8).map(|i| 5.0 * i as f64).collect();
     println!(
         "  sensitivity: improved model, {} speeds × {} values of A_e, and the stiffness wave and friction law",

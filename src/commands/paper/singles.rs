@@ -44,7 +44,7 @@ impl Single {
 }
 
 fn single(label: &str, config: Config) -> Result<Single> {
-    config.validate().map_err(|e| UsageError(e.to_string()))?;
+    config.validate().map_err(UsageError::from)?;
     let trajectory = cpu::simulate::<f64>(&config)?;
     let summary = trajectory.summary(config.run.poincare_tolerance);
     let lyapunov = largest_lyapunov(&config, config.run.recorded_cycles as u64);
