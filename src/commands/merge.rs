@@ -8,14 +8,14 @@ use std::path::{Path, PathBuf};
 
 use anyhow::Result;
 
-use gearsweep::model::{InvalidParameter, Requirement};
+use gearsweep::model::{Config, InvalidParameter, Requirement};
 use gearsweep::output::foxglove::LogLevel;
 use gearsweep::output::run_file::{now_utc, Provenance};
 use gearsweep::output::sweep_file::{
     read_sweep_parts, summary_map_row, Part, Status, SweepParts, SweepRecorder,
 };
 use gearsweep::sweep::maps::MapCollector;
-use gearsweep::sweep::{shard_range, SweepAxis};
+use gearsweep::sweep::{shard_range, Grid, SweepAxis};
 
 use super::command_line;
 use crate::cli::UsageError;
@@ -42,15 +42,29 @@ fn ranges(missing: &[u64], limit: usize) -> String {
     out.join(", ")
 }
 
+/// A shard refused, naming its file.
+fn bad(path: &Path, why: String) -> anyhow::Error {
+    UsageError::from(InvalidParameter::refused("IN", path.display(), why)).into()
+}
+
 pub fn run(out: &Path, inputs: &[PathBuf]) -> Result<()> {
-    let bad = |path: &Path, why: String| -> anyhow::Error {
-        UsageError::from(InvalidParameter::refused("IN", path.display(), why)).into()
-    };
     let mut shards: Vec<(PathBuf, SweepParts)> = Vec::new();
     for path in inputs {
         let parts = read_sweep_parts(path).map_err(|e| bad(path, format!("{e:#}")))?;
         shards.push((path.clone(), parts));
     }
+    let (grid, config, n) = one_complete_sweep(&shards)?;
+    shards.sort_by_key(|(_, p)| match p.part {
+        Part::Shard(k, _) => k,
+        Part::All => 0,
+    });
+    write_merged(out, &shards, &grid, &config, n)
+}
+
+/// The grid, configuration and shard count of `shards`, after checking that
+/// they are the shards of one sweep, each complete, disjoint and together the
+/// whole grid.
+fn one_complete_sweep(shards: &[(PathBuf, SweepParts)]) -> Result<(Grid, Config, u64)> {
     let (first_path, first) = shards[0].clone();
     let first_path = &first_path;
     let first = &first;
@@ -81,7 +95,7 @@ pub fn run(out: &Path, inputs: &[PathBuf]) -> Result<()> {
         }
     };
     let mut seen_shards = BTreeSet::new();
-    for (path, parts) in &shards {
+    for (path, parts) in shards {
         let Part::Shard(k, m) = parts.part else {
             return Err(bad(path, "it is a whole sweep, not a shard".to_string()));
         };
@@ -138,19 +152,27 @@ pub fn run(out: &Path, inputs: &[PathBuf]) -> Result<()> {
         ))
         .into());
     }
+    Ok((grid, config, n))
+}
 
-    shards.sort_by_key(|(_, p)| match p.part {
-        Part::Shard(k, _) => k,
-        Part::All => 0,
-    });
+/// The shards' messages copied into `out` in shard order, the maps over the
+/// whole grid, and the provenance of every shard.
+fn write_merged(
+    out: &Path,
+    shards: &[(PathBuf, SweepParts)],
+    grid: &Grid,
+    config: &Config,
+    n: u64,
+) -> Result<()> {
+    let first = &shards[0].1;
     let time_axis = match grid.swept_axes().as_slice() {
         [axis] => Some(*axis),
         _ => None::<SweepAxis>,
     };
     let start_time = now_utc();
-    let mut recorder = SweepRecorder::create(out, &config, time_axis)?;
-    let mut maps = MapCollector::new(&grid, config.analysis.period_limit);
-    for (path, _) in &shards {
+    let mut recorder = SweepRecorder::create(out, config, time_axis)?;
+    let mut maps = MapCollector::new(grid, config.analysis.period_limit);
+    for (path, _) in shards {
         recorder.copy_from(path, |summary| {
             if let Some(maps) = maps.as_mut() {
                 maps.add_row(summary.index, summary_map_row(summary));

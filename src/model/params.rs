@@ -337,6 +337,17 @@ impl Config {
 
     /// Every range the model needs, before any work starts.
     pub fn validate(&self) -> Result<(), ModelError> {
+        self.validate_gear()?;
+        self.validate_mesh_bearing_load()?;
+        self.validate_surface()?;
+        self.validate_friction()?;
+        self.validate_run()?;
+        self.validate_analysis()?;
+        self.validate_contact_ratio()
+    }
+
+    /// The `[gear]` values.
+    fn validate_gear(&self) -> Result<(), ModelError> {
         let g = &self.gear;
         if g.teeth_1 < 8 || g.teeth_2 < 8 {
             let bad = g.teeth_1.min(g.teeth_2);
@@ -355,7 +366,11 @@ impl Config {
         positive("gear.inertia_1_kg_m2", g.inertia_1_kg_m2)?;
         positive("gear.inertia_2_kg_m2", g.inertia_2_kg_m2)?;
         positive("gear.face_width_mm", g.face_width_mm)?;
+        Ok(())
+    }
 
+    /// The `[mesh]`, `[bearing]` and `[load]` values.
+    fn validate_mesh_bearing_load(&self) -> Result<(), ModelError> {
         let m = &self.mesh;
         positive("mesh.stiffness_mean_n_per_m", m.stiffness_mean_n_per_m)?;
         check(
@@ -374,7 +389,11 @@ impl Config {
         non_negative("bearing.clearance_half_um", b.clearance_half_um)?;
 
         non_negative("load.input_torque_n_m", self.load.input_torque_n_m)?;
+        Ok(())
+    }
 
+    /// The `[surface]` values.
+    fn validate_surface(&self) -> Result<(), ModelError> {
         let s = &self.surface;
         non_negative("surface.ra_1_um (--ra)", s.ra_1_um)?;
         non_negative("surface.ra_2_um (--ra)", s.ra_2_um)?;
@@ -396,7 +415,11 @@ impl Config {
                 InvalidParameter::new("surface.wm_ra_samples", s.wm_ra_samples, ">= 1024").into(),
             );
         }
+        Ok(())
+    }
 
+    /// The `[friction]` values.
+    fn validate_friction(&self) -> Result<(), ModelError> {
         let f = &self.friction;
         check(
             "friction.coefficient",
@@ -419,7 +442,11 @@ impl Config {
             f.max_coefficient > 0.0 && f.max_coefficient <= 1.0,
             "0 < mu_max <= 1",
         )?;
+        Ok(())
+    }
 
+    /// The `[run]` values.
+    fn validate_run(&self) -> Result<(), ModelError> {
         let r = &self.run;
         positive("run.speed_rpm (--speed)", r.speed_rpm)?;
         if r.steps_per_cycle < 4 {
@@ -444,7 +471,11 @@ impl Config {
             r.poincare_tolerance > 0.0 && r.poincare_tolerance < 1.0,
             "0 < tolerance < 1",
         )?;
+        Ok(())
+    }
 
+    /// The `[analysis]` values.
+    fn validate_analysis(&self) -> Result<(), ModelError> {
         let a = &self.analysis;
         if a.period_limit < 1 || a.period_limit > 1000 {
             return Err(InvalidParameter::new(
@@ -484,7 +515,12 @@ impl Config {
                 samples / 2
             ),
         )?;
+        Ok(())
+    }
 
+    /// The contact ratio the gear geometry implies.
+    fn validate_contact_ratio(&self) -> Result<(), ModelError> {
+        let g = &self.gear;
         let geometry = GearGeometry::new(g);
         let ratio = geometry.contact_ratio;
         check(
