@@ -10,7 +10,7 @@ use std::f64::consts::{PI, TAU};
 use gearsweep::model::backlash::{wm_cycle_phase, wm_term_count, WmArgument};
 use gearsweep::model::geometry::GearGeometry;
 use gearsweep::model::params::mesh_period_s;
-use gearsweep::model::{Config, ModelError, Params, Variant};
+use gearsweep::model::{Config, InvalidParameter, ModelError, Params, Requirement, Variant};
 use gearsweep::sweep::grid::MAX_AXIS_VALUES;
 use gearsweep::sweep::{parse_axis, shard_range, SweepAxis};
 use proptest::prelude::*;
@@ -83,15 +83,16 @@ fn bad_axes_are_invalid_parameter_errors_naming_the_flag_and_the_text() {
     for axis in AXES {
         for text in bad {
             match parse_axis(axis, text) {
-                Err(ModelError::InvalidParameter {
+                Err(ModelError::InvalidParameter(InvalidParameter {
                     name,
                     value,
-                    allowed,
-                }) => {
+                    requirement: Requirement::Allowed(allowed),
+                })) => {
                     assert_eq!(name, axis.flag(), "{text:?}");
-                    assert_eq!(value, text, "{text:?}");
+                    assert_eq!(value.as_deref(), Some(text), "{text:?}");
                     assert!(allowed.contains("A:B:STEP"), "{text:?}: {allowed}");
                 }
+                Err(other) => panic!("{} {text:?}: {other}", axis.flag()),
                 Ok(values) => panic!("{} {text:?} parsed as {values:?}", axis.flag()),
             }
         }
@@ -104,10 +105,15 @@ fn an_axis_of_more_than_the_maximum_values_is_refused_before_it_is_built() {
     let text = format!("0:{MAX_AXIS_VALUES}:1");
     for axis in AXES {
         match parse_axis(axis, &text) {
-            Err(ModelError::InvalidParameter { name, allowed, .. }) => {
+            Err(ModelError::InvalidParameter(InvalidParameter {
+                name,
+                requirement: Requirement::Allowed(allowed),
+                ..
+            })) => {
                 assert_eq!(name, axis.flag());
                 assert!(allowed.contains("at most"), "{allowed}");
             }
+            Err(other) => panic!("{}: {other}", axis.flag()),
             Ok(values) => panic!("{} values accepted", values.len()),
         }
     }

@@ -42,7 +42,7 @@ impl RecordSink {
 
     /// A `/log` line at 0 s.
     pub fn log(&mut self, level: LogLevel, message: String) -> Result<(), OutputError> {
-        Ok(self.recorder.log(level, 0, message)?)
+        self.recorder.log(level, 0, message)
     }
 
     /// Copies the members of the resumed file `path` (maps are recomputed),
@@ -53,11 +53,11 @@ impl RecordSink {
         maps: Option<&mut MapCollector>,
     ) -> Result<u64, OutputError> {
         let mut maps = maps;
-        Ok(self.recorder.copy_from(path, |summary| {
+        self.recorder.copy_from(path, |summary| {
             if let Some(maps) = maps.as_mut() {
                 maps.add_row(summary.index, summary_map_row(summary));
             }
-        })?)
+        })
     }
 
     /// The run's closing warnings: how many members diverged beyond those
