@@ -7,19 +7,13 @@
 //! falls between two speeds.) Every run writes the statements of the library's
 //! table (gearsweep::paper), in its order, with the paper's text from it.
 
-use std::path::Path;
-use std::process::Command;
+mod common;
 
+use std::path::Path;
+
+use common::{gearsweep, gpu_available, scratch};
 use gearsweep::paper::statements::{statements_of, Source};
 use serde_json::Value;
-
-fn gearsweep(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_gearsweep"))
-        .args(args)
-        .env("XDG_RUNTIME_DIR", std::env::temp_dir())
-        .output()
-        .expect("the binary runs")
-}
 
 fn claims(path: &Path) -> Vec<Value> {
     let text =
@@ -46,8 +40,7 @@ fn assert_claims_follow_the_table(claims: &[Value], sources: &[Source]) {
 
 #[test]
 fn fig5_on_the_cpu_writes_the_tables_fig5_statements() {
-    let out = std::env::temp_dir().join(format!("gearsweep-paper-fig5-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&out);
+    let out = scratch("fig5");
     let run = gearsweep(&[
         "paper",
         "--fig",
@@ -72,19 +65,12 @@ fn fig5_on_the_cpu_writes_the_tables_fig5_statements() {
 
 #[test]
 fn reduced_fig4_keeps_the_reports_trend_verdicts() {
-    let devices = gearsweep(&["devices"]);
-    if String::from_utf8_lossy(&devices.stdout).contains("no GPU adapter") {
-        assert!(
-            std::env::var("GEARSWEEP_REQUIRE_GPU").is_err(),
-            "GEARSWEEP_REQUIRE_GPU is set but no adapter is found"
-        );
-        eprintln!("skipped: no GPU adapter (the reduced Fig. 4 takes minutes on the CPU)");
-        return;
+    if !gpu_available() {
+        return; // the reduced Fig. 4 takes minutes on the CPU
     }
     let committed =
         claims(&Path::new(env!("CARGO_MANIFEST_DIR")).join("results/paper/numbers.json"));
-    let out = std::env::temp_dir().join(format!("gearsweep-paper-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&out);
+    let out = scratch("fig4");
     let run = gearsweep(&[
         "paper",
         "--fig",
