@@ -225,3 +225,29 @@ fn a_sink_error_stops_the_run_and_is_returned() {
         "no chunk after the failure"
     );
 }
+
+#[test]
+fn every_run_checks_n_of_its_own_members_whole_grid_shard_or_resumed_rest() {
+    use gearsweep::backend::reference_check::members_to_check;
+    use gearsweep::sweep::check::check_indices;
+    use gearsweep::sweep::Selection;
+    let sweep = short_sweep(None);
+    let members = sweep.grid.len();
+    let whole: Vec<u64> = members_to_check(&sweep, 5).into_iter().collect();
+    assert_eq!(whole, check_indices(members, 5), "the whole grid as before");
+    let shard = sweep.clone().with_selection(Selection::Range(10..15));
+    let in_shard: Vec<u64> = members_to_check(&shard, 3).into_iter().collect();
+    assert_eq!(
+        in_shard,
+        [10, 12, 14],
+        "first, middle and last of the shard"
+    );
+    let rest = sweep.with_selection(Selection::Indices(vec![1, 4, 9, 16]));
+    let in_rest: Vec<u64> = members_to_check(&rest, 2).into_iter().collect();
+    assert_eq!(in_rest, [1, 16], "the first and last member still missing");
+    assert_eq!(
+        members_to_check(&rest, 10).len(),
+        4,
+        "no more than the run has"
+    );
+}

@@ -412,3 +412,22 @@ fn explicit_wm_terms_override_the_nyquist_count() {
         assert_eq!(term_count(&config), 5, "N = {steps}");
     }
 }
+
+// ------------------------------------------------------------ validation
+
+#[test]
+fn too_few_teeth_name_the_gear_that_has_them() {
+    for (gear, name) in [(1, "gear.teeth_1"), (2, "gear.teeth_2")] {
+        let mut config = Config::default();
+        if gear == 1 {
+            config.gear.teeth_1 = 5;
+        } else {
+            config.gear.teeth_2 = 5;
+        }
+        let error = config.validate().expect_err("5 teeth are refused");
+        assert_eq!(
+            error.to_string(),
+            format!("invalid parameter {name} = 5: allowed >= 8")
+        );
+    }
+}

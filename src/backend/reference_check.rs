@@ -27,17 +27,18 @@ pub fn tolerances(sweep: &Sweep) -> Tolerances {
     )
 }
 
-/// The `n` members spread over the whole grid (first and last included) that
-/// this run of `sweep` integrates.
+/// `n` members spread evenly over the members this run of `sweep` integrates
+/// (first and last included): the whole grid, a shard, or what a resumed file
+/// lacks, so every run checks `n` of its own members.
 pub fn members_to_check(sweep: &Sweep, n: usize) -> std::collections::BTreeSet<u64> {
-    let all = check_indices(sweep.grid.len(), n);
-    match &sweep.selection {
-        Selection::Range(range) => all.into_iter().filter(|i| range.contains(i)).collect(),
-        Selection::Indices(indices) => {
-            let set: std::collections::BTreeSet<u64> = indices.iter().copied().collect();
-            all.into_iter().filter(|i| set.contains(i)).collect()
-        }
-    }
+    let selected = sweep.selection.len();
+    check_indices(selected, n)
+        .into_iter()
+        .map(|position| match &sweep.selection {
+            Selection::Range(range) => range.start + position,
+            Selection::Indices(indices) => indices[position as usize],
+        })
+        .collect()
 }
 
 /// Re-runs every kept member on the CPU f64 reference (members in parallel)

@@ -349,9 +349,10 @@ impl Config {
     /// The `[gear]` values.
     fn validate_gear(&self) -> Result<(), ModelError> {
         let g = &self.gear;
-        if g.teeth_1 < 8 || g.teeth_2 < 8 {
-            let bad = g.teeth_1.min(g.teeth_2);
-            return Err(InvalidParameter::new("gear.teeth", bad, ">= 8").into());
+        for (name, teeth) in [("gear.teeth_1", g.teeth_1), ("gear.teeth_2", g.teeth_2)] {
+            if teeth < 8 {
+                return Err(InvalidParameter::new(name, teeth, ">= 8").into());
+            }
         }
         positive("gear.module_mm", g.module_mm)?;
         check(
