@@ -105,7 +105,18 @@ pub fn reference_twins(
     twins
 }
 
-/// The CPU sweep backend: f64, members in parallel on every core.
+/// Members per rayon thread in one CPU chunk. A chunk is the unit that an
+/// interruption drops and the pipeline streams to the file, so it should be
+/// small: at most this many members per thread are lost to a Ctrl-C. It must
+/// not be 1: members differ in cost (a diverged one stops early, a shadowed
+/// one costs twice), and at the end of each chunk the threads wait for its
+/// slowest member, so with k members per thread the cores idle for about
+/// 1/(2k) of a chunk's time; 8 keeps that near 6 % while an interrupt loses
+/// at most 8 members' time on each core. The records do not depend on it.
+pub const CPU_MEMBERS_PER_THREAD: usize = 8;
+
+/// The CPU sweep backend: f64, members in parallel on every core, in chunks
+/// of [`CPU_MEMBERS_PER_THREAD`] members per thread.
 #[derive(Clone, Debug, Default)]
 pub struct CpuBackend;
 
@@ -119,8 +130,7 @@ impl Backend for CpuBackend {
     }
 
     fn max_chunk_members(&self, _plan: &RunPlan) -> usize {
-        // Enough members to keep every core busy between two streamed chunks.
-        4096
+        rayon::current_num_threads() * CPU_MEMBERS_PER_THREAD
     }
 
     fn integrate(
