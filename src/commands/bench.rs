@@ -15,6 +15,7 @@ use gearsweep::model::{Config, InvalidParameter, Requirement, Variant};
 use gearsweep::sweep::{jobs, run_sweep, Backend, Grid, RunPlan};
 
 use crate::cli::{BackendChoice, BenchArgs, UsageError};
+use crate::commands::out::outln;
 
 /// Arithmetic operations (add, mul, div, sqrt, min/max; an FMA counts 2) of one
 /// RK4 step of the improved model, 1.71 tooth pairs on average, as the kernel
@@ -124,8 +125,8 @@ fn report(label: &str, adapter: &str, m: &Measurement, peak_gflops: Option<f64>)
     let share = peak_gflops
         .map(|peak| format!("{:.1} % of {peak:.0} GFLOP/s peak", 100.0 * gflops / peak))
         .unwrap_or_else(|| "peak unknown (--peak-gflops)".to_string());
-    println!("  {label:<4} {adapter}");
-    println!(
+    outln!("  {label:<4} {adapter}");
+    outln!(
         "       {:.3e} member-steps/s ({:.3e} steps in {:.2} s); {gflops:.1} GFLOP/s + {:.2} G transcendentals/s; {share}",
         rate,
         m.member_steps,
@@ -176,7 +177,7 @@ fn analyses_overhead(
         .lyapunov
         .map(|l| l.start_cycle(plan.transient_cycles as u64))
         .unwrap_or(0);
-    println!(
+    outln!(
         "       analyses: bare {:.2} s (16 Poincaré points: {:.2} s); with the analyses {:.2} s = bare + {:.1} %; with the Lyapunov shadow too {:.2} s = {:.2}× the analyses without it (shadow from cycle {first} of {})",
         bare.seconds,
         plain.seconds,
@@ -205,14 +206,14 @@ pub fn run(args: &BenchArgs) -> Result<()> {
     let grid = Grid::new(vec![Variant::Improved], speeds, vec![0.8], vec![1.1], &base)
         .map_err(UsageError::from)?;
     let plan = RunPlan::new(&base, 16, 100);
-    println!(
+    outln!(
         "gearsweep bench: improved model, {n} members over 2000–15000 rpm, {} + {} cycles × {} steps each ({:.3e} member-steps)",
         plan.transient_cycles,
         plan.recorded_cycles,
         plan.steps_per_cycle,
         (grid.len() * plan.member_steps()) as f64
     );
-    println!("  FLOPs per RK4 step: {FLOPS_PER_STEP} arithmetic + {TRANSCENDENTALS_PER_STEP} transcendental (docs/PERFORMANCE.md)");
+    outln!("  FLOPs per RK4 step: {FLOPS_PER_STEP} arithmetic + {TRANSCENDENTALS_PER_STEP} transcendental (docs/PERFORMANCE.md)");
 
     let mut cpu_rate = None;
     if matches!(args.backend, BackendChoice::Auto | BackendChoice::Cpu) {
@@ -252,12 +253,12 @@ pub fn run(args: &BenchArgs) -> Result<()> {
                             .flatten()
                     });
                 let rate = report("gpu", &gpu.info().adapter, &m, peak);
-                println!(
+                outln!(
                     "       device bytes per member, Poincaré storage excluded: {} (parameters, state and its read-back copy; stage tables shared per surface)",
                     GpuContext::device_bytes_per_member()
                 );
                 if let Some(cpu) = cpu_rate {
-                    println!("  gpu / cpu: {:.2}×", rate / cpu);
+                    outln!("  gpu / cpu: {:.2}×", rate / cpu);
                 }
                 if args.analyses {
                     analyses_overhead(&mut gpu, &grid, &base, &plan, &m)?;
@@ -271,7 +272,7 @@ pub fn run(args: &BenchArgs) -> Result<()> {
                 ))
                 .into());
             }
-            None => println!("  gpu  no adapter found (see `gearsweep devices`)"),
+            None => outln!("  gpu  no adapter found (see `gearsweep devices`)"),
         }
     }
     Ok(())

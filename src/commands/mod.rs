@@ -5,6 +5,7 @@ pub mod compare;
 pub mod devices;
 pub mod inspect;
 pub mod merge;
+pub mod out;
 pub mod paper;
 pub mod simulate;
 pub mod sweep;
@@ -14,6 +15,7 @@ use gearsweep::model::InvalidParameter;
 use gearsweep::sweep::Backend;
 
 use crate::cli::{BackendChoice, UsageError};
+use crate::commands::out::errln;
 
 /// Provenance of a run on `info`'s backend that started at `start_time` and
 /// ends now.
@@ -44,7 +46,7 @@ pub fn open_backend(choice: BackendChoice) -> anyhow::Result<(FallbackBackend, O
     match gearsweep::backend::open(choice.kind()) {
         Ok((backend, notice)) => {
             if let Some(notice) = &notice {
-                eprintln!("notice: {notice}");
+                errln!("notice: {notice}");
             }
             Ok((backend, notice))
         }
