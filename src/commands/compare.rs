@@ -14,6 +14,7 @@ use gearsweep::sweep::check::{compare, Tolerances};
 use gearsweep::sweep::{member_config, MemberJob, RunPlan};
 
 use crate::cli::UsageError;
+use crate::commands::out::outln;
 
 pub fn run(reference_path: &Path, candidate_path: &Path) -> Result<()> {
     let file = read_sweep_file(reference_path)?;
@@ -60,15 +61,15 @@ pub fn run(reference_path: &Path, candidate_path: &Path) -> Result<()> {
             failures.push((r.spec, check));
         }
     }
-    println!(
+    outln!(
         "compared {} members ({periodic} periodic, {} chaotic; {points} Poincaré points each), tolerances {tol:?}",
         reference.len(),
         reference.len() - periodic
     );
-    println!("  worst periodic Poincaré error: {worst_periodic:.2e} of the range");
+    outln!("  worst periodic Poincaré error: {worst_periodic:.2e} of the range");
     let mut mismatches = failures.len();
     if let (Some(config), false) = (&file.config, failures.is_empty()) {
-        println!(
+        outln!(
             "  re-running the {} members outside on the CPU f64 reference with perturbed twins:",
             failures.len()
         );
@@ -100,7 +101,7 @@ pub fn run(reference_path: &Path, candidate_path: &Path) -> Result<()> {
             }
             if !check.passed {
                 mismatches += 1;
-                println!(
+                outln!(
                     "    outside: member {} {} {} rpm Ra {} D {} ({}): {check:?}",
                     spec.index,
                     spec.model.name(),
@@ -115,14 +116,14 @@ pub fn run(reference_path: &Path, candidate_path: &Path) -> Result<()> {
                 );
             }
         }
-        println!(
+        outln!(
             "  of those, {sensitive} are sensitive (an f64 run from r + {:?} µm leaves the reference's orbit); {} agree within the tolerances or the twins' own differences",
             tol.perturbations_um,
             rechecks.len() - mismatches
         );
     }
     if mismatches == 0 {
-        println!(
+        outln!(
             "  all {} members agree within the tolerances",
             reference.len()
         );

@@ -10,6 +10,7 @@ use anyhow::{bail, Result};
 use gearsweep::model::InvalidParameter;
 
 use crate::cli::UsageError;
+use crate::commands::out::outln;
 
 /// Messages per topic readable from the start of the file, and the error that
 /// ended the scan, if any.
@@ -37,7 +38,7 @@ pub fn run(path: &Path) -> Result<()> {
             format_args!("cannot read it ({e})"),
         ))
     })?;
-    println!("{}: {} bytes", path.display(), bytes.len());
+    outln!("{}: {} bytes", path.display(), bytes.len());
     let summary = mcap::Summary::read(&bytes);
     let (counts, scan_error) = scan(&bytes);
     let summary = match summary {
@@ -49,13 +50,13 @@ pub fn run(path: &Path) -> Result<()> {
                 (_, Some(error)) => format!("a record is damaged ({error})"),
                 _ => "unreadable".to_string(),
             };
-            println!("TRUNCATED OR CORRUPT: {why}");
-            println!("  readable from the start:");
+            outln!("TRUNCATED OR CORRUPT: {why}");
+            outln!("  readable from the start:");
             for (topic, n) in &counts {
-                println!("    {topic}: {n} messages");
+                outln!("    {topic}: {n} messages");
             }
             if let Some(error) = scan_error {
-                println!("  the scan stopped at: {error}");
+                outln!("  the scan stopped at: {error}");
             }
             bail!("{} is truncated or corrupt", path.display());
         }
@@ -66,14 +67,14 @@ pub fn run(path: &Path) -> Result<()> {
             .message_end_time
             .saturating_sub(stats.message_start_time)) as f64
             * 1e-9;
-        println!(
+        outln!(
             "  {} messages on {} channels, {} attachment(s), {} metadata record(s), log times spanning {span_s:.6} s",
             stats.message_count, stats.channel_count, stats.attachment_count, stats.metadata_count
         );
     }
     let mut channels: Vec<_> = summary.channels.values().collect();
     channels.sort_by_key(|c| c.id);
-    println!("  channels:");
+    outln!("  channels:");
     for channel in channels {
         let count = summary
             .stats
@@ -86,30 +87,33 @@ pub fn run(path: &Path) -> Result<()> {
             .as_ref()
             .map(|s| format!("{} ({})", s.name, s.encoding))
             .unwrap_or_else(|| "no schema".into());
-        println!(
+        outln!(
             "    {:<18} {count:>9} messages  {schema}, {}",
-            channel.topic, channel.message_encoding
+            channel.topic,
+            channel.message_encoding
         );
     }
     for index in &summary.metadata_indexes {
         if let Ok(metadata) = mcap::read::metadata(&bytes, index) {
-            println!("  metadata {}:", metadata.name);
+            outln!("  metadata {}:", metadata.name);
             for (key, value) in &metadata.metadata {
-                println!("    {key}: {value}");
+                outln!("    {key}: {value}");
             }
         }
     }
     for index in &summary.attachment_indexes {
-        println!(
+        outln!(
             "  attachment {} ({}, {} bytes)",
-            index.name, index.media_type, index.data_size
+            index.name,
+            index.media_type,
+            index.data_size
         );
         if index.name == "config.toml" {
             if let Ok(attachment) = mcap::read::attachment(&bytes, index) {
                 let text = String::from_utf8_lossy(&attachment.data);
                 let run: Vec<&str> = text.lines().skip_while(|l| *l != "[run]").take(8).collect();
                 for line in run {
-                    println!("    {line}");
+                    outln!("    {line}");
                 }
             }
         }
