@@ -1,5 +1,7 @@
 //! gearsweep: parse, run, map errors to exit codes (2 for bad input, 130 for
-//! an interrupted sweep that saved its work, 1 otherwise).
+//! an interrupted run, which kept its finished work and removed its unfinished
+//! files, 1 otherwise). Printing goes through `commands::out`, so a closed
+//! stdout or stderr never costs a run its file.
 
 mod cli;
 mod commands;
@@ -10,27 +12,29 @@ use anyhow::Result;
 use clap::Parser;
 
 use cli::{Cli, Command, Interrupted, UsageError};
+use commands::out::{errln, out};
 use gearsweep::model::{InvalidParameter, ModelError};
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
+    commands::stop::install();
     match run(cli) {
         Ok(()) => ExitCode::SUCCESS,
         Err(error) => {
             if let Some(usage) = error.downcast_ref::<UsageError>() {
-                eprintln!("error: {usage}");
+                errln!("error: {usage}");
                 ExitCode::from(2)
             } else if let Some(invalid) = error.downcast_ref::<InvalidParameter>() {
-                eprintln!("error: {invalid}");
+                errln!("error: {invalid}");
                 ExitCode::from(2)
             } else if let Some(invalid) = error.downcast_ref::<ModelError>() {
-                eprintln!("error: {invalid}");
+                errln!("error: {invalid}");
                 ExitCode::from(2)
             } else if let Some(stopped) = error.downcast_ref::<Interrupted>() {
-                eprintln!("{stopped}");
+                errln!("{stopped}");
                 ExitCode::from(130)
             } else {
-                eprintln!("error: {error:#}");
+                errln!("error: {error:#}");
                 ExitCode::from(1)
             }
         }
@@ -53,7 +57,7 @@ fn run(cli: Cli) -> Result<()> {
         Command::Config { config } => {
             let config = cli::load_config(config.as_deref())?;
             config.validate().map_err(UsageError::from)?;
-            print!("{}", config.to_toml());
+            out!("{}", config.to_toml());
             Ok(())
         }
     }

@@ -18,7 +18,9 @@ use gearsweep::sweep::maps::MapCollector;
 use gearsweep::sweep::{shard_range, Grid, SweepAxis};
 
 use super::command_line;
+use super::stop::{check, Saving};
 use crate::cli::UsageError;
+use crate::commands::out::outln;
 
 /// Index ranges of `missing`, at most `limit`, as "a–b" text.
 fn ranges(missing: &[u64], limit: usize) -> String {
@@ -155,6 +157,39 @@ fn one_complete_sweep(shards: &[(PathBuf, SweepParts)]) -> Result<(Grid, Config,
     Ok((grid, config, n))
 }
 
+/// The shards' messages and the maps over the whole grid into `recorder`; an
+/// [`Interrupted`](crate::cli::Interrupted) error when a stop was requested
+/// before a shard or the maps.
+fn copy_shards(
+    recorder: &mut SweepRecorder,
+    shards: &[(PathBuf, SweepParts)],
+    grid: &Grid,
+    config: &Config,
+    n: u64,
+) -> Result<()> {
+    let unfinished = || "the unfinished merged file was removed".to_string();
+    let mut maps = MapCollector::new(grid, config.analysis.period_limit);
+    for (path, _) in shards {
+        check(unfinished)?;
+        recorder.copy_from(path, |summary| {
+            if let Some(maps) = maps.as_mut() {
+                maps.add_row(summary.index, summary_map_row(summary));
+            }
+        })?;
+    }
+    check(unfinished)?;
+    recorder.log(
+        LogLevel::Info,
+        0,
+        format!("merged {n} shards of {} members", grid.len()),
+    )?;
+    for map in maps.map(|m| m.maps()).unwrap_or_default() {
+        recorder.write_map(&map)?;
+    }
+    check(unfinished)?;
+    Ok(())
+}
+
 /// The shards' messages copied into `out` in shard order, the maps over the
 /// whole grid, and the provenance of every shard.
 fn write_merged(
@@ -170,22 +205,11 @@ fn write_merged(
         _ => None::<SweepAxis>,
     };
     let start_time = now_utc();
+    let _saving = Saving::begin("removing the unfinished merged file");
     let mut recorder = SweepRecorder::create(out, config, time_axis)?;
-    let mut maps = MapCollector::new(grid, config.analysis.period_limit);
-    for (path, _) in shards {
-        recorder.copy_from(path, |summary| {
-            if let Some(maps) = maps.as_mut() {
-                maps.add_row(summary.index, summary_map_row(summary));
-            }
-        })?;
-    }
-    recorder.log(
-        LogLevel::Info,
-        0,
-        format!("merged {n} shards of {} members", grid.len()),
-    )?;
-    for map in maps.map(|m| m.maps()).unwrap_or_default() {
-        recorder.write_map(&map)?;
+    if let Err(error) = copy_shards(&mut recorder, shards, grid, config, n) {
+        recorder.abandon();
+        return Err(error);
     }
     let field = |name: &str| -> String {
         let mut values: Vec<String> = shards
@@ -205,7 +229,7 @@ fn write_merged(
     };
     let members = recorder.members_written;
     recorder.finish(&provenance, &first.identity, Part::All, Status::Complete)?;
-    println!(
+    outln!(
         "gearsweep merge: {n} shards, {members} members, into {}",
         out.display()
     );

@@ -8,6 +8,7 @@ pub mod merge;
 pub mod out;
 pub mod paper;
 pub mod simulate;
+pub mod stop;
 pub mod sweep;
 
 use gearsweep::backend::{FallbackBackend, OpenError};

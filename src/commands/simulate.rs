@@ -1,4 +1,6 @@
-//! `gearsweep simulate`: one trajectory on the CPU reference.
+//! `gearsweep simulate`: one trajectory on the CPU reference. Ctrl-C during
+//! the integration ends the run at once (nothing is on disk yet); during the
+//! writing of `--out` it lets the file finish and then stops (exit 130).
 
 use std::time::Instant;
 
@@ -12,7 +14,9 @@ use gearsweep::model::Config;
 use gearsweep::output::plot::simulation_plots;
 use gearsweep::output::run_file::{now_utc, write_simulation, Provenance};
 
+use super::stop::{check, Saving};
 use crate::cli::{self, Precision, SimulateArgs};
+use crate::commands::out::outln;
 
 pub fn run(args: &SimulateArgs) -> Result<()> {
     let config = cli::resolve_simulate(args)?;
@@ -25,21 +29,22 @@ pub fn run(args: &SimulateArgs) -> Result<()> {
     let elapsed = clock.elapsed();
     let summary = trajectory.summary(config.run.poincare_tolerance);
     print_summary(&config, args.precision, &summary, elapsed.as_secs_f64());
-    let lyapunov = if args.lyapunov {
-        let estimate = largest_lyapunov(&config, config.run.recorded_cycles as u64);
-        match estimate {
-            Some(l) => println!(
+    let lyapunov =
+        if args.lyapunov {
+            let estimate = largest_lyapunov(&config, config.run.recorded_cycles as u64);
+            match estimate {
+                Some(l) => outln!(
                 "  largest Lyapunov exponent {:>+10.4} per mesh period, {:+.2} /s (over {} cycles)",
                 l.per_cycle, l.per_second, l.cycles
             ),
-            None => println!(
+                None => outln!(
                 "  largest Lyapunov exponent: not estimated (the shadow trajectory left the bound)"
             ),
-        }
-        estimate
-    } else {
-        None
-    };
+            }
+            estimate
+        } else {
+            None
+        };
 
     if let Some(path) = &args.out {
         let provenance = Provenance {
@@ -50,9 +55,15 @@ pub fn run(args: &SimulateArgs) -> Result<()> {
             start_time,
             end_time: now_utc(),
         };
+        // A stop while the file is written lets it finish (write_simulation
+        // has no safe point; it removes its `.partial` on an error): a whole
+        // file is kept, no part of one.
+        let saving = Saving::begin("finishing the file being written, then stopping");
         let written =
             write_simulation(path, &config, &trajectory, &summary, lyapunov, &provenance)?;
-        println!(
+        drop(saving);
+        check(|| format!("{} was written whole; no plots drawn", written.display()))?;
+        outln!(
             "  wrote {} ({} /gear/state, {} /gear/poincare, 1 /run/summary, 1 /run/spectrum)",
             written.display(),
             trajectory.records.len(),
@@ -66,7 +77,7 @@ pub fn run(args: &SimulateArgs) -> Result<()> {
             config.run.speed_rpm
         );
         for path in simulation_plots(dir, &label, &trajectory, &summary.spectrum)? {
-            println!("  wrote {}", path.display());
+            outln!("  wrote {}", path.display());
         }
     }
     Ok(())
@@ -75,7 +86,7 @@ pub fn run(args: &SimulateArgs) -> Result<()> {
 fn print_summary(config: &Config, precision: Precision, s: &Summary, seconds: f64) {
     let run = &config.run;
     let surface = &config.surface;
-    println!(
+    outln!(
         "gearsweep simulate: {} model, {} rpm, Ra {}/{} µm, D {}/{}, {} steps/cycle, {} transient + {} recorded cycles ({}, {:.2} s)",
         run.model.name(),
         run.speed_rpm,
@@ -89,25 +100,27 @@ fn print_summary(config: &Config, precision: Precision, s: &Summary, seconds: f6
         precision.name(),
         seconds
     );
-    println!(
+    outln!(
         "  DTE peak-to-peak          {:>10.4} µm  (min {:.4}, max {:.4})",
-        s.dte_pp_um, s.dte_min_um, s.dte_max_um
+        s.dte_pp_um,
+        s.dte_min_um,
+        s.dte_max_um
     );
-    println!("  pressure angle p-p        {:>10.5} °", s.alpha_pp_deg);
-    println!(
+    outln!("  pressure angle p-p        {:>10.5} °", s.alpha_pp_deg);
+    outln!(
         "  tooth-surface contact     {:>10.4} %",
         100.0 * s.surface_share
     );
-    println!(
+    outln!(
         "  separation                {:>10.4} %",
         100.0 * s.separation_share
     );
-    println!(
+    outln!(
         "  back contact              {:>10.4} %",
         100.0 * s.back_share
     );
-    println!("  LDMF (max F_p / F_s)      {:>10.4}", s.ldmf);
-    println!(
+    outln!("  LDMF (max F_p / F_s)      {:>10.4}", s.ldmf);
+    outln!(
         "  distinct Poincaré points  {:>10} of {} (tolerance {} of the range)",
         s.poincare_distinct,
         s.poincare.len(),
@@ -117,5 +130,5 @@ fn print_summary(config: &Config, precision: Precision, s: &Summary, seconds: f6
         .iter()
         .map(|(f, a)| format!("{f:.3} ({a:.3} µm)"))
         .collect();
-    println!("  DTE spectrum, strongest   f/f_m = {}", lines.join(", "));
+    outln!("  DTE spectrum, strongest   f/f_m = {}", lines.join(", "));
 }

@@ -23,12 +23,14 @@ use gearsweep::sweep::check::{Kept, MemberCheck, Tolerances};
 use gearsweep::sweep::maps::MapCollector;
 use gearsweep::sweep::resources::{check_resources, gigabytes};
 use gearsweep::sweep::{
-    parse_axis, request_stop, shard_range, Analysed, Backend, BackendInfo, Grid, MemberRecord,
-    Outcome, Selection, Sink, Sweep, SweepAxis, SweepError, Tally,
+    parse_axis, shard_range, Analysed, Backend, BackendInfo, Grid, MemberRecord, Outcome,
+    Selection, Sink, Sweep, SweepAxis, SweepError, Tally,
 };
 
+use super::stop::Saving;
 use super::{open_backend, progress_bar, provenance};
 use crate::cli::{self, Interrupted, SweepArgs, UsageError};
+use crate::commands::out::{errln, outln};
 
 fn axis(which: SweepAxis, text: &Option<String>, default: f64) -> Result<Vec<f64>, UsageError> {
     match text {
@@ -92,7 +94,7 @@ fn setup(args: &SweepArgs) -> Result<Setup> {
 
 fn print_header(setup: &Setup, info: &BackendInfo, args: &SweepArgs) {
     let (grid, plan) = (&setup.sweep.grid, &setup.sweep.plan);
-    println!(
+    outln!(
         "gearsweep sweep: {} members ({} models × {} speeds × {} Ra × {} D), {} + {} cycles × {} steps = {:.3e} member-steps{}",
         grid.len(),
         grid.models.len(),
@@ -105,13 +107,15 @@ fn print_header(setup: &Setup, info: &BackendInfo, args: &SweepArgs) {
         setup.sweep.total_steps() as f64,
         if plan.lyapunov.is_some() { ", with the Lyapunov shadow" } else { "" }
     );
-    println!(
+    outln!(
         "  backend {}: {} ({})",
-        info.backend, info.adapter, info.precision
+        info.backend,
+        info.adapter,
+        info.precision
     );
     let selected = setup.sweep.selection.len();
     if selected != grid.len() {
-        println!(
+        outln!(
             "  this run: {selected} of the {} members ({})",
             grid.len(),
             match (&args.resume, setup.part) {
@@ -132,7 +136,7 @@ impl Sink for Terminal {
     }
 
     fn notice(&mut self, text: &str) -> Result<(), SweepError> {
-        eprintln!("notice: {text}");
+        errln!("notice: {text}");
         Ok(())
     }
 }
@@ -158,7 +162,7 @@ impl Sinks {
         let sweep = &setup.sweep;
         let kept = if info.backend == "cpu" {
             if args.check > 0 {
-                println!("  check skipped: the CPU backend is the f64 reference");
+                outln!("  check skipped: the CPU backend is the f64 reference");
             }
             Kept::default()
         } else {
@@ -182,7 +186,7 @@ impl Sinks {
             )?;
             if let Some(path) = &args.resume {
                 let copied = record.copy_from(path, maps.as_mut())?;
-                println!("  kept {copied} members from {}", path.display());
+                outln!("  kept {copied} members from {}", path.display());
             }
             if let Some(notice) = notice {
                 record.log(LogLevel::Warning, notice)?;
@@ -190,7 +194,7 @@ impl Sinks {
         }
         let one_axis = sweep.one_axis();
         if args.plot.is_some() && one_axis.is_none() && maps.is_none() {
-            println!(
+            outln!(
                 "  notice: --plot draws sweeps along one axis and maps over two; this grid sweeps {}",
                 sweep.grid.swept_axes().len()
             );
@@ -235,17 +239,14 @@ pub fn run(args: &SweepArgs) -> Result<()> {
     let estimate = check_resources(&setup.sweep, args.plot.is_some(), setup.out.as_deref())
         .map_err(UsageError::from)?;
     if setup.out.is_some() {
-        println!(
+        outln!(
             "  estimate: about {} of record, {} of memory for the members' summaries",
             gigabytes(estimate.record_bytes),
             gigabytes(estimate.memory_bytes)
         );
     }
-    // Ctrl-C and SIGTERM: drop the chunk in flight, keep what is done.
-    let _ = ctrlc::set_handler(|| {
-        eprintln!("\nstopping: dropping the chunk in flight, saving the completed members…");
-        request_stop();
-    });
+    // Ctrl-C and SIGTERM from here on: drop the chunk in flight, keep what is done.
+    let _saving = Saving::begin("dropping the chunk in flight, saving the completed members");
     let start_time = now_utc();
     let clock = Instant::now();
     let mut sinks = Sinks::new(&setup, args, &info, notice)?;
@@ -271,7 +272,7 @@ pub fn run(args: &SweepArgs) -> Result<()> {
 /// The counts, the along-axis summary.
 fn print_results(setup: &Setup, sinks: &Sinks, seconds: f64) {
     let tally = &sinks.tally;
-    println!(
+    outln!(
         "  integrated in {seconds:.1} s: {:.3e} member-steps/s; {} member(s) diverged",
         setup.sweep.total_steps() as f64 / seconds,
         tally.diverged.len()
@@ -281,9 +282,9 @@ fn print_results(setup: &Setup, sinks: &Sinks, seconds: f64) {
         .iter()
         .map(|(c, n)| format!("{c} {n}"))
         .collect();
-    println!("  response classes: {}", counts.join(", "));
+    outln!("  response classes: {}", counts.join(", "));
     if tally.shadow_failed > 0 {
-        println!(
+        outln!(
             "  warning: the Lyapunov shadow left the physical bound for {} member(s): no LLE for them",
             tally.shadow_failed
         );
@@ -321,7 +322,7 @@ fn finish(
         let identity = SweepIdentity::new(&setup.sweep.grid, &setup.sweep.base, &setup.sweep.plan);
         let provenance = provenance(&backend.info(), start_time);
         record.finish(&maps, &provenance, &identity, setup.part, Status::Complete)?;
-        println!(
+        outln!(
             "  wrote {} ({members} members, {checks} checks, {logs} log lines, {map_count} maps)",
             path.display()
         );
@@ -332,7 +333,7 @@ fn finish(
             _ => map_plots(dir, &maps, setup.sweep.base.analysis.period_limit)?,
         };
         for path in written {
-            println!("  wrote {}", path.display());
+            outln!("  wrote {}", path.display());
         }
     }
     if failures > 0 {
@@ -354,13 +355,13 @@ fn run_check(sweep: &Sweep, kept: &Kept) -> Vec<Checked> {
     }
     let failures = checks.iter().filter(|c| !c.check.passed).count();
     if failures == 0 {
-        println!(
+        outln!(
             "  check passed: {} of {} members within tolerance",
             checks.len(),
             checks.len()
         );
     } else {
-        eprintln!(
+        errln!(
             "CHECK FAILED: {failures} of {} members outside tolerance (rows marked FAIL above)",
             checks.len()
         );
@@ -408,7 +409,7 @@ fn print_axis_summary(models: &[Variant], axis: SweepAxis, points: &[AxisPoint])
         let onset = chaos_onset(points, model)
             .map(|v| format!("first chaotic at {v} {}", axis_unit(axis)))
             .unwrap_or_else(|| "no member classed chaotic".to_string());
-        println!("  {}: {onset}", model.name());
+        outln!("  {}: {onset}", model.name());
     }
     if axis != SweepAxis::Speed {
         return;
@@ -428,7 +429,7 @@ fn print_axis_summary(models: &[Variant], axis: SweepAxis, points: &[AxisPoint])
                 )
             })
             .unwrap_or_else(|| "no back contact".to_string());
-        println!(
+        outln!(
             "  {}: full tooth-surface contact {full_to}; {back}",
             model.name()
         );
@@ -444,7 +445,7 @@ fn axis_unit(axis: SweepAxis) -> &'static str {
 }
 
 fn print_check_header(count: usize, tol: &Tolerances) {
-    println!(
+    outln!(
         "  check: {count} members re-run on the CPU f64 reference (and from r + {:?} µm); tolerances: periodic (≤ {} distinct points, reproduced by the perturbed runs) Poincaré sets {:.0e} of the range, shares {:.4}, LDMF {:.0}%; otherwise shares {:.3}, LDMF and Poincaré spread (std of q) {:.0}%, or {}× the perturbed runs' largest difference",
         tol.perturbations_um,
         tol.periodic_limit,
@@ -455,9 +456,18 @@ fn print_check_header(count: usize, tol: &Tolerances) {
         100.0 * tol.extreme_chaotic,
         tol.reproducibility_factor
     );
-    println!(
+    outln!(
         "    {:>7}  {:<11} {:>8} {:>5} {:>5}  {:<8} {:>9} {:>9} {:>9} {:>9}  result",
-        "member", "model", "rpm", "Ra", "D", "regime", "poincaré", "shares", "LDMF", "spread"
+        "member",
+        "model",
+        "rpm",
+        "Ra",
+        "D",
+        "regime",
+        "poincaré",
+        "shares",
+        "LDMF",
+        "spread"
     );
 }
 
@@ -476,7 +486,7 @@ fn print_check_row(reference: &MemberRecord, candidate: &MemberRecord, check: &M
     } else {
         "chaotic"
     };
-    println!(
+    outln!(
         "    {:>7}  {:<11} {:>8} {:>5} {:>5}  {:<8} {:>9} {:>9.2e} {:>9.2e} {:>9}  {}{}",
         s.index,
         s.model.name(),

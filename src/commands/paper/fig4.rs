@@ -4,7 +4,7 @@
 
 use std::path::Path;
 
-use anyhow::{bail, Context, Result};
+use anyhow::{Context, Result};
 
 use gearsweep::model::Config;
 use gearsweep::output::plot::{sweep_plots, SweepPoint};
@@ -17,7 +17,9 @@ use gearsweep::paper::{claims, Claim, Evidence, Fig4Sweep, SweepRow};
 use gearsweep::sweep::{parse_axis, Backend, Grid, Outcome, Sweep, SweepAxis, SweepOptions};
 
 use super::MODELS;
-use crate::cli::UsageError;
+use crate::cli::{Interrupted, UsageError};
+use crate::commands::out::outln;
+use crate::commands::stop::Saving;
 use crate::commands::{progress_bar, provenance};
 
 /// What `--speed-step` and `--speed-max` make of Fig. 4.
@@ -57,7 +59,7 @@ pub(super) fn fig4(settings: &Fig4Settings<'_>, backend: &mut dyn Backend) -> Re
     };
     let sweep = Sweep::new(grid, base, &options).map_err(UsageError::from)?;
     let info = backend.info();
-    println!(
+    outln!(
         "  Fig. 4: {} members (3 models × {} speeds) on {} ({})",
         sweep.grid.len(),
         sweep.grid.speeds_rpm.len(),
@@ -84,6 +86,7 @@ fn fig4_records(
 ) -> Result<(Vec<SweepRow>, Vec<SweepPoint>)> {
     let info = backend.info();
     let start_time = now_utc();
+    let _saving = Saving::begin("removing the unfinished Fig. 4 record");
     let mut record = RecordSink::create(path, sweep)?;
     let mut rows = SweepRows::default();
     let mut points = PlotPoints::new(SweepAxis::Speed, sweep.plan);
@@ -94,7 +97,14 @@ fn fig4_records(
     bar.finish_and_clear();
     match outcome {
         Ok(Outcome::Complete) => {}
-        Ok(Outcome::Interrupted) => bail!("the Fig. 4 sweep was interrupted"),
+        Ok(Outcome::Interrupted) => {
+            record.recorder.abandon();
+            return Err(Interrupted(format!(
+                "interrupted: the Fig. 4 sweep stopped; its unfinished {} was removed",
+                path.display()
+            ))
+            .into());
+        }
         Err(error) => {
             record.recorder.abandon();
             return Err(error.into());

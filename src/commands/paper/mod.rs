@@ -22,6 +22,7 @@ use gearsweep::paper::{Claim, SingleRun};
 
 use super::select_backend;
 use crate::cli::{PaperArgs, UsageError};
+use crate::commands::out::outln;
 
 const MODELS: [Variant; 3] = [Variant::Traditional, Variant::Compared, Variant::Improved];
 
@@ -58,7 +59,7 @@ pub fn run(args: &PaperArgs) -> Result<()> {
     let figures = figures(args)?;
     let out: PathBuf = args.out.clone();
     std::fs::create_dir_all(&out).with_context(|| format!("cannot create {}", out.display()))?;
-    println!("gearsweep paper: Figs. {figures:?} into {}", out.display());
+    outln!("gearsweep paper: Figs. {figures:?} into {}", out.display());
     let (mut backend, _) = select_backend(args.backend)?;
     let backend_name = backend.info().backend;
     let mut claims: Vec<Claim> = Vec::new();
@@ -89,7 +90,7 @@ pub fn run(args: &PaperArgs) -> Result<()> {
             }
         }
         let s = clock.elapsed().as_secs_f64();
-        println!("    done in {s:.1} s");
+        outln!("    done in {s:.1} s");
         seconds.insert(format!("fig{fig}"), s);
     }
     if !dims.is_empty() && !ras.is_empty() {
@@ -118,7 +119,7 @@ pub fn run(args: &PaperArgs) -> Result<()> {
             .context("cannot write REPRODUCTION.md")?;
     }
     for c in &claims {
-        println!(
+        outln!(
             "  [{}] {}: paper {}, ours {}",
             c.verdict.text(),
             c.statement,
@@ -127,6 +128,6 @@ pub fn run(args: &PaperArgs) -> Result<()> {
         );
     }
     let written = if all { ", REPRODUCTION.md" } else { "" };
-    println!("  wrote {} (numbers.json{written})", out.display());
+    outln!("  wrote {} (numbers.json{written})", out.display());
     Ok(())
 }

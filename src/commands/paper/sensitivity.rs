@@ -19,6 +19,7 @@ use gearsweep::sweep::along::{chaos_onset, first_back_contact, AxisPoints};
 use gearsweep::sweep::{parse_axis, Backend, Grid, Outcome, RunPlan, Sweep, SweepAxis};
 
 use crate::cli::UsageError;
+use crate::commands::out::outln;
 
 /// One alternative of a value the paper leaves out, for the sensitivity study.
 struct Alternative {
@@ -94,7 +95,7 @@ pub(super) fn sensitivity(
     )
     .map_err(UsageError::from)?;
     let amplitudes: Vec<f64> = (1..=8).map(|i| 5.0 * i as f64).collect();
-    println!(
+    outln!(
         "  sensitivity: improved model, {} speeds × {} values of A_e, and the stiffness wave and friction law",
         speeds.len(),
         amplitudes.len()

@@ -19,6 +19,8 @@ use gearsweep::paper::{claims, Claim, Evidence, SingleRun};
 use super::MODELS;
 use crate::cli::UsageError;
 use crate::commands::command_line;
+use crate::commands::out::outln;
+use crate::commands::stop::{check, Saving};
 
 /// One single run of Figs. 5–7 with its summary, class and LLE.
 pub(super) struct Single {
@@ -100,7 +102,17 @@ fn write_singles(dir: &Path, name: &str, runs: &[Single]) -> Result<()> {
         start_time,
         end_time: now_utc(),
     };
-    write_simulations(&dir.join(format!("{name}.mcap")), &records, &provenance)?;
+    // write_simulations has no safe point: a stop lets the file finish.
+    let saving = Saving::begin("finishing the file being written, then stopping");
+    let path = dir.join(format!("{name}.mcap"));
+    write_simulations(&path, &records, &provenance)?;
+    drop(saving);
+    check(|| {
+        format!(
+            "{} was written whole; the later figures were not run",
+            path.display()
+        )
+    })?;
     Ok(())
 }
 
@@ -110,7 +122,7 @@ fn measured(runs: &[Single]) -> Vec<SingleRun> {
 
 /// Fig. 5: the three models at 8000 rpm.
 pub(super) fn fig5(out: &Path) -> Result<Vec<Claim>> {
-    println!("  Fig. 5: the three models at {FIG5_SPEED_RPM} rpm (CPU reference)");
+    outln!("  Fig. 5: the three models at {FIG5_SPEED_RPM} rpm (CPU reference)");
     let runs: Vec<Single> = MODELS
         .iter()
         .map(|&m| {
@@ -148,7 +160,7 @@ fn label(prefix: &str, v: f64) -> String {
 /// them (for conclusion 3) and the claims.
 pub(super) fn fig6(out: &Path) -> Result<(Vec<SingleRun>, Vec<Claim>)> {
     let [d0, d1, d2] = FIG67.fig6_dims;
-    println!(
+    outln!(
         "  Fig. 6: D = {d0}, {d1}, {d2} at {} rpm (CPU reference)",
         FIG67.speed_rpm
     );
@@ -166,7 +178,7 @@ pub(super) fn fig6(out: &Path) -> Result<(Vec<SingleRun>, Vec<Claim>)> {
 /// Fig. 7: Ra = 0.8, 1.6, 3.2 µm at 7500 rpm; as [`fig6`].
 pub(super) fn fig7(out: &Path) -> Result<(Vec<SingleRun>, Vec<Claim>)> {
     let [r0, r1, r2] = FIG67.fig7_ras_um;
-    println!(
+    outln!(
         "  Fig. 7: Ra = {r0}, {r1}, {r2} µm at {} rpm (CPU reference)",
         FIG67.speed_rpm
     );
