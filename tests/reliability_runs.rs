@@ -1,0 +1,277 @@
+//! Runs that cannot lose or leave behind their files: a CPU sweep interrupted
+//! halfway keeps its completed chunks and resumes to the uninterrupted
+//! records; a closed stdout or stderr does not cost a run its file or its
+//! exit status; an interrupted `simulate --out` leaves no `.partial`.
+
+mod common;
+
+use std::collections::BTreeMap;
+use std::io::{BufRead, BufReader};
+use std::path::{Path, PathBuf};
+use std::process::{Child, Command, Output, Stdio};
+use std::sync::{Mutex, MutexGuard};
+use std::time::{Duration, Instant};
+
+use gearsweep::output::schema::{MemberPoincare, MemberSummary};
+use prost::Message;
+
+use common::{gearsweep, gearsweep_command, scratch, text};
+
+/// How long any wait in these tests may take at most, however loaded the
+/// machine: far beyond the few seconds each run takes on an idle one.
+const PATIENCE: Duration = Duration::from_secs(300);
+
+/// One test at a time: the interruption is timed against a measured run, and
+/// the simulations would load the cores under it.
+fn serial() -> MutexGuard<'static, ()> {
+    static SERIAL: Mutex<()> = Mutex::new(());
+    SERIAL
+        .lock()
+        .unwrap_or_else(|poisoned| poisoned.into_inner())
+}
+
+/// Every `/sweep/member` and `/sweep/poincare` message's bytes by (topic, index).
+fn member_messages(path: &Path) -> BTreeMap<(String, u64), Vec<u8>> {
+    let bytes = std::fs::read(path).expect("file");
+    let mut out = BTreeMap::new();
+    for message in mcap::MessageStream::new(&bytes).expect("an MCAP file") {
+        let message = message.expect("readable");
+        let index = match message.channel.topic.as_str() {
+            "/sweep/member" => {
+                MemberSummary::decode(&message.data[..])
+                    .expect("decodes")
+                    .index
+            }
+            "/sweep/poincare" => {
+                MemberPoincare::decode(&message.data[..])
+                    .expect("decodes")
+                    .index
+            }
+            _ => continue,
+        };
+        out.insert(
+            (message.channel.topic.clone(), index),
+            message.data.to_vec(),
+        );
+    }
+    out
+}
+
+fn partial(path: &Path) -> PathBuf {
+    let mut name = path.as_os_str().to_owned();
+    name.push(".partial");
+    PathBuf::from(name)
+}
+
+fn utf8(path: &Path) -> &str {
+    path.to_str().expect("utf-8 path")
+}
+
+fn interrupt(child: &Child) {
+    let signal = Command::new("kill")
+        .args(["-INT", &child.id().to_string()])
+        .status()
+        .expect("kill runs");
+    assert!(signal.success(), "kill -INT {}", child.id());
+}
+
+/// A CPU sweep of 71 speeds with a short transient, with the backend's own
+/// chunks (no --chunk): several chunks of a few members per thread.
+const SWEEP: &[&str] = &[
+    "sweep",
+    "--backend",
+    "cpu",
+    "--speed",
+    "2000:9000:100",
+    "--transient",
+    "500",
+    "--cycles",
+    "40",
+    "--poincare",
+    "20",
+];
+
+fn sweep(extra: &[&str]) -> Output {
+    let args: Vec<&str> = SWEEP.iter().chain(extra).copied().collect();
+    gearsweep(&args)
+}
+
+#[test]
+fn interrupted_cpu_sweep_keeps_completed_chunks_and_resumes_to_the_same_records() {
+    let _serial = serial();
+    let dir = scratch("cpu-interrupt");
+    let full = dir.join("full.mcap");
+    let started = Instant::now();
+    let run = sweep(&["--out", utf8(&full)]);
+    assert!(run.status.success(), "{}", text(&run));
+    // Halfway through the time the whole sweep took: some, not all, members
+    // are done however loaded the machine is.
+    let halfway = started.elapsed() / 2;
+
+    let part = dir.join("part.mcap");
+    let args: Vec<&str> = SWEEP
+        .iter()
+        .copied()
+        .chain(["--out", utf8(&part)])
+        .collect();
+    let child = gearsweep_command()
+        .args(&args)
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("starts");
+    std::thread::sleep(halfway);
+    interrupt(&child);
+    let stopped = child.wait_with_output().expect("ends");
+    assert_eq!(stopped.status.code(), Some(130), "{}", text(&stopped));
+    assert!(!partial(&part).exists(), "no .partial left");
+
+    let kept = member_messages(&part);
+    let all = member_messages(&full);
+    assert!(
+        !kept.is_empty() && kept.len() < all.len(),
+        "kept {} of {} messages: the CPU's chunks must be small enough that an interrupt keeps the completed members\n{}",
+        kept.len(),
+        all.len(),
+        text(&stopped)
+    );
+    for (key, bytes) in &kept {
+        assert_eq!(Some(bytes), all.get(key), "{key:?} as uninterrupted");
+    }
+    let resumed = sweep(&["--resume", utf8(&part)]);
+    assert!(resumed.status.success(), "{}", text(&resumed));
+    assert_eq!(
+        member_messages(&part),
+        all,
+        "resumed = uninterrupted records"
+    );
+}
+
+#[test]
+fn sweep_whose_reader_closes_stdout_after_one_line_still_finishes_its_file() {
+    let _serial = serial();
+    let dir = scratch("closed-stdout");
+    let path = dir.join("sweep.mcap");
+    let args: Vec<&str> = SWEEP
+        .iter()
+        .copied()
+        .chain(["--out", utf8(&path)])
+        .collect();
+    let mut child = gearsweep_command()
+        .args(&args)
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("starts");
+    let mut reader = BufReader::new(child.stdout.take().expect("piped stdout"));
+    let mut first = String::new();
+    reader.read_line(&mut first).expect("a first line");
+    assert!(first.starts_with("gearsweep sweep"), "{first}");
+    drop(reader); // as `| head -1` does: the results are printed to no one
+    let output = child.wait_with_output().expect("ends");
+    assert!(
+        output.status.success(),
+        "exit {:?}\n{}",
+        output.status.code(),
+        text(&output)
+    );
+    assert!(!partial(&path).exists(), "no .partial left");
+    let inspect = gearsweep(&["inspect", utf8(&path)]);
+    assert!(inspect.status.success(), "{}", text(&inspect));
+    assert_eq!(
+        member_messages(&path)
+            .keys()
+            .filter(|(topic, _)| topic == "/sweep/member")
+            .count(),
+        71,
+        "every member in the file"
+    );
+}
+
+/// The write end of a pipe whose reader has already exited: every write to
+/// it fails with EPIPE.
+fn closed_pipe() -> Stdio {
+    let mut reader = Command::new("true")
+        .stdin(Stdio::piped())
+        .spawn()
+        .expect("true runs");
+    let write_end = reader.stdin.take().expect("piped stdin");
+    reader.wait().expect("true ends");
+    Stdio::from(write_end)
+}
+
+#[test]
+fn closed_stderr_does_not_turn_a_usage_error_into_a_panic() {
+    let _serial = serial();
+    let output = gearsweep_command()
+        .args(["sweep", "--backend", "cpu", "--speed", "fast"])
+        .stdout(Stdio::piped())
+        .stderr(closed_pipe())
+        .output()
+        .expect("runs");
+    assert_eq!(output.status.code(), Some(2), "{}", text(&output));
+}
+
+#[test]
+fn closed_stdout_does_not_turn_a_printed_config_into_a_panic() {
+    let _serial = serial();
+    let output = gearsweep_command()
+        .arg("config")
+        .stdout(closed_pipe())
+        .stderr(Stdio::piped())
+        .output()
+        .expect("runs");
+    assert!(output.status.success(), "{}", text(&output));
+}
+
+/// A long `simulate --out` (10 000 recorded cycles: a file of some 300 MB).
+fn long_simulation(path: &Path) -> Child {
+    gearsweep_command()
+        .args(["simulate", "--cycles", "10000", "--out", utf8(path)])
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("starts")
+}
+
+#[test]
+fn simulate_interrupted_while_integrating_exits_130_and_writes_nothing() {
+    let _serial = serial();
+    let dir = scratch("simulate-integrating");
+    let path = dir.join("run.mcap");
+    let child = long_simulation(&path);
+    std::thread::sleep(Duration::from_millis(500));
+    interrupt(&child);
+    let output = child.wait_with_output().expect("ends");
+    assert_eq!(output.status.code(), Some(130), "{}", text(&output));
+    assert!(!partial(&path).exists(), "no .partial left");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn simulate_interrupted_while_writing_exits_130_and_leaves_no_partial() {
+    let _serial = serial();
+    let dir = scratch("simulate-writing");
+    let path = dir.join("run.mcap");
+    let mut child = long_simulation(&path);
+    let started = Instant::now();
+    // The signal arrives once the file is being written.
+    while !partial(&path).exists() {
+        assert!(
+            child.try_wait().expect("waits").is_none(),
+            "simulate ended before its .partial was seen"
+        );
+        assert!(started.elapsed() < PATIENCE, "no .partial appeared");
+        std::thread::sleep(Duration::from_millis(2));
+    }
+    interrupt(&child);
+    let output = child.wait_with_output().expect("ends");
+    assert_eq!(output.status.code(), Some(130), "{}", text(&output));
+    assert!(!partial(&path).exists(), "no .partial left");
+    // What is kept is a whole file, never part of one.
+    if path.exists() {
+        let inspect = gearsweep(&["inspect", utf8(&path)]);
+        assert!(inspect.status.success(), "{}", text(&inspect));
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
