@@ -173,23 +173,10 @@ impl Sinks {
             Some(path) => Some(RecordSink::create(path, sweep)?),
             None => None,
         };
-        if let Some(record) = record.as_mut() {
-            record.log(
-                LogLevel::Info,
-                format!(
-                    "sweep of {} members on {} ({}, {})",
-                    sweep.grid.len(),
-                    info.backend,
-                    info.adapter,
-                    info.precision
-                ),
-            )?;
-            if let Some(path) = &args.resume {
-                let copied = record.copy_from(path, maps.as_mut())?;
-                outln!("  kept {copied} members from {}", path.display());
-            }
-            if let Some(notice) = notice {
-                record.log(LogLevel::Warning, notice)?;
+        if let Some(sink) = record.as_mut() {
+            if let Err(error) = start_record(sink, setup, args, info, maps.as_mut(), notice) {
+                abandon(record);
+                return Err(error);
             }
         }
         let one_axis = sweep.one_axis();
@@ -231,6 +218,42 @@ impl Sinks {
     }
 }
 
+/// The record's opening log lines and, on `--resume`, the kept members.
+fn start_record(
+    record: &mut RecordSink,
+    setup: &Setup,
+    args: &SweepArgs,
+    info: &BackendInfo,
+    maps: Option<&mut MapCollector>,
+    notice: Option<String>,
+) -> Result<()> {
+    record.log(
+        LogLevel::Info,
+        format!(
+            "sweep of {} members on {} ({}, {})",
+            setup.sweep.grid.len(),
+            info.backend,
+            info.adapter,
+            info.precision
+        ),
+    )?;
+    if let Some(path) = &args.resume {
+        let copied = record.copy_from(path, maps)?;
+        outln!("  kept {copied} members from {}", path.display());
+    }
+    if let Some(notice) = notice {
+        record.log(LogLevel::Warning, notice)?;
+    }
+    Ok(())
+}
+
+/// A failed run removes its unfinished file.
+fn abandon(record: Option<RecordSink>) {
+    if let Some(record) = record {
+        record.recorder.abandon();
+    }
+}
+
 pub fn run(args: &SweepArgs) -> Result<()> {
     let setup = setup(args)?;
     let (mut backend, notice) = open_backend(args.backend)?;
@@ -259,9 +282,7 @@ pub fn run(args: &SweepArgs) -> Result<()> {
         Ok(Outcome::Complete) => {}
         Ok(Outcome::Interrupted) => return finish_interrupted(sinks, &setup, &info, start_time),
         Err(error) => {
-            if let Some(record) = sinks.record {
-                record.recorder.abandon();
-            }
+            abandon(sinks.record);
             return Err(error.into());
         }
     }
@@ -302,13 +323,16 @@ fn finish(
     args: &SweepArgs,
     start_time: String,
 ) -> Result<()> {
-    if let Some(record) = sinks.record.as_mut() {
-        record.log_tally(&sinks.tally)?;
+    if let Some(Err(error)) = sinks.record.as_mut().map(|r| r.log_tally(&sinks.tally)) {
+        abandon(sinks.record);
+        return Err(error.into());
     }
     let checks = run_check(&setup.sweep, &sinks.kept);
     let failures = checks.iter().filter(|c| !c.check.passed).count();
-    if let Some(record) = sinks.record.as_mut() {
-        record.write_checks(&checks, &tolerances(&setup.sweep))?;
+    let tol = tolerances(&setup.sweep);
+    if let Some(Err(error)) = sinks.record.as_mut().map(|r| r.write_checks(&checks, &tol)) {
+        abandon(sinks.record);
+        return Err(error.into());
     }
     let maps = sinks.maps.map(|m| m.maps()).unwrap_or_default();
     if let (Some(record), Some(path)) = (sinks.record, &setup.out) {
@@ -382,13 +406,17 @@ fn finish_interrupted(
     };
     let members = record.recorder.members_written;
     let grid = &setup.sweep.grid;
-    record.log(
+    let logged = record.log(
         LogLevel::Warning,
         format!(
             "interrupted: {members} of {} members completed and kept",
             grid.len()
         ),
-    )?;
+    );
+    if let Err(error) = logged {
+        abandon(Some(record));
+        return Err(error.into());
+    }
     let identity = SweepIdentity::new(grid, &setup.sweep.base, &setup.sweep.plan);
     let provenance = provenance(info, start_time);
     record.finish(&[], &provenance, &identity, setup.part, Status::Interrupted)?;
