@@ -64,7 +64,7 @@ impl RunPlan {
         self.series_per_cycle = if on {
             (1..=wanted)
                 .rev()
-                .find(|d| self.steps_per_cycle % d == 0)
+                .find(|d| self.steps_per_cycle.is_multiple_of(*d))
                 .unwrap_or(1)
         } else {
             0

@@ -98,7 +98,7 @@ impl RawAccumulator {
         let d = self.series_decimation;
         if d > 0 {
             self.block_sum += q;
-            if (step + 1) % d == 0 {
+            if (step + 1).is_multiple_of(d) {
                 self.series.push(self.block_sum / d as f64);
                 self.block_sum = 0.0;
             }

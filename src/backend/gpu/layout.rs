@@ -59,7 +59,7 @@ impl<T: WgslType> WgslType for Vec4<T> {
 #[repr(C)]
 pub struct StateGpu(pub [Vec4<f32>; STATE_DIM / 4]);
 
-const _: () = assert!(STATE_DIM % 4 == 0);
+const _: () = assert!(STATE_DIM.is_multiple_of(4));
 
 impl WgslType for StateGpu {
     fn wgsl() -> String {
