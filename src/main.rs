@@ -1,5 +1,6 @@
 //! gearsweep: parse, run, map errors to exit codes (2 for bad input, 130 for
-//! an interrupted sweep that saved its work, 1 otherwise).
+//! an interrupted sweep that saved its work, 1 otherwise; an output another
+//! run holds or that cannot be written safely is bad input).
 
 mod cli;
 mod commands;
@@ -11,6 +12,7 @@ use clap::Parser;
 
 use cli::{Cli, Command, Interrupted, UsageError};
 use gearsweep::model::{InvalidParameter, ModelError};
+use gearsweep::output::OutputError;
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
@@ -25,6 +27,12 @@ fn main() -> ExitCode {
                 ExitCode::from(2)
             } else if let Some(invalid) = error.downcast_ref::<ModelError>() {
                 eprintln!("error: {invalid}");
+                ExitCode::from(2)
+            } else if let Some(
+                refused @ (OutputError::Locked { .. } | OutputError::UnsafeOutput { .. }),
+            ) = error.downcast_ref::<OutputError>()
+            {
+                eprintln!("error: {refused}");
                 ExitCode::from(2)
             } else if let Some(stopped) = error.downcast_ref::<Interrupted>() {
                 eprintln!("{stopped}");

@@ -2,6 +2,7 @@
 
 pub mod colour;
 pub mod foxglove;
+pub mod lock;
 pub mod plot;
 pub mod recorder;
 pub mod run_file;
@@ -30,6 +31,18 @@ pub enum OutputError {
         path: PathBuf,
         error: std::io::Error,
     },
+    /// Another run holds the lock of `path` (`lock`, docs/RELIABILITY.md);
+    /// `holder` is what it wrote there (its pid and command line).
+    #[error("{} is being written by another run ({holder}, holding {}); wait for it to finish", path.display(), lock.display())]
+    Locked {
+        path: PathBuf,
+        lock: PathBuf,
+        holder: String,
+    },
+    /// An output path that cannot be written safely (a directory, a special
+    /// file, a `.partial` that is a link, a missing directory).
+    #[error("cannot write {}: {reason}", path.display())]
+    UnsafeOutput { path: PathBuf, reason: String },
     #[error("cannot create plot directory {}: {}", path.display(), Causes(error))]
     CreatePlotDirectory {
         path: PathBuf,
