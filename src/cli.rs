@@ -422,12 +422,71 @@ fn finish_run_flags(
         config.run.steps_per_cycle = steps;
     }
     config.validate()?;
-    for (flag, path) in [("--out", out), ("--plot", plot)] {
-        if let Some(path) = path {
-            check_writable_parent(flag, path)?;
-        }
+    if let Some(path) = out {
+        check_writable_parent("--out", path)?;
+        check_record_path("--out", path)?;
+    }
+    if let Some(dir) = plot {
+        check_writable_parent("--plot", dir)?;
+        check_plot_directory(dir)?;
     }
     Ok(())
+}
+
+/// An output record that can be written safely (not a directory, a special
+/// file, or a `.partial` that is a link), in a directory this process can
+/// write: checked before any work.
+pub fn check_record_path(flag: &str, path: &Path) -> Result<(), UsageError> {
+    gearsweep::output::recorder::check_target(path)
+        .map_err(|error| UsageError(format!("{flag}: {error}")))?;
+    let parent = match path.parent() {
+        Some(p) if !p.as_os_str().is_empty() => p,
+        _ => Path::new("."),
+    };
+    check_can_create_in(flag, path, parent)
+}
+
+/// A `--plot` directory that is a directory (or can be made one) this
+/// process can write into: checked before any work.
+fn check_plot_directory(dir: &Path) -> Result<(), UsageError> {
+    match std::fs::metadata(dir) {
+        Ok(metadata) if metadata.is_dir() => check_can_create_in("--plot", dir, dir),
+        Ok(_) => Err(InvalidParameter::new(
+            "--plot",
+            dir.display(),
+            "a directory (it exists and is not one)",
+        )
+        .into()),
+        Err(_) => {
+            let parent = match dir.parent() {
+                Some(p) if !p.as_os_str().is_empty() => p,
+                _ => Path::new("."),
+            };
+            check_can_create_in("--plot", dir, parent)
+        }
+    }
+}
+
+/// Whether a file can be created in `dir`, by creating and removing one
+/// (permission bits do not tell: root, ACLs, read-only mounts).
+fn check_can_create_in(flag: &str, path: &Path, dir: &Path) -> Result<(), UsageError> {
+    let probe = dir.join(format!(".gearsweep-write-probe-{}", std::process::id()));
+    match std::fs::OpenOptions::new()
+        .write(true)
+        .create_new(true)
+        .open(&probe)
+    {
+        Ok(file) => {
+            drop(file);
+            let _ = std::fs::remove_file(&probe);
+            Ok(())
+        }
+        Err(error) => Err(UsageError(format!(
+            "{flag} {}: cannot create files in {}: {error}",
+            path.display(),
+            dir.display()
+        ))),
+    }
 }
 
 fn check_writable_parent(flag: &str, path: &Path) -> Result<(), UsageError> {

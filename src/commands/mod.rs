@@ -31,9 +31,10 @@ pub fn provenance(
     }
 }
 
-/// The command line as typed, for provenance.
+/// The command line as typed, for provenance (lossy where an argument is not
+/// UTF-8: `std::env::args` would panic on it).
 pub fn command_line() -> String {
-    std::env::args().collect::<Vec<_>>().join(" ")
+    gearsweep::output::recorder::command_line()
 }
 
 /// Opens the backend `choice` asks for (`gearsweep::backend::open`, with the
