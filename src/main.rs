@@ -1,6 +1,7 @@
 //! gearsweep: parse, run, map errors to exit codes (2 for bad input, 130 for
 //! an interrupted run, which kept its finished work and removed its unfinished
-//! files, 1 otherwise). Printing goes through `commands::out`, so a closed
+//! files, 1 otherwise; an output another run holds or that cannot be written
+//! safely is bad input). Printing goes through `commands::out`, so a closed
 //! stdout or stderr never costs a run its file.
 
 mod cli;
@@ -14,6 +15,7 @@ use clap::Parser;
 use cli::{Cli, Command, Interrupted, UsageError};
 use commands::out::{errln, out};
 use gearsweep::model::{InvalidParameter, ModelError};
+use gearsweep::output::OutputError;
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
@@ -29,6 +31,12 @@ fn main() -> ExitCode {
                 ExitCode::from(2)
             } else if let Some(invalid) = error.downcast_ref::<ModelError>() {
                 errln!("error: {invalid}");
+                ExitCode::from(2)
+            } else if let Some(
+                refused @ (OutputError::Locked { .. } | OutputError::UnsafeOutput { .. }),
+            ) = error.downcast_ref::<OutputError>()
+            {
+                errln!("error: {refused}");
                 ExitCode::from(2)
             } else if let Some(stopped) = error.downcast_ref::<Interrupted>() {
                 errln!("{stopped}");
