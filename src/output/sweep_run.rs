@@ -121,7 +121,10 @@ impl RecordSink {
         status: Status,
     ) -> Result<(), OutputError> {
         for map in maps {
-            self.recorder.write_map(map)?;
+            if let Err(error) = self.recorder.write_map(map) {
+                self.recorder.abandon();
+                return Err(error);
+            }
         }
         self.recorder.finish(provenance, identity, part, status)?;
         Ok(())
