@@ -10,15 +10,25 @@ use rayon::prelude::*;
 use gearsweep::backend::cpu::{reference_twins, sweep_member};
 use gearsweep::model::InvalidParameter;
 use gearsweep::output::sweep_file::read_sweep_file;
+use gearsweep::output::OutputError;
 use gearsweep::sweep::check::{compare, Tolerances};
 use gearsweep::sweep::{member_config, MemberJob, RunPlan};
 
 use crate::cli::UsageError;
 
+/// The error of flag `name` when `path` is not a verified sweep file.
+fn refuse<'a>(name: &'static str, path: &'a Path) -> impl Fn(OutputError) -> anyhow::Error + 'a {
+    move |e| UsageError::from(InvalidParameter::refused(name, path.display(), e)).into()
+}
+
 pub fn run(reference_path: &Path, candidate_path: &Path) -> Result<()> {
-    let file = read_sweep_file(reference_path)?;
+    // A file that is not a verified sweep file is bad input (exit 2), refused
+    // before anything of it is compared.
+    let file = read_sweep_file(reference_path).map_err(refuse("REFERENCE", reference_path))?;
     let (reference, (steps, recorded)) = (file.records, file.plan);
-    let candidate = read_sweep_file(candidate_path)?.records;
+    let candidate = read_sweep_file(candidate_path)
+        .map_err(refuse("CANDIDATE", candidate_path))?
+        .records;
     if reference.len() != candidate.len()
         || reference
             .iter()

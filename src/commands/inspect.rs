@@ -8,29 +8,35 @@ use std::path::Path;
 use anyhow::{bail, Result};
 
 use gearsweep::model::InvalidParameter;
+use gearsweep::output::reader;
 
 use crate::cli::UsageError;
 
-/// Messages per topic readable from the start of the file, and the error that
-/// ended the scan, if any.
+/// Messages per topic in the chunks whose CRC verified, in file order, and
+/// the check that failed first, if any (the scan stops there): the one
+/// verified reading every command uses ([`reader::for_each_verified_record`]).
 fn scan(bytes: &[u8]) -> (BTreeMap<String, u64>, Option<String>) {
+    let mut topics: BTreeMap<u16, String> = BTreeMap::new();
     let mut counts = BTreeMap::new();
-    let options = mcap::read::Options::IgnoreEndMagic | mcap::read::Options::ValidateChunkCrcs;
-    let stream = match mcap::MessageStream::new_with_options(bytes, options) {
-        Ok(stream) => stream,
-        Err(error) => return (counts, Some(error.to_string())),
-    };
-    for message in stream {
-        match message {
-            Ok(message) => *counts.entry(message.channel.topic.clone()).or_insert(0) += 1,
-            Err(error) => return (counts, Some(error.to_string())),
+    let outcome = reader::for_each_verified_record(bytes, |record| match record {
+        mcap::records::Record::Channel(channel) => {
+            topics.insert(channel.id, channel.topic);
         }
-    }
-    (counts, None)
+        mcap::records::Record::Message { header, .. } => {
+            let topic = topics
+                .get(&header.channel_id)
+                .cloned()
+                .unwrap_or_else(|| format!("(unknown channel {})", header.channel_id));
+            *counts.entry(topic).or_insert(0) += 1;
+        }
+        _ => {}
+    });
+    (counts, outcome.err().map(|error| error.to_string()))
 }
 
 pub fn run(path: &Path) -> Result<()> {
-    let bytes = std::fs::read(path).map_err(|e| {
+    // A device, a FIFO or an oversized file is refused before it is read.
+    let bytes = reader::read_bounded(path).map_err(|e| {
         UsageError::from(InvalidParameter::refused(
             "FILE",
             path.display(),
@@ -50,7 +56,7 @@ pub fn run(path: &Path) -> Result<()> {
                 _ => "unreadable".to_string(),
             };
             println!("TRUNCATED OR CORRUPT: {why}");
-            println!("  readable from the start:");
+            println!("  verified from the start (whole chunks whose CRC matched):");
             for (topic, n) in &counts {
                 println!("    {topic}: {n} messages");
             }

@@ -3,6 +3,7 @@
 pub mod colour;
 pub mod foxglove;
 pub mod plot;
+pub mod reader;
 pub mod recorder;
 pub mod run_file;
 pub mod schema;
@@ -40,6 +41,12 @@ pub enum OutputError {
         path: PathBuf,
         error: std::io::Error,
     },
+    /// A file to read is a device, a FIFO or a directory, not a regular file.
+    #[error("{} is not a regular file", path.display())]
+    NotRegularFile { path: PathBuf },
+    /// A file to read is larger than the readers accept (it is read whole).
+    #[error("{} is {bytes} bytes, more than the {limit} bytes a gearsweep file may be", path.display())]
+    TooLarge { path: PathBuf, bytes: u64, limit: u64 },
     #[error("cannot flush the MCAP file: {}", Causes(error))]
     Flush { error: std::io::Error },
     /// The finished `.partial` could not be renamed into place.

@@ -306,9 +306,9 @@ impl SweepRecorder {
         mut member: impl FnMut(&MemberSummary),
     ) -> Result<u64, OutputError> {
         use prost::Message;
-        let bytes = read(path)?;
+        let bytes = super::reader::read_verified(path)?;
         let mut copied = 0;
-        for message in mcap::MessageStream::new(&bytes)? {
+        for message in mcap::MessageStream::new(&bytes).map_err(not_mcap(path))? {
             let message = message.map_err(damaged(path))?;
             let channel = match message.channel.topic.as_str() {
                 "/sweep/member" => {
@@ -377,9 +377,14 @@ pub struct SweepFile {
 
 /// Reads `/sweep/member` with its `/sweep/poincare` and the configuration.
 pub fn read_sweep_file(path: &Path) -> Result<SweepFile, OutputError> {
-    let bytes = read(path)?;
+    let bytes = super::reader::read_verified(path)?;
+    sweep_file_of(&bytes, path)
+}
+
+/// [`read_sweep_file`] of `bytes` already read (and verified) from `path`.
+pub fn sweep_file_of(bytes: &[u8], path: &Path) -> Result<SweepFile, OutputError> {
     let mut config = None;
-    for record in mcap::read::LinearReader::new(&bytes)? {
+    for record in mcap::read::LinearReader::new(bytes).map_err(not_mcap(path))? {
         // The reader repeats its error at a damaged record: stop there.
         if let mcap::records::Record::Attachment { header, data, .. } =
             record.map_err(damaged(path))?
@@ -391,7 +396,7 @@ pub fn read_sweep_file(path: &Path) -> Result<SweepFile, OutputError> {
             }
         }
     }
-    let (records, plan) = read_sweep_records(path)?;
+    let (records, plan) = sweep_records_of(bytes, path)?;
     Ok(SweepFile {
         records,
         plan,
@@ -403,13 +408,22 @@ pub fn read_sweep_file(path: &Path) -> Result<SweepFile, OutputError> {
 /// `/sweep/poincare`), in grid order, with the file's (steps per cycle, recorded
 /// cycles). LDMF is kept as max F_p with F_s = 1.
 pub fn read_sweep_records(path: &Path) -> Result<(Vec<MemberRecord>, (u32, u32)), OutputError> {
+    let bytes = super::reader::read_verified(path)?;
+    sweep_records_of(&bytes, path)
+}
+
+/// [`read_sweep_records`] of `bytes` already read (and verified) from `path`.
+#[allow(clippy::type_complexity)]
+pub fn sweep_records_of(
+    bytes: &[u8],
+    path: &Path,
+) -> Result<(Vec<MemberRecord>, (u32, u32)), OutputError> {
     use prost::Message;
     use std::collections::BTreeMap;
 
-    let bytes = read(path)?;
     let mut summaries: BTreeMap<u64, MemberSummary> = BTreeMap::new();
     let mut points: BTreeMap<u64, MemberPoincare> = BTreeMap::new();
-    let stream = mcap::MessageStream::new(&bytes).map_err(not_mcap(path))?;
+    let stream = mcap::MessageStream::new(bytes).map_err(not_mcap(path))?;
     for message in stream {
         let message = message.map_err(damaged(path))?;
         match message.channel.topic.as_str() {
@@ -660,12 +674,17 @@ pub struct SweepParts {
 /// Reads the `sweep` metadata, the configuration and the member indices of a
 /// sweep file; an error names what is missing or damaged.
 pub fn read_sweep_parts(path: &Path) -> Result<SweepParts, OutputError> {
+    let bytes = super::reader::read_verified(path)?;
+    sweep_parts_of(&bytes, path)
+}
+
+/// [`read_sweep_parts`] of `bytes` already read (and verified) from `path`.
+pub fn sweep_parts_of(bytes: &[u8], path: &Path) -> Result<SweepParts, OutputError> {
     use prost::Message;
-    let bytes = read(path)?;
     let mut config_toml = None;
     let mut entries = None;
     let mut provenance = BTreeMap::new();
-    for record in mcap::read::LinearReader::new(&bytes).map_err(not_mcap(path))? {
+    for record in mcap::read::LinearReader::new(bytes).map_err(not_mcap(path))? {
         match record.map_err(damaged(path))? {
             mcap::records::Record::Attachment { header, data, .. }
                 if header.name == "config.toml" =>
@@ -709,7 +728,7 @@ pub fn read_sweep_parts(path: &Path) -> Result<SweepParts, OutputError> {
         }
     };
     let mut members = std::collections::BTreeSet::new();
-    for message in mcap::MessageStream::new(&bytes)? {
+    for message in mcap::MessageStream::new(bytes).map_err(not_mcap(path))? {
         let message = message.map_err(damaged(path))?;
         if message.channel.topic == "/sweep/member" {
             members.insert(MemberSummary::decode(&message.data[..])?.index);
@@ -721,14 +740,6 @@ pub fn read_sweep_parts(path: &Path) -> Result<SweepParts, OutputError> {
         part,
         status,
         members,
-    })
-}
-
-/// The bytes of `path`.
-fn read(path: &Path) -> Result<Vec<u8>, OutputError> {
-    std::fs::read(path).map_err(|error| OutputError::Read {
-        path: path.to_path_buf(),
-        error,
     })
 }
 

@@ -1,0 +1,129 @@
+//! Reading a gearsweep MCAP file back, verified: the one way every reader
+//! (compare, merge, sweep --resume, inspect) gets a file's bytes.
+//!
+//! What the mcap 0.26 crate checks on its own: `MessageStream` and
+//! `read::LinearReader` check an attachment's CRC (when non-zero), and a chunk's
+//! `uncompressed_crc` only with `read::Options::ValidateChunkCrcs` (after the
+//! chunk's messages were yielded); never the data-section CRC (DataEnd) nor the
+//! summary CRC (Footer), and no limit on a record's claimed length. So
+//! [`verify`] drives `mcap::sans_io::LinearReader` itself with every check on:
+//! each chunk's CRC before any of its records (`prevalidate_chunk_crcs`), the
+//! data-section and summary-section CRCs, nothing after the end magic, each
+//! record parsed (attachment CRCs), and no record, compressed or decompressed
+//! chunk longer than [`MAX_RECORD_BYTES`]. Only a file that passes is handed on.
+//!
+//! Bounded memory: [`read_bounded`] refuses what is not a regular file (a
+//! device, a FIFO) and a file over [`MAX_FILE_BYTES`], and reads at most that
+//! much even if the file grows; [`verify`] then never buffers more than
+//! [`MAX_RECORD_BYTES`] beyond the file, whatever a length field claims.
+
+use std::io::Read;
+use std::path::Path;
+
+use mcap::sans_io::{LinearReadEvent, LinearReader, LinearReaderOptions};
+
+use super::OutputError;
+
+/// The largest file a reader accepts, in bytes (4 GiB): the file is held in
+/// memory whole.
+pub const MAX_FILE_BYTES: u64 = 4 << 30;
+
+/// The largest record, compressed chunk or decompressed chunk a reader
+/// accepts, in bytes (256 MiB); gearsweep writes 1 MiB chunks.
+pub const MAX_RECORD_BYTES: usize = 256 << 20;
+
+/// The bytes of `path`, refused unless it is a regular file of at most
+/// [`MAX_FILE_BYTES`].
+pub fn read_bounded(path: &Path) -> Result<Vec<u8>, OutputError> {
+    let read_error = |error| OutputError::Read {
+        path: path.to_path_buf(),
+        error,
+    };
+    let file = std::fs::File::open(path).map_err(read_error)?;
+    // The metadata of the opened file, not of the path: what is read is what was checked.
+    let metadata = file.metadata().map_err(read_error)?;
+    if !metadata.is_file() {
+        return Err(OutputError::NotRegularFile {
+            path: path.to_path_buf(),
+        });
+    }
+    let too_large = |bytes| OutputError::TooLarge {
+        path: path.to_path_buf(),
+        bytes,
+        limit: MAX_FILE_BYTES,
+    };
+    if metadata.len() > MAX_FILE_BYTES {
+        return Err(too_large(metadata.len()));
+    }
+    let mut bytes = Vec::with_capacity(metadata.len() as usize);
+    file.take(MAX_FILE_BYTES + 1)
+        .read_to_end(&mut bytes)
+        .map_err(read_error)?;
+    if bytes.len() as u64 > MAX_FILE_BYTES {
+        return Err(too_large(bytes.len() as u64));
+    }
+    Ok(bytes)
+}
+
+/// The bytes of `path`, read with [`read_bounded`], once they pass [`verify`].
+pub fn read_verified(path: &Path) -> Result<Vec<u8>, OutputError> {
+    let bytes = read_bounded(path)?;
+    verify(&bytes).map_err(|error| {
+        if bytes.starts_with(mcap::MAGIC) {
+            OutputError::Damaged {
+                path: path.to_path_buf(),
+                error,
+            }
+        } else {
+            OutputError::NotMcap {
+                path: path.to_path_buf(),
+                error,
+            }
+        }
+    })?;
+    Ok(bytes)
+}
+
+/// Checks all of `bytes` as an MCAP file: see the module's documentation.
+pub fn verify(bytes: &[u8]) -> Result<(), mcap::McapError> {
+    for_each_verified_record(bytes, |_| {})
+}
+
+/// Hands each record of `bytes` to `each`, a chunk's records only once the
+/// chunk's CRC matched, and ends with the first check that fails (none past
+/// it are read). Records outside chunks are covered by the data-section or
+/// summary CRC, known only at the DataEnd or Footer record that follows them.
+pub fn for_each_verified_record(
+    bytes: &[u8],
+    mut each: impl FnMut(mcap::records::Record<'_>),
+) -> Result<(), mcap::McapError> {
+    let options = LinearReaderOptions::default()
+        .with_prevalidate_chunk_crcs(true)
+        .with_validate_data_section_crc(true)
+        .with_validate_summary_section_crc(true)
+        .with_check_finishes_after_end_magic(true)
+        .with_record_length_limit(MAX_RECORD_BYTES);
+    let mut reader = LinearReader::new_with_options(options);
+    let mut rest = bytes;
+    let mut footer_seen = false;
+    while let Some(event) = reader.next_event() {
+        match event? {
+            LinearReadEvent::ReadRequest(need) => {
+                // A request past the end is answered with what is left (0 at
+                // the end), which the reader reports as an unexpected end.
+                let len = need.min(rest.len());
+                reader.insert(len).copy_from_slice(&rest[..len]);
+                reader.notify_read(len);
+                rest = &rest[len..];
+            }
+            LinearReadEvent::Record { opcode, data } => {
+                footer_seen |= opcode == mcap::records::op::FOOTER;
+                each(mcap::parse_record(opcode, data)?);
+            }
+        }
+    }
+    if !footer_seen {
+        return Err(mcap::McapError::UnexpectedEof);
+    }
+    Ok(())
+}
