@@ -1,11 +1,14 @@
 #!/usr/bin/env bash
-# Fuzzes the configuration parser and the sweep-axis parser with cargo-fuzz
-# (libFuzzer): target `config` in fuzz/fuzz_targets/config.rs feeds arbitrary
-# bytes to Config::from_toml + validate + the to_toml round trip, and the first
-# line to parse_axis for --speed, --ra and --dim. The property: never a panic,
-# always a valid result or a clear error.
+# Fuzzes with cargo-fuzz (libFuzzer) one of two targets:
+# - `config` (the default), fuzz/fuzz_targets/config.rs: arbitrary bytes to
+#   Config::from_toml + validate + the to_toml round trip, and the first line to
+#   parse_axis for --speed, --ra and --dim;
+# - `sweep_file`, fuzz/fuzz_targets/sweep_file.rs: arbitrary bytes to the
+#   verified reader of sweep files (output::reader::verify) and, when they
+#   verify, to the sweep-file parsers, seeded with a real sweep file.
+# The property: never a panic, always a valid result or a clear error.
 #
-# Run:   scripts/fuzz.sh [SECONDS]        (default 60 seconds of fuzzing)
+# Run:   scripts/fuzz.sh [SECONDS] [TARGET]   (default 60 seconds of `config`)
 #
 # How long: the first run installs cargo-fuzz (`cargo install cargo-fuzz
 # --locked`, a few minutes) if `cargo fuzz` is missing, then builds the crate
@@ -14,10 +17,10 @@
 # then fuzzes for SECONDS. This is NOT part of .ci/run (too slow to build
 # there); it is a separate, manual step.
 #
-# The seeds in fuzz/seeds/config/ are copied to a scratch corpus outside the
+# The seeds in fuzz/seeds/TARGET/ are copied to a scratch corpus outside the
 # repository (removed at exit; set FUZZ_CORPUS=DIR to keep and grow one).
-# A crash leaves its input under fuzz/artifacts/config/ (git-ignored); replay
-# it with `cargo +nightly fuzz run config fuzz/artifacts/config/crash-...`
+# A crash leaves its input under fuzz/artifacts/TARGET/ (git-ignored); replay
+# it with `cargo +nightly fuzz run TARGET fuzz/artifacts/TARGET/crash-...`
 # from fuzz/. Exits non-zero on any crash, and prints one closing line with
 # the number of runs executed.
 set -euo pipefail
@@ -25,8 +28,9 @@ cd "$(dirname "$0")/../fuzz"
 export CARGO_TERM_COLOR=never
 
 seconds="${1:-60}"
-if ! [[ "$seconds" =~ ^[1-9][0-9]*$ ]]; then
-    echo "usage: scripts/fuzz.sh [SECONDS]  (a positive whole number, default 60)" >&2
+target="${2:-config}"
+if ! [[ "$seconds" =~ ^[1-9][0-9]*$ ]] || ! [[ "$target" =~ ^(config|sweep_file)$ ]]; then
+    echo "usage: scripts/fuzz.sh [SECONDS] [TARGET]  (a positive whole number, default 60; config or sweep_file)" >&2
     exit 2
 fi
 
@@ -55,17 +59,17 @@ cleanup() {
     if [[ -z "${FUZZ_CORPUS:-}" ]]; then rm -rf "$corpus"; fi
 }
 trap cleanup EXIT
-cp seeds/config/* "$corpus"/
+cp seeds/"$target"/* "$corpus"/
 
 echo "== build (fuzz/target)"
 build_start=$SECONDS
-cargo +nightly fuzz build config
+cargo +nightly fuzz build "$target"
 echo "build: $((SECONDS - build_start)) s"
 
-echo "== fuzz config for ${seconds} s (corpus $corpus)"
+echo "== fuzz $target for ${seconds} s (corpus $corpus)"
 run_start=$SECONDS
 set +e
-cargo +nightly fuzz run config "$corpus" -- \
+cargo +nightly fuzz run "$target" "$corpus" -- \
     -max_total_time="$seconds" -print_final_stats=1 2>&1 | tee "$log"
 status=${PIPESTATUS[0]}
 set -e
@@ -79,7 +83,7 @@ if [[ -z "$runs" ]]; then
     runs="$(sed -n 's/^stat::number_of_executed_units: *\([0-9]\+\).*/\1/p' "$log" | tail -n 1)"
 fi
 if [[ "$status" -ne 0 ]]; then
-    echo "fuzz: config FAILED (exit $status) after ${runs:-?} runs (${elapsed} s with the rebuild check); the input is under fuzz/artifacts/config/"
+    echo "fuzz: $target FAILED (exit $status) after ${runs:-?} runs (${elapsed} s with the rebuild check); the input is under fuzz/artifacts/$target/"
     exit 1
 fi
-echo "fuzz: config: ${runs:-?} runs in ${fuzzed:-?} s of fuzzing (${elapsed} s with the rebuild check), no crash"
+echo "fuzz: $target: ${runs:-?} runs in ${fuzzed:-?} s of fuzzing (${elapsed} s with the rebuild check), no crash"

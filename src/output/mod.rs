@@ -46,7 +46,11 @@ pub enum OutputError {
     NotRegularFile { path: PathBuf },
     /// A file to read is larger than the readers accept (it is read whole).
     #[error("{} is {bytes} bytes, more than the {limit} bytes a gearsweep file may be", path.display())]
-    TooLarge { path: PathBuf, bytes: u64, limit: u64 },
+    TooLarge {
+        path: PathBuf,
+        bytes: u64,
+        limit: u64,
+    },
     #[error("cannot flush the MCAP file: {}", Causes(error))]
     Flush { error: std::io::Error },
     /// The finished `.partial` could not be renamed into place.

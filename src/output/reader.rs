@@ -39,13 +39,18 @@ pub fn read_bounded(path: &Path) -> Result<Vec<u8>, OutputError> {
         path: path.to_path_buf(),
         error,
     };
+    let not_regular = || OutputError::NotRegularFile {
+        path: path.to_path_buf(),
+    };
+    // The path first, since opening a FIFO waits for a writer; then the opened
+    // file, so that what is read is what was checked.
+    if !std::fs::metadata(path).map_err(read_error)?.is_file() {
+        return Err(not_regular());
+    }
     let file = std::fs::File::open(path).map_err(read_error)?;
-    // The metadata of the opened file, not of the path: what is read is what was checked.
     let metadata = file.metadata().map_err(read_error)?;
     if !metadata.is_file() {
-        return Err(OutputError::NotRegularFile {
-            path: path.to_path_buf(),
-        });
+        return Err(not_regular());
     }
     let too_large = |bytes| OutputError::TooLarge {
         path: path.to_path_buf(),
