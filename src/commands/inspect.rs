@@ -44,16 +44,19 @@ pub fn run(path: &Path) -> Result<()> {
         ))
     })?;
     println!("{}: {} bytes", path.display(), bytes.len());
-    let summary = mcap::Summary::read(&bytes);
     let (counts, scan_error) = scan(&bytes);
+    // The summary is read only from a file that verified whole.
+    let summary = match &scan_error {
+        None => mcap::Summary::read(&bytes),
+        Some(_) => Ok(None),
+    };
     let summary = match summary {
         Ok(Some(summary)) if scan_error.is_none() => summary,
         outcome => {
-            let why = match (&outcome, &scan_error) {
-                (Err(error), _) => format!("no readable summary ({error})"),
-                (Ok(None), _) => "no summary section: the writer never finished it".to_string(),
-                (_, Some(error)) => format!("a record is damaged ({error})"),
-                _ => "unreadable".to_string(),
+            let why = match (&scan_error, &outcome) {
+                (Some(error), _) => format!("a record is damaged ({error})"),
+                (None, Err(error)) => format!("no readable summary ({error})"),
+                (None, _) => "no summary section: the writer never finished it".to_string(),
             };
             println!("TRUNCATED OR CORRUPT: {why}");
             println!("  verified from the start (whole chunks whose CRC matched):");

@@ -123,6 +123,15 @@ pub fn for_each_verified_record(
             }
             LinearReadEvent::Record { opcode, data } => {
                 footer_seen |= opcode == mcap::records::op::FOOTER;
+                if opcode == mcap::records::op::ATTACHMENT {
+                    let needed = attachment_minimum_len(data);
+                    if needed > data.len() {
+                        return Err(mcap::McapError::BadAttachmentLength {
+                            header: needed as u64,
+                            available: data.len() as u64,
+                        });
+                    }
+                }
                 each(mcap::parse_record(opcode, data)?);
             }
         }
@@ -131,4 +140,43 @@ pub fn for_each_verified_record(
         return Err(mcap::McapError::UnexpectedEof);
     }
     Ok(())
+}
+
+/// The length an attachment record's body needs for its header, data length
+/// and CRC (`usize::MAX` where its string lengths cannot be read): mcap 0.26's
+/// `parse_record` slices `body[header_len..len - 4]` unchecked and panics on a
+/// body shorter than that (found by the mutation fuzz).
+fn attachment_minimum_len(body: &[u8]) -> usize {
+    let u32_at = |at: usize| -> Option<usize> {
+        let bytes = body.get(at..at.checked_add(4)?)?;
+        Some(u32::from_le_bytes(bytes.try_into().ok()?) as usize)
+    };
+    // log time, create time (8 each), name (u32 length + bytes), media type
+    // (u32 length + bytes), data length (8), ..., CRC (4).
+    let header_len = || -> Option<usize> {
+        let name_end = 16usize.checked_add(4)?.checked_add(u32_at(16)?)?;
+        let media_end = name_end.checked_add(4)?.checked_add(u32_at(name_end)?)?;
+        media_end.checked_add(8)?.checked_add(4)
+    };
+    header_len().unwrap_or(usize::MAX)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn an_attachment_too_short_for_its_header_is_refused_not_a_panic() {
+        // log and create time, name "a", media type "", data length 0: no CRC.
+        let mut body = vec![0u8; 16];
+        body.extend_from_slice(&1u32.to_le_bytes());
+        body.push(b'a');
+        body.extend_from_slice(&0u32.to_le_bytes());
+        body.extend_from_slice(&0u64.to_le_bytes());
+        assert!(attachment_minimum_len(&body) > body.len());
+        body.extend_from_slice(&0u32.to_le_bytes());
+        assert_eq!(attachment_minimum_len(&body), body.len());
+        assert!(mcap::parse_record(mcap::records::op::ATTACHMENT, &body).is_ok());
+        assert_eq!(attachment_minimum_len(&body[..10]), usize::MAX);
+    }
 }
