@@ -8,30 +8,36 @@ use std::path::Path;
 use anyhow::{bail, Result};
 
 use gearsweep::model::InvalidParameter;
+use gearsweep::output::reader;
 
 use crate::cli::UsageError;
 use crate::commands::out::outln;
 
-/// Messages per topic readable from the start of the file, and the error that
-/// ended the scan, if any.
+/// Messages per topic in the chunks whose CRC verified, in file order, and
+/// the check that failed first, if any (the scan stops there): the one
+/// verified reading every command uses ([`reader::for_each_verified_record`]).
 fn scan(bytes: &[u8]) -> (BTreeMap<String, u64>, Option<String>) {
+    let mut topics: BTreeMap<u16, String> = BTreeMap::new();
     let mut counts = BTreeMap::new();
-    let options = mcap::read::Options::IgnoreEndMagic | mcap::read::Options::ValidateChunkCrcs;
-    let stream = match mcap::MessageStream::new_with_options(bytes, options) {
-        Ok(stream) => stream,
-        Err(error) => return (counts, Some(error.to_string())),
-    };
-    for message in stream {
-        match message {
-            Ok(message) => *counts.entry(message.channel.topic.clone()).or_insert(0) += 1,
-            Err(error) => return (counts, Some(error.to_string())),
+    let outcome = reader::for_each_verified_record(bytes, |record| match record {
+        mcap::records::Record::Channel(channel) => {
+            topics.insert(channel.id, channel.topic);
         }
-    }
-    (counts, None)
+        mcap::records::Record::Message { header, .. } => {
+            let topic = topics
+                .get(&header.channel_id)
+                .cloned()
+                .unwrap_or_else(|| format!("(unknown channel {})", header.channel_id));
+            *counts.entry(topic).or_insert(0) += 1;
+        }
+        _ => {}
+    });
+    (counts, outcome.err().map(|error| error.to_string()))
 }
 
 pub fn run(path: &Path) -> Result<()> {
-    let bytes = std::fs::read(path).map_err(|e| {
+    // A device, a FIFO or an oversized file is refused before it is read.
+    let bytes = reader::read_bounded(path).map_err(|e| {
         UsageError::from(InvalidParameter::refused(
             "FILE",
             path.display(),
@@ -39,19 +45,22 @@ pub fn run(path: &Path) -> Result<()> {
         ))
     })?;
     outln!("{}: {} bytes", path.display(), bytes.len());
-    let summary = mcap::Summary::read(&bytes);
     let (counts, scan_error) = scan(&bytes);
+    // The summary is read only from a file that verified whole.
+    let summary = match &scan_error {
+        None => mcap::Summary::read(&bytes),
+        Some(_) => Ok(None),
+    };
     let summary = match summary {
         Ok(Some(summary)) if scan_error.is_none() => summary,
         outcome => {
-            let why = match (&outcome, &scan_error) {
-                (Err(error), _) => format!("no readable summary ({error})"),
-                (Ok(None), _) => "no summary section: the writer never finished it".to_string(),
-                (_, Some(error)) => format!("a record is damaged ({error})"),
-                _ => "unreadable".to_string(),
+            let why = match (&scan_error, &outcome) {
+                (Some(error), _) => format!("a record is damaged ({error})"),
+                (None, Err(error)) => format!("no readable summary ({error})"),
+                (None, _) => "no summary section: the writer never finished it".to_string(),
             };
             outln!("TRUNCATED OR CORRUPT: {why}");
-            outln!("  readable from the start:");
+            outln!("  verified from the start (whole chunks whose CRC matched):");
             for (topic, n) in &counts {
                 outln!("    {topic}: {n} messages");
             }

@@ -1,0 +1,182 @@
+//! Reading a gearsweep MCAP file back, verified: the one way every reader
+//! (compare, merge, sweep --resume, inspect) gets a file's bytes.
+//!
+//! What the mcap 0.26 crate checks on its own: `MessageStream` and
+//! `read::LinearReader` check an attachment's CRC (when non-zero), and a chunk's
+//! `uncompressed_crc` only with `read::Options::ValidateChunkCrcs` (after the
+//! chunk's messages were yielded); never the data-section CRC (DataEnd) nor the
+//! summary CRC (Footer), and no limit on a record's claimed length. So
+//! [`verify`] drives `mcap::sans_io::LinearReader` itself with every check on:
+//! each chunk's CRC before any of its records (`prevalidate_chunk_crcs`), the
+//! data-section and summary-section CRCs, nothing after the end magic, each
+//! record parsed (attachment CRCs), and no record, compressed or decompressed
+//! chunk longer than [`MAX_RECORD_BYTES`]. Only a file that passes is handed on.
+//!
+//! Bounded memory: [`read_bounded`] refuses what is not a regular file (a
+//! device, a FIFO) and a file over [`MAX_FILE_BYTES`], and reads at most that
+//! much even if the file grows; [`verify`] then never buffers more than
+//! [`MAX_RECORD_BYTES`] beyond the file, whatever a length field claims.
+
+use std::io::Read;
+use std::path::Path;
+
+use mcap::sans_io::{LinearReadEvent, LinearReader, LinearReaderOptions};
+
+use super::OutputError;
+
+/// The largest file a reader accepts, in bytes (4 GiB): the file is held in
+/// memory whole.
+pub const MAX_FILE_BYTES: u64 = 4 << 30;
+
+/// The largest record, compressed chunk or decompressed chunk a reader
+/// accepts, in bytes (256 MiB); gearsweep writes 1 MiB chunks.
+pub const MAX_RECORD_BYTES: usize = 256 << 20;
+
+/// The bytes of `path`, refused unless it is a regular file of at most
+/// [`MAX_FILE_BYTES`].
+pub fn read_bounded(path: &Path) -> Result<Vec<u8>, OutputError> {
+    let read_error = |error| OutputError::Read {
+        path: path.to_path_buf(),
+        error,
+    };
+    let not_regular = || OutputError::NotRegularFile {
+        path: path.to_path_buf(),
+    };
+    // The path first, since opening a FIFO waits for a writer; then the opened
+    // file, so that what is read is what was checked.
+    if !std::fs::metadata(path).map_err(read_error)?.is_file() {
+        return Err(not_regular());
+    }
+    let file = std::fs::File::open(path).map_err(read_error)?;
+    let metadata = file.metadata().map_err(read_error)?;
+    if !metadata.is_file() {
+        return Err(not_regular());
+    }
+    let too_large = |bytes| OutputError::TooLarge {
+        path: path.to_path_buf(),
+        bytes,
+        limit: MAX_FILE_BYTES,
+    };
+    if metadata.len() > MAX_FILE_BYTES {
+        return Err(too_large(metadata.len()));
+    }
+    let mut bytes = Vec::with_capacity(metadata.len() as usize);
+    file.take(MAX_FILE_BYTES + 1)
+        .read_to_end(&mut bytes)
+        .map_err(read_error)?;
+    if bytes.len() as u64 > MAX_FILE_BYTES {
+        return Err(too_large(bytes.len() as u64));
+    }
+    Ok(bytes)
+}
+
+/// The bytes of `path`, read with [`read_bounded`], once they pass [`verify`].
+pub fn read_verified(path: &Path) -> Result<Vec<u8>, OutputError> {
+    let bytes = read_bounded(path)?;
+    verify(&bytes).map_err(|error| {
+        if bytes.starts_with(mcap::MAGIC) {
+            OutputError::Damaged {
+                path: path.to_path_buf(),
+                error,
+            }
+        } else {
+            OutputError::NotMcap {
+                path: path.to_path_buf(),
+                error,
+            }
+        }
+    })?;
+    Ok(bytes)
+}
+
+/// Checks all of `bytes` as an MCAP file: see the module's documentation.
+pub fn verify(bytes: &[u8]) -> Result<(), mcap::McapError> {
+    for_each_verified_record(bytes, |_| {})
+}
+
+/// Hands each record of `bytes` to `each`, a chunk's records only once the
+/// chunk's CRC matched, and ends with the first check that fails (none past
+/// it are read). Records outside chunks are covered by the data-section or
+/// summary CRC, known only at the DataEnd or Footer record that follows them.
+pub fn for_each_verified_record(
+    bytes: &[u8],
+    mut each: impl FnMut(mcap::records::Record<'_>),
+) -> Result<(), mcap::McapError> {
+    let options = LinearReaderOptions::default()
+        .with_prevalidate_chunk_crcs(true)
+        .with_validate_data_section_crc(true)
+        .with_validate_summary_section_crc(true)
+        .with_check_finishes_after_end_magic(true)
+        .with_record_length_limit(MAX_RECORD_BYTES);
+    let mut reader = LinearReader::new_with_options(options);
+    let mut rest = bytes;
+    let mut footer_seen = false;
+    while let Some(event) = reader.next_event() {
+        match event? {
+            LinearReadEvent::ReadRequest(need) => {
+                // A request past the end is answered with what is left (0 at
+                // the end), which the reader reports as an unexpected end.
+                let len = need.min(rest.len());
+                reader.insert(len).copy_from_slice(&rest[..len]);
+                reader.notify_read(len);
+                rest = &rest[len..];
+            }
+            LinearReadEvent::Record { opcode, data } => {
+                footer_seen |= opcode == mcap::records::op::FOOTER;
+                if opcode == mcap::records::op::ATTACHMENT {
+                    let needed = attachment_minimum_len(data);
+                    if needed > data.len() {
+                        return Err(mcap::McapError::BadAttachmentLength {
+                            header: needed as u64,
+                            available: data.len() as u64,
+                        });
+                    }
+                }
+                each(mcap::parse_record(opcode, data)?);
+            }
+        }
+    }
+    if !footer_seen {
+        return Err(mcap::McapError::UnexpectedEof);
+    }
+    Ok(())
+}
+
+/// The length an attachment record's body needs for its header, data length
+/// and CRC (`usize::MAX` where its string lengths cannot be read): mcap 0.26's
+/// `parse_record` slices `body[header_len..len - 4]` unchecked and panics on a
+/// body shorter than that (found by the mutation fuzz).
+fn attachment_minimum_len(body: &[u8]) -> usize {
+    let u32_at = |at: usize| -> Option<usize> {
+        let bytes = body.get(at..at.checked_add(4)?)?;
+        Some(u32::from_le_bytes(bytes.try_into().ok()?) as usize)
+    };
+    // log time, create time (8 each), name (u32 length + bytes), media type
+    // (u32 length + bytes), data length (8), ..., CRC (4).
+    let header_len = || -> Option<usize> {
+        let name_end = 16usize.checked_add(4)?.checked_add(u32_at(16)?)?;
+        let media_end = name_end.checked_add(4)?.checked_add(u32_at(name_end)?)?;
+        media_end.checked_add(8)?.checked_add(4)
+    };
+    header_len().unwrap_or(usize::MAX)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn an_attachment_too_short_for_its_header_is_refused_not_a_panic() {
+        // log and create time, name "a", media type "", data length 0: no CRC.
+        let mut body = vec![0u8; 16];
+        body.extend_from_slice(&1u32.to_le_bytes());
+        body.push(b'a');
+        body.extend_from_slice(&0u32.to_le_bytes());
+        body.extend_from_slice(&0u64.to_le_bytes());
+        assert!(attachment_minimum_len(&body) > body.len());
+        body.extend_from_slice(&0u32.to_le_bytes());
+        assert_eq!(attachment_minimum_len(&body), body.len());
+        assert!(mcap::parse_record(mcap::records::op::ATTACHMENT, &body).is_ok());
+        assert_eq!(attachment_minimum_len(&body[..10]), usize::MAX);
+    }
+}
