@@ -5,17 +5,13 @@
 
 mod common;
 
-use std::collections::BTreeMap;
 use std::io::{BufRead, BufReader};
 use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Output, Stdio};
 use std::sync::{Mutex, MutexGuard};
 use std::time::{Duration, Instant};
 
-use gearsweep::output::schema::{MemberPoincare, MemberSummary};
-use prost::Message;
-
-use common::{gearsweep, gearsweep_command, scratch, text};
+use common::{gearsweep, gearsweep_command, member_messages, scratch, text};
 
 /// How long any wait in these tests may take at most, however loaded the
 /// machine: far beyond the few seconds each run takes on an idle one.
@@ -28,33 +24,6 @@ fn serial() -> MutexGuard<'static, ()> {
     SERIAL
         .lock()
         .unwrap_or_else(|poisoned| poisoned.into_inner())
-}
-
-/// Every `/sweep/member` and `/sweep/poincare` message's bytes by (topic, index).
-fn member_messages(path: &Path) -> BTreeMap<(String, u64), Vec<u8>> {
-    let bytes = std::fs::read(path).expect("file");
-    let mut out = BTreeMap::new();
-    for message in mcap::MessageStream::new(&bytes).expect("an MCAP file") {
-        let message = message.expect("readable");
-        let index = match message.channel.topic.as_str() {
-            "/sweep/member" => {
-                MemberSummary::decode(&message.data[..])
-                    .expect("decodes")
-                    .index
-            }
-            "/sweep/poincare" => {
-                MemberPoincare::decode(&message.data[..])
-                    .expect("decodes")
-                    .index
-            }
-            _ => continue,
-        };
-        out.insert(
-            (message.channel.topic.clone(), index),
-            message.data.to_vec(),
-        );
-    }
-    out
 }
 
 fn partial(path: &Path) -> PathBuf {

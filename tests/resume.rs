@@ -5,42 +5,11 @@
 
 mod common;
 
-use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 use std::time::Instant;
 
-use gearsweep::output::schema::{MemberPoincare, MemberSummary};
-use prost::Message;
-
-use common::{gearsweep, gearsweep_command, gpu_available, scratch, text};
-
-/// Every `/sweep/member` and `/sweep/poincare` message's bytes by (topic, index).
-fn member_messages(path: &Path) -> BTreeMap<(String, u64), Vec<u8>> {
-    let bytes = std::fs::read(path).expect("file");
-    let mut out = BTreeMap::new();
-    for message in mcap::MessageStream::new(&bytes).expect("an MCAP file") {
-        let message = message.expect("readable");
-        let index = match message.channel.topic.as_str() {
-            "/sweep/member" => {
-                MemberSummary::decode(&message.data[..])
-                    .expect("decodes")
-                    .index
-            }
-            "/sweep/poincare" => {
-                MemberPoincare::decode(&message.data[..])
-                    .expect("decodes")
-                    .index
-            }
-            _ => continue,
-        };
-        out.insert(
-            (message.channel.topic.clone(), index),
-            message.data.to_vec(),
-        );
-    }
-    out
-}
+use common::{gearsweep, gearsweep_command, gpu_available, member_messages, scratch, text};
 
 fn log_lines(path: &Path) -> Vec<String> {
     let bytes = std::fs::read(path).expect("file");

@@ -4,7 +4,7 @@
 //! all of them and uses some, hence the `dead_code` allowance.
 #![allow(dead_code)]
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 use std::sync::OnceLock;
 
@@ -139,4 +139,33 @@ impl Backend for SharedGpu {
     ) -> Result<Vec<MemberRecord>, BackendError> {
         self.0.integrate(jobs, plan, progress)
     }
+}
+
+/// Every `/sweep/member` and `/sweep/poincare` message's bytes by (topic, index).
+pub fn member_messages(path: &Path) -> std::collections::BTreeMap<(String, u64), Vec<u8>> {
+    use gearsweep::output::schema::{MemberPoincare, MemberSummary};
+    use prost::Message;
+    let bytes = std::fs::read(path).expect("file");
+    let mut out = std::collections::BTreeMap::new();
+    for message in mcap::MessageStream::new(&bytes).expect("an MCAP file") {
+        let message = message.expect("readable");
+        let index = match message.channel.topic.as_str() {
+            "/sweep/member" => {
+                MemberSummary::decode(&message.data[..])
+                    .expect("decodes")
+                    .index
+            }
+            "/sweep/poincare" => {
+                MemberPoincare::decode(&message.data[..])
+                    .expect("decodes")
+                    .index
+            }
+            _ => continue,
+        };
+        out.insert(
+            (message.channel.topic.clone(), index),
+            message.data.to_vec(),
+        );
+    }
+    out
 }
