@@ -353,7 +353,7 @@ pub fn load_config(path: Option<&Path>) -> Result<Config, UsageError> {
     let text = std::fs::read_to_string(path)
         .map_err(|e| UsageError(format!("cannot read --config {}: {e}", path.display())))?;
     Config::from_toml(&text).map_err(|e| {
-        let message = e.message().replace('\n', " ");
+        let message = gearsweep::model::shortened(&e.message().replace('\n', " "));
         let location = e
             .span()
             .map(|span| {

@@ -664,3 +664,21 @@ fn one_axis_sweep_log_times_are_the_swept_value_and_both_readers_agree() {
         }
     }
 }
+
+#[test]
+fn a_huge_string_in_the_configuration_is_cut_on_the_error_line() {
+    let dir = scratch("huge_toml");
+    let path = dir.join("huge.toml");
+    let huge = "x".repeat(10_000_000);
+    std::fs::write(&path, format!("[run]\nspeed_rpm = \"{huge}\"\n")).expect("write");
+    let out = gearsweep(&["config", "--config", path.to_str().expect("utf-8")]);
+    assert_eq!(out.status.code(), Some(2), "{}", text(&out));
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(stderr.contains("invalid --config"), "{stderr}");
+    assert!(stderr.contains("characters in all"), "{stderr}");
+    assert!(
+        stderr.contains("expected"),
+        "what was expected survives: {stderr}"
+    );
+    assert!(stderr.len() < 1_000, "{} bytes of error", stderr.len());
+}

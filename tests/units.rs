@@ -431,3 +431,27 @@ fn too_few_teeth_name_the_gear_that_has_them() {
         );
     }
 }
+
+#[test]
+fn a_huge_value_is_cut_on_the_error_line_but_kept_whole_in_the_error() {
+    use gearsweep::model::MAX_ECHOED_CHARS;
+    let huge = "9".repeat(10 * MAX_ECHOED_CHARS);
+    let error = InvalidParameter::new("--fig", &huge, "4, 5, 6, 7 or all");
+    assert_eq!(error.value.as_deref(), Some(huge.as_str()));
+    let line = error.to_string();
+    assert!(
+        line.len() < 2 * MAX_ECHOED_CHARS + 100,
+        "{} bytes",
+        line.len()
+    );
+    assert!(
+        line.contains(&format!("({} characters in all)", huge.len())),
+        "{line}"
+    );
+    assert!(line.ends_with(": allowed 4, 5, 6, 7 or all"), "{line}");
+    let short = InvalidParameter::new("--fig", "8", "4, 5, 6, 7 or all");
+    assert_eq!(
+        short.to_string(),
+        "invalid parameter --fig = 8: allowed 4, 5, 6, 7 or all"
+    );
+}

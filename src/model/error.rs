@@ -80,11 +80,28 @@ impl InvalidParameter {
     }
 }
 
+/// Characters of a typed value or a parser's message echoed on an error line
+/// at most: a 10 MB string in a configuration file is not repeated whole.
+pub const MAX_ECHOED_CHARS: usize = 200;
+
+/// `text`, or its beginning and end ([`MAX_ECHOED_CHARS`] characters in all:
+/// a parser's message says what it expected last) and how long it was.
+pub fn shortened(text: &str) -> String {
+    let length = text.chars().count();
+    if length <= MAX_ECHOED_CHARS {
+        return text.to_string();
+    }
+    let tail_chars = MAX_ECHOED_CHARS / 4;
+    let head: String = text.chars().take(MAX_ECHOED_CHARS - tail_chars).collect();
+    let tail: String = text.chars().skip(length - tail_chars).collect();
+    format!("{head} … {tail} ({length} characters in all)")
+}
+
 impl fmt::Display for InvalidParameter {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         write!(f, "invalid parameter {}", self.name)?;
         if let Some(value) = &self.value {
-            write!(f, " = {value}")?;
+            write!(f, " = {}", shortened(value))?;
         }
         write!(f, ": {}", self.requirement)
     }

@@ -20,7 +20,7 @@ pub mod params;
 pub mod rhs;
 pub mod stiffness;
 
-pub use error::{InvalidParameter, ModelError, Requirement};
+pub use error::{shortened, InvalidParameter, ModelError, Requirement, MAX_ECHOED_CHARS};
 pub use params::{Config, Params, Variant};
 pub use rhs::{evaluate, excitation, rhs, Excitation, MeshSnapshot, MeshState, State, STATE_DIM};
 
