@@ -8,11 +8,11 @@ use anyhow::{bail, Result};
 use rayon::prelude::*;
 
 use gearsweep::backend::cpu::{reference_twins, sweep_member};
-use gearsweep::model::InvalidParameter;
+use gearsweep::model::{Config, InvalidParameter};
 use gearsweep::output::sweep_file::read_sweep_file;
 use gearsweep::output::OutputError;
-use gearsweep::sweep::check::{compare, Tolerances};
-use gearsweep::sweep::{member_config, MemberJob, RunPlan};
+use gearsweep::sweep::check::{compare, MemberCheck, Tolerances};
+use gearsweep::sweep::{member_config, MemberJob, MemberRecord, MemberSpec, RunPlan};
 
 use crate::cli::UsageError;
 use crate::commands::out::outln;
@@ -77,61 +77,13 @@ pub fn run(reference_path: &Path, candidate_path: &Path) -> Result<()> {
         reference.len() - periodic
     );
     outln!("  worst periodic Poincaré error: {worst_periodic:.2e} of the range");
-    let mut mismatches = failures.len();
-    if let (Some(config), false) = (&file.config, failures.is_empty()) {
-        outln!(
-            "  re-running the {} members outside on the CPU f64 reference with perturbed twins:",
-            failures.len()
-        );
-        let mut base = config.clone();
-        base.run.steps_per_cycle = steps;
-        base.run.recorded_cycles = recorded;
-        let plan = RunPlan::new(&base, points as u32, 100);
-        let rechecks: Vec<_> = failures
-            .par_iter()
-            .map(|(spec, _)| {
-                let job = MemberJob {
-                    spec: *spec,
-                    config: member_config(&base, spec),
-                };
-                let r = sweep_member::<f64>(&job, &plan);
-                let twins: Vec<_> = reference_twins(&job, &plan, &tol.perturbations_um);
-                let c = candidate
-                    .iter()
-                    .find(|c| c.spec.index == spec.index)
-                    .expect("invariant: same grid");
-                (spec, compare(c, &r, &twins, &tol))
-            })
-            .collect();
-        mismatches = 0;
-        let mut sensitive = 0;
-        for (spec, check) in &rechecks {
-            if check.sensitive {
-                sensitive += 1;
-            }
-            if !check.passed {
-                mismatches += 1;
-                outln!(
-                    "    outside: member {} {} {} rpm Ra {} D {} ({}): {check:?}",
-                    spec.index,
-                    spec.model.name(),
-                    spec.speed_rpm,
-                    spec.ra_um,
-                    spec.dim,
-                    if check.sensitive {
-                        "sensitive"
-                    } else {
-                        "robust"
-                    }
-                );
-            }
+    let mismatches = match (&file.config, failures.is_empty()) {
+        (Some(config), false) => {
+            let plan_of = (steps, recorded, points as u32);
+            recheck(config, plan_of, &failures, &candidate, &tol)
         }
-        outln!(
-            "  of those, {sensitive} are sensitive (an f64 run from r + {:?} µm leaves the reference's orbit); {} agree within the tolerances or the twins' own differences",
-            tol.perturbations_um,
-            rechecks.len() - mismatches
-        );
-    }
+        _ => failures.len(),
+    };
     if mismatches == 0 {
         outln!(
             "  all {} members agree within the tolerances",
@@ -144,4 +96,68 @@ pub fn run(reference_path: &Path, candidate_path: &Path) -> Result<()> {
             reference.len()
         )
     }
+}
+
+/// Re-runs the members outside the first pass on the CPU f64 reference with
+/// perturbed twins and prints those still outside; returns how many are.
+fn recheck(
+    config: &Config,
+    (steps, recorded, points): (u32, u32, u32),
+    failures: &[(MemberSpec, MemberCheck)],
+    candidate: &[MemberRecord],
+    tol: &Tolerances,
+) -> usize {
+    outln!(
+        "  re-running the {} members outside on the CPU f64 reference with perturbed twins:",
+        failures.len()
+    );
+    let mut base = config.clone();
+    base.run.steps_per_cycle = steps;
+    base.run.recorded_cycles = recorded;
+    let plan = RunPlan::new(&base, points, 100);
+    let rechecks: Vec<_> = failures
+        .par_iter()
+        .map(|(spec, _)| {
+            let job = MemberJob {
+                spec: *spec,
+                config: member_config(&base, spec),
+            };
+            let r = sweep_member::<f64>(&job, &plan);
+            let twins: Vec<_> = reference_twins(&job, &plan, &tol.perturbations_um);
+            let c = candidate
+                .iter()
+                .find(|c| c.spec.index == spec.index)
+                .expect("invariant: same grid");
+            (spec, compare(c, &r, &twins, tol))
+        })
+        .collect();
+    let mut mismatches = 0;
+    let mut sensitive = 0;
+    for (spec, check) in &rechecks {
+        if check.sensitive {
+            sensitive += 1;
+        }
+        if !check.passed {
+            mismatches += 1;
+            outln!(
+                "    outside: member {} {} {} rpm Ra {} D {} ({}): {check:?}",
+                spec.index,
+                spec.model.name(),
+                spec.speed_rpm,
+                spec.ra_um,
+                spec.dim,
+                if check.sensitive {
+                    "sensitive"
+                } else {
+                    "robust"
+                }
+            );
+        }
+    }
+    outln!(
+        "  of those, {sensitive} are sensitive (an f64 run from r + {:?} µm leaves the reference's orbit); {} agree within the tolerances or the twins' own differences",
+        tol.perturbations_um,
+        rechecks.len() - mismatches
+    );
+    mismatches
 }
