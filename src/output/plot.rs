@@ -184,28 +184,15 @@ pub fn xy_plot(
 /// Cycles shown in the time histories (the last ones recorded).
 pub const HISTORY_CYCLES: u64 = 20;
 
-/// DTE time history, phase portrait with Poincaré points, the Poincaré map alone
-/// (scaled to its points), pressure-angle history, DTE amplitude spectrum.
-/// Returns the files written.
-pub fn simulation_plots(
-    dir: &Path,
+/// q against τ over the last cycles shown, with the dynamic half backlash ±b1.
+fn dte_history_plot(
+    path: &Path,
     label: &str,
-    trajectory: &Trajectory,
-    spectrum: &[(f64, f64)],
-) -> Result<Vec<std::path::PathBuf>, OutputError> {
-    create_plot_directory(dir)?;
-    let records = &trajectory.records;
-    let last_cycle = records.last().map(|r| r.cycle).unwrap_or(0);
-    let first_shown = (last_cycle + 1).saturating_sub(HISTORY_CYCLES);
-    let period = trajectory.period_s;
-    let start_cycle = records.first().map(|r| r.cycle).unwrap_or(0);
-    let tau = |r: &crate::analysis::Record| r.time_s / period - start_cycle as f64;
-    let shown: Vec<_> = records.iter().filter(|r| r.cycle >= first_shown).collect();
-    let mut written = Vec::new();
-
-    let path = dir.join("dte_history.png");
+    shown: &[&crate::analysis::Record],
+    tau: &dyn Fn(&crate::analysis::Record) -> f64,
+) -> Result<(), OutputError> {
     xy_plot(
-        &path,
+        path,
         &format!("DTE time history, {label}"),
         "τ = t / T (mesh periods since recording start)",
         "DTE q (µm)",
@@ -232,7 +219,30 @@ pub fn simulation_plots(
                 marker_px: None,
             },
         ],
-    )?;
+    )
+}
+
+/// DTE time history, phase portrait with Poincaré points, the Poincaré map alone
+/// (scaled to its points), pressure-angle history, DTE amplitude spectrum.
+/// Returns the files written.
+pub fn simulation_plots(
+    dir: &Path,
+    label: &str,
+    trajectory: &Trajectory,
+    spectrum: &[(f64, f64)],
+) -> Result<Vec<std::path::PathBuf>, OutputError> {
+    create_plot_directory(dir)?;
+    let records = &trajectory.records;
+    let last_cycle = records.last().map(|r| r.cycle).unwrap_or(0);
+    let first_shown = (last_cycle + 1).saturating_sub(HISTORY_CYCLES);
+    let period = trajectory.period_s;
+    let start_cycle = records.first().map(|r| r.cycle).unwrap_or(0);
+    let tau = |r: &crate::analysis::Record| r.time_s / period - start_cycle as f64;
+    let shown: Vec<_> = records.iter().filter(|r| r.cycle >= first_shown).collect();
+    let mut written = Vec::new();
+
+    let path = dir.join("dte_history.png");
+    dte_history_plot(&path, label, &shown, &tau)?;
     written.push(path);
 
     let path = dir.join("phase_portrait.png");
@@ -364,6 +374,28 @@ fn model_color(model: crate::model::Variant) -> RGBColor {
     }
 }
 
+/// One line per model of `value` against the swept parameter (members
+/// without a value left out).
+fn line_per_model<'a>(
+    models: &[crate::model::Variant],
+    points: &[SweepPoint],
+    value: impl Fn(&SweepPoint) -> Option<f64>,
+) -> Vec<Series<'a>> {
+    models
+        .iter()
+        .map(|&model| Series {
+            name: model.name(),
+            points: points
+                .iter()
+                .filter(|p| p.model == model)
+                .filter_map(|p| value(p).map(|v| (p.x, v)))
+                .collect(),
+            color: model_color(model),
+            marker_px: None,
+        })
+        .collect()
+}
+
 /// Plots of a sweep along one axis: a bifurcation diagram (Poincaré q against
 /// the swept parameter, one column of dots per member) per model, the
 /// meshing-state shares and the LDMF against the parameter.
@@ -406,19 +438,7 @@ pub fn sweep_plots(
     }
     let share_names = ["tooth-surface contact", "separation", "back contact"];
     for (slot, name) in share_names.iter().enumerate() {
-        let series: Vec<Series<'_>> = models
-            .iter()
-            .map(|&model| Series {
-                name: model.name(),
-                points: points
-                    .iter()
-                    .filter(|p| p.model == model)
-                    .map(|p| (p.x, 100.0 * p.shares[slot]))
-                    .collect(),
-                color: model_color(model),
-                marker_px: None,
-            })
-            .collect();
+        let series = line_per_model(&models, points, |p| Some(100.0 * p.shares[slot]));
         let path = dir.join(format!("share_{}.png", name.replace([' ', '-'], "_")));
         xy_plot(
             &path,
@@ -429,19 +449,7 @@ pub fn sweep_plots(
         )?;
         written.push(path);
     }
-    let series: Vec<Series<'_>> = models
-        .iter()
-        .map(|&model| Series {
-            name: model.name(),
-            points: points
-                .iter()
-                .filter(|p| p.model == model)
-                .map(|p| (p.x, p.ldmf))
-                .collect(),
-            color: model_color(model),
-            marker_px: None,
-        })
-        .collect();
+    let series = line_per_model(&models, points, |p| Some(p.ldmf));
     let path = dir.join("ldmf.png");
     xy_plot(
         &path,
@@ -452,19 +460,7 @@ pub fn sweep_plots(
     )?;
     written.push(path);
     if points.iter().any(|p| p.lle_per_second.is_some()) {
-        let series: Vec<Series<'_>> = models
-            .iter()
-            .map(|&model| Series {
-                name: model.name(),
-                points: points
-                    .iter()
-                    .filter(|p| p.model == model)
-                    .filter_map(|p| p.lle_per_second.map(|l| (p.x, l)))
-                    .collect(),
-                color: model_color(model),
-                marker_px: None,
-            })
-            .collect();
+        let series = line_per_model(&models, points, |p| p.lle_per_second);
         let path = dir.join("lyapunov.png");
         xy_plot(
             &path,
