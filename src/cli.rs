@@ -6,6 +6,7 @@ use clap::{Args, Parser, Subcommand, ValueEnum};
 
 use gearsweep::backend::BackendKind;
 use gearsweep::model::{Config, InvalidParameter, ModelError, Variant};
+use gearsweep::sweep::study::{read_study, StudyTable};
 use gearsweep::sweep::SweepOptions;
 
 #[derive(Parser, Debug)]
@@ -23,8 +24,9 @@ pub struct Cli {
 pub enum Command {
     /// Integrate one trajectory on the CPU reference, print its summary, write MCAP and plots.
     Simulate(SimulateArgs),
-    /// Integrate a grid of speed × Ra × D × model members on the GPU (WGSL) or the CPU.
-    Sweep(SweepArgs),
+    /// Integrate a grid of members (any configuration values as axes, models,
+    /// initial states, continuation) on the GPU (WGSL) or the CPU.
+    Sweep(Box<SweepArgs>),
     /// Regenerate the paper's Figs. 4–7 and the reproduction report
     Paper(PaperArgs),
     /// Join the shards of one sweep (`sweep --shard K/N`) into one file, after
@@ -206,6 +208,31 @@ pub struct SweepArgs {
     /// Fractal dimension D of both gears: A:B:STEP or a list [default: the config's].
     #[arg(long, value_name = "A:B:STEP|LIST", allow_hyphen_values = true)]
     pub dim: Option<String>,
+    /// Any configuration value as an axis: KEY=A:B:STEP or KEY=v1,v2,… (words
+    /// for enumerated keys), KEY as `gearsweep config` prints it (e.g.
+    /// mesh.ste_amplitude_um). Repeatable; after the config file's [sweep] axes.
+    #[arg(long = "axis", value_name = "KEY=VALUES", allow_hyphen_values = true)]
+    pub axes: Vec<String>,
+    /// N initial states per parameter point from a seeded scrambled Sobol set
+    /// over the box Δr ∈ ±b0, Δr′ ∈ ±2π b0 per mesh period around the static
+    /// equilibrium (docs/MODEL.md); reports attractors and basin fractions.
+    #[arg(long, value_name = "N")]
+    pub initial: Option<u64>,
+    /// Seed of the --initial set.
+    #[arg(long, value_name = "SEED")]
+    pub initial_seed: Option<u32>,
+    /// A regular grid of initial states: offsets of r (µm) and r′ (µm per mesh
+    /// period) from the static equilibrium, N and M points, ends included;
+    /// draws the basins of attraction.
+    #[arg(long, value_name = "R0:R1:N,V0:V1:M", allow_hyphen_values = true)]
+    pub initial_grid: Option<String>,
+    /// Continuation along one axis: each member starts from the final state of
+    /// its neighbour before it (up: ascending, down: descending, both).
+    #[arg(long, value_name = "up|down|both")]
+    pub continuation: Option<String>,
+    /// The continuation axis' key [default: the first swept axis].
+    #[arg(long, value_name = "KEY")]
+    pub continuation_axis: Option<String>,
     /// Backend.
     #[arg(long, value_enum, default_value = "auto")]
     pub backend: BackendChoice,
@@ -347,12 +374,18 @@ impl From<ModelError> for UsageError {
 
 /// Reads `path` (if any) over the defaults.
 pub fn load_config(path: Option<&Path>) -> Result<Config, UsageError> {
+    Ok(load_study(path)?.0)
+}
+
+/// A configuration file and its `[sweep]` table (empty without a file or a
+/// table); `simulate` reads the configuration only.
+pub fn load_study(path: Option<&Path>) -> Result<(Config, StudyTable), UsageError> {
     let Some(path) = path else {
-        return Ok(Config::default());
+        return Ok((Config::default(), StudyTable::default()));
     };
     let text = std::fs::read_to_string(path)
         .map_err(|e| UsageError(format!("cannot read --config {}: {e}", path.display())))?;
-    Config::from_toml(&text).map_err(|e| {
+    read_study(&text).map_err(|e| {
         let message = gearsweep::model::shortened(&e.message().replace('\n', " "));
         let location = e
             .span()
@@ -369,8 +402,8 @@ pub fn load_config(path: Option<&Path>) -> Result<Config, UsageError> {
 }
 
 /// The base configuration of a sweep: file, then cycle flags, then validation.
-pub fn resolve_sweep_base(args: &SweepArgs) -> Result<Config, UsageError> {
-    let mut config = load_config(args.config.as_deref())?;
+pub fn resolve_sweep_base(args: &SweepArgs) -> Result<(Config, StudyTable), UsageError> {
+    let (mut config, study) = load_study(args.config.as_deref())?;
     finish_run_flags(&mut config, &args.run, [&args.out, &args.plot])?;
     if args.poincare > 100_000 {
         return Err(InvalidParameter::new("--poincare", args.poincare, "0 to 100000").into());
@@ -381,7 +414,7 @@ pub fn resolve_sweep_base(args: &SweepArgs) -> Result<Config, UsageError> {
     if args.chunk == Some(0) {
         return Err(InvalidParameter::new("--chunk", 0, ">= 1").into());
     }
-    Ok(config)
+    Ok((config, study))
 }
 
 /// The configuration of a `simulate` run: file, then flags, then validation.

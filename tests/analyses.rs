@@ -8,7 +8,7 @@ use gearsweep::backend::cpu::{simulate, sweep_member};
 use gearsweep::model::params::AnalysisConfig;
 use gearsweep::model::{Config, Variant};
 use gearsweep::sweep::maps::{MapCollector, MapMetric};
-use gearsweep::sweep::{jobs, Grid, RunPlan};
+use gearsweep::sweep::{jobs, keys, Axis, Grid, RunPlan};
 
 #[test]
 fn classes_follow_the_stated_rules() {
@@ -56,9 +56,11 @@ fn decimated_series_is_the_block_mean_of_the_trajectory() {
     let trajectory = simulate::<f64>(&config).expect("bounded");
     let grid = Grid::new(
         vec![Variant::Improved],
-        vec![5000.0],
-        vec![config.surface.ra_1_um],
-        vec![config.surface.dim_1],
+        vec![
+            Axis::numbers(keys::SPEED, vec![5000.0]),
+            Axis::numbers(&keys::RA, vec![config.surface.ra_1_um]),
+            Axis::numbers(&keys::DIM, vec![config.surface.dim_1]),
+        ],
         &config,
     )
     .expect("grid");
@@ -96,9 +98,11 @@ fn map_cells_follow_the_axes() {
     let dims = vec![1.1, 1.5];
     let grid = Grid::new(
         vec![Variant::Compared, Variant::Improved],
-        speeds.clone(),
-        vec![config.surface.ra_1_um],
-        dims.clone(),
+        vec![
+            Axis::numbers(keys::SPEED, speeds.clone()),
+            Axis::numbers(&keys::RA, vec![config.surface.ra_1_um]),
+            Axis::numbers(&keys::DIM, dims.clone()),
+        ],
         &config,
     )
     .expect("grid");

@@ -500,7 +500,7 @@ fn two_axis_sweep_maps_replay_in_independent_readers() {
     use gearsweep::backend::cpu::sweep_member;
     use gearsweep::model::{Config, Variant};
     use gearsweep::sweep::maps::MapMetric;
-    use gearsweep::sweep::{jobs, Grid, RunPlan};
+    use gearsweep::sweep::{jobs, keys, Axis, Grid, RunPlan};
 
     if !PYTHON.or_skip() {
         return;
@@ -535,9 +535,10 @@ fn two_axis_sweep_maps_replay_in_independent_readers() {
     base.run.recorded_cycles = 40;
     let grid = Grid::new(
         vec![Variant::Improved],
-        speeds.clone(),
-        ras.clone(),
-        vec![base.surface.dim_1],
+        vec![
+            Axis::numbers(keys::SPEED, speeds.clone()),
+            Axis::numbers(&keys::RA, ras.clone()),
+        ],
         &base,
     )
     .expect("grid");

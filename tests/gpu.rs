@@ -8,7 +8,9 @@ use gearsweep::backend::cpu::{reference_twins, sweep_member};
 use gearsweep::model::backlash::{surface_heights, wm_cycle_phase, WmArgument};
 use gearsweep::model::{Config, Params, Variant};
 use gearsweep::sweep::check::{compare, Tolerances};
-use gearsweep::sweep::{jobs, run_sweep, BackendError, Grid, MemberJob, MemberRecord, RunPlan};
+use gearsweep::sweep::{
+    jobs, keys, run_sweep, Axis, BackendError, Grid, MemberJob, MemberRecord, RunPlan,
+};
 
 fn plan(
     config: &Config,
@@ -38,9 +40,11 @@ fn gpu_f32_matches_cpu_f32_over_a_short_horizon() {
         let models = vec![Variant::Traditional, Variant::Compared, Variant::Improved];
         let grid = Grid::new(
             models,
-            vec![2000.0, 5000.0, 8000.0, 13000.0],
-            vec![0.8, 3.2],
-            vec![1.1, 1.9],
+            vec![
+                Axis::numbers(keys::SPEED, vec![2000.0, 5000.0, 8000.0, 13000.0]),
+                Axis::numbers(&keys::RA, vec![0.8, 3.2]),
+                Axis::numbers(&keys::DIM, vec![1.1, 1.9]),
+            ],
             &base,
         )
         .expect("grid");
@@ -140,8 +144,16 @@ fn gpu_matches_cpu_f64_in_periodic_and_chaotic_regimes() {
     let js: Vec<MemberJob> = members
         .iter()
         .map(|&(model, speed)| {
-            let grid =
-                Grid::new(vec![model], vec![speed], vec![0.8], vec![1.1], &base).expect("grid");
+            let grid = Grid::new(
+                vec![model],
+                vec![
+                    Axis::numbers(keys::SPEED, vec![speed]),
+                    Axis::numbers(&keys::RA, vec![0.8]),
+                    Axis::numbers(&keys::DIM, vec![1.1]),
+                ],
+                &base,
+            )
+            .expect("grid");
             all_jobs(&grid, &base).remove(0)
         })
         .collect();
@@ -188,9 +200,11 @@ fn fractal_term_late_in_a_run_matches_f64() {
             base.surface.wm_argument = argument;
             let grid = Grid::new(
                 vec![Variant::Improved],
-                vec![15000.0],
-                vec![0.8],
-                vec![dim],
+                vec![
+                    Axis::numbers(keys::SPEED, vec![15000.0]),
+                    Axis::numbers(&keys::RA, vec![0.8]),
+                    Axis::numbers(&keys::DIM, vec![dim]),
+                ],
                 &base,
             )
             .expect("grid");
@@ -228,9 +242,11 @@ fn records_do_not_depend_on_chunk_size_dispatch_length_or_order() {
     let models = vec![Variant::Traditional, Variant::Compared, Variant::Improved];
     let grid = Grid::new(
         models,
-        vec![2500.0, 6000.0, 9000.0, 14000.0],
-        vec![0.8],
-        vec![1.1],
+        vec![
+            Axis::numbers(keys::SPEED, vec![2500.0, 6000.0, 9000.0, 14000.0]),
+            Axis::numbers(&keys::RA, vec![0.8]),
+            Axis::numbers(&keys::DIM, vec![1.1]),
+        ],
         &base,
     )
     .expect("grid");
@@ -289,9 +305,11 @@ fn gpu_lyapunov_shadow_matches_the_cpu_reference() {
     for (speed, ra) in members {
         let grid = Grid::new(
             vec![Variant::Improved],
-            vec![speed],
-            vec![ra],
-            vec![base.surface.dim_1],
+            vec![
+                Axis::numbers(keys::SPEED, vec![speed]),
+                Axis::numbers(&keys::RA, vec![ra]),
+                Axis::numbers(&keys::DIM, vec![base.surface.dim_1]),
+            ],
             &base,
         )
         .expect("grid");

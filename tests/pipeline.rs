@@ -10,8 +10,8 @@ use gearsweep::model::{Config, Variant};
 use gearsweep::sweep::maps::MapCollector;
 use gearsweep::sweep::pipeline::Collected;
 use gearsweep::sweep::{
-    jobs, Analysed, Backend, BackendError, BackendInfo, Grid, MemberJob, MemberRecord, Outcome,
-    RunPlan, Sink, Sweep, SweepError, SweepOptions, SweepTable,
+    jobs, keys, Analysed, Axis, Backend, BackendError, BackendInfo, Grid, MemberJob, MemberRecord,
+    Outcome, RunPlan, Sink, Sweep, SweepError, SweepOptions, SweepTable,
 };
 
 /// A short sweep: 3 models × 3 speeds × 2 Ra, 30 + 12 cycles.
@@ -21,9 +21,11 @@ fn short_sweep(chunk_limit: Option<usize>) -> Sweep {
     base.run.recorded_cycles = 12;
     let grid = Grid::new(
         vec![Variant::Traditional, Variant::Compared, Variant::Improved],
-        vec![2000.0, 5000.0, 9000.0],
-        vec![0.4, 1.2],
-        vec![base.surface.dim_1],
+        vec![
+            Axis::numbers(keys::SPEED, vec![2000.0, 5000.0, 9000.0]),
+            Axis::numbers(&keys::RA, vec![0.4, 1.2]),
+            Axis::numbers(&keys::DIM, vec![base.surface.dim_1]),
+        ],
         &base,
     )
     .expect("grid");

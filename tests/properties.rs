@@ -7,7 +7,7 @@ use gearsweep::sweep::{grid::MAX_AXIS_VALUES, parse_axis, SweepAxis};
 use proptest::prelude::*;
 
 fn check_axis(text: &str) {
-    match parse_axis(SweepAxis::Speed, text) {
+    match parse_axis(SweepAxis::SPEED, text) {
         Ok(values) => {
             assert!(
                 !values.is_empty() && values.len() <= MAX_AXIS_VALUES,
@@ -55,7 +55,7 @@ proptest! {
     #[test]
     fn small_ranges_are_inclusive(start in 0.0f64..1.0e4, count in 1usize..500, step in 1.0e-3f64..100.0) {
         let end = start + step * (count - 1) as f64;
-        let values = parse_axis(SweepAxis::Speed, &format!("{start}:{end}:{step}")).expect("a valid range");
+        let values = parse_axis(SweepAxis::SPEED, &format!("{start}:{end}:{step}")).expect("a valid range");
         prop_assert_eq!(values.len(), count);
         prop_assert!((values[count - 1] - end).abs() <= 1e-9 * end.abs().max(1.0));
     }

@@ -7,16 +7,20 @@ mod common;
 use gearsweep::backend::cpu::{self, sweep_member, CpuBackend};
 use gearsweep::model::Variant;
 use gearsweep::sweep::check::check_indices;
-use gearsweep::sweep::{jobs, run_sweep, Backend, BackendError, Grid, MemberJob, RunPlan};
+use gearsweep::sweep::{
+    jobs, keys, run_sweep, Axis, Backend, BackendError, Grid, MemberJob, RunPlan,
+};
 
 #[test]
 fn grid_values_are_validated_and_ordered_model_speed_ra_dim() {
     let base = common::config(Variant::Improved, 8000.0);
     let bad = Grid::new(
         vec![Variant::Improved],
-        vec![1000.0, -5.0],
-        vec![0.8],
-        vec![1.1],
+        vec![
+            Axis::numbers(keys::SPEED, vec![1000.0, -5.0]),
+            Axis::numbers(&keys::RA, vec![0.8]),
+            Axis::numbers(&keys::DIM, vec![1.1]),
+        ],
         &base,
     );
     assert!(bad
@@ -25,17 +29,21 @@ fn grid_values_are_validated_and_ordered_model_speed_ra_dim() {
         .contains("(--speed) = -5"));
     let bad = Grid::new(
         vec![Variant::Improved],
-        vec![1000.0],
-        vec![0.8],
-        vec![1.5, 2.0],
+        vec![
+            Axis::numbers(keys::SPEED, vec![1000.0]),
+            Axis::numbers(&keys::RA, vec![0.8]),
+            Axis::numbers(&keys::DIM, vec![1.5, 2.0]),
+        ],
         &base,
     );
     assert!(bad.expect_err("D = 2").to_string().contains("(--dim) = 2"));
     let grid = Grid::new(
         vec![Variant::Traditional, Variant::Improved],
-        vec![1.0, 2.0, 3.0],
-        vec![0.4, 0.8],
-        vec![1.1, 1.5],
+        vec![
+            Axis::numbers(keys::SPEED, vec![1.0, 2.0, 3.0]),
+            Axis::numbers(&keys::RA, vec![0.4, 0.8]),
+            Axis::numbers(&keys::DIM, vec![1.1, 1.5]),
+        ],
         &base,
     )
     .expect("grid");
@@ -70,9 +78,11 @@ fn cpu_records_do_not_depend_on_chunk_size_or_order() {
     let base = common::config(Variant::Improved, 8000.0);
     let grid = Grid::new(
         vec![Variant::Compared, Variant::Improved],
-        vec![3000.0, 7000.0, 11000.0],
-        vec![0.8, 1.6],
-        vec![1.1],
+        vec![
+            Axis::numbers(keys::SPEED, vec![3000.0, 7000.0, 11000.0]),
+            Axis::numbers(&keys::RA, vec![0.8, 1.6]),
+            Axis::numbers(&keys::DIM, vec![1.1]),
+        ],
         &base,
     )
     .expect("grid");
@@ -114,9 +124,11 @@ fn sweep_record_agrees_with_the_simulate_summary() {
     let summary = trajectory.summary(config.run.poincare_tolerance);
     let grid = Grid::new(
         vec![Variant::Improved],
-        vec![5000.0],
-        vec![0.8],
-        vec![1.1],
+        vec![
+            Axis::numbers(keys::SPEED, vec![5000.0]),
+            Axis::numbers(&keys::RA, vec![0.8]),
+            Axis::numbers(&keys::DIM, vec![1.1]),
+        ],
         &config,
     )
     .expect("grid");

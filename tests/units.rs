@@ -15,7 +15,7 @@ use gearsweep::sweep::grid::MAX_AXIS_VALUES;
 use gearsweep::sweep::{parse_axis, shard_range, SweepAxis};
 use proptest::prelude::*;
 
-const AXES: [SweepAxis; 3] = [SweepAxis::Speed, SweepAxis::Ra, SweepAxis::Dim];
+const AXES: [SweepAxis; 3] = [SweepAxis::SPEED, SweepAxis::RA, SweepAxis::DIM];
 
 // ---------------------------------------------------------------- parse_axis
 
@@ -23,7 +23,7 @@ const AXES: [SweepAxis; 3] = [SweepAxis::Speed, SweepAxis::Ra, SweepAxis::Dim];
 fn axis_ranges_include_their_end_and_hold_the_typed_decimals() {
     // 0.4 + 28 × 0.1 is 3.1999999999999997 in f64; the axis holds 3.2, the
     // same f64 as the literal, and so for every value in between.
-    let ra = parse_axis(SweepAxis::Ra, "0.4:3.2:0.1").expect("a range");
+    let ra = parse_axis(SweepAxis::RA, "0.4:3.2:0.1").expect("a range");
     let typed: Vec<f64> = (4..=32)
         .map(|tenths: u32| {
             format!("{}.{}", tenths / 10, tenths % 10)
@@ -33,7 +33,7 @@ fn axis_ranges_include_their_end_and_hold_the_typed_decimals() {
         .collect();
     assert_eq!(ra, typed);
 
-    let speeds = parse_axis(SweepAxis::Speed, "2000:15000:20").expect("a range");
+    let speeds = parse_axis(SweepAxis::SPEED, "2000:15000:20").expect("a range");
     assert_eq!(speeds.len(), (15000 - 2000) / 20 + 1);
     assert_eq!((speeds[0], speeds[speeds.len() - 1]), (2000.0, 15000.0));
 }
@@ -41,12 +41,12 @@ fn axis_ranges_include_their_end_and_hold_the_typed_decimals() {
 #[test]
 fn axis_ranges_stop_at_the_last_step_not_beyond_the_end() {
     assert_eq!(
-        parse_axis(SweepAxis::Ra, "0:1:0.3").expect("a range"),
+        parse_axis(SweepAxis::RA, "0:1:0.3").expect("a range"),
         vec![0.0, 0.3, 0.6, 0.9]
     );
     // (0.3 − 0) / 0.1 is 2.9999999999999996: the end is still reached.
     assert_eq!(
-        parse_axis(SweepAxis::Ra, "0:0.3:0.1").expect("a range"),
+        parse_axis(SweepAxis::RA, "0:0.3:0.1").expect("a range"),
         vec![0.0, 0.1, 0.2, 0.3]
     );
 }
@@ -54,11 +54,11 @@ fn axis_ranges_stop_at_the_last_step_not_beyond_the_end() {
 #[test]
 fn a_range_from_a_value_to_itself_and_a_single_number_are_one_value() {
     assert_eq!(
-        parse_axis(SweepAxis::Speed, "5000:5000:100").expect("a range"),
+        parse_axis(SweepAxis::SPEED, "5000:5000:100").expect("a range"),
         vec![5000.0]
     );
     assert_eq!(
-        parse_axis(SweepAxis::Speed, "8000").expect("one number"),
+        parse_axis(SweepAxis::SPEED, "8000").expect("one number"),
         vec![8000.0]
     );
 }
@@ -66,11 +66,11 @@ fn a_range_from_a_value_to_itself_and_a_single_number_are_one_value() {
 #[test]
 fn axis_lists_keep_their_order_and_allow_spaces_around_numbers() {
     assert_eq!(
-        parse_axis(SweepAxis::Dim, "1.9, 1.1 ,1.5").expect("a list"),
+        parse_axis(SweepAxis::DIM, "1.9, 1.1 ,1.5").expect("a list"),
         vec![1.9, 1.1, 1.5]
     );
     assert_eq!(
-        parse_axis(SweepAxis::Speed, " 1000 : 2000 : 500 ").expect("a range"),
+        parse_axis(SweepAxis::SPEED, " 1000 : 2000 : 500 ").expect("a range"),
         vec![1000.0, 1500.0, 2000.0]
     );
 }

@@ -24,7 +24,7 @@ fuzz_target!(|data: &[u8]| {
     };
     check_config(text);
     let first_line = text.split_once('\n').map_or(text, |(line, _)| line);
-    for axis in [SweepAxis::Speed, SweepAxis::Ra, SweepAxis::Dim] {
+    for axis in [SweepAxis::SPEED, SweepAxis::RA, SweepAxis::DIM] {
         check_axis(axis, first_line);
     }
 });

@@ -5,7 +5,7 @@ use rayon::prelude::*;
 
 use crate::analysis::lyapunov::Shadow;
 use crate::analysis::{Record, Trajectory};
-use crate::integrate::{initial_state, run, Diverged};
+use crate::integrate::{initial_state, member_start, run, Diverged};
 use crate::model::{Config, Params, Real};
 use crate::sweep::{
     stop_requested, Backend, BackendError, BackendInfo, MemberJob, MemberRecord, RawAccumulator,
@@ -57,8 +57,8 @@ pub fn sweep_member_from<T: Real>(
 ) -> MemberRecord {
     let params = Params::<T>::new(&job.config);
     let mut acc = RawAccumulator::for_plan(plan);
-    let mut start = initial_state(&params);
-    start[4] += T::c(perturbation_um);
+    let mut start = member_start(&params, &job.start);
+    start[crate::sweep::starts::R] += T::c(perturbation_um);
     let (transient, recorded) = (plan.transient_cycles as u64, plan.recorded_cycles as u64);
     let mut shadow = plan
         .lyapunov
@@ -72,7 +72,8 @@ pub fn sweep_member_from<T: Real>(
         |sample| acc.record(sample.step, sample.snapshot),
     );
     match outcome {
-        Ok(_) => {
+        Ok(end) => {
+            acc.final_state = Some(std::array::from_fn(|i| end[i].to_f64()));
             acc.lyapunov_sum = shadow
                 .filter(|shadow| !shadow.failed)
                 .map(|shadow| (shadow.log_sum, shadow.cycles))
@@ -80,7 +81,7 @@ pub fn sweep_member_from<T: Real>(
         Err(diverged) => acc.diverged_cycle = Some(diverged.cycle),
     }
     MemberRecord::new(
-        job.spec,
+        job,
         &acc,
         plan,
         params.static_force_n.to_f64(),

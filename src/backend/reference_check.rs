@@ -41,10 +41,15 @@ pub fn members_to_check(sweep: &Sweep, n: usize) -> std::collections::BTreeSet<u
         .collect()
 }
 
-/// Re-runs every kept member on the CPU f64 reference (members in parallel)
-/// and compares; in member order.
+/// Re-runs every kept member on the CPU f64 reference (members in parallel),
+/// from the same initial state as the sweep's run of it (its ensemble start,
+/// or the continuation neighbour's final state it was given), and compares;
+/// in member order.
 pub fn check_kept(sweep: &Sweep, kept: &Kept, tol: &Tolerances) -> Vec<Checked> {
-    let jobs = jobs_for(&sweep.grid, &sweep.base, kept.records.keys().copied());
+    let mut jobs = jobs_for(&sweep.grid, &sweep.base, kept.records.keys().copied());
+    for job in &mut jobs {
+        job.start = kept.records[&job.spec.index].start;
+    }
     let references: Vec<(MemberRecord, Vec<MemberRecord>)> = jobs
         .par_iter()
         .map(|job| {

@@ -203,8 +203,8 @@ pub fn run(args: &BenchArgs) -> Result<()> {
     let speeds: Vec<f64> = (0..n)
         .map(|i| 2000.0 + 13000.0 * i as f64 / (n.max(2) - 1) as f64)
         .collect();
-    let grid = Grid::new(vec![Variant::Improved], speeds, vec![0.8], vec![1.1], &base)
-        .map_err(UsageError::from)?;
+    let grid =
+        Grid::along_speed(vec![Variant::Improved], speeds, &base).map_err(UsageError::from)?;
     let plan = RunPlan::new(&base, 16, 100);
     outln!(
         "gearsweep bench: improved model, {n} members over 2000–15000 rpm, {} + {} cycles × {} steps each ({:.3e} member-steps)",

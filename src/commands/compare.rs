@@ -12,7 +12,7 @@ use gearsweep::model::{Config, InvalidParameter};
 use gearsweep::output::sweep_file::read_sweep_file;
 use gearsweep::output::OutputError;
 use gearsweep::sweep::check::{compare, MemberCheck, Tolerances};
-use gearsweep::sweep::{member_config, MemberJob, MemberRecord, MemberSpec, RunPlan};
+use gearsweep::sweep::{MemberJob, MemberRecord, MemberSpec, RunPlan, Start};
 
 use crate::cli::UsageError;
 use crate::commands::out::outln;
@@ -98,6 +98,27 @@ pub fn run(reference_path: &Path, candidate_path: &Path) -> Result<()> {
     }
 }
 
+/// The configuration of a member read from a file: `base` with its model,
+/// speed, Ra and D (both gears).
+fn spec_config(base: &Config, spec: &MemberSpec) -> Config {
+    let mut config = base.clone();
+    config.run.model = spec.model;
+    config.run.speed_rpm = spec.speed_rpm;
+    config.surface.ra_1_um = spec.ra_um;
+    config.surface.ra_2_um = spec.ra_um;
+    config.surface.dim_1 = spec.dim;
+    config.surface.dim_2 = spec.dim;
+    config
+}
+
+/// Where member `index` of `records` started.
+fn c_start(records: &[MemberRecord], index: u64) -> Start {
+    records
+        .iter()
+        .find(|r| r.spec.index == index)
+        .map_or(Start::Equilibrium, |r| r.start)
+}
+
 /// Re-runs the members outside the first pass on the CPU f64 reference with
 /// perturbed twins and prints those still outside; returns how many are.
 fn recheck(
@@ -120,7 +141,8 @@ fn recheck(
         .map(|(spec, _)| {
             let job = MemberJob {
                 spec: *spec,
-                config: member_config(&base, spec),
+                config: spec_config(&base, spec),
+                start: c_start(candidate, spec.index),
             };
             let r = sweep_member::<f64>(&job, &plan);
             let twins: Vec<_> = reference_twins(&job, &plan, &tol.perturbations_um);

@@ -206,7 +206,7 @@ fn write_merged(
     };
     let start_time = now_utc();
     let _saving = Saving::begin("removing the unfinished merged file");
-    let mut recorder = SweepRecorder::create(out, config, time_axis)?;
+    let mut recorder = SweepRecorder::create(out, config, time_axis, grid.axes.len())?;
     if let Err(error) = copy_shards(&mut recorder, shards, grid, config, n) {
         recorder.abandon();
         return Err(error);

@@ -3,6 +3,7 @@
 pub mod bench;
 pub mod compare;
 pub mod devices;
+pub mod ensemble;
 pub mod inspect;
 pub mod merge;
 pub mod out;

@@ -19,24 +19,71 @@ use gearsweep::output::sweep_run::{resume_selection, PlotPoints, RecordSink};
 use gearsweep::sweep::along::{
     chaos_onset, first_back_contact, full_surface_to, AxisPoint, AxisPoints, FullSurface,
 };
+use gearsweep::sweep::attractors::AttractorSink;
 use gearsweep::sweep::check::{Kept, MemberCheck, Tolerances};
+use gearsweep::sweep::keys;
 use gearsweep::sweep::maps::MapCollector;
 use gearsweep::sweep::resources::{check_resources, gigabytes};
+use gearsweep::sweep::study::{GridRequest, StudyTable};
 use gearsweep::sweep::{
-    parse_axis, shard_range, Analysed, Backend, BackendInfo, Grid, MemberRecord, Outcome,
-    Selection, Sink, Sweep, SweepAxis, SweepError, Tally,
+    shard_range, Analysed, Axis, Backend, BackendInfo, Grid, MemberRecord, Outcome, Selection,
+    Sink, Sweep, SweepAxis, SweepError, Tally,
 };
 
+use super::ensemble;
 use super::stop::Saving;
 use super::{open_backend, progress_bar, provenance};
 use crate::cli::{self, Interrupted, SweepArgs, UsageError};
 use crate::commands::out::{errln, outln};
 
-fn axis(which: SweepAxis, text: &Option<String>, default: f64) -> Result<Vec<f64>, UsageError> {
-    match text {
-        Some(text) => parse_axis(which, text).map_err(UsageError::from),
-        None => Ok(vec![default]),
+/// The grid the flags and the config file's `[sweep]` table ask for: the
+/// table's axes, then the shorthands and `--axis` (replacing an axis of the
+/// same key, or appended), its initial states and continuation.
+fn grid_request(args: &SweepArgs, study: &StudyTable) -> Result<GridRequest, UsageError> {
+    let mut request = GridRequest::of_table(args.model.variants(), study)?;
+    for (key, text) in [
+        (keys::SPEED, &args.speed),
+        (&keys::RA, &args.ra),
+        (&keys::DIM, &args.dim),
+    ] {
+        if let Some(text) = text {
+            request.set_axis(Axis::parse(key, text)?);
+        }
     }
+    for text in &args.axes {
+        request.set_axis(Axis::parse_assignment(text)?);
+    }
+    if args.initial.is_some() {
+        request.initial = args.initial;
+    }
+    if args.initial_seed.is_some() {
+        request.initial_seed = args.initial_seed;
+    }
+    if args.initial_grid.is_some() {
+        request.initial_grid = args.initial_grid.clone();
+    }
+    if args.continuation.is_some() {
+        request.continuation = args.continuation.clone();
+    }
+    if args.continuation_axis.is_some() {
+        request.continuation_axis = args.continuation_axis.clone();
+    }
+    if request.continuation.is_some() && (args.shard.is_some() || args.resume.is_some()) {
+        let flag = if args.shard.is_some() {
+            "--shard"
+        } else {
+            "--resume"
+        };
+        return Err(InvalidParameter::refused(
+            flag,
+            args.shard.clone().unwrap_or_else(|| {
+                args.resume.as_ref().map(|p| p.display().to_string()).unwrap_or_default()
+            }),
+            "a continuation sweep runs its axis in order from its first value: run it whole (no --shard or --resume)",
+        )
+        .into());
+    }
+    Ok(request)
 }
 
 /// What the flags ask for: the sweep (with its selection), its part of the
@@ -48,12 +95,10 @@ struct Setup {
 }
 
 fn setup(args: &SweepArgs) -> Result<Setup> {
-    let base = cli::resolve_sweep_base(args)?;
-    let speeds = axis(SweepAxis::Speed, &args.speed, base.run.speed_rpm)?;
-    let ras = axis(SweepAxis::Ra, &args.ra, base.surface.ra_1_um)?;
-    let dims = axis(SweepAxis::Dim, &args.dim, base.surface.dim_1)?;
-    let grid =
-        Grid::new(args.model.variants(), speeds, ras, dims, &base).map_err(UsageError::from)?;
+    let (base, study) = cli::resolve_sweep_base(args)?;
+    let grid = grid_request(args, &study)?
+        .build(&base)
+        .map_err(UsageError::from)?;
     let sweep = Sweep::new(grid, base, &args.options()).map_err(UsageError::from)?;
     let part = match &args.shard {
         Some(text) => {
@@ -95,17 +140,18 @@ fn setup(args: &SweepArgs) -> Result<Setup> {
 fn print_header(setup: &Setup, info: &BackendInfo, args: &SweepArgs) {
     let (grid, plan) = (&setup.sweep.grid, &setup.sweep.plan);
     outln!(
-        "gearsweep sweep: {} members ({} models × {} speeds × {} Ra × {} D), {} + {} cycles × {} steps = {:.3e} member-steps{}",
+        "gearsweep sweep: {} members ({}), {} + {} cycles × {} steps = {:.3e} member-steps{}",
         grid.len(),
-        grid.models.len(),
-        grid.speeds_rpm.len(),
-        grid.ras_um.len(),
-        grid.dims.len(),
+        grid_shape(grid),
         plan.transient_cycles,
         plan.recorded_cycles,
         plan.steps_per_cycle,
         setup.sweep.total_steps() as f64,
-        if plan.lyapunov.is_some() { ", with the Lyapunov shadow" } else { "" }
+        if plan.lyapunov.is_some() {
+            ", with the Lyapunov shadow"
+        } else {
+            ""
+        }
     );
     outln!(
         "  backend {}: {} ({})",
@@ -127,6 +173,28 @@ fn print_header(setup: &Setup, info: &BackendInfo, args: &SweepArgs) {
     }
 }
 
+/// "3 models × 21 run.speed_rpm × 5 mesh.ste_amplitude_um × 64 starts".
+fn grid_shape(grid: &Grid) -> String {
+    let plural = |n: usize, word: &str| format!("{n} {word}{}", if n == 1 { "" } else { "s" });
+    let mut parts = vec![plural(grid.models.len(), "model")];
+    parts.extend(
+        grid.axes
+            .iter()
+            .map(|a| format!("{} {}", a.len(), a.key.name)),
+    );
+    if let Some(slot) = grid.branches.slot() {
+        parts.push(format!(
+            "{} (continuation along {})",
+            plural(grid.branches.len(), "branch"),
+            grid.axes[slot].key.name
+        ));
+    }
+    if grid.starts.is_ensemble() {
+        parts.push(plural(grid.starts.len(), "start"));
+    }
+    parts.join(" × ")
+}
+
 /// Backend notices on the terminal as they arrive.
 struct Terminal;
 
@@ -144,6 +212,7 @@ impl Sink for Terminal {
 /// Every sink a `sweep` run may feed.
 struct Sinks {
     record: Option<RecordSink>,
+    attractors: Option<AttractorSink>,
     maps: Option<MapCollector>,
     along: Option<AxisPoints>,
     plots: Option<PlotPoints>,
@@ -179,8 +248,10 @@ impl Sinks {
                 return Err(error);
             }
         }
-        let one_axis = sweep.one_axis();
-        if args.plot.is_some() && one_axis.is_none() && maps.is_none() {
+        // Ensembles and continuation report per parameter point, not per member.
+        let per_point = sweep.grid.starts.is_ensemble() || sweep.grid.branches.slot().is_some();
+        let one_axis = sweep.one_axis().filter(|_| !per_point);
+        if args.plot.is_some() && one_axis.is_none() && maps.is_none() && !per_point {
             outln!(
                 "  notice: --plot draws sweeps along one axis and maps over two; this grid sweeps {}",
                 sweep.grid.swept_axes().len()
@@ -188,6 +259,7 @@ impl Sinks {
         }
         Ok(Sinks {
             record,
+            attractors: per_point.then(|| AttractorSink::new(&sweep.grid)),
             maps,
             along: one_axis.map(AxisPoints::new),
             plots: one_axis
@@ -207,6 +279,9 @@ impl Sinks {
         }
         if let Some(maps) = self.maps.as_mut() {
             list.push(maps);
+        }
+        if let Some(attractors) = self.attractors.as_mut() {
+            list.push(attractors);
         }
         if let Some(along) = self.along.as_mut() {
             list.push(along);
@@ -313,6 +388,11 @@ fn print_results(setup: &Setup, sinks: &Sinks, seconds: f64) {
     if let Some(along) = &sinks.along {
         print_axis_summary(&setup.sweep.grid.models, along.axis, &along.points);
     }
+    if let Some(attractors) = &sinks.attractors {
+        let points: Vec<_> = attractors.points().cloned().collect();
+        ensemble::print_attractors(&setup.sweep.grid, &points);
+        ensemble::print_jumps(&setup.sweep.grid, &points);
+    }
 }
 
 /// The check, the file's end, the plots; an error when the check failed.
@@ -335,6 +415,13 @@ fn finish(
         return Err(error.into());
     }
     let maps = sinks.maps.map(|m| m.maps()).unwrap_or_default();
+    let points = sinks.attractors.map(AttractorSink::into_points);
+    if let (Some(record), Some(points)) = (sinks.record.as_mut(), &points) {
+        if let Err(error) = record.write_attractors(&setup.sweep.grid, points) {
+            abandon(sinks.record);
+            return Err(error.into());
+        }
+    }
     if let (Some(record), Some(path)) = (sinks.record, &setup.out) {
         let r = &record.recorder;
         let (members, checks, logs, map_count) = (
@@ -352,10 +439,13 @@ fn finish(
         );
     }
     if let Some(dir) = &args.plot {
-        let written = match (&sinks.plots, setup.sweep.one_axis()) {
+        let mut written = match (&sinks.plots, setup.sweep.one_axis()) {
             (Some(plots), Some(axis)) => sweep_plots(dir, axis.label(), &plots.points)?,
             _ => map_plots(dir, &maps, setup.sweep.base.analysis.period_limit)?,
         };
+        if let Some(attractors) = &points {
+            written.extend(ensemble::plots(dir, &setup.sweep.grid, attractors)?);
+        }
         for path in written {
             outln!("  wrote {}", path.display());
         }
@@ -435,11 +525,11 @@ fn finish_interrupted(
 fn print_axis_summary(models: &[Variant], axis: SweepAxis, points: &[AxisPoint]) {
     for &model in models {
         let onset = chaos_onset(points, model)
-            .map(|v| format!("first chaotic at {v} {}", axis_unit(axis)))
+            .map(|v| format!("first chaotic at {v} {}", axis.unit()))
             .unwrap_or_else(|| "no member classed chaotic".to_string());
         outln!("  {}: {onset}", model.name());
     }
-    if axis != SweepAxis::Speed {
+    if axis != SweepAxis::SPEED {
         return;
     }
     for &model in models {
@@ -461,14 +551,6 @@ fn print_axis_summary(models: &[Variant], axis: SweepAxis, points: &[AxisPoint])
             "  {}: full tooth-surface contact {full_to}; {back}",
             model.name()
         );
-    }
-}
-
-fn axis_unit(axis: SweepAxis) -> &'static str {
-    match axis {
-        SweepAxis::Speed => "rpm",
-        SweepAxis::Ra => "µm Ra",
-        SweepAxis::Dim => "(D)",
     }
 }
 

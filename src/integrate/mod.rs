@@ -58,6 +58,21 @@ pub fn initial_state<T: Real>(p: &Params<T>) -> State<T> {
     state
 }
 
+/// The state member `start` integrates from: the static equilibrium
+/// ([`initial_state`]), moved or replaced as `start` says (`sweep::starts`).
+pub fn member_start<T: Real>(p: &Params<T>, start: &crate::sweep::Start) -> State<T> {
+    let equilibrium = initial_state(p);
+    let mut base = [0.0; crate::sweep::starts::STATE_LEN];
+    for (b, v) in base.iter_mut().zip(equilibrium.iter()) {
+        *b = v.to_f64();
+    }
+    let mut state = State::<T>::zeros();
+    for (s, v) in state.iter_mut().zip(start.state(base)) {
+        *s = T::c(v);
+    }
+    state
+}
+
 /// One recorded instant, handed to the observer before the step from it is taken.
 #[derive(Clone, Copy, Debug)]
 pub struct Sample<'a, T: Real> {

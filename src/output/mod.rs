@@ -1,6 +1,7 @@
 //! Output: the MCAP record of a run (protobuf with schemas, docs/OUTPUT.md) and PNG plots.
 
 pub mod colour;
+pub mod ensemble_plot;
 pub mod foxglove;
 pub mod lock;
 pub mod plot;

@@ -13,10 +13,10 @@ use super::OutputError;
 use crate::analysis::Trajectory;
 use crate::sweep::maps::MetricMap;
 
-const FONT: &str = "sans-serif";
+pub(super) const FONT: &str = "sans-serif";
 static FONT_BYTES: &[u8] = include_bytes!("../../assets/DejaVuSans.ttf");
 
-fn register_font() {
+pub(super) fn register_font() {
     static ONCE: Once = Once::new();
     ONCE.call_once(|| {
         plotters::style::register_font(FONT, FontStyle::Normal, FONT_BYTES)
@@ -72,13 +72,13 @@ fn label_digits((lo, hi): (f64, f64)) -> usize {
     }
 }
 
-type Chart<'a, 'b> =
+pub(super) type Chart<'a, 'b> =
     ChartContext<'a, BitMapBackend<'b>, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
 
 /// A chart over `ranges` with a caption (title, font size, y label area
 /// width), axis descriptions and tick labels with the decimals that tell ten
 /// ticks apart, and grid lines with `grid`.
-fn labelled_chart<'a, 'b>(
+pub(super) fn labelled_chart<'a, 'b>(
     area: &'a DrawingArea<BitMapBackend<'b>, plotters::coord::Shift>,
     (title, title_size, y_area): (&str, u32, u32),
     (x_range, y_range): ((f64, f64), (f64, f64)),
@@ -669,14 +669,14 @@ pub fn map_plots(
 }
 
 /// plotters' error while drawing `path`.
-fn draw_error(path: &Path, error: &dyn std::fmt::Display) -> OutputError {
+pub(super) fn draw_error(path: &Path, error: &dyn std::fmt::Display) -> OutputError {
     OutputError::Draw {
         path: path.to_path_buf(),
         message: error.to_string(),
     }
 }
 
-fn create_plot_directory(dir: &Path) -> Result<(), OutputError> {
+pub(super) fn create_plot_directory(dir: &Path) -> Result<(), OutputError> {
     std::fs::create_dir_all(dir).map_err(|error| OutputError::CreatePlotDirectory {
         path: dir.to_path_buf(),
         error,

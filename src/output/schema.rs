@@ -212,6 +212,17 @@ proto_message! {
         spectrum_peak_um: f64 = "32" as double,
         /// The swept value this member sits at along a 1D sweep's axis (its log time in s).
         x: f64 = "33" as double,
+        /// Its value on each axis of the grid, in the order of the `sweep`
+        /// metadata's `axes` (a word axis: the word's position).
+        axis_values: Vec<f64> = "34" as repeated double,
+        /// Which start of its parameter point (0 with one start).
+        start: u32 = "35" as uint32,
+        /// Continuation branch: 0 up (or none), 1 down.
+        branch: u32 = "36" as uint32,
+        /// Its start's offset of r (µm) and r′ (µm per mesh period) from the
+        /// static equilibrium; NaN for a continuation start (a whole state).
+        start_r_offset_um: f64 = "37" as double,
+        start_r_rate_offset: f64 = "38" as double,
     }
 }
 
@@ -276,5 +287,27 @@ proto_message! {
         tolerances: String = "13" as string,
         /// The reference's perturbed twin left its orbit: only statistics can agree.
         sensitive: bool = "14" as bool,
+    }
+}
+
+proto_message! {
+    /// `/sweep/attractors`: the attractors of one parameter point of an
+    /// initial-state ensemble or a continuation branch, at the end of the run.
+    PointAttractorSet {
+        model: String = "1" as string,
+        /// The point's number: its first member's index divided by the starts per point.
+        point: u64 = "2" as uint64,
+        /// Its value on each axis, in the order of the `sweep` metadata's `axes`.
+        axis_values: Vec<f64> = "3" as repeated double,
+        /// Continuation branch: 0 up (or none), 1 down.
+        branch: u32 = "4" as uint32,
+        /// Starts of the point that arrived.
+        starts: u32 = "5" as uint32,
+        /// Per attractor: its class, how many starts reached it, and the first member that did.
+        classes: Vec<String> = "6" as repeated string,
+        start_counts: Vec<u32> = "7" as repeated uint32,
+        first_members: Vec<u64> = "8" as repeated uint64,
+        /// Per start in start order, the attractor it reached (its position above).
+        basin: Vec<u32> = "9" as repeated uint32,
     }
 }

@@ -15,16 +15,20 @@ use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
 use super::colour::{map_pixels, Scale};
+use super::ensemble_plot::BasinImage;
 use super::foxglove::{
     log_line, Grid, LogLevel, PackedElementField, Pose, Quaternion, RawImage, Timestamp, Vector2,
     Vector3, NUMERIC_FLOAT64,
 };
 use super::recorder::{Channel, Recorder};
 use super::run_file::Provenance;
-use super::schema::{BifurcationPoint, CheckResult, MemberPoincare, MemberSpectrum, MemberSummary};
+use super::schema::{
+    BifurcationPoint, CheckResult, MemberPoincare, MemberSpectrum, MemberSummary, PointAttractorSet,
+};
 use super::OutputError;
 use crate::analysis::spectrum::strongest_lines;
 use crate::model::params::AnalysisConfig;
+use crate::model::shortened;
 use crate::model::Config;
 use crate::sweep::check::{MemberCheck, Tolerances};
 use crate::sweep::maps::MetricMap;
@@ -32,6 +36,9 @@ use crate::sweep::{MemberAnalysis, MemberRecord, MemberSpec, RunPlan, SweepAxis}
 
 /// Nanoseconds of log time per grid index (sweeps along more than one axis).
 pub const NS_PER_MEMBER: u64 = 1_000_000;
+
+/// Basin images written per sweep at most (one per parameter point).
+pub const MAX_BASIN_IMAGES: usize = 64;
 
 /// An open sweep file.
 pub struct SweepRecorder {
@@ -46,6 +53,8 @@ pub struct SweepRecorder {
     maps: BTreeMap<String, Channel>,
     /// The axis of a 1D sweep, whose value is the log time.
     time_axis: Option<SweepAxis>,
+    /// Axes of the grid (the length of each member's `axis_values`).
+    axes: usize,
     analysis: AnalysisConfig,
     pub members_written: u64,
     pub checks_written: u64,
@@ -54,11 +63,13 @@ pub struct SweepRecorder {
 }
 
 impl SweepRecorder {
-    /// `time_axis`: the swept axis of a 1D sweep (None otherwise).
+    /// `time_axis`: the swept axis of a 1D sweep (None otherwise); `axes`:
+    /// how many axes the grid has.
     pub fn create(
         path: &Path,
         config: &Config,
         time_axis: Option<SweepAxis>,
+        axes: usize,
     ) -> Result<SweepRecorder, OutputError> {
         let mut recorder = Recorder::create(path)?;
         let member = recorder.channel::<MemberSummary>("/sweep/member")?;
@@ -83,6 +94,7 @@ impl SweepRecorder {
             log,
             maps: BTreeMap::new(),
             time_axis,
+            axes,
             analysis: config.analysis.clone(),
             members_written: 0,
             checks_written: 0,
@@ -164,6 +176,11 @@ impl SweepRecorder {
             spectrum_peak_order: peak.0,
             spectrum_peak_um: peak.1,
             x,
+            axis_values: spec.coords[..self.axes].to_vec(),
+            start: spec.start,
+            branch: spec.branch,
+            start_r_offset_um: record.start.offset().map_or(f64::NAN, |o| o.0),
+            start_r_rate_offset: record.start.offset().map_or(f64::NAN, |o| o.1),
         };
         self.recorder.write(self.member, t, &summary)?;
         let points = MemberPoincare {
@@ -282,6 +299,49 @@ impl SweepRecorder {
         let grid_channel = self.map_channel::<Grid>(format!("{base}/grid"))?;
         self.recorder.write(grid_channel, 0, &grid)?;
         self.maps_written += 1;
+        Ok(())
+    }
+
+    /// `/sweep/attractors`, one message per parameter point, and with a
+    /// regular grid of starts `/basins/<model>/<point>/image` (rgb8, one
+    /// pixel per start, Δr along x, the largest Δr′ on top), at 0 s.
+    pub fn write_attractors(
+        &mut self,
+        grid: &crate::sweep::Grid,
+        points: &[crate::sweep::attractors::PointAttractors],
+    ) -> Result<(), OutputError> {
+        let channel = self.map_channel::<PointAttractorSet>("/sweep/attractors".to_string())?;
+        for p in points {
+            let message = PointAttractorSet {
+                model: p.model.name().to_string(),
+                point: p.point,
+                axis_values: p.coords[..grid.axes.len()].to_vec(),
+                branch: p.branch,
+                starts: p.starts,
+                classes: p.attractors.iter().map(|a| a.class.name()).collect(),
+                start_counts: p.attractors.iter().map(|a| a.starts).collect(),
+                first_members: p.attractors.iter().map(|a| a.first_member).collect(),
+                basin: p.basin.iter().map(|&b| b as u32).collect(),
+            };
+            self.recorder.write(channel, 0, &message)?;
+        }
+        if let crate::sweep::Starts::Regular { r_um, rate } = &grid.starts {
+            for p in points.iter().take(MAX_BASIN_IMAGES) {
+                let image = BasinImage::of(p, r_um, rate);
+                let message = RawImage {
+                    timestamp: Some(Timestamp::from_ns(0)),
+                    width: r_um.len() as u32,
+                    height: rate.len() as u32,
+                    encoding: "rgb8".to_string(),
+                    step: 3 * r_um.len() as u32,
+                    data: image.pixels(),
+                    frame_id: "basins".to_string(),
+                };
+                let topic = format!("/basins/{}/{}/image", p.model.name(), p.point);
+                let channel = self.map_channel::<RawImage>(topic)?;
+                self.recorder.write(channel, 0, &message)?;
+            }
+        }
         Ok(())
     }
 
@@ -461,12 +521,27 @@ pub fn sweep_records_of(
                     model: m.model.clone(),
                 }
             })?;
+            let mut coords = [0.0; crate::sweep::grid::MAX_AXES];
+            for (c, v) in coords.iter_mut().zip(&m.axis_values) {
+                *c = *v;
+            }
             let spec = MemberSpec {
                 index: m.index,
                 model,
                 speed_rpm: m.speed_rpm,
                 ra_um: m.ra_um,
                 dim: m.dim,
+                coords,
+                start: m.start,
+                branch: m.branch,
+            };
+            let start = if m.start_r_offset_um.is_nan() {
+                crate::sweep::Start::State([f64::NAN; crate::sweep::starts::STATE_LEN])
+            } else {
+                crate::sweep::Start::Offset {
+                    r_um: m.start_r_offset_um,
+                    rate: m.start_r_rate_offset,
+                }
             };
             let poincare = points
                 .get(&m.index)
@@ -500,6 +575,8 @@ pub fn sweep_records_of(
                 lyapunov_requested: false,
                 series: Vec::new(),
                 series_per_cycle: 0,
+                start,
+                final_state: None,
             })
         })
         .collect();
@@ -513,25 +590,22 @@ pub fn sweep_records_of(
 pub struct SweepIdentity {
     pub config_toml: String,
     pub models: Vec<String>,
-    pub speeds_rpm: Vec<f64>,
-    pub ras_um: Vec<f64>,
-    pub dims: Vec<f64>,
+    /// The grid's axes, continuation and starts ([`crate::sweep::Grid::describe`]).
+    pub grid: String,
     pub poincare_k: u32,
     pub lyapunov: bool,
     pub series_per_cycle: u32,
 }
 
-/// Numbers as text that reads back to the same f64.
-fn list(values: &[f64]) -> String {
-    values
-        .iter()
-        .map(|v| format!("{v:?}"))
-        .collect::<Vec<_>>()
-        .join(",")
-}
-
-fn parse_list(text: &str) -> Option<Vec<f64>> {
-    text.split(',').map(|v| v.parse().ok()).collect()
+/// The grid description of a file written before any key could be an axis
+/// (speeds, Ra and D as three lists).
+fn grid_of_three_lists(get: impl Fn(&str) -> Option<String>) -> Option<String> {
+    let speeds = get("speeds_rpm")?;
+    let ras = get("ras_um")?;
+    let dims = get("dims")?;
+    Some(format!(
+        "run.speed_rpm={speeds}\nsurface.ra_um={ras}\nsurface.dim={dims}"
+    ))
 }
 
 impl SweepIdentity {
@@ -547,14 +621,8 @@ impl SweepIdentity {
                     .ok_or_else(|| OutputError::UnknownModel { model: m.clone() })
             })
             .collect::<Result<Vec<_>, _>>()?;
-        let grid = crate::sweep::Grid::new(
-            models,
-            self.speeds_rpm.clone(),
-            self.ras_um.clone(),
-            self.dims.clone(),
-            &config,
-        )
-        .map_err(OutputError::Grid)?;
+        let grid = crate::sweep::Grid::from_description(models, &self.grid, &config)
+            .map_err(OutputError::Grid)?;
         Ok((grid, config))
     }
 
@@ -562,9 +630,7 @@ impl SweepIdentity {
         SweepIdentity {
             config_toml: base.to_toml(),
             models: grid.models.iter().map(|m| m.name().to_string()).collect(),
-            speeds_rpm: grid.speeds_rpm.clone(),
-            ras_um: grid.ras_um.clone(),
-            dims: grid.dims.clone(),
+            grid: grid.describe(),
             poincare_k: plan.poincare_k,
             lyapunov: plan.lyapunov.is_some(),
             series_per_cycle: plan.series_per_cycle,
@@ -574,9 +640,8 @@ impl SweepIdentity {
     fn entries(&self) -> BTreeMap<String, String> {
         [
             ("models", self.models.join(",")),
-            ("speeds_rpm", list(&self.speeds_rpm)),
-            ("ras_um", list(&self.ras_um)),
-            ("dims", list(&self.dims)),
+            ("grid", self.grid.clone()),
+            ("axes", self.axis_names().join(",")),
             ("poincare_k", self.poincare_k.to_string()),
             ("lyapunov", self.lyapunov.to_string()),
             ("series_per_cycle", self.series_per_cycle.to_string()),
@@ -594,13 +659,25 @@ impl SweepIdentity {
         Some(SweepIdentity {
             config_toml,
             models: get("models")?.split(',').map(str::to_string).collect(),
-            speeds_rpm: parse_list(get("speeds_rpm")?)?,
-            ras_um: parse_list(get("ras_um")?)?,
-            dims: parse_list(get("dims")?)?,
+            grid: match get("grid") {
+                Some(grid) => grid.to_string(),
+                None => grid_of_three_lists(|k| get(k).map(str::to_string))?,
+            },
             poincare_k: get("poincare_k")?.parse().ok()?,
             lyapunov: get("lyapunov")?.parse().ok()?,
             series_per_cycle: get("series_per_cycle")?.parse().ok()?,
         })
+    }
+
+    /// The swept keys in grid order (the `axes` metadata entry: what each
+    /// member's `axis_values` hold).
+    pub fn axis_names(&self) -> Vec<&str> {
+        self.grid
+            .lines()
+            .filter_map(|l| l.split_once('='))
+            .map(|(k, _)| k)
+            .filter(|k| *k != "continuation" && *k != "starts")
+            .collect()
     }
 
     /// What differs from `other`, one phrase per difference (empty: the same sweep).
@@ -616,15 +693,24 @@ impl SweepIdentity {
                 .unwrap_or_default();
             out.push(format!("the configuration{line}"));
         }
+        if self.models != other.models {
+            out.push("the models".to_string());
+        }
+        if self.grid != other.grid {
+            let line = self
+                .grid
+                .lines()
+                .zip(other.grid.lines())
+                .find(|(a, b)| a != b)
+                .map(|(a, b)| format!(" ({} against {})", shortened(a), shortened(b)))
+                .unwrap_or_default();
+            out.push(format!("the axes or starts{line}"));
+        }
         let mut differ = |name: &str, same: bool| {
             if !same {
                 out.push(name.to_string());
             }
         };
-        differ("the models", self.models == other.models);
-        differ("the speeds", self.speeds_rpm == other.speeds_rpm);
-        differ("the Ra values", self.ras_um == other.ras_um);
-        differ("the D values", self.dims == other.dims);
         differ("--poincare", self.poincare_k == other.poincare_k);
         differ("--lyapunov", self.lyapunov == other.lyapunov);
         differ(

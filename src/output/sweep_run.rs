@@ -34,7 +34,12 @@ impl RecordSink {
     /// it is finished).
     pub fn create(path: &Path, sweep: &Sweep) -> Result<RecordSink, OutputError> {
         Ok(RecordSink {
-            recorder: SweepRecorder::create(path, &sweep.base, sweep.time_axis())?,
+            recorder: SweepRecorder::create(
+                path,
+                &sweep.base,
+                sweep.time_axis(),
+                sweep.grid.axes.len(),
+            )?,
             plan: sweep.plan,
             diverged: 0,
         })
@@ -82,6 +87,15 @@ impl RecordSink {
             )?;
         }
         Ok(())
+    }
+
+    /// The attractors of every parameter point and the basin images.
+    pub fn write_attractors(
+        &mut self,
+        grid: &crate::sweep::Grid,
+        points: &[crate::sweep::attractors::PointAttractors],
+    ) -> Result<(), OutputError> {
+        self.recorder.write_attractors(grid, points)
     }
 
     /// `/sweep/check` per checked member, and an error line per failure.

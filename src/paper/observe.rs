@@ -30,7 +30,7 @@ impl SweepRow {
     pub fn of(member: &crate::sweep::Analysed) -> SweepRow {
         let record = &member.record;
         SweepRow {
-            point: AxisPoint::of(member, crate::sweep::SweepAxis::Speed),
+            point: AxisPoint::of(member, crate::sweep::SweepAxis::SPEED),
             ldmf: record.ldmf(),
             dte_pp_um: record.dte_pp_um(),
             dte_rate_pp_m_per_s: record.dte_rate_max_m_per_s - record.dte_rate_min_m_per_s,

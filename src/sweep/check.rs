@@ -101,7 +101,9 @@ pub struct MemberCheck {
     pub passed: bool,
 }
 
-fn hausdorff(a: &[(f64, f64)], b: &[(f64, f64)], scale: (f64, f64)) -> f64 {
+/// The Hausdorff distance of two point sets, each coordinate divided by its
+/// `scale` (the larger of the two differences per pair).
+pub fn hausdorff(a: &[(f64, f64)], b: &[(f64, f64)], scale: (f64, f64)) -> f64 {
     let d = |p: &(f64, f64), q: &(f64, f64)| {
         ((p.0 - q.0).abs() / scale.0).max((p.1 - q.1).abs() / scale.1)
     };

@@ -3,16 +3,21 @@
 //! [`Backend`] integrates a chunk, a sink takes the records.
 
 pub mod along;
+pub mod attractors;
 pub mod check;
 pub mod grid;
+pub mod keys;
 pub mod maps;
 pub mod pipeline;
 pub mod records;
 pub mod resources;
+pub mod starts;
+pub mod study;
 
-pub use grid::{member_config, parse_axis, Grid, MemberSpec, SweepAxis};
+pub use grid::{member_config, parse_axis, Axis, Grid, MemberSpec, SweepAxis};
 pub use pipeline::{Analysed, Outcome, Sink, Sweep, SweepError, SweepOptions, SweepTable, Tally};
 pub use records::{MemberAnalysis, MemberRecord, RawAccumulator};
+pub use starts::{Branches, Start, Starts};
 
 use crate::analysis::lyapunov::ShadowPlan;
 use crate::model::Config;
@@ -94,11 +99,13 @@ impl RunPlan {
     }
 }
 
-/// One member to integrate: where it sits in the grid and its configuration.
+/// One member to integrate: where it sits in the grid, its configuration and
+/// its initial state.
 #[derive(Clone, Debug)]
 pub struct MemberJob {
     pub spec: MemberSpec,
     pub config: Config,
+    pub start: Start,
 }
 
 /// What ran a sweep.
@@ -169,13 +176,7 @@ pub fn jobs_for(
 ) -> Vec<MemberJob> {
     indices
         .into_iter()
-        .map(|index| {
-            let spec = grid.member(index);
-            MemberJob {
-                config: member_config(base, &spec),
-                spec,
-            }
-        })
+        .map(|index| grid.job(base, index))
         .collect()
 }
 

@@ -14,13 +14,16 @@
 //!              ─► every sink's accept(&[Analysed])
 //! ```
 
-use std::collections::BTreeMap;
+use std::collections::{BTreeMap, HashMap};
 
 use rayon::prelude::*;
 
 use super::grid::{Grid, MemberSpec, SweepAxis};
 use super::records::{MemberAnalysis, MemberRecord};
-use super::{stop_requested, Backend, BackendError, Chunks, RunPlan, Selection};
+use super::starts::{carried, STATE_LEN};
+use super::{
+    jobs_for, stop_requested, Backend, BackendError, Chunks, MemberJob, RunPlan, Selection,
+};
 use crate::analysis::classify::ResponseClass;
 use crate::model::{Config, InvalidParameter, Variant};
 
@@ -156,12 +159,13 @@ impl Sweep {
         self
     }
 
-    /// The axis of a sweep along one axis; speed for a single member; None
-    /// over two or more axes.
+    /// The axis of a sweep along one axis; for a single parameter point its
+    /// first axis, or speed; None over two or more axes.
     pub fn one_axis(&self) -> Option<SweepAxis> {
         match self.grid.swept_axes().as_slice() {
             [axis] => Some(*axis),
-            [] => Some(SweepAxis::Speed),
+            [] if !self.grid.axes.is_empty() => Some(self.grid.axis(0)),
+            [] => Some(SweepAxis::SPEED),
             _ => None,
         }
     }
@@ -189,8 +193,9 @@ impl Sweep {
         sinks: &mut [&mut dyn Sink],
         progress: &(dyn Fn(u64) + Sync),
     ) -> Result<Outcome, SweepError> {
-        let tolerance = self.base.run.poincare_tolerance;
-        let limits = &self.base.analysis;
+        if let Some(slot) = self.grid.branches.slot() {
+            return self.run_continuation(slot, backend, sinks, progress);
+        }
         let chunks = Chunks::new(
             &self.grid,
             &self.base,
@@ -200,32 +205,93 @@ impl Sweep {
             self.chunk_limit,
         );
         for jobs in chunks {
-            if stop_requested() {
+            if self.run_chunk(&jobs, backend, sinks, progress)?.is_none() {
                 return Ok(Outcome::Interrupted);
-            }
-            let integrated = backend.integrate(&jobs, &self.plan, progress);
-            for text in backend.take_notices() {
-                for sink in sinks.iter_mut() {
-                    sink.notice(&text)?;
-                }
-            }
-            let records = match integrated {
-                Ok(records) => records,
-                Err(BackendError::Stopped) => return Ok(Outcome::Interrupted),
-                Err(error) => return Err(error.into()),
-            };
-            let members: Vec<Analysed> = records
-                .into_par_iter()
-                .map(|record| Analysed {
-                    analysis: record.analyse(tolerance, limits),
-                    record,
-                })
-                .collect();
-            for sink in sinks.iter_mut() {
-                sink.accept(&members)?;
             }
         }
         Ok(Outcome::Complete)
+    }
+
+    /// Continuation along the axis in `slot`: one step per value of the axis
+    /// (both branches, every other axis, model and start of the step in one
+    /// go, chunked as the backend takes them); from the second step on each
+    /// member starts from its neighbour's final state ([`carried`]), or from
+    /// its own start when the neighbour diverged. Runs the whole grid.
+    fn run_continuation(
+        &self,
+        slot: usize,
+        backend: &mut dyn Backend,
+        sinks: &mut [&mut dyn Sink],
+        progress: &(dyn Fn(u64) + Sync),
+    ) -> Result<Outcome, SweepError> {
+        let chunk = backend
+            .max_chunk_members(&self.plan)
+            .min(self.chunk_limit.unwrap_or(usize::MAX))
+            .max(1);
+        // Final states of the last step's members, with their configurations.
+        let mut previous: HashMap<u64, ([f64; STATE_LEN], Config)> = HashMap::new();
+        for step in 0..self.grid.axes[slot].len() {
+            let indices = self.grid.continuation_step(slot, step);
+            let mut finals = HashMap::with_capacity(indices.len());
+            for block in indices.chunks(chunk) {
+                let mut jobs = jobs_for(&self.grid, &self.base, block.iter().copied());
+                for job in &mut jobs {
+                    let from = self.grid.continued_from(slot, job.spec.index);
+                    if let Some((state, config)) = from.and_then(|i| previous.get(&i)) {
+                        job.start = carried(*state, config, &job.config);
+                    }
+                }
+                let Some(records) = self.run_chunk(&jobs, backend, sinks, progress)? else {
+                    return Ok(Outcome::Interrupted);
+                };
+                for (job, record) in jobs.into_iter().zip(records) {
+                    if let Some(state) = record.final_state {
+                        finals.insert(job.spec.index, (state, job.config));
+                    }
+                }
+            }
+            previous = finals;
+        }
+        Ok(Outcome::Complete)
+    }
+
+    /// Integrates `jobs`, passes the backend's notices on, analyses each
+    /// record once and hands them to every sink; returns the records, or None
+    /// when a stop was requested.
+    fn run_chunk(
+        &self,
+        jobs: &[MemberJob],
+        backend: &mut dyn Backend,
+        sinks: &mut [&mut dyn Sink],
+        progress: &(dyn Fn(u64) + Sync),
+    ) -> Result<Option<Vec<MemberRecord>>, SweepError> {
+        if stop_requested() {
+            return Ok(None);
+        }
+        let integrated = backend.integrate(jobs, &self.plan, progress);
+        for text in backend.take_notices() {
+            for sink in sinks.iter_mut() {
+                sink.notice(&text)?;
+            }
+        }
+        let records = match integrated {
+            Ok(records) => records,
+            Err(BackendError::Stopped) => return Ok(None),
+            Err(error) => return Err(error.into()),
+        };
+        let tolerance = self.base.run.poincare_tolerance;
+        let limits = &self.base.analysis;
+        let members: Vec<Analysed> = records
+            .into_par_iter()
+            .map(|record| Analysed {
+                analysis: record.analyse(tolerance, limits),
+                record,
+            })
+            .collect();
+        for sink in sinks.iter_mut() {
+            sink.accept(&members)?;
+        }
+        Ok(Some(members.into_iter().map(|m| m.record).collect()))
     }
 }
 

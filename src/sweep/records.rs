@@ -4,7 +4,8 @@
 //! The GPU mirror of [`Accumulator::record`] is `accumulate` in shaders/sweep.wgsl.
 
 use super::grid::MemberSpec;
-use super::RunPlan;
+use super::starts::{Start, STATE_LEN};
+use super::{MemberJob, RunPlan};
 use crate::analysis::classify::{classify, ResponseClass};
 use crate::analysis::lyapunov::Lyapunov;
 use crate::analysis::spectrum::amplitude_spectrum;
@@ -41,6 +42,9 @@ pub struct RawAccumulator {
     /// Lyapunov shadow: Σ ln(d/d0) and the averaged cycles; None without a
     /// shadow or when it failed.
     pub lyapunov_sum: Option<(f64, u64)>,
+    /// The state after the last recorded cycle (a continuation neighbour's
+    /// start); None when the member diverged or the backend did not say.
+    pub final_state: Option<[f64; STATE_LEN]>,
 }
 
 impl RawAccumulator {
@@ -69,6 +73,7 @@ impl RawAccumulator {
             block_sum: 0.0,
             series: Vec::new(),
             lyapunov_sum: None,
+            final_state: None,
         }
     }
 
@@ -144,6 +149,11 @@ pub struct MemberRecord {
     /// Decimated DTE (block means, µm), `series_per_cycle` per recorded cycle.
     pub series: Vec<f64>,
     pub series_per_cycle: u32,
+    /// Where the member started.
+    pub start: Start,
+    /// Its state after the last recorded cycle, µm and µm per mesh period
+    /// (None when it diverged, or read back from a file).
+    pub final_state: Option<[f64; STATE_LEN]>,
 }
 
 /// A member's host-side analyses (MemberRecord::analyse).
@@ -172,7 +182,7 @@ impl MemberRecord {
     /// Converts a backend's accumulator; `to_m_per_s` converts µm per mesh period.
     /// `period_s` is the mesh period, for the LLE per second.
     pub fn new(
-        spec: MemberSpec,
+        job: &MemberJob,
         raw: &RawAccumulator,
         plan: &RunPlan,
         static_force_n: f64,
@@ -181,7 +191,7 @@ impl MemberRecord {
     ) -> MemberRecord {
         let diverged = raw.diverged_cycle.is_some();
         MemberRecord {
-            spec,
+            spec: job.spec,
             poincare: raw
                 .poincare_in_order()
                 .into_iter()
@@ -208,6 +218,8 @@ impl MemberRecord {
                 raw.series.clone()
             },
             series_per_cycle: plan.series_per_cycle,
+            start: job.start,
+            final_state: raw.final_state.filter(|_| !diverged),
         }
     }
 

@@ -659,7 +659,7 @@ impl GpuContext {
                 let static_force_n = job.config.load.input_torque_n_m / geometry.rb1_m;
                 let period_s = mesh_period_s(&job.config);
                 let to_m_per_s = 1.0 / (UM_PER_M * period_s);
-                MemberRecord::new(job.spec, &raw, plan, static_force_n, to_m_per_s, period_s)
+                MemberRecord::new(job, &raw, plan, static_force_n, to_m_per_s, period_s)
             })
             .collect())
     }
@@ -692,7 +692,7 @@ impl Upload {
                     next
                 });
             params.push(member);
-            let start = crate::integrate::initial_state(&p);
+            let start = crate::integrate::member_start(&p, &job.start);
             let mut state = MemberStateGpu::zeroed();
             state.s.copy_from_slice(start.as_slice());
             state.dte_min_um = f32::MAX;
@@ -754,6 +754,7 @@ fn raw_accumulator(
         series: series.iter().map(|&q| q as f64).collect(),
         lyapunov_sum: (plan.lyapunov.is_some() && state.lyapunov_failed == 0)
             .then_some((state.lyapunov_sum as f64, state.lyapunov_cycles as u64)),
+        final_state: (state.diverged == 0).then(|| state.s.map(f64::from)),
     }
 }
 

@@ -35,21 +35,14 @@ pub(super) fn fig4(settings: &Fig4Settings<'_>, backend: &mut dyn Backend) -> Re
     std::fs::create_dir_all(&dir).with_context(|| format!("cannot create {}", dir.display()))?;
     let base = Config::default();
     let speeds = parse_axis(
-        SweepAxis::Speed,
+        SweepAxis::SPEED,
         &format!(
             "{FIG4_FIRST_SPEED_RPM}:{}:{}",
             settings.speed_max, settings.speed_step
         ),
     )
     .map_err(UsageError::from)?;
-    let grid = Grid::new(
-        MODELS.to_vec(),
-        speeds,
-        vec![base.surface.ra_1_um],
-        vec![base.surface.dim_1],
-        &base,
-    )
-    .map_err(UsageError::from)?;
+    let grid = Grid::along_speed(MODELS.to_vec(), speeds, &base).map_err(UsageError::from)?;
     let options = SweepOptions {
         poincare_k: 100,
         dispatch_cycles: 100,
@@ -62,12 +55,12 @@ pub(super) fn fig4(settings: &Fig4Settings<'_>, backend: &mut dyn Backend) -> Re
     outln!(
         "  Fig. 4: {} members (3 models × {} speeds) on {} ({})",
         sweep.grid.len(),
-        sweep.grid.speeds_rpm.len(),
+        sweep.grid.points(),
         info.backend,
         info.adapter
     );
     let (rows, points) = fig4_records(&sweep, backend, &dir.join("fig4.mcap"))?;
-    sweep_plots(&dir, SweepAxis::Speed.label(), &points)?;
+    sweep_plots(&dir, SweepAxis::SPEED.label(), &points)?;
     let sweep = Fig4Sweep {
         rows: &rows,
         speed_step_rpm: settings.speed_step,
@@ -89,7 +82,7 @@ fn fig4_records(
     let _saving = Saving::begin("removing the unfinished Fig. 4 record");
     let mut record = RecordSink::create(path, sweep)?;
     let mut rows = SweepRows::default();
-    let mut points = PlotPoints::new(SweepAxis::Speed, sweep.plan);
+    let mut points = PlotPoints::new(SweepAxis::SPEED, sweep.plan);
     let bar = progress_bar(sweep.total_steps());
     let outcome = sweep.run(backend, &mut [&mut record, &mut rows, &mut points], &|n| {
         bar.inc(n)

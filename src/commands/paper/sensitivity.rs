@@ -38,18 +38,12 @@ struct Line {
 
 fn improved_line(config: &Config, speeds: &[f64], backend: &mut dyn Backend) -> Result<Line> {
     config.validate().map_err(UsageError::from)?;
-    let grid = Grid::new(
-        vec![Variant::Improved],
-        speeds.to_vec(),
-        vec![config.surface.ra_1_um],
-        vec![config.surface.dim_1],
-        config,
-    )
-    .map_err(UsageError::from)?;
+    let grid = Grid::along_speed(vec![Variant::Improved], speeds.to_vec(), config)
+        .map_err(UsageError::from)?;
     // No DTE series: the study reads classes and shares, not spectra.
     let plan = RunPlan::new(config, 100, 100).with_lyapunov(config, true);
     let sweep = Sweep::from_plan(grid, config.clone(), plan).map_err(UsageError::from)?;
-    let mut along = AxisPoints::new(SweepAxis::Speed);
+    let mut along = AxisPoints::new(SweepAxis::SPEED);
     match sweep.run(backend, &mut [&mut along], &|_| {})? {
         Outcome::Complete => {}
         Outcome::Interrupted => anyhow::bail!("the sensitivity sweep was interrupted"),
@@ -90,7 +84,7 @@ pub(super) fn sensitivity(
     std::fs::create_dir_all(&dir).with_context(|| format!("cannot create {}", dir.display()))?;
     let step = (5.0 * speed_step).max(100.0);
     let speeds = parse_axis(
-        SweepAxis::Speed,
+        SweepAxis::SPEED,
         &format!("{FIG4_FIRST_SPEED_RPM}:{FIG4_LAST_SPEED_RPM}:{step}"),
     )
     .map_err(UsageError::from)?;
@@ -135,7 +129,7 @@ fn amplitude_maps(
     heatmap(
         &dir.join("map_ste_amplitude_class.png"),
         "Response class of the improved model over speed and A_e",
-        SweepAxis::Speed.label(),
+        SweepAxis::SPEED.label(),
         "static transmission error amplitude A_e (µm)",
         (speeds, amplitudes),
         &classes,
@@ -147,7 +141,7 @@ fn amplitude_maps(
     heatmap(
         &dir.join("map_ste_amplitude_back_share.png"),
         "Back-contact share of the improved model over speed and A_e",
-        SweepAxis::Speed.label(),
+        SweepAxis::SPEED.label(),
         "static transmission error amplitude A_e (µm)",
         (speeds, amplitudes),
         &backs,

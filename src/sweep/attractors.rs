@@ -1,0 +1,221 @@
+//! The attractors of each parameter point of an initial-state ensemble
+//! (`--initial`, `--initial-grid`) and of continuation branches: the members
+//! of one point (its starts) grouped by response class and Poincaré set, the
+//! fraction of starts reaching each group (its basin fraction), and each
+//! start's group (the basin image over a regular grid of starts).
+//!
+//! Two members reach the same attractor when (docs/MODEL.md, "Attractors and
+//! basins"):
+//! - both diverged; or
+//! - both are period-n with the same n and their Poincaré sets lie within
+//!   [`PERIODIC_TOLERANCE`] of each other (Hausdorff distance, q and q′ each
+//!   divided by the first member's recorded range of q and q′); or
+//! - both are of the same non-periodic class (chaotic, quasi-periodic,
+//!   aperiodic) and the means and standard deviations of their Poincaré q and
+//!   q′ agree within [`CLOUD_TOLERANCE`] of that range.
+//!
+//! Members are grouped greedily in start order against each group's first
+//! member. The sink holds, per parameter point, only its groups (one
+//! Poincaré set each) and one group number per start.
+
+use std::collections::BTreeMap;
+
+use super::check::hausdorff;
+use super::grid::{Grid, MAX_AXES};
+use super::{Analysed, MemberRecord, Sink, SweepError};
+use crate::analysis::classify::ResponseClass;
+use crate::model::Variant;
+
+/// Periodic Poincaré sets closer than this fraction of the recorded range are
+/// one attractor (10 × the default `run.poincare_tolerance`, which decides
+/// distinct points within one member).
+pub const PERIODIC_TOLERANCE: f64 = 1e-2;
+/// Non-periodic clouds whose means and spreads agree within this fraction of
+/// the recorded range are one attractor.
+pub const CLOUD_TOLERANCE: f64 = 0.1;
+
+/// One attractor of a parameter point.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Attractor {
+    pub class: ResponseClass,
+    /// Starts that reached it.
+    pub starts: u32,
+    /// The grid index of the first member that reached it.
+    pub first_member: u64,
+    /// That member's Poincaré points (q µm, q′ m/s).
+    pub poincare: Vec<(f64, f64)>,
+    /// Its recorded range of q (µm) and q′ (m/s): the grouping's scale.
+    scale: (f64, f64),
+    /// Mean and standard deviation of q and q′ over its Poincaré points.
+    moments: [f64; 4],
+}
+
+impl Attractor {
+    fn of(record: &MemberRecord, class: ResponseClass) -> Attractor {
+        Attractor {
+            class,
+            starts: 1,
+            first_member: record.spec.index,
+            poincare: record.poincare.clone(),
+            scale: (
+                record.dte_pp_um().max(1e-12),
+                (record.dte_rate_max_m_per_s - record.dte_rate_min_m_per_s).max(1e-12),
+            ),
+            moments: moments(&record.poincare),
+        }
+    }
+
+    /// Whether `record` (of `class`) reaches this attractor.
+    fn holds(&self, record: &MemberRecord, class: ResponseClass) -> bool {
+        self.same(class, &record.poincare, &moments(&record.poincare))
+    }
+
+    /// Whether `other` (e.g. the same point on the other continuation
+    /// branch) is this attractor, by the grouping rule with this one's scale.
+    pub fn matches(&self, other: &Attractor) -> bool {
+        self.same(other.class, &other.poincare, &other.moments)
+    }
+
+    fn same(&self, class: ResponseClass, poincare: &[(f64, f64)], m: &[f64; 4]) -> bool {
+        if class != self.class {
+            return false;
+        }
+        match class {
+            ResponseClass::Diverged | ResponseClass::Unknown => true,
+            ResponseClass::Periodic(_) => {
+                hausdorff(&self.poincare, poincare, self.scale) <= PERIODIC_TOLERANCE
+            }
+            _ => {
+                let scales = [self.scale.0, self.scale.1, self.scale.0, self.scale.1];
+                (0..4).all(|i| (m[i] - self.moments[i]).abs() <= CLOUD_TOLERANCE * scales[i])
+            }
+        }
+    }
+}
+
+/// [mean q, mean q′, std q, std q′].
+fn moments(points: &[(f64, f64)]) -> [f64; 4] {
+    let n = points.len().max(1) as f64;
+    let (mq, mv) = points
+        .iter()
+        .fold((0.0, 0.0), |(a, b), p| (a + p.0 / n, b + p.1 / n));
+    let (vq, vv) = points.iter().fold((0.0, 0.0), |(a, b), p| {
+        (a + (p.0 - mq).powi(2) / n, b + (p.1 - mv).powi(2) / n)
+    });
+    [mq, mv, vq.sqrt(), vv.sqrt()]
+}
+
+/// The attractors of one parameter point (one model, branch and set of axis
+/// values) over its starts.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PointAttractors {
+    pub model: Variant,
+    /// The point's grid index divided by its starts ([`Grid::point_of`]).
+    pub point: u64,
+    /// Its values on the grid's axes.
+    pub coords: [f64; MAX_AXES],
+    pub branch: u32,
+    /// Starts that arrived (all of them unless the run was a shard or cut).
+    pub starts: u32,
+    /// In order of first appearance.
+    pub attractors: Vec<Attractor>,
+    /// Per start (in start order), the attractor it reached (its position in
+    /// `attractors`); u16::MAX for a start that did not arrive.
+    pub basin: Vec<u16>,
+}
+
+impl PointAttractors {
+    /// Fraction of the arrived starts reaching attractor `a`.
+    pub fn fraction(&self, a: usize) -> f64 {
+        self.attractors[a].starts as f64 / self.starts.max(1) as f64
+    }
+
+    /// Starts whose class satisfies `wanted`.
+    pub fn starts_of(&self, wanted: impl Fn(ResponseClass) -> bool) -> u32 {
+        self.attractors
+            .iter()
+            .filter(|a| wanted(a.class))
+            .map(|a| a.starts)
+            .sum()
+    }
+
+    /// "period-1 5/8, chaotic 3/8".
+    pub fn summary(&self) -> String {
+        let mut by_class: BTreeMap<String, (u32, u32)> = BTreeMap::new();
+        for a in &self.attractors {
+            let entry = by_class.entry(a.class.name()).or_default();
+            entry.0 += a.starts;
+            entry.1 += 1;
+        }
+        by_class
+            .into_iter()
+            .map(|(class, (starts, groups))| {
+                let groups = if groups > 1 {
+                    format!(" ({groups} attractors)")
+                } else {
+                    String::new()
+                };
+                format!("{class} {starts}/{}{groups}", self.starts)
+            })
+            .collect::<Vec<_>>()
+            .join(", ")
+    }
+}
+
+/// Groups every arriving member into the attractors of its parameter point.
+#[derive(Clone, Debug)]
+pub struct AttractorSink {
+    starts_per_point: u64,
+    points: BTreeMap<u64, PointAttractors>,
+}
+
+impl AttractorSink {
+    pub fn new(grid: &Grid) -> AttractorSink {
+        AttractorSink {
+            starts_per_point: grid.starts_per_point(),
+            points: BTreeMap::new(),
+        }
+    }
+
+    /// The points in grid order.
+    pub fn points(&self) -> impl Iterator<Item = &PointAttractors> {
+        self.points.values()
+    }
+
+    pub fn into_points(self) -> Vec<PointAttractors> {
+        self.points.into_values().collect()
+    }
+}
+
+impl Sink for AttractorSink {
+    fn accept(&mut self, members: &[Analysed]) -> Result<(), SweepError> {
+        for Analysed { record, analysis } in members {
+            let spec = &record.spec;
+            let point = spec.index / self.starts_per_point;
+            let entry = self.points.entry(point).or_insert_with(|| PointAttractors {
+                model: spec.model,
+                point,
+                coords: spec.coords,
+                branch: spec.branch,
+                starts: 0,
+                attractors: Vec::new(),
+                basin: vec![u16::MAX; self.starts_per_point as usize],
+            });
+            let class = analysis.metrics.class;
+            let found = entry.attractors.iter().position(|a| a.holds(record, class));
+            let which = match found {
+                Some(a) => {
+                    entry.attractors[a].starts += 1;
+                    a
+                }
+                None => {
+                    entry.attractors.push(Attractor::of(record, class));
+                    entry.attractors.len() - 1
+                }
+            };
+            entry.basin[spec.start as usize] = which.min(u16::MAX as usize - 1) as u16;
+            entry.starts += 1;
+        }
+        Ok(())
+    }
+}

@@ -1,0 +1,153 @@
+//! A study as one file: the configuration with a `[sweep]` table that holds
+//! what `gearsweep sweep`'s grid flags hold (axes, initial states,
+//! continuation), and the assembly of a grid from either.
+//!
+//! ```toml
+//! [mesh]
+//! damping_ratio = 0.08
+//!
+//! [sweep]
+//! axes = ["run.speed_rpm=2000:2400:20", "mesh.ste_amplitude_um=10:30:5"]
+//! initial = 16          # or initial_grid = "-25:25:41,-150:150:41"
+//! initial_seed = 1
+//! continuation = "up"   # up, down or both; along continuation_axis or the first swept axis
+//! ```
+
+use serde::Deserialize;
+
+use super::grid::{Axis, Grid};
+use super::starts::{Branches, Starts};
+use crate::model::{Config, InvalidParameter, ModelError, Variant};
+
+/// The `[sweep]` table of a study file; the flags of the same names add to
+/// or override it.
+#[derive(Clone, Debug, Default, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct StudyTable {
+    /// `KEY=VALUES` each, as `--axis` takes them.
+    #[serde(default)]
+    pub axes: Vec<String>,
+    pub initial: Option<u64>,
+    pub initial_seed: Option<u32>,
+    pub initial_grid: Option<String>,
+    pub continuation: Option<String>,
+    pub continuation_axis: Option<String>,
+}
+
+/// A configuration file's text as the configuration and its `[sweep]` table
+/// (empty when there is none). Without a `[sweep]` table errors carry the
+/// line; with one, they name the key.
+pub fn read_study(text: &str) -> Result<(Config, StudyTable), toml::de::Error> {
+    let mut table: toml::Table = match text.parse() {
+        Ok(table) => table,
+        Err(_) => return Config::from_toml(text).map(|c| (c, StudyTable::default())),
+    };
+    let Some(sweep) = table.remove("sweep") else {
+        return Config::from_toml(text).map(|c| (c, StudyTable::default()));
+    };
+    let study = StudyTable::deserialize(sweep)?;
+    let config = Config::deserialize(toml::Value::Table(table))?;
+    Ok((config, study))
+}
+
+/// What a grid is made of, from flags or a `[sweep]` table.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct GridRequest {
+    pub models: Vec<Variant>,
+    /// In grid order (the first outermost).
+    pub axes: Vec<Axis>,
+    /// `--initial N`.
+    pub initial: Option<u64>,
+    pub initial_seed: Option<u32>,
+    /// `--initial-grid R0:R1:N,V0:V1:M`.
+    pub initial_grid: Option<String>,
+    /// `--continuation up|down|both`.
+    pub continuation: Option<String>,
+    /// `--continuation-axis KEY` (default: the first swept axis).
+    pub continuation_axis: Option<String>,
+}
+
+/// Seed of `--initial` when none is given.
+pub const DEFAULT_SEED: u32 = 1;
+
+impl GridRequest {
+    /// The request of a `[sweep]` table, for `models`.
+    pub fn of_table(models: Vec<Variant>, table: &StudyTable) -> Result<GridRequest, ModelError> {
+        Ok(GridRequest {
+            models,
+            axes: table
+                .axes
+                .iter()
+                .map(|a| Axis::parse_assignment(a))
+                .collect::<Result<_, _>>()?,
+            initial: table.initial,
+            initial_seed: table.initial_seed,
+            initial_grid: table.initial_grid.clone(),
+            continuation: table.continuation.clone(),
+            continuation_axis: table.continuation_axis.clone(),
+        })
+    }
+
+    /// `axis` replaces the axis of the same key, or is appended.
+    pub fn set_axis(&mut self, axis: Axis) {
+        match self.axes.iter_mut().find(|a| a.key == axis.key) {
+            Some(slot) => *slot = axis,
+            None => self.axes.push(axis),
+        }
+    }
+
+    /// The grid, every value validated against `base`.
+    pub fn build(&self, base: &Config) -> Result<Grid, ModelError> {
+        let starts = match (&self.initial, &self.initial_grid) {
+            (Some(_), Some(_)) => {
+                return Err(InvalidParameter::refused(
+                    "--initial",
+                    self.initial.unwrap_or(0),
+                    "give --initial N or --initial-grid, not both",
+                )
+                .into())
+            }
+            (Some(n), None) => Starts::sampled(*n, self.initial_seed.unwrap_or(DEFAULT_SEED))?,
+            (None, Some(text)) => Starts::regular(text)?,
+            (None, None) => Starts::Equilibrium,
+        };
+        let branches = match &self.continuation {
+            None => Branches::One,
+            Some(direction) => {
+                let slot = self.continuation_slot()?;
+                Branches::along(slot, direction)?
+            }
+        };
+        Grid::with_starts(
+            self.models.clone(),
+            self.axes.clone(),
+            branches,
+            starts,
+            base,
+        )
+    }
+
+    /// The slot of the continuation axis.
+    fn continuation_slot(&self) -> Result<usize, InvalidParameter> {
+        match &self.continuation_axis {
+            Some(name) => self
+                .axes
+                .iter()
+                .position(|a| a.key.name == name.as_str())
+                .ok_or_else(|| {
+                    InvalidParameter::refused(
+                        "--continuation-axis",
+                        name,
+                        "not an axis of this sweep: name one of its axes' keys",
+                    )
+                }),
+            None => self.axes.iter().position(|a| a.len() > 1).ok_or_else(|| {
+                InvalidParameter::refused(
+                    "--continuation",
+                    self.continuation.as_deref().unwrap_or(""),
+                    "continuation needs an axis with more than one value",
+                )
+            }),
+        }
+    }
+}
