@@ -41,17 +41,31 @@ use crate::commands::out::{errln, outln};
 /// same key, or appended), its initial states and continuation.
 fn grid_request(args: &SweepArgs, study: &StudyTable) -> Result<GridRequest, UsageError> {
     let mut request = GridRequest::of_table(args.model.variants(), study)?;
+    let mut flags: Vec<Axis> = Vec::new();
     for (key, text) in [
         (keys::SPEED, &args.speed),
         (&keys::RA, &args.ra),
         (&keys::DIM, &args.dim),
     ] {
         if let Some(text) = text {
-            request.set_axis(Axis::parse(key, text)?);
+            flags.push(Axis::parse(key, text)?);
         }
     }
     for text in &args.axes {
-        request.set_axis(Axis::parse_assignment(text)?);
+        flags.push(Axis::parse_assignment(text)?);
+    }
+    for (i, axis) in flags.iter().enumerate() {
+        if flags[..i].iter().any(|a| a.key == axis.key) {
+            return Err(InvalidParameter::refused(
+                "--axis",
+                axis.key.name,
+                "this key is given twice on the command line (a shorthand such as --speed names run.speed_rpm)",
+            )
+            .into());
+        }
+    }
+    for axis in flags {
+        request.set_axis(axis);
     }
     if args.initial.is_some() {
         request.initial = args.initial;
