@@ -141,15 +141,26 @@ impl PointAttractors {
 
     /// "period-1 5/8, chaotic 3/8".
     pub fn summary(&self) -> String {
-        let mut by_class: BTreeMap<String, (u32, u32)> = BTreeMap::new();
+        // Periodic first by period, then the other classes.
+        let order = |c: ResponseClass| match c {
+            ResponseClass::Periodic(n) => (0, n),
+            ResponseClass::QuasiPeriodic => (1, 0),
+            ResponseClass::Chaotic => (2, 0),
+            ResponseClass::Aperiodic => (3, 0),
+            ResponseClass::Diverged => (4, 0),
+            ResponseClass::Unknown => (5, 0),
+        };
+        let mut by_class: BTreeMap<(u8, u32), (String, u32, u32)> = BTreeMap::new();
         for a in &self.attractors {
-            let entry = by_class.entry(a.class.name()).or_default();
-            entry.0 += a.starts;
-            entry.1 += 1;
+            let entry = by_class
+                .entry(order(a.class))
+                .or_insert_with(|| (a.class.name(), 0, 0));
+            entry.1 += a.starts;
+            entry.2 += 1;
         }
         by_class
-            .into_iter()
-            .map(|(class, (starts, groups))| {
+            .into_values()
+            .map(|(class, starts, groups)| {
                 let groups = if groups > 1 {
                     format!(" ({groups} attractors)")
                 } else {
