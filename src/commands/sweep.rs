@@ -189,8 +189,8 @@ fn print_header(setup: &Setup, info: &BackendInfo, args: &SweepArgs) {
 
 /// "3 models × 21 run.speed_rpm × 5 mesh.ste_amplitude_um × 64 starts".
 fn grid_shape(grid: &Grid) -> String {
-    let plural = |n: usize, word: &str| format!("{n} {word}{}", if n == 1 { "" } else { "s" });
-    let mut parts = vec![plural(grid.models.len(), "model")];
+    let plural = |n: usize, one: &str, many: &str| format!("{n} {}", if n == 1 { one } else { many });
+    let mut parts = vec![plural(grid.models.len(), "model", "models")];
     parts.extend(
         grid.axes
             .iter()
@@ -199,12 +199,12 @@ fn grid_shape(grid: &Grid) -> String {
     if let Some(slot) = grid.branches.slot() {
         parts.push(format!(
             "{} (continuation along {})",
-            plural(grid.branches.len(), "branch"),
+            plural(grid.branches.len(), "branch", "branches"),
             grid.axes[slot].key.name
         ));
     }
     if grid.starts.is_ensemble() {
-        parts.push(plural(grid.starts.len(), "start"));
+        parts.push(plural(grid.starts.len(), "start", "starts"));
     }
     parts.join(" × ")
 }

@@ -121,38 +121,52 @@ pub struct BasinImage {
     pub r_um: Vec<f64>,
     /// Offsets of r′, µm per mesh period (the y axis).
     pub rate: Vec<f64>,
-    /// Attractor number per cell, `cells[iy * r_um.len() + ix]`; None where
-    /// no start arrived.
+    /// Colour slot per cell (the rank of its attractor's basin, the last
+    /// slot for the small ones), `cells[iy * r_um.len() + ix]`; None where no
+    /// start arrived.
     pub cells: Vec<Option<u16>>,
-    /// Per attractor: its label ("A1 period-1, 62 %").
+    /// Per colour slot: its label ("period-1, 62.0 %").
     pub legend: Vec<String>,
 }
 
 impl BasinImage {
     /// The basins of `point` over the starts `r_um` × `rate` (rate fastest,
-    /// as `Starts::Regular` orders them).
+    /// as `Starts::Regular` orders them). The seven largest basins take a
+    /// colour each, in order of size; the rest share the eighth (black) as
+    /// "others".
     pub fn of(point: &PointAttractors, r_um: &[f64], rate: &[f64]) -> BasinImage {
         let (nx, ny) = (r_um.len(), rate.len());
+        let mut by_size: Vec<usize> = (0..point.attractors.len()).collect();
+        by_size.sort_by_key(|&a| std::cmp::Reverse(point.attractors[a].starts));
+        let own = ATTRACTOR_COLOURS.len() - 1;
+        let mut colour_of = vec![own as u16; point.attractors.len()];
+        for (rank, &a) in by_size.iter().enumerate().take(own) {
+            colour_of[a] = rank as u16;
+        }
         let mut cells = vec![None; nx * ny];
         for ix in 0..nx {
             for iy in 0..ny {
                 let a = point.basin[ix * ny + iy];
-                cells[iy * nx + ix] = (a != u16::MAX).then_some(a);
+                cells[iy * nx + ix] = (a != u16::MAX).then(|| colour_of[a as usize]);
             }
         }
-        let legend = point
-            .attractors
+        let percent = |starts: u32| 100.0 * starts as f64 / point.starts.max(1) as f64;
+        let mut legend: Vec<String> = by_size
             .iter()
-            .enumerate()
-            .map(|(i, a)| {
-                format!(
-                    "A{} {}, {:.0} %",
-                    i + 1,
-                    a.class.name(),
-                    100.0 * point.fraction(i)
-                )
+            .take(own)
+            .map(|&a| {
+                let attractor = &point.attractors[a];
+                format!("{}, {:.1} %", attractor.class.name(), percent(attractor.starts))
             })
             .collect();
+        if by_size.len() > own {
+            let rest: u32 = by_size[own..].iter().map(|&a| point.attractors[a].starts).sum();
+            legend.push(format!(
+                "{} others, {:.1} %",
+                by_size.len() - own,
+                percent(rest)
+            ));
+        }
         BasinImage {
             r_um: r_um.to_vec(),
             rate: rate.to_vec(),
