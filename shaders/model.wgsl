@@ -59,12 +59,18 @@ fn small_sin_cos(x: f32) -> vec2<f32> {
     return vec2<f32>(s, c);
 }
 
+// Mirror: model::geometry::centre_offsets (Eq. 7's frame).
+fn centre_offsets(d: vec2<f32>) -> vec2<f32> {
+    return select(d, -d, p.centre_frame_printed != 0u);
+}
+
 // Mirror: model::geometry::mesh_geometry (Eqs. 7, 8, 13 geometric part, 18, 28).
 fn mesh_geometry(dx_um: f32, dy_um: f32) -> MeshGeometry {
     let a_s = p.centre_distance_um;
     let c = p.base_sum_um;
     let s0 = p.line_of_action_um;
-    let excess = 2.0 * a_s * dx_um + dx_um * dx_um + dy_um * dy_um;
+    let o = centre_offsets(vec2<f32>(dx_um, dy_um));
+    let excess = 2.0 * a_s * o.x + o.x * o.x + o.y * o.y;
     let a = sqrt(a_s * a_s + excess);
     let s = sqrt(s0 * s0 + excess);
     let delta_s = excess / (s + s0);
@@ -82,6 +88,21 @@ fn mesh_geometry(dx_um: f32, dy_um: f32) -> MeshGeometry {
         s,
         delta_s - c * delta_alpha,
     );
+}
+
+// Mirror: model::geometry::gamma_rate: dγ/dτ, rad per mesh period.
+fn gamma_rate(d: vec2<f32>, d_rate: vec2<f32>) -> f32 {
+    let a_s = p.centre_distance_um;
+    let c = p.base_sum_um;
+    let o = centre_offsets(d);
+    let o_rate = centre_offsets(d_rate);
+    let excess = 2.0 * a_s * o.x + o.x * o.x + o.y * o.y;
+    let s = sqrt(p.line_of_action_um * p.line_of_action_um + excess);
+    let s_rate = ((a_s + o.x) * o_rate.x + o.y * o_rate.y) / s;
+    let alpha_rate = c * s_rate / (c * c + s * s);
+    let bx = a_s + d.x;
+    let beta_rate = (bx * d_rate.y - d.y * d_rate.x) / (bx * bx + d.y * d.y);
+    return alpha_rate - beta_rate;
 }
 
 // ---- backlash (src/model/backlash.rs) ----
@@ -115,9 +136,12 @@ fn bearing_clearance(delta: f32, b: f32) -> f32 {
     return dead_zone(delta, b);
 }
 
-// Mirror: model::backlash::bearing_damping_gate (Eq. 22).
+// Mirror: model::backlash::bearing_damping_gate (Eq. 22 under `p.bearing_gate`).
 fn bearing_damping_gate(delta: f32, delta_rate: f32, b: f32) -> f32 {
-    return select(0.0, delta_rate, abs(delta) > b);
+    let on = (p.bearing_gate == GATE_DISPLACEMENT && abs(delta) > b)
+        || (p.bearing_gate == GATE_VELOCITY && abs(delta_rate) > p.bearing_velocity_gate)
+        || p.bearing_gate == GATE_ALWAYS;
+    return select(0.0, delta_rate, on);
 }
 
 // ---- friction (src/model/friction.rs) ----
@@ -268,14 +292,19 @@ fn evaluate(s: State, ex: Excitation) -> Evaluation {
 
     let ste = ex.ste;
     let q = r + (x1 - x2) * sin_g + (y1 - y2) * cos_g - ste.x;
-    let q_rate = vr + (vx1 - vx2) * sin_g + (vy1 - vy2) * cos_g - ste.y;
+    var q_rate = vr + (vx1 - vx2) * sin_g + (vy1 - vy2) * cos_g - ste.y;
+    if (p.dte_rate_with_gamma != 0u && p.dynamic_geometry != 0u) {
+        let turn = gamma_rate(vec2<f32>(x2 - x1, y2 - y1), vec2<f32>(vx2 - vx1, vy2 - vy1));
+        q_rate += ((x1 - x2) * cos_g - (y1 - y2) * sin_g) * turn;
+    }
 
     let contact = dead_zone(q, b1);
     let damping = select(p.c1_n_per_um_tau * q_rate, 0.0, p.damping_in_contact_only != 0u && contact == 0.0);
     let mesh_force = ex.stiffness * contact + damping;
 
     var friction = FrictionForces(0.0, 0.0, 0.0);
-    if (p.friction_enabled != 0u) {
+    let touching = contact != 0.0 || p.friction_gate == FRICTION_LITERAL;
+    if (p.friction_enabled != 0u && touching) {
         friction = tooth_friction(tau_c, mesh_force, geometry.line_of_action_um);
     }
     let ff = friction.force_n;

@@ -29,6 +29,87 @@ fn all_jobs(grid: &Grid, base: &Config) -> Vec<MemberJob> {
     jobs(grid, base, 0..grid.len())
 }
 
+/// Asserts that every GPU record equals the CPU f32 run of its job within the
+/// f32 rounding bound; returns the worst difference as a share of the bound.
+fn assert_gpu_matches_cpu_f32(
+    js: &[MemberJob],
+    gpu_records: &[MemberRecord],
+    plan: &RunPlan,
+    label: &str,
+) -> f64 {
+    let steps = plan.member_steps();
+    let mut worst = 0.0f64;
+    for (job, g) in js.iter().zip(gpu_records) {
+        let c = sweep_member::<f32>(job, plan);
+        let q_scale = c.dte_min_um.abs().max(c.dte_max_um.abs());
+        let v_scale = c
+            .dte_rate_min_m_per_s
+            .abs()
+            .max(c.dte_rate_max_m_per_s.abs());
+        // Two f32 implementations whose transcendentals differ by a few ulp.
+        let tol_q = common::f32_rounding_bound(steps, q_scale);
+        let tol_v = common::f32_rounding_bound(steps, v_scale);
+        let tol_f = common::f32_rounding_bound(steps, c.max_force_n.abs());
+        let what = format!(
+            "{label} {:?} {} rpm Ra {} D {} member {}",
+            job.spec.model, job.spec.speed_rpm, job.spec.ra_um, job.spec.dim, job.spec.index
+        );
+        assert!(
+            g.diverged_cycle.is_none() && c.diverged_cycle.is_none(),
+            "{what}: diverged"
+        );
+        for (a, b, tol, name) in [
+            (g.dte_min_um, c.dte_min_um, tol_q, "q min"),
+            (g.dte_max_um, c.dte_max_um, tol_q, "q max"),
+            (
+                g.dte_rate_min_m_per_s,
+                c.dte_rate_min_m_per_s,
+                tol_v,
+                "q' min",
+            ),
+            (
+                g.dte_rate_max_m_per_s,
+                c.dte_rate_max_m_per_s,
+                tol_v,
+                "q' max",
+            ),
+            (g.max_force_n, c.max_force_n, tol_f, "max F_p"),
+        ] {
+            assert!(
+                (a - b).abs() <= tol,
+                "{what}: {name} gpu {a} cpu {b} > {tol:e}"
+            );
+            worst = worst.max((a - b).abs() / tol);
+        }
+        assert!(
+            (g.alpha_min_rad - c.alpha_min_rad).abs() < 1e-6
+                && (g.alpha_max_rad - c.alpha_max_rad).abs() < 1e-6,
+            "{what}: α"
+        );
+        assert_eq!(g.poincare.len(), c.poincare.len(), "{what}");
+        for (pg, pc) in g.poincare.iter().zip(&c.poincare) {
+            assert!(
+                (pg.0 - pc.0).abs() <= tol_q && (pg.1 - pc.1).abs() <= tol_v,
+                "{what}: Poincaré {pg:?} vs {pc:?}"
+            );
+        }
+        // A sample within the rounding of b1 may change state: at most a couple.
+        let moved: u64 = g
+            .counts
+            .iter()
+            .zip(&c.counts)
+            .map(|(a, b)| a.abs_diff(*b))
+            .sum();
+        assert!(
+            moved <= 4,
+            "{what}: meshing-state counts {:?} vs {:?}",
+            g.counts,
+            c.counts
+        );
+    }
+    worst
+}
+
 #[test]
 fn gpu_f32_matches_cpu_f32_over_a_short_horizon() {
     let Some(gpu) = common::gpu_context() else {
@@ -51,81 +132,47 @@ fn gpu_f32_matches_cpu_f32_over_a_short_horizon() {
         let plan = plan(&base, 3, 3, 4, 2);
         let js = all_jobs(&grid, &base);
         let gpu_records = gpu.integrate(&js, &plan, &|_| {}).expect("the kernel runs");
-        let steps = plan.member_steps();
-        let mut worst = 0.0f64;
-        for (job, g) in js.iter().zip(&gpu_records) {
-            let c = sweep_member::<f32>(job, &plan);
-            let q_scale = c.dte_min_um.abs().max(c.dte_max_um.abs());
-            let v_scale = c
-                .dte_rate_min_m_per_s
-                .abs()
-                .max(c.dte_rate_max_m_per_s.abs());
-            // Two f32 implementations whose transcendentals differ by a few ulp.
-            let tol_q = common::f32_rounding_bound(steps, q_scale);
-            let tol_v = common::f32_rounding_bound(steps, v_scale);
-            let tol_f = common::f32_rounding_bound(steps, c.max_force_n.abs());
-            let what = format!(
-                "{argument:?} {:?} {} rpm Ra {} D {}",
-                job.spec.model, job.spec.speed_rpm, job.spec.ra_um, job.spec.dim
-            );
-            assert!(
-                g.diverged_cycle.is_none() && c.diverged_cycle.is_none(),
-                "{what}: diverged"
-            );
-            for (a, b, tol, name) in [
-                (g.dte_min_um, c.dte_min_um, tol_q, "q min"),
-                (g.dte_max_um, c.dte_max_um, tol_q, "q max"),
-                (
-                    g.dte_rate_min_m_per_s,
-                    c.dte_rate_min_m_per_s,
-                    tol_v,
-                    "q' min",
-                ),
-                (
-                    g.dte_rate_max_m_per_s,
-                    c.dte_rate_max_m_per_s,
-                    tol_v,
-                    "q' max",
-                ),
-                (g.max_force_n, c.max_force_n, tol_f, "max F_p"),
-            ] {
-                assert!(
-                    (a - b).abs() <= tol,
-                    "{what}: {name} gpu {a} cpu {b} > {tol:e}"
-                );
-                worst = worst.max((a - b).abs() / tol);
-            }
-            assert!(
-                (g.alpha_min_rad - c.alpha_min_rad).abs() < 1e-6
-                    && (g.alpha_max_rad - c.alpha_max_rad).abs() < 1e-6,
-                "{what}: α"
-            );
-            assert_eq!(g.poincare.len(), c.poincare.len(), "{what}");
-            for (pg, pc) in g.poincare.iter().zip(&c.poincare) {
-                assert!(
-                    (pg.0 - pc.0).abs() <= tol_q && (pg.1 - pc.1).abs() <= tol_v,
-                    "{what}: Poincaré {pg:?} vs {pc:?}"
-                );
-            }
-            // A sample within the rounding of b1 may change state: at most a couple.
-            let moved: u64 = g
-                .counts
-                .iter()
-                .zip(&c.counts)
-                .map(|(a, b)| a.abs_diff(*b))
-                .sum();
-            assert!(
-                moved <= 4,
-                "{what}: meshing-state counts {:?} vs {:?}",
-                g.counts,
-                c.counts
-            );
-        }
+        let worst = assert_gpu_matches_cpu_f32(&js, &gpu_records, &plan, &format!("{argument:?}"));
         eprintln!(
             "{argument:?}: worst GPU–CPU f32 difference {worst:.3} of the bound over {} members",
             js.len()
         );
     }
+}
+
+/// Every reading of the ambiguous equations (docs/MODEL.md, "Readings") as
+/// a word axis: the kernel follows the CPU f32 reference under each.
+#[test]
+fn gpu_f32_matches_cpu_f32_under_every_reading() {
+    let Some(gpu) = common::gpu_context() else {
+        return;
+    };
+    let base = common::config(Variant::Improved, 8000.0);
+    let axes = [
+        "bearing.damping_gate=displacement,velocity,always",
+        "friction.gate=literal,contact",
+        "mesh.dte_rate=without_gamma_rate,with_gamma_rate",
+        "gear.centre_distance_frame=single,printed",
+    ];
+    let grid = Grid::new(
+        vec![Variant::Compared, Variant::Improved],
+        std::iter::once(Axis::numbers(keys::SPEED, vec![2000.0, 9000.0]))
+            .chain(
+                axes.iter()
+                    .map(|a| Axis::parse_assignment(a).expect("axis")),
+            )
+            .collect(),
+        &base,
+    )
+    .expect("grid");
+    let plan = plan(&base, 3, 3, 4, 2);
+    let js = all_jobs(&grid, &base);
+    let gpu_records = gpu.integrate(&js, &plan, &|_| {}).expect("the kernel runs");
+    let worst = assert_gpu_matches_cpu_f32(&js, &gpu_records, &plan, "readings");
+    eprintln!(
+        "readings: worst GPU–CPU f32 difference {worst:.3} of the bound over {} members",
+        js.len()
+    );
 }
 
 #[test]

@@ -43,6 +43,8 @@ const MIRRORS: &[(&str, &str, &str)] = &[
         "nominal_geometry",
     ),
     ("mesh_geometry", "src/model/geometry.rs", "mesh_geometry"),
+    ("centre_offsets", "src/model/geometry.rs", "centre_offsets"),
+    ("gamma_rate", "src/model/geometry.rs", "gamma_rate"),
     (
         "surface_heights",
         "src/model/backlash.rs",

@@ -87,6 +87,10 @@ fn each_key_sets_the_field_its_toml_name_names() {
                     "roll" => "time",
                     "xu2007" => "constant",
                     "equal" => "full",
+                    "single" => "printed",
+                    "without_gamma_rate" => "with_gamma_rate",
+                    "displacement" => "velocity",
+                    "literal" => "contact",
                     w => panic!("no other word for {w} in this test"),
                 };
                 let word = match printed {

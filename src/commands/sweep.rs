@@ -189,7 +189,8 @@ fn print_header(setup: &Setup, info: &BackendInfo, args: &SweepArgs) {
 
 /// "3 models × 21 run.speed_rpm × 5 mesh.ste_amplitude_um × 64 starts".
 fn grid_shape(grid: &Grid) -> String {
-    let plural = |n: usize, one: &str, many: &str| format!("{n} {}", if n == 1 { one } else { many });
+    let plural =
+        |n: usize, one: &str, many: &str| format!("{n} {}", if n == 1 { one } else { many });
     let mut parts = vec![plural(grid.models.len(), "model", "models")];
     parts.extend(
         grid.axes

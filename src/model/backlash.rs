@@ -150,9 +150,48 @@ pub fn bearing_clearance<T: Real>(delta: T, b: T) -> T {
     dead_zone(delta, b)
 }
 
-/// Eq. 22, physical reading: the bearing damps (c_h δ') only while |δ| > b.
-pub fn bearing_damping_gate<T: Real>(delta: T, delta_rate: T, b: T) -> T {
-    if delta.abs() > b {
+/// How Eq. 22's f1 gates the bearing damping c_h f1 of Eq. 27
+/// (`bearing.damping_gate`; docs/MODEL.md, "Readings").
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum BearingDampingGate {
+    /// c_h δ' only while |δ| > b: the journal touches its race (the default).
+    Displacement,
+    /// Eq. 27 as printed, c_h f1(δ') with Eq. 22 applied to the velocity in SI
+    /// units: c_h δ' while |δ' (m/s)| > b (m), i.e. almost always.
+    Velocity,
+    /// c_h δ' always (squeeze-film-like damping in the clearance).
+    Always,
+}
+
+impl BearingDampingGate {
+    /// The kernel's code (`GATE_*` in the generated WGSL header).
+    pub fn code(self) -> u32 {
+        match self {
+            BearingDampingGate::Displacement => 0,
+            BearingDampingGate::Velocity => 1,
+            BearingDampingGate::Always => 2,
+        }
+    }
+}
+
+/// Eq. 22: f1 of the bearing damping c_h f1 (µm per mesh period). `b` is the
+/// half clearance (µm); `velocity_gate` the rate that the velocity reading
+/// compares |δ'| with: b (m) taken as a speed (m/s), in µm per mesh period,
+/// b T with T the mesh period in s.
+pub fn bearing_damping_gate<T: Real>(
+    delta: T,
+    delta_rate: T,
+    b: T,
+    gate: BearingDampingGate,
+    velocity_gate: T,
+) -> T {
+    let on = match gate {
+        BearingDampingGate::Displacement => delta.abs() > b,
+        BearingDampingGate::Velocity => delta_rate.abs() > velocity_gate,
+        BearingDampingGate::Always => true,
+    };
+    if on {
         delta_rate
     } else {
         T::zero()

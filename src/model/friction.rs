@@ -53,6 +53,28 @@ impl LoadSharing {
     }
 }
 
+/// When the tooth friction of Eq. 24 acts (`friction.gate`; docs/MODEL.md,
+/// "Readings").
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum FrictionGate {
+    /// Eq. 24 as printed: λ μ F_p on every pair the geometry puts in contact,
+    /// also while the teeth are apart (|q| ≤ b1), where F_p = c1 q' (the
+    /// default).
+    Literal,
+    /// Only while the teeth touch (|q| > b1, either flank).
+    Contact,
+}
+
+impl FrictionGate {
+    pub fn code(self) -> u32 {
+        match self {
+            FrictionGate::Literal => 0,
+            FrictionGate::Contact => 1,
+        }
+    }
+}
+
 /// Xu et al. (2007) coefficients b1..b9 (their Table 3).
 pub const XU_B: [f64; 9] = [
     -8.916465, 1.03303, 1.036077, -0.354068, 2.812084, -0.100601, 0.752755, -0.390958, 0.620305,

@@ -10,6 +10,8 @@
 //! β = atan2(y2 − y1, a_s + x2 − x1)             (Eq. 18)
 //! ```
 
+use serde::{Deserialize, Serialize};
+
 use super::params::GearConfig;
 use super::Real;
 
@@ -150,7 +152,9 @@ pub fn small_sin_cos<T: Real>(x: T) -> (T, T) {
 }
 
 /// Eqs. 7, 8, 13 (geometric part), 18, 28 from the centre offsets
-/// dx = x2 − x1, dy = y2 − y1 (µm). Written without cancellation for f32:
+/// dx = x2 − x1, dy = y2 − y1 (µm), Eq. 7 in the frame `p.centre_frame`
+/// (below, dx and dy of Eq. 7 are the frame's offsets [`centre_offsets`]).
+/// Written without cancellation for f32:
 /// ```text
 /// a² − a_s²   = 2 a_s dx + dx² + dy²
 /// S           = √(a² − C²),  C = r_b1 + r_b2,  S0 = a_s sin α0
@@ -165,7 +169,9 @@ pub fn mesh_geometry<T: Real>(dx_um: T, dy_um: T, p: &super::Params<T>) -> MeshG
     let a_s = p.centre_distance_um;
     let c = p.base_sum_um;
     let s0 = p.line_of_action_um;
-    let excess = two * a_s * dx_um + dx_um * dx_um + dy_um * dy_um;
+    // Eq. 7 in the chosen frame; β (Eq. 18) always from dx, dy.
+    let (ax, ay) = centre_offsets(dx_um, dy_um, p.centre_frame);
+    let excess = two * a_s * ax + ax * ax + ay * ay;
     let a = (a_s * a_s + excess).sqrt();
     let s = (s0 * s0 + excess).sqrt();
     let delta_s = excess / (s + s0);
@@ -183,6 +189,83 @@ pub fn mesh_geometry<T: Real>(dx_um: T, dy_um: T, p: &super::Params<T>) -> MeshG
         line_of_action_um: s,
         backlash_geometric_um: delta_s - c * delta_alpha,
     }
+}
+
+/// The frame of Eq. 7's centre distance (`gear.centre_distance_frame`;
+/// docs/MODEL.md, "Readings").
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum CentreFrame {
+    /// One frame for a, α, β and the forces: a from a_s + x2 − x1, y2 − y1,
+    /// as Eq. 18 writes β (the default).
+    Single,
+    /// Eq. 7 as printed, a = √((a_s + x1 − x2)² + (y1 − y2)²), with Eq. 18's
+    /// β: the two equations' opposite signs kept.
+    Printed,
+}
+
+impl CentreFrame {
+    pub fn code(self) -> u32 {
+        match self {
+            CentreFrame::Single => 0,
+            CentreFrame::Printed => 1,
+        }
+    }
+}
+
+/// Which rate of the DTE enters the mesh damping of Eq. 23
+/// (`mesh.dte_rate`; docs/MODEL.md, "Readings").
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum DteRate {
+    /// dq/dτ with the line of action held still: γ' left out (the default).
+    WithoutGammaRate,
+    /// The whole dq/dτ of Eq. 19, with ((x1 − x2) cos γ − (y1 − y2) sin γ) γ'.
+    WithGammaRate,
+}
+
+impl DteRate {
+    pub fn code(self) -> u32 {
+        match self {
+            DteRate::WithoutGammaRate => 0,
+            DteRate::WithGammaRate => 1,
+        }
+    }
+}
+
+/// The offsets from which Eq. 7 (a, α, the geometric backlash) is formed
+/// under `frame`, given dx = x2 − x1, dy = y2 − y1.
+pub fn centre_offsets<T: Real>(dx_um: T, dy_um: T, frame: CentreFrame) -> (T, T) {
+    match frame {
+        CentreFrame::Single => (dx_um, dy_um),
+        CentreFrame::Printed => (-dx_um, -dy_um),
+    }
+}
+
+/// dγ/dτ (rad per mesh period) of the dynamic geometry at the offsets
+/// dx = x2 − x1, dy = y2 − y1 moving at (dx', dy') µm per mesh period:
+/// ```text
+/// S² = S0² + 2 a_s ax + ax² + ay²,  (ax, ay) the Eq. 7 offsets of the frame
+/// α' = C S' / (C² + S²),  S' = ((a_s + ax) ax' + ay ay') / S     (tan α = S / C)
+/// β' = ((a_s + dx) dy' − dy dx') / ((a_s + dx)² + dy²)            (Eq. 18)
+/// γ' = α' − β'                                                    (Eq. 28)
+/// ```
+pub fn gamma_rate<T: Real>(
+    (dx_um, dy_um): (T, T),
+    (dx_rate, dy_rate): (T, T),
+    p: &super::Params<T>,
+) -> T {
+    let a_s = p.centre_distance_um;
+    let c = p.base_sum_um;
+    let (ax, ay) = centre_offsets(dx_um, dy_um, p.centre_frame);
+    let (ax_rate, ay_rate) = centre_offsets(dx_rate, dy_rate, p.centre_frame);
+    let excess = T::c(2.0) * a_s * ax + ax * ax + ay * ay;
+    let s = (p.line_of_action_um * p.line_of_action_um + excess).sqrt();
+    let s_rate = ((a_s + ax) * ax_rate + ay * ay_rate) / s;
+    let alpha_rate = c * s_rate / (c * c + s * s);
+    let bx = a_s + dx_um;
+    let beta_rate = (bx * dy_rate - dy_um * dx_rate) / (bx * bx + dy_um * dy_um);
+    alpha_rate - beta_rate
 }
 
 /// Involute function inv(α) = tan α − α (Eq. 12); used by tests and docs.

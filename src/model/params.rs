@@ -4,10 +4,10 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::backlash::{wm_correction, wm_term_count, WmArgument};
+use super::backlash::{wm_correction, wm_term_count, BearingDampingGate, WmArgument};
 use super::error::{InvalidParameter, ModelError};
-use super::friction::{FrictionLaw, LoadSharing, XuCoefficients};
-use super::geometry::GearGeometry;
+use super::friction::{FrictionGate, FrictionLaw, LoadSharing, XuCoefficients};
+use super::geometry::{CentreFrame, DteRate, GearGeometry};
 use super::stiffness::StiffnessWave;
 use super::Real;
 
@@ -67,6 +67,8 @@ pub struct GearConfig {
     pub inertia_2_kg_m2: f64,
     /// Face width, used only by the EHL friction law (Hertz pressure).
     pub face_width_mm: f64,
+    /// Eq. 7's frame (docs/MODEL.md, "Readings"): "single" or "printed".
+    pub centre_distance_frame: CentreFrame,
 }
 
 impl Default for GearConfig {
@@ -82,6 +84,7 @@ impl Default for GearConfig {
             inertia_1_kg_m2: 0.1,
             inertia_2_kg_m2: 0.1,
             face_width_mm: 30.0,
+            centre_distance_frame: CentreFrame::Single,
         }
     }
 }
@@ -104,6 +107,9 @@ pub struct MeshConfig {
     pub ste_amplitude_um: f64,
     /// b0, half of the initial gear backlash (the paper's 50 µm backlash is 2 b0).
     pub backlash_half_um: f64,
+    /// The DTE rate of Eq. 23's damping: "without_gamma_rate" or
+    /// "with_gamma_rate" (docs/MODEL.md, "Readings").
+    pub dte_rate: DteRate,
 }
 
 impl Default for MeshConfig {
@@ -116,6 +122,7 @@ impl Default for MeshConfig {
             damping_in_contact_only: false,
             ste_amplitude_um: 20.0,
             backlash_half_um: 25.0,
+            dte_rate: DteRate::WithoutGammaRate,
         }
     }
 }
@@ -128,6 +135,9 @@ pub struct BearingConfig {
     pub damping_n_s_per_m: f64,
     /// b, half of the bearing clearance (the paper's 20 µm clearance is 2 b).
     pub clearance_half_um: f64,
+    /// Eq. 22's gate of the bearing damping: "displacement", "velocity" or
+    /// "always" (docs/MODEL.md, "Readings").
+    pub damping_gate: BearingDampingGate,
 }
 
 impl Default for BearingConfig {
@@ -136,6 +146,7 @@ impl Default for BearingConfig {
             stiffness_n_per_m: 1.0e8,
             damping_n_s_per_m: 512.64,
             clearance_half_um: 10.0,
+            damping_gate: BearingDampingGate::Displacement,
         }
     }
 }
@@ -207,6 +218,9 @@ pub struct FrictionConfig {
     /// Ceiling on the Xu law's μ: its regression, extrapolated beyond the
     /// roughness of its data, returns unphysical values (μ ≈ 10⁴ at S = 3.2 µm).
     pub max_coefficient: f64,
+    /// When Eq. 24 acts: "literal" (also while the teeth are apart) or
+    /// "contact" (docs/MODEL.md, "Readings").
+    pub gate: FrictionGate,
 }
 
 impl Default for FrictionConfig {
@@ -220,6 +234,7 @@ impl Default for FrictionConfig {
             load_sharing: LoadSharing::Equal,
             sign_smoothing: 0.01,
             max_coefficient: 0.15,
+            gate: FrictionGate::Literal,
         }
     }
 }
@@ -579,11 +594,19 @@ pub struct Params<T: Real> {
     pub damping_in_contact_only: bool,
     pub ste_amplitude_um: T,
     pub backlash_half_um: T,
+    /// Eq. 23's DTE rate: with or without γ'.
+    pub dte_rate: DteRate,
+    /// Eq. 7's frame.
+    pub centre_frame: CentreFrame,
 
     // Bearings (Eqs. 21, 22).
     pub kh_n_per_um: T,
     pub ch_n_per_um_tau: T,
     pub clearance_half_um: T,
+    pub bearing_gate: BearingDampingGate,
+    /// The velocity reading's threshold: b (m) read as m/s, in µm per mesh
+    /// period (b_um × T_s).
+    pub bearing_velocity_gate: T,
 
     // Loads (Eq. 29): static mesh force F_s = T_M / r_b1 in N.
     pub static_force_n: T,
@@ -616,6 +639,7 @@ pub struct Params<T: Real> {
     pub friction_coefficient: T,
     pub friction_max_coefficient: T,
     pub load_sharing: LoadSharing,
+    pub friction_gate: FrictionGate,
     pub sign_smoothing: T,
     pub xu: XuCoefficients<T>,
     /// ω1 r_b1 and ω2 r_b2 in m/s per µm of arm: ω_i in rad/s × 1e-6.
@@ -709,9 +733,13 @@ impl<T: Real> Params<T> {
             damping_in_contact_only: config.mesh.damping_in_contact_only,
             ste_amplitude_um: T::c(config.mesh.ste_amplitude_um),
             backlash_half_um: T::c(config.mesh.backlash_half_um),
+            dte_rate: config.mesh.dte_rate,
+            centre_frame: config.gear.centre_distance_frame,
             kh_n_per_um: T::c(config.bearing.stiffness_n_per_m * um),
             ch_n_per_um_tau: T::c(config.bearing.damping_n_s_per_m * per_tau),
             clearance_half_um: T::c(config.bearing.clearance_half_um),
+            bearing_gate: config.bearing.damping_gate,
+            bearing_velocity_gate: T::c(config.bearing.clearance_half_um * period_s),
             static_force_n: T::c(config.load.input_torque_n_m / geometry.rb1_m),
             acc_x1: T::c(t2_per_um / config.gear.mass_1_kg),
             acc_x2: T::c(t2_per_um / config.gear.mass_2_kg),
@@ -732,6 +760,7 @@ impl<T: Real> Params<T> {
             friction_coefficient: T::c(friction.coefficient),
             friction_max_coefficient: T::c(friction.max_coefficient),
             load_sharing: friction.load_sharing,
+            friction_gate: friction.gate,
             sign_smoothing: T::c(friction.sign_smoothing),
             xu,
             omega_1_m_per_um: T::c(omega_1 * um),

@@ -24,8 +24,8 @@ use nalgebra::SVector;
 use super::backlash::{
     bearing_clearance, bearing_damping_gate, dead_zone, dynamic_backlash, surface_heights,
 };
-use super::friction::{tooth_friction, FrictionForces};
-use super::geometry::{mesh_geometry, nominal_geometry, MeshGeometry};
+use super::friction::{tooth_friction, FrictionForces, FrictionGate};
+use super::geometry::{gamma_rate, mesh_geometry, nominal_geometry, DteRate, MeshGeometry};
 use super::stiffness::{mesh_stiffness, static_transmission_error};
 use super::{Params, Real};
 
@@ -131,10 +131,15 @@ pub fn evaluate<T: Real>(
     let (z1, z2) = ex.heights;
     let b1 = dynamic_backlash(geometry.backlash_geometric_um, z1, z2, p);
 
-    // Eq. 19 and its rate (the slow turning of the line of action is not differentiated).
+    // Eq. 19 and its rate; the turning of the line of action (γ') only with
+    // `mesh.dte_rate = "with_gamma_rate"` and the dynamic geometry.
     let (ste, ste_rate) = ex.ste;
     let q = r + (x1 - x2) * sin_g + (y1 - y2) * cos_g - ste;
-    let q_rate = vr + (vx1 - vx2) * sin_g + (vy1 - vy2) * cos_g - ste_rate;
+    let mut q_rate = vr + (vx1 - vx2) * sin_g + (vy1 - vy2) * cos_g - ste_rate;
+    if p.dte_rate == DteRate::WithGammaRate && p.variant.dynamic_geometry_enabled() {
+        let turn = gamma_rate((x2 - x1, y2 - y1), (vx2 - vx1, vy2 - vy1), p);
+        q_rate += ((x1 - x2) * cos_g - (y1 - y2) * sin_g) * turn;
+    }
 
     // Eq. 23.
     let contact = dead_zone(q, b1);
@@ -145,7 +150,9 @@ pub fn evaluate<T: Real>(
     };
     let mesh_force = ex.stiffness * contact + damping;
 
-    let friction = if p.variant.friction_enabled() {
+    // Eq. 24: with `friction.gate = "contact"` only while the teeth touch.
+    let touching = contact != T::zero() || p.friction_gate == FrictionGate::Literal;
+    let friction = if p.variant.friction_enabled() && touching {
         tooth_friction(tau_c, mesh_force, geometry.line_of_action_um, p)
     } else {
         FrictionForces::zero()
@@ -154,7 +161,14 @@ pub fn evaluate<T: Real>(
 
     let bearing = |delta: T, rate: T| -> T {
         -p.kh_n_per_um * bearing_clearance(delta, p.clearance_half_um)
-            - p.ch_n_per_um_tau * bearing_damping_gate(delta, rate, p.clearance_half_um)
+            - p.ch_n_per_um_tau
+                * bearing_damping_gate(
+                    delta,
+                    rate,
+                    p.clearance_half_um,
+                    p.bearing_gate,
+                    p.bearing_velocity_gate,
+                )
     };
 
     // Eq. 27 (corrected) and Eq. 29, as accelerations in µm per mesh period².

@@ -156,11 +156,18 @@ impl BasinImage {
             .take(own)
             .map(|&a| {
                 let attractor = &point.attractors[a];
-                format!("{}, {:.1} %", attractor.class.name(), percent(attractor.starts))
+                format!(
+                    "{}, {:.1} %",
+                    attractor.class.name(),
+                    percent(attractor.starts)
+                )
             })
             .collect();
         if by_size.len() > own {
-            let rest: u32 = by_size[own..].iter().map(|&a| point.attractors[a].starts).sum();
+            let rest: u32 = by_size[own..]
+                .iter()
+                .map(|&a| point.attractors[a].starts)
+                .sum();
             legend.push(format!(
                 "{} others, {:.1} %",
                 by_size.len() - own,

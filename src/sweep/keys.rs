@@ -102,6 +102,7 @@ keys! {
     real gear.inertia_1_kg_m2, "kg m²", "inertia of gear 1 (kg m²)";
     real gear.inertia_2_kg_m2, "kg m²", "inertia of gear 2 (kg m²)";
     real gear.face_width_mm, "mm", "face width (mm)";
+    word gear.centre_distance_frame, "", "Eq. 7 frame";
     real mesh.stiffness_mean_n_per_m, "N/m", "mean mesh stiffness (N/m)";
     word mesh.stiffness_wave, "", "mesh stiffness wave";
     real mesh.stiffness_amplitude, "", "mesh stiffness amplitude (of the mean)";
@@ -109,9 +110,11 @@ keys! {
     switch mesh.damping_in_contact_only, "", "mesh damping only in contact";
     real mesh.ste_amplitude_um, "µm", "STE amplitude A_e (µm)";
     real mesh.backlash_half_um, "µm", "half backlash b0 (µm)";
+    word mesh.dte_rate, "", "Eq. 23 DTE rate";
     real bearing.stiffness_n_per_m, "N/m", "bearing stiffness (N/m)";
     real bearing.damping_n_s_per_m, "N s/m", "bearing damping (N s/m)";
     real bearing.clearance_half_um, "µm", "bearing half clearance b (µm)";
+    word bearing.damping_gate, "", "Eq. 22 bearing damping gate";
     real load.input_torque_n_m, "N m", "input torque (N m)";
     real surface.ra_1_um, "µm", "roughness Ra of gear 1 (µm)";
     real surface.ra_2_um, "µm", "roughness Ra of gear 2 (µm)";
@@ -129,6 +132,7 @@ keys! {
     word friction.load_sharing, "", "load sharing";
     real friction.sign_smoothing, "", "friction sign smoothing";
     real friction.max_coefficient, "", "largest friction coefficient";
+    word friction.gate, "", "Eq. 24 friction gate";
     real run.speed_rpm, "rpm", "gear 1 speed (rpm)";
 }
 

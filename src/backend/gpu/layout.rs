@@ -233,7 +233,14 @@ gpu_struct! {
         /// Whether the WM heights and e(τ) are instead computed in the kernel
         /// (the time argument, whose phases change every cycle).
         wm_in_kernel: u32,
-        pad_0: u32,
+        /// Eq. 22's gate (`GATE_*`), Eq. 24's (`FRICTION_*`), Eq. 23's DTE
+        /// rate (1: with γ'), Eq. 7's frame (1: as printed).
+        bearing_gate: u32,
+        friction_gate: u32,
+        dte_rate_with_gamma: u32,
+        centre_frame_printed: u32,
+        /// The velocity reading's threshold, µm per mesh period.
+        bearing_velocity_gate: f32,
         /// Per WM term, four terms to a vec4 (wm_groups of them; unused terms
         /// have zero weight): phase advance per mesh cycle as a 32-bit fraction
         /// of a turn (exact reduction in integer arithmetic).
@@ -299,7 +306,7 @@ gpu_struct! {
     }
 }
 
-const _: () = assert!(std::mem::size_of::<MemberParamsGpu>() == (52 + 4 * MAX_WM_TERMS) * 4);
+const _: () = assert!(std::mem::size_of::<MemberParamsGpu>() == (56 + 4 * MAX_WM_TERMS) * 4);
 const _: () = assert!(std::mem::size_of::<MemberStateGpu>() == 44 * 4);
 const _: () = assert!(std::mem::size_of::<DispatchInfoGpu>() == 48);
 
@@ -330,6 +337,11 @@ impl MemberParamsGpu {
         out.damping_in_contact_only = p.damping_in_contact_only as u32;
         out.friction_law = p.friction_law.code();
         out.load_sharing = p.load_sharing.code();
+        out.bearing_gate = p.bearing_gate.code();
+        out.friction_gate = p.friction_gate.code();
+        out.dte_rate_with_gamma = p.dte_rate.code();
+        out.centre_frame_printed = p.centre_frame.code();
+        out.bearing_velocity_gate = p.bearing_velocity_gate;
         // The roll argument's heights come from the stage table: no WM sums here.
         let time_argument = p.wm_argument == crate::model::backlash::WmArgument::Time;
         out.wm_groups = if time_argument {

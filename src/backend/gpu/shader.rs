@@ -6,7 +6,8 @@
 
 use super::layout::{wgsl_declarations, MAX_WM_TERMS, WM_GROUPS};
 use crate::integrate::{POSITION_BOUND_UM, RATE_BOUND_UM};
-use crate::model::friction::{FrictionLaw, LoadSharing};
+use crate::model::backlash::BearingDampingGate;
+use crate::model::friction::{FrictionGate, FrictionLaw, LoadSharing};
 use crate::model::stiffness::StiffnessWave;
 use crate::model::{MeshState, STATE_DIM};
 
@@ -26,6 +27,11 @@ pub fn code_constants() -> Vec<(&'static str, u32)> {
         ("LAW_XU2007", FrictionLaw::Xu2007.code()),
         ("SHARING_EQUAL", LoadSharing::Equal.code()),
         ("SHARING_FULL", LoadSharing::Full.code()),
+        ("GATE_DISPLACEMENT", BearingDampingGate::Displacement.code()),
+        ("GATE_VELOCITY", BearingDampingGate::Velocity.code()),
+        ("GATE_ALWAYS", BearingDampingGate::Always.code()),
+        ("FRICTION_LITERAL", FrictionGate::Literal.code()),
+        ("FRICTION_CONTACT", FrictionGate::Contact.code()),
     ]
 }
 
