@@ -6,7 +6,7 @@ use gearsweep::backend::cpu;
 use gearsweep::integrate::{initial_state, run};
 use gearsweep::model::backlash::{
     arithmetic_mean_deviation, bearing_clearance, bearing_damping_gate, dead_zone, surface_heights,
-    wm_cycle_phase, WmArgument,
+    wm_cycle_phase, BearingDampingGate, WmArgument,
 };
 use gearsweep::model::friction::FrictionLaw;
 use gearsweep::model::{Config, Params, Variant};
@@ -35,9 +35,10 @@ proptest! {
 
     #[test]
     fn bearing_damping_acts_only_outside_the_clearance(delta in -50.0f64..50.0, rate in -10.0f64..10.0, b in 0.0f64..20.0) {
-        let gated = bearing_damping_gate(delta, rate, b);
+        let gate = BearingDampingGate::Displacement;
+        let gated = bearing_damping_gate(delta, rate, b, gate, 0.0);
         if delta.abs() > b { prop_assert_eq!(gated, rate) } else { prop_assert_eq!(gated, 0.0) }
-        prop_assert_eq!(bearing_damping_gate(-delta, -rate, b), -gated);
+        prop_assert_eq!(bearing_damping_gate(-delta, -rate, b, gate, 0.0), -gated);
     }
 }
 
