@@ -103,7 +103,7 @@ fn print_fraction_landmarks(grid: &Grid, axis: SweepAxis, points: &[PointAttract
             None => "none".to_string(),
         };
         outln!(
-            "  {}: first chaotic start at {}; chaotic in most starts from {}; {} of {} points multistable",
+            "  {}: first chaotic start: {}; chaotic in most starts from: {}; {} of {} points multistable",
             model.name(),
             describe(first),
             describe(majority),

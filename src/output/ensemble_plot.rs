@@ -13,7 +13,7 @@ use super::plot::{
 };
 use super::OutputError;
 use crate::model::Variant;
-use crate::sweep::attractors::PointAttractors;
+use crate::sweep::attractors::{PointAttractors, UNPLACED};
 
 /// Okabe and Ito's colour-blind-safe qualitative palette: attractor i of a
 /// point takes colour i (cycling after eight).
@@ -147,7 +147,11 @@ impl BasinImage {
         for ix in 0..nx {
             for iy in 0..ny {
                 let a = point.basin[ix * ny + iy];
-                cells[iy * nx + ix] = (a != u16::MAX).then(|| colour_of[a as usize]);
+                cells[iy * nx + ix] = match a {
+                    u16::MAX => None,
+                    UNPLACED => Some(own as u16),
+                    a => Some(colour_of[a as usize]),
+                };
             }
         }
         let percent = |starts: u32| 100.0 * starts as f64 / point.starts.max(1) as f64;
@@ -163,16 +167,14 @@ impl BasinImage {
                 )
             })
             .collect();
-        if by_size.len() > own {
-            let rest: u32 = by_size[own..]
-                .iter()
-                .map(|&a| point.attractors[a].starts)
-                .sum();
-            legend.push(format!(
-                "{} others, {:.1} %",
-                by_size.len() - own,
-                percent(rest)
-            ));
+        let small: u32 = by_size
+            .iter()
+            .skip(own)
+            .map(|&a| point.attractors[a].starts)
+            .sum::<u32>()
+            + point.unplaced;
+        if small > 0 {
+            legend.push(format!("others, {:.1} %", percent(small)));
         }
         BasinImage {
             r_um: r_um.to_vec(),

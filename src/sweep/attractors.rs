@@ -34,6 +34,14 @@ pub const PERIODIC_TOLERANCE: f64 = 1e-2;
 /// the recorded range are one attractor.
 pub const CLOUD_TOLERANCE: f64 = 0.1;
 
+/// Attractors kept per parameter point at most: starts reaching a further one
+/// are counted as "unplaced" (so a point's memory and grouping time stay
+/// bounded whatever the number of starts).
+pub const MAX_ATTRACTORS_PER_POINT: usize = 64;
+
+/// `basin` value of a start that reached no kept attractor.
+pub const UNPLACED: u16 = u16::MAX - 1;
+
 /// One attractor of a parameter point.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Attractor {
@@ -44,6 +52,9 @@ pub struct Attractor {
     pub first_member: u64,
     /// That member's Poincaré points (q µm, q′ m/s).
     pub poincare: Vec<(f64, f64)>,
+    /// Its distinct points (within `PERIODIC_TOLERANCE` / 10 of the range):
+    /// what periodic members are compared by.
+    distinct: Vec<(f64, f64)>,
     /// Its recorded range of q (µm) and q′ (m/s): the grouping's scale.
     scale: (f64, f64),
     /// Mean and standard deviation of q and q′ over its Poincaré points.
@@ -52,38 +63,48 @@ pub struct Attractor {
 
 impl Attractor {
     fn of(record: &MemberRecord, class: ResponseClass) -> Attractor {
+        let scale = (
+            record.dte_pp_um().max(1e-12),
+            (record.dte_rate_max_m_per_s - record.dte_rate_min_m_per_s).max(1e-12),
+        );
         Attractor {
             class,
             starts: 1,
             first_member: record.spec.index,
             poincare: record.poincare.clone(),
-            scale: (
-                record.dte_pp_um().max(1e-12),
-                (record.dte_rate_max_m_per_s - record.dte_rate_min_m_per_s).max(1e-12),
-            ),
+            distinct: representatives(&record.poincare, scale),
+            scale,
             moments: moments(&record.poincare),
         }
     }
 
     /// Whether `record` (of `class`) reaches this attractor.
     fn holds(&self, record: &MemberRecord, class: ResponseClass) -> bool {
-        self.same(class, &record.poincare, &moments(&record.poincare))
+        if class != self.class {
+            return false;
+        }
+        let distinct = match class {
+            ResponseClass::Periodic(_) => representatives(&record.poincare, self.scale),
+            _ => Vec::new(),
+        };
+        self.same(class, &distinct, &moments(&record.poincare))
     }
 
     /// Whether `other` (e.g. the same point on the other continuation
     /// branch) is this attractor, by the grouping rule with this one's scale.
     pub fn matches(&self, other: &Attractor) -> bool {
-        self.same(other.class, &other.poincare, &other.moments)
+        self.same(other.class, &other.distinct, &other.moments)
     }
 
-    fn same(&self, class: ResponseClass, poincare: &[(f64, f64)], m: &[f64; 4]) -> bool {
+    /// `distinct`: the other set's distinct points (periodic classes).
+    fn same(&self, class: ResponseClass, distinct: &[(f64, f64)], m: &[f64; 4]) -> bool {
         if class != self.class {
             return false;
         }
         match class {
             ResponseClass::Diverged | ResponseClass::Unknown => true,
             ResponseClass::Periodic(_) => {
-                hausdorff(&self.poincare, poincare, self.scale) <= PERIODIC_TOLERANCE
+                hausdorff(&self.distinct, distinct, self.scale) <= PERIODIC_TOLERANCE
             }
             _ => {
                 let scales = [self.scale.0, self.scale.1, self.scale.0, self.scale.1];
@@ -91,6 +112,23 @@ impl Attractor {
             }
         }
     }
+}
+
+/// The points of `points` that differ from every earlier kept one by more
+/// than a tenth of `PERIODIC_TOLERANCE` of `scale` (the Hausdorff distance
+/// of two sets equals that of their representatives within this margin).
+fn representatives(points: &[(f64, f64)], scale: (f64, f64)) -> Vec<(f64, f64)> {
+    let margin = PERIODIC_TOLERANCE / 10.0;
+    let mut kept: Vec<(f64, f64)> = Vec::new();
+    for &(q, v) in points {
+        let near = kept.iter().any(|&(kq, kv)| {
+            (q - kq).abs() <= margin * scale.0 && (v - kv).abs() <= margin * scale.1
+        });
+        if !near {
+            kept.push((q, v));
+        }
+    }
+    kept
 }
 
 /// [mean q, mean q′, std q, std q′].
@@ -117,10 +155,13 @@ pub struct PointAttractors {
     pub branch: u32,
     /// Starts that arrived (all of them unless the run was a shard or cut).
     pub starts: u32,
-    /// In order of first appearance.
+    /// In order of first appearance, at most [`MAX_ATTRACTORS_PER_POINT`].
     pub attractors: Vec<Attractor>,
+    /// Starts that reached none of `attractors` once the point held its most.
+    pub unplaced: u32,
     /// Per start (in start order), the attractor it reached (its position in
-    /// `attractors`); u16::MAX for a start that did not arrive.
+    /// `attractors`); [`UNPLACED`], or u16::MAX for a start that did not
+    /// arrive.
     pub basin: Vec<u16>,
 }
 
@@ -168,6 +209,12 @@ impl PointAttractors {
                 };
                 format!("{class} {starts}/{}{groups}", self.starts)
             })
+            .chain((self.unplaced > 0).then(|| {
+                format!(
+                    "{}/{} in further attractors (beyond {MAX_ATTRACTORS_PER_POINT})",
+                    self.unplaced, self.starts
+                )
+            }))
             .collect::<Vec<_>>()
             .join(", ")
     }
@@ -210,6 +257,7 @@ impl Sink for AttractorSink {
                 branch: spec.branch,
                 starts: 0,
                 attractors: Vec::new(),
+                unplaced: 0,
                 basin: vec![u16::MAX; self.starts_per_point as usize],
             });
             let class = analysis.metrics.class;
@@ -217,14 +265,18 @@ impl Sink for AttractorSink {
             let which = match found {
                 Some(a) => {
                     entry.attractors[a].starts += 1;
-                    a
+                    a as u16
+                }
+                None if entry.attractors.len() < MAX_ATTRACTORS_PER_POINT => {
+                    entry.attractors.push(Attractor::of(record, class));
+                    (entry.attractors.len() - 1) as u16
                 }
                 None => {
-                    entry.attractors.push(Attractor::of(record, class));
-                    entry.attractors.len() - 1
+                    entry.unplaced += 1;
+                    UNPLACED
                 }
             };
-            entry.basin[spec.start as usize] = which.min(u16::MAX as usize - 1) as u16;
+            entry.basin[spec.start as usize] = which;
             entry.starts += 1;
         }
         Ok(())
