@@ -29,6 +29,9 @@ pub enum Command {
     Sweep(Box<SweepArgs>),
     /// Regenerate the paper's Figs. 4–7 and the reproduction report
     Paper(PaperArgs),
+    /// Search readings and unreported values for agreement with the paper's
+    /// Fig. 4 statements (fit on a declared subset, the rest held out)
+    Calibrate(CalibrateArgs),
     /// Join the shards of one sweep (`sweep --shard K/N`) into one file, after
     /// checking that they belong to one sweep, are disjoint and complete
     Merge {
@@ -326,6 +329,40 @@ pub struct PaperArgs {
     /// Highest speed of the Fig. 4 sweep, rpm (the paper's: 15000).
     #[arg(long, value_name = "RPM", default_value_t = 15000.0)]
     pub speed_max: f64,
+}
+
+#[derive(Args, Debug)]
+pub struct CalibrateArgs {
+    /// TOML configuration the candidates start from [default: the defaults].
+    #[arg(long, value_name = "FILE")]
+    pub config: Option<PathBuf>,
+    /// A reading to search: KEY=w1,w2,… of a word key (docs/MODEL.md,
+    /// Readings); repeatable [default: bearing.damping_gate=displacement,velocity,always].
+    #[arg(long = "readings", value_name = "KEY=WORDS")]
+    pub readings: Vec<String>,
+    /// A value to search: KEY=LO:HI of a real key; repeatable [default:
+    /// mesh.ste_amplitude_um=5:40 and mesh.stiffness_amplitude=0.1:0.4].
+    #[arg(long = "values", value_name = "KEY=LO:HI")]
+    pub values: Vec<String>,
+    /// Speed step of each candidate's Fig. 4 sweep, rpm.
+    #[arg(long, value_name = "RPM", default_value_t = 100.0)]
+    pub speed_step: f64,
+    /// Highest speed of each candidate's Fig. 4 sweep, rpm.
+    #[arg(long, value_name = "RPM", default_value_t = 15000.0)]
+    pub speed_max: f64,
+    /// Nelder–Mead iterations per combination of readings.
+    #[arg(long, value_name = "N", default_value_t = 6)]
+    pub iterations: u64,
+    /// Backend of the sweeps.
+    #[arg(long, value_enum, default_value = "auto")]
+    pub backend: BackendChoice,
+    /// Output directory: evaluations.jsonl, best.toml, CALIBRATION.md.
+    #[arg(long, value_name = "DIR", default_value = "results/calibration")]
+    pub out: PathBuf,
+    /// Continue the search recorded in DIR/evaluations.jsonl: candidates
+    /// already scored are not run again.
+    #[arg(long)]
+    pub resume: bool,
 }
 
 #[derive(Args, Debug)]

@@ -5,6 +5,7 @@
 //! reproduced, the same trend, or not reproduced. `gearsweep paper` prints the
 //! resulting [`Claim`]s; a calibration scores the same table.
 
+pub mod calibrate;
 pub mod observe;
 pub mod score;
 pub mod statements;

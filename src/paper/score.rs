@@ -8,7 +8,7 @@ use super::statements::{ClassPattern, Kind, PaperValue, SameTrend, Statement, To
 use crate::analysis::classify::ResponseClass;
 
 /// How a statement of the paper fares against ours.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, serde::Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Verdict {
     Reproduced,

@@ -1,0 +1,395 @@
+//! `gearsweep calibrate`: for every combination of the searched readings,
+//! Nelder–Mead over the searched values, each candidate scored from its own
+//! Fig. 4 sweep by the library's statements table
+//! (`gearsweep::paper::calibrate`); fit on the declared subset, the rest
+//! held out and only reported. Each evaluation is appended to
+//! `DIR/evaluations.jsonl` as it completes, so an interrupted search resumes
+//! (`--resume`) without repeating one.
+
+use std::cell::RefCell;
+use std::collections::HashMap;
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+use anyhow::{Context, Result};
+use argmin::core::{CostFunction, Executor};
+use argmin::solver::neldermead::NelderMead;
+use gearsweep::sweep::Backend;
+
+use gearsweep::backend::FallbackBackend;
+use gearsweep::model::{Config, InvalidParameter};
+use gearsweep::paper::calibrate::{
+    fig4_claims, fig4_sweep, split_sizes, Candidate, Evaluation, Fig4Plan, Space, FIT_SET,
+};
+use gearsweep::paper::observe::SweepRows;
+use gearsweep::sweep::{Outcome, Sink};
+
+use super::{open_backend, progress_bar};
+use crate::cli::{self, CalibrateArgs, Interrupted, UsageError};
+use crate::commands::out::outln;
+
+/// What the search has scored, by candidate label, and its log file.
+struct Search<'a> {
+    space: &'a Space,
+    base: Config,
+    plan: Fig4Plan,
+    backend: FallbackBackend,
+    log: PathBuf,
+    done: HashMap<String, Evaluation>,
+    /// In the order they were first scored in this run or the resumed one.
+    order: Vec<String>,
+    interrupted: bool,
+    swept: usize,
+}
+
+impl Search<'_> {
+    /// The evaluation of `candidate`: from the log if scored before, else
+    /// from its Fig. 4 sweep (appended to the log).
+    fn evaluate(&mut self, candidate: Candidate) -> Result<Evaluation> {
+        let label = candidate.label();
+        if let Some(done) = self.done.get(&label) {
+            return Ok(done.clone());
+        }
+        let config = candidate.config(&self.base).map_err(UsageError::from)?;
+        let sweep = fig4_sweep(&config, self.plan).map_err(UsageError::from)?;
+        let clock = Instant::now();
+        let mut rows = SweepRows::default();
+        let bar = progress_bar(sweep.total_steps());
+        let outcome = sweep.run(&mut self.backend, &mut [&mut rows as &mut dyn Sink], &|n| {
+            bar.inc(n)
+        });
+        bar.finish_and_clear();
+        if outcome? == Outcome::Interrupted {
+            self.interrupted = true;
+            return Err(
+                Interrupted("interrupted: the candidate in flight was dropped".into()).into(),
+            );
+        }
+        let claims = fig4_claims(&rows.0, self.plan, &config)?;
+        let evaluation = Evaluation::new(candidate, &claims, clock.elapsed().as_secs_f64());
+        self.swept += 1;
+        outln!(
+            "  [{}] fit {:.1}, held out {:.1} ({:.0} s): {}",
+            self.order.len() + 1,
+            evaluation.fit_loss,
+            evaluation.held_loss,
+            evaluation.seconds,
+            label
+        );
+        append_line(&self.log, &evaluation)?;
+        self.order.push(label.clone());
+        self.done.insert(label, evaluation.clone());
+        Ok(evaluation)
+    }
+}
+
+/// Appends `evaluation` as one JSON line.
+fn append_line(path: &Path, evaluation: &Evaluation) -> Result<()> {
+    let mut file = std::fs::OpenOptions::new()
+        .create(true)
+        .append(true)
+        .open(path)
+        .with_context(|| format!("cannot write {}", path.display()))?;
+    let line = serde_json::to_string(evaluation).context("evaluation as JSON")?;
+    writeln!(file, "{line}").with_context(|| format!("cannot write {}", path.display()))?;
+    file.sync_data()
+        .with_context(|| format!("cannot write {}", path.display()))?;
+    Ok(())
+}
+
+/// The evaluations of an earlier run of the search in `path` (lines that do
+/// not parse — a line cut by a kill — are left out and counted).
+fn read_log(path: &Path) -> Result<(Vec<Evaluation>, usize)> {
+    let text = match std::fs::read_to_string(path) {
+        Ok(text) => text,
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok((Vec::new(), 0)),
+        Err(e) => return Err(e).with_context(|| format!("cannot read {}", path.display())),
+    };
+    let mut out = Vec::new();
+    let mut bad = 0;
+    for line in text.lines().filter(|l| !l.trim().is_empty()) {
+        match serde_json::from_str::<Evaluation>(line) {
+            Ok(evaluation) => out.push(evaluation),
+            Err(_) => bad += 1,
+        }
+    }
+    Ok((out, bad))
+}
+
+/// The fit loss of the unit point `p` for one combination of readings.
+struct Objective<'s, 'a> {
+    search: &'s RefCell<Search<'a>>,
+    readings: Vec<(String, String)>,
+}
+
+impl CostFunction for Objective<'_, '_> {
+    type Param = Vec<f64>;
+    type Output = f64;
+
+    fn cost(&self, unit: &Vec<f64>) -> Result<f64, argmin::core::Error> {
+        let mut search = self.search.borrow_mut();
+        let candidate = search.space.candidate(&self.readings, unit);
+        let evaluation = search
+            .evaluate(candidate)
+            .map_err(|e| argmin::core::Error::msg(format!("{e:#}")))?;
+        Ok(evaluation.fit_loss)
+    }
+}
+
+/// The starting simplex: the base's values and a step of a quarter of each
+/// range from them (inward at the box's edge).
+fn simplex(start: &[f64]) -> Vec<Vec<f64>> {
+    let mut vertices = vec![start.to_vec()];
+    for i in 0..start.len() {
+        let mut v = start.to_vec();
+        v[i] = if v[i] + 0.25 <= 1.0 {
+            v[i] + 0.25
+        } else {
+            v[i] - 0.25
+        };
+        vertices.push(v);
+    }
+    vertices
+}
+
+fn check_args(args: &CalibrateArgs) -> Result<()> {
+    let bad = |name: &str, value: f64, allowed: &str| -> anyhow::Error {
+        UsageError::from(InvalidParameter::new(name, value, allowed)).into()
+    };
+    if !(args.speed_step >= 10.0 && args.speed_step <= 1000.0) {
+        return Err(bad("--speed-step", args.speed_step, "10 to 1000 rpm"));
+    }
+    if !(args.speed_max > 2000.0 && args.speed_max <= 1.0e5) {
+        return Err(bad(
+            "--speed-max",
+            args.speed_max,
+            "2000 < max <= 100000 rpm",
+        ));
+    }
+    if args.iterations == 0 || args.iterations > 1000 {
+        return Err(bad("--iterations", args.iterations as f64, "1 to 1000"));
+    }
+    Ok(())
+}
+
+pub fn run(args: &CalibrateArgs) -> Result<()> {
+    check_args(args)?;
+    let base = cli::load_config(args.config.as_deref())?;
+    base.validate().map_err(UsageError::from)?;
+    let space = if args.readings.is_empty() && args.values.is_empty() {
+        Space::defaults()
+    } else {
+        Space::new(&args.readings, &args.values).map_err(UsageError::from)?
+    };
+    std::fs::create_dir_all(&args.out)
+        .with_context(|| format!("cannot create {}", args.out.display()))?;
+    let log = args.out.join("evaluations.jsonl");
+    if log.exists() && !args.resume {
+        return Err(UsageError::from(InvalidParameter::refused(
+            "--out",
+            args.out.display(),
+            "it holds the evaluations.jsonl of an earlier search: continue it with --resume, or choose another --out",
+        ))
+        .into());
+    }
+    let (earlier, cut) = if args.resume {
+        read_log(&log)?
+    } else {
+        (Vec::new(), 0)
+    };
+    let (backend, _) = open_backend(args.backend)?;
+    let plan = Fig4Plan {
+        speed_step_rpm: args.speed_step,
+        speed_max_rpm: args.speed_max,
+    };
+    let combinations = space.reading_combinations();
+    let (fit, held) = split_sizes();
+    outln!(
+        "gearsweep calibrate: {} combinations of readings × Nelder–Mead over {} values ({} iterations each); each candidate a Fig. 4 sweep at {} rpm steps on {}; fit on {fit} statements, {held} held out",
+        combinations.len(),
+        space.ranges.len(),
+        args.iterations,
+        args.speed_step,
+        backend.info().adapter
+    );
+    if args.resume {
+        outln!(
+            "  resumed: {} evaluations from {}{}",
+            earlier.len(),
+            log.display(),
+            if cut > 0 {
+                format!(" ({cut} cut lines left out)")
+            } else {
+                String::new()
+            }
+        );
+    }
+    let _stop = super::stop::Saving::begin(
+        "dropping the candidate in flight; the evaluations done are kept",
+    );
+    let clock = Instant::now();
+    let search = RefCell::new(Search {
+        space: &space,
+        base: base.clone(),
+        plan,
+        backend,
+        log,
+        order: earlier.iter().map(|e| e.candidate.label()).collect(),
+        done: earlier
+            .into_iter()
+            .map(|e| (e.candidate.label(), e))
+            .collect(),
+        interrupted: false,
+        swept: 0,
+    });
+    // The documented defaults first: the baseline every candidate is read against.
+    let defaults = Candidate {
+        readings: Vec::new(),
+        values: Vec::new(),
+    };
+    let baseline = search.borrow_mut().evaluate(defaults);
+    let baseline = match baseline {
+        Ok(b) => b,
+        Err(e) => return finish_interrupted(&search, e),
+    };
+    let start = space.start(&base);
+    for readings in &combinations {
+        let result = if space.ranges.is_empty() {
+            search
+                .borrow_mut()
+                .evaluate(space.candidate(readings, &[]))
+                .map(|_| ())
+        } else {
+            let solver = NelderMead::new(simplex(&start))
+                .with_sd_tolerance(1e-3)
+                .map_err(|e| anyhow::anyhow!("{e}"))?;
+            let problem = Objective {
+                search: &search,
+                readings: readings.clone(),
+            };
+            Executor::new(problem, solver)
+                .configure(|state| state.max_iters(args.iterations))
+                .run()
+                .map(|_| ())
+                .map_err(|e| anyhow::anyhow!("{e}"))
+        };
+        if let Err(e) = result {
+            if search.borrow().interrupted {
+                return finish_interrupted(&search, e);
+            }
+            return Err(e);
+        }
+    }
+    let search = search.into_inner();
+    report(&search, &baseline, &args.out, clock.elapsed().as_secs_f64())
+}
+
+fn finish_interrupted(search: &RefCell<Search<'_>>, error: anyhow::Error) -> Result<()> {
+    let search = search.borrow();
+    if !search.interrupted {
+        return Err(error);
+    }
+    Err(Interrupted(format!(
+        "interrupted: {} evaluations kept in {} (continue with --resume)",
+        search.done.len(),
+        search.log.display()
+    ))
+    .into())
+}
+
+/// The best candidate by fit loss (ties: the first scored), its verdicts
+/// beside the defaults', written to DIR/CALIBRATION.md and DIR/best.toml.
+fn report(search: &Search<'_>, baseline: &Evaluation, out: &Path, seconds: f64) -> Result<()> {
+    let mut ranked: Vec<&Evaluation> = search.order.iter().map(|l| &search.done[l]).collect();
+    ranked.sort_by(|a, b| a.fit_loss.total_cmp(&b.fit_loss));
+    let best = ranked[0];
+    let cost: f64 = search.done.values().map(|e| e.seconds).sum();
+    outln!(
+        "  {} candidates scored ({} swept in this run, {seconds:.0} s); sweeps {cost:.0} s in all",
+        search.done.len(),
+        search.swept
+    );
+    outln!(
+        "  defaults: fit loss {:.1}, held-out loss {:.1}",
+        baseline.fit_loss,
+        baseline.held_loss
+    );
+    outln!(
+        "  best by fit loss (FITTED): {} — fit loss {:.1}, held-out loss {:.1}",
+        best.candidate.label(),
+        best.fit_loss,
+        best.held_loss
+    );
+    let toml = best
+        .candidate
+        .toml(&search.base)
+        .map_err(UsageError::from)?;
+    let header = format!(
+        "# FITTED by `gearsweep calibrate` to the paper's Fig. 4 statements of the fit set\n# (gearsweep::paper::calibrate::FIT_SET): {}\n# fit loss {:.1} (defaults {:.1}), held-out loss {:.1} (defaults {:.1}); Fig. 4 sweeps at {} rpm steps.\n",
+        best.candidate.label(),
+        best.fit_loss,
+        baseline.fit_loss,
+        best.held_loss,
+        baseline.held_loss,
+        search.plan.speed_step_rpm
+    );
+    let best_path = out.join("best.toml");
+    std::fs::write(&best_path, format!("{header}{toml}"))
+        .with_context(|| format!("cannot write {}", best_path.display()))?;
+    let md = markdown(&ranked, baseline, search, cost);
+    let md_path = out.join("CALIBRATION.md");
+    std::fs::write(&md_path, md).with_context(|| format!("cannot write {}", md_path.display()))?;
+    outln!("  wrote {} and {}", best_path.display(), md_path.display());
+    Ok(())
+}
+
+fn markdown(
+    ranked: &[&Evaluation],
+    baseline: &Evaluation,
+    search: &Search<'_>,
+    cost: f64,
+) -> String {
+    let best = ranked[0];
+    let mut s = String::new();
+    s.push_str("# Calibration\n\n");
+    s.push_str(&format!(
+        "Readings × values searched, each candidate a Fig. 4 sweep (3 models, 2000–{} rpm in {} rpm steps, with the LLE) scored by the statements table. Fit set ({} statements, `gearsweep::paper::calibrate::FIT_SET`): the traditional and compared models' landmarks and the relations between them; held out: the rest of what the Fig. 4 sweep measures. Loss per statement: 0 reproduced, 0.5 same trend, 1 not reproduced. {} candidates, {:.0} s of sweeps.\n\n",
+        search.plan.speed_max_rpm,
+        search.plan.speed_step_rpm,
+        FIT_SET.len(),
+        ranked.len(),
+        cost
+    ));
+    s.push_str("| rank | candidate | fit loss | held-out loss |\n|---|---|---|---|\n");
+    s.push_str(&format!(
+        "| defaults | (docs/MODEL.md) | {:.1} | {:.1} |\n",
+        baseline.fit_loss, baseline.held_loss
+    ));
+    for (i, e) in ranked.iter().take(10).enumerate() {
+        s.push_str(&format!(
+            "| {} | {} | {:.1} | {:.1} |\n",
+            i + 1,
+            e.candidate.label(),
+            e.fit_loss,
+            e.held_loss
+        ));
+    }
+    s.push_str(&format!(
+        "\nThe best candidate is FITTED (chosen by its fit loss); its held-out loss is the prediction.\n\n| statement | set | defaults | best ({}) |\n|---|---|---|---|\n",
+        best.candidate.label()
+    ));
+    for (id, verdict, fit) in &best.verdicts {
+        let default = baseline
+            .verdicts
+            .iter()
+            .find(|(i, _, _)| i == id)
+            .map_or("-", |(_, v, _)| v.text());
+        s.push_str(&format!(
+            "| {id} | {} | {default} | {} |\n",
+            if *fit { "fit" } else { "held out" },
+            verdict.text()
+        ));
+    }
+    s
+}
