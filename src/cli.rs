@@ -314,6 +314,11 @@ pub fn parse_shard(text: &str) -> Result<(u64, u64), UsageError> {
 
 #[derive(Args, Debug)]
 pub struct PaperArgs {
+    /// TOML configuration the figures start from [default: the documented
+    /// defaults] (e.g. configs/paper-calibrated.toml); Figs. 6–7 set the
+    /// paper's b0, T_M, ξ and speed over it.
+    #[arg(long, value_name = "FILE")]
+    pub config: Option<PathBuf>,
     /// Which figure: 4, 5, 6, 7 or all (all also writes REPRODUCTION.md).
     #[arg(long, default_value = "all")]
     pub fig: String,

@@ -113,3 +113,34 @@ fn reduced_fig4_keeps_the_reports_trend_verdicts() {
     }
     assert!(compared >= 2, "only {compared} trend claims compared");
 }
+
+#[test]
+fn paper_reads_its_configuration_from_config() {
+    let out = scratch("fig5-config");
+    let config = out.join("reading.toml");
+    std::fs::write(&config, "[bearing]\ndamping_gate = \"always\"\n").expect("write");
+    let run = |extra: &[&str], dir: &str| {
+        let dir = out.join(dir);
+        let mut args = vec!["paper", "--fig", "5", "--backend", "cpu"];
+        args.extend_from_slice(extra);
+        args.extend_from_slice(&["--out", dir.to_str().expect("utf-8")]);
+        let output = gearsweep(&args);
+        assert!(
+            output.status.success(),
+            "{}",
+            String::from_utf8_lossy(&output.stderr)
+        );
+        claims(&dir.join("numbers.json"))
+    };
+    let defaults = run(&[], "defaults");
+    let always = run(&["--config", config.to_str().expect("utf-8")], "always");
+    // The same statements; at least one of ours differs under the other reading.
+    assert_eq!(defaults.len(), always.len());
+    assert!(
+        defaults
+            .iter()
+            .zip(&always)
+            .any(|(a, b)| a["ours"] != b["ours"]),
+        "--config changed nothing"
+    );
+}

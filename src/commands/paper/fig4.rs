@@ -27,13 +27,15 @@ pub(super) struct Fig4Settings<'a> {
     pub out: &'a Path,
     pub speed_step: f64,
     pub speed_max: f64,
+    /// The configuration the three models share (the defaults, or `--config`).
+    pub base: &'a Config,
 }
 
 /// Runs the sweep into `out/fig4/` and returns its claims.
 pub(super) fn fig4(settings: &Fig4Settings<'_>, backend: &mut dyn Backend) -> Result<Vec<Claim>> {
     let dir = settings.out.join("fig4");
     std::fs::create_dir_all(&dir).with_context(|| format!("cannot create {}", dir.display()))?;
-    let base = Config::default();
+    let base = settings.base.clone();
     let speeds = parse_axis(
         SweepAxis::SPEED,
         &format!(

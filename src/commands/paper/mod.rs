@@ -57,9 +57,18 @@ fn figures(args: &PaperArgs) -> Result<Vec<u32>> {
 
 pub fn run(args: &PaperArgs) -> Result<()> {
     let figures = figures(args)?;
+    let base = crate::cli::load_config(args.config.as_deref())?;
+    base.validate().map_err(UsageError::from)?;
     let out: PathBuf = args.out.clone();
     std::fs::create_dir_all(&out).with_context(|| format!("cannot create {}", out.display()))?;
-    outln!("gearsweep paper: Figs. {figures:?} into {}", out.display());
+    outln!(
+        "gearsweep paper: Figs. {figures:?} into {}{}",
+        out.display(),
+        args.config
+            .as_ref()
+            .map(|c| format!(" from --config {}", c.display()))
+            .unwrap_or_default()
+    );
     let (mut backend, _) = select_backend(args.backend)?;
     let backend_name = backend.info().backend;
     let mut claims: Vec<Claim> = Vec::new();
@@ -74,17 +83,18 @@ pub fn run(args: &PaperArgs) -> Result<()> {
                     out: &out,
                     speed_step: args.speed_step,
                     speed_max: args.speed_max,
+                    base: &base,
                 },
                 backend.as_mut(),
             )?),
-            5 => claims.extend(singles::fig5(&out)?),
+            5 => claims.extend(singles::fig5(&out, &base)?),
             6 => {
-                let (runs, fig6) = singles::fig6(&out)?;
+                let (runs, fig6) = singles::fig6(&out, &base)?;
                 dims = runs;
                 claims.extend(fig6);
             }
             _ => {
-                let (runs, fig7) = singles::fig7(&out)?;
+                let (runs, fig7) = singles::fig7(&out, &base)?;
                 ras = runs;
                 claims.extend(fig7);
             }

@@ -121,12 +121,12 @@ fn measured(runs: &[Single]) -> Vec<SingleRun> {
 }
 
 /// Fig. 5: the three models at 8000 rpm.
-pub(super) fn fig5(out: &Path) -> Result<Vec<Claim>> {
+pub(super) fn fig5(out: &Path, base: &Config) -> Result<Vec<Claim>> {
     outln!("  Fig. 5: the three models at {FIG5_SPEED_RPM} rpm (CPU reference)");
     let runs: Vec<Single> = MODELS
         .iter()
         .map(|&m| {
-            let mut c = Config::default();
+            let mut c = base.clone();
             c.run.model = m;
             c.run.speed_rpm = FIG5_SPEED_RPM;
             single(m.name(), c)
@@ -136,10 +136,10 @@ pub(super) fn fig5(out: &Path) -> Result<Vec<Claim>> {
     Ok(claims(&Evidence::Fig5(&measured(&runs)))?)
 }
 
-/// The configuration of Figs. 6 and 7: b0 = 10 µm, T_M = 30 N m, ξ = 0.1,
-/// 7500 rpm, improved model.
-fn fig67_config(ra: f64, dim: f64) -> Config {
-    let mut c = Config::default();
+/// The configuration of Figs. 6 and 7 over `base`: b0 = 10 µm, T_M = 30 N m,
+/// ξ = 0.1, 7500 rpm, improved model.
+fn fig67_config(base: &Config, ra: f64, dim: f64) -> Config {
+    let mut c = base.clone();
     c.run.model = Variant::Improved;
     c.run.speed_rpm = FIG67.speed_rpm;
     c.mesh.backlash_half_um = FIG67.backlash_half_um;
@@ -158,7 +158,7 @@ fn label(prefix: &str, v: f64) -> String {
 
 /// Fig. 6: D = 1.1, 1.5, 1.9 at 7500 rpm; the runs as the statements read
 /// them (for conclusion 3) and the claims.
-pub(super) fn fig6(out: &Path) -> Result<(Vec<SingleRun>, Vec<Claim>)> {
+pub(super) fn fig6(out: &Path, base: &Config) -> Result<(Vec<SingleRun>, Vec<Claim>)> {
     let [d0, d1, d2] = FIG67.fig6_dims;
     outln!(
         "  Fig. 6: D = {d0}, {d1}, {d2} at {} rpm (CPU reference)",
@@ -167,7 +167,7 @@ pub(super) fn fig6(out: &Path) -> Result<(Vec<SingleRun>, Vec<Claim>)> {
     let runs: Vec<Single> = FIG67
         .fig6_dims
         .iter()
-        .map(|&d| single(&label("d", d), fig67_config(FIG67.fig6_ra_um, d)))
+        .map(|&d| single(&label("d", d), fig67_config(base, FIG67.fig6_ra_um, d)))
         .collect::<Result<_>>()?;
     write_singles(&out.join("fig6"), "fig6", &runs)?;
     let runs = measured(&runs);
@@ -176,7 +176,7 @@ pub(super) fn fig6(out: &Path) -> Result<(Vec<SingleRun>, Vec<Claim>)> {
 }
 
 /// Fig. 7: Ra = 0.8, 1.6, 3.2 µm at 7500 rpm; as [`fig6`].
-pub(super) fn fig7(out: &Path) -> Result<(Vec<SingleRun>, Vec<Claim>)> {
+pub(super) fn fig7(out: &Path, base: &Config) -> Result<(Vec<SingleRun>, Vec<Claim>)> {
     let [r0, r1, r2] = FIG67.fig7_ras_um;
     outln!(
         "  Fig. 7: Ra = {r0}, {r1}, {r2} µm at {} rpm (CPU reference)",
@@ -185,7 +185,7 @@ pub(super) fn fig7(out: &Path) -> Result<(Vec<SingleRun>, Vec<Claim>)> {
     let runs: Vec<Single> = FIG67
         .fig7_ras_um
         .iter()
-        .map(|&ra| single(&label("ra", ra), fig67_config(ra, FIG67.fig7_dim)))
+        .map(|&ra| single(&label("ra", ra), fig67_config(base, ra, FIG67.fig7_dim)))
         .collect::<Result<_>>()?;
     write_singles(&out.join("fig7"), "fig7", &runs)?;
     let runs = measured(&runs);
