@@ -314,12 +314,14 @@ impl GpuContext {
         // Host and device bytes a member of the chunk holds: params, state and
         // Poincaré ring with their read-back copies, and its record (K points
         // of 16 bytes). A software adapter shares the host's memory and cores
-        // and gains nothing from huge chunks: 64 MiB; a real GPU needs ~1e5
-        // members in flight: 1 GiB.
+        // and gains nothing from huge chunks: 16 MiB (3,500 members with 100
+        // Poincaré points, 7,500 with 20: enough work for every thread, and
+        // reached by a 10,000-member sweep already, so host memory does not
+        // grow with the sweep); a real GPU needs ~1e5 members in flight: 1 GiB.
         let total_per_member =
             per_member[0] + 2 * (per_member[1] + per_member[2]) + 16 * plan.poincare_k as u64 + 256;
         let budget: u64 = if self.summary.is_software() {
-            64 << 20
+            16 << 20
         } else {
             1 << 30
         };
