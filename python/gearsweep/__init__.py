@@ -1,0 +1,446 @@
+"""gearsweep from Python: spur-gear dynamics with fractal backlash, dynamic
+centre distance and tooth friction (the Rust library, through PyO3).
+
+    import gearsweep as g
+    run = g.simulate(model="improved", speed=2000)        # one trajectory
+    r = g.sweep(axes={"speed": (2000, 3000, 100)})        # a sweep, any keys
+    r.class_code, r.poincare_q_um, r.axes                 # arrays shaped by the grid
+    g.read("sweep.mcap")                                  # a file, same objects
+
+Every function takes the `gearsweep` command's options as keywords and
+raises its errors with the CLI's messages: `InvalidParameterError` (also a
+`ValueError`) where the CLI exits 2, `GearsweepError` otherwise. The
+integration runs without the GIL; Ctrl-C stops a sweep between chunks with
+KeyboardInterrupt (a file given as `out=` is finished as interrupted and can
+be resumed with `gearsweep sweep --resume`).
+"""
+
+import json
+import math
+import os
+import warnings
+
+import numpy as np
+
+from . import _native
+from ._native import GearsweepError
+
+__version__ = _native.__version__
+
+__all__ = [
+    "config",
+    "simulate",
+    "sweep",
+    "read",
+    "Simulation",
+    "SweepResult",
+    "GearsweepError",
+    "InvalidParameterError",
+    "SHORTHANDS",
+]
+
+
+class InvalidParameterError(_native.InvalidParameterError, ValueError):
+    """A value the model or the command refuses (the CLI's exit 2)."""
+
+
+#: Axis names `sweep(axes=...)` takes besides the configuration keys.
+SHORTHANDS = {"speed": "run.speed_rpm", "ra": "surface.ra_um", "dim": "surface.dim"}
+
+
+def _call(function, *args, **kwargs):
+    try:
+        return function(*args, **kwargs)
+    except _native.InvalidParameterError as error:
+        raise InvalidParameterError(*error.args) from None
+
+
+def _config_args(config):
+    """(config_json, config_path) for a dict, a path or None."""
+    if config is None:
+        return None, None
+    if isinstance(config, dict):
+        return json.dumps(config, allow_nan=False), None
+    if isinstance(config, (str, os.PathLike)):
+        return None, os.fspath(config)
+    raise TypeError("config must be a dict, a path to a TOML file, or None")
+
+
+def config(config=None):
+    """The configuration as a dict: the defaults (what `gearsweep config`
+    prints), or `config` (a dict of overrides or a TOML path) resolved over
+    them and validated."""
+    config_json, config_path = _config_args(config)
+    if config_json is None and config_path is None:
+        return json.loads(_native.config_defaults())
+    return json.loads(_call(_native.resolve_config, config_json, config_path))
+
+
+def _array(column):
+    """A native column: (numpy type code, bytes, shape) or a list of strings."""
+    if isinstance(column, list):
+        return np.array(column, dtype=object) if not column else np.array(column)
+    code, data, shape = column
+    return np.frombuffer(data, dtype=np.dtype(code)).reshape(shape).copy()
+
+
+def _columns(table):
+    return {name: _array(column) for name, column in table.items()}
+
+
+def _command_line(name, kwargs):
+    shown = ", ".join(f"{k}={v!r}" for k, v in kwargs.items() if v is not None)
+    return f"python gearsweep {__version__}: gearsweep.{name}({shown})"
+
+
+class Simulation:
+    """One trajectory of the CPU reference.
+
+    Arrays per recorded step (`/gear/state`'s fields, the same names):
+    `time_s`, `cycle`, `step`, `x1_um` … `u2_um` and their `_rate_m_per_s`,
+    `dte_um` (q), `dte_rate_m_per_s` (q′), `alpha_deg`, `beta_deg`,
+    `centre_distance_um`, `backlash_half_um`, `mesh_force_n` (F_p),
+    `friction_force_n` (F_f), `mesh_state` (+1 surface, 0 separation,
+    −1 back). `state` stacks the twelve state columns (µm, then m/s).
+    `summary` is `/run/summary` as a dict; `spectrum_order`,
+    `spectrum_um` the DTE spectrum; `poincare_q_um`, `poincare_rate_m_per_s`
+    the points at step 0.
+    """
+
+    STATE = (
+        "x1_um", "y1_um", "x2_um", "y2_um", "u1_um", "u2_um",
+        "x1_rate_m_per_s", "y1_rate_m_per_s", "x2_rate_m_per_s",
+        "y2_rate_m_per_s", "u1_rate_m_per_s", "u2_rate_m_per_s",
+    )
+
+    def __init__(self, raw):
+        self.data = _columns(raw["states"])
+        self.summary = dict(raw["summary"])
+        spectrum = _columns(raw["spectrum"])
+        self.spectrum_order = spectrum["frequency_order"]
+        self.spectrum_um = spectrum["amplitude_um"]
+        self.config = json.loads(raw["config_json"]) if raw.get("config_json") else None
+        self.provenance = raw.get("provenance")
+
+    def __getattr__(self, name):
+        data = self.__dict__.get("data", {})
+        if name in data:
+            return data[name]
+        raise AttributeError(name)
+
+    def __dir__(self):
+        return sorted(set(super().__dir__()) | set(self.data))
+
+    @property
+    def time(self):
+        return self.data["time_s"]
+
+    @property
+    def state(self):
+        return np.stack([self.data[name] for name in self.STATE], axis=1)
+
+    @property
+    def q(self):
+        return self.data["dte_um"]
+
+    @property
+    def q_rate(self):
+        return self.data["dte_rate_m_per_s"]
+
+    @property
+    def poincare_q_um(self):
+        return self.q[self.data["step"] == 0]
+
+    @property
+    def poincare_rate_m_per_s(self):
+        return self.q_rate[self.data["step"] == 0]
+
+    def __len__(self):
+        return len(self.time)
+
+    def __repr__(self):
+        s = self.summary
+        return (
+            f"<gearsweep.Simulation {s['model']} {s['speed_rpm']} rpm: {len(self)} steps, "
+            f"DTE p-p {s['dte_pp_um']:.4g} µm, LDMF {s['ldmf']:.4g}, "
+            f"{s['poincare_distinct']} distinct Poincaré points>"
+        )
+
+    def to_pandas(self):
+        """The steps as a DataFrame indexed by time_s (pandas needed)."""
+        import pandas as pd
+
+        return pd.DataFrame(self.data).set_index("time_s")
+
+    def to_xarray(self):
+        """The steps as an xarray Dataset along `time_s` (xarray needed)."""
+        import xarray as xr
+
+        data = {k: ("time_s", v) for k, v in self.data.items() if k != "time_s"}
+        return xr.Dataset(data, coords={"time_s": self.time}, attrs=_attrs(self.summary))
+
+
+def _attrs(d):
+    return {k: (int(v) if isinstance(v, bool) else v) for k, v in d.items() if v is not None}
+
+
+class SweepResult:
+    """A sweep's members, as arrays shaped by its grid.
+
+    `dims` names the dimensions: `model` (with more than one model), the
+    axes' keys in grid order, `branch` (with continuation) and `start`
+    (with several initial states); `coords` holds their values (words for a
+    word axis), `axes` the axis values by key. Each `/sweep/member` field
+    (`class_code`, `ldmf`, `back_share`, `dte_pp_um`, `lyapunov_per_second`,
+    …) is an attribute of shape `shape`; `poincare_q_um` and
+    `poincare_rate_m_per_s` add the last K Poincaré points (NaN-padded),
+    `spectrum_um` the spectrum bins (bin k at k × `order_step` f/f_m).
+    `lyapunov_per_cycle`/`_per_second` are NaN where not computed. `flat`
+    holds every column in member (index) order. `attractors`, `checks`,
+    `notices`, `provenance`, `config` come from the run or the file.
+    """
+
+    def __init__(self, raw):
+        self.grid = raw["grid"]
+        self.flat = _columns(raw["members"])
+        for name in ("lyapunov_per_cycle", "lyapunov_per_second"):
+            self.flat[name] = np.where(self.flat["lyapunov_computed"], self.flat[name], np.nan)
+        self.attractors = list(raw["attractors"])
+        self.checks = list(raw["checks"])
+        self.order_step = raw["order_step"]
+        self.config = json.loads(raw["config_json"]) if raw.get("config_json") else None
+        self.provenance = dict(raw.get("provenance") or {})
+        self.notices = list(raw.get("notices") or [])
+        self.status = raw.get("status", "complete")
+        self.out = raw.get("out")
+        self.models = list(self.grid["models"])
+        self.axes = {a["key"]: np.array(a["values"]) for a in self.grid["axes"]}
+        self.words = {a["key"]: list(a["words"]) for a in self.grid["axes"] if a["words"]}
+        dims, shape, coords = [], [], {}
+        if len(self.models) > 1:
+            dims.append("model")
+            shape.append(len(self.models))
+            coords["model"] = np.array(self.models)
+        for a in self.grid["axes"]:
+            dims.append(a["key"])
+            shape.append(len(a["values"]))
+            coords[a["key"]] = np.array(a["words"] or a["values"])
+        if self.grid["branches"]:
+            dims.append("branch")
+            shape.append(len(self.grid["branches"]))
+            coords["branch"] = np.array(self.grid["branches"])
+        if self.grid["starts"] > 1:
+            dims.append("start")
+            shape.append(self.grid["starts"])
+            coords["start"] = np.arange(self.grid["starts"])
+        self.dims, self.shape, self.coords = tuple(dims), tuple(shape), coords
+        index = self.flat["index"]
+        self.complete = len(index) == self.grid["members"] and bool(
+            np.all(index == np.arange(len(index)))
+        )
+
+    def __len__(self):
+        return len(self.flat["index"])
+
+    def column(self, name):
+        """Column `name` shaped by the grid (flat when the grid is incomplete:
+        an interrupted or sharded file)."""
+        values = self.flat[name]
+        if not self.complete:
+            return values
+        return values.reshape(self.shape + values.shape[1:])
+
+    def __getattr__(self, name):
+        flat = self.__dict__.get("flat", {})
+        if name in flat:
+            return self.column(name)
+        raise AttributeError(name)
+
+    def __dir__(self):
+        return sorted(set(super().__dir__()) | set(self.flat))
+
+    @property
+    def check_passed(self):
+        """Whether every checked member agreed with the CPU f64 reference (True with no check)."""
+        return all(c["passed"] for c in self.checks)
+
+    def basins(self, point=0):
+        """The attractor each start of parameter point `point` reached, as an
+        (r′ values × r values) array of an `initial_grid` run (row 0 the
+        smallest r′), with the attractors' classes and basin fractions."""
+        if "start_r_um" not in self.grid:
+            raise GearsweepError("basins() needs a sweep with initial_grid=")
+        p = self.attractors[point]
+        nr, nv = len(self.grid["start_r_um"]), len(self.grid["start_rate"])
+        image = np.array(p["basin"]).reshape(nr, nv).T
+        fractions = np.array(p["start_counts"]) / max(p["starts"], 1)
+        return image, list(p["classes"]), fractions
+
+    def __repr__(self):
+        classes, counts = np.unique(self.flat["class"].astype(str), return_counts=True) if len(self) else ([], [])
+        tally = ", ".join(f"{c} {n}" for c, n in zip(classes, counts))
+        shape = " × ".join(f"{n} {d}" for d, n in zip(self.dims, self.shape)) or "1 member"
+        backend = self.provenance.get("backend", "?")
+        return f"<gearsweep.SweepResult {len(self)} members ({shape}) on {backend}, {self.status}: {tally}>"
+
+    SCALARS_SKIPPED = ("axis_values", "poincare_q_um", "poincare_rate_m_per_s", "spectrum_um")
+
+    def to_pandas(self):
+        """One row per member with its axis values and every scalar field (pandas needed)."""
+        import pandas as pd
+
+        frame = {k: v for k, v in self.flat.items() if k not in self.SCALARS_SKIPPED}
+        values = self.flat["axis_values"]
+        for i, key in enumerate(self.axes):
+            column = values[:, i]
+            if key in self.words:
+                column = np.array(self.words[key])[column.astype(int)]
+            frame[key] = column
+        return pd.DataFrame(frame).set_index("index")
+
+    def to_xarray(self):
+        """The members as an xarray Dataset over the grid's dimensions, with
+        `poincare` and `order` dimensions for the points and the spectrum
+        (xarray needed; a complete grid only)."""
+        import xarray as xr
+
+        if not self.complete:
+            raise GearsweepError("to_xarray() needs every member of the grid (this one is incomplete: use to_pandas())")
+        data = {}
+        extra = {"poincare_q_um": "poincare", "poincare_rate_m_per_s": "poincare", "spectrum_um": "order"}
+        for name in self.flat:
+            if name in ("axis_values", "index"):
+                continue
+            values = self.column(name)
+            dims = self.dims + ((extra[name],) if name in extra else ())
+            data[name] = (dims, values)
+        coords = dict(self.coords)
+        if self.flat["spectrum_um"].shape[1]:
+            coords["order"] = np.arange(self.flat["spectrum_um"].shape[1]) * self.order_step
+        return xr.Dataset(data, coords=coords, attrs={"status": self.status, **self.provenance})
+
+
+def _number_text(value):
+    if isinstance(value, bool):
+        raise TypeError("axis values are numbers or words, not booleans")
+    if isinstance(value, (int, np.integer)):
+        return str(int(value))
+    if isinstance(value, (float, np.floating)):
+        if not math.isfinite(value):
+            return str(value)
+        return repr(float(value))
+    return str(value)
+
+
+def _axis_text(values):
+    """(A, B, STEP) as A:B:STEP, a list as v1,v2,…, a number or a word as itself,
+    a string as typed."""
+    if isinstance(values, str):
+        return values
+    if isinstance(values, tuple):
+        if len(values) != 3:
+            raise TypeError("an axis tuple is (start, stop, step), inclusive; give a list for values")
+        return ":".join(_number_text(v) for v in values)
+    if isinstance(values, (list, np.ndarray, range)):
+        return ",".join(_number_text(v) for v in values)
+    return _number_text(values)
+
+
+def _progress(enabled, total_hint=None):
+    """A progress callback over tqdm, when installed and enabled."""
+    if enabled is False:
+        return None, None
+    try:
+        from tqdm.auto import tqdm
+    except ImportError:
+        return None, None
+    bar = {}
+
+    def report(steps, total):
+        if "bar" not in bar:
+            bar["bar"] = tqdm(total=total, unit=" member-steps", unit_scale=True, leave=False)
+        bar["bar"].update(steps)
+
+    def close():
+        if "bar" in bar:
+            bar["bar"].close()
+
+    return report, close
+
+
+def simulate(model=None, speed=None, config=None, *, ra=None, dim=None, cycles=None,
+             transient=None, steps_per_cycle=None, precision="f64", lyapunov=False, out=None):
+    """One trajectory on the CPU reference, as `gearsweep simulate`.
+
+    `config`: a dict of overrides (e.g. `{"mesh": {"damping_ratio": 0.08}}`)
+    or a TOML path; `model`, `speed` (rpm), `ra` (µm), `dim`, `cycles`,
+    `transient`, `steps_per_cycle` override it as the CLI's flags do;
+    `lyapunov=True` adds the largest Lyapunov exponent to the summary;
+    `out=` writes the MCAP record. Returns a `Simulation`."""
+    config_json, config_path = _config_args(config)
+    command = _command_line("simulate", dict(model=model, speed=speed, config=config, ra=ra, dim=dim,
+                                              cycles=cycles, transient=transient, out=out))
+    raw = _call(
+        _native.simulate, config_json, config_path, model, speed, ra, dim, cycles, transient,
+        steps_per_cycle, precision, lyapunov, None if out is None else os.fspath(out), command,
+    )
+    return Simulation(raw)
+
+
+def sweep(axes=None, model="improved", backend="auto", *, initial=None, initial_seed=None,
+          initial_grid=None, continuation=None, continuation_axis=None, check=8, out=None,
+          config=None, poincare=100, lyapunov=False, spectrum=False, cycles=None,
+          transient=None, steps_per_cycle=None, chunk=None, dispatch_cycles=100,
+          progress=None):
+    """A parameter sweep, as `gearsweep sweep`.
+
+    `axes`: a dict of key → values, in grid order; keys are `speed`, `ra`,
+    `dim` or any key `gearsweep config` prints (`mesh.ste_amplitude_um`);
+    values `(start, stop, step)` (inclusive), a list, a number or a word, or
+    the CLI's text (`"2000:3000:100"`). `model`: a name, `"all"` or a list.
+    `initial=N` (with `initial_seed`) or `initial_grid="R0:R1:N,V0:V1:M"`
+    start each parameter point from several states; `continuation="up" |
+    "down" | "both"` carries each member's final state to its neighbour.
+    `check=N` re-runs N members on the CPU f64 reference (GPU backends);
+    `out=` writes the MCAP record as the CLI does; `progress=False` hides
+    the tqdm bar. Returns a `SweepResult`."""
+    models = [model] if isinstance(model, str) else list(model)
+    axis_list = []
+    for key, values in (axes or {}).items():
+        axis_list.append((SHORTHANDS.get(key, key), _axis_text(values)))
+    config_json, config_path = _config_args(config)
+    command = _command_line("sweep", dict(axes=axes, model=model, backend=backend, initial=initial,
+                                          initial_grid=initial_grid, continuation=continuation,
+                                          config=config, cycles=cycles, transient=transient))
+    report, close = _progress(progress)
+    try:
+        raw = _call(
+            _native.sweep, config_json, config_path, models, axis_list, initial, initial_seed,
+            initial_grid, continuation, continuation_axis, backend, check,
+            None if out is None else os.fspath(out), poincare, lyapunov, spectrum, cycles,
+            transient, steps_per_cycle, chunk, dispatch_cycles, report, command,
+        )
+    finally:
+        if close:
+            close()
+    result = SweepResult(raw)
+    failed = [c["index"] for c in result.checks if not c["passed"]]
+    if failed:
+        warnings.warn(
+            f"the CPU reference check failed for {len(failed)} member(s): {failed}",
+            RuntimeWarning,
+            stacklevel=2,
+        )
+    return result
+
+
+def read(path):
+    """A gearsweep MCAP file (simulate or sweep) through the Rust verified
+    reader: a `Simulation`, a `SweepResult`, or for a file of several runs
+    (`gearsweep paper`) a dict of label → `Simulation`."""
+    raw = _call(_native.read, os.fspath(path))
+    if raw["kind"] == "simulate":
+        return Simulation(raw)
+    if raw["kind"] == "simulations":
+        return {label: Simulation(run) for label, run in raw["runs"].items()}
+    return SweepResult(raw)

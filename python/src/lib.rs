@@ -1,0 +1,516 @@
+//! `gearsweep._native`: the Rust side of the Python package. Each function
+//! turns its arguments into library values as the CLI's flags are turned
+//! (src/cli.rs), runs the library without the GIL, and returns plain
+//! columns (see [`columns`]) that `gearsweep/__init__.py` wraps in numpy
+//! arrays. Errors carry the CLI's messages: `InvalidParameterError` where
+//! the CLI exits 2, `GearsweepError` where it exits 1.
+
+mod columns;
+mod read;
+mod run;
+mod setup;
+
+use pyo3::create_exception;
+use pyo3::prelude::*;
+use pyo3::types::{PyDict, PyList};
+
+use gearsweep::analysis::lyapunov::largest_lyapunov;
+use gearsweep::analysis::{Summary, Trajectory};
+use gearsweep::backend::cpu;
+use gearsweep::model::{Config, InvalidParameter, Variant};
+use gearsweep::output::run_file::{now_utc, write_simulation, Provenance};
+use gearsweep::output::schema::{CheckResult, GearState, RunSummary};
+use gearsweep::sweep::{Grid, SweepOptions};
+
+use columns::{member_table, Column, Table};
+use setup::{ConfigSource, Failure, GridOptions, RunFlags};
+
+create_exception!(_native, GearsweepError, pyo3::exceptions::PyException);
+create_exception!(_native, InvalidParameterError, GearsweepError);
+
+fn raise(failure: Failure) -> PyErr {
+    match failure {
+        Failure::Input(message) => InvalidParameterError::new_err(message),
+        Failure::Other(message) => GearsweepError::new_err(message),
+    }
+}
+
+fn source(config_json: Option<String>, config_path: Option<String>) -> ConfigSource {
+    match (config_json, config_path) {
+        (Some(json), _) => ConfigSource::Dict(json),
+        (None, Some(path)) => ConfigSource::File(path),
+        (None, None) => ConfigSource::Defaults,
+    }
+}
+
+/// The default configuration as JSON (what `gearsweep config` prints, as TOML).
+#[pyfunction]
+fn config_defaults() -> String {
+    serde_json::to_string(&Config::default()).expect("invariant: the configuration is serialisable")
+}
+
+/// The resolved, validated configuration of a dict or file, as JSON.
+#[pyfunction]
+#[pyo3(signature = (config_json=None, config_path=None))]
+fn resolve_config(config_json: Option<String>, config_path: Option<String>) -> PyResult<String> {
+    let (config, _) = setup::load_study(&source(config_json, config_path)).map_err(raise)?;
+    config.validate().map_err(|e| raise(e.into()))?;
+    Ok(serde_json::to_string(&config).expect("invariant: the configuration is serialisable"))
+}
+
+/// A trajectory's records as `/gear/state` messages (as `run_file::fill`).
+pub fn gear_states(trajectory: &Trajectory) -> Vec<GearState> {
+    trajectory
+        .records
+        .iter()
+        .map(|r| {
+            let s = &r.state;
+            GearState {
+                cycle: r.cycle,
+                step: r.step,
+                time_s: r.time_s,
+                x1_um: s[0],
+                y1_um: s[1],
+                x2_um: s[2],
+                y2_um: s[3],
+                u1_um: s[4],
+                u2_um: s[5],
+                x1_rate_m_per_s: s[6],
+                y1_rate_m_per_s: s[7],
+                x2_rate_m_per_s: s[8],
+                y2_rate_m_per_s: s[9],
+                u1_rate_m_per_s: s[10],
+                u2_rate_m_per_s: s[11],
+                dte_um: r.dte_um,
+                dte_rate_m_per_s: r.dte_rate_m_per_s,
+                alpha_deg: r.alpha_rad.to_degrees(),
+                beta_deg: r.beta_rad.to_degrees(),
+                centre_distance_um: r.centre_distance_um,
+                backlash_half_um: r.backlash_half_um,
+                mesh_force_n: r.mesh_force_n,
+                friction_force_n: r.friction_force_n,
+                mesh_state: r.mesh_state.code(),
+            }
+        })
+        .collect()
+}
+
+/// `/gear/state` messages as columns named after their fields.
+pub fn state_table(states: &[GearState]) -> Table {
+    let mut t = Table::default();
+    let f = |get: fn(&GearState) -> f64| Column::f64(states.iter().map(get).collect());
+    t.push(
+        "cycle",
+        Column::U64(states.iter().map(|s| s.cycle).collect()),
+    );
+    t.push(
+        "step",
+        Column::U64(states.iter().map(|s| s.step as u64).collect()),
+    );
+    t.push("time_s", f(|s| s.time_s));
+    t.push("x1_um", f(|s| s.x1_um));
+    t.push("y1_um", f(|s| s.y1_um));
+    t.push("x2_um", f(|s| s.x2_um));
+    t.push("y2_um", f(|s| s.y2_um));
+    t.push("u1_um", f(|s| s.u1_um));
+    t.push("u2_um", f(|s| s.u2_um));
+    t.push("x1_rate_m_per_s", f(|s| s.x1_rate_m_per_s));
+    t.push("y1_rate_m_per_s", f(|s| s.y1_rate_m_per_s));
+    t.push("x2_rate_m_per_s", f(|s| s.x2_rate_m_per_s));
+    t.push("y2_rate_m_per_s", f(|s| s.y2_rate_m_per_s));
+    t.push("u1_rate_m_per_s", f(|s| s.u1_rate_m_per_s));
+    t.push("u2_rate_m_per_s", f(|s| s.u2_rate_m_per_s));
+    t.push("dte_um", f(|s| s.dte_um));
+    t.push("dte_rate_m_per_s", f(|s| s.dte_rate_m_per_s));
+    t.push("alpha_deg", f(|s| s.alpha_deg));
+    t.push("beta_deg", f(|s| s.beta_deg));
+    t.push("centre_distance_um", f(|s| s.centre_distance_um));
+    t.push("backlash_half_um", f(|s| s.backlash_half_um));
+    t.push("mesh_force_n", f(|s| s.mesh_force_n));
+    t.push("friction_force_n", f(|s| s.friction_force_n));
+    t.push(
+        "mesh_state",
+        Column::I64(states.iter().map(|s| s.mesh_state as i64).collect()),
+    );
+    t
+}
+
+/// The `/run/summary` message's fields as a dict.
+pub fn summary_dict<'py>(py: Python<'py>, s: &RunSummary) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    d.set_item("model", &s.model)?;
+    d.set_item("speed_rpm", s.speed_rpm)?;
+    d.set_item("ra_1_um", s.ra_1_um)?;
+    d.set_item("ra_2_um", s.ra_2_um)?;
+    d.set_item("dim_1", s.dim_1)?;
+    d.set_item("dim_2", s.dim_2)?;
+    d.set_item("samples", s.samples)?;
+    d.set_item("dte_pp_um", s.dte_pp_um)?;
+    d.set_item("alpha_pp_deg", s.alpha_pp_deg)?;
+    d.set_item("surface_share", s.surface_share)?;
+    d.set_item("separation_share", s.separation_share)?;
+    d.set_item("back_share", s.back_share)?;
+    d.set_item("ldmf", s.ldmf)?;
+    d.set_item("poincare_distinct", s.poincare_distinct)?;
+    d.set_item("precision", &s.precision)?;
+    d.set_item("lyapunov_computed", s.lyapunov_computed)?;
+    d.set_item("lyapunov_per_cycle", s.lyapunov_per_cycle)?;
+    d.set_item("lyapunov_per_second", s.lyapunov_per_second)?;
+    Ok(d)
+}
+
+/// One simulate run for Python: states, summary, spectrum, configuration.
+pub fn simulation_dict<'py>(
+    py: Python<'py>,
+    states: &[GearState],
+    summary: &RunSummary,
+    spectrum: (Vec<f64>, Vec<f64>),
+    config_toml: Option<String>,
+    provenance: Option<std::collections::BTreeMap<String, String>>,
+) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    d.set_item("kind", "simulate")?;
+    d.set_item("states", state_table(states).to_py(py)?)?;
+    d.set_item("summary", summary_dict(py, summary)?)?;
+    let mut s = Table::default();
+    s.push("frequency_order", Column::f64(spectrum.0));
+    s.push("amplitude_um", Column::f64(spectrum.1));
+    d.set_item("spectrum", s.to_py(py)?)?;
+    d.set_item("config_json", config_toml.map(|t| toml_to_json(&t)))?;
+    d.set_item("provenance", provenance)?;
+    Ok(d)
+}
+
+fn toml_to_json(text: &str) -> Option<String> {
+    Config::from_toml(text)
+        .ok()
+        .and_then(|c| serde_json::to_string(&c).ok())
+}
+
+/// `gearsweep simulate` with the flags as keywords; returns the states,
+/// the summary and the spectrum.
+#[pyfunction]
+#[pyo3(signature = (config_json=None, config_path=None, model=None, speed=None, ra=None, dim=None,
+    cycles=None, transient=None, steps_per_cycle=None, precision="f64", lyapunov=false, out=None,
+    command_line=String::new()))]
+#[allow(clippy::too_many_arguments)]
+fn simulate<'py>(
+    py: Python<'py>,
+    config_json: Option<String>,
+    config_path: Option<String>,
+    model: Option<String>,
+    speed: Option<f64>,
+    ra: Option<f64>,
+    dim: Option<f64>,
+    cycles: Option<u32>,
+    transient: Option<u32>,
+    steps_per_cycle: Option<u32>,
+    precision: &str,
+    lyapunov: bool,
+    out: Option<String>,
+    command_line: String,
+) -> PyResult<Bound<'py, PyDict>> {
+    let (mut config, _) = setup::load_study(&source(config_json, config_path)).map_err(raise)?;
+    if let Some(model) = model {
+        config.run.model = Variant::from_name(&model).ok_or_else(|| {
+            raise(
+                InvalidParameter::new("--model", &model, "traditional, compared or improved")
+                    .into(),
+            )
+        })?;
+    }
+    if let Some(speed) = speed {
+        config.run.speed_rpm = speed;
+    }
+    if let Some(ra) = ra {
+        config.surface.ra_1_um = ra;
+        config.surface.ra_2_um = ra;
+    }
+    if let Some(dim) = dim {
+        config.surface.dim_1 = dim;
+        config.surface.dim_2 = dim;
+    }
+    RunFlags {
+        cycles,
+        transient,
+        steps_per_cycle,
+    }
+    .apply(&mut config)
+    .map_err(raise)?;
+    let single = match precision {
+        "f64" => false,
+        "f32" => true,
+        _ => {
+            return Err(raise(
+                InvalidParameter::new("--precision", precision, "f64 or f32").into(),
+            ))
+        }
+    };
+    let start_time = now_utc();
+    let (trajectory, lle) = py
+        .detach(|| {
+            let trajectory = if single {
+                cpu::simulate::<f32>(&config)
+            } else {
+                cpu::simulate::<f64>(&config)
+            }?;
+            let lle = lyapunov
+                .then(|| largest_lyapunov(&config, config.run.recorded_cycles as u64))
+                .flatten();
+            Ok::<_, gearsweep::integrate::Diverged>((trajectory, lle))
+        })
+        .map_err(|e| GearsweepError::new_err(e.to_string()))?;
+    let summary: Summary = trajectory.summary(config.run.poincare_tolerance);
+    let surface = &config.surface;
+    let run_summary = RunSummary {
+        model: config.run.model.name().to_string(),
+        speed_rpm: config.run.speed_rpm,
+        ra_1_um: surface.ra_1_um,
+        ra_2_um: surface.ra_2_um,
+        dim_1: surface.dim_1,
+        dim_2: surface.dim_2,
+        samples: summary.samples as u64,
+        dte_pp_um: summary.dte_pp_um,
+        alpha_pp_deg: summary.alpha_pp_deg,
+        surface_share: summary.surface_share,
+        separation_share: summary.separation_share,
+        back_share: summary.back_share,
+        ldmf: summary.ldmf,
+        poincare_distinct: summary.poincare_distinct as u32,
+        precision: precision.to_string(),
+        lyapunov_computed: lle.is_some(),
+        lyapunov_per_cycle: lle.map(|l| l.per_cycle).unwrap_or(0.0),
+        lyapunov_per_second: lle.map(|l| l.per_second).unwrap_or(0.0),
+    };
+    let mut provenance = None;
+    if let Some(path) = &out {
+        let p = Provenance {
+            command_line,
+            backend: "cpu".to_string(),
+            adapter: "none (CPU reference)".to_string(),
+            precision: precision.to_string(),
+            start_time,
+            end_time: now_utc(),
+        };
+        write_simulation(
+            std::path::Path::new(path),
+            &config,
+            &trajectory,
+            &summary,
+            lle,
+            &p,
+        )
+        .map_err(|e| GearsweepError::new_err(e.to_string()))?;
+        provenance = Some(p.entries());
+    }
+    let spectrum = summary.spectrum.iter().copied().unzip();
+    simulation_dict(
+        py,
+        &gear_states(&trajectory),
+        &run_summary,
+        spectrum,
+        Some(config.to_toml()),
+        provenance,
+    )
+}
+
+/// The grid's models, axes, branches and starts, for shaping the arrays.
+pub fn grid_dict<'py>(py: Python<'py>, grid: &Grid) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    d.set_item(
+        "models",
+        grid.models.iter().map(|m| m.name()).collect::<Vec<_>>(),
+    )?;
+    let axes = PyList::empty(py);
+    for axis in &grid.axes {
+        let a = PyDict::new(py);
+        a.set_item("key", axis.key.name)?;
+        a.set_item("label", axis.key.label)?;
+        a.set_item("unit", axis.key.unit)?;
+        a.set_item("values", axis.values.clone())?;
+        a.set_item("words", axis.words.clone())?;
+        axes.append(a)?;
+    }
+    d.set_item("axes", axes)?;
+    let branches: Vec<&str> = (0..grid.branches.len() as u32)
+        .filter_map(|b| grid.branches.direction(b).map(|d| d.name()))
+        .collect();
+    d.set_item("branches", branches)?;
+    d.set_item(
+        "continuation_axis",
+        grid.branches.slot().map(|s| grid.axes[s].key.name),
+    )?;
+    d.set_item("starts", grid.starts.len())?;
+    d.set_item("starts_description", grid.starts.describe())?;
+    if let gearsweep::sweep::Starts::Regular { r_um, rate } = &grid.starts {
+        d.set_item("start_r_um", r_um.clone())?;
+        d.set_item("start_rate", rate.clone())?;
+    }
+    d.set_item("members", grid.len())?;
+    Ok(d)
+}
+
+/// `/sweep/check` messages as dicts.
+pub fn check_list<'py>(py: Python<'py>, checks: &[CheckResult]) -> PyResult<Bound<'py, PyList>> {
+    let list = PyList::empty(py);
+    for c in checks {
+        let d = PyDict::new(py);
+        d.set_item("index", c.index)?;
+        d.set_item("model", &c.model)?;
+        d.set_item("speed_rpm", c.speed_rpm)?;
+        d.set_item("ra_um", c.ra_um)?;
+        d.set_item("dim", c.dim)?;
+        d.set_item("periodic", c.periodic)?;
+        d.set_item("sensitive", c.sensitive)?;
+        d.set_item("reference_distinct", c.reference_distinct)?;
+        d.set_item("poincare_error", c.poincare_error)?;
+        d.set_item("share_error", c.share_error)?;
+        d.set_item("ldmf_error", c.ldmf_error)?;
+        d.set_item("spread_error", c.spread_error)?;
+        d.set_item("passed", c.passed)?;
+        d.set_item("tolerances", &c.tolerances)?;
+        list.append(d)?;
+    }
+    Ok(list)
+}
+
+/// The sweep's parts as the dict `gearsweep/__init__.py` reads.
+#[allow(clippy::too_many_arguments)]
+pub fn sweep_dict<'py>(
+    py: Python<'py>,
+    grid: &Grid,
+    rows: &[columns::MemberRow],
+    attractors: &[gearsweep::output::schema::PointAttractorSet],
+    checks: &[CheckResult],
+    order_step: f64,
+    config_toml: Option<String>,
+    provenance: std::collections::BTreeMap<String, String>,
+    notices: Vec<String>,
+    status: &str,
+) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    d.set_item("kind", "sweep")?;
+    d.set_item("grid", grid_dict(py, grid)?)?;
+    d.set_item("members", member_table(rows).to_py(py)?)?;
+    d.set_item("attractors", columns::attractor_list(py, attractors)?)?;
+    d.set_item("checks", check_list(py, checks)?)?;
+    d.set_item("order_step", order_step)?;
+    d.set_item("config_json", config_toml.and_then(|t| toml_to_json(&t)))?;
+    d.set_item("provenance", provenance)?;
+    d.set_item("notices", notices)?;
+    d.set_item("status", status)?;
+    Ok(d)
+}
+
+/// `gearsweep sweep` with the flags as keywords.
+#[pyfunction]
+#[pyo3(signature = (config_json=None, config_path=None, models=vec!["improved".to_string()],
+    axes=Vec::new(), initial=None, initial_seed=None, initial_grid=None, continuation=None,
+    continuation_axis=None, backend="auto".to_string(), check=8, out=None, poincare=100,
+    lyapunov=false, spectrum=false, cycles=None, transient=None, steps_per_cycle=None, chunk=None,
+    dispatch_cycles=100, progress=None, command_line=String::new()))]
+#[allow(clippy::too_many_arguments)]
+fn sweep<'py>(
+    py: Python<'py>,
+    config_json: Option<String>,
+    config_path: Option<String>,
+    models: Vec<String>,
+    axes: Vec<(String, String)>,
+    initial: Option<u64>,
+    initial_seed: Option<u32>,
+    initial_grid: Option<String>,
+    continuation: Option<String>,
+    continuation_axis: Option<String>,
+    backend: String,
+    check: usize,
+    out: Option<String>,
+    poincare: u32,
+    lyapunov: bool,
+    spectrum: bool,
+    cycles: Option<u32>,
+    transient: Option<u32>,
+    steps_per_cycle: Option<u32>,
+    chunk: Option<usize>,
+    dispatch_cycles: u32,
+    progress: Option<Py<PyAny>>,
+    command_line: String,
+) -> PyResult<Bound<'py, PyDict>> {
+    let request = run::SweepRequest {
+        config: source(config_json, config_path),
+        models,
+        grid: GridOptions {
+            axes,
+            initial,
+            initial_seed,
+            initial_grid,
+            continuation,
+            continuation_axis,
+        },
+        backend,
+        check,
+        out,
+        options: SweepOptions {
+            poincare_k: poincare,
+            dispatch_cycles,
+            lyapunov,
+            spectrum,
+            chunk_limit: chunk,
+        },
+        run: RunFlags {
+            cycles,
+            transient,
+            steps_per_cycle,
+        },
+        command_line: command_line.clone(),
+    };
+    let result = match run::sweep(py, request, progress) {
+        Ok(result) => result,
+        Err(run::Stopped::Failed(failure)) => return Err(raise(failure)),
+        Err(run::Stopped::Interrupted(message, error)) => {
+            if error.is_instance_of::<pyo3::exceptions::PyKeyboardInterrupt>(py) {
+                return Err(pyo3::exceptions::PyKeyboardInterrupt::new_err(message));
+            }
+            return Err(error);
+        }
+    };
+    let provenance = run::provenance(&result.info, now_utc(), &command_line).entries();
+    let d = sweep_dict(
+        py,
+        &result.grid,
+        &result.rows,
+        &result.attractors,
+        &result.checks,
+        result.order_step,
+        None,
+        provenance,
+        result.notices.clone(),
+        "complete",
+    )?;
+    // The base configuration (a file read back carries it as its attachment).
+    d.set_item("config_json", result.config_json.clone())?;
+    d.set_item("out", result.out.as_ref().map(|p| p.display().to_string()))?;
+    Ok(d)
+}
+
+/// Opens a gearsweep MCAP file (simulate or sweep) through the verified
+/// reader.
+#[pyfunction(name = "read")]
+fn read_path<'py>(py: Python<'py>, path: String) -> PyResult<Bound<'py, PyAny>> {
+    read::read(py, &path)
+}
+
+#[pymodule]
+fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add("GearsweepError", m.py().get_type::<GearsweepError>())?;
+    m.add(
+        "InvalidParameterError",
+        m.py().get_type::<InvalidParameterError>(),
+    )?;
+    m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    m.add_function(wrap_pyfunction!(config_defaults, m)?)?;
+    m.add_function(wrap_pyfunction!(resolve_config, m)?)?;
+    m.add_function(wrap_pyfunction!(simulate, m)?)?;
+    m.add_function(wrap_pyfunction!(sweep, m)?)?;
+    m.add_function(wrap_pyfunction!(read_path, m)?)?;
+    Ok(())
+}

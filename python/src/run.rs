@@ -1,0 +1,574 @@
+//! A sweep from Python: the library pipeline (`Sweep::run`) into the sinks
+//! the `sweep` command uses (the record, maps, attractors, the members kept
+//! for the check) plus one that keeps every member's `MemberSummary` row, on
+//! a backend opened once per process and kind. The integration runs without
+//! the GIL; between chunks the backend wrapper ([`Watched`]) takes it back
+//! for a moment to report progress and to look for Ctrl-C, and a Ctrl-C
+//! stops the sweep there (the pipeline's `Outcome::Interrupted`) without
+//! touching the library's global stop flag, which cannot be reset.
+
+use std::cell::RefCell;
+use std::collections::HashMap;
+use std::path::PathBuf;
+use std::sync::atomic::{AtomicU64, Ordering};
+
+use pyo3::prelude::*;
+
+use gearsweep::analysis::spectrum::strongest_lines;
+use gearsweep::backend::reference_check::{check_kept, members_to_check, tolerances, Checked};
+use gearsweep::backend::{open, BackendKind, FallbackBackend};
+use gearsweep::model::InvalidParameter;
+use gearsweep::output::foxglove::LogLevel;
+use gearsweep::output::run_file::{now_utc, Provenance};
+use gearsweep::output::schema::{CheckResult, MemberSummary, PointAttractorSet};
+use gearsweep::output::sweep_file::{Part, Status, SweepIdentity};
+use gearsweep::output::sweep_run::RecordSink;
+use gearsweep::sweep::attractors::{AttractorSink, PointAttractors};
+use gearsweep::sweep::check::Kept;
+use gearsweep::sweep::maps::MapCollector;
+use gearsweep::sweep::resources::check_resources;
+use gearsweep::sweep::{
+    Analysed, Backend, BackendError, BackendInfo, Grid, MemberJob, MemberRecord, Outcome, RunPlan,
+    Sink, Sweep, SweepAxis, SweepError, SweepOptions, Tally,
+};
+
+use crate::columns::MemberRow;
+use crate::setup::{
+    grid_request, load_study, models, ConfigSource, Failure, GridOptions, RunFlags,
+};
+
+/// What `sweep()` was asked for.
+pub struct SweepRequest {
+    pub config: ConfigSource,
+    pub models: Vec<String>,
+    pub grid: GridOptions,
+    pub backend: String,
+    pub check: usize,
+    pub out: Option<String>,
+    pub options: SweepOptions,
+    pub run: RunFlags,
+    pub command_line: String,
+}
+
+/// What a sweep returns to Python.
+pub struct SweepResult {
+    pub grid: Grid,
+    pub rows: Vec<MemberRow>,
+    pub attractors: Vec<PointAttractorSet>,
+    pub checks: Vec<CheckResult>,
+    pub info: BackendInfo,
+    /// The base configuration as JSON.
+    pub config_json: String,
+    pub notices: Vec<String>,
+    pub order_step: f64,
+    pub out: Option<PathBuf>,
+}
+
+/// A sweep that ended before its last member.
+pub enum Stopped {
+    Failed(Failure),
+    /// Ctrl-C: the message, and the Python error that carried it.
+    Interrupted(String, PyErr),
+}
+
+impl From<Failure> for Stopped {
+    fn from(f: Failure) -> Stopped {
+        Stopped::Failed(f)
+    }
+}
+
+impl From<SweepError> for Stopped {
+    fn from(e: SweepError) -> Stopped {
+        Stopped::Failed(Failure::Other(e.to_string()))
+    }
+}
+
+impl From<gearsweep::output::OutputError> for Stopped {
+    fn from(e: gearsweep::output::OutputError) -> Stopped {
+        use gearsweep::output::OutputError::{Locked, UnsafeOutput};
+        Stopped::Failed(match e {
+            Locked { .. } | UnsafeOutput { .. } => Failure::Input(e.to_string()),
+            _ => Failure::Other(e.to_string()),
+        })
+    }
+}
+
+/// `auto`, `gpu` or `cpu`.
+fn backend_kind(name: &str) -> Result<BackendKind, Failure> {
+    match name {
+        "auto" => Ok(BackendKind::Auto),
+        "gpu" => Ok(BackendKind::Gpu),
+        "cpu" => Ok(BackendKind::Cpu),
+        _ => Err(InvalidParameter::new("--backend", name, "auto, gpu or cpu").into()),
+    }
+}
+
+thread_local! {
+    /// One backend (one GPU context) per kind, opened on first use.
+    static BACKENDS: RefCell<HashMap<String, (FallbackBackend, Option<String>)>> =
+        RefCell::new(HashMap::new());
+}
+
+/// Runs `f` with the backend of `name`, opening it on first use; the notice
+/// of an `auto` that found no adapter comes with it.
+fn with_backend<T>(
+    name: &str,
+    f: impl FnOnce(&mut FallbackBackend, Option<String>) -> T,
+) -> Result<T, Failure> {
+    let kind = backend_kind(name)?;
+    BACKENDS.with(|cell| {
+        let mut backends = cell.borrow_mut();
+        if !backends.contains_key(name) {
+            let opened = open(kind).map_err(|e| match e {
+                gearsweep::backend::OpenError::NoAdapter => Failure::Input(e.to_string()),
+                _ => Failure::Other(e.to_string()),
+            })?;
+            backends.insert(name.to_string(), opened);
+        }
+        let (backend, notice) = backends.get_mut(name).expect("invariant: inserted above");
+        Ok(f(backend, notice.clone()))
+    })
+}
+
+/// Sends a value to `Python::detach` on the same thread. `detach` runs its
+/// closure on the calling thread (it only releases the GIL), so values that
+/// are not `Send` (the backend, which holds the GPU context) never cross a
+/// thread.
+struct SameThread<T>(T);
+// SAFETY: see the type's comment: the value stays on the thread that made it.
+unsafe impl<T> Send for SameThread<T> {}
+
+impl<T> SameThread<T> {
+    /// The value (a method, so that a closure captures the whole wrapper).
+    fn into_inner(self) -> T {
+        self.0
+    }
+}
+
+/// The backend with the Python side's poll point: before each chunk it
+/// takes the GIL, reports the steps done to `progress` and looks for a
+/// pending signal; a KeyboardInterrupt (or any error a signal handler
+/// raises) stops the sweep there.
+struct Watched<'a> {
+    inner: &'a mut FallbackBackend,
+    progress: Option<Py<PyAny>>,
+    total: u64,
+    done: AtomicU64,
+    reported: u64,
+    raised: Option<PyErr>,
+}
+
+impl Watched<'_> {
+    /// Reports progress and, with `signals`, checks for a pending signal;
+    /// false when a stop is due.
+    fn poll(&mut self, signals: bool) -> bool {
+        if self.raised.is_some() {
+            return false;
+        }
+        Python::attach(|py| {
+            let done = self.done.load(Ordering::Relaxed);
+            if let Some(progress) = &self.progress {
+                if let Err(error) = progress.call1(py, (done - self.reported, self.total)) {
+                    self.raised = Some(error);
+                    return;
+                }
+            }
+            self.reported = done;
+            if !signals {
+                return;
+            }
+            if let Err(error) = py.check_signals() {
+                self.raised = Some(error);
+            }
+        });
+        self.raised.is_none()
+    }
+}
+
+impl Backend for Watched<'_> {
+    fn info(&self) -> BackendInfo {
+        self.inner.info()
+    }
+
+    fn max_chunk_members(&self, plan: &RunPlan) -> usize {
+        self.inner.max_chunk_members(plan)
+    }
+
+    fn integrate(
+        &mut self,
+        jobs: &[MemberJob],
+        plan: &RunPlan,
+        progress: &(dyn Fn(u64) + Sync),
+    ) -> Result<Vec<MemberRecord>, BackendError> {
+        if !self.poll(true) {
+            return Err(BackendError::Stopped);
+        }
+        let done = &self.done;
+        self.inner.integrate(jobs, plan, &|n| {
+            done.fetch_add(n, Ordering::Relaxed);
+            progress(n)
+        })
+    }
+
+    fn take_notices(&mut self) -> Vec<String> {
+        self.inner.take_notices()
+    }
+}
+
+/// Every member's `MemberSummary`, as the record writes it
+/// (`SweepRecorder::write_member`), with its Poincaré points and spectrum.
+struct Rows {
+    time_axis: Option<SweepAxis>,
+    axes: usize,
+    plan: RunPlan,
+    period_limit: u32,
+    rows: Vec<MemberRow>,
+    notices: Vec<String>,
+}
+
+impl Rows {
+    fn row(&self, Analysed { record, analysis }: &Analysed) -> MemberRow {
+        let spec = &record.spec;
+        let shares = record.shares();
+        let class = analysis.metrics.class;
+        let peak = strongest_lines(&analysis.spectrum, 1)
+            .first()
+            .copied()
+            .unwrap_or((0.0, 0.0));
+        let lyapunov = record.lyapunov;
+        let plan = &self.plan;
+        let summary = MemberSummary {
+            index: spec.index,
+            model: spec.model.name().to_string(),
+            speed_rpm: spec.speed_rpm,
+            ra_um: spec.ra_um,
+            dim: spec.dim,
+            samples: record.samples(),
+            surface_share: shares[0],
+            separation_share: shares[1],
+            back_share: shares[2],
+            ldmf: record.ldmf(),
+            dte_min_um: record.dte_min_um,
+            dte_max_um: record.dte_max_um,
+            dte_pp_um: record.dte_pp_um(),
+            alpha_pp_deg: record.alpha_pp_deg(),
+            poincare_distinct: analysis.distinct as u32,
+            diverged: record.diverged(),
+            diverged_cycle: record.diverged_cycle.unwrap_or(0),
+            dte_rate_min_m_per_s: record.dte_rate_min_m_per_s,
+            dte_rate_max_m_per_s: record.dte_rate_max_m_per_s,
+            alpha_min_deg: record.alpha_min_rad.to_degrees(),
+            alpha_max_deg: record.alpha_max_rad.to_degrees(),
+            steps_per_cycle: plan.steps_per_cycle,
+            recorded_cycles: plan.recorded_cycles,
+            class: class.name(),
+            period: class.period(),
+            class_code: class.code(self.period_limit),
+            lyapunov_computed: lyapunov.is_some(),
+            lyapunov_per_cycle: lyapunov.map_or(0.0, |l| l.per_cycle),
+            lyapunov_per_second: lyapunov.map_or(0.0, |l| l.per_second),
+            lyapunov_cycles: lyapunov.map_or(0, |l| l.cycles),
+            spectrum_peak_order: peak.0,
+            spectrum_peak_um: peak.1,
+            x: self.time_axis.map_or(spec.index as f64, |a| a.value(spec)),
+            axis_values: spec.coords[..self.axes].to_vec(),
+            start: spec.start,
+            branch: spec.branch,
+            start_r_offset_um: record.start.offset().map_or(f64::NAN, |o| o.0),
+            start_r_rate_offset: record.start.offset().map_or(f64::NAN, |o| o.1),
+        };
+        MemberRow {
+            summary,
+            poincare_q_um: record.poincare.iter().map(|p| p.0).collect(),
+            poincare_rate_m_per_s: record.poincare.iter().map(|p| p.1).collect(),
+            spectrum_um: analysis.spectrum.iter().map(|s| s.1 as f32).collect(),
+        }
+    }
+}
+
+impl Sink for Rows {
+    fn accept(&mut self, members: &[Analysed]) -> Result<(), SweepError> {
+        let rows: Vec<MemberRow> = members.iter().map(|m| self.row(m)).collect();
+        self.rows.extend(rows);
+        Ok(())
+    }
+
+    fn notice(&mut self, text: &str) -> Result<(), SweepError> {
+        self.notices.push(text.to_string());
+        Ok(())
+    }
+}
+
+/// The `/sweep/attractors` messages of `points` (as `write_attractors`).
+pub fn attractor_messages(grid: &Grid, points: &[PointAttractors]) -> Vec<PointAttractorSet> {
+    points
+        .iter()
+        .map(|p| PointAttractorSet {
+            model: p.model.name().to_string(),
+            point: p.point,
+            axis_values: p.coords[..grid.axes.len()].to_vec(),
+            branch: p.branch,
+            starts: p.starts,
+            classes: p.attractors.iter().map(|a| a.class.name()).collect(),
+            start_counts: p.attractors.iter().map(|a| a.starts).collect(),
+            first_members: p.attractors.iter().map(|a| a.first_member).collect(),
+            basin: p.basin.iter().map(|&b| b as u32).collect(),
+        })
+        .collect()
+}
+
+/// The sweep, its sinks and its file, as `gearsweep sweep` runs them.
+pub fn sweep(
+    py: Python<'_>,
+    request: SweepRequest,
+    progress: Option<Py<PyAny>>,
+) -> Result<SweepResult, Stopped> {
+    let (mut base, study) = load_study(&request.config)?;
+    request.run.apply(&mut base)?;
+    let options = &request.options;
+    if options.poincare_k > 100_000 {
+        return Err(Failure::from(InvalidParameter::new(
+            "--poincare",
+            options.poincare_k,
+            "0 to 100000",
+        ))
+        .into());
+    }
+    if options.dispatch_cycles == 0 {
+        return Err(Failure::from(InvalidParameter::new("--dispatch-cycles", 0, ">= 1")).into());
+    }
+    if options.chunk_limit == Some(0) {
+        return Err(Failure::from(InvalidParameter::new("--chunk", 0, ">= 1")).into());
+    }
+    let grid = grid_request(models(&request.models)?, &study, &request.grid)?
+        .build(&base)
+        .map_err(Failure::from)?;
+    let sweep = Sweep::new(grid, base, options).map_err(Failure::from)?;
+    let out = request.out.as_ref().map(PathBuf::from);
+    check_resources(&sweep, false, out.as_deref()).map_err(Failure::from)?;
+    let backend_name = request.backend.clone();
+    with_backend(&backend_name, |backend, notice| {
+        run_opened(py, &sweep, &request, out, backend, notice, progress)
+    })?
+}
+
+#[allow(clippy::too_many_arguments)]
+fn run_opened(
+    py: Python<'_>,
+    sweep: &Sweep,
+    request: &SweepRequest,
+    out: Option<PathBuf>,
+    backend: &mut FallbackBackend,
+    notice: Option<String>,
+    progress: Option<Py<PyAny>>,
+) -> Result<SweepResult, Stopped> {
+    let info = backend.info();
+    let start_time = now_utc();
+    let kept = if info.backend == "cpu" {
+        Kept::default()
+    } else {
+        Kept::new(members_to_check(sweep, request.check))
+    };
+    let per_point = sweep.grid.starts.is_ensemble() || sweep.grid.branches.slot().is_some();
+    let mut rows = Rows {
+        time_axis: sweep.time_axis(),
+        axes: sweep.grid.axes.len(),
+        plan: sweep.plan,
+        period_limit: sweep.base.analysis.period_limit,
+        rows: Vec::with_capacity(sweep.selection.len() as usize),
+        notices: notice.iter().cloned().collect(),
+    };
+    let mut kept = kept;
+    let mut tally = Tally::default();
+    let mut attractors = per_point.then(|| AttractorSink::new(&sweep.grid));
+    let mut maps = out
+        .as_ref()
+        .and_then(|_| MapCollector::new(&sweep.grid, sweep.base.analysis.period_limit));
+    let mut record = match &out {
+        Some(path) => {
+            let mut sink = RecordSink::create(path, sweep)?;
+            let opened = sink
+                .log(
+                    LogLevel::Info,
+                    format!(
+                        "sweep of {} members on {} ({}, {})",
+                        sweep.grid.len(),
+                        info.backend,
+                        info.adapter,
+                        info.precision
+                    ),
+                )
+                .and_then(|()| match &notice {
+                    Some(text) => sink.log(LogLevel::Warning, text.clone()),
+                    None => Ok(()),
+                });
+            if let Err(error) = opened {
+                sink.recorder.abandon();
+                return Err(error.into());
+            }
+            Some(sink)
+        }
+        None => None,
+    };
+    let mut watched = Watched {
+        inner: backend,
+        progress,
+        total: sweep.total_steps(),
+        done: AtomicU64::new(0),
+        reported: 0,
+        raised: None,
+    };
+    let ran = {
+        let mut sinks: Vec<&mut dyn Sink> = vec![&mut rows, &mut tally, &mut kept];
+        if let Some(r) = record.as_mut() {
+            sinks.push(r);
+        }
+        if let Some(m) = maps.as_mut() {
+            sinks.push(m);
+        }
+        if let Some(a) = attractors.as_mut() {
+            sinks.push(a);
+        }
+        let job = SameThread((&mut watched, sinks));
+        py.detach(move || {
+            let (watched, mut sinks) = job.into_inner();
+            SameThread(sweep.run(watched, &mut sinks, &|_| {}))
+        })
+        .0
+    };
+    // The last chunk's steps; a signal from here on is Python's to raise.
+    watched.poll(false);
+    let raised = watched.raised.take();
+    match (ran, raised) {
+        (Err(error), _) => {
+            if let Some(r) = record {
+                r.recorder.abandon();
+            }
+            Err(error.into())
+        }
+        (Ok(Outcome::Interrupted), raised) | (Ok(Outcome::Complete), raised @ Some(_)) => {
+            let error = raised
+                .unwrap_or_else(|| pyo3::exceptions::PyKeyboardInterrupt::new_err("interrupted"));
+            let members = rows.rows.len();
+            let message = match (record, &out) {
+                (Some(mut r), Some(path)) => {
+                    let logged = r.log(
+                        LogLevel::Warning,
+                        format!(
+                            "interrupted: {members} of {} members completed and kept",
+                            sweep.grid.len()
+                        ),
+                    );
+                    if let Err(e) = logged {
+                        r.recorder.abandon();
+                        return Err(e.into());
+                    }
+                    let identity = SweepIdentity::new(&sweep.grid, &sweep.base, &sweep.plan);
+                    let provenance = provenance(&info, start_time, &request.command_line);
+                    r.finish(&[], &provenance, &identity, Part::All, Status::Interrupted)?;
+                    format!(
+                        "interrupted: kept {members} of {} members in {} (continue with gearsweep sweep --resume {})",
+                        sweep.grid.len(),
+                        path.display(),
+                        path.display()
+                    )
+                }
+                _ => "interrupted: nothing saved (no out=)".to_string(),
+            };
+            Err(Stopped::Interrupted(message, error))
+        }
+        (Ok(Outcome::Complete), None) => {
+            let checks = if kept.records.is_empty() {
+                Vec::new()
+            } else {
+                let tol = tolerances(sweep);
+                let job = SameThread(&kept);
+                py.detach(move || {
+                    let kept = job.into_inner();
+                    SameThread(check_kept(sweep, kept, &tol))
+                })
+                .0
+            };
+            let points = attractors.map(AttractorSink::into_points);
+            if let Some(mut r) = record {
+                let tol = tolerances(sweep);
+                let written = r
+                    .log_tally(&tally)
+                    .and_then(|()| r.write_checks(&checks, &tol))
+                    .and_then(|()| match &points {
+                        Some(points) => r.write_attractors(&sweep.grid, points),
+                        None => Ok(()),
+                    });
+                if let Err(error) = written {
+                    r.recorder.abandon();
+                    return Err(error.into());
+                }
+                let map_list = maps.map(|m| m.maps()).unwrap_or_default();
+                let identity = SweepIdentity::new(&sweep.grid, &sweep.base, &sweep.plan);
+                let provenance =
+                    provenance(&watched.inner.info(), start_time, &request.command_line);
+                r.finish(
+                    &map_list,
+                    &provenance,
+                    &identity,
+                    Part::All,
+                    Status::Complete,
+                )?;
+            }
+            let tol = tolerances(sweep);
+            let checks = checks
+                .iter()
+                .map(|c| check_message(c, &format!("{tol:?}")))
+                .collect();
+            let mut member_rows = rows.rows;
+            member_rows.sort_by_key(|r| r.summary.index);
+            Ok(SweepResult {
+                attractors: points
+                    .map(|p| attractor_messages(&sweep.grid, &p))
+                    .unwrap_or_default(),
+                grid: sweep.grid.clone(),
+                rows: member_rows,
+                checks,
+                info: watched.inner.info(),
+                config_json: serde_json::to_string(&sweep.base)
+                    .expect("invariant: the configuration is serialisable"),
+                notices: rows.notices,
+                order_step: 1.0 / sweep.plan.recorded_cycles as f64,
+                out,
+            })
+        }
+    }
+}
+
+/// The provenance of a Python run: the call as the package typed it.
+pub fn provenance(info: &BackendInfo, start_time: String, command_line: &str) -> Provenance {
+    Provenance {
+        command_line: command_line.to_string(),
+        backend: info.backend.clone(),
+        adapter: info.adapter.clone(),
+        precision: info.precision.clone(),
+        start_time,
+        end_time: now_utc(),
+    }
+}
+
+/// A check as `/sweep/check` holds it (as `SweepRecorder::write_check`).
+pub fn check_message(checked: &Checked, tolerances: &str) -> CheckResult {
+    let (spec, check) = (&checked.reference.spec, &checked.check);
+    CheckResult {
+        index: spec.index,
+        model: spec.model.name().to_string(),
+        speed_rpm: spec.speed_rpm,
+        ra_um: spec.ra_um,
+        dim: spec.dim,
+        periodic: check.periodic,
+        sensitive: check.sensitive,
+        reference_distinct: check.reference_distinct as u32,
+        poincare_error: check.poincare_error.unwrap_or(-1.0),
+        share_error: check.share_error,
+        ldmf_error: check.ldmf_error,
+        spread_error: check.spread_error.unwrap_or(-1.0),
+        passed: check.passed,
+        tolerances: tolerances.to_string(),
+    }
+}

@@ -1,0 +1,215 @@
+"""The Python API against the CLI: the same sweep gives the same values as
+the CLI's MCAP file, arrays are shaped by the grid, errors carry the CLI's
+messages, Ctrl-C stops a sweep cleanly and the next one runs, the GIL is
+released while members integrate.
+
+The CLI binary: $GEARSWEEP_BIN, else target/release/gearsweep under
+$CARGO_TARGET_DIR or the repository. With GEARSWEEP_REQUIRE_CLI=1 (CI) a
+missing binary fails the CLI tests instead of skipping them.
+"""
+
+import os
+import pathlib
+import signal
+import subprocess
+import threading
+import time
+
+import numpy as np
+import pytest
+
+import gearsweep as g
+
+ROOT = pathlib.Path(__file__).resolve().parents[2]
+# Short runs: every test integrates members for 20 + 20 mesh cycles.
+SHORT = dict(cycles=20, transient=20)
+SHORT_FLAGS = ["--cycles", "20", "--transient", "20"]
+
+
+def cli_binary():
+    candidates = [os.environ.get("GEARSWEEP_BIN")]
+    if os.environ.get("CARGO_TARGET_DIR"):
+        candidates.append(os.path.join(os.environ["CARGO_TARGET_DIR"], "release", "gearsweep"))
+    candidates.append(str(ROOT / "target" / "release" / "gearsweep"))
+    for path in candidates:
+        if path and os.access(path, os.X_OK):
+            return path
+    if os.environ.get("GEARSWEEP_REQUIRE_CLI") == "1":
+        pytest.fail(f"no gearsweep binary at any of {candidates}")
+    pytest.skip("no gearsweep binary (cargo build --release, or set GEARSWEEP_BIN)")
+
+
+def run_cli(*args, expect=0):
+    done = subprocess.run([cli_binary(), *args], capture_output=True, text=True)
+    assert done.returncode == expect, done.stderr
+    return done
+
+
+def assert_same_members(a, b):
+    """Every column of two sweep results equal, NaN where NaN."""
+    assert set(a.flat) == set(b.flat)
+    for name in a.flat:
+        x, y = a.flat[name], b.flat[name]
+        assert x.shape == y.shape, name
+        if x.dtype.kind == "f":
+            np.testing.assert_array_equal(x, y, err_msg=name)
+        else:
+            assert (x == y).all(), name
+
+
+def test_config_is_the_cli_defaults():
+    defaults = g.config()
+    assert defaults["run"]["speed_rpm"] == 8000.0
+    assert g.config({"run": {"speed_rpm": 2500}})["run"]["speed_rpm"] == 2500.0
+    # Every section the CLI prints is there.
+    printed = run_cli("config").stdout
+    sections = [line.strip("[]") for line in printed.splitlines() if line.startswith("[")]
+    assert sections == list(defaults)
+
+
+def test_sweep_equals_the_cli_record(tmp_path):
+    path = tmp_path / "cli.mcap"
+    run_cli("sweep", "--speed", "2000:2400:100", "--model", "improved", "--backend", "cpu",
+            *SHORT_FLAGS, "--out", str(path))
+    from_file = g.read(path)
+    live = g.sweep(axes={"speed": (2000, 2400, 100)}, model="improved", backend="cpu", **SHORT)
+    assert len(live) == 5 and from_file.status == "complete"
+    assert_same_members(live, from_file)
+    np.testing.assert_array_equal(live.axes["run.speed_rpm"], [2000, 2100, 2200, 2300, 2400])
+    assert live.config == from_file.config
+
+
+def test_sweep_out_writes_the_file_the_cli_writes(tmp_path):
+    cli_path, py_path = tmp_path / "cli.mcap", tmp_path / "py.mcap"
+    flags = ["--axis", "mesh.ste_amplitude_um=10,20", "--ra", "0.6,0.8", "--model", "all"]
+    run_cli("sweep", *flags, "--backend", "cpu", *SHORT_FLAGS, "--out", str(cli_path))
+    # The CLI puts the shorthands (--speed, --ra, --dim) before --axis; a dict keeps its order.
+    live = g.sweep(axes={"ra": [0.6, 0.8], "mesh.ste_amplitude_um": [10, 20]}, model="all",
+                   backend="cpu", out=py_path, **SHORT)
+    assert_same_members(live, g.read(cli_path))
+    assert_same_members(g.read(py_path), g.read(cli_path))
+    # Both files hold the same channels with the same message counts.
+    inspect_cli = run_cli("inspect", str(cli_path)).stdout
+    inspect_py = run_cli("inspect", str(py_path)).stdout
+    channels = lambda text: sorted(l.split()[0:2] for l in text.splitlines() if l.strip().startswith("/") and " messages " in l)
+    assert channels(inspect_cli) == channels(inspect_py)
+
+
+def test_arrays_are_shaped_by_the_grid():
+    r = g.sweep(axes={"speed": [2000, 2500, 3000], "mesh.ste_amplitude_um": (10, 20, 10)},
+                model=["traditional", "improved"], backend="cpu", poincare=7, **SHORT)
+    assert r.dims == ("model", "run.speed_rpm", "mesh.ste_amplitude_um")
+    assert r.shape == (2, 3, 2)
+    assert r.class_code.shape == (2, 3, 2)
+    assert r.poincare_q_um.shape == (2, 3, 2, 7)
+    # Grid order: model outermost, the last axis fastest.
+    assert list(r.model[:, 0, 0]) == ["traditional", "improved"]
+    np.testing.assert_array_equal(r.speed_rpm[0, :, 0], [2000, 2500, 3000])
+    np.testing.assert_array_equal(r.axis_values[1, 2, 1], [3000, 20])
+    np.testing.assert_array_equal(r.index.ravel(), np.arange(12))
+
+
+def test_ensembles_and_continuation_add_start_and_branch_dims():
+    r = g.sweep(axes={"speed": [2000, 2100]}, initial=3, backend="cpu", **SHORT)
+    assert r.dims == ("run.speed_rpm", "start") and r.shape == (2, 3)
+    assert len(r.attractors) == 2 and sum(r.attractors[0]["start_counts"]) == 3
+    c = g.sweep(axes={"speed": [2000, 2100, 2200]}, continuation="both", backend="cpu", **SHORT)
+    assert c.dims == ("run.speed_rpm", "branch") and c.shape == (3, 2)
+    assert list(c.coords["branch"]) == ["up", "down"]
+    b = g.sweep(axes={"speed": [2000]}, initial_grid="-20:20:3,-100:100:2", backend="cpu", **SHORT)
+    image, classes, fractions = b.basins(0)
+    assert image.shape == (2, 3) and abs(fractions.sum() - 1) < 1e-12
+    assert image.max() < len(classes)
+
+
+def test_simulate_equals_the_cli_record(tmp_path):
+    path = tmp_path / "run.mcap"
+    run_cli("simulate", "--model", "compared", "--speed", "3000", *SHORT_FLAGS, "--out", str(path))
+    live = g.simulate(model="compared", speed=3000, **SHORT)
+    from_file = g.read(path)
+    assert len(live) == 20 * 128
+    assert live.state.shape == (20 * 128, 12)
+    for name in live.data:
+        np.testing.assert_array_equal(live.data[name], from_file.data[name], err_msg=name)
+    assert live.summary == from_file.summary
+    np.testing.assert_array_equal(live.spectrum_um, from_file.spectrum_um)
+    assert set(np.unique(live.mesh_state)) <= {-1, 0, 1}
+    np.testing.assert_array_equal(live.poincare_q_um, live.q[live.step == 0])
+
+
+def cli_error(*args):
+    return run_cli(*args, expect=2).stderr.strip().removeprefix("error: ")
+
+
+def test_errors_carry_the_cli_messages(tmp_path):
+    with pytest.raises(g.InvalidParameterError) as bad_key:
+        g.sweep(axes={"mesh.nope": [1, 2]}, backend="cpu")
+    assert str(bad_key.value) == cli_error("sweep", "--axis", "mesh.nope=1,2")
+    with pytest.raises(ValueError) as bad_range:
+        g.sweep(axes={"speed": "3000:2000:100"}, backend="cpu")
+    assert str(bad_range.value) == cli_error("sweep", "--speed", "3000:2000:100")
+    with pytest.raises(g.InvalidParameterError) as bad_value:
+        g.simulate(config={"mesh": {"damping_ratio": -1.0}})
+    toml = tmp_path / "bad.toml"
+    toml.write_text("[mesh]\ndamping_ratio = -1.0\n")
+    assert str(bad_value.value) == cli_error("simulate", "--config", str(toml))
+    with pytest.raises(g.GearsweepError):
+        g.read(tmp_path / "missing.mcap")
+    not_mcap = tmp_path / "text.mcap"
+    not_mcap.write_text("not an MCAP file")
+    with pytest.raises(g.GearsweepError):
+        g.read(not_mcap)
+
+
+def test_ctrl_c_stops_the_sweep_and_the_next_one_runs(tmp_path):
+    path = tmp_path / "stopped.mcap"
+    axes = {"speed": (2000, 9990, 10)}  # 800 members, many chunks
+    timer = threading.Timer(0.5, os.kill, (os.getpid(), signal.SIGINT))
+    clock = time.monotonic()
+    timer.start()
+    with pytest.raises(KeyboardInterrupt) as stopped:
+        g.sweep(axes=axes, backend="cpu", out=path, progress=False, cycles=50, transient=50)
+    seconds = time.monotonic() - clock
+    timer.cancel()
+    assert "interrupted: kept" in str(stopped.value)
+    kept = g.read(path)
+    assert kept.status == "interrupted"
+    assert 0 < len(kept) < 800 and not kept.complete
+    # The global stop flag was not used: the next sweep runs whole.
+    again = g.sweep(axes={"speed": [2000, 2100]}, backend="cpu", **SHORT)
+    assert len(again) == 2 and again.complete
+    assert seconds < 30
+
+
+def test_the_gil_is_released_while_members_integrate():
+    ticks = []
+    done = threading.Event()
+
+    def count():
+        while not done.is_set():
+            ticks.append(time.monotonic())
+            time.sleep(0.001)
+
+    counter = threading.Thread(target=count)
+    counter.start()
+    clock = time.monotonic()
+    g.sweep(axes={"speed": (2000, 2600, 50)}, backend="cpu", progress=False, cycles=50, transient=50)
+    seconds = time.monotonic() - clock
+    done.set()
+    counter.join()
+    during = [t for t in ticks if clock < t < clock + seconds]
+    # A thread that held the GIL for the whole run would leave no ticks.
+    assert seconds > 0.2 and len(during) > 0.25 * seconds / 0.002
+
+
+def test_to_pandas_and_to_xarray():
+    r = g.sweep(axes={"speed": [2000, 2500], "friction.law": "xu2007,constant"}, backend="cpu", **SHORT)
+    pd = pytest.importorskip("pandas")
+    frame = r.to_pandas()
+    assert isinstance(frame, pd.DataFrame) and len(frame) == 4
+    assert list(frame["friction.law"]) == ["xu2007", "constant", "xu2007", "constant"]
+    xr = pytest.importorskip("xarray")
+    ds = r.to_xarray()
+    assert isinstance(ds, xr.Dataset)
+    assert ds["ldmf"].dims == ("run.speed_rpm", "friction.law")
+    assert list(ds.coords["friction.law"].values) == ["xu2007", "constant"]
