@@ -213,3 +213,20 @@ def test_to_pandas_and_to_xarray():
     assert isinstance(ds, xr.Dataset)
     assert ds["ldmf"].dims == ("run.speed_rpm", "friction.law")
     assert list(ds.coords["friction.law"].values) == ["xu2007", "constant"]
+
+
+def test_the_reader_in_output_md_agrees_with_read(tmp_path, monkeypatch):
+    pytest.importorskip("mcap_protobuf")
+    text = (ROOT / "docs" / "OUTPUT.md").read_text()
+    section = text.split("## Reading a file from Python without the package", 1)[1]
+    snippet = section.split("```python\n", 1)[1].split("```", 1)[0]
+    assert len([line for line in snippet.splitlines() if line.strip()]) <= 11
+    monkeypatch.chdir(tmp_path)
+    run_cli("sweep", "--speed", "2000:2300:100", "--backend", "cpu", *SHORT_FLAGS, "--out", "sweep.mcap")
+    scope = {}
+    exec(compile(snippet, "OUTPUT.md", "exec"), scope)
+    r = g.read("sweep.mcap")
+    np.testing.assert_array_equal(scope["ldmf"], r.ldmf)
+    np.testing.assert_array_equal(scope["index"], r.index)
+    np.testing.assert_array_equal(np.sort(scope["q"]), np.sort(r.poincare_q_um.ravel()))
+    np.testing.assert_array_equal(np.unique(scope["x"]), r.axes["run.speed_rpm"])
