@@ -351,9 +351,13 @@ def _progress(enabled, total_hint=None):
     if enabled is False:
         return None, None
     try:
+        import ipywidgets  # noqa: F401 (tqdm.auto's notebook bar needs it)
         from tqdm.auto import tqdm
     except ImportError:
-        return None, None
+        try:
+            from tqdm import tqdm
+        except ImportError:
+            return None, None
     bar = {}
 
     def report(steps, total):
