@@ -230,3 +230,39 @@ def test_the_reader_in_output_md_agrees_with_read(tmp_path, monkeypatch):
     np.testing.assert_array_equal(scope["index"], r.index)
     np.testing.assert_array_equal(np.sort(scope["q"]), np.sort(r.poincare_q_um.ravel()))
     np.testing.assert_array_equal(np.unique(scope["x"]), r.axes["run.speed_rpm"])
+
+
+def test_the_proto_files_compile_and_decode_the_cli_record(tmp_path):
+    """protoc (grpcio-tools) compiles proto/, and its classes decode the
+    CLI's messages to the values read() gives."""
+    protoc = pytest.importorskip("grpc_tools.protoc")
+    import importlib.util
+
+    from mcap.reader import make_reader
+
+    protos = sorted(str(p.relative_to(ROOT / "proto")) for p in (ROOT / "proto").rglob("*.proto"))
+    include = os.path.join(os.path.dirname(protoc.__file__), "_proto")
+    status = protoc.main(["protoc", f"-I{ROOT / 'proto'}", f"-I{include}", f"--python_out={tmp_path}", *protos])
+    assert status == 0
+
+    def load(relative, name):
+        # By path: the package `gearsweep` is already the Python API.
+        spec = importlib.util.spec_from_file_location(name, tmp_path / relative)
+        module = importlib.util.module_from_spec(spec)
+        spec.loader.exec_module(module)
+        return module
+
+    summary = load("gearsweep/MemberSummary_pb2.py", "member_summary_pb2").MemberSummary
+    log = load("foxglove/Log_pb2.py", "log_pb2").Log
+    path = tmp_path / "cli.mcap"
+    run_cli("sweep", "--speed", "2000:2300:100", "--backend", "cpu", *SHORT_FLAGS, "--out", str(path))
+    members, logs = [], []
+    with open(path, "rb") as f:
+        for _, channel, message in make_reader(f).iter_messages(topics=["/sweep/member", "/log"]):
+            cls = summary if channel.topic == "/sweep/member" else log
+            (members if cls is summary else logs).append(cls.FromString(message.data))
+    r = g.read(path)
+    np.testing.assert_array_equal([m.ldmf for m in members], r.ldmf)
+    assert [m.__getattribute__("class") for m in members] == list(r.flat["class"])
+    np.testing.assert_array_equal([list(m.axis_values) for m in members], r.flat["axis_values"])
+    assert logs and logs[0].name == "gearsweep"
