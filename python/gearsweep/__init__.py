@@ -347,9 +347,12 @@ def _axis_text(values):
 
 
 def _progress(enabled, total_hint=None):
-    """A progress callback over tqdm, when installed and enabled."""
+    """A progress callback over tqdm, when installed and enabled, or the
+    caller's own `callback(steps_since_last_call, total_steps)`."""
     if enabled is False:
         return None, None
+    if callable(enabled):
+        return enabled, None
     try:
         import ipywidgets  # noqa: F401 (tqdm.auto's notebook bar needs it)
         from tqdm.auto import tqdm
@@ -407,7 +410,9 @@ def sweep(axes=None, model="improved", backend="auto", *, initial=None, initial_
     "down" | "both"` carries each member's final state to its neighbour.
     `check=N` re-runs N members on the CPU f64 reference (GPU backends);
     `out=` writes the MCAP record as the CLI does; `progress=False` hides
-    the tqdm bar. Returns a `SweepResult`."""
+    the tqdm bar, a callable `progress(steps, total)` gets the member-steps
+    done since its last call before each chunk and at the end. Returns a
+    `SweepResult`."""
     models = [model] if isinstance(model, str) else list(model)
     axis_list = []
     for key, values in (axes or {}).items():

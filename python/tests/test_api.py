@@ -266,3 +266,17 @@ def test_the_proto_files_compile_and_decode_the_cli_record(tmp_path):
     assert [m.__getattribute__("class") for m in members] == list(r.flat["class"])
     np.testing.assert_array_equal([list(m.axis_values) for m in members], r.flat["axis_values"])
     assert logs and logs[0].name == "gearsweep"
+
+
+def test_progress_reports_every_member_step(capfd):
+    calls = []
+    g.sweep(axes={"speed": (2000, 2300, 100)}, backend="cpu", chunk=1,
+            progress=lambda steps, total: calls.append((steps, total)), **SHORT)
+    # 4 members × (20 + 20) cycles × 128 steps, reported chunk by chunk.
+    assert sum(steps for steps, _ in calls) == 4 * 40 * 128
+    assert {total for _, total in calls} == {4 * 40 * 128} and len(calls) >= 4
+    pytest.importorskip("tqdm")
+    g.sweep(axes={"speed": [2000, 2100]}, backend="cpu", progress=True, **SHORT)
+    assert "member-steps" in capfd.readouterr().err
+    g.sweep(axes={"speed": [2000, 2100]}, backend="cpu", progress=False, **SHORT)
+    assert "member-steps" not in capfd.readouterr().err
