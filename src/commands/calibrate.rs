@@ -253,36 +253,43 @@ pub fn run(args: &CalibrateArgs) -> Result<()> {
         Ok(b) => b,
         Err(e) => return finish_interrupted(&search, e),
     };
-    let start = space.start(&base);
-    for readings in &combinations {
-        let result = if space.ranges.is_empty() {
-            search
-                .borrow_mut()
-                .evaluate(space.candidate(readings, &[]))
-                .map(|_| ())
-        } else {
-            let solver = NelderMead::new(simplex(&start))
-                .with_sd_tolerance(1e-3)
-                .map_err(|e| anyhow::anyhow!("{e}"))?;
-            let problem = Objective {
-                search: &search,
-                readings: readings.clone(),
-            };
-            Executor::new(problem, solver)
-                .configure(|state| state.max_iters(args.iterations))
-                .run()
-                .map(|_| ())
-                .map_err(|e| anyhow::anyhow!("{e}"))
-        };
-        if let Err(e) = result {
-            if search.borrow().interrupted {
-                return finish_interrupted(&search, e);
-            }
-            return Err(e);
-        }
+    if let Err(e) = search_combinations(&search, &space, &base, &combinations, args.iterations) {
+        return finish_interrupted(&search, e);
     }
     let search = search.into_inner();
     report(&search, &baseline, &args.out, clock.elapsed().as_secs_f64())
+}
+
+/// Nelder–Mead over the ranges for every combination of readings (one
+/// evaluation per combination without ranges).
+fn search_combinations(
+    search: &RefCell<Search<'_>>,
+    space: &Space,
+    base: &Config,
+    combinations: &[Vec<(String, String)>],
+    iterations: u64,
+) -> Result<()> {
+    let start = space.start(base);
+    for readings in combinations {
+        if space.ranges.is_empty() {
+            search
+                .borrow_mut()
+                .evaluate(space.candidate(readings, &[]))?;
+            continue;
+        }
+        let solver = NelderMead::new(simplex(&start))
+            .with_sd_tolerance(1e-3)
+            .map_err(|e| anyhow::anyhow!("{e}"))?;
+        let problem = Objective {
+            search,
+            readings: readings.clone(),
+        };
+        Executor::new(problem, solver)
+            .configure(|state| state.max_iters(iterations))
+            .run()
+            .map_err(|e| anyhow::anyhow!("{e}"))?;
+    }
+    Ok(())
 }
 
 fn finish_interrupted(search: &RefCell<Search<'_>>, error: anyhow::Error) -> Result<()> {
