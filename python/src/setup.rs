@@ -138,44 +138,26 @@ pub struct GridOptions {
     pub continuation_axis: Option<String>,
 }
 
-/// The grid request of the `[sweep]` table with the options over it, as
-/// `commands/sweep.rs::grid_request` builds it from the flags.
+/// The grid request of the `[sweep]` table with the options over it
+/// (`GridRequest::overlaid`, as the CLI's flags are).
 pub fn grid_request(
     models: Vec<Variant>,
     study: &StudyTable,
     options: &GridOptions,
 ) -> Result<GridRequest, Failure> {
-    let mut request = GridRequest::of_table(models, study)?;
-    let mut given: Vec<Axis> = Vec::new();
-    for (key, text) in &options.axes {
-        let axis = Axis::parse_assignment(&format!("{key}={text}"))?;
-        if given.iter().any(|a| a.key == axis.key) {
-            return Err(InvalidParameter::refused(
-                "--axis",
-                axis.key.name,
-                "this key is given twice on the command line (a shorthand such as --speed names run.speed_rpm)",
-            )
-            .into());
-        }
-        given.push(axis);
-    }
-    for axis in given {
-        request.set_axis(axis);
-    }
-    if options.initial.is_some() {
-        request.initial = options.initial;
-    }
-    if options.initial_seed.is_some() {
-        request.initial_seed = options.initial_seed;
-    }
-    if options.initial_grid.is_some() {
-        request.initial_grid = options.initial_grid.clone();
-    }
-    if options.continuation.is_some() {
-        request.continuation = options.continuation.clone();
-    }
-    if options.continuation_axis.is_some() {
-        request.continuation_axis = options.continuation_axis.clone();
-    }
-    Ok(request)
+    let axes = options
+        .axes
+        .iter()
+        .map(|(key, text)| Axis::parse_assignment(&format!("{key}={text}")))
+        .collect::<Result<Vec<_>, _>>()?;
+    let over = GridRequest {
+        models: Vec::new(),
+        axes,
+        initial: options.initial,
+        initial_seed: options.initial_seed,
+        initial_grid: options.initial_grid.clone(),
+        continuation: options.continuation.clone(),
+        continuation_axis: options.continuation_axis.clone(),
+    };
+    Ok(GridRequest::of_table(models, study)?.overlaid(over)?)
 }

@@ -40,48 +40,29 @@ use crate::commands::out::{errln, outln};
 /// table's axes, then the shorthands and `--axis` (replacing an axis of the
 /// same key, or appended), its initial states and continuation.
 fn grid_request(args: &SweepArgs, study: &StudyTable) -> Result<GridRequest, UsageError> {
-    let mut request = GridRequest::of_table(args.model.variants(), study)?;
-    let mut flags: Vec<Axis> = Vec::new();
+    let mut axes: Vec<Axis> = Vec::new();
     for (key, text) in [
         (keys::SPEED, &args.speed),
         (&keys::RA, &args.ra),
         (&keys::DIM, &args.dim),
     ] {
         if let Some(text) = text {
-            flags.push(Axis::parse(key, text)?);
+            axes.push(Axis::parse(key, text)?);
         }
     }
     for text in &args.axes {
-        flags.push(Axis::parse_assignment(text)?);
+        axes.push(Axis::parse_assignment(text)?);
     }
-    for (i, axis) in flags.iter().enumerate() {
-        if flags[..i].iter().any(|a| a.key == axis.key) {
-            return Err(InvalidParameter::refused(
-                "--axis",
-                axis.key.name,
-                "this key is given twice on the command line (a shorthand such as --speed names run.speed_rpm)",
-            )
-            .into());
-        }
-    }
-    for axis in flags {
-        request.set_axis(axis);
-    }
-    if args.initial.is_some() {
-        request.initial = args.initial;
-    }
-    if args.initial_seed.is_some() {
-        request.initial_seed = args.initial_seed;
-    }
-    if args.initial_grid.is_some() {
-        request.initial_grid = args.initial_grid.clone();
-    }
-    if args.continuation.is_some() {
-        request.continuation = args.continuation.clone();
-    }
-    if args.continuation_axis.is_some() {
-        request.continuation_axis = args.continuation_axis.clone();
-    }
+    let flags = GridRequest {
+        models: Vec::new(),
+        axes,
+        initial: args.initial,
+        initial_seed: args.initial_seed,
+        initial_grid: args.initial_grid.clone(),
+        continuation: args.continuation.clone(),
+        continuation_axis: args.continuation_axis.clone(),
+    };
+    let request = GridRequest::of_table(args.model.variants(), study)?.overlaid(flags)?;
     if request.continuation.is_some() && (args.shard.is_some() || args.resume.is_some()) {
         let flag = if args.shard.is_some() {
             "--shard"

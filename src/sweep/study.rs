@@ -96,6 +96,31 @@ impl GridRequest {
         }
     }
 
+    /// This request (a `[sweep]` table's) with what a caller gives over it:
+    /// its axes replace the table's of the same key or are appended, in
+    /// order (a key given twice by the caller is refused), and each option
+    /// it sets replaces the table's.
+    pub fn overlaid(mut self, over: GridRequest) -> Result<GridRequest, InvalidParameter> {
+        for (i, axis) in over.axes.iter().enumerate() {
+            if over.axes[..i].iter().any(|a| a.key == axis.key) {
+                return Err(InvalidParameter::refused(
+                    "--axis",
+                    axis.key.name,
+                    "this key is given twice on the command line (a shorthand such as --speed names run.speed_rpm)",
+                ));
+            }
+        }
+        for axis in over.axes {
+            self.set_axis(axis);
+        }
+        self.initial = over.initial.or(self.initial);
+        self.initial_seed = over.initial_seed.or(self.initial_seed);
+        self.initial_grid = over.initial_grid.or(self.initial_grid);
+        self.continuation = over.continuation.or(self.continuation);
+        self.continuation_axis = over.continuation_axis.or(self.continuation_axis);
+        Ok(self)
+    }
+
     /// The grid, every value validated against `base`.
     pub fn build(&self, base: &Config) -> Result<Grid, ModelError> {
         let starts = match (&self.initial, &self.initial_grid) {
