@@ -19,7 +19,12 @@ cat > "$WORK/task.sh" <<TASK
 #SBATCH --ntasks=1
 #SBATCH --cpus-per-task=1
 set -euo pipefail
-exec "$BIN" ${SWEEP[*]} --shard "\${SLURM_ARRAY_TASK_ID}/4" --out "$WORK/shard_\${SLURM_ARRAY_TASK_ID}.mcap"
+OUT="$WORK/shard_\${SLURM_ARRAY_TASK_ID}.mcap"
+# A requeued task, or one whose node was lost (only OUT.partial left), resumes.
+if [[ -e "\$OUT" || -e "\$OUT.partial" ]]; then
+    exec "$BIN" ${SWEEP[*]} --shard "\${SLURM_ARRAY_TASK_ID}/4" --resume "\$OUT"
+fi
+exec "$BIN" ${SWEEP[*]} --shard "\${SLURM_ARRAY_TASK_ID}/4" --out "\$OUT"
 TASK
 chmod +x "$WORK/task.sh"
 

@@ -349,6 +349,8 @@ fn mutated_sweep_files_never_panic_the_readers() {
             }
         }
         runs += 1;
+        // What `--resume` reads of a `.partial`: unverified bytes, cut short.
+        let _ = gearsweep::output::sweep_file::recovered_parts_of(&input, &good);
         if verify(&input).is_ok() {
             verified += 1;
             let _ = sweep_parts_of(&input, &good);
@@ -357,4 +359,62 @@ fn mutated_sweep_files_never_panic_the_readers() {
     }
     eprintln!("mutated sweep files: {runs} runs in {seconds} s, {verified} verified");
     assert!(runs > 0);
+}
+
+/// What a kill can leave: the file's first `len` bytes (chunks are closed only
+/// between members). Every cut recovers whole members only (each with its
+/// Poincaré set), with the bytes the finished file holds, and more of them as
+/// the cut moves on; the whole file less its summary recovers all.
+#[test]
+fn a_partial_cut_at_any_byte_recovers_only_whole_members_as_written() {
+    use gearsweep::output::schema::{MemberPoincare, MemberSummary};
+    use gearsweep::output::sweep_file::{recovered_messages, recovered_parts_of};
+    use prost::Message;
+    let dir = scratch("partial-cuts");
+    let file = dir.join("sweep.mcap");
+    let mut args = SWEEP.to_vec();
+    args[4] = "2000:3000:20";
+    args.extend_from_slice(&["--out", arg(&file)]);
+    let run = gearsweep(&args);
+    assert!(run.status.success(), "{}", text(&run));
+    let bytes = std::fs::read(&file).expect("file");
+    let whole = common::member_messages(&file);
+    let mut last = 0;
+    // Every cut in the first and last 2 KiB, then about 2000 spread between.
+    let step = (bytes.len() / 2000).max(1);
+    let cuts =
+        (0..bytes.len()).filter(|len| *len < 2048 || bytes.len() - len < 2048 || len % step == 0);
+    for len in cuts {
+        let cut = &bytes[..len];
+        let Ok(parts) = recovered_parts_of(cut, &file) else {
+            assert_eq!(last, 0, "a longer cut became unreadable at {len}");
+            continue;
+        };
+        assert!(parts.members.len() >= last, "fewer members at {len}");
+        last = parts.members.len();
+        let mut recovered = std::collections::BTreeMap::new();
+        for message in recovered_messages(cut).messages {
+            let index = match message.topic.as_str() {
+                "/sweep/member" => {
+                    MemberSummary::decode(&message.data[..])
+                        .expect("decodes")
+                        .index
+                }
+                "/sweep/poincare" => {
+                    MemberPoincare::decode(&message.data[..])
+                        .expect("decodes")
+                        .index
+                }
+                _ => continue,
+            };
+            recovered.insert((message.topic, index), message.data);
+        }
+        let expected: std::collections::BTreeMap<_, _> = whole
+            .iter()
+            .filter(|(key, _)| parts.members.contains(&key.1))
+            .map(|(key, data)| (key.clone(), data.clone()))
+            .collect();
+        assert_eq!(recovered, expected, "cut at {len} of {}", bytes.len());
+    }
+    assert_eq!(last, whole.len() / 2, "the file less its summary keeps all");
 }

@@ -244,3 +244,72 @@ fn simulate_interrupted_while_writing_exits_130_and_leaves_no_partial() {
     }
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// The members whose chunks a `.partial` holds whole (what `--resume` keeps).
+fn recoverable_members(partial: &Path) -> usize {
+    let bytes = std::fs::read(partial).unwrap_or_default();
+    gearsweep::output::sweep_file::recovered_parts_of(&bytes, partial)
+        .map_or(0, |parts| parts.members.len())
+}
+
+#[test]
+fn a_sweep_killed_with_sigkill_resumes_from_its_partial_to_the_same_records() {
+    let _serial = serial();
+    let dir = scratch("sigkill");
+    let full = dir.join("full.mcap");
+    let run = sweep(&["--out", utf8(&full)]);
+    assert!(run.status.success(), "{}", text(&run));
+    let all = member_messages(&full);
+    let members = all.len() / 2;
+
+    let killed = dir.join("killed.mcap");
+    let args: Vec<&str> = SWEEP
+        .iter()
+        .copied()
+        .chain(["--out", utf8(&killed)])
+        .collect();
+    let mut child = gearsweep_command()
+        .args(&args)
+        .stdout(Stdio::null())
+        .stderr(Stdio::null())
+        .spawn()
+        .expect("starts");
+    // Kill it as soon as its .partial holds some whole members.
+    let started = Instant::now();
+    let kept = loop {
+        let kept = recoverable_members(&partial(&killed));
+        if kept > 0 {
+            child.kill().expect("SIGKILL");
+            break kept;
+        }
+        assert!(
+            child.try_wait().expect("wait").is_none(),
+            "the sweep ended before its .partial held a member"
+        );
+        assert!(started.elapsed() < PATIENCE, "no member written");
+        std::thread::sleep(Duration::from_millis(20));
+    };
+    child.wait().expect("ends");
+    assert!(!killed.exists(), "a killed run leaves no finished file");
+    assert!(kept < members, "killed before the end: {kept} of {members}");
+
+    let resumed = sweep(&["--resume", utf8(&killed)]);
+    assert!(resumed.status.success(), "{}", text(&resumed));
+    let printed = text(&resumed);
+    let kept_line = printed
+        .lines()
+        .find(|line| line.contains("kept") && line.contains(".partial"))
+        .unwrap_or_else(|| panic!("no line on the kept members: {printed}"));
+    let kept_now: usize = kept_line
+        .split_whitespace()
+        .nth(1)
+        .and_then(|n| n.parse().ok())
+        .unwrap_or_else(|| panic!("{kept_line}"));
+    assert!(kept_now >= kept, "{kept_line}: at least the {kept} seen");
+    assert!(!partial(&killed).exists(), "the .partial became the file");
+    assert_eq!(
+        member_messages(&killed),
+        all,
+        "resumed after SIGKILL = uninterrupted records"
+    );
+}

@@ -15,7 +15,9 @@ use gearsweep::output::foxglove::LogLevel;
 use gearsweep::output::plot::{map_plots, sweep_plots};
 use gearsweep::output::run_file::now_utc;
 use gearsweep::output::sweep_file::{Part, Status, SweepIdentity};
-use gearsweep::output::sweep_run::{resume_selection, PlotPoints, RecordSink};
+use gearsweep::output::sweep_run::{
+    resume_selection, PlotPoints, RecordSink, Resume, ResumeSource,
+};
 use gearsweep::sweep::along::{
     chaos_onset, first_back_contact, full_surface_to, AxisPoint, AxisPoints, FullSurface,
 };
@@ -45,6 +47,7 @@ struct Setup {
     sweep: Sweep,
     part: Part,
     out: Option<PathBuf>,
+    resume: Option<Resume>,
 }
 
 fn setup(args: &SweepArgs) -> Result<Setup> {
@@ -76,19 +79,26 @@ fn setup(args: &SweepArgs) -> Result<Setup> {
         }
         (out, resume) => out.clone().or_else(|| resume.clone()),
     };
-    let selection = match &args.resume {
-        Some(path) => resume_selection(path, &sweep, part).map_err(|e| {
+    let resume = match &args.resume {
+        Some(path) => Some(resume_selection(path, &sweep, part).map_err(|e| {
             UsageError::from(InvalidParameter::refused("--resume", path.display(), e))
-        })?,
+        })?),
+        None => None,
+    };
+    let selection = match &resume {
+        Some(resume) => resume.selection.clone(),
         None => Selection::Range(match part {
             Part::All => 0..sweep.grid.len(),
             Part::Shard(k, n) => shard_range(sweep.grid.len(), k, n),
         }),
     };
+    // `--resume X.mcap.partial` completes X.mcap.
+    let out = resume.as_ref().map(|r| r.target.clone()).or(out);
     Ok(Setup {
         sweep: sweep.with_selection(selection),
         part,
         out,
+        resume,
     })
 }
 
@@ -169,12 +179,15 @@ impl Sinks {
             Kept::new(members_to_check(sweep, args.check))
         };
         let mut maps = MapCollector::new(&sweep.grid, sweep.base.analysis.period_limit);
-        let mut record = match &setup.out {
-            Some(path) => Some(RecordSink::create(path, sweep)?),
-            None => None,
+        let mut record = match (&setup.out, &setup.resume) {
+            (Some(path), Some(resume)) => {
+                Some(RecordSink::resume(path, sweep, setup.part, resume)?)
+            }
+            (Some(path), None) => Some(RecordSink::create(path, sweep, setup.part)?),
+            (None, _) => None,
         };
         if let Some(sink) = record.as_mut() {
-            if let Err(error) = start_record(sink, setup, args, info, maps.as_mut(), notice) {
+            if let Err(error) = start_record(sink, setup, info, maps.as_mut(), notice) {
                 abandon(record);
                 return Err(error);
             }
@@ -222,7 +235,6 @@ impl Sinks {
 fn start_record(
     record: &mut RecordSink,
     setup: &Setup,
-    args: &SweepArgs,
     info: &BackendInfo,
     maps: Option<&mut MapCollector>,
     notice: Option<String>,
@@ -237,9 +249,15 @@ fn start_record(
             info.precision
         ),
     )?;
-    if let Some(path) = &args.resume {
-        let copied = record.copy_from(path, maps)?;
-        outln!("  kept {copied} members from {}", path.display());
+    if let Some(resume) = &setup.resume {
+        let copied = record.copy_kept(resume, maps)?;
+        match resume.source {
+            ResumeSource::File => outln!("  kept {copied} members from {}", resume.path.display()),
+            ResumeSource::Partial => outln!(
+                "  kept {copied} members from {}, left by a run that was killed (the members it was writing are run again)",
+                resume.path.display()
+            ),
+        }
     }
     if let Some(notice) = notice {
         record.log(LogLevel::Warning, notice)?;

@@ -117,6 +117,10 @@ pub enum OutputError {
     /// or one whose writer never finished it.
     #[error("{} is not a finished gearsweep sweep file (no configuration or `sweep` metadata)", path.display())]
     UnfinishedSweep { path: PathBuf },
+    #[error("{} cannot be resumed: it has no `config.toml` or `sweep-start.txt` attachment in its complete part (killed while it was created, or written by an older gearsweep)", path.display())]
+    UnrecoverablePartial { path: PathBuf },
+    #[error("{} changed between reading it and locking it (another run finished or resumed it meanwhile); run the resume again", path.display())]
+    ChangedWhileStarting { path: PathBuf },
     #[error("{}: unreadable `sweep` metadata", path.display())]
     UnreadableSweepMetadata { path: PathBuf },
     #[error("{}: unreadable part {part:?}", path.display())]

@@ -16,12 +16,27 @@ use super::lock::OutputLock;
 use super::schema::Schema;
 use super::OutputError;
 
+/// Where a [`Recorder`] closes its chunks.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Chunking {
+    /// Whenever a chunk passes the mcap crate's default size (mid-message
+    /// group if need be): single runs and merged files, which are never
+    /// recovered from their `.partial`.
+    BySize,
+    /// Only at [`Recorder::close_chunk`]: the caller closes chunks between
+    /// groups of messages that belong together (a sweep's members), so every
+    /// complete chunk of a `.partial` left by a killed run holds whole groups.
+    ByCaller,
+}
+
 /// An open MCAP file being written.
 pub struct Recorder {
     writer: mcap::Writer<BufWriter<File>>,
     partial: PathBuf,
     target: PathBuf,
     sequence: u32,
+    /// Message bytes written since the last [`Recorder::close_chunk`].
+    bytes_in_chunk: usize,
     /// Dropped last: the file is closed (and renamed or removed) before another
     /// run may take it.
     lock: OutputLock,
@@ -36,22 +51,62 @@ impl Recorder {
     /// with [`OutputError::Locked`] while another run writes it) and creates
     /// `<target>.partial` afresh.
     pub fn create(target: &Path) -> Result<Recorder, OutputError> {
+        Ok(Recorder::create_with(target, Chunking::BySize, false)?.0)
+    }
+
+    /// [`Recorder::create`] closing chunks as `chunking` says. With
+    /// `take_partial`, the bytes of a `.partial` left by a dead run are read
+    /// (under the lock, so no live run writes them) and returned before it is
+    /// replaced.
+    pub fn create_with(
+        target: &Path,
+        chunking: Chunking,
+        take_partial: bool,
+    ) -> Result<(Recorder, Option<Vec<u8>>), OutputError> {
         check_target(target)?;
         let lock = OutputLock::acquire(target, &command_line())?;
         let partial = partial_path(target);
+        let left = match take_partial && partial.exists() {
+            true => Some(super::reader::read_bounded(&partial)?),
+            false => None,
+        };
         let file = create_partial(&partial)?;
+        let chunk_size = match chunking {
+            Chunking::BySize => Some(mcap::WriteOptions::DEFAULT_CHUNK_SIZE),
+            Chunking::ByCaller => None,
+        };
         let writer = mcap::WriteOptions::new()
             .profile("")
             .library(concat!("gearsweep ", env!("CARGO_PKG_VERSION")))
+            .chunk_size(chunk_size)
             .create(BufWriter::new(file))
             .map_err(mcap_write("start the MCAP file"))?;
-        Ok(Recorder {
+        let recorder = Recorder {
             writer,
             partial,
             target: target.to_path_buf(),
             sequence: 0,
+            bytes_in_chunk: 0,
             lock,
-        })
+        };
+        Ok((recorder, left))
+    }
+
+    /// Closes the open chunk (its CRC and length written) and hands the bytes
+    /// to the OS, so that they survive a kill of this process.
+    pub fn close_chunk(&mut self) -> Result<(), OutputError> {
+        self.bytes_in_chunk = 0;
+        self.writer
+            .flush()
+            .map_err(mcap_write("close an MCAP chunk"))
+    }
+
+    /// [`Recorder::close_chunk`] once the open chunk holds `bytes` of messages.
+    pub fn close_chunk_over(&mut self, bytes: usize) -> Result<(), OutputError> {
+        match self.bytes_in_chunk >= bytes {
+            true => self.close_chunk(),
+            false => Ok(()),
+        }
     }
 
     /// Adds the schema of `M` and a protobuf channel on `topic`.
@@ -85,6 +140,7 @@ impl Recorder {
         data: &[u8],
     ) -> Result<(), OutputError> {
         self.sequence = self.sequence.wrapping_add(1);
+        self.bytes_in_chunk += data.len();
         let header = mcap::records::MessageHeader {
             channel_id: channel.0,
             sequence: self.sequence,

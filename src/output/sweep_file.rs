@@ -19,7 +19,7 @@ use super::foxglove::{
     log_line, Grid, LogLevel, PackedElementField, Pose, Quaternion, RawImage, Timestamp, Vector2,
     Vector3, NUMERIC_FLOAT64,
 };
-use super::recorder::{Channel, Recorder};
+use super::recorder::{Channel, Chunking, Recorder};
 use super::run_file::Provenance;
 use super::schema::{BifurcationPoint, CheckResult, MemberPoincare, MemberSpectrum, MemberSummary};
 use super::OutputError;
@@ -32,6 +32,17 @@ use crate::sweep::{MemberAnalysis, MemberRecord, MemberSpec, RunPlan, SweepAxis}
 
 /// Nanoseconds of log time per grid index (sweeps along more than one axis).
 pub const NS_PER_MEMBER: u64 = 1_000_000;
+
+/// A chunk is closed at the first member boundary after it holds this many
+/// message bytes (1 MiB, the mcap crate's default chunk size), and after each
+/// backend chunk's members ([`SweepRecorder::close_chunk`]): a kill loses at
+/// most the members written since.
+pub const CHUNK_BYTES: usize = 1 << 20;
+
+/// The attachment naming the sweep a file holds, written when it is created
+/// (the `sweep` metadata comes only at the end): what lets a `.partial` left
+/// by a killed run be resumed.
+pub const START_ATTACHMENT: &str = "sweep-start.txt";
 
 /// An open sweep file.
 pub struct SweepRecorder {
@@ -60,7 +71,19 @@ impl SweepRecorder {
         config: &Config,
         time_axis: Option<SweepAxis>,
     ) -> Result<SweepRecorder, OutputError> {
-        let mut recorder = Recorder::create(path)?;
+        Ok(SweepRecorder::create_with(path, config, time_axis, false)?.0)
+    }
+
+    /// [`SweepRecorder::create`]; with `take_partial`, also the bytes of the
+    /// `.partial` a dead run left, read before it is replaced
+    /// ([`Recorder::create_with`]).
+    pub fn create_with(
+        path: &Path,
+        config: &Config,
+        time_axis: Option<SweepAxis>,
+        take_partial: bool,
+    ) -> Result<(SweepRecorder, Option<Vec<u8>>), OutputError> {
+        let (mut recorder, left) = Recorder::create_with(path, Chunking::ByCaller, take_partial)?;
         let member = recorder.channel::<MemberSummary>("/sweep/member")?;
         let poincare = recorder.channel::<MemberPoincare>("/sweep/poincare")?;
         let spectrum = recorder.channel::<MemberSpectrum>("/sweep/spectrum")?;
@@ -73,7 +96,7 @@ impl SweepRecorder {
             config.to_toml().as_bytes(),
             0,
         )?;
-        Ok(SweepRecorder {
+        let sweep_recorder = SweepRecorder {
             recorder,
             member,
             poincare,
@@ -88,7 +111,26 @@ impl SweepRecorder {
             checks_written: 0,
             logs_written: 0,
             maps_written: 0,
-        })
+        };
+        Ok((sweep_recorder, left))
+    }
+
+    /// Names the sweep and the part of its grid the file will hold
+    /// ([`START_ATTACHMENT`]), so that a `.partial` a kill left can be resumed.
+    pub fn begin(&mut self, identity: &SweepIdentity, part: Part) -> Result<(), OutputError> {
+        let mut entries = identity.entries();
+        entries.insert("part".to_string(), part.text());
+        let text: String = entries
+            .iter()
+            .map(|(key, value)| format!("{key}={value}\n"))
+            .collect();
+        self.recorder
+            .attach(START_ATTACHMENT, "text/plain", text.as_bytes(), 0)
+    }
+
+    /// Closes the open chunk: the members written so far survive a kill.
+    pub fn close_chunk(&mut self) -> Result<(), OutputError> {
+        self.recorder.close_chunk()
     }
 
     /// Log time of a member's messages.
@@ -106,6 +148,7 @@ impl SweepRecorder {
         time_ns: u64,
         message: String,
     ) -> Result<(), OutputError> {
+        self.recorder.close_chunk_over(CHUNK_BYTES)?;
         self.recorder
             .write(self.log, time_ns, &log_line(level, time_ns, message))?;
         self.logs_written += 1;
@@ -119,6 +162,7 @@ impl SweepRecorder {
         analysed: &MemberAnalysis,
         plan: &RunPlan,
     ) -> Result<(), OutputError> {
+        self.recorder.close_chunk_over(CHUNK_BYTES)?;
         let spec = &record.spec;
         let t = self.log_time(spec);
         let x = self.time_axis.map_or(spec.index as f64, |a| a.value(spec));
@@ -210,6 +254,7 @@ impl SweepRecorder {
         check: &MemberCheck,
         tolerances: &Tolerances,
     ) -> Result<(), OutputError> {
+        self.recorder.close_chunk_over(CHUNK_BYTES)?;
         let message = CheckResult {
             index: spec.index,
             model: spec.model.name().to_string(),
@@ -236,6 +281,7 @@ impl SweepRecorder {
     /// y on top) and `/map/<model>/<metric>/grid` (the f64 values, cell size
     /// the axis steps, origin at the first member's cell corner), at 0 s.
     pub fn write_map(&mut self, map: &MetricMap) -> Result<(), OutputError> {
+        self.recorder.close_chunk_over(CHUNK_BYTES)?;
         let base = format!("/map/{}/{}", map.model.name(), map.metric.name());
         let scale = Scale::of(map, self.analysis.period_limit);
         let (nx, ny) = (map.xs.len(), map.ys.len());
@@ -305,35 +351,65 @@ impl SweepRecorder {
         path: &Path,
         mut member: impl FnMut(&MemberSummary),
     ) -> Result<u64, OutputError> {
-        use prost::Message;
         let bytes = super::reader::read_verified(path)?;
-        let mut copied = 0;
+        let copied_before = self.members_written;
         for message in mcap::MessageStream::new(&bytes).map_err(not_mcap(path))? {
             let message = message.map_err(damaged(path))?;
-            let channel = match message.channel.topic.as_str() {
-                "/sweep/member" => {
-                    member(&MemberSummary::decode(&message.data[..])?);
-                    copied += 1;
-                    self.member
-                }
-                "/sweep/poincare" => self.poincare,
-                "/sweep/spectrum" => self.spectrum,
-                "/sweep/bifurcation" => self.bifurcation,
-                "/sweep/check" => {
-                    self.checks_written += 1;
-                    self.check
-                }
-                "/log" => {
-                    self.logs_written += 1;
-                    self.log
-                }
-                _ => continue,
-            };
-            self.recorder
-                .write_raw(channel, message.log_time, &message.data)?;
+            self.copy_message(
+                &message.channel.topic,
+                message.log_time,
+                &message.data,
+                &mut member,
+            )?;
         }
-        self.members_written += copied;
-        Ok(copied)
+        Ok(self.members_written - copied_before)
+    }
+
+    /// [`SweepRecorder::copy_from`] of what the `.partial` `bytes` left by a
+    /// killed run still hold ([`recovered_messages`]).
+    pub fn copy_recovered(
+        &mut self,
+        bytes: &[u8],
+        mut member: impl FnMut(&MemberSummary),
+    ) -> Result<u64, OutputError> {
+        let copied_before = self.members_written;
+        for message in recovered_messages(bytes).messages {
+            self.copy_message(&message.topic, message.log_time, &message.data, &mut member)?;
+        }
+        Ok(self.members_written - copied_before)
+    }
+
+    /// One copied message, on the channel of its topic (maps and unknown
+    /// topics are skipped); a member's first message may close the chunk.
+    fn copy_message(
+        &mut self,
+        topic: &str,
+        log_time: u64,
+        data: &[u8],
+        member: &mut impl FnMut(&MemberSummary),
+    ) -> Result<(), OutputError> {
+        use prost::Message;
+        let channel = match topic {
+            "/sweep/member" => {
+                self.recorder.close_chunk_over(CHUNK_BYTES)?;
+                member(&MemberSummary::decode(data)?);
+                self.members_written += 1;
+                self.member
+            }
+            "/sweep/poincare" => self.poincare,
+            "/sweep/spectrum" => self.spectrum,
+            "/sweep/bifurcation" => self.bifurcation,
+            "/sweep/check" => {
+                self.checks_written += 1;
+                self.check
+            }
+            "/log" => {
+                self.logs_written += 1;
+                self.log
+            }
+            _ => return Ok(()),
+        };
+        self.recorder.write_raw(channel, log_time, data)
     }
 
     /// Writes provenance and the `sweep` metadata (identity, part, status,
@@ -347,13 +423,7 @@ impl SweepRecorder {
     ) -> Result<PathBuf, OutputError> {
         self.recorder.metadata("provenance", provenance.entries())?;
         let mut entries = identity.entries();
-        entries.insert(
-            "part".to_string(),
-            match part {
-                Part::All => "all".to_string(),
-                Part::Shard(k, n) => format!("shard {k}/{n}"),
-            },
-        );
+        entries.insert("part".to_string(), part.text());
         entries.insert("status".to_string(), status.name().to_string());
         entries.insert("members".to_string(), self.members_written.to_string());
         self.recorder.metadata("sweep", entries)?;
@@ -643,6 +713,24 @@ pub enum Part {
     Shard(u64, u64),
 }
 
+impl Part {
+    /// "all" or "shard K/N", as the `sweep` metadata writes it.
+    fn text(self) -> String {
+        match self {
+            Part::All => "all".to_string(),
+            Part::Shard(k, n) => format!("shard {k}/{n}"),
+        }
+    }
+
+    fn parse(text: &str) -> Option<Part> {
+        if text == "all" {
+            return Some(Part::All);
+        }
+        let (k, n) = text.strip_prefix("shard ")?.split_once('/')?;
+        Some(Part::Shard(k.parse().ok()?, n.parse().ok()?))
+    }
+}
+
 /// How a sweep file ended.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Status {
@@ -702,21 +790,7 @@ pub fn sweep_parts_of(bytes: &[u8], path: &Path) -> Result<SweepParts, OutputErr
     };
     let identity = SweepIdentity::from_entries(&entries, config_toml)
         .ok_or_else(|| OutputError::UnreadableSweepMetadata { path: path_buf() })?;
-    let part = match entries.get("part").map(String::as_str) {
-        Some("all") => Part::All,
-        Some(text) => {
-            let (k, n) = text
-                .strip_prefix("shard ")
-                .and_then(|s| s.split_once('/'))
-                .and_then(|(k, n)| Some((k.parse().ok()?, n.parse().ok()?)))
-                .ok_or_else(|| OutputError::UnreadablePart {
-                    path: path_buf(),
-                    part: text.to_string(),
-                })?;
-            Part::Shard(k, n)
-        }
-        None => return Err(OutputError::NoPart { path: path_buf() }),
-    };
+    let part = part_of(&entries, path)?;
     let status = match entries.get("status").map(String::as_str) {
         Some("complete") => Status::Complete,
         Some("interrupted") => Status::Interrupted,
@@ -739,6 +813,119 @@ pub fn sweep_parts_of(bytes: &[u8], path: &Path) -> Result<SweepParts, OutputErr
         provenance,
         part,
         status,
+        members,
+    })
+}
+
+/// The part of the grid named in a `sweep` metadata record or start attachment.
+fn part_of(entries: &BTreeMap<String, String>, path: &Path) -> Result<Part, OutputError> {
+    let text = entries.get("part").ok_or_else(|| OutputError::NoPart {
+        path: path.to_path_buf(),
+    })?;
+    Part::parse(text).ok_or_else(|| OutputError::UnreadablePart {
+        path: path.to_path_buf(),
+        part: text.clone(),
+    })
+}
+
+/// One message of a `.partial` left by a killed run.
+pub struct RecoveredMessage {
+    pub topic: String,
+    pub log_time: u64,
+    pub data: Vec<u8>,
+}
+
+/// What a `.partial` left by a killed run still holds: the messages of its
+/// complete chunks (each chunk's CRC checked before any of its records is
+/// taken) up to the first record that ends early or fails a check, and its
+/// attachments (each with its CRC) up to there.
+pub struct Recovered {
+    pub messages: Vec<RecoveredMessage>,
+    pub attachments: BTreeMap<String, Vec<u8>>,
+    /// What ended the read (None: the file is whole).
+    pub end: Option<mcap::McapError>,
+}
+
+/// Reads a `.partial` as [`Recovered`] describes. The sweep writer closes
+/// chunks only between members ([`CHUNK_BYTES`]), so the messages hold whole
+/// members.
+pub fn recovered_messages(bytes: &[u8]) -> Recovered {
+    let mut topics: BTreeMap<u16, String> = BTreeMap::new();
+    let mut messages = Vec::new();
+    let mut attachments = BTreeMap::new();
+    let end = super::reader::for_each_verified_record(bytes, |record| match record {
+        mcap::records::Record::Channel(channel) => {
+            topics.insert(channel.id, channel.topic);
+        }
+        mcap::records::Record::Message { header, data } => {
+            if let Some(topic) = topics.get(&header.channel_id) {
+                messages.push(RecoveredMessage {
+                    topic: topic.clone(),
+                    log_time: header.log_time,
+                    data: data.into_owned(),
+                });
+            }
+        }
+        mcap::records::Record::Attachment { header, data, .. } => {
+            attachments.insert(header.name, data.into_owned());
+        }
+        _ => {}
+    })
+    .err();
+    Recovered {
+        messages,
+        attachments,
+        end,
+    }
+}
+
+/// [`read_sweep_parts`] of the `.partial` `bytes` a killed run left at `path`:
+/// the identity and part from its start attachment, the members of its
+/// complete chunks, status interrupted.
+pub fn recovered_parts_of(bytes: &[u8], path: &Path) -> Result<SweepParts, OutputError> {
+    use prost::Message;
+    if !bytes.starts_with(mcap::MAGIC) {
+        return Err(OutputError::NotMcap {
+            path: path.to_path_buf(),
+            error: mcap::McapError::BadMagic,
+        });
+    }
+    let recovered = recovered_messages(bytes);
+    let attachment = |name: &str| {
+        recovered
+            .attachments
+            .get(name)
+            .map(|data| String::from_utf8_lossy(data).into_owned())
+    };
+    let (Some(config_toml), Some(start)) =
+        (attachment("config.toml"), attachment(START_ATTACHMENT))
+    else {
+        return Err(OutputError::UnrecoverablePartial {
+            path: path.to_path_buf(),
+        });
+    };
+    let entries: BTreeMap<String, String> = start
+        .lines()
+        .filter_map(|line| line.split_once('='))
+        .map(|(key, value)| (key.to_string(), value.to_string()))
+        .collect();
+    let identity = SweepIdentity::from_entries(&entries, config_toml).ok_or_else(|| {
+        OutputError::UnreadableSweepMetadata {
+            path: path.to_path_buf(),
+        }
+    })?;
+    let part = part_of(&entries, path)?;
+    let mut members = std::collections::BTreeSet::new();
+    for message in &recovered.messages {
+        if message.topic == "/sweep/member" {
+            members.insert(MemberSummary::decode(&message.data[..])?.index);
+        }
+    }
+    Ok(SweepParts {
+        identity,
+        provenance: BTreeMap::new(),
+        part,
+        status: Status::Interrupted,
         members,
     })
 }

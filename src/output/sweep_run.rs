@@ -3,13 +3,17 @@
 //! one-axis plots ([`PlotPoints`]), the end of a record (the run's warnings,
 //! the check, the maps, provenance) and the members a resumed file still lacks.
 
-use std::path::Path;
+use std::collections::BTreeSet;
+use std::path::{Path, PathBuf};
 
 use super::foxglove::LogLevel;
 use super::plot::SweepPoint;
+use super::reader::read_bounded;
+use super::recorder::partial_path;
 use super::run_file::Provenance;
 use super::sweep_file::{
-    read_sweep_parts, summary_map_row, Part, Status, SweepIdentity, SweepRecorder,
+    read_sweep_parts, recovered_parts_of, summary_map_row, Part, Status, SweepIdentity, SweepParts,
+    SweepRecorder,
 };
 use super::OutputError;
 use crate::backend::reference_check::Checked;
@@ -27,16 +31,64 @@ pub struct RecordSink {
     pub recorder: SweepRecorder,
     plan: RunPlan,
     diverged: usize,
+    /// The `.partial` of a killed run being resumed, read under the lock.
+    left: Option<Vec<u8>>,
 }
 
 impl RecordSink {
-    /// Creates the file of `sweep` at `path` (written as `path.partial` until
-    /// it is finished).
-    pub fn create(path: &Path, sweep: &Sweep) -> Result<RecordSink, OutputError> {
+    /// Creates the file of `part` of `sweep` at `path` (written as
+    /// `path.partial` until it is finished).
+    pub fn create(path: &Path, sweep: &Sweep, part: Part) -> Result<RecordSink, OutputError> {
+        RecordSink::create_with(path, sweep, part, false)
+    }
+
+    /// [`RecordSink::create`] for `--resume` from `resume`: a `.partial` left by a
+    /// killed run is read under the lock before it is replaced, and must
+    /// still hold the members [`resume_selection`] found in it.
+    pub fn resume(
+        path: &Path,
+        sweep: &Sweep,
+        part: Part,
+        resume: &Resume,
+    ) -> Result<RecordSink, OutputError> {
+        let from_partial = resume.source == ResumeSource::Partial;
+        let sink = RecordSink::create_with(path, sweep, part, from_partial)?;
+        if !from_partial {
+            return Ok(sink);
+        }
+        let parts = sink
+            .left
+            .as_deref()
+            .map(|bytes| super::sweep_file::recovered_parts_of(bytes, &resume.path));
+        match parts {
+            Some(Ok(parts)) if parts.members == resume.kept => Ok(sink),
+            _ => {
+                sink.recorder.abandon();
+                Err(OutputError::ChangedWhileStarting {
+                    path: resume.path.clone(),
+                })
+            }
+        }
+    }
+
+    fn create_with(
+        path: &Path,
+        sweep: &Sweep,
+        part: Part,
+        take_partial: bool,
+    ) -> Result<RecordSink, OutputError> {
+        let (mut recorder, left) =
+            SweepRecorder::create_with(path, &sweep.base, sweep.time_axis(), take_partial)?;
+        let identity = SweepIdentity::new(&sweep.grid, &sweep.base, &sweep.plan);
+        if let Err(error) = recorder.begin(&identity, part) {
+            recorder.abandon();
+            return Err(error);
+        }
         Ok(RecordSink {
-            recorder: SweepRecorder::create(path, &sweep.base, sweep.time_axis())?,
+            recorder,
             plan: sweep.plan,
             diverged: 0,
+            left,
         })
     }
 
@@ -45,19 +97,25 @@ impl RecordSink {
         self.recorder.log(level, 0, message)
     }
 
-    /// Copies the members of the resumed file `path` (maps are recomputed),
-    /// adding their map values to `maps`. Returns the members copied.
-    pub fn copy_from(
+    /// Copies the members `resume` keeps (maps are recomputed), adding their
+    /// map values to `maps`. Returns the members copied.
+    pub fn copy_kept(
         &mut self,
-        path: &Path,
+        resume: &Resume,
         maps: Option<&mut MapCollector>,
     ) -> Result<u64, OutputError> {
         let mut maps = maps;
-        self.recorder.copy_from(path, |summary| {
+        let add = |summary: &super::schema::MemberSummary| {
             if let Some(maps) = maps.as_mut() {
                 maps.add_row(summary.index, summary_map_row(summary));
             }
-        })
+        };
+        let copied = match self.left.take() {
+            Some(bytes) => self.recorder.copy_recovered(&bytes, add)?,
+            None => self.recorder.copy_from(&resume.path, add)?,
+        };
+        self.recorder.close_chunk()?;
+        Ok(copied)
     }
 
     /// The run's closing warnings: how many members diverged beyond those
@@ -158,7 +216,8 @@ impl Sink for RecordSink {
                 }
             }
         }
-        Ok(())
+        // A kill from here on loses none of these members.
+        Ok(self.recorder.close_chunk()?)
     }
 
     fn notice(&mut self, text: &str) -> Result<(), SweepError> {
@@ -205,23 +264,85 @@ pub enum ResumeError {
     Different(Vec<String>),
 }
 
-/// The members of `part` of `sweep` that the file `path` lacks; refuses a
-/// file of another sweep or another part.
-pub fn resume_selection(path: &Path, sweep: &Sweep, part: Part) -> Result<Selection, ResumeError> {
-    let parts = read_sweep_parts(path)?;
+/// Where a resumed sweep's kept members come from.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ResumeSource {
+    /// A finished (complete or interrupted) file.
+    File,
+    /// The `.partial` a killed run left: its complete chunks.
+    Partial,
+}
+
+/// What `--resume` keeps and what it runs.
+#[derive(Clone, Debug)]
+pub struct Resume {
+    /// The file the resumed run completes (never a `.partial`).
+    pub target: PathBuf,
+    /// The file the kept members are read from: `target` or its `.partial`.
+    pub path: PathBuf,
+    pub source: ResumeSource,
+    pub kept: BTreeSet<u64>,
+    /// The members of the part still to run.
+    pub selection: Selection,
+}
+
+/// The members of `part` of `sweep` that `--resume path` keeps, and those
+/// still to run. `path` names the file (`X.mcap`) or its `.partial`; of the
+/// finished file and the `.partial` a killed run left (its complete chunks),
+/// the one holding more members of this sweep is kept (the file on a tie).
+/// Refuses a file of another sweep or another part.
+pub fn resume_selection(path: &Path, sweep: &Sweep, part: Part) -> Result<Resume, ResumeError> {
+    let target = match path.to_str().and_then(|p| p.strip_suffix(".partial")) {
+        Some(stripped) if !stripped.is_empty() => PathBuf::from(stripped),
+        _ => path.to_path_buf(),
+    };
+    let partial = partial_path(&target);
     let identity = SweepIdentity::new(&sweep.grid, &sweep.base, &sweep.plan);
-    let mut differences = parts.identity.differences(&identity);
-    if parts.part != part {
-        differences.push("--shard".to_string());
-    }
-    if !differences.is_empty() {
-        return Err(ResumeError::Different(differences));
-    }
+    let check = |parts: SweepParts| -> Result<SweepParts, ResumeError> {
+        let mut differences = parts.identity.differences(&identity);
+        if parts.part != part {
+            differences.push("--shard".to_string());
+        }
+        match differences.is_empty() {
+            true => Ok(parts),
+            false => Err(ResumeError::Different(differences)),
+        }
+    };
+    let file = (target.exists() || !partial.exists()).then(|| {
+        read_sweep_parts(&target)
+            .map_err(ResumeError::from)
+            .and_then(check)
+    });
+    let left = std::fs::symlink_metadata(&partial)
+        .is_ok_and(|m| m.file_type().is_file())
+        .then(|| {
+            read_bounded(&partial)
+                .and_then(|bytes| recovered_parts_of(&bytes, &partial))
+                .map_err(ResumeError::from)
+                .and_then(check)
+        });
+    let (source, parts) = match (file, left) {
+        (Some(Ok(file)), Some(Ok(left))) if left.members.len() > file.members.len() => {
+            (ResumeSource::Partial, left)
+        }
+        (Some(Ok(file)), _) => (ResumeSource::File, file),
+        (_, Some(Ok(left))) => (ResumeSource::Partial, left),
+        (Some(Err(error)), _) | (None, Some(Err(error))) => return Err(error),
+        (None, None) => unreachable!("invariant: the file is read when no .partial exists"),
+    };
     let range = match part {
         Part::All => 0..sweep.grid.len(),
         Part::Shard(k, n) => crate::sweep::shard_range(sweep.grid.len(), k, n),
     };
-    Ok(Selection::Indices(
-        range.filter(|i| !parts.members.contains(i)).collect(),
-    ))
+    let selection = Selection::Indices(range.filter(|i| !parts.members.contains(i)).collect());
+    Ok(Resume {
+        path: match source {
+            ResumeSource::File => target.clone(),
+            ResumeSource::Partial => partial,
+        },
+        target,
+        source,
+        kept: parts.members,
+        selection,
+    })
 }

@@ -87,7 +87,7 @@ fn fig4_records(
     let info = backend.info();
     let start_time = now_utc();
     let _saving = Saving::begin("removing the unfinished Fig. 4 record");
-    let mut record = RecordSink::create(path, sweep)?;
+    let mut record = RecordSink::create(path, sweep, Part::All)?;
     let mut rows = SweepRows::default();
     let mut points = PlotPoints::new(SweepAxis::Speed, sweep.plan);
     let bar = progress_bar(sweep.total_steps());
