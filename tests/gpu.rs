@@ -317,3 +317,44 @@ fn gpu_lyapunov_shadow_matches_the_cpu_reference() {
         }
     }
 }
+
+/// A chunk the device cannot hold is an error (exit 1, "GPU: …"), never a
+/// "device fault" that moves the run to the CPU: the DTE series of one member
+/// over 3·10⁶ cycles (192 MB of f32) exceeds a 128 MiB storage binding. Only on
+/// a software adapter (lavapipe), whose binding is that small and whose memory
+/// is the host's; a real GPU may hold the buffer and would then run for hours.
+#[test]
+fn a_chunk_the_device_cannot_hold_is_an_error_not_a_fallback() {
+    if !common::gpu_available() {
+        return;
+    }
+    let devices = common::text(&common::gearsweep(&["devices"]));
+    if !devices.contains("max storage binding 128 MiB") {
+        eprintln!("skipped: not a 128 MiB-binding software adapter\n{devices}");
+        return;
+    }
+    let dir = common::scratch("gpu-oom");
+    let out = dir.join("oom.mcap");
+    let run = common::gearsweep(&[
+        "sweep",
+        "--backend",
+        "gpu",
+        "--speed",
+        "2000:2400:200",
+        "--transient",
+        "10",
+        "--cycles",
+        "3000000",
+        "--out",
+        out.to_str().expect("utf-8"),
+    ]);
+    let printed = common::text(&run);
+    assert_eq!(run.status.code(), Some(1), "{printed}");
+    assert!(
+        printed.contains("GPU:") && printed.contains("per buffer"),
+        "{printed}"
+    );
+    assert!(!printed.contains("device fault"), "{printed}");
+    let left: Vec<_> = std::fs::read_dir(&dir).expect("dir").collect();
+    assert!(left.is_empty(), "left {left:?}");
+}

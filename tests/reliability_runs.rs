@@ -313,3 +313,48 @@ fn a_sweep_killed_with_sigkill_resumes_from_its_partial_to_the_same_records() {
         "resumed after SIGKILL = uninterrupted records"
     );
 }
+
+/// A run whose recorded cycles cannot fit in memory (or on disk) is refused
+/// at once with exit 2 naming `--cycles`, and leaves no file: `sweep` (the
+/// DTE series of each member in flight) and `simulate` (every recorded step),
+/// with and without `--out`. Before, the sweep aborted on a 128 GB allocation
+/// and `simulate` with a backtrace.
+#[test]
+fn cycles_too_many_to_fit_are_refused_at_once_naming_cycles_and_leave_no_file() {
+    let dir = scratch("huge-cycles");
+    let out = dir.join("huge.mcap");
+    let sweep = [
+        "sweep",
+        "--backend",
+        "cpu",
+        "--speed",
+        "2000:2400:200",
+        "--cycles",
+        "1000000000",
+    ];
+    let simulate = ["simulate", "--cycles", "1000000000"];
+    for args in [&sweep[..], &simulate[..]] {
+        for with_out in [false, true] {
+            let mut args = args.to_vec();
+            if with_out {
+                args.extend_from_slice(&["--out", utf8(&out)]);
+            }
+            let started = Instant::now();
+            let run = gearsweep(&args);
+            let printed = text(&run);
+            assert_eq!(run.status.code(), Some(2), "{args:?}: {printed}");
+            assert!(
+                started.elapsed() < Duration::from_secs(10),
+                "{args:?} took {:?}",
+                started.elapsed()
+            );
+            assert!(
+                printed.contains("--cycles = 1000000000") && printed.contains("available"),
+                "{args:?}: {printed}"
+            );
+            assert!(!printed.contains("panicked"), "{printed}");
+            let left: Vec<_> = std::fs::read_dir(&dir).expect("dir").collect();
+            assert!(left.is_empty(), "{args:?} left {left:?}");
+        }
+    }
+}

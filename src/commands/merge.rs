@@ -15,6 +15,7 @@ use gearsweep::output::sweep_file::{
     read_sweep_parts, summary_map_row, Part, Status, SweepParts, SweepRecorder,
 };
 use gearsweep::sweep::maps::MapCollector;
+use gearsweep::sweep::resources::check_merge_resources;
 use gearsweep::sweep::{shard_range, Grid, SweepAxis};
 
 use super::command_line;
@@ -56,6 +57,11 @@ pub fn run(out: &Path, inputs: &[PathBuf]) -> Result<()> {
         shards.push((path.clone(), parts));
     }
     let (grid, config, n) = one_complete_sweep(&shards)?;
+    let sizes: Vec<u64> = inputs
+        .iter()
+        .map(|path| std::fs::metadata(path).map_or(0, |m| m.len()))
+        .collect();
+    check_merge_resources(out, &sizes).map_err(UsageError::from)?;
     shards.sort_by_key(|(_, p)| match p.part {
         Part::Shard(k, _) => k,
         Part::All => 0,

@@ -15,11 +15,14 @@ use gearsweep::output::plot::simulation_plots;
 use gearsweep::output::run_file::{now_utc, write_simulation, Provenance};
 
 use super::stop::{check, Saving};
-use crate::cli::{self, Precision, SimulateArgs};
+use gearsweep::sweep::resources::check_simulation_resources;
+
+use crate::cli::{self, Precision, SimulateArgs, UsageError};
 use crate::commands::out::outln;
 
 pub fn run(args: &SimulateArgs) -> Result<()> {
     let config = cli::resolve_simulate(args)?;
+    check_simulation_resources(&config, args.out.as_deref()).map_err(UsageError::from)?;
     let start_time = now_utc();
     let clock = Instant::now();
     let trajectory: Trajectory = match args.precision {

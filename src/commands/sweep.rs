@@ -277,11 +277,24 @@ pub fn run(args: &SweepArgs) -> Result<()> {
     let (mut backend, notice) = open_backend(args.backend)?;
     let info = backend.info();
     print_header(&setup, &info, args);
-    let estimate = check_resources(&setup.sweep, args.plot.is_some(), setup.out.as_deref())
-        .map_err(UsageError::from)?;
+    let sweep = &setup.sweep;
+    // A resumed file is written whole: the members kept and those to run.
+    let kept = setup.resume.as_ref().map_or(0, |r| r.kept.len() as u64);
+    let file_members = sweep.selection.len() + kept;
+    let chunk_members = (backend.max_chunk_members(&sweep.plan) as u64)
+        .min(sweep.chunk_limit.map_or(u64::MAX, |limit| limit as u64))
+        .min(sweep.selection.len());
+    let estimate = check_resources(
+        sweep,
+        args.plot.is_some(),
+        setup.out.as_deref(),
+        file_members,
+        chunk_members,
+    )
+    .map_err(UsageError::from)?;
     if setup.out.is_some() {
         outln!(
-            "  estimate: about {} of record, {} of memory for the members' summaries",
+            "  estimate: about {} of record, {} of memory (the members' summaries and the chunk in flight)",
             gigabytes(estimate.record_bytes),
             gigabytes(estimate.memory_bytes)
         );

@@ -117,6 +117,10 @@ pub struct BackendInfo {
 pub enum BackendError {
     #[error("GPU: {0}")]
     Device(String),
+    /// The device cannot hold what a chunk needs: an error, not a fault to
+    /// move to the CPU for (the CPU would need the same in host memory).
+    #[error("GPU: {0}; lower --cycles or --chunk")]
+    OutOfMemory(String),
     #[error("{0}")]
     Unsupported(String),
     /// [`request_stop`] was called (Ctrl-C, SIGTERM): the chunk was dropped.

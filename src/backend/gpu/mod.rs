@@ -303,6 +303,7 @@ impl GpuContext {
             std::mem::size_of::<MemberParamsGpu>() as u64,
             std::mem::size_of::<MemberStateGpu>() as u64,
             8 * plan.poincare_k.max(1) as u64,
+            (4 * plan.series_len() as u64).max(4),
         ];
         let binding = self
             .limits
@@ -311,13 +312,16 @@ impl GpuContext {
         let by_binding = per_member.iter().map(|b| binding / b).min().unwrap_or(1);
         let by_workgroups =
             self.limits.max_compute_workgroups_per_dimension as u64 * WORKGROUP_SIZE as u64;
-        // Host and device bytes a member of the chunk holds: params, state and
-        // Poincaré ring with their read-back copies, and its record (K points
-        // of 16 bytes). A software adapter shares the host's memory and cores
-        // and gains nothing from huge chunks: 64 MiB; a real GPU needs ~1e5
-        // members in flight: 1 GiB.
-        let total_per_member =
-            per_member[0] + 2 * (per_member[1] + per_member[2]) + 16 * plan.poincare_k as u64 + 256;
+        // Host and device bytes a member of the chunk holds: params, state,
+        // Poincaré ring and DTE series with their read-back copies, and its
+        // record (K points of 16 bytes, the series widened to f64). A software
+        // adapter shares the host's memory and cores and gains nothing from
+        // huge chunks: 64 MiB; a real GPU needs ~1e5 members in flight: 1 GiB.
+        let total_per_member = per_member[0]
+            + 2 * (per_member[1] + per_member[2] + per_member[3])
+            + 16 * plan.poincare_k as u64
+            + 8 * plan.series_len() as u64
+            + 256;
         let budget: u64 = if self.summary.is_software() {
             64 << 20
         } else {
@@ -488,6 +492,19 @@ impl GpuContext {
         let n = upload.params.len() as u64;
         let poincare_bytes = (n * plan.poincare_k as u64 * 8).max(8);
         let series_bytes = (n * plan.series_len() as u64 * 4).max(4);
+        // A buffer over the device's limits is a validation error (which wgpu
+        // would report as uncaptured), not an out-of-memory one: refuse it here.
+        let limit = self
+            .limits
+            .max_storage_buffer_binding_size
+            .min(self.limits.max_buffer_size);
+        for (what, bytes) in [("Poincaré", poincare_bytes), ("DTE series", series_bytes)] {
+            if bytes > limit {
+                return Err(BackendError::OutOfMemory(format!(
+                    "the {what} buffer of {n} member(s) needs {bytes} bytes, and the device allows {limit} per buffer"
+                )));
+            }
+        }
         let scope = self.device.push_error_scope(wgpu::ErrorFilter::OutOfMemory);
         let init = |label, contents: &[u8], usage| {
             self.device
@@ -529,7 +546,7 @@ impl GpuContext {
             wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
         );
         if let Some(error) = pollster::block_on(scope.pop()) {
-            return Err(BackendError::Device(format!(
+            return Err(BackendError::OutOfMemory(format!(
                 "cannot allocate the chunk's buffers: {error}"
             )));
         }
