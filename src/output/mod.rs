@@ -44,6 +44,12 @@ pub enum OutputError {
     /// file, a `.partial` that is a link, a missing directory).
     #[error("cannot write {}: {reason}", path.display())]
     UnsafeOutput { path: PathBuf, reason: String },
+    /// A plot could not be written whole (its `.partial` was removed).
+    #[error("cannot write {}: {}", path.display(), Causes(error))]
+    WritePlot {
+        path: PathBuf,
+        error: std::io::Error,
+    },
     #[error("cannot create plot directory {}: {}", path.display(), Causes(error))]
     CreatePlotDirectory {
         path: PathBuf,

@@ -123,22 +123,21 @@ pub fn xy_plot(
 ) -> Result<(), OutputError> {
     register_font();
     let (x_range, y_range) = bounds(series);
-    let root = BitMapBackend::new(path, (1200, 800)).into_drawing_area();
     let plot_error = |e: &dyn std::fmt::Display| draw_error(path, e);
-    root.fill(&WHITE).map_err(|e| plot_error(&e))?;
-    let mut chart = labelled_chart(
-        &root,
-        (title, 30, 130),
-        (x_range, y_range),
-        (x_label, y_label),
-        true,
-        path,
-    )?;
-    for s in series {
-        let color = s.color;
-        match s.marker_px {
-            Some(_) if s.is_stems() => {
-                chart
+    write_png(path, (1200, 800), |root| {
+        root.fill(&WHITE).map_err(|e| plot_error(&e))?;
+        let mut chart = labelled_chart(
+            root,
+            (title, 30, 130),
+            (x_range, y_range),
+            (x_label, y_label),
+            true,
+            path,
+        )?;
+        for s in series {
+            let color = s.color;
+            match s.marker_px {
+                Some(_) if s.is_stems() => chart
                     .draw_series(s.points.iter().map(|&(x, y)| {
                         PathElement::new(vec![(x, 0.0), (x, y)], color.stroke_width(2))
                     }))
@@ -146,39 +145,38 @@ pub fn xy_plot(
                     .label(s.name)
                     .legend(move |(x, y)| {
                         PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(3))
-                    })
-            }
-            Some(radius) => chart
-                .draw_series(
-                    s.points
-                        .iter()
-                        .map(|&p| Circle::new(p, radius, color.filled())),
-                )
-                .map_err(|e| plot_error(&e))?
-                .label(s.name)
-                .legend(move |(x, y)| Circle::new((x + 10, y), 5, color.filled())),
-            None => chart
-                .draw_series(LineSeries::new(
-                    s.points.iter().copied(),
-                    color.stroke_width(2),
-                ))
-                .map_err(|e| plot_error(&e))?
-                .label(s.name)
-                .legend(move |(x, y)| {
-                    PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(3))
-                }),
-        };
-    }
-    chart
-        .configure_series_labels()
-        .label_font((FONT, 20))
-        .background_style(WHITE.mix(0.85))
-        .border_style(BLACK)
-        .position(SeriesLabelPosition::UpperRight)
-        .draw()
-        .map_err(|e| plot_error(&e))?;
-    root.present().map_err(|e| plot_error(&e))?;
-    Ok(())
+                    }),
+                Some(radius) => chart
+                    .draw_series(
+                        s.points
+                            .iter()
+                            .map(|&p| Circle::new(p, radius, color.filled())),
+                    )
+                    .map_err(|e| plot_error(&e))?
+                    .label(s.name)
+                    .legend(move |(x, y)| Circle::new((x + 10, y), 5, color.filled())),
+                None => chart
+                    .draw_series(LineSeries::new(
+                        s.points.iter().copied(),
+                        color.stroke_width(2),
+                    ))
+                    .map_err(|e| plot_error(&e))?
+                    .label(s.name)
+                    .legend(move |(x, y)| {
+                        PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(3))
+                    }),
+            };
+        }
+        chart
+            .configure_series_labels()
+            .label_font((FONT, 20))
+            .background_style(WHITE.mix(0.85))
+            .border_style(BLACK)
+            .position(SeriesLabelPosition::UpperRight)
+            .draw()
+            .map_err(|e| plot_error(&e))?;
+        Ok(())
+    })
 }
 
 /// Cycles shown in the time histories (the last ones recorded).
@@ -563,80 +561,80 @@ pub fn heatmap(
 ) -> Result<(), OutputError> {
     register_font();
     let plot_error = |e: &dyn std::fmt::Display| draw_error(path, e);
-    let root = BitMapBackend::new(path, (1400, 800)).into_drawing_area();
-    root.fill(&WHITE).map_err(|e| plot_error(&e))?;
-    let (main, side) = root.split_horizontally(1150);
-    let (xe, ye) = (edges(xs), edges(ys));
-    let x_range = (xe[0], xe[xe.len() - 1]);
-    let y_range = (ye[0], ye[ye.len() - 1]);
-    let mut chart = labelled_chart(
-        &main,
-        (title, 28, 110),
-        (x_range, y_range),
-        (x_label, y_label),
-        false,
-        path,
-    )?;
-    let nx = xs.len();
-    chart
-        .draw_series((0..ys.len()).flat_map(|iy| {
-            let (xe, ye) = (&xe, &ye);
-            (0..nx).map(move |ix| {
-                let [r, g, b] = scale.colour(values[iy * nx + ix]);
-                Rectangle::new(
-                    [(xe[ix], ye[iy]), (xe[ix + 1], ye[iy + 1])],
-                    RGBColor(r, g, b).filled(),
-                )
-            })
-        }))
-        .map_err(|e| plot_error(&e))?;
-    match scale.range() {
-        Some((lo, hi)) => {
-            let mut bar = ChartBuilder::on(&side)
-                .margin_top(70)
-                .margin_bottom(90)
-                .margin_right(10)
-                .y_label_area_size(110)
-                .build_cartesian_2d(0.0..1.0, lo..hi)
-                .map_err(|e| plot_error(&e))?;
-            let digits = label_digits((lo, hi));
-            let format = move |v: &f64| format!("{v:.digits$}");
-            bar.configure_mesh()
-                .disable_mesh()
-                .disable_x_axis()
-                .y_label_formatter(&format)
-                .y_desc(colour_label)
-                .label_style((FONT, 18))
-                .axis_desc_style((FONT, 20))
-                .draw()
-                .map_err(|e| plot_error(&e))?;
-            const STEPS: usize = 200;
-            bar.draw_series((0..STEPS).map(|i| {
-                let v0 = lo + (hi - lo) * i as f64 / STEPS as f64;
-                let v1 = lo + (hi - lo) * (i + 1) as f64 / STEPS as f64;
-                let [r, g, b] = scale.colour(0.5 * (v0 + v1));
-                Rectangle::new([(0.0, v0), (1.0, v1)], RGBColor(r, g, b).filled())
+    write_png(path, (1400, 800), |root| {
+        root.fill(&WHITE).map_err(|e| plot_error(&e))?;
+        let (main, side) = root.split_horizontally(1150);
+        let (xe, ye) = (edges(xs), edges(ys));
+        let x_range = (xe[0], xe[xe.len() - 1]);
+        let y_range = (ye[0], ye[ye.len() - 1]);
+        let mut chart = labelled_chart(
+            &main,
+            (title, 28, 110),
+            (x_range, y_range),
+            (x_label, y_label),
+            false,
+            path,
+        )?;
+        let nx = xs.len();
+        chart
+            .draw_series((0..ys.len()).flat_map(|iy| {
+                let (xe, ye) = (&xe, &ye);
+                (0..nx).map(move |ix| {
+                    let [r, g, b] = scale.colour(values[iy * nx + ix]);
+                    Rectangle::new(
+                        [(xe[ix], ye[iy]), (xe[ix + 1], ye[iy + 1])],
+                        RGBColor(r, g, b).filled(),
+                    )
+                })
             }))
             .map_err(|e| plot_error(&e))?;
-        }
-        None => {
-            let Scale::Classes { period_limit } = *scale else {
-                unreachable!("invariant: only class scales have no range")
-            };
-            for (i, (label, [r, g, b])) in class_legend(period_limit).into_iter().enumerate() {
-                let y = 100 + 40 * i as i32;
-                side.draw(&Rectangle::new(
-                    [(10, y), (40, y + 28)],
-                    RGBColor(r, g, b).filled(),
-                ))
-                .map_err(|e| plot_error(&e))?;
-                side.draw(&Text::new(label, (50, y + 4), (FONT, 20)))
+        match scale.range() {
+            Some((lo, hi)) => {
+                let mut bar = ChartBuilder::on(&side)
+                    .margin_top(70)
+                    .margin_bottom(90)
+                    .margin_right(10)
+                    .y_label_area_size(110)
+                    .build_cartesian_2d(0.0..1.0, lo..hi)
                     .map_err(|e| plot_error(&e))?;
+                let digits = label_digits((lo, hi));
+                let format = move |v: &f64| format!("{v:.digits$}");
+                bar.configure_mesh()
+                    .disable_mesh()
+                    .disable_x_axis()
+                    .y_label_formatter(&format)
+                    .y_desc(colour_label)
+                    .label_style((FONT, 18))
+                    .axis_desc_style((FONT, 20))
+                    .draw()
+                    .map_err(|e| plot_error(&e))?;
+                const STEPS: usize = 200;
+                bar.draw_series((0..STEPS).map(|i| {
+                    let v0 = lo + (hi - lo) * i as f64 / STEPS as f64;
+                    let v1 = lo + (hi - lo) * (i + 1) as f64 / STEPS as f64;
+                    let [r, g, b] = scale.colour(0.5 * (v0 + v1));
+                    Rectangle::new([(0.0, v0), (1.0, v1)], RGBColor(r, g, b).filled())
+                }))
+                .map_err(|e| plot_error(&e))?;
+            }
+            None => {
+                let Scale::Classes { period_limit } = *scale else {
+                    unreachable!("invariant: only class scales have no range")
+                };
+                for (i, (label, [r, g, b])) in class_legend(period_limit).into_iter().enumerate() {
+                    let y = 100 + 40 * i as i32;
+                    side.draw(&Rectangle::new(
+                        [(10, y), (40, y + 28)],
+                        RGBColor(r, g, b).filled(),
+                    ))
+                    .map_err(|e| plot_error(&e))?;
+                    side.draw(&Text::new(label, (50, y + 4), (FONT, 20)))
+                        .map_err(|e| plot_error(&e))?;
+                }
             }
         }
-    }
-    root.present().map_err(|e| plot_error(&e))?;
-    Ok(())
+        Ok(())
+    })
 }
 
 /// Every map as a PNG, `map_<model>_<metric>.png`.
@@ -668,6 +666,74 @@ pub fn map_plots(
     Ok(written)
 }
 
+/// Draws a `(width, height)` image with `draw` in memory, encodes it as PNG and
+/// writes it to `path` whole or not at all ([`write_whole`]): a failed plot
+/// (a full disk) leaves no truncated PNG, and an earlier one stays as it was.
+fn write_png(
+    path: &Path,
+    (width, height): (u32, u32),
+    draw: impl FnOnce(
+        &DrawingArea<BitMapBackend<'_>, plotters::coord::Shift>,
+    ) -> Result<(), OutputError>,
+) -> Result<(), OutputError> {
+    let mut pixels = vec![0u8; 3 * width as usize * height as usize];
+    {
+        let root = BitMapBackend::with_buffer(&mut pixels, (width, height)).into_drawing_area();
+        draw(&root)?;
+        root.present().map_err(|e| draw_error(path, &e))?;
+    }
+    let mut png = Vec::new();
+    image::ImageEncoder::write_image(
+        image::codecs::png::PngEncoder::new(&mut png),
+        &pixels,
+        width,
+        height,
+        image::ColorType::Rgb8,
+    )
+    .map_err(|e| draw_error(path, &e))?;
+    write_whole(path, |file| std::io::Write::write_all(file, &png))
+}
+
+/// Writes `path` through `<path>.partial` in the same directory (created
+/// exclusively, never through a link; a regular one left by a dead run is
+/// replaced), renamed into place once `write` succeeded and removed when it
+/// failed.
+pub fn write_whole(
+    path: &Path,
+    write: impl FnOnce(&mut std::fs::File) -> std::io::Result<()>,
+) -> Result<(), OutputError> {
+    let partial = super::recorder::partial_path(path);
+    let create = |error| OutputError::Create {
+        path: partial.clone(),
+        error,
+    };
+    if std::fs::symlink_metadata(&partial).is_ok_and(|m| m.file_type().is_file()) {
+        std::fs::remove_file(&partial).map_err(create)?;
+    }
+    let mut file = std::fs::OpenOptions::new()
+        .write(true)
+        .create_new(true)
+        .open(&partial)
+        .map_err(create)?;
+    let written = write(&mut file).and_then(|()| file.sync_data());
+    drop(file);
+    if let Err(error) = written {
+        let _ = std::fs::remove_file(&partial);
+        return Err(OutputError::WritePlot {
+            path: path.to_path_buf(),
+            error,
+        });
+    }
+    std::fs::rename(&partial, path).map_err(|error| {
+        let _ = std::fs::remove_file(&partial);
+        OutputError::Rename {
+            from: partial.clone(),
+            to: path.to_path_buf(),
+            error,
+        }
+    })
+}
+
 /// plotters' error while drawing `path`.
 fn draw_error(path: &Path, error: &dyn std::fmt::Display) -> OutputError {
     OutputError::Draw {
@@ -681,4 +747,42 @@ fn create_plot_directory(dir: &Path) -> Result<(), OutputError> {
         path: dir.to_path_buf(),
         error,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The write fails halfway (as on a full disk: some bytes written, then an
+    /// error): no truncated file under either name, and the plot drawn before
+    /// is unchanged; a write that succeeds replaces it whole.
+    #[test]
+    fn a_plot_whose_write_fails_halfway_leaves_no_truncated_png() {
+        let dir = std::env::temp_dir().join(format!("gearsweep-plot-write-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        std::fs::create_dir_all(&dir).expect("temp dir");
+        let path = dir.join("ldmf.png");
+        std::fs::write(&path, b"the plot drawn before").expect("earlier plot");
+        let failed = write_whole(&path, |file| {
+            std::io::Write::write_all(file, b"\x89PNG half of it")?;
+            Err(std::io::Error::from_raw_os_error(28)) // ENOSPC
+        });
+        assert!(
+            matches!(failed, Err(OutputError::WritePlot { .. })),
+            "{failed:?}"
+        );
+        assert_eq!(
+            std::fs::read(&path).expect("kept"),
+            b"the plot drawn before"
+        );
+        let names: Vec<_> = std::fs::read_dir(&dir)
+            .expect("dir")
+            .map(|e| e.expect("entry").file_name())
+            .collect();
+        assert_eq!(names, ["ldmf.png"], "nothing but the earlier plot");
+
+        write_whole(&path, |file| std::io::Write::write_all(file, b"new")).expect("writes");
+        assert_eq!(std::fs::read(&path).expect("written"), b"new");
+        let _ = std::fs::remove_dir_all(&dir);
+    }
 }
