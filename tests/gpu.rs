@@ -358,3 +358,62 @@ fn a_chunk_the_device_cannot_hold_is_an_error_not_a_fallback() {
     let left: Vec<_> = std::fs::read_dir(&dir).expect("dir").collect();
     assert!(left.is_empty(), "left {left:?}");
 }
+
+/// A file begun on the GPU (killed) and finished with `--backend cpu` says so
+/// member by member (backend, precision), in its `sweep` metadata
+/// (`members_by_backend`) and in its provenance ("gpu | cpu").
+#[test]
+fn a_sweep_begun_on_the_gpu_and_finished_on_the_cpu_records_both() {
+    if !common::gpu_available() {
+        return;
+    }
+    let dir = common::scratch("gpu-then-cpu");
+    let out = dir.join("mixed.mcap");
+    let out_arg = out.to_str().expect("utf-8");
+    let sweep = [
+        "sweep",
+        "--speed",
+        "2000:9000:250",
+        "--transient",
+        "100",
+        "--cycles",
+        "20",
+        "--poincare",
+        "10",
+        "--check",
+        "0",
+        "--chunk",
+        "2",
+    ];
+    let mut first: Vec<&str> = sweep.to_vec();
+    first.extend_from_slice(&["--backend", "gpu", "--out", out_arg]);
+    let mut partial = out.as_os_str().to_owned();
+    partial.push(".partial");
+    common::kill_once_a_member_is_written(&first, std::path::Path::new(&partial));
+    let mut rest: Vec<&str> = sweep.to_vec();
+    rest.extend_from_slice(&["--backend", "cpu", "--resume", out_arg]);
+    let resumed = common::gearsweep(&rest);
+    assert!(resumed.status.success(), "{}", common::text(&resumed));
+
+    let members = common::member_summaries(&out);
+    assert_eq!(members.len(), 29);
+    let on = |backend: &str, precision: &str| {
+        members
+            .iter()
+            .filter(|m| m.backend == backend && m.precision == precision)
+            .count()
+    };
+    let (gpu, cpu) = (on("gpu", "f32"), on("cpu", "f64"));
+    assert!(
+        gpu > 0 && cpu > 0 && gpu + cpu == 29,
+        "gpu {gpu}, cpu {cpu}"
+    );
+    let sweep_meta = common::metadata(&out, "sweep");
+    assert_eq!(
+        sweep_meta.get("members_by_backend").map(String::as_str),
+        Some(format!("cpu f64: {cpu}, gpu f32: {gpu}").as_str())
+    );
+    let provenance = common::metadata(&out, "provenance");
+    assert_eq!(provenance["backend"], "cpu | gpu", "{provenance:?}");
+    assert_eq!(provenance["precision"], "f64 | f32", "{provenance:?}");
+}

@@ -245,13 +245,6 @@ fn simulate_interrupted_while_writing_exits_130_and_leaves_no_partial() {
     let _ = std::fs::remove_dir_all(&dir);
 }
 
-/// The members whose chunks a `.partial` holds whole (what `--resume` keeps).
-fn recoverable_members(partial: &Path) -> usize {
-    let bytes = std::fs::read(partial).unwrap_or_default();
-    gearsweep::output::sweep_file::recovered_parts_of(&bytes, partial)
-        .map_or(0, |parts| parts.members.len())
-}
-
 #[test]
 fn a_sweep_killed_with_sigkill_resumes_from_its_partial_to_the_same_records() {
     let _serial = serial();
@@ -268,28 +261,7 @@ fn a_sweep_killed_with_sigkill_resumes_from_its_partial_to_the_same_records() {
         .copied()
         .chain(["--out", utf8(&killed)])
         .collect();
-    let mut child = gearsweep_command()
-        .args(&args)
-        .stdout(Stdio::null())
-        .stderr(Stdio::null())
-        .spawn()
-        .expect("starts");
-    // Kill it as soon as its .partial holds some whole members.
-    let started = Instant::now();
-    let kept = loop {
-        let kept = recoverable_members(&partial(&killed));
-        if kept > 0 {
-            child.kill().expect("SIGKILL");
-            break kept;
-        }
-        assert!(
-            child.try_wait().expect("wait").is_none(),
-            "the sweep ended before its .partial held a member"
-        );
-        assert!(started.elapsed() < PATIENCE, "no member written");
-        std::thread::sleep(Duration::from_millis(20));
-    };
-    child.wait().expect("ends");
+    let kept = common::kill_once_a_member_is_written(&args, &partial(&killed));
     assert!(!killed.exists(), "a killed run leaves no finished file");
     assert!(kept < members, "killed before the end: {kept} of {members}");
 
@@ -357,4 +329,57 @@ fn cycles_too_many_to_fit_are_refused_at_once_naming_cycles_and_leave_no_file() 
             assert!(left.is_empty(), "{args:?} left {left:?}");
         }
     }
+}
+
+/// The summary printed after a resume describes the whole sweep: its class
+/// counts add up to every member of the file, not only those run now, and
+/// its along-axis line equals the uninterrupted run's.
+#[test]
+fn the_summary_after_a_resume_describes_every_member_of_the_file() {
+    let _serial = serial();
+    let dir = scratch("resume-summary");
+    let full = dir.join("full.mcap");
+    let run = sweep(&["--out", utf8(&full)]);
+    assert!(run.status.success(), "{}", text(&run));
+    let killed = dir.join("killed.mcap");
+    let args: Vec<&str> = SWEEP
+        .iter()
+        .copied()
+        .chain(["--out", utf8(&killed)])
+        .collect();
+    common::kill_once_a_member_is_written(&args, &partial(&killed));
+    let resumed = sweep(&["--resume", utf8(&killed)]);
+    assert!(resumed.status.success(), "{}", text(&resumed));
+    let summary_lines = |output: &Output| -> Vec<String> {
+        String::from_utf8_lossy(&output.stdout)
+            .lines()
+            .filter(|l| {
+                l.contains("response classes")
+                    || l.contains("full tooth-surface contact")
+                    || l.contains("chaotic")
+            })
+            .map(str::to_string)
+            .collect()
+    };
+    assert_eq!(
+        summary_lines(&resumed),
+        summary_lines(&run),
+        "the resumed run's summary = the uninterrupted run's\n{}",
+        text(&resumed)
+    );
+    let classes = summary_lines(&resumed)[0].clone();
+    let counted: u64 = classes
+        .split(": ")
+        .nth(1)
+        .expect("counts")
+        .split(", ")
+        .map(|c| {
+            c.rsplit(' ')
+                .next()
+                .expect("n")
+                .parse::<u64>()
+                .expect("a count")
+        })
+        .sum();
+    assert_eq!(counted, 71, "{classes}");
 }

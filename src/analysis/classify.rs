@@ -42,6 +42,18 @@ impl ResponseClass {
         }
     }
 
+    /// The class [`ResponseClass::name`] names.
+    pub fn from_name(text: &str) -> Option<ResponseClass> {
+        Some(match text {
+            "quasi-periodic" => ResponseClass::QuasiPeriodic,
+            "chaotic" => ResponseClass::Chaotic,
+            "aperiodic" => ResponseClass::Aperiodic,
+            "diverged" => ResponseClass::Diverged,
+            "unknown" => ResponseClass::Unknown,
+            other => ResponseClass::Periodic(other.strip_prefix("period-")?.parse().ok()?),
+        })
+    }
+
     /// One number per class, for maps: n for period-n, then
     /// period_limit + 1 quasi-periodic, + 2 chaotic, + 3 aperiodic,
     /// + 4 diverged; 0 unknown.

@@ -3,6 +3,7 @@
 //! it did; exit codes: 2 for bad input, 130 for an interruption that saved its
 //! work, 1 for a failed check or a failure.
 
+use std::collections::BTreeMap;
 use std::path::PathBuf;
 use std::time::Instant;
 
@@ -13,10 +14,11 @@ use gearsweep::backend::FallbackBackend;
 use gearsweep::model::{InvalidParameter, Variant};
 use gearsweep::output::foxglove::LogLevel;
 use gearsweep::output::plot::{map_plots, sweep_plots};
-use gearsweep::output::run_file::now_utc;
-use gearsweep::output::sweep_file::{Part, Status, SweepIdentity};
+use gearsweep::output::run_file::{now_utc, Provenance};
+use gearsweep::output::schema::MemberSummary;
+use gearsweep::output::sweep_file::{summary_map_row, Part, Status, SweepIdentity};
 use gearsweep::output::sweep_run::{
-    resume_selection, PlotPoints, RecordSink, Resume, ResumeSource,
+    joined_provenance, resume_selection, KeptMember, PlotPoints, RecordSink, Resume, ResumeSource,
 };
 use gearsweep::sweep::along::{
     chaos_onset, first_back_contact, full_surface_to, AxisPoint, AxisPoints, FullSurface,
@@ -178,7 +180,14 @@ impl Sinks {
         } else {
             Kept::new(members_to_check(sweep, args.check))
         };
-        let mut maps = MapCollector::new(&sweep.grid, sweep.base.analysis.period_limit);
+        let maps = MapCollector::new(&sweep.grid, sweep.base.analysis.period_limit);
+        let one_axis = sweep.one_axis();
+        let mut counted = Counted {
+            maps,
+            along: one_axis.map(AxisPoints::new),
+            tally: Tally::default(),
+            lyapunov_requested: sweep.plan.lyapunov.is_some(),
+        };
         let mut record = match (&setup.out, &setup.resume) {
             (Some(path), Some(resume)) => {
                 Some(RecordSink::resume(path, sweep, setup.part, resume)?)
@@ -187,12 +196,14 @@ impl Sinks {
             (None, _) => None,
         };
         if let Some(sink) = record.as_mut() {
-            if let Err(error) = start_record(sink, setup, info, maps.as_mut(), notice) {
+            if let Err(error) = start_record(sink, setup, info, &mut counted, notice) {
                 abandon(record);
                 return Err(error);
             }
         }
-        let one_axis = sweep.one_axis();
+        let Counted {
+            maps, along, tally, ..
+        } = counted;
         if args.plot.is_some() && one_axis.is_none() && maps.is_none() {
             outln!(
                 "  notice: --plot draws sweeps along one axis and maps over two; this grid sweeps {}",
@@ -202,12 +213,12 @@ impl Sinks {
         Ok(Sinks {
             record,
             maps,
-            along: one_axis.map(AxisPoints::new),
+            along,
             plots: one_axis
                 .filter(|_| args.plot.is_some())
                 .map(|axis| PlotPoints::new(axis, sweep.plan)),
             kept,
-            tally: Tally::default(),
+            tally,
             terminal: Terminal,
         })
     }
@@ -231,12 +242,42 @@ impl Sinks {
     }
 }
 
+/// What the summary of a run counts of the kept members of a resumed file,
+/// so that it describes the whole sweep, not only the members run now.
+struct Counted {
+    maps: Option<MapCollector>,
+    along: Option<AxisPoints>,
+    tally: Tally,
+    lyapunov_requested: bool,
+}
+
+impl Counted {
+    fn add(&mut self, summary: &MemberSummary) {
+        if let Some(maps) = self.maps.as_mut() {
+            maps.add_row(summary.index, summary_map_row(summary));
+        }
+        let Some(kept) = KeptMember::of(summary, self.lyapunov_requested) else {
+            return;
+        };
+        self.tally
+            .add(kept.spec, kept.class, kept.diverged, kept.shadow_failed);
+        if let Some(along) = self.along.as_mut() {
+            along.points.push(AxisPoint {
+                model: kept.spec.model,
+                value: along.axis.value(&kept.spec),
+                shares: kept.shares,
+                class: kept.class,
+            });
+        }
+    }
+}
+
 /// The record's opening log lines and, on `--resume`, the kept members.
 fn start_record(
     record: &mut RecordSink,
     setup: &Setup,
     info: &BackendInfo,
-    maps: Option<&mut MapCollector>,
+    counted: &mut Counted,
     notice: Option<String>,
 ) -> Result<()> {
     record.log(
@@ -250,7 +291,7 @@ fn start_record(
         ),
     )?;
     if let Some(resume) = &setup.resume {
-        let copied = record.copy_kept(resume, maps)?;
+        let copied = record.copy_kept(resume, |summary| counted.add(summary))?;
         match resume.source {
             ResumeSource::File => outln!("  kept {copied} members from {}", resume.path.display()),
             ResumeSource::Partial => outln!(
@@ -375,7 +416,8 @@ fn finish(
             r.maps_written + maps.len() as u64,
         );
         let identity = SweepIdentity::new(&setup.sweep.grid, &setup.sweep.base, &setup.sweep.plan);
-        let provenance = provenance(&backend.info(), start_time);
+        let by_backend = &record.recorder.members_by_backend;
+        let provenance = file_provenance(&setup, &backend.info(), start_time, by_backend);
         record.finish(&maps, &provenance, &identity, setup.part, Status::Complete)?;
         outln!(
             "  wrote {} ({members} members, {checks} checks, {logs} log lines, {map_count} maps)",
@@ -449,7 +491,8 @@ fn finish_interrupted(
         return Err(error.into());
     }
     let identity = SweepIdentity::new(grid, &setup.sweep.base, &setup.sweep.plan);
-    let provenance = provenance(info, start_time);
+    let by_backend = &record.recorder.members_by_backend;
+    let provenance = file_provenance(setup, info, start_time, by_backend);
     record.finish(&[], &provenance, &identity, setup.part, Status::Interrupted)?;
     Err(Interrupted(format!(
         "interrupted: kept {members} of {} members in {} (continue with --resume {})",
@@ -458,6 +501,19 @@ fn finish_interrupted(
         path.display()
     ))
     .into())
+}
+
+/// This run's provenance, joined with the resumed file's and with the
+/// backends its members record.
+fn file_provenance(
+    setup: &Setup,
+    info: &BackendInfo,
+    start_time: String,
+    by_backend: &BTreeMap<String, u64>,
+) -> Provenance {
+    let new = provenance(info, start_time);
+    let kept = setup.resume.as_ref().map(|r| r.provenance.clone());
+    joined_provenance(new, &kept.unwrap_or_default(), by_backend)
 }
 
 /// Per model along the axis: the first value classed chaotic, and along

@@ -212,6 +212,10 @@ proto_message! {
         spectrum_peak_um: f64 = "32" as double,
         /// The swept value this member sits at along a 1D sweep's axis (its log time in s).
         x: f64 = "33" as double,
+        /// The backend and precision that computed this member ("gpu", "f32";
+        /// empty in files written before they were recorded).
+        backend: String = "40" as string,
+        precision: String = "41" as string,
     }
 }
 

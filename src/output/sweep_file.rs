@@ -28,7 +28,7 @@ use crate::model::params::AnalysisConfig;
 use crate::model::Config;
 use crate::sweep::check::{MemberCheck, Tolerances};
 use crate::sweep::maps::MetricMap;
-use crate::sweep::{MemberAnalysis, MemberRecord, MemberSpec, RunPlan, SweepAxis};
+use crate::sweep::{BackendInfo, MemberAnalysis, MemberRecord, MemberSpec, RunPlan, SweepAxis};
 
 /// Nanoseconds of log time per grid index (sweeps along more than one axis).
 pub const NS_PER_MEMBER: u64 = 1_000_000;
@@ -59,6 +59,9 @@ pub struct SweepRecorder {
     time_axis: Option<SweepAxis>,
     analysis: AnalysisConfig,
     pub members_written: u64,
+    /// Members written or copied per "backend precision" ("gpu f32"; "not
+    /// recorded" for members copied from files older than the field).
+    pub members_by_backend: BTreeMap<String, u64>,
     pub checks_written: u64,
     pub logs_written: u64,
     pub maps_written: u64,
@@ -108,6 +111,7 @@ impl SweepRecorder {
             time_axis,
             analysis: config.analysis.clone(),
             members_written: 0,
+            members_by_backend: BTreeMap::new(),
             checks_written: 0,
             logs_written: 0,
             maps_written: 0,
@@ -126,6 +130,14 @@ impl SweepRecorder {
             .collect();
         self.recorder
             .attach(START_ATTACHMENT, "text/plain", text.as_bytes(), 0)
+    }
+
+    fn count_backend(&mut self, summary: &MemberSummary) {
+        let key = match summary.backend.is_empty() {
+            true => "not recorded".to_string(),
+            false => format!("{} {}", summary.backend, summary.precision),
+        };
+        *self.members_by_backend.entry(key).or_default() += 1;
     }
 
     /// Closes the open chunk: the members written so far survive a kill.
@@ -155,12 +167,14 @@ impl SweepRecorder {
         Ok(())
     }
 
-    /// One member's messages; `analysed` is its `MemberRecord::analyse`.
+    /// One member's messages; `analysed` is its `MemberRecord::analyse`,
+    /// `computed_on` the backend that integrated it.
     pub fn write_member(
         &mut self,
         record: &MemberRecord,
         analysed: &MemberAnalysis,
         plan: &RunPlan,
+        computed_on: &BackendInfo,
     ) -> Result<(), OutputError> {
         self.recorder.close_chunk_over(CHUNK_BYTES)?;
         let spec = &record.spec;
@@ -208,7 +222,10 @@ impl SweepRecorder {
             spectrum_peak_order: peak.0,
             spectrum_peak_um: peak.1,
             x,
+            backend: computed_on.backend.clone(),
+            precision: computed_on.precision.clone(),
         };
+        self.count_backend(&summary);
         self.recorder.write(self.member, t, &summary)?;
         let points = MemberPoincare {
             index: spec.index,
@@ -392,7 +409,9 @@ impl SweepRecorder {
         let channel = match topic {
             "/sweep/member" => {
                 self.recorder.close_chunk_over(CHUNK_BYTES)?;
-                member(&MemberSummary::decode(data)?);
+                let summary = MemberSummary::decode(data)?;
+                self.count_backend(&summary);
+                member(&summary);
                 self.members_written += 1;
                 self.member
             }
@@ -426,6 +445,10 @@ impl SweepRecorder {
         entries.insert("part".to_string(), part.text());
         entries.insert("status".to_string(), status.name().to_string());
         entries.insert("members".to_string(), self.members_written.to_string());
+        entries.insert(
+            "members_by_backend".to_string(),
+            backend_counts(&self.members_by_backend),
+        );
         self.recorder.metadata("sweep", entries)?;
         self.recorder.finish()
     }
@@ -433,6 +456,15 @@ impl SweepRecorder {
     pub fn abandon(self) {
         self.recorder.abandon();
     }
+}
+
+/// "gpu f32: 40, cpu f64: 31": members per backend and precision.
+pub fn backend_counts(counts: &BTreeMap<String, u64>) -> String {
+    counts
+        .iter()
+        .map(|(backend, n)| format!("{backend}: {n}"))
+        .collect::<Vec<_>>()
+        .join(", ")
 }
 
 /// A sweep file read back.

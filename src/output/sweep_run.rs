@@ -3,7 +3,7 @@
 //! one-axis plots ([`PlotPoints`]), the end of a record (the run's warnings,
 //! the check, the maps, provenance) and the members a resumed file still lacks.
 
-use std::collections::BTreeSet;
+use std::collections::{BTreeMap, BTreeSet};
 use std::path::{Path, PathBuf};
 
 use super::foxglove::LogLevel;
@@ -11,15 +11,18 @@ use super::plot::SweepPoint;
 use super::reader::read_bounded;
 use super::recorder::partial_path;
 use super::run_file::Provenance;
+use super::schema::MemberSummary;
 use super::sweep_file::{
-    read_sweep_parts, recovered_parts_of, summary_map_row, Part, Status, SweepIdentity, SweepParts,
-    SweepRecorder,
+    read_sweep_parts, recovered_parts_of, Part, Status, SweepIdentity, SweepParts, SweepRecorder,
 };
 use super::OutputError;
+use crate::analysis::classify::ResponseClass;
 use crate::backend::reference_check::Checked;
 use crate::sweep::check::Tolerances;
-use crate::sweep::maps::{MapCollector, MetricMap};
-use crate::sweep::{Analysed, RunPlan, Selection, Sink, Sweep, SweepError, Tally};
+use crate::sweep::maps::MetricMap;
+use crate::sweep::{
+    Analysed, BackendInfo, MemberSpec, RunPlan, Selection, Sink, Sweep, SweepError, Tally,
+};
 
 /// Diverged members logged one by one at most; the rest are counted.
 pub const MAX_LOGGED_MEMBERS: usize = 100;
@@ -31,6 +34,8 @@ pub struct RecordSink {
     pub recorder: SweepRecorder,
     plan: RunPlan,
     diverged: usize,
+    /// The backend of the chunk being accepted ([`Sink::computed_on`]).
+    computed_on: BackendInfo,
     /// The `.partial` of a killed run being resumed, read under the lock.
     left: Option<Vec<u8>>,
 }
@@ -88,6 +93,11 @@ impl RecordSink {
             recorder,
             plan: sweep.plan,
             diverged: 0,
+            computed_on: BackendInfo {
+                backend: String::new(),
+                adapter: String::new(),
+                precision: String::new(),
+            },
             left,
         })
     }
@@ -97,19 +107,13 @@ impl RecordSink {
         self.recorder.log(level, 0, message)
     }
 
-    /// Copies the members `resume` keeps (maps are recomputed), adding their
-    /// map values to `maps`. Returns the members copied.
+    /// Copies the members `resume` keeps (maps are recomputed), handing each
+    /// one's summary to `add`. Returns the members copied.
     pub fn copy_kept(
         &mut self,
         resume: &Resume,
-        maps: Option<&mut MapCollector>,
+        add: impl FnMut(&MemberSummary),
     ) -> Result<u64, OutputError> {
-        let mut maps = maps;
-        let add = |summary: &super::schema::MemberSummary| {
-            if let Some(maps) = maps.as_mut() {
-                maps.add_row(summary.index, summary_map_row(summary));
-            }
-        };
         let copied = match self.left.take() {
             Some(bytes) => self.recorder.copy_recovered(&bytes, add)?,
             None => self.recorder.copy_from(&resume.path, add)?,
@@ -193,7 +197,8 @@ impl Sink for RecordSink {
     fn accept(&mut self, members: &[Analysed]) -> Result<(), SweepError> {
         for Analysed { record, analysis } in members {
             let spec = record.spec;
-            self.recorder.write_member(record, analysis, &self.plan)?;
+            self.recorder
+                .write_member(record, analysis, &self.plan, &self.computed_on)?;
             if record.diverged() {
                 self.diverged += 1;
                 if self.diverged <= MAX_LOGGED_MEMBERS {
@@ -222,6 +227,11 @@ impl Sink for RecordSink {
 
     fn notice(&mut self, text: &str) -> Result<(), SweepError> {
         Ok(self.log(LogLevel::Warning, text.to_string())?)
+    }
+
+    fn computed_on(&mut self, info: &BackendInfo) -> Result<(), SweepError> {
+        self.computed_on = info.clone();
+        Ok(())
     }
 }
 
@@ -264,6 +274,82 @@ pub enum ResumeError {
     Different(Vec<String>),
 }
 
+/// A kept member of a resumed file, as the run's summary counts it.
+pub struct KeptMember {
+    pub spec: MemberSpec,
+    pub class: ResponseClass,
+    pub shares: [f64; 3],
+    pub diverged: bool,
+    /// The Lyapunov shadow was run (`lyapunov_requested`) and failed.
+    pub shadow_failed: bool,
+}
+
+impl KeptMember {
+    /// None for a summary naming an unknown model or class.
+    pub fn of(summary: &MemberSummary, lyapunov_requested: bool) -> Option<KeptMember> {
+        let model = crate::model::Variant::from_name(&summary.model)?;
+        Some(KeptMember {
+            spec: MemberSpec {
+                index: summary.index,
+                model,
+                speed_rpm: summary.speed_rpm,
+                ra_um: summary.ra_um,
+                dim: summary.dim,
+            },
+            class: ResponseClass::from_name(&summary.class)?,
+            shares: [
+                summary.surface_share,
+                summary.separation_share,
+                summary.back_share,
+            ],
+            diverged: summary.diverged,
+            shadow_failed: lyapunov_requested && !summary.diverged && !summary.lyapunov_computed,
+        })
+    }
+}
+
+/// `new` with the backend, adapter and precision of the kept file's
+/// provenance, and the backends and precisions its members record
+/// (`by_backend`, "gpu f32" → members), joined in ("gpu | cpu") where they
+/// differ: a resumed file records every backend that computed its members.
+pub fn joined_provenance(
+    mut new: Provenance,
+    kept: &BTreeMap<String, String>,
+    by_backend: &BTreeMap<String, u64>,
+) -> Provenance {
+    let join = |field: &mut String, others: Vec<&str>| {
+        let mut all: Vec<&str> = others
+            .into_iter()
+            .flat_map(|other| other.split(" | "))
+            .filter(|part| !part.is_empty())
+            .collect();
+        all.push(field.as_str());
+        let mut distinct: Vec<&str> = Vec::new();
+        for part in all {
+            if !distinct.contains(&part) {
+                distinct.push(part);
+            }
+        }
+        *field = distinct.join(" | ");
+    };
+    let recorded = |at: usize| -> Vec<&str> {
+        by_backend
+            .keys()
+            .filter_map(|key| key.split(' ').nth(at).filter(|_| key != "not recorded"))
+            .collect()
+    };
+    let old = |name: &str| {
+        kept.get(name)
+            .map(String::as_str)
+            .into_iter()
+            .collect::<Vec<_>>()
+    };
+    join(&mut new.backend, [old("backend"), recorded(0)].concat());
+    join(&mut new.adapter, old("adapter"));
+    join(&mut new.precision, [old("precision"), recorded(1)].concat());
+    new
+}
+
 /// Where a resumed sweep's kept members come from.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum ResumeSource {
@@ -282,6 +368,8 @@ pub struct Resume {
     pub path: PathBuf,
     pub source: ResumeSource,
     pub kept: BTreeSet<u64>,
+    /// The kept file's `provenance` metadata (none in a `.partial`).
+    pub provenance: BTreeMap<String, String>,
     /// The members of the part still to run.
     pub selection: Selection,
 }
@@ -343,6 +431,7 @@ pub fn resume_selection(path: &Path, sweep: &Sweep, part: Part) -> Result<Resume
         target,
         source,
         kept: parts.members,
+        provenance: parts.provenance,
         selection,
     })
 }

@@ -20,7 +20,7 @@ use rayon::prelude::*;
 
 use super::grid::{Grid, MemberSpec, SweepAxis};
 use super::records::{MemberAnalysis, MemberRecord};
-use super::{stop_requested, Backend, BackendError, Chunks, RunPlan, Selection};
+use super::{stop_requested, Backend, BackendError, BackendInfo, Chunks, RunPlan, Selection};
 use crate::analysis::classify::ResponseClass;
 use crate::model::{Config, InvalidParameter, Variant};
 
@@ -98,6 +98,11 @@ pub trait Sink {
     /// A backend notice (e.g. a device fault and the fall-back to the CPU),
     /// delivered before the chunk it concerns.
     fn notice(&mut self, _text: &str) -> Result<(), SweepError> {
+        Ok(())
+    }
+    /// The backend that computed the chunk about to be accepted (after a
+    /// device fault, the CPU that took over), delivered before each chunk.
+    fn computed_on(&mut self, _info: &BackendInfo) -> Result<(), SweepError> {
         Ok(())
     }
 }
@@ -221,7 +226,9 @@ impl Sweep {
                     record,
                 })
                 .collect();
+            let info = backend.info();
             for sink in sinks.iter_mut() {
+                sink.computed_on(&info)?;
                 sink.accept(&members)?;
             }
         }
@@ -236,6 +243,25 @@ pub struct Tally {
     pub classes: BTreeMap<String, u64>,
     pub diverged: Vec<MemberSpec>,
     pub shadow_failed: u64,
+}
+
+impl Tally {
+    /// Counts one member known only by its class (a member kept from a
+    /// resumed file).
+    pub fn add(
+        &mut self,
+        spec: MemberSpec,
+        class: crate::analysis::classify::ResponseClass,
+        diverged: bool,
+        shadow_failed: bool,
+    ) {
+        *self.classes.entry(class.name()).or_default() += 1;
+        if diverged {
+            self.diverged.push(spec);
+        } else if shadow_failed {
+            self.shadow_failed += 1;
+        }
+    }
 }
 
 impl Sink for Tally {

@@ -169,3 +169,66 @@ pub fn member_messages(path: &Path) -> std::collections::BTreeMap<(String, u64),
     }
     out
 }
+
+/// The members whose chunks `partial` holds whole (what `--resume` keeps of
+/// the `.partial` of a killed run); 0 when it is missing or unreadable.
+pub fn recoverable_members(partial: &Path) -> usize {
+    let bytes = std::fs::read(partial).unwrap_or_default();
+    gearsweep::output::sweep_file::recovered_parts_of(&bytes, partial)
+        .map_or(0, |parts| parts.members.len())
+}
+
+/// Starts `gearsweep args` and SIGKILLs it as soon as `partial` holds a whole
+/// member; returns how many it held then. Panics if the run ends first.
+pub fn kill_once_a_member_is_written(args: &[&str], partial: &Path) -> usize {
+    let mut child = gearsweep_command()
+        .args(args)
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::null())
+        .spawn()
+        .expect("starts");
+    let started = std::time::Instant::now();
+    loop {
+        let kept = recoverable_members(partial);
+        if kept > 0 {
+            child.kill().expect("SIGKILL");
+            child.wait().expect("ends");
+            return kept;
+        }
+        assert!(
+            child.try_wait().expect("wait").is_none(),
+            "the run ended before {} held a member",
+            partial.display()
+        );
+        assert!(
+            started.elapsed() < std::time::Duration::from_secs(300),
+            "no member written"
+        );
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    }
+}
+
+/// Every `/sweep/member` summary of a sweep file, in file order.
+pub fn member_summaries(path: &Path) -> Vec<gearsweep::output::schema::MemberSummary> {
+    use prost::Message;
+    let bytes = std::fs::read(path).expect("file");
+    mcap::MessageStream::new(&bytes)
+        .expect("an MCAP file")
+        .map(|m| m.expect("readable"))
+        .filter(|m| m.channel.topic == "/sweep/member")
+        .map(|m| gearsweep::output::schema::MemberSummary::decode(&m.data[..]).expect("decodes"))
+        .collect()
+}
+
+/// The `sweep` (or other) metadata record `name` of a finished file.
+pub fn metadata(path: &Path, name: &str) -> std::collections::BTreeMap<String, String> {
+    let bytes = std::fs::read(path).expect("file");
+    mcap::read::LinearReader::new(&bytes)
+        .expect("an MCAP file")
+        .filter_map(|record| match record.expect("readable") {
+            mcap::records::Record::Metadata(m) if m.name == name => Some(m.metadata),
+            _ => None,
+        })
+        .last()
+        .unwrap_or_else(|| panic!("no {name} metadata in {}", path.display()))
+}
