@@ -418,3 +418,89 @@ fn a_partial_cut_at_any_byte_recovers_only_whole_members_as_written() {
     }
     assert_eq!(last, whole.len() / 2, "the file less its summary keeps all");
 }
+
+/// `compare` refuses (exit 2, with the reason) what cannot be compared member
+/// by member: two `simulate` records (it said "0 members agree", exit 0),
+/// sweeps of other recorded cycles (it said "agree") or of other kept points.
+#[test]
+fn compare_refuses_files_that_are_not_comparable_and_says_why() {
+    let dir = scratch("compare-refusals");
+    let path = |name: &str| dir.join(name);
+    for name in ["a.mcap", "b.mcap"] {
+        let run = gearsweep(&[
+            "simulate",
+            "--transient",
+            "5",
+            "--cycles",
+            "5",
+            "--out",
+            arg(&path(name)),
+        ]);
+        assert!(run.status.success(), "{}", text(&run));
+    }
+    let refused = |a: &str, b: &str, reason: &str| {
+        let run = within_deadline(&["compare", arg(&path(a)), arg(&path(b))]);
+        assert_eq!(run.status.code(), Some(2), "{a} {b}: {}", text(&run));
+        assert!(text(&run).contains(reason), "{a} {b}: {}", text(&run));
+    };
+    refused("a.mcap", "b.mcap", "holds no sweep members");
+
+    make_sweep(&path("five.mcap"), &[]);
+    let six_path = path("six.mcap");
+    let mut six = SWEEP.to_vec();
+    six[6] = "6";
+    six.extend_from_slice(&["--out", arg(&six_path)]);
+    let run = gearsweep(&six);
+    assert!(run.status.success(), "{}", text(&run));
+    refused("five.mcap", "six.mcap", "recorded cycles");
+    make_sweep(&path("k10.mcap"), &["--poincare", "10"]);
+    refused("five.mcap", "k10.mcap", "--poincare");
+    refused("five.mcap", "a.mcap", "holds no sweep members");
+}
+
+/// `compare` prints its tolerances and checks as sentences (not Rust debug
+/// dumps) and counts members that diverged as diverged, apart from those
+/// compared: RK4 at 4 steps per cycle diverges at some speeds.
+#[test]
+fn compare_prints_readable_tolerances_and_counts_diverged_members_as_diverged() {
+    let dir = scratch("compare-diverged");
+    let file = dir.join("coarse.mcap");
+    let run = gearsweep(&[
+        "sweep",
+        "--backend",
+        "cpu",
+        "--speed",
+        "2000:15000:1000",
+        "--steps-per-cycle",
+        "4",
+        "--transient",
+        "50",
+        "--cycles",
+        "20",
+        "--out",
+        arg(&file),
+    ]);
+    assert!(run.status.success(), "{}", text(&run));
+    let members = common::member_summaries(&file);
+    let diverged = members.iter().filter(|m| m.diverged).count();
+    assert!(
+        diverged > 0 && diverged < members.len(),
+        "{diverged} diverged"
+    );
+    let compared = within_deadline(&["compare", arg(&file), arg(&file)]);
+    let printed = text(&compared);
+    assert!(compared.status.success(), "{printed}");
+    assert!(
+        printed.contains(&format!("compared {} members", members.len() - diverged))
+            && printed.contains(&format!("{diverged} diverged ({diverged} in both files")),
+        "{printed}"
+    );
+    assert!(
+        printed.contains("tolerances: periodic members"),
+        "{printed}"
+    );
+    assert!(
+        !printed.contains("Tolerances {") && !printed.contains("[1e-6"),
+        "{printed}"
+    );
+}

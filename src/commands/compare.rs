@@ -9,9 +9,9 @@ use rayon::prelude::*;
 
 use gearsweep::backend::cpu::{reference_twins, sweep_member};
 use gearsweep::model::{Config, InvalidParameter};
-use gearsweep::output::sweep_file::read_sweep_file;
+use gearsweep::output::sweep_file::{read_sweep_file, read_sweep_parts, SweepFile};
 use gearsweep::output::OutputError;
-use gearsweep::sweep::check::{compare, MemberCheck, Tolerances};
+use gearsweep::sweep::check::{compare, list_um, MemberCheck, Tolerances};
 use gearsweep::sweep::{member_config, MemberJob, MemberRecord, MemberSpec, RunPlan};
 
 use crate::cli::UsageError;
@@ -26,30 +26,16 @@ pub fn run(reference_path: &Path, candidate_path: &Path) -> Result<()> {
     // A file that is not a verified sweep file is bad input (exit 2), refused
     // before anything of it is compared.
     let file = read_sweep_file(reference_path).map_err(refuse("REFERENCE", reference_path))?;
+    let candidate_file =
+        read_sweep_file(candidate_path).map_err(refuse("CANDIDATE", candidate_path))?;
+    comparable(reference_path, &file, candidate_path, &candidate_file)?;
     let (reference, (steps, recorded)) = (file.records, file.plan);
-    let candidate = read_sweep_file(candidate_path)
-        .map_err(refuse("CANDIDATE", candidate_path))?
-        .records;
-    if reference.len() != candidate.len()
-        || reference
-            .iter()
-            .zip(&candidate)
-            .any(|(a, b)| a.spec != b.spec)
-    {
-        let allowed = format!(
-            "a sweep of the same grid as {} ({} vs {} members)",
-            reference_path.display(),
-            candidate.len(),
-            reference.len()
-        );
-        return Err(UsageError::from(InvalidParameter::new(
-            "CANDIDATE",
-            candidate_path.display(),
-            allowed,
-        ))
-        .into());
-    }
-    let points = reference.first().map(|r| r.poincare.len()).unwrap_or(0);
+    let candidate = candidate_file.records;
+    let points = reference
+        .iter()
+        .map(|r| r.poincare.len())
+        .max()
+        .unwrap_or(0);
     let distinct = file
         .config
         .as_ref()
@@ -57,11 +43,17 @@ pub fn run(reference_path: &Path, candidate_path: &Path) -> Result<()> {
         .unwrap_or(1e-3);
     let tol = Tolerances::new(steps, recorded, points as u32, distinct);
     let mut periodic = 0;
+    let mut diverged = Diverged::default();
     let mut failures = Vec::new();
     let mut worst_periodic = 0.0f64;
     // Without twins in the files every member is first judged robust; the ones
     // outside are then re-run on the CPU f64 reference with perturbed twins.
+    // A member that diverged in either file is counted as diverged, neither
+    // agreeing nor outside the tolerances.
     for (r, c) in reference.iter().zip(&candidate) {
+        if diverged.count(r, c) {
+            continue;
+        }
         let check = compare(c, r, std::slice::from_ref(r), &tol);
         if check.periodic {
             periodic += 1;
@@ -71,11 +63,13 @@ pub fn run(reference_path: &Path, candidate_path: &Path) -> Result<()> {
             failures.push((r.spec, check));
         }
     }
+    let compared = reference.len() - diverged.total();
     outln!(
-        "compared {} members ({periodic} periodic, {} chaotic; {points} Poincaré points each), tolerances {tol:?}",
-        reference.len(),
-        reference.len() - periodic
+        "compared {compared} members ({periodic} periodic, {} chaotic; {points} Poincaré points each); {}",
+        compared - periodic,
+        diverged.describe()
     );
+    outln!("  tolerances: {tol}");
     outln!("  worst periodic Poincaré error: {worst_periodic:.2e} of the range");
     let mismatches = match (&file.config, failures.is_empty()) {
         (Some(config), false) => {
@@ -84,18 +78,126 @@ pub fn run(reference_path: &Path, candidate_path: &Path) -> Result<()> {
         }
         _ => failures.len(),
     };
+    let one_sided = diverged.reference_only + diverged.candidate_only;
+    if mismatches == 0 && one_sided == 0 {
+        outln!("  all {compared} members compared agree within the tolerances");
+        return Ok(());
+    }
     if mismatches == 0 {
-        outln!(
-            "  all {} members agree within the tolerances",
-            reference.len()
-        );
-        Ok(())
-    } else {
-        bail!(
-            "{mismatches} of {} members outside the tolerances",
-            reference.len()
+        outln!("  all {compared} members compared agree within the tolerances");
+    }
+    let mut why = Vec::new();
+    if mismatches > 0 {
+        why.push(format!(
+            "{mismatches} of the {compared} members compared outside the tolerances"
+        ));
+    }
+    if one_sided > 0 {
+        why.push(format!("{one_sided} member(s) diverged in one file only"));
+    }
+    bail!("{}", why.join("; "))
+}
+
+/// Members that diverged, by the file they diverged in.
+#[derive(Default)]
+struct Diverged {
+    both: usize,
+    reference_only: usize,
+    candidate_only: usize,
+}
+
+impl Diverged {
+    /// Counts the pair if either member diverged; whether it did.
+    fn count(&mut self, reference: &MemberRecord, candidate: &MemberRecord) -> bool {
+        match (reference.diverged(), candidate.diverged()) {
+            (true, true) => self.both += 1,
+            (true, false) => self.reference_only += 1,
+            (false, true) => self.candidate_only += 1,
+            (false, false) => return false,
+        }
+        true
+    }
+
+    fn total(&self) -> usize {
+        self.both + self.reference_only + self.candidate_only
+    }
+
+    fn describe(&self) -> String {
+        format!(
+            "{} diverged ({} in both files, {} in the reference only, {} in the candidate only)",
+            self.total(),
+            self.both,
+            self.reference_only,
+            self.candidate_only
         )
     }
+}
+
+/// Refuses (exit 2, naming the reason) files that cannot be compared member by
+/// member: one without sweep members (a `simulate` record), sweeps of another
+/// plan (steps per cycle, recorded cycles), configuration, grid or kept
+/// points, or of other members.
+fn comparable(
+    reference_path: &Path,
+    reference: &SweepFile,
+    candidate_path: &Path,
+    candidate: &SweepFile,
+) -> Result<()> {
+    let refused = |name: &'static str, path: &Path, why: String| -> anyhow::Error {
+        UsageError::from(InvalidParameter::refused(name, path.display(), why)).into()
+    };
+    for (name, path, file) in [
+        ("REFERENCE", reference_path, reference),
+        ("CANDIDATE", candidate_path, candidate),
+    ] {
+        if file.records.is_empty() {
+            return Err(refused(
+                name,
+                path,
+                "it holds no sweep members (/sweep/member): compare takes two sweep files, not `simulate` records".to_string(),
+            ));
+        }
+    }
+    let against = |what: String| format!("{what} than {}", reference_path.display());
+    if candidate.plan != reference.plan {
+        return Err(refused(
+            "CANDIDATE",
+            candidate_path,
+            against(format!(
+                "it was run with {} steps per cycle and {} recorded cycles, not {} and {}: another plan",
+                candidate.plan.0, candidate.plan.1, reference.plan.0, reference.plan.1
+            )),
+        ));
+    }
+    if let (Ok(a), Ok(b)) = (
+        read_sweep_parts(reference_path),
+        read_sweep_parts(candidate_path),
+    ) {
+        let differences = b.identity.differences(&a.identity);
+        if !differences.is_empty() {
+            return Err(refused(
+                "CANDIDATE",
+                candidate_path,
+                against(format!(
+                    "it holds another sweep (it differs in {})",
+                    differences.join(", ")
+                )),
+            ));
+        }
+    }
+    let (a, b) = (&reference.records, &candidate.records);
+    if a.len() != b.len() || a.iter().zip(b).any(|(a, b)| a.spec != b.spec) {
+        return Err(refused(
+            "CANDIDATE",
+            candidate_path,
+            against(format!(
+                "it holds other members ({} against {}): another grid or part",
+                b.len(),
+                a.len()
+            )),
+        ));
+    }
+    Ok(())
 }
 
 /// Re-runs the members outside the first pass on the CPU f64 reference with
@@ -140,7 +242,7 @@ fn recheck(
         if !check.passed {
             mismatches += 1;
             outln!(
-                "    outside: member {} {} {} rpm Ra {} D {} ({}): {check:?}",
+                "    outside: member {} {} {} rpm Ra {} D {} ({}): {check}",
                 spec.index,
                 spec.model.name(),
                 spec.speed_rpm,
@@ -155,8 +257,8 @@ fn recheck(
         }
     }
     outln!(
-        "  of those, {sensitive} are sensitive (an f64 run from r + {:?} µm leaves the reference's orbit); {} agree within the tolerances or the twins' own differences",
-        tol.perturbations_um,
+        "  of those, {sensitive} are sensitive (an f64 run from r + {} µm leaves the reference's orbit); {} agree within the tolerances or the twins' own differences",
+        list_um(&tol.perturbations_um),
         rechecks.len() - mismatches
     );
     mismatches

@@ -560,17 +560,7 @@ fn axis_unit(axis: SweepAxis) -> &'static str {
 }
 
 fn print_check_header(count: usize, tol: &Tolerances) {
-    outln!(
-        "  check: {count} members re-run on the CPU f64 reference (and from r + {:?} µm); tolerances: periodic (≤ {} distinct points, reproduced by the perturbed runs) Poincaré sets {:.0e} of the range, shares {:.4}, LDMF {:.0}%; otherwise shares {:.3}, LDMF and Poincaré spread (std of q) {:.0}%, or {}× the perturbed runs' largest difference",
-        tol.perturbations_um,
-        tol.periodic_limit,
-        tol.poincare_periodic,
-        tol.share_periodic,
-        100.0 * tol.ldmf_periodic,
-        tol.share_chaotic,
-        100.0 * tol.extreme_chaotic,
-        tol.reproducibility_factor
-    );
+    outln!("  check: {count} members re-run on the CPU f64 reference; tolerances: {tol}");
     outln!(
         "    {:>7}  {:<11} {:>8} {:>5} {:>5}  {:<8} {:>9} {:>9} {:>9} {:>9}  result",
         "member",

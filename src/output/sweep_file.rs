@@ -286,7 +286,7 @@ impl SweepRecorder {
             ldmf_error: check.ldmf_error,
             spread_error: check.spread_error.unwrap_or(-1.0),
             passed: check.passed,
-            tolerances: format!("{tolerances:?}"),
+            tolerances: tolerances.to_string(),
         };
         let t = self.log_time(spec);
         self.recorder.write(self.check, t, &message)?;

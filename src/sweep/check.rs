@@ -39,6 +39,62 @@ pub struct Tolerances {
     pub reproducibility_factor: f64,
 }
 
+/// "1e-6, 1e-4 or 1e-2": perturbations as text.
+pub fn list_um(values: &[f64]) -> String {
+    let texts: Vec<String> = values.iter().map(|v| format!("{v:e}")).collect();
+    match texts.split_last() {
+        Some((last, [])) => last.clone(),
+        Some((last, rest)) => format!("{} or {last}", rest.join(", ")),
+        None => "nothing".to_string(),
+    }
+}
+
+/// The tolerances as a sentence: what counts as periodic and what each
+/// regime's members must agree within.
+impl std::fmt::Display for Tolerances {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "periodic members (at most {} distinct Poincaré points within {:e}, reproduced by f64 runs from r + {} µm): Poincaré sets within {:e} of the range, shares within {:.4}, LDMF within {}%; other members: shares within {:.4}, LDMF and Poincaré spread (std of q) within {:.0}%, or {}× the perturbed runs' largest difference",
+            self.periodic_limit,
+            self.distinct_tolerance,
+            list_um(&self.perturbations_um),
+            self.poincare_periodic,
+            self.share_periodic,
+            100.0 * self.ldmf_periodic,
+            self.share_chaotic,
+            100.0 * self.extreme_chaotic,
+            self.reproducibility_factor
+        )
+    }
+}
+
+/// One member's check as text: its regime and each error.
+impl std::fmt::Display for MemberCheck {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let optional =
+            |v: Option<f64>| v.map_or("not compared".to_string(), |x| format!("{x:.2e}"));
+        let regime = match (self.diverged, self.periodic) {
+            ((true, true), _) => "diverged in both",
+            ((true, false), _) => "diverged in the candidate only",
+            ((false, true), _) => "diverged in the reference only",
+            (_, true) => "periodic",
+            _ if self.sensitive => "sensitive",
+            _ => "chaotic",
+        };
+        write!(
+            f,
+            "{regime} ({} distinct Poincaré points on the reference): Poincaré error {}, shares {:.2e}, LDMF {:.2e}, spread {}; {}",
+            self.reference_distinct,
+            optional(self.poincare_error),
+            self.share_error,
+            self.ldmf_error,
+            optional(self.spread_error),
+            if self.passed { "within the tolerances" } else { "outside" }
+        )
+    }
+}
+
 impl Tolerances {
     pub fn new(
         steps_per_cycle: u32,
