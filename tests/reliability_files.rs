@@ -504,3 +504,59 @@ fn compare_prints_readable_tolerances_and_counts_diverged_members_as_diverged() 
         "{printed}"
     );
 }
+
+/// A member that diverged stores NaN, not ±∞ (CPU) or ±3.4e38 (GPU f32), in
+/// every statistic of its recorded window (docs/OUTPUT.md); the others store
+/// finite values.
+#[test]
+fn diverged_members_store_nan_in_their_window_statistics() {
+    let dir = scratch("diverged-nan");
+    let file = dir.join("coarse.mcap");
+    let run = gearsweep(&[
+        "sweep",
+        "--backend",
+        "cpu",
+        "--speed",
+        "2000:15000:1000",
+        "--steps-per-cycle",
+        "4",
+        "--transient",
+        "50",
+        "--cycles",
+        "20",
+        "--out",
+        arg(&file),
+    ]);
+    assert!(run.status.success(), "{}", text(&run));
+    let members = common::member_summaries(&file);
+    assert!(members.iter().any(|m| m.diverged) && members.iter().any(|m| !m.diverged));
+    for m in &members {
+        let statistics = [
+            ("surface_share", m.surface_share),
+            ("separation_share", m.separation_share),
+            ("back_share", m.back_share),
+            ("ldmf", m.ldmf),
+            ("dte_min_um", m.dte_min_um),
+            ("dte_max_um", m.dte_max_um),
+            ("dte_pp_um", m.dte_pp_um),
+            ("alpha_pp_deg", m.alpha_pp_deg),
+            ("dte_rate_min_m_per_s", m.dte_rate_min_m_per_s),
+            ("dte_rate_max_m_per_s", m.dte_rate_max_m_per_s),
+            ("alpha_min_deg", m.alpha_min_deg),
+            ("alpha_max_deg", m.alpha_max_deg),
+            ("spectrum_peak_order", m.spectrum_peak_order),
+            ("spectrum_peak_um", m.spectrum_peak_um),
+        ];
+        for (name, value) in statistics {
+            if m.diverged {
+                assert!(
+                    value.is_nan(),
+                    "member {} diverged: {name} = {value}",
+                    m.index
+                );
+            } else {
+                assert!(value.is_finite(), "member {}: {name} = {value}", m.index);
+            }
+        }
+    }
+}

@@ -188,6 +188,10 @@ impl SweepRecorder {
             .copied()
             .unwrap_or((0.0, 0.0));
         let lyapunov = record.lyapunov;
+        // A member that diverged has no statistics of its recorded window
+        // (its extremes would be ±∞, or ±3.4e38 from the GPU's f32): NaN
+        // (docs/OUTPUT.md).
+        let stat = |value: f64| if record.diverged() { f64::NAN } else { value };
         let summary = MemberSummary {
             index: spec.index,
             model: spec.model.name().to_string(),
@@ -195,21 +199,21 @@ impl SweepRecorder {
             ra_um: spec.ra_um,
             dim: spec.dim,
             samples: record.samples(),
-            surface_share: shares[0],
-            separation_share: shares[1],
-            back_share: shares[2],
-            ldmf: record.ldmf(),
-            dte_min_um: record.dte_min_um,
-            dte_max_um: record.dte_max_um,
-            dte_pp_um: record.dte_pp_um(),
-            alpha_pp_deg: record.alpha_pp_deg(),
+            surface_share: stat(shares[0]),
+            separation_share: stat(shares[1]),
+            back_share: stat(shares[2]),
+            ldmf: stat(record.ldmf()),
+            dte_min_um: stat(record.dte_min_um),
+            dte_max_um: stat(record.dte_max_um),
+            dte_pp_um: stat(record.dte_pp_um()),
+            alpha_pp_deg: stat(record.alpha_pp_deg()),
             poincare_distinct: analysed.distinct as u32,
             diverged: record.diverged(),
             diverged_cycle: record.diverged_cycle.unwrap_or(0),
-            dte_rate_min_m_per_s: record.dte_rate_min_m_per_s,
-            dte_rate_max_m_per_s: record.dte_rate_max_m_per_s,
-            alpha_min_deg: record.alpha_min_rad.to_degrees(),
-            alpha_max_deg: record.alpha_max_rad.to_degrees(),
+            dte_rate_min_m_per_s: stat(record.dte_rate_min_m_per_s),
+            dte_rate_max_m_per_s: stat(record.dte_rate_max_m_per_s),
+            alpha_min_deg: stat(record.alpha_min_rad.to_degrees()),
+            alpha_max_deg: stat(record.alpha_max_rad.to_degrees()),
             steps_per_cycle: plan.steps_per_cycle,
             recorded_cycles: plan.recorded_cycles,
             class: class.name(),
@@ -219,8 +223,8 @@ impl SweepRecorder {
             lyapunov_per_cycle: lyapunov.map_or(0.0, |l| l.per_cycle),
             lyapunov_per_second: lyapunov.map_or(0.0, |l| l.per_second),
             lyapunov_cycles: lyapunov.map_or(0, |l| l.cycles),
-            spectrum_peak_order: peak.0,
-            spectrum_peak_um: peak.1,
+            spectrum_peak_order: stat(peak.0),
+            spectrum_peak_um: stat(peak.1),
             x,
             backend: computed_on.backend.clone(),
             precision: computed_on.precision.clone(),

@@ -234,13 +234,16 @@ impl MemberRecord {
         } else {
             classify(distinct, self.lyapunov.map(|l| l.per_cycle), limits)
         };
+        // A member that diverged has no statistics of its recorded window
+        // (the extremes would be ±∞, or ±3.4e38 from the GPU's f32): NaN.
+        let unless_diverged = |value: f64| if self.diverged() { f64::NAN } else { value };
         MemberMetrics {
             class,
             lle_per_second: self.lyapunov.map(|l| l.per_second).unwrap_or(f64::NAN),
-            ldmf: self.ldmf(),
-            back_share: self.shares()[2],
-            dte_pp_um: self.dte_pp_um(),
-            alpha_pp_deg: self.alpha_pp_deg(),
+            ldmf: unless_diverged(self.ldmf()),
+            back_share: unless_diverged(self.shares()[2]),
+            dte_pp_um: unless_diverged(self.dte_pp_um()),
+            alpha_pp_deg: unless_diverged(self.alpha_pp_deg()),
         }
     }
 
