@@ -45,7 +45,9 @@ pub enum Command {
         candidate: PathBuf,
     },
     /// Summarise a gearsweep MCAP file (channels, counts, configuration,
-    /// provenance), or report it truncated or corrupt.
+    /// provenance), or report it truncated or corrupt and what of it verified
+    /// (exit 1); a file it cannot read (missing, not regular, over 4 GiB) is
+    /// refused (exit 2).
     Inspect {
         /// The MCAP file.
         file: PathBuf,

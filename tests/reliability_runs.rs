@@ -264,6 +264,13 @@ fn a_sweep_killed_with_sigkill_resumes_from_its_partial_to_the_same_records() {
     let kept = common::kill_once_a_member_is_written(&args, &partial(&killed));
     assert!(!killed.exists(), "a killed run leaves no finished file");
     assert!(kept < members, "killed before the end: {kept} of {members}");
+    let inspect = gearsweep(&["inspect", utf8(&partial(&killed))]);
+    assert_eq!(inspect.status.code(), Some(1), "{}", text(&inspect));
+    assert!(
+        text(&inspect).contains("TRUNCATED OR CORRUPT") && text(&inspect).contains("--resume"),
+        "inspect says what a resume keeps: {}",
+        text(&inspect)
+    );
 
     let resumed = sweep(&["--resume", utf8(&killed)]);
     assert!(resumed.status.success(), "{}", text(&resumed));

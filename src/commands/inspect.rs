@@ -9,6 +9,7 @@ use anyhow::{bail, Result};
 
 use gearsweep::model::InvalidParameter;
 use gearsweep::output::reader;
+use gearsweep::output::sweep_file::recovered_parts_of;
 
 use crate::cli::UsageError;
 use crate::commands::out::outln;
@@ -66,6 +67,12 @@ pub fn run(path: &Path) -> Result<()> {
             }
             if let Some(error) = scan_error {
                 outln!("  the scan stopped at: {error}");
+            }
+            if let Ok(parts) = recovered_parts_of(&bytes, path) {
+                outln!(
+                    "  a sweep cut short (the .partial of a killed run?): `gearsweep sweep … --resume` keeps the {} members of its complete chunks",
+                    parts.members.len()
+                );
             }
             bail!("{} is truncated or corrupt", path.display());
         }
