@@ -132,6 +132,12 @@ pub fn for_each_verified_record(
                         });
                     }
                 }
+                if let Some(claimed) = length_beyond_record(opcode, data) {
+                    return Err(mcap::McapError::RecordTooLarge {
+                        opcode,
+                        len: claimed,
+                    });
+                }
                 each(mcap::parse_record(opcode, data)?);
             }
         }
@@ -140,6 +146,104 @@ pub fn for_each_verified_record(
         return Err(mcap::McapError::UnexpectedEof);
     }
     Ok(())
+}
+
+/// One field of a record body as the MCAP specification lays it out: fixed
+/// bytes, or a length (u32 or u64) and that many bytes.
+#[derive(Clone, Copy)]
+enum Field {
+    Fixed(usize),
+    /// A string or byte array with a u32 length.
+    Bytes32,
+    /// A byte array with a u64 length.
+    Bytes64,
+    /// A map of strings with a u32 length in bytes: strings inside too.
+    StringMap,
+}
+
+/// The fields of a record with a length-prefixed field, up to the last one
+/// that has a length (nothing for records of fixed size and messages).
+fn layout(opcode: u8) -> &'static [Field] {
+    use mcap::records::op;
+    use Field::*;
+    match opcode {
+        op::HEADER => &[Bytes32, Bytes32],
+        op::SCHEMA => &[Fixed(2), Bytes32, Bytes32, Bytes32],
+        op::CHANNEL => &[Fixed(4), Bytes32, Bytes32, StringMap],
+        op::CHUNK => &[Fixed(28), Bytes32, Bytes64],
+        op::MESSAGE_INDEX => &[Fixed(2), Bytes32],
+        op::CHUNK_INDEX => &[Fixed(32), Bytes32, Fixed(8), Bytes32],
+        op::ATTACHMENT => &[Fixed(16), Bytes32, Bytes32, Bytes64],
+        op::ATTACHMENT_INDEX => &[Fixed(40), Bytes32, Bytes32],
+        op::STATISTICS => &[Fixed(42), Bytes32],
+        op::METADATA => &[Bytes32, StringMap],
+        op::METADATA_INDEX => &[Fixed(16), Bytes32],
+        _ => &[],
+    }
+}
+
+/// The first length field of the record `body` that claims more bytes than
+/// follow it in the body (None: every one fits). mcap 0.26's parser reserves
+/// a string's or byte array's claimed length before reading it, so a damaged
+/// length would ask for up to 4 GiB however short the record (found by
+/// `cargo fuzz` on the sweep_file target: a Header's string claiming 3.4 GB).
+fn length_beyond_record(opcode: u8, body: &[u8]) -> Option<u64> {
+    let mut rest = body;
+    let take_len = |rest: &mut &[u8], width: usize| -> Option<u64> {
+        let bytes = rest.get(..width)?;
+        let len = match width {
+            4 => u32::from_le_bytes(bytes.try_into().ok()?) as u64,
+            _ => u64::from_le_bytes(bytes.try_into().ok()?),
+        };
+        *rest = &rest[width..];
+        Some(len)
+    };
+    // Whether `len` bytes follow; if so, steps over them.
+    let skip = |rest: &mut &[u8], len: u64| -> bool {
+        match usize::try_from(len).ok().filter(|len| *len <= rest.len()) {
+            Some(len) => {
+                *rest = &rest[len..];
+                true
+            }
+            None => false,
+        }
+    };
+    for field in layout(opcode) {
+        match *field {
+            Field::Fixed(n) => {
+                if !skip(&mut rest, n as u64) {
+                    // Too short for its fixed fields: the parser says so.
+                    return None;
+                }
+            }
+            Field::Bytes32 | Field::Bytes64 | Field::StringMap => {
+                let width = if matches!(field, Field::Bytes64) {
+                    8
+                } else {
+                    4
+                };
+                let len = take_len(&mut rest, width)?;
+                let start = rest;
+                if !skip(&mut rest, len) {
+                    return Some(len);
+                }
+                if matches!(field, Field::StringMap) {
+                    let mut map = &start[..len as usize];
+                    while !map.is_empty() {
+                        // A length cut by the map's end would be read from
+                        // the bytes after it: refused too.
+                        let Some(entry) = take_len(&mut map, 4) else {
+                            return Some(len);
+                        };
+                        if !skip(&mut map, entry) {
+                            return Some(entry);
+                        }
+                    }
+                }
+            }
+        }
+    }
+    None
 }
 
 /// The length an attachment record's body needs for its header, data length
@@ -178,5 +282,36 @@ mod tests {
         assert_eq!(attachment_minimum_len(&body), body.len());
         assert!(mcap::parse_record(mcap::records::op::ATTACHMENT, &body).is_ok());
         assert_eq!(attachment_minimum_len(&body[..10]), usize::MAX);
+    }
+
+    /// The input cargo fuzz found: a Header whose string claims 3.4 GB, in a
+    /// record of a few bytes, is refused without the allocation; so is a
+    /// string inside a metadata map; lengths that fit pass.
+    #[test]
+    fn a_length_field_beyond_its_record_is_refused_before_parsing() {
+        use mcap::records::op;
+        let string = |text: &str| {
+            let mut bytes = (text.len() as u32).to_le_bytes().to_vec();
+            bytes.extend_from_slice(text.as_bytes());
+            bytes
+        };
+        let header = [string("profile"), string("library")].concat();
+        assert_eq!(length_beyond_record(op::HEADER, &header), None);
+        let mut huge = header.clone();
+        huge[..4].copy_from_slice(&3_416_181_189u32.to_le_bytes());
+        assert_eq!(length_beyond_record(op::HEADER, &huge), Some(3_416_181_189));
+        let entries = [string("key"), string("value")].concat();
+        let map = [(entries.len() as u32).to_le_bytes().to_vec(), entries].concat();
+        let metadata = [string("sweep"), map.clone()].concat();
+        assert_eq!(length_beyond_record(op::METADATA, &metadata), None);
+        let mut bad_key = metadata.clone();
+        let key_at = string("sweep").len() + 4;
+        bad_key[key_at..key_at + 4].copy_from_slice(&u32::MAX.to_le_bytes());
+        assert_eq!(
+            length_beyond_record(op::METADATA, &bad_key),
+            Some(u32::MAX as u64)
+        );
+        // A truncated input goes to the parser, which reports it.
+        assert_eq!(length_beyond_record(op::HEADER, &header[..2]), None);
     }
 }
