@@ -12,8 +12,10 @@
 #
 # How long: the first run installs cargo-fuzz (`cargo install cargo-fuzz
 # --locked`, a few minutes) if `cargo fuzz` is missing, then builds the crate
-# and all its dependencies with sanitizer instrumentation on the nightly
-# toolchain into fuzz/target (several minutes the first time, seconds after),
+# and all its dependencies with sanitizer instrumentation (ASan) on the nightly
+# toolchain, or on the stable one with RUSTC_BOOTSTRAP=1 where no nightly is
+# installed or installable, into fuzz/target (several minutes the first time,
+# seconds after),
 # then fuzzes for SECONDS. This is NOT part of .ci/run (too slow to build
 # there); it is a separate, manual step.
 #
@@ -21,6 +23,7 @@
 # repository (removed at exit; set FUZZ_CORPUS=DIR to keep and grow one).
 # A crash leaves its input under fuzz/artifacts/TARGET/ (git-ignored); replay
 # it with `cargo +nightly fuzz run TARGET fuzz/artifacts/TARGET/crash-...`
+# (`RUSTC_BOOTSTRAP=1 cargo +stable fuzz run ...` without a nightly)
 # from fuzz/. Exits non-zero on any crash, and prints one closing line with
 # the number of runs executed.
 set -euo pipefail
@@ -34,18 +37,32 @@ if ! [[ "$seconds" =~ ^[1-9][0-9]*$ ]] || ! [[ "$target" =~ ^(config|sweep_file)
     exit 2
 fi
 
-echo "== nightly toolchain"
-if ! cargo +nightly --version >/dev/null 2>&1; then
-    rustup toolchain install nightly --profile minimal
+# cargo fuzz passes -Z flags to rustc (the sanitizer, sancov), which only a
+# nightly accepts; without one (none installed and none reachable) the stable
+# toolchain is told to accept them with RUSTC_BOOTSTRAP=1. FUZZ_TOOLCHAIN=stable
+# (or nightly) chooses one.
+echo "== toolchain"
+toolchain="${FUZZ_TOOLCHAIN:-}"
+if [[ -z "$toolchain" ]]; then
+    if cargo +nightly --version >/dev/null 2>&1 \
+        || rustup toolchain install nightly --profile minimal; then
+        toolchain=nightly
+    else
+        echo "no nightly toolchain: the stable one with RUSTC_BOOTSTRAP=1"
+        toolchain=stable
+    fi
 fi
-cargo +nightly --version
+if [[ "$toolchain" != nightly ]]; then
+    export RUSTC_BOOTSTRAP=1
+fi
+cargo +"$toolchain" --version
 
 echo "== cargo-fuzz"
-if ! cargo +nightly fuzz --version >/dev/null 2>&1; then
+if ! cargo +"$toolchain" fuzz --version >/dev/null 2>&1; then
     echo "cargo fuzz is missing: installing it (takes a few minutes)"
     cargo install cargo-fuzz --locked
 fi
-cargo +nightly fuzz --version
+cargo +"$toolchain" fuzz --version
 
 if [[ -n "${FUZZ_CORPUS:-}" ]]; then
     corpus="$FUZZ_CORPUS"
@@ -63,13 +80,13 @@ cp seeds/"$target"/* "$corpus"/
 
 echo "== build (fuzz/target)"
 build_start=$SECONDS
-cargo +nightly fuzz build "$target"
+cargo +"$toolchain" fuzz build "$target"
 echo "build: $((SECONDS - build_start)) s"
 
 echo "== fuzz $target for ${seconds} s (corpus $corpus)"
 run_start=$SECONDS
 set +e
-cargo +nightly fuzz run "$target" "$corpus" -- \
+cargo +"$toolchain" fuzz run "$target" "$corpus" -- \
     -max_total_time="$seconds" -print_final_stats=1 2>&1 | tee "$log"
 status=${PIPESTATUS[0]}
 set -e
@@ -83,7 +100,7 @@ if [[ -z "$runs" ]]; then
     runs="$(sed -n 's/^stat::number_of_executed_units: *\([0-9]\+\).*/\1/p' "$log" | tail -n 1)"
 fi
 if [[ "$status" -ne 0 ]]; then
-    echo "fuzz: $target FAILED (exit $status) after ${runs:-?} runs (${elapsed} s with the rebuild check); the input is under fuzz/artifacts/$target/"
+    echo "fuzz: $target FAILED (exit $status, $toolchain) after ${runs:-?} runs (${elapsed} s with the rebuild check); the input is under fuzz/artifacts/$target/"
     exit 1
 fi
-echo "fuzz: $target: ${runs:-?} runs in ${fuzzed:-?} s of fuzzing (${elapsed} s with the rebuild check), no crash"
+echo "fuzz: $target: ${runs:-?} runs in ${fuzzed:-?} s of fuzzing (${elapsed} s with the rebuild check, $toolchain), no crash"
