@@ -109,9 +109,20 @@ pub fn for_each_verified_record(
         .with_check_finishes_after_end_magic(true)
         .with_record_length_limit(MAX_RECORD_BYTES);
     let mut reader = LinearReader::new_with_options(options);
-    let mut rest = bytes;
+    // The reader sees the file up to its first chunk that fails the checks
+    // mcap 0.26 leaves out (see [`first_bad_chunk`]); that chunk's error
+    // ends the read there.
+    let (end, bad_chunk) = match first_bad_chunk(bytes) {
+        Some((at, error)) => (at, Some(error)),
+        None => (bytes.len(), None),
+    };
+    let mut rest = &bytes[..end];
     let mut footer_seen = false;
     while let Some(event) = reader.next_event() {
+        let event = match (event, bad_chunk.as_ref()) {
+            (Err(mcap::McapError::UnexpectedEof), Some(_)) => break,
+            (event, _) => event,
+        };
         match event? {
             LinearReadEvent::ReadRequest(need) => {
                 // A request past the end is answered with what is left (0 at
@@ -142,10 +153,86 @@ pub fn for_each_verified_record(
             }
         }
     }
+    if let Some(error) = bad_chunk {
+        return Err(error);
+    }
     if !footer_seen {
         return Err(mcap::McapError::UnexpectedEof);
     }
     Ok(())
+}
+
+/// The offset and error of the first chunk in `bytes` that mcap 0.26 would
+/// pass unchecked or panic on: a chunk whose CRC field is 0 (the reader then
+/// skips the check; gearsweep always writes one), or one whose records do not
+/// tile its data (an uncompressed chunk's inner record running past the
+/// chunk's end makes the reader subtract past zero: found by `cargo fuzz`).
+/// Walks the top-level records from the start; stops, finding nothing, at the
+/// first record cut short or at the summary (the reader reports those).
+fn first_bad_chunk(bytes: &[u8]) -> Option<(usize, mcap::McapError)> {
+    let u32_at = |at: usize| -> Option<u64> {
+        Some(u32::from_le_bytes(bytes.get(at..at.checked_add(4)?)?.try_into().ok()?) as u64)
+    };
+    let u64_at = |at: usize| -> Option<u64> {
+        Some(u64::from_le_bytes(
+            bytes.get(at..at.checked_add(8)?)?.try_into().ok()?,
+        ))
+    };
+    let mut at = mcap::MAGIC.len();
+    loop {
+        let opcode = *bytes.get(at)?;
+        let body = at.checked_add(9)?;
+        let end = body.checked_add(usize::try_from(u64_at(at + 1)?).ok()?)?;
+        if end > bytes.len() || opcode == mcap::records::op::DATA_END {
+            return None;
+        }
+        if opcode == mcap::records::op::CHUNK {
+            // start, end, uncompressed size (8 each), CRC (4), compression, records.
+            let crc = u32_at(body + 24)?;
+            let compression_len = usize::try_from(u32_at(body + 28)?).ok()?;
+            let records_len_at = body.checked_add(32)?.checked_add(compression_len)?;
+            let records_len = usize::try_from(u64_at(records_len_at)?).ok()?;
+            let records = records_len_at.checked_add(8)?;
+            let records_end = records.checked_add(records_len)?;
+            if records_end > end {
+                return None;
+            }
+            if crc == 0 {
+                let calculated = crc32fast::hash(&bytes[records..records_end]);
+                return Some((
+                    at,
+                    mcap::McapError::BadChunkCrc {
+                        saved: 0,
+                        calculated,
+                    },
+                ));
+            }
+            if compression_len == 0 && !records_tile(&bytes[records..records_end]) {
+                return Some((at, mcap::McapError::UnexpectedEoc));
+            }
+        }
+        at = end;
+    }
+}
+
+/// Whether `data` is a whole number of records (opcode, u64 length, body).
+fn records_tile(mut data: &[u8]) -> bool {
+    while !data.is_empty() {
+        let Some(len) = data
+            .get(1..9)
+            .and_then(|b| b.try_into().ok())
+            .map(u64::from_le_bytes)
+            .and_then(|len| usize::try_from(len).ok())
+            .and_then(|len| len.checked_add(9))
+        else {
+            return false;
+        };
+        if len > data.len() {
+            return false;
+        }
+        data = &data[len..];
+    }
+    true
 }
 
 /// One field of a record body as the MCAP specification lays it out: fixed
@@ -282,6 +369,64 @@ mod tests {
         assert_eq!(attachment_minimum_len(&body), body.len());
         assert!(mcap::parse_record(mcap::records::op::ATTACHMENT, &body).is_ok());
         assert_eq!(attachment_minimum_len(&body[..10]), usize::MAX);
+    }
+
+    /// A one-message MCAP file and the offset of its (only) chunk record.
+    fn one_chunk_file() -> (Vec<u8>, usize) {
+        let mut cursor = std::io::Cursor::new(Vec::new());
+        let mut writer = mcap::WriteOptions::new()
+            .create(&mut cursor)
+            .expect("writer");
+        let channel = writer
+            .add_channel(0, "/t", "raw", &Default::default())
+            .expect("channel");
+        let header = mcap::records::MessageHeader {
+            channel_id: channel,
+            sequence: 1,
+            log_time: 1,
+            publish_time: 1,
+        };
+        writer
+            .write_to_known_channel(&header, b"payload")
+            .expect("message");
+        writer.finish().expect("finish");
+        drop(writer);
+        let bytes = cursor.into_inner();
+        let at = (8..bytes.len())
+            .find(|&i| bytes[i] == mcap::records::op::CHUNK)
+            .expect("a chunk");
+        (bytes, at)
+    }
+
+    /// A chunk whose CRC field is 0 (mcap skips the check) is refused; so is
+    /// one whose inner record runs past its end with a matching CRC (mcap
+    /// 0.26 subtracted past zero: the panic cargo fuzz found).
+    #[test]
+    fn a_chunk_without_a_crc_or_with_records_past_its_end_is_refused() {
+        let (good, at) = one_chunk_file();
+        verify(&good).expect("the file verifies");
+        let body = at + 9;
+        let crc_at = body + 24;
+        let records = body + 32 + 8; // no compression string
+        let mut no_crc = good.clone();
+        no_crc[crc_at..crc_at + 4].copy_from_slice(&0u32.to_le_bytes());
+        assert!(matches!(
+            verify(&no_crc),
+            Err(mcap::McapError::BadChunkCrc { saved: 0, .. })
+        ));
+        let records_len = u64::from_le_bytes(good[records - 8..records].try_into().expect("8"));
+        let mut overrun = good.clone();
+        // The first inner record (a schema or channel) claims 1 byte more.
+        let len_at = records + 1;
+        let len = u64::from_le_bytes(overrun[len_at..len_at + 8].try_into().expect("8"));
+        overrun[len_at..len_at + 8].copy_from_slice(&(len + 1).to_le_bytes());
+        let data = &overrun[records..records + records_len as usize];
+        let crc = crc32fast::hash(data);
+        overrun[crc_at..crc_at + 4].copy_from_slice(&crc.to_le_bytes());
+        assert!(matches!(
+            verify(&overrun),
+            Err(mcap::McapError::UnexpectedEoc)
+        ));
     }
 
     /// The input cargo fuzz found: a Header whose string claims 3.4 GB, in a
