@@ -167,8 +167,9 @@ pub fn for_each_verified_record(
 /// skips the check; gearsweep always writes one), or one whose records do not
 /// tile its data (an uncompressed chunk's inner record running past the
 /// chunk's end makes the reader subtract past zero: found by `cargo fuzz`).
-/// Walks the top-level records from the start; stops, finding nothing, at the
-/// first record cut short or at the summary (the reader reports those).
+/// Also a chunk whose records claim more than its record holds. Walks the
+/// top-level records from the start; stops, finding nothing, at the first
+/// record cut short or at the summary (the reader reports those).
 fn first_bad_chunk(bytes: &[u8]) -> Option<(usize, mcap::McapError)> {
     let u32_at = |at: usize| -> Option<u64> {
         Some(u32::from_le_bytes(bytes.get(at..at.checked_add(4)?)?.try_into().ok()?) as u64)
@@ -183,9 +184,11 @@ fn first_bad_chunk(bytes: &[u8]) -> Option<(usize, mcap::McapError)> {
         let opcode = *bytes.get(at)?;
         let body = at.checked_add(9)?;
         let end = body.checked_add(usize::try_from(u64_at(at + 1)?).ok()?)?;
-        if end > bytes.len() || opcode == mcap::records::op::DATA_END {
+        if opcode == mcap::records::op::DATA_END {
             return None;
         }
+        // A chunk is checked even when its record claims more than the file
+        // holds: mcap reads its records as far as they go.
         if opcode == mcap::records::op::CHUNK {
             // start, end, uncompressed size (8 each), CRC (4), compression, records.
             let crc = u32_at(body + 24)?;
@@ -195,6 +198,13 @@ fn first_bad_chunk(bytes: &[u8]) -> Option<(usize, mcap::McapError)> {
             let records = records_len_at.checked_add(8)?;
             let records_end = records.checked_add(records_len)?;
             if records_end > end {
+                let error = mcap::McapError::BadChunkLength {
+                    header: records_len as u64,
+                    available: end.saturating_sub(records) as u64,
+                };
+                return Some((at, error));
+            }
+            if records_end > bytes.len() {
                 return None;
             }
             if crc == 0 {
@@ -210,6 +220,9 @@ fn first_bad_chunk(bytes: &[u8]) -> Option<(usize, mcap::McapError)> {
             if compression_len == 0 && !records_tile(&bytes[records..records_end]) {
                 return Some((at, mcap::McapError::UnexpectedEoc));
             }
+        }
+        if end > bytes.len() {
+            return None;
         }
         at = end;
     }
