@@ -382,3 +382,103 @@ fn gpu_lyapunov_shadow_matches_the_cpu_reference() {
         }
     }
 }
+
+/// A chunk the device cannot hold is an error (exit 1, "GPU: …"), never a
+/// "device fault" that moves the run to the CPU: the DTE series of one member
+/// over 3·10⁶ cycles (192 MB of f32) exceeds a 128 MiB storage binding. Only on
+/// a software adapter (lavapipe), whose binding is that small and whose memory
+/// is the host's; a real GPU may hold the buffer and would then run for hours.
+#[test]
+fn a_chunk_the_device_cannot_hold_is_an_error_not_a_fallback() {
+    if !common::gpu_available() {
+        return;
+    }
+    let devices = common::text(&common::gearsweep(&["devices"]));
+    if !devices.contains("max storage binding 128 MiB") {
+        eprintln!("skipped: not a 128 MiB-binding software adapter\n{devices}");
+        return;
+    }
+    let dir = common::scratch("gpu-oom");
+    let out = dir.join("oom.mcap");
+    let run = common::gearsweep(&[
+        "sweep",
+        "--backend",
+        "gpu",
+        "--speed",
+        "2000:2400:200",
+        "--transient",
+        "10",
+        "--cycles",
+        "3000000",
+        "--out",
+        out.to_str().expect("utf-8"),
+    ]);
+    let printed = common::text(&run);
+    assert_eq!(run.status.code(), Some(1), "{printed}");
+    assert!(
+        printed.contains("GPU:") && printed.contains("per buffer"),
+        "{printed}"
+    );
+    assert!(!printed.contains("device fault"), "{printed}");
+    let left: Vec<_> = std::fs::read_dir(&dir).expect("dir").collect();
+    assert!(left.is_empty(), "left {left:?}");
+}
+
+/// A file begun on the GPU (killed) and finished with `--backend cpu` says so
+/// member by member (backend, precision), in its `sweep` metadata
+/// (`members_by_backend`) and in its provenance ("gpu | cpu").
+#[test]
+fn a_sweep_begun_on_the_gpu_and_finished_on_the_cpu_records_both() {
+    if !common::gpu_available() {
+        return;
+    }
+    let dir = common::scratch("gpu-then-cpu");
+    let out = dir.join("mixed.mcap");
+    let out_arg = out.to_str().expect("utf-8");
+    let sweep = [
+        "sweep",
+        "--speed",
+        "2000:9000:250",
+        "--transient",
+        "100",
+        "--cycles",
+        "20",
+        "--poincare",
+        "10",
+        "--check",
+        "0",
+        "--chunk",
+        "2",
+    ];
+    let mut first: Vec<&str> = sweep.to_vec();
+    first.extend_from_slice(&["--backend", "gpu", "--out", out_arg]);
+    let mut partial = out.as_os_str().to_owned();
+    partial.push(".partial");
+    common::kill_once_a_member_is_written(&first, std::path::Path::new(&partial));
+    let mut rest: Vec<&str> = sweep.to_vec();
+    rest.extend_from_slice(&["--backend", "cpu", "--resume", out_arg]);
+    let resumed = common::gearsweep(&rest);
+    assert!(resumed.status.success(), "{}", common::text(&resumed));
+
+    let members = common::member_summaries(&out);
+    assert_eq!(members.len(), 29);
+    let on = |backend: &str, precision: &str| {
+        members
+            .iter()
+            .filter(|m| m.backend == backend && m.precision == precision)
+            .count()
+    };
+    let (gpu, cpu) = (on("gpu", "f32"), on("cpu", "f64"));
+    assert!(
+        gpu > 0 && cpu > 0 && gpu + cpu == 29,
+        "gpu {gpu}, cpu {cpu}"
+    );
+    let sweep_meta = common::metadata(&out, "sweep");
+    assert_eq!(
+        sweep_meta.get("members_by_backend").map(String::as_str),
+        Some(format!("cpu f64: {cpu}, gpu f32: {gpu}").as_str())
+    );
+    let provenance = common::metadata(&out, "provenance");
+    assert_eq!(provenance["backend"], "cpu | gpu", "{provenance:?}");
+    assert_eq!(provenance["precision"], "f64 | f32", "{provenance:?}");
+}

@@ -349,6 +349,8 @@ fn mutated_sweep_files_never_panic_the_readers() {
             }
         }
         runs += 1;
+        // What `--resume` reads of a `.partial`: unverified bytes, cut short.
+        let _ = gearsweep::output::sweep_file::recovered_parts_of(&input, &good);
         if verify(&input).is_ok() {
             verified += 1;
             let _ = sweep_parts_of(&input, &good);
@@ -357,4 +359,204 @@ fn mutated_sweep_files_never_panic_the_readers() {
     }
     eprintln!("mutated sweep files: {runs} runs in {seconds} s, {verified} verified");
     assert!(runs > 0);
+}
+
+/// What a kill can leave: the file's first `len` bytes (chunks are closed only
+/// between members). Every cut recovers whole members only (each with its
+/// Poincaré set), with the bytes the finished file holds, and more of them as
+/// the cut moves on; the whole file less its summary recovers all.
+#[test]
+fn a_partial_cut_at_any_byte_recovers_only_whole_members_as_written() {
+    use gearsweep::output::schema::{MemberPoincare, MemberSummary};
+    use gearsweep::output::sweep_file::{recovered_messages, recovered_parts_of};
+    use prost::Message;
+    let dir = scratch("partial-cuts");
+    let file = dir.join("sweep.mcap");
+    let mut args = SWEEP.to_vec();
+    args[4] = "2000:3000:20";
+    args.extend_from_slice(&["--out", arg(&file)]);
+    let run = gearsweep(&args);
+    assert!(run.status.success(), "{}", text(&run));
+    let bytes = std::fs::read(&file).expect("file");
+    let whole = common::member_messages(&file);
+    let mut last = 0;
+    // Every cut in the first and last 2 KiB, then about 2000 spread between.
+    let step = (bytes.len() / 2000).max(1);
+    let cuts =
+        (0..bytes.len()).filter(|len| *len < 2048 || bytes.len() - len < 2048 || len % step == 0);
+    for len in cuts {
+        let cut = &bytes[..len];
+        let Ok(parts) = recovered_parts_of(cut, &file) else {
+            assert_eq!(last, 0, "a longer cut became unreadable at {len}");
+            continue;
+        };
+        assert!(parts.members.len() >= last, "fewer members at {len}");
+        last = parts.members.len();
+        let mut recovered = std::collections::BTreeMap::new();
+        for message in recovered_messages(cut).messages {
+            let index = match message.topic.as_str() {
+                "/sweep/member" => {
+                    MemberSummary::decode(&message.data[..])
+                        .expect("decodes")
+                        .index
+                }
+                "/sweep/poincare" => {
+                    MemberPoincare::decode(&message.data[..])
+                        .expect("decodes")
+                        .index
+                }
+                _ => continue,
+            };
+            recovered.insert((message.topic, index), message.data);
+        }
+        let expected: std::collections::BTreeMap<_, _> = whole
+            .iter()
+            .filter(|(key, _)| parts.members.contains(&key.1))
+            .map(|(key, data)| (key.clone(), data.clone()))
+            .collect();
+        assert_eq!(recovered, expected, "cut at {len} of {}", bytes.len());
+    }
+    assert_eq!(last, whole.len() / 2, "the file less its summary keeps all");
+}
+
+/// `compare` refuses (exit 2, with the reason) what cannot be compared member
+/// by member: two `simulate` records (it said "0 members agree", exit 0),
+/// sweeps of other recorded cycles (it said "agree") or of other kept points.
+#[test]
+fn compare_refuses_files_that_are_not_comparable_and_says_why() {
+    let dir = scratch("compare-refusals");
+    let path = |name: &str| dir.join(name);
+    for name in ["a.mcap", "b.mcap"] {
+        let run = gearsweep(&[
+            "simulate",
+            "--transient",
+            "5",
+            "--cycles",
+            "5",
+            "--out",
+            arg(&path(name)),
+        ]);
+        assert!(run.status.success(), "{}", text(&run));
+    }
+    let refused = |a: &str, b: &str, reason: &str| {
+        let run = within_deadline(&["compare", arg(&path(a)), arg(&path(b))]);
+        assert_eq!(run.status.code(), Some(2), "{a} {b}: {}", text(&run));
+        assert!(text(&run).contains(reason), "{a} {b}: {}", text(&run));
+    };
+    refused("a.mcap", "b.mcap", "holds no sweep members");
+
+    make_sweep(&path("five.mcap"), &[]);
+    let six_path = path("six.mcap");
+    let mut six = SWEEP.to_vec();
+    six[6] = "6";
+    six.extend_from_slice(&["--out", arg(&six_path)]);
+    let run = gearsweep(&six);
+    assert!(run.status.success(), "{}", text(&run));
+    refused("five.mcap", "six.mcap", "recorded cycles");
+    make_sweep(&path("k10.mcap"), &["--poincare", "10"]);
+    refused("five.mcap", "k10.mcap", "--poincare");
+    refused("five.mcap", "a.mcap", "holds no sweep members");
+}
+
+/// `compare` prints its tolerances and checks as sentences (not Rust debug
+/// dumps) and counts members that diverged as diverged, apart from those
+/// compared: RK4 at 4 steps per cycle diverges at some speeds.
+#[test]
+fn compare_prints_readable_tolerances_and_counts_diverged_members_as_diverged() {
+    let dir = scratch("compare-diverged");
+    let file = dir.join("coarse.mcap");
+    let run = gearsweep(&[
+        "sweep",
+        "--backend",
+        "cpu",
+        "--speed",
+        "2000:15000:1000",
+        "--steps-per-cycle",
+        "4",
+        "--transient",
+        "50",
+        "--cycles",
+        "20",
+        "--out",
+        arg(&file),
+    ]);
+    assert!(run.status.success(), "{}", text(&run));
+    let members = common::member_summaries(&file);
+    let diverged = members.iter().filter(|m| m.diverged).count();
+    assert!(
+        diverged > 0 && diverged < members.len(),
+        "{diverged} diverged"
+    );
+    let compared = within_deadline(&["compare", arg(&file), arg(&file)]);
+    let printed = text(&compared);
+    assert!(compared.status.success(), "{printed}");
+    assert!(
+        printed.contains(&format!("compared {} members", members.len() - diverged))
+            && printed.contains(&format!("{diverged} diverged ({diverged} in both files")),
+        "{printed}"
+    );
+    assert!(
+        printed.contains("tolerances: periodic members"),
+        "{printed}"
+    );
+    assert!(
+        !printed.contains("Tolerances {") && !printed.contains("[1e-6"),
+        "{printed}"
+    );
+}
+
+/// A member that diverged stores NaN, not ±∞ (CPU) or ±3.4e38 (GPU f32), in
+/// every statistic of its recorded window (docs/OUTPUT.md); the others store
+/// finite values.
+#[test]
+fn diverged_members_store_nan_in_their_window_statistics() {
+    let dir = scratch("diverged-nan");
+    let file = dir.join("coarse.mcap");
+    let run = gearsweep(&[
+        "sweep",
+        "--backend",
+        "cpu",
+        "--speed",
+        "2000:15000:1000",
+        "--steps-per-cycle",
+        "4",
+        "--transient",
+        "50",
+        "--cycles",
+        "20",
+        "--out",
+        arg(&file),
+    ]);
+    assert!(run.status.success(), "{}", text(&run));
+    let members = common::member_summaries(&file);
+    assert!(members.iter().any(|m| m.diverged) && members.iter().any(|m| !m.diverged));
+    for m in &members {
+        let statistics = [
+            ("surface_share", m.surface_share),
+            ("separation_share", m.separation_share),
+            ("back_share", m.back_share),
+            ("ldmf", m.ldmf),
+            ("dte_min_um", m.dte_min_um),
+            ("dte_max_um", m.dte_max_um),
+            ("dte_pp_um", m.dte_pp_um),
+            ("alpha_pp_deg", m.alpha_pp_deg),
+            ("dte_rate_min_m_per_s", m.dte_rate_min_m_per_s),
+            ("dte_rate_max_m_per_s", m.dte_rate_max_m_per_s),
+            ("alpha_min_deg", m.alpha_min_deg),
+            ("alpha_max_deg", m.alpha_max_deg),
+            ("spectrum_peak_order", m.spectrum_peak_order),
+            ("spectrum_peak_um", m.spectrum_peak_um),
+        ];
+        for (name, value) in statistics {
+            if m.diverged {
+                assert!(
+                    value.is_nan(),
+                    "member {} diverged: {name} = {value}",
+                    m.index
+                );
+            } else {
+                assert!(value.is_finite(), "member {}: {name} = {value}", m.index);
+            }
+        }
+    }
 }

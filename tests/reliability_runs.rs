@@ -244,3 +244,149 @@ fn simulate_interrupted_while_writing_exits_130_and_leaves_no_partial() {
     }
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn a_sweep_killed_with_sigkill_resumes_from_its_partial_to_the_same_records() {
+    let _serial = serial();
+    let dir = scratch("sigkill");
+    let full = dir.join("full.mcap");
+    let run = sweep(&["--out", utf8(&full)]);
+    assert!(run.status.success(), "{}", text(&run));
+    let all = member_messages(&full);
+    let members = all.len() / 2;
+
+    let killed = dir.join("killed.mcap");
+    let args: Vec<&str> = SWEEP
+        .iter()
+        .copied()
+        .chain(["--out", utf8(&killed)])
+        .collect();
+    let kept = common::kill_once_a_member_is_written(&args, &partial(&killed));
+    assert!(!killed.exists(), "a killed run leaves no finished file");
+    assert!(kept < members, "killed before the end: {kept} of {members}");
+    let inspect = gearsweep(&["inspect", utf8(&partial(&killed))]);
+    assert_eq!(inspect.status.code(), Some(1), "{}", text(&inspect));
+    assert!(
+        text(&inspect).contains("TRUNCATED OR CORRUPT") && text(&inspect).contains("--resume"),
+        "inspect says what a resume keeps: {}",
+        text(&inspect)
+    );
+
+    let resumed = sweep(&["--resume", utf8(&killed)]);
+    assert!(resumed.status.success(), "{}", text(&resumed));
+    let printed = text(&resumed);
+    let kept_line = printed
+        .lines()
+        .find(|line| line.contains("kept") && line.contains(".partial"))
+        .unwrap_or_else(|| panic!("no line on the kept members: {printed}"));
+    let kept_now: usize = kept_line
+        .split_whitespace()
+        .nth(1)
+        .and_then(|n| n.parse().ok())
+        .unwrap_or_else(|| panic!("{kept_line}"));
+    assert!(kept_now >= kept, "{kept_line}: at least the {kept} seen");
+    assert!(!partial(&killed).exists(), "the .partial became the file");
+    assert_eq!(
+        member_messages(&killed),
+        all,
+        "resumed after SIGKILL = uninterrupted records"
+    );
+}
+
+/// A run whose recorded cycles cannot fit in memory (or on disk) is refused
+/// at once with exit 2 naming `--cycles`, and leaves no file: `sweep` (the
+/// DTE series of each member in flight) and `simulate` (every recorded step),
+/// with and without `--out`. Before, the sweep aborted on a 128 GB allocation
+/// and `simulate` with a backtrace.
+#[test]
+fn cycles_too_many_to_fit_are_refused_at_once_naming_cycles_and_leave_no_file() {
+    let dir = scratch("huge-cycles");
+    let out = dir.join("huge.mcap");
+    let sweep = [
+        "sweep",
+        "--backend",
+        "cpu",
+        "--speed",
+        "2000:2400:200",
+        "--cycles",
+        "1000000000",
+    ];
+    let simulate = ["simulate", "--cycles", "1000000000"];
+    for args in [&sweep[..], &simulate[..]] {
+        for with_out in [false, true] {
+            let mut args = args.to_vec();
+            if with_out {
+                args.extend_from_slice(&["--out", utf8(&out)]);
+            }
+            let started = Instant::now();
+            let run = gearsweep(&args);
+            let printed = text(&run);
+            assert_eq!(run.status.code(), Some(2), "{args:?}: {printed}");
+            assert!(
+                started.elapsed() < Duration::from_secs(10),
+                "{args:?} took {:?}",
+                started.elapsed()
+            );
+            assert!(
+                printed.contains("--cycles = 1000000000") && printed.contains("available"),
+                "{args:?}: {printed}"
+            );
+            assert!(!printed.contains("panicked"), "{printed}");
+            let left: Vec<_> = std::fs::read_dir(&dir).expect("dir").collect();
+            assert!(left.is_empty(), "{args:?} left {left:?}");
+        }
+    }
+}
+
+/// The summary printed after a resume describes the whole sweep: its class
+/// counts add up to every member of the file, not only those run now, and
+/// its along-axis line equals the uninterrupted run's.
+#[test]
+fn the_summary_after_a_resume_describes_every_member_of_the_file() {
+    let _serial = serial();
+    let dir = scratch("resume-summary");
+    let full = dir.join("full.mcap");
+    let run = sweep(&["--out", utf8(&full)]);
+    assert!(run.status.success(), "{}", text(&run));
+    let killed = dir.join("killed.mcap");
+    let args: Vec<&str> = SWEEP
+        .iter()
+        .copied()
+        .chain(["--out", utf8(&killed)])
+        .collect();
+    common::kill_once_a_member_is_written(&args, &partial(&killed));
+    let resumed = sweep(&["--resume", utf8(&killed)]);
+    assert!(resumed.status.success(), "{}", text(&resumed));
+    let summary_lines = |output: &Output| -> Vec<String> {
+        String::from_utf8_lossy(&output.stdout)
+            .lines()
+            .filter(|l| {
+                l.contains("response classes")
+                    || l.contains("full tooth-surface contact")
+                    || l.contains("chaotic")
+            })
+            .map(str::to_string)
+            .collect()
+    };
+    assert_eq!(
+        summary_lines(&resumed),
+        summary_lines(&run),
+        "the resumed run's summary = the uninterrupted run's\n{}",
+        text(&resumed)
+    );
+    let classes = summary_lines(&resumed)[0].clone();
+    let counted: u64 = classes
+        .split(": ")
+        .nth(1)
+        .expect("counts")
+        .split(", ")
+        .map(|c| {
+            c.rsplit(' ')
+                .next()
+                .expect("n")
+                .parse::<u64>()
+                .expect("a count")
+        })
+        .sum();
+    assert_eq!(counted, 71, "{classes}");
+}

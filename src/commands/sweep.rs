@@ -3,6 +3,7 @@
 //! it did; exit codes: 2 for bad input, 130 for an interruption that saved its
 //! work, 1 for a failed check or a failure.
 
+use std::collections::BTreeMap;
 use std::path::PathBuf;
 use std::time::Instant;
 
@@ -13,9 +14,12 @@ use gearsweep::backend::FallbackBackend;
 use gearsweep::model::{InvalidParameter, Variant};
 use gearsweep::output::foxglove::LogLevel;
 use gearsweep::output::plot::{map_plots, sweep_plots};
-use gearsweep::output::run_file::now_utc;
-use gearsweep::output::sweep_file::{Part, Status, SweepIdentity};
-use gearsweep::output::sweep_run::{resume_selection, PlotPoints, RecordSink};
+use gearsweep::output::run_file::{now_utc, Provenance};
+use gearsweep::output::schema::MemberSummary;
+use gearsweep::output::sweep_file::{summary_map_row, Part, Status, SweepIdentity};
+use gearsweep::output::sweep_run::{
+    joined_provenance, resume_selection, KeptMember, PlotPoints, RecordSink, Resume, ResumeSource,
+};
 use gearsweep::sweep::along::{
     chaos_onset, first_back_contact, full_surface_to, AxisPoint, AxisPoints, FullSurface,
 };
@@ -87,6 +91,7 @@ struct Setup {
     sweep: Sweep,
     part: Part,
     out: Option<PathBuf>,
+    resume: Option<Resume>,
 }
 
 fn setup(args: &SweepArgs) -> Result<Setup> {
@@ -116,19 +121,26 @@ fn setup(args: &SweepArgs) -> Result<Setup> {
         }
         (out, resume) => out.clone().or_else(|| resume.clone()),
     };
-    let selection = match &args.resume {
-        Some(path) => resume_selection(path, &sweep, part).map_err(|e| {
+    let resume = match &args.resume {
+        Some(path) => Some(resume_selection(path, &sweep, part).map_err(|e| {
             UsageError::from(InvalidParameter::refused("--resume", path.display(), e))
-        })?,
+        })?),
+        None => None,
+    };
+    let selection = match &resume {
+        Some(resume) => resume.selection.clone(),
         None => Selection::Range(match part {
             Part::All => 0..sweep.grid.len(),
             Part::Shard(k, n) => shard_range(sweep.grid.len(), k, n),
         }),
     };
+    // `--resume X.mcap.partial` completes X.mcap.
+    let out = resume.as_ref().map(|r| r.target.clone()).or(out);
     Ok(Setup {
         sweep: sweep.with_selection(selection),
         part,
         out,
+        resume,
     })
 }
 
@@ -233,20 +245,32 @@ impl Sinks {
         } else {
             Kept::new(members_to_check(sweep, args.check))
         };
-        let mut maps = MapCollector::new(&sweep.grid, sweep.base.analysis.period_limit);
-        let mut record = match &setup.out {
-            Some(path) => Some(RecordSink::create(path, sweep)?),
-            None => None,
+        let maps = MapCollector::new(&sweep.grid, sweep.base.analysis.period_limit);
+        // Ensembles and continuation report per parameter point, not per member.
+        let per_point = sweep.grid.starts.is_ensemble() || sweep.grid.branches.slot().is_some();
+        let one_axis = sweep.one_axis().filter(|_| !per_point);
+        let mut counted = Counted {
+            maps,
+            along: one_axis.map(AxisPoints::new),
+            tally: Tally::default(),
+            lyapunov_requested: sweep.plan.lyapunov.is_some(),
+        };
+        let mut record = match (&setup.out, &setup.resume) {
+            (Some(path), Some(resume)) => {
+                Some(RecordSink::resume(path, sweep, setup.part, resume)?)
+            }
+            (Some(path), None) => Some(RecordSink::create(path, sweep, setup.part)?),
+            (None, _) => None,
         };
         if let Some(sink) = record.as_mut() {
-            if let Err(error) = start_record(sink, setup, args, info, maps.as_mut(), notice) {
+            if let Err(error) = start_record(sink, setup, info, &mut counted, notice) {
                 abandon(record);
                 return Err(error);
             }
         }
-        // Ensembles and continuation report per parameter point, not per member.
-        let per_point = sweep.grid.starts.is_ensemble() || sweep.grid.branches.slot().is_some();
-        let one_axis = sweep.one_axis().filter(|_| !per_point);
+        let Counted {
+            maps, along, tally, ..
+        } = counted;
         if args.plot.is_some() && one_axis.is_none() && maps.is_none() && !per_point {
             outln!(
                 "  notice: --plot draws sweeps along one axis and maps over two; this grid sweeps {}",
@@ -257,12 +281,12 @@ impl Sinks {
             record,
             attractors: per_point.then(|| AttractorSink::new(&sweep.grid)),
             maps,
-            along: one_axis.map(AxisPoints::new),
+            along,
             plots: one_axis
                 .filter(|_| args.plot.is_some())
                 .map(|axis| PlotPoints::new(axis, sweep.plan)),
             kept,
-            tally: Tally::default(),
+            tally,
             terminal: Terminal,
         })
     }
@@ -289,13 +313,42 @@ impl Sinks {
     }
 }
 
+/// What the summary of a run counts of the kept members of a resumed file,
+/// so that it describes the whole sweep, not only the members run now.
+struct Counted {
+    maps: Option<MapCollector>,
+    along: Option<AxisPoints>,
+    tally: Tally,
+    lyapunov_requested: bool,
+}
+
+impl Counted {
+    fn add(&mut self, summary: &MemberSummary) {
+        if let Some(maps) = self.maps.as_mut() {
+            maps.add_row(summary.index, summary_map_row(summary));
+        }
+        let Some(kept) = KeptMember::of(summary, self.lyapunov_requested) else {
+            return;
+        };
+        self.tally
+            .add(kept.spec, kept.class, kept.diverged, kept.shadow_failed);
+        if let Some(along) = self.along.as_mut() {
+            along.points.push(AxisPoint {
+                model: kept.spec.model,
+                value: along.axis.value(&kept.spec),
+                shares: kept.shares,
+                class: kept.class,
+            });
+        }
+    }
+}
+
 /// The record's opening log lines and, on `--resume`, the kept members.
 fn start_record(
     record: &mut RecordSink,
     setup: &Setup,
-    args: &SweepArgs,
     info: &BackendInfo,
-    maps: Option<&mut MapCollector>,
+    counted: &mut Counted,
     notice: Option<String>,
 ) -> Result<()> {
     record.log(
@@ -308,9 +361,15 @@ fn start_record(
             info.precision
         ),
     )?;
-    if let Some(path) = &args.resume {
-        let copied = record.copy_from(path, maps)?;
-        outln!("  kept {copied} members from {}", path.display());
+    if let Some(resume) = &setup.resume {
+        let copied = record.copy_kept(resume, |summary| counted.add(summary))?;
+        match resume.source {
+            ResumeSource::File => outln!("  kept {copied} members from {}", resume.path.display()),
+            ResumeSource::Partial => outln!(
+                "  kept {copied} members from {}, left by a run that was killed (the members it was writing are run again)",
+                resume.path.display()
+            ),
+        }
     }
     if let Some(notice) = notice {
         record.log(LogLevel::Warning, notice)?;
@@ -330,11 +389,24 @@ pub fn run(args: &SweepArgs) -> Result<()> {
     let (mut backend, notice) = open_backend(args.backend)?;
     let info = backend.info();
     print_header(&setup, &info, args);
-    let estimate = check_resources(&setup.sweep, args.plot.is_some(), setup.out.as_deref())
-        .map_err(UsageError::from)?;
+    let sweep = &setup.sweep;
+    // A resumed file is written whole: the members kept and those to run.
+    let kept = setup.resume.as_ref().map_or(0, |r| r.kept.len() as u64);
+    let file_members = sweep.selection.len() + kept;
+    let chunk_members = (backend.max_chunk_members(&sweep.plan) as u64)
+        .min(sweep.chunk_limit.map_or(u64::MAX, |limit| limit as u64))
+        .min(sweep.selection.len());
+    let estimate = check_resources(
+        sweep,
+        args.plot.is_some(),
+        setup.out.as_deref(),
+        file_members,
+        chunk_members,
+    )
+    .map_err(UsageError::from)?;
     if setup.out.is_some() {
         outln!(
-            "  estimate: about {} of record, {} of memory for the members' summaries",
+            "  estimate: about {} of record, {} of memory (the members' summaries and the chunk in flight)",
             gigabytes(estimate.record_bytes),
             gigabytes(estimate.memory_bytes)
         );
@@ -427,7 +499,8 @@ fn finish(
             r.maps_written + maps.len() as u64,
         );
         let identity = SweepIdentity::new(&setup.sweep.grid, &setup.sweep.base, &setup.sweep.plan);
-        let provenance = provenance(&backend.info(), start_time);
+        let by_backend = &record.recorder.members_by_backend;
+        let provenance = file_provenance(&setup, &backend.info(), start_time, by_backend);
         record.finish(&maps, &provenance, &identity, setup.part, Status::Complete)?;
         outln!(
             "  wrote {} ({members} members, {checks} checks, {logs} log lines, {map_count} maps)",
@@ -504,7 +577,8 @@ fn finish_interrupted(
         return Err(error.into());
     }
     let identity = SweepIdentity::new(grid, &setup.sweep.base, &setup.sweep.plan);
-    let provenance = provenance(info, start_time);
+    let by_backend = &record.recorder.members_by_backend;
+    let provenance = file_provenance(setup, info, start_time, by_backend);
     record.finish(&[], &provenance, &identity, setup.part, Status::Interrupted)?;
     Err(Interrupted(format!(
         "interrupted: kept {members} of {} members in {} (continue with --resume {})",
@@ -513,6 +587,19 @@ fn finish_interrupted(
         path.display()
     ))
     .into())
+}
+
+/// This run's provenance, joined with the resumed file's and with the
+/// backends its members record.
+fn file_provenance(
+    setup: &Setup,
+    info: &BackendInfo,
+    start_time: String,
+    by_backend: &BTreeMap<String, u64>,
+) -> Provenance {
+    let new = provenance(info, start_time);
+    let kept = setup.resume.as_ref().map(|r| r.provenance.clone());
+    joined_provenance(new, &kept.unwrap_or_default(), by_backend)
 }
 
 /// Per model along the axis: the first value classed chaotic, and along
@@ -551,17 +638,7 @@ fn print_axis_summary(models: &[Variant], axis: SweepAxis, points: &[AxisPoint])
 }
 
 fn print_check_header(count: usize, tol: &Tolerances) {
-    outln!(
-        "  check: {count} members re-run on the CPU f64 reference (and from r + {:?} µm); tolerances: periodic (≤ {} distinct points, reproduced by the perturbed runs) Poincaré sets {:.0e} of the range, shares {:.4}, LDMF {:.0}%; otherwise shares {:.3}, LDMF and Poincaré spread (std of q) {:.0}%, or {}× the perturbed runs' largest difference",
-        tol.perturbations_um,
-        tol.periodic_limit,
-        tol.poincare_periodic,
-        tol.share_periodic,
-        100.0 * tol.ldmf_periodic,
-        tol.share_chaotic,
-        100.0 * tol.extreme_chaotic,
-        tol.reproducibility_factor
-    );
+    outln!("  check: {count} members re-run on the CPU f64 reference; tolerances: {tol}");
     outln!(
         "    {:>7}  {:<11} {:>8} {:>5} {:>5}  {:<8} {:>9} {:>9} {:>9} {:>9}  result",
         "member",

@@ -45,6 +45,12 @@ pub enum OutputError {
     /// file, a `.partial` that is a link, a missing directory).
     #[error("cannot write {}: {reason}", path.display())]
     UnsafeOutput { path: PathBuf, reason: String },
+    /// A plot could not be written whole (its `.partial` was removed).
+    #[error("cannot write {}: {}", path.display(), Causes(error))]
+    WritePlot {
+        path: PathBuf,
+        error: std::io::Error,
+    },
     #[error("cannot create plot directory {}: {}", path.display(), Causes(error))]
     CreatePlotDirectory {
         path: PathBuf,
@@ -118,6 +124,10 @@ pub enum OutputError {
     /// or one whose writer never finished it.
     #[error("{} is not a finished gearsweep sweep file (no configuration or `sweep` metadata)", path.display())]
     UnfinishedSweep { path: PathBuf },
+    #[error("{} cannot be resumed: it has no `config.toml` or `sweep-start.txt` attachment in its complete part (killed while it was created, or written by an older gearsweep)", path.display())]
+    UnrecoverablePartial { path: PathBuf },
+    #[error("{} changed between reading it and locking it (another run finished or resumed it meanwhile); run the resume again", path.display())]
+    ChangedWhileStarting { path: PathBuf },
     #[error("{}: unreadable `sweep` metadata", path.display())]
     UnreadableSweepMetadata { path: PathBuf },
     #[error("{}: unreadable part {part:?}", path.display())]

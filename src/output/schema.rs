@@ -223,6 +223,10 @@ proto_message! {
         /// static equilibrium; NaN for a continuation start (a whole state).
         start_r_offset_um: f64 = "37" as double,
         start_r_rate_offset: f64 = "38" as double,
+        /// The backend and precision that computed this member ("gpu", "f32";
+        /// empty in files written before they were recorded).
+        backend: String = "40" as string,
+        precision: String = "41" as string,
     }
 }
 

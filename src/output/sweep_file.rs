@@ -20,7 +20,7 @@ use super::foxglove::{
     log_line, Grid, LogLevel, PackedElementField, Pose, Quaternion, RawImage, Timestamp, Vector2,
     Vector3, NUMERIC_FLOAT64,
 };
-use super::recorder::{Channel, Recorder};
+use super::recorder::{Channel, Chunking, Recorder};
 use super::run_file::Provenance;
 use super::schema::{
     BifurcationPoint, CheckResult, MemberPoincare, MemberSpectrum, MemberSummary, PointAttractorSet,
@@ -32,13 +32,23 @@ use crate::model::shortened;
 use crate::model::Config;
 use crate::sweep::check::{MemberCheck, Tolerances};
 use crate::sweep::maps::MetricMap;
-use crate::sweep::{MemberAnalysis, MemberRecord, MemberSpec, RunPlan, SweepAxis};
+use crate::sweep::{BackendInfo, MemberAnalysis, MemberRecord, MemberSpec, RunPlan, SweepAxis};
 
 /// Nanoseconds of log time per grid index (sweeps along more than one axis).
 pub const NS_PER_MEMBER: u64 = 1_000_000;
 
 /// Basin images written per sweep at most (one per parameter point).
 pub const MAX_BASIN_IMAGES: usize = 64;
+/// A chunk is closed at the first member boundary after it holds this many
+/// message bytes (1 MiB, the mcap crate's default chunk size), and after each
+/// backend chunk's members ([`SweepRecorder::close_chunk`]): a kill loses at
+/// most the members written since.
+pub const CHUNK_BYTES: usize = 1 << 20;
+
+/// The attachment naming the sweep a file holds, written when it is created
+/// (the `sweep` metadata comes only at the end): what lets a `.partial` left
+/// by a killed run be resumed.
+pub const START_ATTACHMENT: &str = "sweep-start.txt";
 
 /// An open sweep file.
 pub struct SweepRecorder {
@@ -57,6 +67,9 @@ pub struct SweepRecorder {
     axes: usize,
     analysis: AnalysisConfig,
     pub members_written: u64,
+    /// Members written or copied per "backend precision" ("gpu f32"; "not
+    /// recorded" for members copied from files older than the field).
+    pub members_by_backend: BTreeMap<String, u64>,
     pub checks_written: u64,
     pub logs_written: u64,
     pub maps_written: u64,
@@ -71,7 +84,20 @@ impl SweepRecorder {
         time_axis: Option<SweepAxis>,
         axes: usize,
     ) -> Result<SweepRecorder, OutputError> {
-        let mut recorder = Recorder::create(path)?;
+        Ok(SweepRecorder::create_with(path, config, time_axis, axes, false)?.0)
+    }
+
+    /// [`SweepRecorder::create`]; with `take_partial`, also the bytes of the
+    /// `.partial` a dead run left, read before it is replaced
+    /// ([`Recorder::create_with`]).
+    pub fn create_with(
+        path: &Path,
+        config: &Config,
+        time_axis: Option<SweepAxis>,
+        axes: usize,
+        take_partial: bool,
+    ) -> Result<(SweepRecorder, Option<Vec<u8>>), OutputError> {
+        let (mut recorder, left) = Recorder::create_with(path, Chunking::ByCaller, take_partial)?;
         let member = recorder.channel::<MemberSummary>("/sweep/member")?;
         let poincare = recorder.channel::<MemberPoincare>("/sweep/poincare")?;
         let spectrum = recorder.channel::<MemberSpectrum>("/sweep/spectrum")?;
@@ -84,7 +110,7 @@ impl SweepRecorder {
             config.to_toml().as_bytes(),
             0,
         )?;
-        Ok(SweepRecorder {
+        let sweep_recorder = SweepRecorder {
             recorder,
             member,
             poincare,
@@ -97,10 +123,38 @@ impl SweepRecorder {
             axes,
             analysis: config.analysis.clone(),
             members_written: 0,
+            members_by_backend: BTreeMap::new(),
             checks_written: 0,
             logs_written: 0,
             maps_written: 0,
-        })
+        };
+        Ok((sweep_recorder, left))
+    }
+
+    /// Names the sweep and the part of its grid the file will hold
+    /// ([`START_ATTACHMENT`]), so that a `.partial` a kill left can be resumed.
+    pub fn begin(&mut self, identity: &SweepIdentity, part: Part) -> Result<(), OutputError> {
+        let mut entries = identity.entries();
+        entries.insert("part".to_string(), part.text());
+        let text: String = entries
+            .iter()
+            .map(|(key, value)| format!("{key}={value}\n"))
+            .collect();
+        self.recorder
+            .attach(START_ATTACHMENT, "text/plain", text.as_bytes(), 0)
+    }
+
+    fn count_backend(&mut self, summary: &MemberSummary) {
+        let key = match summary.backend.is_empty() {
+            true => "not recorded".to_string(),
+            false => format!("{} {}", summary.backend, summary.precision),
+        };
+        *self.members_by_backend.entry(key).or_default() += 1;
+    }
+
+    /// Closes the open chunk: the members written so far survive a kill.
+    pub fn close_chunk(&mut self) -> Result<(), OutputError> {
+        self.recorder.close_chunk()
     }
 
     /// Log time of a member's messages.
@@ -118,19 +172,23 @@ impl SweepRecorder {
         time_ns: u64,
         message: String,
     ) -> Result<(), OutputError> {
+        self.recorder.close_chunk_over(CHUNK_BYTES)?;
         self.recorder
             .write(self.log, time_ns, &log_line(level, time_ns, message))?;
         self.logs_written += 1;
         Ok(())
     }
 
-    /// One member's messages; `analysed` is its `MemberRecord::analyse`.
+    /// One member's messages; `analysed` is its `MemberRecord::analyse`,
+    /// `computed_on` the backend that integrated it.
     pub fn write_member(
         &mut self,
         record: &MemberRecord,
         analysed: &MemberAnalysis,
         plan: &RunPlan,
+        computed_on: &BackendInfo,
     ) -> Result<(), OutputError> {
+        self.recorder.close_chunk_over(CHUNK_BYTES)?;
         let spec = &record.spec;
         let t = self.log_time(spec);
         let x = self.time_axis.map_or(spec.index as f64, |a| a.value(spec));
@@ -142,6 +200,10 @@ impl SweepRecorder {
             .copied()
             .unwrap_or((0.0, 0.0));
         let lyapunov = record.lyapunov;
+        // A member that diverged has no statistics of its recorded window
+        // (its extremes would be ±∞, or ±3.4e38 from the GPU's f32): NaN
+        // (docs/OUTPUT.md).
+        let stat = |value: f64| if record.diverged() { f64::NAN } else { value };
         let summary = MemberSummary {
             index: spec.index,
             model: spec.model.name().to_string(),
@@ -149,21 +211,21 @@ impl SweepRecorder {
             ra_um: spec.ra_um,
             dim: spec.dim,
             samples: record.samples(),
-            surface_share: shares[0],
-            separation_share: shares[1],
-            back_share: shares[2],
-            ldmf: record.ldmf(),
-            dte_min_um: record.dte_min_um,
-            dte_max_um: record.dte_max_um,
-            dte_pp_um: record.dte_pp_um(),
-            alpha_pp_deg: record.alpha_pp_deg(),
+            surface_share: stat(shares[0]),
+            separation_share: stat(shares[1]),
+            back_share: stat(shares[2]),
+            ldmf: stat(record.ldmf()),
+            dte_min_um: stat(record.dte_min_um),
+            dte_max_um: stat(record.dte_max_um),
+            dte_pp_um: stat(record.dte_pp_um()),
+            alpha_pp_deg: stat(record.alpha_pp_deg()),
             poincare_distinct: analysed.distinct as u32,
             diverged: record.diverged(),
             diverged_cycle: record.diverged_cycle.unwrap_or(0),
-            dte_rate_min_m_per_s: record.dte_rate_min_m_per_s,
-            dte_rate_max_m_per_s: record.dte_rate_max_m_per_s,
-            alpha_min_deg: record.alpha_min_rad.to_degrees(),
-            alpha_max_deg: record.alpha_max_rad.to_degrees(),
+            dte_rate_min_m_per_s: stat(record.dte_rate_min_m_per_s),
+            dte_rate_max_m_per_s: stat(record.dte_rate_max_m_per_s),
+            alpha_min_deg: stat(record.alpha_min_rad.to_degrees()),
+            alpha_max_deg: stat(record.alpha_max_rad.to_degrees()),
             steps_per_cycle: plan.steps_per_cycle,
             recorded_cycles: plan.recorded_cycles,
             class: class.name(),
@@ -173,15 +235,18 @@ impl SweepRecorder {
             lyapunov_per_cycle: lyapunov.map_or(0.0, |l| l.per_cycle),
             lyapunov_per_second: lyapunov.map_or(0.0, |l| l.per_second),
             lyapunov_cycles: lyapunov.map_or(0, |l| l.cycles),
-            spectrum_peak_order: peak.0,
-            spectrum_peak_um: peak.1,
+            spectrum_peak_order: stat(peak.0),
+            spectrum_peak_um: stat(peak.1),
             x,
             axis_values: spec.coords[..self.axes].to_vec(),
             start: spec.start,
             branch: spec.branch,
             start_r_offset_um: record.start.offset().map_or(f64::NAN, |o| o.0),
             start_r_rate_offset: record.start.offset().map_or(f64::NAN, |o| o.1),
+            backend: computed_on.backend.clone(),
+            precision: computed_on.precision.clone(),
         };
+        self.count_backend(&summary);
         self.recorder.write(self.member, t, &summary)?;
         let points = MemberPoincare {
             index: spec.index,
@@ -227,6 +292,7 @@ impl SweepRecorder {
         check: &MemberCheck,
         tolerances: &Tolerances,
     ) -> Result<(), OutputError> {
+        self.recorder.close_chunk_over(CHUNK_BYTES)?;
         let message = CheckResult {
             index: spec.index,
             model: spec.model.name().to_string(),
@@ -241,7 +307,7 @@ impl SweepRecorder {
             ldmf_error: check.ldmf_error,
             spread_error: check.spread_error.unwrap_or(-1.0),
             passed: check.passed,
-            tolerances: format!("{tolerances:?}"),
+            tolerances: tolerances.to_string(),
         };
         let t = self.log_time(spec);
         self.recorder.write(self.check, t, &message)?;
@@ -253,6 +319,7 @@ impl SweepRecorder {
     /// y on top) and `/map/<model>/<metric>/grid` (the f64 values, cell size
     /// the axis steps, origin at the first member's cell corner), at 0 s.
     pub fn write_map(&mut self, map: &MetricMap) -> Result<(), OutputError> {
+        self.recorder.close_chunk_over(CHUNK_BYTES)?;
         let base = format!("/map/{}/{}", map.model.name(), map.metric.name());
         let scale = Scale::of(map, self.analysis.period_limit);
         let (nx, ny) = (map.xs.len(), map.ys.len());
@@ -365,35 +432,67 @@ impl SweepRecorder {
         path: &Path,
         mut member: impl FnMut(&MemberSummary),
     ) -> Result<u64, OutputError> {
-        use prost::Message;
         let bytes = super::reader::read_verified(path)?;
-        let mut copied = 0;
+        let copied_before = self.members_written;
         for message in mcap::MessageStream::new(&bytes).map_err(not_mcap(path))? {
             let message = message.map_err(damaged(path))?;
-            let channel = match message.channel.topic.as_str() {
-                "/sweep/member" => {
-                    member(&MemberSummary::decode(&message.data[..])?);
-                    copied += 1;
-                    self.member
-                }
-                "/sweep/poincare" => self.poincare,
-                "/sweep/spectrum" => self.spectrum,
-                "/sweep/bifurcation" => self.bifurcation,
-                "/sweep/check" => {
-                    self.checks_written += 1;
-                    self.check
-                }
-                "/log" => {
-                    self.logs_written += 1;
-                    self.log
-                }
-                _ => continue,
-            };
-            self.recorder
-                .write_raw(channel, message.log_time, &message.data)?;
+            self.copy_message(
+                &message.channel.topic,
+                message.log_time,
+                &message.data,
+                &mut member,
+            )?;
         }
-        self.members_written += copied;
-        Ok(copied)
+        Ok(self.members_written - copied_before)
+    }
+
+    /// [`SweepRecorder::copy_from`] of what the `.partial` `bytes` left by a
+    /// killed run still hold ([`recovered_messages`]).
+    pub fn copy_recovered(
+        &mut self,
+        bytes: &[u8],
+        mut member: impl FnMut(&MemberSummary),
+    ) -> Result<u64, OutputError> {
+        let copied_before = self.members_written;
+        for message in recovered_messages(bytes).messages {
+            self.copy_message(&message.topic, message.log_time, &message.data, &mut member)?;
+        }
+        Ok(self.members_written - copied_before)
+    }
+
+    /// One copied message, on the channel of its topic (maps and unknown
+    /// topics are skipped); a member's first message may close the chunk.
+    fn copy_message(
+        &mut self,
+        topic: &str,
+        log_time: u64,
+        data: &[u8],
+        member: &mut impl FnMut(&MemberSummary),
+    ) -> Result<(), OutputError> {
+        use prost::Message;
+        let channel = match topic {
+            "/sweep/member" => {
+                self.recorder.close_chunk_over(CHUNK_BYTES)?;
+                let summary = MemberSummary::decode(data)?;
+                self.count_backend(&summary);
+                member(&summary);
+                self.members_written += 1;
+                self.member
+            }
+            "/sweep/poincare" => self.poincare,
+            "/sweep/spectrum" => self.spectrum,
+            "/sweep/bifurcation" => self.bifurcation,
+            "/sweep/check" => {
+                self.checks_written += 1;
+                self.check
+            }
+            "/log" => {
+                self.logs_written += 1;
+                self.log
+            }
+            _ => return Ok(()),
+        };
+        self.recorder.write_raw(channel, log_time, data)
     }
 
     /// Writes provenance and the `sweep` metadata (identity, part, status,
@@ -407,15 +506,13 @@ impl SweepRecorder {
     ) -> Result<PathBuf, OutputError> {
         self.recorder.metadata("provenance", provenance.entries())?;
         let mut entries = identity.entries();
-        entries.insert(
-            "part".to_string(),
-            match part {
-                Part::All => "all".to_string(),
-                Part::Shard(k, n) => format!("shard {k}/{n}"),
-            },
-        );
+        entries.insert("part".to_string(), part.text());
         entries.insert("status".to_string(), status.name().to_string());
         entries.insert("members".to_string(), self.members_written.to_string());
+        entries.insert(
+            "members_by_backend".to_string(),
+            backend_counts(&self.members_by_backend),
+        );
         self.recorder.metadata("sweep", entries)?;
         self.recorder.finish()
     }
@@ -423,6 +520,15 @@ impl SweepRecorder {
     pub fn abandon(self) {
         self.recorder.abandon();
     }
+}
+
+/// "gpu f32: 40, cpu f64: 31": members per backend and precision.
+pub fn backend_counts(counts: &BTreeMap<String, u64>) -> String {
+    counts
+        .iter()
+        .map(|(backend, n)| format!("{backend}: {n}"))
+        .collect::<Vec<_>>()
+        .join(", ")
 }
 
 /// A sweep file read back.
@@ -461,6 +567,26 @@ pub fn sweep_file_of(bytes: &[u8], path: &Path) -> Result<SweepFile, OutputError
         records,
         plan,
         config,
+    })
+}
+
+/// The spec of the member a `/sweep/member` summary describes; None for a
+/// model this build does not know.
+pub fn member_spec(m: &MemberSummary) -> Option<MemberSpec> {
+    let model = crate::model::Variant::from_name(&m.model)?;
+    let mut coords = [0.0; crate::sweep::grid::MAX_AXES];
+    for (c, v) in coords.iter_mut().zip(&m.axis_values) {
+        *c = *v;
+    }
+    Some(MemberSpec {
+        index: m.index,
+        model,
+        speed_rpm: m.speed_rpm,
+        ra_um: m.ra_um,
+        dim: m.dim,
+        coords,
+        start: m.start,
+        branch: m.branch,
     })
 }
 
@@ -516,25 +642,9 @@ pub fn sweep_records_of(
     let records: Result<Vec<MemberRecord>, OutputError> = summaries
         .into_values()
         .map(|m| {
-            let model = crate::model::Variant::from_name(&m.model).ok_or_else(|| {
-                OutputError::UnknownMemberModel {
-                    model: m.model.clone(),
-                }
+            let spec = member_spec(&m).ok_or_else(|| OutputError::UnknownMemberModel {
+                model: m.model.clone(),
             })?;
-            let mut coords = [0.0; crate::sweep::grid::MAX_AXES];
-            for (c, v) in coords.iter_mut().zip(&m.axis_values) {
-                *c = *v;
-            }
-            let spec = MemberSpec {
-                index: m.index,
-                model,
-                speed_rpm: m.speed_rpm,
-                ra_um: m.ra_um,
-                dim: m.dim,
-                coords,
-                start: m.start,
-                branch: m.branch,
-            };
             let start = if m.start_r_offset_um.is_nan() {
                 crate::sweep::Start::State([f64::NAN; crate::sweep::starts::STATE_LEN])
             } else {
@@ -729,6 +839,24 @@ pub enum Part {
     Shard(u64, u64),
 }
 
+impl Part {
+    /// "all" or "shard K/N", as the `sweep` metadata writes it.
+    fn text(self) -> String {
+        match self {
+            Part::All => "all".to_string(),
+            Part::Shard(k, n) => format!("shard {k}/{n}"),
+        }
+    }
+
+    fn parse(text: &str) -> Option<Part> {
+        if text == "all" {
+            return Some(Part::All);
+        }
+        let (k, n) = text.strip_prefix("shard ")?.split_once('/')?;
+        Some(Part::Shard(k.parse().ok()?, n.parse().ok()?))
+    }
+}
+
 /// How a sweep file ended.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Status {
@@ -788,21 +916,7 @@ pub fn sweep_parts_of(bytes: &[u8], path: &Path) -> Result<SweepParts, OutputErr
     };
     let identity = SweepIdentity::from_entries(&entries, config_toml)
         .ok_or_else(|| OutputError::UnreadableSweepMetadata { path: path_buf() })?;
-    let part = match entries.get("part").map(String::as_str) {
-        Some("all") => Part::All,
-        Some(text) => {
-            let (k, n) = text
-                .strip_prefix("shard ")
-                .and_then(|s| s.split_once('/'))
-                .and_then(|(k, n)| Some((k.parse().ok()?, n.parse().ok()?)))
-                .ok_or_else(|| OutputError::UnreadablePart {
-                    path: path_buf(),
-                    part: text.to_string(),
-                })?;
-            Part::Shard(k, n)
-        }
-        None => return Err(OutputError::NoPart { path: path_buf() }),
-    };
+    let part = part_of(&entries, path)?;
     let status = match entries.get("status").map(String::as_str) {
         Some("complete") => Status::Complete,
         Some("interrupted") => Status::Interrupted,
@@ -825,6 +939,119 @@ pub fn sweep_parts_of(bytes: &[u8], path: &Path) -> Result<SweepParts, OutputErr
         provenance,
         part,
         status,
+        members,
+    })
+}
+
+/// The part of the grid named in a `sweep` metadata record or start attachment.
+fn part_of(entries: &BTreeMap<String, String>, path: &Path) -> Result<Part, OutputError> {
+    let text = entries.get("part").ok_or_else(|| OutputError::NoPart {
+        path: path.to_path_buf(),
+    })?;
+    Part::parse(text).ok_or_else(|| OutputError::UnreadablePart {
+        path: path.to_path_buf(),
+        part: text.clone(),
+    })
+}
+
+/// One message of a `.partial` left by a killed run.
+pub struct RecoveredMessage {
+    pub topic: String,
+    pub log_time: u64,
+    pub data: Vec<u8>,
+}
+
+/// What a `.partial` left by a killed run still holds: the messages of its
+/// complete chunks (each chunk's CRC checked before any of its records is
+/// taken) up to the first record that ends early or fails a check, and its
+/// attachments (each with its CRC) up to there.
+pub struct Recovered {
+    pub messages: Vec<RecoveredMessage>,
+    pub attachments: BTreeMap<String, Vec<u8>>,
+    /// What ended the read (None: the file is whole).
+    pub end: Option<mcap::McapError>,
+}
+
+/// Reads a `.partial` as [`Recovered`] describes. The sweep writer closes
+/// chunks only between members ([`CHUNK_BYTES`]), so the messages hold whole
+/// members.
+pub fn recovered_messages(bytes: &[u8]) -> Recovered {
+    let mut topics: BTreeMap<u16, String> = BTreeMap::new();
+    let mut messages = Vec::new();
+    let mut attachments = BTreeMap::new();
+    let end = super::reader::for_each_verified_record(bytes, |record| match record {
+        mcap::records::Record::Channel(channel) => {
+            topics.insert(channel.id, channel.topic);
+        }
+        mcap::records::Record::Message { header, data } => {
+            if let Some(topic) = topics.get(&header.channel_id) {
+                messages.push(RecoveredMessage {
+                    topic: topic.clone(),
+                    log_time: header.log_time,
+                    data: data.into_owned(),
+                });
+            }
+        }
+        mcap::records::Record::Attachment { header, data, .. } => {
+            attachments.insert(header.name, data.into_owned());
+        }
+        _ => {}
+    })
+    .err();
+    Recovered {
+        messages,
+        attachments,
+        end,
+    }
+}
+
+/// [`read_sweep_parts`] of the `.partial` `bytes` a killed run left at `path`:
+/// the identity and part from its start attachment, the members of its
+/// complete chunks, status interrupted.
+pub fn recovered_parts_of(bytes: &[u8], path: &Path) -> Result<SweepParts, OutputError> {
+    use prost::Message;
+    if !bytes.starts_with(mcap::MAGIC) {
+        return Err(OutputError::NotMcap {
+            path: path.to_path_buf(),
+            error: mcap::McapError::BadMagic,
+        });
+    }
+    let recovered = recovered_messages(bytes);
+    let attachment = |name: &str| {
+        recovered
+            .attachments
+            .get(name)
+            .map(|data| String::from_utf8_lossy(data).into_owned())
+    };
+    let (Some(config_toml), Some(start)) =
+        (attachment("config.toml"), attachment(START_ATTACHMENT))
+    else {
+        return Err(OutputError::UnrecoverablePartial {
+            path: path.to_path_buf(),
+        });
+    };
+    let entries: BTreeMap<String, String> = start
+        .lines()
+        .filter_map(|line| line.split_once('='))
+        .map(|(key, value)| (key.to_string(), value.to_string()))
+        .collect();
+    let identity = SweepIdentity::from_entries(&entries, config_toml).ok_or_else(|| {
+        OutputError::UnreadableSweepMetadata {
+            path: path.to_path_buf(),
+        }
+    })?;
+    let part = part_of(&entries, path)?;
+    let mut members = std::collections::BTreeSet::new();
+    for message in &recovered.messages {
+        if message.topic == "/sweep/member" {
+            members.insert(MemberSummary::decode(&message.data[..])?.index);
+        }
+    }
+    Ok(SweepParts {
+        identity,
+        provenance: BTreeMap::new(),
+        part,
+        status: Status::Interrupted,
         members,
     })
 }

@@ -3,19 +3,26 @@
 //! one-axis plots ([`PlotPoints`]), the end of a record (the run's warnings,
 //! the check, the maps, provenance) and the members a resumed file still lacks.
 
-use std::path::Path;
+use std::collections::{BTreeMap, BTreeSet};
+use std::path::{Path, PathBuf};
 
 use super::foxglove::LogLevel;
 use super::plot::SweepPoint;
+use super::reader::read_bounded;
+use super::recorder::partial_path;
 use super::run_file::Provenance;
+use super::schema::MemberSummary;
 use super::sweep_file::{
-    read_sweep_parts, summary_map_row, Part, Status, SweepIdentity, SweepRecorder,
+    read_sweep_parts, recovered_parts_of, Part, Status, SweepIdentity, SweepParts, SweepRecorder,
 };
 use super::OutputError;
+use crate::analysis::classify::ResponseClass;
 use crate::backend::reference_check::Checked;
 use crate::sweep::check::Tolerances;
-use crate::sweep::maps::{MapCollector, MetricMap};
-use crate::sweep::{Analysed, RunPlan, Selection, Sink, Sweep, SweepError, Tally};
+use crate::sweep::maps::MetricMap;
+use crate::sweep::{
+    Analysed, BackendInfo, MemberSpec, RunPlan, Selection, Sink, Sweep, SweepError, Tally,
+};
 
 /// Diverged members logged one by one at most; the rest are counted.
 pub const MAX_LOGGED_MEMBERS: usize = 100;
@@ -27,21 +34,76 @@ pub struct RecordSink {
     pub recorder: SweepRecorder,
     plan: RunPlan,
     diverged: usize,
+    /// The backend of the chunk being accepted ([`Sink::computed_on`]).
+    computed_on: BackendInfo,
+    /// The `.partial` of a killed run being resumed, read under the lock.
+    left: Option<Vec<u8>>,
 }
 
 impl RecordSink {
-    /// Creates the file of `sweep` at `path` (written as `path.partial` until
-    /// it is finished).
-    pub fn create(path: &Path, sweep: &Sweep) -> Result<RecordSink, OutputError> {
+    /// Creates the file of `part` of `sweep` at `path` (written as
+    /// `path.partial` until it is finished).
+    pub fn create(path: &Path, sweep: &Sweep, part: Part) -> Result<RecordSink, OutputError> {
+        RecordSink::create_with(path, sweep, part, false)
+    }
+
+    /// [`RecordSink::create`] for `--resume` from `resume`: a `.partial` left by a
+    /// killed run is read under the lock before it is replaced, and must
+    /// still hold the members [`resume_selection`] found in it.
+    pub fn resume(
+        path: &Path,
+        sweep: &Sweep,
+        part: Part,
+        resume: &Resume,
+    ) -> Result<RecordSink, OutputError> {
+        let from_partial = resume.source == ResumeSource::Partial;
+        let sink = RecordSink::create_with(path, sweep, part, from_partial)?;
+        if !from_partial {
+            return Ok(sink);
+        }
+        let parts = sink
+            .left
+            .as_deref()
+            .map(|bytes| super::sweep_file::recovered_parts_of(bytes, &resume.path));
+        match parts {
+            Some(Ok(parts)) if parts.members == resume.kept => Ok(sink),
+            _ => {
+                sink.recorder.abandon();
+                Err(OutputError::ChangedWhileStarting {
+                    path: resume.path.clone(),
+                })
+            }
+        }
+    }
+
+    fn create_with(
+        path: &Path,
+        sweep: &Sweep,
+        part: Part,
+        take_partial: bool,
+    ) -> Result<RecordSink, OutputError> {
+        let (mut recorder, left) = SweepRecorder::create_with(
+            path,
+            &sweep.base,
+            sweep.time_axis(),
+            sweep.grid.axes.len(),
+            take_partial,
+        )?;
+        let identity = SweepIdentity::new(&sweep.grid, &sweep.base, &sweep.plan);
+        if let Err(error) = recorder.begin(&identity, part) {
+            recorder.abandon();
+            return Err(error);
+        }
         Ok(RecordSink {
-            recorder: SweepRecorder::create(
-                path,
-                &sweep.base,
-                sweep.time_axis(),
-                sweep.grid.axes.len(),
-            )?,
+            recorder,
             plan: sweep.plan,
             diverged: 0,
+            computed_on: BackendInfo {
+                backend: String::new(),
+                adapter: String::new(),
+                precision: String::new(),
+            },
+            left,
         })
     }
 
@@ -50,19 +112,19 @@ impl RecordSink {
         self.recorder.log(level, 0, message)
     }
 
-    /// Copies the members of the resumed file `path` (maps are recomputed),
-    /// adding their map values to `maps`. Returns the members copied.
-    pub fn copy_from(
+    /// Copies the members `resume` keeps (maps are recomputed), handing each
+    /// one's summary to `add`. Returns the members copied.
+    pub fn copy_kept(
         &mut self,
-        path: &Path,
-        maps: Option<&mut MapCollector>,
+        resume: &Resume,
+        add: impl FnMut(&MemberSummary),
     ) -> Result<u64, OutputError> {
-        let mut maps = maps;
-        self.recorder.copy_from(path, |summary| {
-            if let Some(maps) = maps.as_mut() {
-                maps.add_row(summary.index, summary_map_row(summary));
-            }
-        })
+        let copied = match self.left.take() {
+            Some(bytes) => self.recorder.copy_recovered(&bytes, add)?,
+            None => self.recorder.copy_from(&resume.path, add)?,
+        };
+        self.recorder.close_chunk()?;
+        Ok(copied)
     }
 
     /// The run's closing warnings: how many members diverged beyond those
@@ -149,7 +211,8 @@ impl Sink for RecordSink {
     fn accept(&mut self, members: &[Analysed]) -> Result<(), SweepError> {
         for Analysed { record, analysis } in members {
             let spec = record.spec;
-            self.recorder.write_member(record, analysis, &self.plan)?;
+            self.recorder
+                .write_member(record, analysis, &self.plan, &self.computed_on)?;
             if record.diverged() {
                 self.diverged += 1;
                 if self.diverged <= MAX_LOGGED_MEMBERS {
@@ -172,11 +235,17 @@ impl Sink for RecordSink {
                 }
             }
         }
-        Ok(())
+        // A kill from here on loses none of these members.
+        Ok(self.recorder.close_chunk()?)
     }
 
     fn notice(&mut self, text: &str) -> Result<(), SweepError> {
         Ok(self.log(LogLevel::Warning, text.to_string())?)
+    }
+
+    fn computed_on(&mut self, info: &BackendInfo) -> Result<(), SweepError> {
+        self.computed_on = info.clone();
+        Ok(())
     }
 }
 
@@ -219,23 +288,157 @@ pub enum ResumeError {
     Different(Vec<String>),
 }
 
-/// The members of `part` of `sweep` that the file `path` lacks; refuses a
-/// file of another sweep or another part.
-pub fn resume_selection(path: &Path, sweep: &Sweep, part: Part) -> Result<Selection, ResumeError> {
-    let parts = read_sweep_parts(path)?;
+/// A kept member of a resumed file, as the run's summary counts it.
+pub struct KeptMember {
+    pub spec: MemberSpec,
+    pub class: ResponseClass,
+    pub shares: [f64; 3],
+    pub diverged: bool,
+    /// The Lyapunov shadow was run (`lyapunov_requested`) and failed.
+    pub shadow_failed: bool,
+}
+
+impl KeptMember {
+    /// None for a summary naming an unknown model or class.
+    pub fn of(summary: &MemberSummary, lyapunov_requested: bool) -> Option<KeptMember> {
+        Some(KeptMember {
+            spec: super::sweep_file::member_spec(summary)?,
+            class: ResponseClass::from_name(&summary.class)?,
+            shares: [
+                summary.surface_share,
+                summary.separation_share,
+                summary.back_share,
+            ],
+            diverged: summary.diverged,
+            shadow_failed: lyapunov_requested && !summary.diverged && !summary.lyapunov_computed,
+        })
+    }
+}
+
+/// `new` with the backend, adapter and precision of the kept file's
+/// provenance, and the backends and precisions its members record
+/// (`by_backend`, "gpu f32" → members), joined in ("gpu | cpu") where they
+/// differ: a resumed file records every backend that computed its members.
+pub fn joined_provenance(
+    mut new: Provenance,
+    kept: &BTreeMap<String, String>,
+    by_backend: &BTreeMap<String, u64>,
+) -> Provenance {
+    let join = |field: &mut String, others: Vec<&str>| {
+        let mut all: Vec<&str> = others
+            .into_iter()
+            .flat_map(|other| other.split(" | "))
+            .filter(|part| !part.is_empty())
+            .collect();
+        all.push(field.as_str());
+        let mut distinct: Vec<&str> = Vec::new();
+        for part in all {
+            if !distinct.contains(&part) {
+                distinct.push(part);
+            }
+        }
+        *field = distinct.join(" | ");
+    };
+    let recorded = |at: usize| -> Vec<&str> {
+        by_backend
+            .keys()
+            .filter_map(|key| key.split(' ').nth(at).filter(|_| key != "not recorded"))
+            .collect()
+    };
+    let old = |name: &str| {
+        kept.get(name)
+            .map(String::as_str)
+            .into_iter()
+            .collect::<Vec<_>>()
+    };
+    join(&mut new.backend, [old("backend"), recorded(0)].concat());
+    join(&mut new.adapter, old("adapter"));
+    join(&mut new.precision, [old("precision"), recorded(1)].concat());
+    new
+}
+
+/// Where a resumed sweep's kept members come from.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ResumeSource {
+    /// A finished (complete or interrupted) file.
+    File,
+    /// The `.partial` a killed run left: its complete chunks.
+    Partial,
+}
+
+/// What `--resume` keeps and what it runs.
+#[derive(Clone, Debug)]
+pub struct Resume {
+    /// The file the resumed run completes (never a `.partial`).
+    pub target: PathBuf,
+    /// The file the kept members are read from: `target` or its `.partial`.
+    pub path: PathBuf,
+    pub source: ResumeSource,
+    pub kept: BTreeSet<u64>,
+    /// The kept file's `provenance` metadata (none in a `.partial`).
+    pub provenance: BTreeMap<String, String>,
+    /// The members of the part still to run.
+    pub selection: Selection,
+}
+
+/// The members of `part` of `sweep` that `--resume path` keeps, and those
+/// still to run. `path` names the file (`X.mcap`) or its `.partial`; of the
+/// finished file and the `.partial` a killed run left (its complete chunks),
+/// the one holding more members of this sweep is kept (the file on a tie).
+/// Refuses a file of another sweep or another part.
+pub fn resume_selection(path: &Path, sweep: &Sweep, part: Part) -> Result<Resume, ResumeError> {
+    let target = match path.to_str().and_then(|p| p.strip_suffix(".partial")) {
+        Some(stripped) if !stripped.is_empty() => PathBuf::from(stripped),
+        _ => path.to_path_buf(),
+    };
+    let partial = partial_path(&target);
     let identity = SweepIdentity::new(&sweep.grid, &sweep.base, &sweep.plan);
-    let mut differences = parts.identity.differences(&identity);
-    if parts.part != part {
-        differences.push("--shard".to_string());
-    }
-    if !differences.is_empty() {
-        return Err(ResumeError::Different(differences));
-    }
+    let check = |parts: SweepParts| -> Result<SweepParts, ResumeError> {
+        let mut differences = parts.identity.differences(&identity);
+        if parts.part != part {
+            differences.push("--shard".to_string());
+        }
+        match differences.is_empty() {
+            true => Ok(parts),
+            false => Err(ResumeError::Different(differences)),
+        }
+    };
+    let file = (target.exists() || !partial.exists()).then(|| {
+        read_sweep_parts(&target)
+            .map_err(ResumeError::from)
+            .and_then(check)
+    });
+    let left = std::fs::symlink_metadata(&partial)
+        .is_ok_and(|m| m.file_type().is_file())
+        .then(|| {
+            read_bounded(&partial)
+                .and_then(|bytes| recovered_parts_of(&bytes, &partial))
+                .map_err(ResumeError::from)
+                .and_then(check)
+        });
+    let (source, parts) = match (file, left) {
+        (Some(Ok(file)), Some(Ok(left))) if left.members.len() > file.members.len() => {
+            (ResumeSource::Partial, left)
+        }
+        (Some(Ok(file)), _) => (ResumeSource::File, file),
+        (_, Some(Ok(left))) => (ResumeSource::Partial, left),
+        (Some(Err(error)), _) | (None, Some(Err(error))) => return Err(error),
+        (None, None) => unreachable!("invariant: the file is read when no .partial exists"),
+    };
     let range = match part {
         Part::All => 0..sweep.grid.len(),
         Part::Shard(k, n) => crate::sweep::shard_range(sweep.grid.len(), k, n),
     };
-    Ok(Selection::Indices(
-        range.filter(|i| !parts.members.contains(i)).collect(),
-    ))
+    let selection = Selection::Indices(range.filter(|i| !parts.members.contains(i)).collect());
+    Ok(Resume {
+        path: match source {
+            ResumeSource::File => target.clone(),
+            ResumeSource::Partial => partial,
+        },
+        target,
+        source,
+        kept: parts.members,
+        provenance: parts.provenance,
+        selection,
+    })
 }
