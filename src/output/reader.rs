@@ -259,6 +259,9 @@ enum Field {
     Bytes64,
     /// A map of strings with a u32 length in bytes: strings inside too.
     StringMap,
+    /// Entries of this many bytes with a u32 length in bytes: mcap reads
+    /// whole entries, past the length when it is not a multiple.
+    Entries32(usize),
 }
 
 /// The fields of a record with a length-prefixed field, up to the last one
@@ -271,11 +274,11 @@ fn layout(opcode: u8) -> &'static [Field] {
         op::SCHEMA => &[Fixed(2), Bytes32, Bytes32, Bytes32],
         op::CHANNEL => &[Fixed(4), Bytes32, Bytes32, StringMap],
         op::CHUNK => &[Fixed(28), Bytes32, Bytes64],
-        op::MESSAGE_INDEX => &[Fixed(2), Bytes32],
-        op::CHUNK_INDEX => &[Fixed(32), Bytes32, Fixed(8), Bytes32],
+        op::MESSAGE_INDEX => &[Fixed(2), Entries32(16)],
+        op::CHUNK_INDEX => &[Fixed(32), Entries32(10), Fixed(8), Bytes32],
         op::ATTACHMENT => &[Fixed(16), Bytes32, Bytes32, Bytes64],
         op::ATTACHMENT_INDEX => &[Fixed(40), Bytes32, Bytes32],
-        op::STATISTICS => &[Fixed(42), Bytes32],
+        op::STATISTICS => &[Fixed(42), Entries32(10)],
         op::METADATA => &[Bytes32, StringMap],
         op::METADATA_INDEX => &[Fixed(16), Bytes32],
         _ => &[],
@@ -314,6 +317,12 @@ fn length_beyond_record(opcode: u8, body: &[u8]) -> Option<u64> {
                 if !skip(&mut rest, n as u64) {
                     // Too short for its fixed fields: the parser says so.
                     return None;
+                }
+            }
+            Field::Entries32(size) => {
+                let len = take_len(&mut rest, 4)?;
+                if len % size as u64 != 0 || !skip(&mut rest, len) {
+                    return Some(len);
                 }
             }
             Field::Bytes32 | Field::Bytes64 | Field::StringMap => {
@@ -469,6 +478,17 @@ mod tests {
             length_beyond_record(op::METADATA, &bad_key),
             Some(u32::MAX as u64)
         );
+        // A chunk index whose offsets map is not whole entries (mcap reads
+        // the last one past the map, into the compression string's length).
+        let chunk_index = [
+            vec![0u8; 32],
+            5u32.to_le_bytes().to_vec(),
+            vec![0u8; 5 + 8],
+            string("none"),
+            vec![0u8; 16],
+        ]
+        .concat();
+        assert_eq!(length_beyond_record(op::CHUNK_INDEX, &chunk_index), Some(5));
         // A truncated input goes to the parser, which reports it.
         assert_eq!(length_beyond_record(op::HEADER, &header[..2]), None);
     }
