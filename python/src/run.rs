@@ -14,14 +14,13 @@ use std::sync::atomic::{AtomicU64, Ordering};
 
 use pyo3::prelude::*;
 
-use gearsweep::analysis::spectrum::strongest_lines;
 use gearsweep::backend::reference_check::{check_kept, members_to_check, tolerances, Checked};
 use gearsweep::backend::{open, BackendKind, FallbackBackend};
 use gearsweep::model::InvalidParameter;
 use gearsweep::output::foxglove::LogLevel;
 use gearsweep::output::run_file::{now_utc, Provenance};
-use gearsweep::output::schema::{CheckResult, MemberSummary, PointAttractorSet};
-use gearsweep::output::sweep_file::{Part, Status, SweepIdentity};
+use gearsweep::output::schema::{CheckResult, PointAttractorSet};
+use gearsweep::output::sweep_file::{member_summary, MemberLayout, Part, Status, SweepIdentity};
 use gearsweep::output::sweep_run::RecordSink;
 use gearsweep::sweep::attractors::{AttractorSink, PointAttractors};
 use gearsweep::sweep::check::Kept;
@@ -216,7 +215,8 @@ impl Backend for Watched<'_> {
 }
 
 /// Every member's `MemberSummary`, as the record writes it
-/// (`SweepRecorder::write_member`), with its Poincaré points and spectrum.
+/// (`gearsweep::output::sweep_file::member_summary`), with its Poincaré
+/// points and spectrum.
 struct Rows {
     time_axis: Option<SweepAxis>,
     axes: usize,
@@ -224,61 +224,21 @@ struct Rows {
     period_limit: u32,
     rows: Vec<MemberRow>,
     notices: Vec<String>,
+    /// The backend of the chunk being accepted.
+    computed_on: BackendInfo,
 }
 
 impl Rows {
-    fn row(&self, Analysed { record, analysis }: &Analysed) -> MemberRow {
-        let spec = &record.spec;
-        let shares = record.shares();
-        let class = analysis.metrics.class;
-        let peak = strongest_lines(&analysis.spectrum, 1)
-            .first()
-            .copied()
-            .unwrap_or((0.0, 0.0));
-        let lyapunov = record.lyapunov;
-        let plan = &self.plan;
-        let summary = MemberSummary {
-            index: spec.index,
-            model: spec.model.name().to_string(),
-            speed_rpm: spec.speed_rpm,
-            ra_um: spec.ra_um,
-            dim: spec.dim,
-            samples: record.samples(),
-            surface_share: shares[0],
-            separation_share: shares[1],
-            back_share: shares[2],
-            ldmf: record.ldmf(),
-            dte_min_um: record.dte_min_um,
-            dte_max_um: record.dte_max_um,
-            dte_pp_um: record.dte_pp_um(),
-            alpha_pp_deg: record.alpha_pp_deg(),
-            poincare_distinct: analysis.distinct as u32,
-            diverged: record.diverged(),
-            diverged_cycle: record.diverged_cycle.unwrap_or(0),
-            dte_rate_min_m_per_s: record.dte_rate_min_m_per_s,
-            dte_rate_max_m_per_s: record.dte_rate_max_m_per_s,
-            alpha_min_deg: record.alpha_min_rad.to_degrees(),
-            alpha_max_deg: record.alpha_max_rad.to_degrees(),
-            steps_per_cycle: plan.steps_per_cycle,
-            recorded_cycles: plan.recorded_cycles,
-            class: class.name(),
-            period: class.period(),
-            class_code: class.code(self.period_limit),
-            lyapunov_computed: lyapunov.is_some(),
-            lyapunov_per_cycle: lyapunov.map_or(0.0, |l| l.per_cycle),
-            lyapunov_per_second: lyapunov.map_or(0.0, |l| l.per_second),
-            lyapunov_cycles: lyapunov.map_or(0, |l| l.cycles),
-            spectrum_peak_order: peak.0,
-            spectrum_peak_um: peak.1,
-            x: self.time_axis.map_or(spec.index as f64, |a| a.value(spec)),
-            axis_values: spec.coords[..self.axes].to_vec(),
-            start: spec.start,
-            branch: spec.branch,
-            start_r_offset_um: record.start.offset().map_or(f64::NAN, |o| o.0),
-            start_r_rate_offset: record.start.offset().map_or(f64::NAN, |o| o.1),
+    fn row(&self, analysed: &Analysed) -> MemberRow {
+        let Analysed { record, analysis } = analysed;
+        let layout = MemberLayout {
+            plan: &self.plan,
+            time_axis: self.time_axis,
+            axes: self.axes,
+            period_limit: self.period_limit,
         };
         MemberRow {
-            summary,
+            summary: member_summary(record, analysis, &layout, &self.computed_on),
             poincare_q_um: record.poincare.iter().map(|p| p.0).collect(),
             poincare_rate_m_per_s: record.poincare.iter().map(|p| p.1).collect(),
             spectrum_um: analysis.spectrum.iter().map(|s| s.1 as f32).collect(),
@@ -287,6 +247,11 @@ impl Rows {
 }
 
 impl Sink for Rows {
+    fn computed_on(&mut self, info: &BackendInfo) -> Result<(), SweepError> {
+        self.computed_on = info.clone();
+        Ok(())
+    }
+
     fn accept(&mut self, members: &[Analysed]) -> Result<(), SweepError> {
         let rows: Vec<MemberRow> = members.iter().map(|m| self.row(m)).collect();
         self.rows.extend(rows);
@@ -345,7 +310,6 @@ pub fn sweep(
         .map_err(Failure::from)?;
     let sweep = Sweep::new(grid, base, options).map_err(Failure::from)?;
     let out = request.out.as_ref().map(PathBuf::from);
-    check_resources(&sweep, false, out.as_deref()).map_err(Failure::from)?;
     let backend_name = request.backend.clone();
     with_backend(&backend_name, |backend, notice| {
         run_opened(py, &sweep, &request, out, backend, notice, progress)
@@ -362,6 +326,18 @@ fn run_opened(
     notice: Option<String>,
     progress: Option<Py<PyAny>>,
 ) -> Result<SweepResult, Stopped> {
+    // The estimate of the record and of the chunk in flight, before any work.
+    let chunk_members = (backend.max_chunk_members(&sweep.plan) as u64)
+        .min(sweep.chunk_limit.map_or(u64::MAX, |limit| limit as u64))
+        .min(sweep.selection.len());
+    check_resources(
+        sweep,
+        false,
+        out.as_deref(),
+        sweep.selection.len(),
+        chunk_members,
+    )
+    .map_err(Failure::from)?;
     let info = backend.info();
     let start_time = now_utc();
     let kept = if info.backend == "cpu" {
@@ -377,6 +353,7 @@ fn run_opened(
         period_limit: sweep.base.analysis.period_limit,
         rows: Vec::with_capacity(sweep.selection.len() as usize),
         notices: notice.iter().cloned().collect(),
+        computed_on: info.clone(),
     };
     let mut kept = kept;
     let mut tally = Tally::default();
@@ -386,7 +363,7 @@ fn run_opened(
         .and_then(|_| MapCollector::new(&sweep.grid, sweep.base.analysis.period_limit));
     let mut record = match &out {
         Some(path) => {
-            let mut sink = RecordSink::create(path, sweep)?;
+            let mut sink = RecordSink::create(path, sweep, Part::All)?;
             let opened = sink
                 .log(
                     LogLevel::Info,

@@ -37,6 +37,84 @@ use crate::sweep::{BackendInfo, MemberAnalysis, MemberRecord, MemberSpec, RunPla
 /// Nanoseconds of log time per grid index (sweeps along more than one axis).
 pub const NS_PER_MEMBER: u64 = 1_000_000;
 
+/// What a member's `/sweep/member` message depends on beyond the member.
+#[derive(Clone, Copy, Debug)]
+pub struct MemberLayout<'a> {
+    pub plan: &'a RunPlan,
+    /// The axis of a 1D sweep (its value is the message's `x`).
+    pub time_axis: Option<SweepAxis>,
+    /// Axes of the grid (the length of `axis_values`).
+    pub axes: usize,
+    pub period_limit: u32,
+}
+
+/// The `/sweep/member` message of `record` with its analyses, computed on
+/// `computed_on` (the record's and every other caller's one builder).
+pub fn member_summary(
+    record: &MemberRecord,
+    analysed: &MemberAnalysis,
+    layout: &MemberLayout<'_>,
+    computed_on: &BackendInfo,
+) -> MemberSummary {
+    let spec = &record.spec;
+    let x = layout
+        .time_axis
+        .map_or(spec.index as f64, |a| a.value(spec));
+    let shares = record.shares();
+    let class = analysed.metrics.class;
+    let peak = strongest_lines(&analysed.spectrum, 1)
+        .first()
+        .copied()
+        .unwrap_or((0.0, 0.0));
+    let lyapunov = record.lyapunov;
+    // A member that diverged has no statistics of its recorded window
+    // (its extremes would be ±∞, or ±3.4e38 from the GPU's f32): NaN
+    // (docs/OUTPUT.md).
+    let stat = |value: f64| if record.diverged() { f64::NAN } else { value };
+    MemberSummary {
+        index: spec.index,
+        model: spec.model.name().to_string(),
+        speed_rpm: spec.speed_rpm,
+        ra_um: spec.ra_um,
+        dim: spec.dim,
+        samples: record.samples(),
+        surface_share: stat(shares[0]),
+        separation_share: stat(shares[1]),
+        back_share: stat(shares[2]),
+        ldmf: stat(record.ldmf()),
+        dte_min_um: stat(record.dte_min_um),
+        dte_max_um: stat(record.dte_max_um),
+        dte_pp_um: stat(record.dte_pp_um()),
+        alpha_pp_deg: stat(record.alpha_pp_deg()),
+        poincare_distinct: analysed.distinct as u32,
+        diverged: record.diverged(),
+        diverged_cycle: record.diverged_cycle.unwrap_or(0),
+        dte_rate_min_m_per_s: stat(record.dte_rate_min_m_per_s),
+        dte_rate_max_m_per_s: stat(record.dte_rate_max_m_per_s),
+        alpha_min_deg: stat(record.alpha_min_rad.to_degrees()),
+        alpha_max_deg: stat(record.alpha_max_rad.to_degrees()),
+        steps_per_cycle: layout.plan.steps_per_cycle,
+        recorded_cycles: layout.plan.recorded_cycles,
+        class: class.name(),
+        period: class.period(),
+        class_code: class.code(layout.period_limit),
+        lyapunov_computed: lyapunov.is_some(),
+        lyapunov_per_cycle: lyapunov.map_or(0.0, |l| l.per_cycle),
+        lyapunov_per_second: lyapunov.map_or(0.0, |l| l.per_second),
+        lyapunov_cycles: lyapunov.map_or(0, |l| l.cycles),
+        spectrum_peak_order: stat(peak.0),
+        spectrum_peak_um: stat(peak.1),
+        x,
+        axis_values: spec.coords[..layout.axes].to_vec(),
+        start: spec.start,
+        branch: spec.branch,
+        start_r_offset_um: record.start.offset().map_or(f64::NAN, |o| o.0),
+        start_r_rate_offset: record.start.offset().map_or(f64::NAN, |o| o.1),
+        backend: computed_on.backend.clone(),
+        precision: computed_on.precision.clone(),
+    }
+}
+
 /// Basin images written per sweep at most (one per parameter point).
 pub const MAX_BASIN_IMAGES: usize = 64;
 /// A chunk is closed at the first member boundary after it holds this many
@@ -192,60 +270,18 @@ impl SweepRecorder {
         let spec = &record.spec;
         let t = self.log_time(spec);
         let x = self.time_axis.map_or(spec.index as f64, |a| a.value(spec));
-        let shares = record.shares();
-        let class = analysed.metrics.class;
         let spectrum = &analysed.spectrum;
-        let peak = strongest_lines(spectrum, 1)
-            .first()
-            .copied()
-            .unwrap_or((0.0, 0.0));
-        let lyapunov = record.lyapunov;
-        // A member that diverged has no statistics of its recorded window
-        // (its extremes would be ±∞, or ±3.4e38 from the GPU's f32): NaN
-        // (docs/OUTPUT.md).
-        let stat = |value: f64| if record.diverged() { f64::NAN } else { value };
-        let summary = MemberSummary {
-            index: spec.index,
-            model: spec.model.name().to_string(),
-            speed_rpm: spec.speed_rpm,
-            ra_um: spec.ra_um,
-            dim: spec.dim,
-            samples: record.samples(),
-            surface_share: stat(shares[0]),
-            separation_share: stat(shares[1]),
-            back_share: stat(shares[2]),
-            ldmf: stat(record.ldmf()),
-            dte_min_um: stat(record.dte_min_um),
-            dte_max_um: stat(record.dte_max_um),
-            dte_pp_um: stat(record.dte_pp_um()),
-            alpha_pp_deg: stat(record.alpha_pp_deg()),
-            poincare_distinct: analysed.distinct as u32,
-            diverged: record.diverged(),
-            diverged_cycle: record.diverged_cycle.unwrap_or(0),
-            dte_rate_min_m_per_s: stat(record.dte_rate_min_m_per_s),
-            dte_rate_max_m_per_s: stat(record.dte_rate_max_m_per_s),
-            alpha_min_deg: stat(record.alpha_min_rad.to_degrees()),
-            alpha_max_deg: stat(record.alpha_max_rad.to_degrees()),
-            steps_per_cycle: plan.steps_per_cycle,
-            recorded_cycles: plan.recorded_cycles,
-            class: class.name(),
-            period: class.period(),
-            class_code: class.code(self.analysis.period_limit),
-            lyapunov_computed: lyapunov.is_some(),
-            lyapunov_per_cycle: lyapunov.map_or(0.0, |l| l.per_cycle),
-            lyapunov_per_second: lyapunov.map_or(0.0, |l| l.per_second),
-            lyapunov_cycles: lyapunov.map_or(0, |l| l.cycles),
-            spectrum_peak_order: stat(peak.0),
-            spectrum_peak_um: stat(peak.1),
-            x,
-            axis_values: spec.coords[..self.axes].to_vec(),
-            start: spec.start,
-            branch: spec.branch,
-            start_r_offset_um: record.start.offset().map_or(f64::NAN, |o| o.0),
-            start_r_rate_offset: record.start.offset().map_or(f64::NAN, |o| o.1),
-            backend: computed_on.backend.clone(),
-            precision: computed_on.precision.clone(),
-        };
+        let summary = member_summary(
+            record,
+            analysed,
+            &MemberLayout {
+                plan,
+                time_axis: self.time_axis,
+                axes: self.axes,
+                period_limit: self.analysis.period_limit,
+            },
+            computed_on,
+        );
         self.count_backend(&summary);
         self.recorder.write(self.member, t, &summary)?;
         let points = MemberPoincare {
@@ -750,7 +786,9 @@ impl SweepIdentity {
     fn entries(&self) -> BTreeMap<String, String> {
         [
             ("models", self.models.join(",")),
-            ("grid", self.grid.clone()),
+            // One line (the start attachment holds a `key=value` per line):
+            // no axis, continuation or start text holds a '|'.
+            ("grid", self.grid.replace('\n', "|")),
             ("axes", self.axis_names().join(",")),
             ("poincare_k", self.poincare_k.to_string()),
             ("lyapunov", self.lyapunov.to_string()),
@@ -770,7 +808,7 @@ impl SweepIdentity {
             config_toml,
             models: get("models")?.split(',').map(str::to_string).collect(),
             grid: match get("grid") {
-                Some(grid) => grid.to_string(),
+                Some(grid) => grid.replace('|', "\n"),
                 None => grid_of_three_lists(|k| get(k).map(str::to_string))?,
             },
             poincare_k: get("poincare_k")?.parse().ok()?,
