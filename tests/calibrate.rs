@@ -48,10 +48,9 @@ fn a_tiny_search_writes_its_evaluations_and_resumes_without_rerunning() {
     assert!(printed.contains("best by fit loss (FITTED)"), "{printed}");
     let log = std::fs::read_to_string(out.join("evaluations.jsonl")).expect("log");
     let lines = log.lines().count();
-    assert!(
-        lines >= 5,
-        "{lines} evaluations: the defaults, two simplices, iterations"
-    );
+    // The defaults, and the two simplices' other vertex at least (their
+    // start is the defaults' configuration: scored once).
+    assert!(lines >= 3, "{lines} evaluations");
     let best = std::fs::read_to_string(out.join("best.toml")).expect("best.toml");
     assert!(best.starts_with("# FITTED"), "{best}");
     let report = std::fs::read_to_string(out.join("CALIBRATION.md")).expect("md");

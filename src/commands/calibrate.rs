@@ -29,7 +29,9 @@ use super::{open_backend, progress_bar};
 use crate::cli::{self, CalibrateArgs, Interrupted, UsageError};
 use crate::commands::out::outln;
 
-/// What the search has scored, by candidate label, and its log file.
+/// What the search has scored, by configuration (candidates that make the
+/// same configuration are one: the defaults and a start at the defaults'
+/// values), and its log file.
 struct Search<'a> {
     space: &'a Space,
     base: Config,
@@ -48,10 +50,11 @@ impl Search<'_> {
     /// from its Fig. 4 sweep (appended to the log).
     fn evaluate(&mut self, candidate: Candidate) -> Result<Evaluation> {
         let label = candidate.label();
-        if let Some(done) = self.done.get(&label) {
+        let config = candidate.config(&self.base).map_err(UsageError::from)?;
+        let key = config.to_toml();
+        if let Some(done) = self.done.get(&key) {
             return Ok(done.clone());
         }
-        let config = candidate.config(&self.base).map_err(UsageError::from)?;
         let sweep = fig4_sweep(&config, self.plan).map_err(UsageError::from)?;
         let clock = Instant::now();
         let mut rows = SweepRows::default();
@@ -78,8 +81,8 @@ impl Search<'_> {
             label
         );
         append_line(&self.log, &evaluation)?;
-        self.order.push(label.clone());
-        self.done.insert(label, evaluation.clone());
+        self.order.push(key.clone());
+        self.done.insert(key, evaluation.clone());
         Ok(evaluation)
     }
 }
@@ -235,14 +238,23 @@ pub fn run(args: &CalibrateArgs) -> Result<()> {
         plan,
         backend,
         log,
-        order: earlier.iter().map(|e| e.candidate.label()).collect(),
-        done: earlier
-            .into_iter()
-            .map(|e| (e.candidate.label(), e))
-            .collect(),
+        order: Vec::new(),
+        done: HashMap::new(),
         interrupted: false,
         swept: 0,
     });
+    for evaluation in earlier {
+        let mut search = search.borrow_mut();
+        let key = evaluation
+            .candidate
+            .config(&base)
+            .map_err(UsageError::from)?
+            .to_toml();
+        if !search.done.contains_key(&key) {
+            search.order.push(key.clone());
+            search.done.insert(key, evaluation);
+        }
+    }
     // The documented defaults first: the baseline every candidate is read against.
     let defaults = Candidate {
         readings: Vec::new(),
