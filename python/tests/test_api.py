@@ -193,13 +193,16 @@ def test_the_gil_is_released_while_members_integrate():
     counter = threading.Thread(target=count)
     counter.start()
     clock = time.monotonic()
-    g.sweep(axes={"speed": (2000, 2600, 50)}, backend="cpu", progress=False, cycles=50, transient=50)
+    # Long enough (about 0.5 s or more here) for a thread that holds the GIL
+    # to leave a visible gap; the property is counted in ticks, not seconds.
+    g.sweep(axes={"speed": (2000, 2600, 50)}, backend="cpu", progress=False, cycles=200, transient=200)
     seconds = time.monotonic() - clock
     done.set()
     counter.join()
     during = [t for t in ticks if clock < t < clock + seconds]
-    # A thread that held the GIL for the whole run would leave no ticks.
-    assert seconds > 0.2 and len(during) > 0.25 * seconds / 0.002
+    # A thread that held the GIL for the whole run would leave no ticks
+    # (at most one, taken as the sweep began).
+    assert len(during) >= 20 and len(during) > 0.25 * seconds / 0.002
 
 
 def test_to_pandas_and_to_xarray():
