@@ -20,7 +20,9 @@ use gearsweep::model::InvalidParameter;
 use gearsweep::output::foxglove::LogLevel;
 use gearsweep::output::run_file::{now_utc, Provenance};
 use gearsweep::output::schema::{CheckResult, PointAttractorSet};
-use gearsweep::output::sweep_file::{member_summary, MemberLayout, Part, Status, SweepIdentity};
+use gearsweep::output::sweep_file::{
+    check_result, member_summary, MemberLayout, Part, Status, SweepIdentity,
+};
 use gearsweep::output::sweep_run::RecordSink;
 use gearsweep::sweep::attractors::{AttractorSink, PointAttractors};
 use gearsweep::sweep::check::Kept;
@@ -529,23 +531,7 @@ pub fn provenance(info: &BackendInfo, start_time: String, command_line: &str) ->
     }
 }
 
-/// A check as `/sweep/check` holds it (as `SweepRecorder::write_check`).
+/// A check as `/sweep/check` holds it (`sweep_file::check_result`).
 pub fn check_message(checked: &Checked, tolerances: &str) -> CheckResult {
-    let (spec, check) = (&checked.reference.spec, &checked.check);
-    CheckResult {
-        index: spec.index,
-        model: spec.model.name().to_string(),
-        speed_rpm: spec.speed_rpm,
-        ra_um: spec.ra_um,
-        dim: spec.dim,
-        periodic: check.periodic,
-        sensitive: check.sensitive,
-        reference_distinct: check.reference_distinct as u32,
-        poincare_error: check.poincare_error.unwrap_or(-1.0),
-        share_error: check.share_error,
-        ldmf_error: check.ldmf_error,
-        spread_error: check.spread_error.unwrap_or(-1.0),
-        passed: check.passed,
-        tolerances: tolerances.to_string(),
-    }
+    check_result(&checked.reference.spec, &checked.check, tolerances)
 }

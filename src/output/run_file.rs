@@ -128,6 +128,38 @@ pub fn write_simulations(
     }
 }
 
+/// The `/gear/state` message of one recorded step (the record's and the
+/// Python package's one builder).
+pub fn gear_state(r: &crate::analysis::Record) -> GearState {
+    let s = &r.state;
+    GearState {
+        cycle: r.cycle,
+        step: r.step,
+        time_s: r.time_s,
+        x1_um: s[0],
+        y1_um: s[1],
+        x2_um: s[2],
+        y2_um: s[3],
+        u1_um: s[4],
+        u2_um: s[5],
+        x1_rate_m_per_s: s[6],
+        y1_rate_m_per_s: s[7],
+        x2_rate_m_per_s: s[8],
+        y2_rate_m_per_s: s[9],
+        u1_rate_m_per_s: s[10],
+        u2_rate_m_per_s: s[11],
+        dte_um: r.dte_um,
+        dte_rate_m_per_s: r.dte_rate_m_per_s,
+        alpha_deg: r.alpha_rad.to_degrees(),
+        beta_deg: r.beta_rad.to_degrees(),
+        centre_distance_um: r.centre_distance_um,
+        backlash_half_um: r.backlash_half_um,
+        mesh_force_n: r.mesh_force_n,
+        friction_force_n: r.friction_force_n,
+        mesh_state: r.mesh_state.code(),
+    }
+}
+
 fn fill(
     recorder: &mut Recorder,
     run: &SimulationRun<'_>,
@@ -168,34 +200,8 @@ fn fill(
     )?;
 
     for r in &trajectory.records {
-        let s = &r.state;
         let t = time_ns(r.time_s);
-        let message = GearState {
-            cycle: r.cycle,
-            step: r.step,
-            time_s: r.time_s,
-            x1_um: s[0],
-            y1_um: s[1],
-            x2_um: s[2],
-            y2_um: s[3],
-            u1_um: s[4],
-            u2_um: s[5],
-            x1_rate_m_per_s: s[6],
-            y1_rate_m_per_s: s[7],
-            x2_rate_m_per_s: s[8],
-            y2_rate_m_per_s: s[9],
-            u1_rate_m_per_s: s[10],
-            u2_rate_m_per_s: s[11],
-            dte_um: r.dte_um,
-            dte_rate_m_per_s: r.dte_rate_m_per_s,
-            alpha_deg: r.alpha_rad.to_degrees(),
-            beta_deg: r.beta_rad.to_degrees(),
-            centre_distance_um: r.centre_distance_um,
-            backlash_half_um: r.backlash_half_um,
-            mesh_force_n: r.mesh_force_n,
-            friction_force_n: r.friction_force_n,
-            mesh_state: r.mesh_state.code(),
-        };
+        let message = gear_state(r);
         recorder.write(state_channel, t, &message)?;
         if r.step == 0 {
             let point = PoincarePoint {

@@ -115,6 +115,27 @@ pub fn member_summary(
     }
 }
 
+/// The `/sweep/check` message of a member's check (the record's and the
+/// Python package's one builder).
+pub fn check_result(spec: &MemberSpec, check: &MemberCheck, tolerances: &str) -> CheckResult {
+    CheckResult {
+        index: spec.index,
+        model: spec.model.name().to_string(),
+        speed_rpm: spec.speed_rpm,
+        ra_um: spec.ra_um,
+        dim: spec.dim,
+        periodic: check.periodic,
+        sensitive: check.sensitive,
+        reference_distinct: check.reference_distinct as u32,
+        poincare_error: check.poincare_error.unwrap_or(-1.0),
+        share_error: check.share_error,
+        ldmf_error: check.ldmf_error,
+        spread_error: check.spread_error.unwrap_or(-1.0),
+        passed: check.passed,
+        tolerances: tolerances.to_string(),
+    }
+}
+
 /// Basin images written per sweep at most (one per parameter point).
 pub const MAX_BASIN_IMAGES: usize = 64;
 /// A chunk is closed at the first member boundary after it holds this many
@@ -329,22 +350,7 @@ impl SweepRecorder {
         tolerances: &Tolerances,
     ) -> Result<(), OutputError> {
         self.recorder.close_chunk_over(CHUNK_BYTES)?;
-        let message = CheckResult {
-            index: spec.index,
-            model: spec.model.name().to_string(),
-            speed_rpm: spec.speed_rpm,
-            ra_um: spec.ra_um,
-            dim: spec.dim,
-            periodic: check.periodic,
-            sensitive: check.sensitive,
-            reference_distinct: check.reference_distinct as u32,
-            poincare_error: check.poincare_error.unwrap_or(-1.0),
-            share_error: check.share_error,
-            ldmf_error: check.ldmf_error,
-            spread_error: check.spread_error.unwrap_or(-1.0),
-            passed: check.passed,
-            tolerances: tolerances.to_string(),
-        };
+        let message = check_result(spec, check, &tolerances.to_string());
         let t = self.log_time(spec);
         self.recorder.write(self.check, t, &message)?;
         self.checks_written += 1;
