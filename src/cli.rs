@@ -370,6 +370,20 @@ pub struct CalibrateArgs {
     /// already scored are not run again.
     #[arg(long)]
     pub resume: bool,
+    /// Initial states per speed of each candidate's sweep (an Owen-scrambled
+    /// Sobol set over the box of `sweep --initial`): every statement is
+    /// scored on each start's sweep and the loss is the mean over the starts.
+    #[arg(long, value_name = "N", default_value_t = 1)]
+    pub initial: u32,
+    /// Instead of the search, score the base and then each reading's other
+    /// words and each value's range ends alone; writes DIR/SCREENING.md, the
+    /// table of readings × statements.
+    #[arg(long)]
+    pub screen: bool,
+    /// Score the base configuration alone (with --initial: how robust each
+    /// statement is over initial states); writes DIR/SCREENING.md.
+    #[arg(long)]
+    pub base_only: bool,
 }
 
 #[derive(Args, Debug)]

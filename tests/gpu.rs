@@ -153,6 +153,7 @@ fn gpu_f32_matches_cpu_f32_under_every_reading() {
         "friction.gate=literal,contact",
         "mesh.dte_rate=without_gamma_rate,with_gamma_rate",
         "gear.centre_distance_frame=single,printed",
+        "surface.wm_scaling=mean_deviation,unnormalised",
     ];
     let grid = Grid::new(
         vec![Variant::Compared, Variant::Improved],

@@ -7,7 +7,10 @@ mod common;
 
 use std::f64::consts::{PI, TAU};
 
-use gearsweep::model::backlash::{wm_cycle_phase, wm_term_count, WmArgument};
+use gearsweep::model::backlash::{
+    arithmetic_mean_deviation, surface_heights, wm_cycle_phase, wm_series_ra, wm_term_count,
+    WmArgument, WmScaling,
+};
 use gearsweep::model::geometry::GearGeometry;
 use gearsweep::model::params::mesh_period_s;
 use gearsweep::model::{Config, InvalidParameter, ModelError, Params, Requirement, Variant};
@@ -453,5 +456,49 @@ fn a_huge_value_is_cut_on_the_error_line_but_kept_whole_in_the_error() {
     assert_eq!(
         short.to_string(),
         "invalid parameter --fig = 8: allowed 4, 5, 6, 7 or all"
+    );
+}
+
+// ------------------------------------------------------------- wm_scaling
+
+/// Ra of the corrected heights z1 = φ1 W_D1 sampled over the longest
+/// wavelength (the sampling length of Eq. 4).
+fn height_ra(p: &Params<f64>, samples: u32) -> f64 {
+    let phases = vec![0.0; p.wm_wavenumber.len()];
+    let span = TAU / p.wm_wavenumber_f64[0];
+    let heights: Vec<f64> = (0..samples)
+        .map(|j| surface_heights(span * (j as f64 + 0.5) / samples as f64, &phases, p).0)
+        .collect();
+    arithmetic_mean_deviation(&heights)
+}
+
+#[test]
+fn wm_scaling_gives_the_target_ra_or_the_bare_series_times_ra() {
+    let mut config = common::config(Variant::Improved, 8000.0);
+    config.surface.ra_1_um = 1.6;
+    let chen = Params::<f64>::new(&config);
+    assert_eq!(config.surface.wm_scaling, WmScaling::MeanDeviation);
+    // Eq. 4: the heights have the target Ra, to the sampling's accuracy.
+    let ra = height_ra(&chen, 65_536);
+    assert!((ra - 1.6).abs() < 1e-3 * 1.6, "Ra of φ W_D = {ra} µm");
+
+    config.surface.wm_scaling = WmScaling::Unnormalised;
+    config.validate().expect("valid");
+    let bare = Params::<f64>::new(&config);
+    assert_eq!(bare.wm_phi[0], 1.6, "φ = Ra under the unnormalised reading");
+    let series_ra = wm_series_ra(1.1, 1.5, bare.wm_wavenumber.len(), 65_536);
+    let ra = height_ra(&bare, 65_536);
+    assert!(
+        (ra - 1.6 * series_ra).abs() < 1e-3 * ra,
+        "Ra {ra} µm against 1.6 × Ra(W_D) = {}",
+        1.6 * series_ra
+    );
+    assert!(
+        (series_ra - 1.0).abs() > 0.05,
+        "the readings differ: Ra(W_D) = {series_ra}"
+    );
+    eprintln!(
+        "Ra(W_D) = {series_ra:.4} with {} terms",
+        bare.wm_wavenumber.len()
     );
 }

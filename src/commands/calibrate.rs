@@ -20,9 +20,9 @@ use gearsweep::sweep::Backend;
 use gearsweep::backend::FallbackBackend;
 use gearsweep::model::{Config, InvalidParameter};
 use gearsweep::paper::calibrate::{
-    fig4_claims, fig4_sweep, split_sizes, Candidate, Evaluation, Fig4Plan, Space, FIT_SET,
+    fig4_claims_per_start, fig4_sweep, split_sizes, statements_table, Candidate, Evaluation,
+    Fig4Plan, RowsByStart, Space, FIT_SET,
 };
-use gearsweep::paper::observe::SweepRows;
 use gearsweep::sweep::{Outcome, Sink};
 
 use super::{open_backend, progress_bar};
@@ -57,7 +57,7 @@ impl Search<'_> {
         }
         let sweep = fig4_sweep(&config, self.plan).map_err(UsageError::from)?;
         let clock = Instant::now();
-        let mut rows = SweepRows::default();
+        let mut rows = RowsByStart::default();
         let bar = progress_bar(sweep.total_steps());
         let outcome = sweep.run(&mut self.backend, &mut [&mut rows as &mut dyn Sink], &|n| {
             bar.inc(n)
@@ -69,8 +69,13 @@ impl Search<'_> {
                 Interrupted("interrupted: the candidate in flight was dropped".into()).into(),
             );
         }
-        let claims = fig4_claims(&rows.0, self.plan, &config)?;
-        let evaluation = Evaluation::new(candidate, &claims, clock.elapsed().as_secs_f64());
+        let per_start = fig4_claims_per_start(&rows, self.plan, &config)?;
+        let evaluation = Evaluation::new(
+            candidate,
+            self.plan,
+            &per_start,
+            clock.elapsed().as_secs_f64(),
+        );
         self.swept += 1;
         outln!(
             "  [{}] fit {:.1}, held out {:.1} ({:.0} s): {}",
@@ -173,6 +178,21 @@ fn check_args(args: &CalibrateArgs) -> Result<()> {
     if args.iterations == 0 || args.iterations > 1000 {
         return Err(bad("--iterations", args.iterations as f64, "1 to 1000"));
     }
+    if args.initial == 0 || args.initial > 1024 {
+        return Err(bad(
+            "--initial",
+            args.initial as f64,
+            "1 to 1024 starts per speed",
+        ));
+    }
+    if args.screen && args.base_only {
+        return Err(UsageError::from(InvalidParameter::refused(
+            "--base-only",
+            "with --screen",
+            "choose one: --screen scores each reading and value alone, --base-only the base alone",
+        ))
+        .into());
+    }
     Ok(())
 }
 
@@ -205,15 +225,38 @@ pub fn run(args: &CalibrateArgs) -> Result<()> {
     let plan = Fig4Plan {
         speed_step_rpm: args.speed_step,
         speed_max_rpm: args.speed_max,
+        starts: args.initial,
     };
     let combinations = space.reading_combinations();
+    let screened = if args.screen {
+        space.screen(&base).map_err(UsageError::from)?
+    } else {
+        Vec::new()
+    };
     let (fit, held) = split_sizes();
+    let what = if args.base_only {
+        "the base configuration alone".to_string()
+    } else if args.screen {
+        format!(
+            "a screening: the base, then each of {} readings and values alone",
+            screened.len()
+        )
+    } else {
+        format!(
+            "{} combinations of readings × Nelder–Mead over {} values ({} iterations each)",
+            combinations.len(),
+            space.ranges.len(),
+            args.iterations
+        )
+    };
     outln!(
-        "gearsweep calibrate: {} combinations of readings × Nelder–Mead over {} values ({} iterations each); each candidate a Fig. 4 sweep at {} rpm steps on {}; fit on {fit} statements, {held} held out",
-        combinations.len(),
-        space.ranges.len(),
-        args.iterations,
+        "gearsweep calibrate: {what}; each candidate a Fig. 4 sweep at {} rpm steps{} on {}; fit on {fit} statements, {held} held out",
         args.speed_step,
+        if args.initial > 1 {
+            format!(" from {} initial states per speed", args.initial)
+        } else {
+            String::new()
+        },
         backend.info().adapter
     );
     if args.resume {
@@ -244,6 +287,18 @@ pub fn run(args: &CalibrateArgs) -> Result<()> {
         swept: 0,
     });
     for evaluation in earlier {
+        if !evaluation.plan.is_empty() && evaluation.plan != plan.label() {
+            return Err(UsageError::from(InvalidParameter::refused(
+                "--resume",
+                args.out.display(),
+                format!(
+                    "its evaluations were scored with {}, this run with {}: give the same --speed-step, --speed-max and --initial, or another --out",
+                    evaluation.plan,
+                    plan.label()
+                ),
+            ))
+            .into());
+        }
         let mut search = search.borrow_mut();
         let key = evaluation
             .candidate
@@ -265,11 +320,81 @@ pub fn run(args: &CalibrateArgs) -> Result<()> {
         Ok(b) => b,
         Err(e) => return finish_interrupted(&search, e),
     };
-    if let Err(e) = search_combinations(&search, &space, &base, &combinations, args.iterations) {
+    let searched = if args.base_only {
+        Ok(())
+    } else if args.screen {
+        screened
+            .iter()
+            .try_for_each(|c| search.borrow_mut().evaluate(c.clone()).map(drop))
+    } else {
+        search_combinations(&search, &space, &base, &combinations, args.iterations)
+    };
+    if let Err(e) = searched {
         return finish_interrupted(&search, e);
     }
     let search = search.into_inner();
-    report(&search, &baseline, &args.out, clock.elapsed().as_secs_f64())
+    let seconds = clock.elapsed().as_secs_f64();
+    if args.screen || args.base_only {
+        screening_report(&search, &baseline, &args.out, seconds)
+    } else {
+        report(&search, &baseline, &args.out, seconds)
+    }
+}
+
+/// Every candidate in the order scored, each statement's verdict and value
+/// under each (with several starts, the share of starts reproducing it),
+/// written to DIR/SCREENING.md.
+fn screening_report(
+    search: &Search<'_>,
+    baseline: &Evaluation,
+    out: &Path,
+    seconds: f64,
+) -> Result<()> {
+    let columns: Vec<(String, &Evaluation)> = search
+        .order
+        .iter()
+        .map(|key| {
+            let e = &search.done[key];
+            (e.candidate.label(), e)
+        })
+        .collect();
+    let cost: f64 = search.done.values().map(|e| e.seconds).sum();
+    outln!(
+        "  {} candidates scored ({} swept in this run, {seconds:.0} s); sweeps {cost:.0} s in all",
+        search.done.len(),
+        search.swept
+    );
+    for (label, e) in &columns {
+        outln!(
+            "  {label}: fit loss {:.2}, held-out loss {:.2}",
+            e.fit_loss,
+            e.held_loss
+        );
+    }
+    let mut md = String::from("# Screening\n\n");
+    md.push_str(&format!(
+        "Each candidate is the base configuration with one reading or value changed, scored by the statements table from its own Fig. 4 sweep (3 models, 2000–{} rpm in {} rpm steps, with the LLE{}). {} candidates, {cost:.0} s of sweeps. The losses sum each statement's penalty (0 reproduced, 0.5 same trend, 1 not) over the fit set ({} statements) and over the held-out rest. Cells: ✓ reproduced, ~ same trend, ✗ not reproduced, with our value where it is short{}.\n\nBase: {}.\n\n",
+        search.plan.speed_max_rpm,
+        search.plan.speed_step_rpm,
+        if search.plan.starts > 1 {
+            format!(", from {} initial states per speed", search.plan.starts)
+        } else {
+            String::new()
+        },
+        columns.len(),
+        FIT_SET.len(),
+        if search.plan.starts > 1 {
+            "; with several initial states, the number of starts that reproduce it and the verdict most reach"
+        } else {
+            ""
+        },
+        baseline.candidate.label()
+    ));
+    md.push_str(&statements_table(&columns));
+    let path = out.join("SCREENING.md");
+    std::fs::write(&path, md).with_context(|| format!("cannot write {}", path.display()))?;
+    outln!("  wrote {}", path.display());
+    Ok(())
 }
 
 /// Nelder–Mead over the ranges for every combination of readings (one

@@ -21,6 +21,20 @@ pub enum WmArgument {
     Time,
 }
 
+/// How the WM series of Eq. 2 is scaled to heights (Eqs. 3–4).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum WmScaling {
+    /// Chen's correction as Eq. 4 defines it: φ = Ra / Ra(W_D), Ra(W_D) the
+    /// arithmetic mean deviation of the uncorrected series over one sampling
+    /// length, so the heights have the target Ra.
+    MeanDeviation,
+    /// Eq. 3 without Eq. 4's normalisation: φ = Ra (µm per unit of W_D), the
+    /// series read as dimensionless with R_ac(D) = 1. With λ = 1.5 and D = 1.1
+    /// the heights' own Ra is then Ra × Ra(W_D), 0.81 Ra at the defaults (`wm_series_ra`).
+    Unnormalised,
+}
+
 /// Number of WM terms: `surface.wm_terms`, or every term whose phase advances by
 /// less than π per integration step (the Nyquist limit of the step).
 pub fn wm_term_count(
@@ -73,15 +87,26 @@ pub fn wm_series_ra(dim: f64, lambda: f64, n_terms: usize, samples: u32) -> f64 
     arithmetic_mean_deviation(&profile)
 }
 
-/// Eq. 4: φ = Ra / Ra(W_D), so that φ W_D has the target Ra (µm). Ra(W_D) is
-/// memoised per (D, λ, n, samples): a sweep asks for the same few many times.
-pub fn wm_correction(ra_um: f64, dim: f64, lambda: f64, n_terms: usize, samples: u32) -> f64 {
+/// Eq. 4: φ = Ra / Ra(W_D), so that φ W_D has the target Ra (µm); under
+/// [`WmScaling::Unnormalised`] φ = Ra. Ra(W_D) is memoised per (D, λ, n,
+/// samples): a sweep asks for the same few many times.
+pub fn wm_correction(
+    ra_um: f64,
+    dim: f64,
+    lambda: f64,
+    n_terms: usize,
+    samples: u32,
+    scaling: WmScaling,
+) -> f64 {
     use std::collections::HashMap;
     use std::sync::{Mutex, OnceLock};
     type Key = (u64, u64, usize, u32);
     static CACHE: OnceLock<Mutex<HashMap<Key, f64>>> = OnceLock::new();
     if ra_um == 0.0 {
         return 0.0;
+    }
+    if scaling == WmScaling::Unnormalised {
+        return ra_um;
     }
     let key = (dim.to_bits(), lambda.to_bits(), n_terms, samples);
     let cache = CACHE.get_or_init(|| Mutex::new(HashMap::new()));

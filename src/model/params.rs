@@ -4,7 +4,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::backlash::{wm_correction, wm_term_count, BearingDampingGate, WmArgument};
+use super::backlash::{wm_correction, wm_term_count, BearingDampingGate, WmArgument, WmScaling};
 use super::error::{InvalidParameter, ModelError};
 use super::friction::{FrictionGate, FrictionLaw, LoadSharing, XuCoefficients};
 use super::geometry::{CentreFrame, DteRate, GearGeometry};
@@ -179,6 +179,8 @@ pub struct SurfaceConfig {
     pub wm_lambda: f64,
     /// What the WM series is a function of.
     pub wm_argument: WmArgument,
+    /// How the series is scaled to heights (Eqs. 3–4).
+    pub wm_scaling: WmScaling,
     /// Number of WM terms; 0 = every term below the Nyquist limit of the step.
     pub wm_terms: u32,
     /// Samples used to evaluate Ra(W_D) over one sampling length (Eq. 4).
@@ -194,6 +196,7 @@ impl Default for SurfaceConfig {
             dim_2: 1.1,
             wm_lambda: 1.5,
             wm_argument: WmArgument::Roll,
+            wm_scaling: WmScaling::MeanDeviation,
             wm_terms: 0,
             wm_ra_samples: 65_536,
         }
@@ -689,6 +692,7 @@ impl<T: Real> Params<T> {
                 surface.wm_lambda,
                 n_terms,
                 surface.wm_ra_samples,
+                surface.wm_scaling,
             ),
             wm_correction(
                 surface.ra_2_um,
@@ -696,6 +700,7 @@ impl<T: Real> Params<T> {
                 surface.wm_lambda,
                 n_terms,
                 surface.wm_ra_samples,
+                surface.wm_scaling,
             ),
         ];
         let weights = |phi: f64, dim: f64| -> Vec<T> {

@@ -22,12 +22,14 @@
 
 use serde::{Deserialize, Serialize};
 
+use std::collections::BTreeMap;
+
 use super::observe::{claims, Evidence, Fig4Sweep, SweepRow};
 use super::score::{Claim, PaperError, Verdict};
 use super::statements::{statements_of, Source, FIG4_FIRST_SPEED_RPM};
 use crate::model::{Config, InvalidParameter, ModelError, Variant};
 use crate::sweep::keys::{self, Setter};
-use crate::sweep::{Axis, Grid, SweepOptions};
+use crate::sweep::{Analysed, Axis, Branches, Grid, Sink, Starts, SweepError, SweepOptions};
 
 /// The statements the search fits; every other Fig. 4 statement is held out.
 pub const FIT_SET: &[&str] = &[
@@ -58,17 +60,6 @@ pub fn penalty(verdict: Verdict) -> f64 {
         Verdict::SameTrend => 0.5,
         Verdict::NotReproduced => 1.0,
     }
-}
-
-/// (fit loss, held-out loss) of `claims`.
-pub fn losses(claims: &[Claim]) -> (f64, f64) {
-    claims.iter().fold((0.0, 0.0), |(fit, held), c| {
-        if is_fit(&c.id) {
-            (fit + penalty(c.verdict), held)
-        } else {
-            (fit, held + penalty(c.verdict))
-        }
-    })
 }
 
 /// A continuous value the search moves, within `lo..=hi`.
@@ -240,6 +231,34 @@ impl Space {
         }
     }
 
+    /// The one-at-a-time screening of the space around `base`: each word of
+    /// each reading that differs from `base`'s alone, then each range's two
+    /// ends alone (the defaults themselves are scored apart).
+    pub fn screen(&self, base: &Config) -> Result<Vec<Candidate>, ModelError> {
+        let base_toml = base.to_toml();
+        let mut out = Vec::new();
+        for axis in &self.readings {
+            for word in &axis.words {
+                let candidate = Candidate {
+                    readings: vec![(axis.key.name.to_string(), word.clone())],
+                    values: Vec::new(),
+                };
+                if candidate.config(base)?.to_toml() != base_toml {
+                    out.push(candidate);
+                }
+            }
+        }
+        for range in &self.ranges {
+            for value in [range.lo, range.hi] {
+                out.push(Candidate {
+                    readings: Vec::new(),
+                    values: vec![(range.key.name.to_string(), value)],
+                });
+            }
+        }
+        Ok(out)
+    }
+
     /// The unit coordinates of `base`'s own values (the search's start).
     pub fn start(&self, base: &Config) -> Vec<f64> {
         let table: toml::Table = base.to_toml().parse().expect("invariant: valid TOML");
@@ -272,6 +291,24 @@ fn round6(v: f64) -> f64 {
 pub struct Fig4Plan {
     pub speed_step_rpm: f64,
     pub speed_max_rpm: f64,
+    /// Initial states per speed: 1 is the static equilibrium alone; more are
+    /// an Owen-scrambled Sobol set (seed 1) over the box of `--initial`, and
+    /// every statement is then scored on each start's sweep.
+    pub starts: u32,
+}
+
+impl Fig4Plan {
+    /// "2000–15000 rpm in 100 rpm steps, 1 start per speed": what a log's
+    /// evaluations were scored with.
+    pub fn label(&self) -> String {
+        format!(
+            "{FIG4_FIRST_SPEED_RPM}–{} rpm in {} rpm steps, {} start{} per speed",
+            self.speed_max_rpm,
+            self.speed_step_rpm,
+            self.starts,
+            if self.starts == 1 { "" } else { "s" }
+        )
+    }
 }
 
 /// The Fig. 4 sweep of `config`: the three models along speed, with the
@@ -284,9 +321,16 @@ pub fn fig4_sweep(config: &Config, plan: Fig4Plan) -> Result<crate::sweep::Sweep
             plan.speed_max_rpm, plan.speed_step_rpm
         ),
     )?;
-    let grid = Grid::along_speed(
+    let starts = if plan.starts > 1 {
+        Starts::sampled(plan.starts as u64, 1)?
+    } else {
+        Starts::Equilibrium
+    };
+    let grid = Grid::with_starts(
         vec![Variant::Traditional, Variant::Compared, Variant::Improved],
-        speeds,
+        vec![Axis::numbers(keys::SPEED, speeds)],
+        Branches::One,
+        starts,
         config,
     )?;
     let options = SweepOptions {
@@ -296,16 +340,91 @@ pub fn fig4_sweep(config: &Config, plan: Fig4Plan) -> Result<crate::sweep::Sweep
     Ok(crate::sweep::Sweep::new(grid, config.clone(), &options)?)
 }
 
+/// The rows of a Fig. 4 sweep, one list per initial state (by start index):
+/// start k at every speed is one sweep along speed.
+#[derive(Clone, Debug, Default)]
+pub struct RowsByStart(pub BTreeMap<u32, Vec<SweepRow>>);
+
+impl Sink for RowsByStart {
+    fn accept(&mut self, members: &[Analysed]) -> Result<(), SweepError> {
+        for member in members {
+            self.0
+                .entry(member.record.spec.start)
+                .or_default()
+                .push(SweepRow::of(member));
+        }
+        Ok(())
+    }
+}
+
+/// One statement over the starts of a candidate.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct StatementScore {
+    pub id: String,
+    pub fit: bool,
+    /// Our value, per start.
+    pub ours: Vec<String>,
+    /// Starts whose verdict is reproduced, the same trend, not reproduced.
+    pub counts: [u32; 3],
+}
+
+impl StatementScore {
+    fn starts(&self) -> u32 {
+        self.counts.iter().sum()
+    }
+
+    /// The statement's share of the loss: the mean penalty over the starts.
+    pub fn penalty(&self) -> f64 {
+        let [_, same, not] = self.counts;
+        (same as f64 * penalty(Verdict::SameTrend) + not as f64 * penalty(Verdict::NotReproduced))
+            / self.starts().max(1) as f64
+    }
+
+    /// The verdict most starts reach (ties: the better one).
+    pub fn modal(&self) -> Verdict {
+        let verdicts = [
+            Verdict::Reproduced,
+            Verdict::SameTrend,
+            Verdict::NotReproduced,
+        ];
+        let best = (0..3).max_by_key(|&i| (self.counts[i], 2 - i)).unwrap_or(2);
+        verdicts[best]
+    }
+
+    /// Share of the starts that reproduce it.
+    pub fn reproduced_share(&self) -> f64 {
+        self.counts[0] as f64 / self.starts().max(1) as f64
+    }
+}
+
 /// A scored candidate (a line of the search's evaluations.jsonl).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Evaluation {
     pub candidate: Candidate,
+    /// Sums over the fit set and over the held-out statements of each
+    /// statement's mean penalty over the starts.
     pub fit_loss: f64,
     pub held_loss: f64,
-    /// Per statement of the Fig. 4 sweep: (id, verdict, in the fit set).
+    /// Per statement of the Fig. 4 sweep: (id, verdict — the modal one over
+    /// the starts —, in the fit set).
     pub verdicts: Vec<(String, Verdict, bool)>,
+    /// Per statement, over the starts (absent in logs written before they
+    /// were kept).
+    #[serde(default)]
+    pub statements: Vec<StatementScore>,
+    /// Initial states per speed.
+    #[serde(default = "one")]
+    pub starts: u32,
+    /// The plan it was scored with ([`Fig4Plan::label`]; empty in logs
+    /// written before it was kept).
+    #[serde(default)]
+    pub plan: String,
     /// Wall time of its sweep, s.
     pub seconds: f64,
+}
+
+fn one() -> u32 {
+    1
 }
 
 /// The claims of a Fig. 4 sweep's rows.
@@ -321,19 +440,79 @@ pub fn fig4_claims(
     }))
 }
 
+/// The claims of each start's sweep, in start order.
+pub fn fig4_claims_per_start(
+    rows: &RowsByStart,
+    plan: Fig4Plan,
+    config: &Config,
+) -> Result<Vec<Vec<Claim>>, PaperError> {
+    rows.0
+        .values()
+        .map(|rows| fig4_claims(rows, plan, config))
+        .collect()
+}
+
 impl Evaluation {
-    pub fn new(candidate: Candidate, claims: &[Claim], seconds: f64) -> Evaluation {
-        let (fit_loss, held_loss) = losses(claims);
+    /// The evaluation of `candidate` from the claims of each of its starts.
+    pub fn new(
+        candidate: Candidate,
+        plan: Fig4Plan,
+        per_start: &[Vec<Claim>],
+        seconds: f64,
+    ) -> Evaluation {
+        let mut statements: Vec<StatementScore> = Vec::new();
+        for claims in per_start {
+            for claim in claims {
+                let index = match statements.iter().position(|s| s.id == claim.id) {
+                    Some(i) => i,
+                    None => {
+                        statements.push(StatementScore {
+                            id: claim.id.clone(),
+                            fit: is_fit(&claim.id),
+                            ours: Vec::new(),
+                            counts: [0; 3],
+                        });
+                        statements.len() - 1
+                    }
+                };
+                let entry = &mut statements[index];
+                entry.ours.push(claim.ours.clone());
+                entry.counts[verdict_slot(claim.verdict)] += 1;
+            }
+        }
+        let loss = |fit: bool| -> f64 {
+            statements
+                .iter()
+                .filter(|s| s.fit == fit)
+                .map(StatementScore::penalty)
+                .sum()
+        };
         Evaluation {
             candidate,
-            fit_loss,
-            held_loss,
-            verdicts: claims
+            fit_loss: loss(true),
+            held_loss: loss(false),
+            verdicts: statements
                 .iter()
-                .map(|c| (c.id.clone(), c.verdict, is_fit(&c.id)))
+                .map(|s| (s.id.clone(), s.modal(), s.fit))
                 .collect(),
+            starts: per_start.len() as u32,
+            plan: plan.label(),
+            statements,
             seconds,
         }
+    }
+
+    /// The score of statement `id`.
+    pub fn statement(&self, id: &str) -> Option<&StatementScore> {
+        self.statements.iter().find(|s| s.id == id)
+    }
+}
+
+fn verdict_slot(verdict: Verdict) -> usize {
+    match verdict {
+        Verdict::Reproduced => 0,
+        Verdict::SameTrend => 1,
+        Verdict::NotReproduced => 2,
     }
 }
 
@@ -342,6 +521,70 @@ pub fn split_sizes() -> (usize, usize) {
     let all: Vec<&str> = statements_of(Source::Fig4).map(|s| s.id).collect();
     let fit = all.iter().filter(|id| is_fit(id)).count();
     (fit, all.len() - fit)
+}
+
+/// "✓", "~" or "✗" for reproduced, the same trend, not reproduced.
+pub fn verdict_mark(verdict: Verdict) -> &'static str {
+    match verdict {
+        Verdict::Reproduced => "✓",
+        Verdict::SameTrend => "~",
+        Verdict::NotReproduced => "✗",
+    }
+}
+
+/// One cell of a statement under a candidate: with one start the verdict
+/// mark and our value (when short enough for a table), with several the
+/// share of starts that reproduce it and the modal verdict.
+fn cell(score: Option<&StatementScore>) -> String {
+    let Some(score) = score else {
+        return "–".to_string();
+    };
+    if score.starts() > 1 {
+        return format!(
+            "{}/{} {}",
+            score.counts[0],
+            score.starts(),
+            verdict_mark(score.modal())
+        );
+    }
+    let ours = score.ours.first().map(String::as_str).unwrap_or("");
+    if ours.chars().count() <= 24 {
+        format!("{} {}", verdict_mark(score.modal()), ours.replace('|', "/"))
+    } else {
+        verdict_mark(score.modal()).to_string()
+    }
+}
+
+/// A Markdown table of the Fig. 4 statements (rows) under each of
+/// `columns` (a heading and its evaluation): the losses first, then per
+/// statement its set and each candidate's cell ([`cell`]).
+pub fn statements_table(columns: &[(String, &Evaluation)]) -> String {
+    let mut s = String::from("| statement | set |");
+    for (heading, _) in columns {
+        s.push_str(&format!(" {} |", heading.replace('|', "/")));
+    }
+    s.push_str("\n|---|---|");
+    s.push_str(&"---|".repeat(columns.len()));
+    s.push_str("\n| **fit loss / held-out loss** | |");
+    for (_, e) in columns {
+        s.push_str(&format!(" {:.2} / {:.2} |", e.fit_loss, e.held_loss));
+    }
+    for statement in statements_of(Source::Fig4) {
+        s.push_str(&format!(
+            "\n| {} | {} |",
+            statement.id,
+            if is_fit(statement.id) {
+                "fit"
+            } else {
+                "held out"
+            }
+        ));
+        for (_, e) in columns {
+            s.push_str(&format!(" {} |", cell(e.statement(statement.id))));
+        }
+    }
+    s.push('\n');
+    s
 }
 
 #[cfg(test)]
@@ -386,5 +629,47 @@ mod tests {
         assert!(Space::new(&["mesh.ste_amplitude_um=1,2".to_string()], &[]).is_err());
         assert!(Range::parse("mesh.stiffness_wave=0:1").is_err());
         assert!(Range::parse("mesh.ste_amplitude_um=30:10").is_err());
+    }
+
+    #[test]
+    fn a_statement_over_starts_scores_its_mean_penalty_and_modal_verdict() {
+        let score = StatementScore {
+            id: "fig4.onset.traditional".into(),
+            fit: true,
+            ours: vec!["2080 rpm".into(); 4],
+            counts: [1, 1, 2],
+        };
+        assert_eq!(score.penalty(), (0.5 + 2.0) / 4.0);
+        assert_eq!(score.modal(), Verdict::NotReproduced);
+        assert_eq!(score.reproduced_share(), 0.25);
+        let tie = StatementScore {
+            counts: [2, 0, 2],
+            ..score.clone()
+        };
+        assert_eq!(
+            tie.modal(),
+            Verdict::Reproduced,
+            "ties go to the better verdict"
+        );
+    }
+
+    #[test]
+    fn screening_changes_one_thing_at_a_time_and_skips_the_base_itself() {
+        let space = Space::new(
+            &["bearing.damping_gate=displacement,velocity,always".to_string()],
+            &["mesh.ste_amplitude_um=5:40".to_string()],
+        )
+        .expect("space");
+        let screened = space.screen(&Config::default()).expect("screen");
+        let labels: Vec<String> = screened.iter().map(Candidate::label).collect();
+        assert_eq!(
+            labels,
+            [
+                "bearing.damping_gate=velocity",
+                "bearing.damping_gate=always",
+                "mesh.ste_amplitude_um=5.0000",
+                "mesh.ste_amplitude_um=40.0000",
+            ]
+        );
     }
 }

@@ -29,7 +29,7 @@ impl Verdict {
 
 /// One statement of the paper beside ours (a row of the report, an entry of
 /// numbers.json).
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, serde::Deserialize)]
 pub struct Claim {
     pub id: String,
     /// "4" … "7", or "conclusion 2".

@@ -28,7 +28,7 @@ impl Figure {
 }
 
 /// A number to match, or a relation (an ordering, a direction) to hold.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Kind {
     Value,

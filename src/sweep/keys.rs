@@ -122,6 +122,7 @@ keys! {
     real surface.dim_2, "", "fractal dimension D of gear 2";
     real surface.wm_lambda, "", "WM frequency density λ";
     word surface.wm_argument, "", "WM argument";
+    word surface.wm_scaling, "", "Eqs. 3–4 WM height scaling";
     count surface.wm_terms, "", "WM terms (0: auto)";
     count surface.wm_ra_samples, "", "WM Ra samples";
     word friction.law, "", "friction law";
