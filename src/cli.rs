@@ -336,6 +336,16 @@ pub struct PaperArgs {
     /// Highest speed of the Fig. 4 sweep, rpm (the paper's: 15000).
     #[arg(long, value_name = "RPM", default_value_t = 15000.0)]
     pub speed_max: f64,
+    /// A directory of an earlier `gearsweep paper` run (its numbers.json) to
+    /// set beside this one in REPRODUCTION.md: with --config, the defaults'
+    /// run (e.g. results/paper), giving both columns.
+    #[arg(long, value_name = "DIR")]
+    pub baseline: Option<PathBuf>,
+    /// A `gearsweep calibrate` results directory whose screening
+    /// (DIR/screen) and robustness runs (DIR/robustness-*) REPRODUCTION.md
+    /// tabulates: readings × statements, and each statement over initial states.
+    #[arg(long, value_name = "DIR")]
+    pub calibration: Option<PathBuf>,
 }
 
 #[derive(Args, Debug)]

@@ -144,3 +144,26 @@ fn paper_reads_its_configuration_from_config() {
         "--config changed nothing"
     );
 }
+
+#[test]
+fn a_baseline_or_calibration_without_its_files_is_refused_before_any_work() {
+    let out = scratch("paper-baseline");
+    let empty = out.join("empty");
+    std::fs::create_dir_all(&empty).expect("dir");
+    for flag in ["--baseline", "--calibration"] {
+        let target = out.join(flag.trim_start_matches('-'));
+        let output = gearsweep(&[
+            "paper",
+            "--backend",
+            "cpu",
+            flag,
+            empty.to_str().expect("utf-8"),
+            "--out",
+            target.to_str().expect("utf-8"),
+        ]);
+        let stderr = String::from_utf8_lossy(&output.stderr);
+        assert_eq!(output.status.code(), Some(2), "{flag}: {stderr}");
+        assert!(stderr.contains(flag), "{flag}: {stderr}");
+        assert!(!target.exists(), "{flag}: {} was created", target.display());
+    }
+}

@@ -108,7 +108,7 @@ fn append_line(path: &Path, evaluation: &Evaluation) -> Result<()> {
 
 /// The evaluations of an earlier run of the search in `path` (lines that do
 /// not parse — a line cut by a kill — are left out and counted).
-fn read_log(path: &Path) -> Result<(Vec<Evaluation>, usize)> {
+pub(super) fn read_log(path: &Path) -> Result<(Vec<Evaluation>, usize)> {
     let text = match std::fs::read_to_string(path) {
         Ok(text) => text,
         Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok((Vec::new(), 0)),

@@ -53,6 +53,19 @@ pub fn is_fit(id: &str) -> bool {
     FIT_SET.contains(&id)
 }
 
+/// Where statement `id` stands in the calibration: "fit", "held out" (a
+/// Fig. 4 statement outside the fit set) or "not scored" (the calibration
+/// runs the Fig. 4 sweep only: Figs. 5–7 and what rests on them).
+pub fn set_of(id: &str) -> &'static str {
+    let scored =
+        super::statements::statement(id).is_some_and(|s| s.measure.source() == Source::Fig4);
+    match (is_fit(id), scored) {
+        (true, _) => "fit",
+        (false, true) => "held out",
+        (false, false) => "not scored",
+    }
+}
+
 /// A statement's share of the loss.
 pub fn penalty(verdict: Verdict) -> f64 {
     match verdict {

@@ -1,5 +1,7 @@
 //! `gearsweep paper`: regenerates the paper's Figs. 4–7 from the defaults of
-//! docs/MODEL.md (nothing tuned per figure), and sets every quantitative
+//! docs/MODEL.md or a `--config` over them (nothing tuned per figure), sets
+//! them beside a `--baseline` run and a calibration's tables when asked, and
+//! sets every quantitative
 //! statement of the paper beside ours with a verdict: `numbers.json` (every
 //! number), `REPRODUCTION.md` (the table, the conclusions, the runtimes), the
 //! PNGs and one MCAP per figure. The statements, their measures and their
@@ -12,14 +14,16 @@ mod sensitivity;
 mod singles;
 
 use std::collections::BTreeMap;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use anyhow::{Context, Result};
 
 use gearsweep::model::{InvalidParameter, Variant};
+use gearsweep::paper::calibrate::{statements_table, Evaluation};
 use gearsweep::paper::{Claim, SingleRun};
 
+use super::calibrate::read_log;
 use super::select_backend;
 use crate::cli::{PaperArgs, UsageError};
 use crate::commands::out::outln;
@@ -55,8 +59,109 @@ fn figures(args: &PaperArgs) -> Result<Vec<u32>> {
     }
 }
 
+/// The calibration's tables: the screening (DIR/screen) as readings ×
+/// statements, and every DIR/robustness-NAME run as a column of statements
+/// over initial states.
+fn calibration_tables(dir: &Path) -> Result<String> {
+    let refuse = |why: String| -> anyhow::Error {
+        UsageError::from(InvalidParameter::refused(
+            "--calibration",
+            dir.display(),
+            why,
+        ))
+        .into()
+    };
+    let (screen, _) = read_log(&dir.join("screen").join("evaluations.jsonl"))?;
+    if screen.is_empty() {
+        return Err(refuse(
+            "needs DIR/screen/evaluations.jsonl, from `gearsweep calibrate --screen --out DIR/screen`".into(),
+        ));
+    }
+    let mut s = format!(
+        "## Readings × statements\n\nFrom `{}/screen` (`gearsweep calibrate --screen`): each column the defaults with one reading or value changed, scored from its own Fig. 4 sweep ({}). ✓ reproduced, ~ same trend, ✗ not reproduced.\n\n",
+        dir.display(),
+        screen[0].plan
+    );
+    let columns: Vec<(String, &Evaluation)> =
+        screen.iter().map(|e| (e.candidate.label(), e)).collect();
+    s.push_str(&statements_table(&columns));
+    let mut robust: Vec<(String, Evaluation)> = Vec::new();
+    let mut entries: Vec<PathBuf> = std::fs::read_dir(dir)
+        .with_context(|| format!("cannot read {}", dir.display()))?
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .collect();
+    entries.sort();
+    for path in entries {
+        let name = path.file_name().and_then(|n| n.to_str()).unwrap_or("");
+        let Some(label) = name.strip_prefix("robustness-") else {
+            continue;
+        };
+        let (log, _) = read_log(&path.join("evaluations.jsonl"))?;
+        if let Some(first) = log.into_iter().next() {
+            robust.push((label.to_string(), first));
+        }
+    }
+    if !robust.is_empty() {
+        s.push_str(&format!(
+            "\n## Robustness over initial states\n\nFrom `{}/robustness-*` (`gearsweep calibrate --base-only --initial N`): every statement scored on the sweep of each initial state (an Owen-scrambled Sobol set over Δr ∈ ±b0, Δr′ ∈ ±2π b0 per mesh period around the static equilibrium, the same starts at every speed; {}). A cell is the number of starts that reproduce the statement and the verdict most starts reach; a landmark in a multistable window is a fraction, not one number.\n\n",
+            dir.display(),
+            robust[0].1.plan
+        ));
+        let columns: Vec<(String, &Evaluation)> =
+            robust.iter().map(|(l, e)| (l.clone(), e)).collect();
+        s.push_str(&statements_table(&columns));
+    }
+    s.push('\n');
+    Ok(s)
+}
+
+/// What REPRODUCTION.md sets beside this run: `--config`'s name and label,
+/// the `--baseline` claims, the `--calibration` tables.
+fn edition(args: &PaperArgs) -> Result<report::Edition> {
+    let config = match &args.config {
+        Some(path) => {
+            let text = std::fs::read_to_string(path)
+                .with_context(|| format!("cannot read {}", path.display()))?;
+            Some((path.display().to_string(), text.starts_with("# FITTED")))
+        }
+        None => None,
+    };
+    let baseline = match &args.baseline {
+        Some(dir) => {
+            let path = dir.join("numbers.json");
+            let text = std::fs::read_to_string(&path).map_err(|e| {
+                UsageError::from(InvalidParameter::refused(
+                    "--baseline",
+                    dir.display(),
+                    format!("needs the numbers.json of a `gearsweep paper` run ({e})"),
+                ))
+            })?;
+            let claims: Vec<Claim> = serde_json::from_str(&text).map_err(|e| {
+                UsageError::from(InvalidParameter::refused(
+                    "--baseline",
+                    path.display(),
+                    format!("not the numbers.json of a `gearsweep paper` run: {e}"),
+                ))
+            })?;
+            Some(claims)
+        }
+        None => None,
+    };
+    let calibration = match &args.calibration {
+        Some(dir) => calibration_tables(dir)?,
+        None => String::new(),
+    };
+    Ok(report::Edition {
+        config,
+        baseline,
+        calibration,
+    })
+}
+
 pub fn run(args: &PaperArgs) -> Result<()> {
     let figures = figures(args)?;
+    // Read before the work: a bad --baseline or --calibration costs nothing.
+    let edition = edition(args)?;
     let base = crate::cli::load_config(args.config.as_deref())?;
     base.validate().map_err(UsageError::from)?;
     let out: PathBuf = args.out.clone();
@@ -123,8 +228,8 @@ pub fn run(args: &PaperArgs) -> Result<()> {
     .context("cannot write numbers.json")?;
     let runtimes = report::update_runtimes(&out, &backend_name, &seconds)?;
     if all {
-        let text =
-            report::report(&claims, &runtimes, &backend_name, args.speed_step) + &sensitivity_text;
+        let text = report::report(&claims, &runtimes, &backend_name, args.speed_step, &edition)
+            + &sensitivity_text;
         std::fs::write(out.join("REPRODUCTION.md"), text)
             .context("cannot write REPRODUCTION.md")?;
     }
