@@ -656,9 +656,23 @@ fn one_axis_sweep_log_times_are_the_swept_value_and_both_readers_agree() {
     if JAVASCRIPT.or_skip() {
         for path in [&out, &sim] {
             let js = JAVASCRIPT.read(path);
+            let python = PYTHON.read(path);
             assert_eq!(
                 javascript_counts(&js),
-                python_counts(&PYTHON.read(path)),
+                python_counts(&python),
+                "{}",
+                path.display()
+            );
+            // Both decoded zstd chunks, the default compression.
+            assert_eq!(
+                js["compression"],
+                serde_json::json!(["zstd"]),
+                "{}",
+                path.display()
+            );
+            assert_eq!(
+                python["compression"],
+                serde_json::json!(["zstd"]),
                 "{}",
                 path.display()
             );
@@ -682,4 +696,85 @@ fn a_huge_string_in_the_configuration_is_cut_on_the_error_line() {
         "what was expected survives: {stderr}"
     );
     assert!(stderr.len() < 1_000, "{} bytes of error", stderr.len());
+}
+
+/// Every message path and image topic of a shipped Foxglove layout, as
+/// (topic, field); the field is "" for an image topic.
+fn layout_paths(layout: &Value) -> Vec<(String, String)> {
+    let mut out = Vec::new();
+    for panel in layout["configById"]
+        .as_object()
+        .expect("configById")
+        .values()
+    {
+        let mut paths: Vec<&str> = panel["paths"]
+            .as_array()
+            .map(|p| p.iter().filter_map(|p| p["value"].as_str()).collect())
+            .unwrap_or_default();
+        paths.extend(panel["xAxisPath"]["value"].as_str());
+        for path in paths {
+            // "/topic{filter}.field" or "/topic.field".
+            let (topic, rest) = path.split_at(path.find(['{', '.']).expect("a field"));
+            let field = rest.rsplit('.').next().expect("field");
+            out.push((topic.to_string(), field.to_string()));
+        }
+        if let Some(topic) = panel["imageMode"]["imageTopic"].as_str() {
+            out.push((topic.to_string(), String::new()));
+        }
+    }
+    out
+}
+
+#[test]
+fn the_shipped_foxglove_layouts_name_topics_and_fields_the_files_hold() {
+    if !PYTHON.or_skip() {
+        return;
+    }
+    let dir = scratch("layouts");
+    let files = [
+        (
+            "along",
+            vec![
+                "sweep",
+                "--model",
+                "all",
+                "--speed",
+                "3000,4000",
+                "--lyapunov",
+            ],
+        ),
+        (
+            "map",
+            vec!["sweep", "--speed", "3000,4000", "--ra", "0.8,1.6"],
+        ),
+        ("run", vec!["simulate"]),
+    ];
+    let mut held: Vec<Value> = Vec::new();
+    for (name, args) in files {
+        let out = dir.join(format!("{name}.mcap"));
+        let mut args = args;
+        args.extend(["--backend", "cpu", "--transient", "10", "--cycles", "20"]);
+        if name == "run" {
+            args.retain(|a| *a != "--backend" && *a != "cpu");
+        }
+        args.extend(["--out", out.to_str().expect("utf-8")]);
+        let run = gearsweep(&args);
+        assert!(run.status.success(), "{name}: {}", text(&run));
+        held.push(PYTHON.read(&out));
+    }
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("layouts");
+    for (layout, files) in [("sweep.json", &held[..2]), ("simulate.json", &held[2..])] {
+        let layout_json: Value =
+            serde_json::from_str(&std::fs::read_to_string(root.join(layout)).expect("layout"))
+                .expect("the layout is JSON");
+        let paths = layout_paths(&layout_json);
+        assert!(paths.len() >= 4, "{layout}: {paths:?}");
+        for (topic, field) in paths {
+            let found = files.iter().any(|file| {
+                file["counts"].get(&topic).is_some()
+                    && (field.is_empty() || file["first"][&topic].get(&field).is_some())
+            });
+            assert!(found, "{layout}: {topic} .{field} is in no file it is for");
+        }
+    }
 }

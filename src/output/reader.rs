@@ -397,6 +397,7 @@ mod tests {
     fn one_chunk_file() -> (Vec<u8>, usize) {
         let mut cursor = std::io::Cursor::new(Vec::new());
         let mut writer = mcap::WriteOptions::new()
+            .compression(None)
             .create(&mut cursor)
             .expect("writer");
         let channel = writer

@@ -46,6 +46,15 @@ pub struct Recorder {
 #[derive(Clone, Copy, Debug)]
 pub struct Channel(u16);
 
+/// The chunk compression of every file written: zstd, or none under
+/// `GEARSWEEP_MCAP_COMPRESSION=none` (for a reader without zstd).
+fn compression() -> Option<mcap::Compression> {
+    match std::env::var("GEARSWEEP_MCAP_COMPRESSION").as_deref() {
+        Ok("none") => None,
+        _ => Some(mcap::Compression::Zstd),
+    }
+}
+
 impl Recorder {
     /// Checks `target` ([`check_target`]), locks it for this process (refused
     /// with [`OutputError::Locked`] while another run writes it) and creates
@@ -75,9 +84,14 @@ impl Recorder {
             Chunking::BySize => Some(mcap::WriteOptions::DEFAULT_CHUNK_SIZE),
             Chunking::ByCaller => None,
         };
+        // zstd chunks (what Foxglove, the mcap readers and Rerun expect of a
+        // recording; docs/OUTPUT.md says what each reader needs), compressed
+        // on this thread so the bytes do not depend on the machine's cores.
         let writer = mcap::WriteOptions::new()
             .profile("")
             .library(concat!("gearsweep ", env!("CARGO_PKG_VERSION")))
+            .compression(compression())
+            .compression_threads(0)
             .chunk_size(chunk_size)
             .create(BufWriter::new(file))
             .map_err(mcap_write("start the MCAP file"))?;

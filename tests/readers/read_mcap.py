@@ -85,6 +85,7 @@ def main(path: str) -> None:
         "grids": grids,
         "images": images,
         "log_time_range_ns": time_range,
+        "compression": sorted({c.compression for c in summary.chunk_indexes}) if summary else [],
     }, allow_nan=False))
 
 

@@ -7,12 +7,16 @@
 // Opens the file with McapIndexedReader, counts messages per channel by iterating
 // readMessages(), decodes every message on a "protobuf" channel with protobufjs
 // from the FileDescriptorSet stored in its schema record, and prints one JSON
-// object on stdout. Any failure (unreadable file, missing summary, compressed
-// chunk, message that does not decode) goes to stderr with exit status 1.
+// object on stdout. Chunks may be zstd-compressed (gearsweep's default):
+// @mcap/core takes the decompressor from the caller, here fzstd (pure
+// JavaScript, as Foxglove's web build does with its own). Any failure
+// (unreadable file, missing summary, a chunk compressed otherwise, message that
+// does not decode) goes to stderr with exit status 1.
 
 import { open } from "node:fs/promises";
 
 import { McapIndexedReader } from "@mcap/core";
+import { decompress as zstdDecompress } from "fzstd";
 import protobuf from "protobufjs";
 import descriptor from "protobufjs/ext/descriptor.js";
 
@@ -41,13 +45,15 @@ function protobufType(schema) {
 }
 
 async function summarize(reader) {
+  const compressions = new Set();
   for (const chunk of reader.chunkIndexes) {
-    if (chunk.compression !== "") {
+    if (chunk.compression !== "" && chunk.compression !== "zstd") {
       throw new Error(
         `chunk at offset ${chunk.chunkStartOffset} is compressed with "${chunk.compression}"; ` +
-          "only uncompressed chunks are supported",
+          "only zstd and uncompressed chunks are supported",
       );
     }
+    compressions.add(chunk.compression);
   }
 
   const channels = new Map();
@@ -109,6 +115,7 @@ async function summarize(reader) {
     library: reader.header.library,
     channels: [...channels.values()].map((channel) => channel.entry).sort(byTopic),
     messages: total,
+    compression: [...compressions].sort(),
     attachments,
     metadata,
     statistics_message_count:
@@ -119,7 +126,12 @@ async function summarize(reader) {
 async function main(path) {
   const handle = await open(path, "r");
   try {
-    const reader = await McapIndexedReader.Initialize({ readable: fileReadable(handle) });
+    const reader = await McapIndexedReader.Initialize({
+      readable: fileReadable(handle),
+      decompressHandlers: {
+        zstd: (data, size) => zstdDecompress(data, new Uint8Array(Number(size))),
+      },
+    });
     process.stdout.write(`${JSON.stringify(await summarize(reader))}\n`);
   } finally {
     await handle.close();
