@@ -432,6 +432,12 @@ pub struct Evaluation {
     /// written before it was kept).
     #[serde(default)]
     pub plan: String,
+    /// The plan's speed step and highest speed, rpm (0 in logs written
+    /// before they were kept).
+    #[serde(default)]
+    pub speed_step_rpm: f64,
+    #[serde(default)]
+    pub speed_max_rpm: f64,
     /// Wall time of its sweep, s.
     pub seconds: f64,
 }
@@ -510,6 +516,8 @@ impl Evaluation {
                 .collect(),
             starts: per_start.len() as u32,
             plan: plan.label(),
+            speed_step_rpm: plan.speed_step_rpm,
+            speed_max_rpm: plan.speed_max_rpm,
             statements,
             seconds,
         }
