@@ -6,6 +6,7 @@ use clap::{Args, Parser, Subcommand, ValueEnum};
 
 use gearsweep::backend::BackendKind;
 use gearsweep::model::{Config, InvalidParameter, ModelError, Variant};
+use gearsweep::output::figure::{FigureStyle, Format, Size};
 use gearsweep::sweep::study::{read_study, StudyTable};
 use gearsweep::sweep::SweepOptions;
 
@@ -107,9 +108,11 @@ pub struct SimulateArgs {
     /// Write the MCAP record of the run here.
     #[arg(long, value_name = "FILE.mcap")]
     pub out: Option<PathBuf>,
-    /// Write PNG plots into this directory.
+    /// Write the figures into this directory.
     #[arg(long, value_name = "DIR")]
     pub plot: Option<PathBuf>,
+    #[command(flatten)]
+    pub figures: FigureFlags,
     /// Precision of the reference integration.
     #[arg(long, value_enum, default_value = "f64")]
     pub precision: Precision,
@@ -247,11 +250,13 @@ pub struct SweepArgs {
     /// Write the MCAP record of the sweep here.
     #[arg(long, value_name = "FILE.mcap")]
     pub out: Option<PathBuf>,
-    /// Write PNG plots into this directory: along one axis bifurcation
-    /// diagrams, meshing-state shares, LDMF, LLE and the spectrum waterfall;
-    /// over two axes a map per metric.
+    /// Write the figures into this directory: along one axis the
+    /// bifurcation diagrams, meshing-state shares, LDMF, LLE and the spectrum
+    /// waterfalls; over two axes a map per metric.
     #[arg(long, value_name = "DIR")]
     pub plot: Option<PathBuf>,
+    #[command(flatten)]
+    pub figures: FigureFlags,
     /// Poincaré points kept per member (the last K).
     #[arg(long, value_name = "K", default_value_t = 100)]
     pub poincare: u32,
@@ -336,6 +341,8 @@ pub struct PaperArgs {
     /// Highest speed of the Fig. 4 sweep, rpm (the paper's: 15000).
     #[arg(long, value_name = "RPM", default_value_t = 15000.0)]
     pub speed_max: f64,
+    #[command(flatten)]
+    pub figures: FigureFlags,
 }
 
 #[derive(Args, Debug)]
@@ -392,6 +399,45 @@ pub struct BenchArgs {
     /// those with the Lyapunov shadow.
     #[arg(long)]
     pub analyses: bool,
+}
+
+/// The printed width of the figures.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum SizeArg {
+    /// One journal column, 3.5 in.
+    Column,
+    /// The full text width, 7 in.
+    TwoColumn,
+}
+
+/// How the figures of `--plot` are written.
+#[derive(Args, Debug)]
+pub struct FigureFlags {
+    /// File formats of the figures, comma-separated: png (200 dpi), svg.
+    #[arg(long, value_name = "png,svg", default_value = "png")]
+    pub format: String,
+    /// Printed width of the figures (type stays 7–8 pt).
+    #[arg(long, value_enum, default_value = "two-column")]
+    pub size: SizeArg,
+}
+
+impl FigureFlags {
+    pub fn style(&self) -> Result<FigureStyle, UsageError> {
+        let mut formats = Vec::new();
+        for word in self.format.split(',') {
+            let format = Format::parse(word).ok_or_else(|| {
+                InvalidParameter::new("--format", word, "png or svg, comma-separated")
+            })?;
+            if !formats.contains(&format) {
+                formats.push(format);
+            }
+        }
+        let size = match self.size {
+            SizeArg::Column => Size::Column,
+            SizeArg::TwoColumn => Size::TwoColumn,
+        };
+        Ok(FigureStyle { formats, size })
+    }
 }
 
 /// Bad input: reported on one line, exit code 2, nothing written.

@@ -385,37 +385,157 @@ fn cpu_sweep_file_reads_back_through_the_independent_reader() {
     assert_eq!(json["metadata"]["provenance"]["backend"], "cpu");
 }
 
-#[test]
-fn sweep_plot_writes_the_one_axis_figures() {
-    let dir = scratch("sweep-plot");
+/// The text of every `<text>` element of an SVG as plotters writes it.
+fn svg_texts(svg: &str) -> Vec<String> {
+    svg.split("<text")
+        .skip(1)
+        .filter_map(|element| {
+            let body = element.split_once('>')?.1;
+            Some(body.split_once("</text>")?.0.trim().to_string())
+        })
+        .collect()
+}
+
+/// `dir/name.png` is a PNG, `dir/name.svg` an SVG sized in points whose text
+/// holds every unit of `units` (the axis descriptions) and no "−0" tick.
+fn assert_figure(dir: &Path, name: &str, units: &[&str]) {
+    let png = dir.join(format!("{name}.png"));
+    let bytes = std::fs::read(&png).unwrap_or_else(|_| panic!("{} missing", png.display()));
+    assert_eq!(
+        &bytes[..8],
+        b"\x89PNG\r\n\x1a\n",
+        "{} is not a PNG",
+        png.display()
+    );
+    let svg = dir.join(format!("{name}.svg"));
+    let svg_text =
+        std::fs::read_to_string(&svg).unwrap_or_else(|_| panic!("{} missing", svg.display()));
+    assert!(
+        svg_text.starts_with("<svg width=\"") && svg_text.contains("pt\" height=\""),
+        "{}: not an SVG sized in points",
+        svg.display()
+    );
+    assert!(
+        svg_text.trim_end().ends_with("</svg>"),
+        "{} is cut short",
+        svg.display()
+    );
+    let texts = svg_texts(&svg_text);
+    for unit in units {
+        assert!(
+            texts.iter().any(|t| t.contains(unit)),
+            "{name}: no label with {unit:?} among {texts:?}"
+        );
+    }
+    let minus_zero = |t: &&String| {
+        let digits = t.trim_start_matches(['-', '−']);
+        digits.len() < t.len() && !digits.is_empty() && digits.chars().all(|c| c == '0' || c == '.')
+    };
+    assert!(
+        !texts.iter().any(|t| minus_zero(&t)),
+        "{name}: a minus-zero tick in {texts:?}"
+    );
+}
+
+fn sweep_figures(dir: &Path, extra: &[&str]) -> std::path::PathBuf {
     let plots = dir.join("plots");
-    let output = gearsweep(&[
+    let mut args = vec![
         "sweep",
         "--backend",
         "cpu",
-        "--model",
-        "all",
-        "--speed",
-        "3000:9000:3000",
+        "--check",
+        "0",
         "--transient",
         "10",
         "--cycles",
-        "5",
+        "8",
+        "--format",
+        "png,svg",
+        "--plot",
+        plots.to_str().expect("utf-8"),
+    ];
+    args.extend_from_slice(extra);
+    let output = gearsweep(&args);
+    assert!(output.status.success(), "{}", text(&output));
+    plots
+}
+
+#[test]
+fn sweep_along_one_axis_writes_png_and_svg_figures_with_units() {
+    let dir = scratch("sweep-plot");
+    let plots = sweep_figures(
+        &dir,
+        &["--model", "all", "--speed", "3000:9000:3000", "--lyapunov"],
+    );
+    assert_figure(
+        &plots,
+        "bifurcation",
+        &["(rpm)", "(µm)", "traditional model", "improved model"],
+    );
+    assert_figure(&plots, "shares", &["(rpm)", "(%)", "back contact"]);
+    assert_figure(&plots, "ldmf", &["(rpm)", "Fₚ / Fₛ"]);
+    assert_figure(
+        &plots,
+        "lyapunov",
+        &["(rpm)", "(per mesh period)", "chaos threshold"],
+    );
+    assert_figure(
+        &plots,
+        "waterfall_compared",
+        &["(rpm)", "(mesh orders)", "(dB re 1 µm)"],
+    );
+}
+
+#[test]
+fn maps_and_ensembles_write_png_and_svg_figures_with_units() {
+    let dir = scratch("map-plot");
+    let plots = sweep_figures(
+        &dir,
+        &["--speed", "3000,6000", "--ra", "0.8,1.6", "--lyapunov"],
+    );
+    for metric in ["class", "lle", "ldmf", "back_share", "dte_pp", "alpha_pp"] {
+        assert_figure(
+            &plots,
+            &format!("map_improved_{metric}"),
+            &["(rpm)", "(µm)"],
+        );
+    }
+    let ensemble = scratch("ensemble-plot");
+    let plots = sweep_figures(
+        &ensemble,
+        &["--speed", "3000,6000", "--initial-grid", "-5:5:2,-20:20:2"],
+    );
+    assert_figure(&plots, "bifurcation_overlay_improved", &["(rpm)", "(µm)"]);
+    assert_figure(
+        &plots,
+        "basins_improved_0",
+        &["(µm)", "(µm per mesh period)"],
+    );
+}
+
+#[test]
+fn simulate_writes_png_and_svg_figures_with_units() {
+    let dir = scratch("simulate-plot");
+    let plots = dir.join("plots");
+    let output = gearsweep(&[
+        "simulate",
+        "--transient",
+        "10",
+        "--cycles",
+        "20",
+        "--format",
+        "svg,png",
+        "--size",
+        "column",
         "--plot",
         plots.to_str().expect("utf-8"),
     ]);
     assert!(output.status.success(), "{}", text(&output));
-    for name in [
-        "bifurcation_traditional",
-        "bifurcation_compared",
-        "bifurcation_improved",
-        "share_back_contact",
-        "ldmf",
-    ] {
-        let path = plots.join(format!("{name}.png"));
-        let bytes = std::fs::read(&path).unwrap_or_else(|_| panic!("{} missing", path.display()));
-        assert_eq!(&bytes[1..4], b"PNG", "{} is not a PNG", path.display());
-    }
+    assert_figure(&plots, "dte_history", &["(mesh periods", "(µm)"]);
+    assert_figure(&plots, "phase_portrait", &["(µm)", "(m/s)"]);
+    assert_figure(&plots, "poincare_map", &["(µm)", "(m/s)"]);
+    assert_figure(&plots, "pressure_angle", &["(°)"]);
+    assert_figure(&plots, "dte_spectrum", &["(mesh orders)", "(dB re 1 µm)"]);
 }
 
 #[test]

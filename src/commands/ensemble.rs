@@ -12,6 +12,7 @@ use gearsweep::analysis::classify::ResponseClass;
 use gearsweep::output::ensemble_plot::{
     basin_plot, branch_plot, fraction_plot, BasinImage, Branch,
 };
+use gearsweep::output::sweep_plot::SweepContext;
 use gearsweep::sweep::attractors::PointAttractors;
 use gearsweep::sweep::starts::Direction;
 use gearsweep::sweep::{Grid, Starts, SweepAxis};
@@ -210,7 +211,14 @@ fn ranges(grid: &Grid, axis: SweepAxis, values: &[f64]) -> String {
 /// The overlaid bifurcation diagram per model (every attractor of every
 /// start, or both branches), the chaotic fraction along the axis, and a basin
 /// image per point of a regular grid of starts.
-pub fn plots(dir: &Path, grid: &Grid, points: &[PointAttractors]) -> Result<Vec<PathBuf>> {
+pub fn plots(
+    dir: &Path,
+    grid: &Grid,
+    points: &[PointAttractors],
+    context: &SweepContext,
+) -> Result<Vec<PathBuf>> {
+    let style = &context.style;
+    let labels = |axis: gearsweep::sweep::SweepAxis| (axis.label(), context.conditions.as_str());
     let mut written = Vec::new();
     if let Some(axis) = report_axis(grid) {
         for &model in &grid.models {
@@ -233,7 +241,7 @@ pub fn plots(dir: &Path, grid: &Grid, points: &[PointAttractors]) -> Result<Vec<
                         .collect(),
                 })
                 .collect();
-            written.push(branch_plot(dir, model, axis.label(), &branches)?);
+            written.extend(branch_plot(dir, model, labels(axis), &branches, style)?);
             if grid.starts.is_ensemble() {
                 let chaotic: Vec<(f64, f64)> = mine
                     .iter()
@@ -247,13 +255,8 @@ pub fn plots(dir: &Path, grid: &Grid, points: &[PointAttractors]) -> Result<Vec<
                     .iter()
                     .map(|p| (p.coords[axis.slot], p.attractors.len() as f64))
                     .collect();
-                written.push(fraction_plot(
-                    dir,
-                    model,
-                    axis.label(),
-                    &chaotic,
-                    &multistable,
-                )?);
+                let series = (chaotic.as_slice(), multistable.as_slice());
+                written.extend(fraction_plot(dir, model, labels(axis), series, style)?);
             }
         }
     }
@@ -264,18 +267,16 @@ pub fn plots(dir: &Path, grid: &Grid, points: &[PointAttractors]) -> Result<Vec<
         {
             let image = BasinImage::of(p, r_um, rate);
             let title = format!(
-                "Basins of attraction, {} model{}",
+                "Basins of attraction, {} model{}, {}",
                 p.model.name(),
                 report_axis(grid)
+                    .filter(|a| grid.values(*a).len() > 1)
                     .map(|a| format!(", {}", at(grid, a, p.coords[a.slot])))
-                    .unwrap_or_default()
+                    .unwrap_or_default(),
+                context.conditions
             );
-            written.push(basin_plot(
-                dir,
-                &format!("basins_{}_{}", p.model.name(), p.point),
-                &title,
-                &image,
-            )?);
+            let name = format!("basins_{}_{}", p.model.name(), p.point);
+            written.extend(basin_plot(dir, &name, &title, &image, style)?);
         }
     }
     Ok(written)

@@ -11,8 +11,8 @@ use gearsweep::analysis::spectrum::strongest_lines;
 use gearsweep::analysis::{Summary, Trajectory};
 use gearsweep::backend::cpu;
 use gearsweep::model::Config;
-use gearsweep::output::plot::simulation_plots;
 use gearsweep::output::run_file::{now_utc, write_simulation, Provenance};
+use gearsweep::output::run_plot::{conditions, simulation_plots};
 
 use super::stop::{check, Saving};
 use gearsweep::sweep::resources::check_simulation_resources;
@@ -22,6 +22,7 @@ use crate::commands::out::outln;
 
 pub fn run(args: &SimulateArgs) -> Result<()> {
     let config = cli::resolve_simulate(args)?;
+    let style = args.figures.style()?;
     check_simulation_resources(&config, args.out.as_deref()).map_err(UsageError::from)?;
     let start_time = now_utc();
     let clock = Instant::now();
@@ -74,12 +75,9 @@ pub fn run(args: &SimulateArgs) -> Result<()> {
         );
     }
     if let Some(dir) = &args.plot {
-        let label = format!(
-            "{} model, {} rpm",
-            config.run.model.name(),
-            config.run.speed_rpm
-        );
-        for path in simulation_plots(dir, &label, &trajectory, &summary.spectrum)? {
+        let label = conditions(&config);
+        let figures = (summary.spectrum.as_slice(), summary.poincare_distinct);
+        for path in simulation_plots(dir, &label, &trajectory, figures, &style)? {
             outln!("  wrote {}", path.display());
         }
     }

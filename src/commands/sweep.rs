@@ -13,10 +13,10 @@ use gearsweep::backend::reference_check::{check_kept, members_to_check, toleranc
 use gearsweep::backend::FallbackBackend;
 use gearsweep::model::{InvalidParameter, Variant};
 use gearsweep::output::foxglove::LogLevel;
-use gearsweep::output::plot::{map_plots, sweep_plots};
 use gearsweep::output::run_file::{now_utc, Provenance};
 use gearsweep::output::schema::MemberSummary;
 use gearsweep::output::sweep_file::{summary_map_row, Part, Status, SweepIdentity};
+use gearsweep::output::sweep_plot::{map_plots, sweep_conditions, sweep_plots, SweepContext};
 use gearsweep::output::sweep_run::{
     joined_provenance, resume_selection, KeptMember, PlotPoints, RecordSink, Resume, ResumeSource,
 };
@@ -508,12 +508,29 @@ fn finish(
         );
     }
     if let Some(dir) = &args.plot {
-        let mut written = match (&sinks.plots, setup.sweep.one_axis()) {
-            (Some(plots), Some(axis)) => sweep_plots(dir, axis.label(), &plots.points)?,
-            _ => map_plots(dir, &maps, setup.sweep.base.analysis.period_limit)?,
+        let sweep = &setup.sweep;
+        let analysis = &sweep.base.analysis;
+        let context = SweepContext {
+            axis_label: sweep
+                .one_axis()
+                .map(|a| a.label())
+                .unwrap_or("")
+                .to_string(),
+            conditions: sweep_conditions(&sweep.grid, &sweep.base),
+            chaos_lle_per_cycle: analysis.chaos_lle_per_cycle,
+            style: args.figures.style()?,
+        };
+        let mut written = match (&sinks.plots, sweep.one_axis()) {
+            (Some(plots), Some(_)) => sweep_plots(dir, &plots.points, &context)?,
+            _ => map_plots(
+                dir,
+                &maps,
+                (analysis.period_limit, analysis.chaos_lle_per_cycle),
+                (&context.conditions, &context.style),
+            )?,
         };
         if let Some(attractors) = &points {
-            written.extend(ensemble::plots(dir, &setup.sweep.grid, attractors)?);
+            written.extend(ensemble::plots(dir, &sweep.grid, attractors, &context)?);
         }
         for path in written {
             outln!("  wrote {}", path.display());

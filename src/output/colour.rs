@@ -1,91 +1,106 @@
-//! Colour maps shared by the PNG maps and the foxglove.RawImage maps, so the
-//! two show the same picture: viridis for magnitudes, a blue–white–red map
-//! centred on zero for the Lyapunov exponent, fixed colours for the classes.
+//! Colour maps shared by the figures and the foxglove.RawImage maps, so the
+//! two show the same picture: viridis (colorous) for magnitudes, red–blue
+//! (colorous, ColorBrewer's RdBu) centred on zero for an LLE that takes both
+//! signs in like measure, and colour-blind-safe colours for the classes:
+//! period-n in viridis by octave of n (1, 2, 3–4, 5–8, 9–16, 17–32, …), the
+//! other classes in Okabe and Ito's qualitative palette.
 
 use crate::sweep::maps::{MapMetric, MetricMap};
 
 pub type Rgb = [u8; 3];
 
-/// Viridis at eleven evenly spaced stops (matplotlib's table, sampled).
-const VIRIDIS: [Rgb; 11] = [
-    [68, 1, 84],
-    [72, 36, 117],
-    [65, 68, 135],
-    [53, 95, 141],
-    [42, 120, 142],
-    [33, 145, 140],
-    [34, 168, 132],
-    [68, 191, 112],
-    [122, 209, 81],
-    [189, 223, 38],
-    [253, 231, 37],
-];
-
-/// Where no member has a value (NaN).
+/// Where no member has a value (NaN), and the class "unknown".
 pub const MISSING: Rgb = [200, 200, 200];
 
-fn lerp(a: Rgb, b: Rgb, t: f64) -> Rgb {
-    [0, 1, 2].map(|i| (a[i] as f64 + (b[i] as f64 - a[i] as f64) * t).round() as u8)
+fn rgb(colour: colorous::Color) -> Rgb {
+    [colour.r, colour.g, colour.b]
 }
 
 /// Viridis at t in [0, 1].
 pub fn viridis(t: f64) -> Rgb {
-    let t = t.clamp(0.0, 1.0) * (VIRIDIS.len() - 1) as f64;
-    let i = (t.floor() as usize).min(VIRIDIS.len() - 2);
-    lerp(VIRIDIS[i], VIRIDIS[i + 1], t - i as f64)
+    rgb(colorous::VIRIDIS.eval_continuous(t.clamp(0.0, 1.0)))
 }
 
 /// Blue (t = 0) – white (½) – red (1).
 pub fn diverging(t: f64) -> Rgb {
-    let t = t.clamp(0.0, 1.0);
-    if t < 0.5 {
-        lerp([33, 102, 172], [247, 247, 247], t / 0.5)
-    } else {
-        lerp([247, 247, 247], [178, 24, 43], (t - 0.5) / 0.5)
+    rgb(colorous::RED_BLUE.eval_continuous(1.0 - t.clamp(0.0, 1.0)))
+}
+
+/// Okabe–Ito colours of the classes that are not period-n.
+const QUASI_PERIODIC: Rgb = [230, 159, 0];
+const CHAOTIC: Rgb = [213, 94, 0];
+const APERIODIC: Rgb = [204, 121, 167];
+const DIVERGED: Rgb = [0, 0, 0];
+/// Viridis is used up to here for the periods (its last yellows sit too
+/// close to the Okabe–Ito orange).
+const PERIOD_T_MAX: f64 = 0.85;
+
+/// The octave of period n: 0 for 1, 1 for 2, 2 for 3–4, 3 for 5–8, …
+fn octave(n: u32) -> u32 {
+    n.max(1).next_power_of_two().trailing_zeros()
+}
+
+/// The periods of `octave` up to `period_limit`: (first, last).
+fn octave_periods(octave: u32, period_limit: u32) -> (u32, u32) {
+    match octave {
+        0 => (1, 1),
+        k => ((1 << (k - 1)) + 1, (1u32 << k).min(period_limit)),
     }
 }
 
-/// The classes' colours: period-1, period-2, period-3 … period-limit, then
-/// quasi-periodic, chaotic, aperiodic, diverged; code 0 (unknown) grey.
+fn period_colour(n: u32, period_limit: u32) -> Rgb {
+    let last = octave(period_limit).max(1);
+    viridis(PERIOD_T_MAX * octave(n) as f64 / last as f64)
+}
+
+/// The colour of class `code` (ResponseClass::code): period-1 … period-limit,
+/// then quasi-periodic, chaotic, aperiodic, diverged; 0 (unknown) grey.
 pub fn class_colour(code: u32, period_limit: u32) -> Rgb {
     match code {
         0 => MISSING,
-        1 => [49, 130, 189],
-        2 => [116, 196, 118],
-        n if n <= period_limit => [35, 139, 69],
-        n if n == period_limit + 1 => [253, 174, 97],
-        n if n == period_limit + 2 => [215, 25, 28],
-        n if n == period_limit + 3 => [128, 90, 163],
-        _ => [0, 0, 0],
+        n if n <= period_limit => period_colour(n, period_limit),
+        n if n == period_limit + 1 => QUASI_PERIODIC,
+        n if n == period_limit + 2 => CHAOTIC,
+        n if n == period_limit + 3 => APERIODIC,
+        _ => DIVERGED,
     }
 }
 
-/// The legend of the class colours: (label, colour).
-pub fn class_legend(period_limit: u32) -> Vec<(String, Rgb)> {
-    vec![
-        ("period-1".to_string(), class_colour(1, period_limit)),
-        ("period-2".to_string(), class_colour(2, period_limit)),
-        (
-            format!("period-3…{period_limit}"),
-            class_colour(3, period_limit),
-        ),
-        (
-            "quasi-periodic".to_string(),
-            class_colour(period_limit + 1, period_limit),
-        ),
-        (
-            "chaotic".to_string(),
-            class_colour(period_limit + 2, period_limit),
-        ),
-        (
-            "aperiodic (no LLE)".to_string(),
-            class_colour(period_limit + 3, period_limit),
-        ),
-        (
-            "diverged".to_string(),
-            class_colour(period_limit + 4, period_limit),
-        ),
-    ]
+/// The legend of the classes among `codes` (NaN ignored), in code order:
+/// one entry per octave of periods present ("period-5…8"), one per other
+/// class present.
+pub fn class_legend(codes: &[f64], period_limit: u32) -> Vec<(String, Rgb)> {
+    let mut present: Vec<u32> = codes
+        .iter()
+        .filter(|c| c.is_finite())
+        .map(|&c| c as u32)
+        .collect();
+    present.sort_unstable();
+    present.dedup();
+    let mut legend: Vec<(String, Rgb)> = Vec::new();
+    let mut octaves_shown = Vec::new();
+    for code in present {
+        let label = match code {
+            0 => "unknown".to_string(),
+            n if n <= period_limit => {
+                let k = octave(n);
+                if octaves_shown.contains(&k) {
+                    continue;
+                }
+                octaves_shown.push(k);
+                match octave_periods(k, period_limit) {
+                    (a, b) if a == b => format!("period-{a}"),
+                    (a, b) => format!("period-{a}…{b}"),
+                }
+            }
+            n if n == period_limit + 1 => "quasi-periodic".to_string(),
+            n if n == period_limit + 2 => "chaotic".to_string(),
+            n if n == period_limit + 3 => "aperiodic (no LLE)".to_string(),
+            _ => "diverged".to_string(),
+        };
+        legend.push((label, class_colour(code, period_limit)));
+    }
+    legend
 }
 
 /// How a map's values become colours.
@@ -99,6 +114,10 @@ pub enum Scale {
     Symmetric { max: f64 },
 }
 
+/// A range whose ends differ by less than this factor in magnitude, across
+/// zero, is shown on the symmetric diverging scale; any other on viridis.
+const SYMMETRIC_WITHIN: f64 = 3.0;
+
 impl Scale {
     /// The scale of `map`: from its finite values.
     pub fn of(map: &MetricMap, period_limit: u32) -> Scale {
@@ -106,10 +125,12 @@ impl Scale {
         let (lo, hi) = finite.fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| {
             (lo.min(v), hi.max(v))
         });
+        let both_signs_alike =
+            lo < 0.0 && hi > 0.0 && lo.abs().max(hi) <= SYMMETRIC_WITHIN * lo.abs().min(hi);
         match map.metric {
             MapMetric::Class => Scale::Classes { period_limit },
-            MapMetric::Lle => Scale::Symmetric {
-                max: lo.abs().max(hi.abs()).max(f64::MIN_POSITIVE),
+            MapMetric::Lle if both_signs_alike => Scale::Symmetric {
+                max: lo.abs().max(hi),
             },
             _ if lo <= hi => Scale::Linear {
                 lo,
@@ -151,4 +172,62 @@ pub fn map_pixels(map: &MetricMap, scale: &Scale) -> Vec<u8> {
         }
     }
     data
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn period_octaves_3_to_32_take_distinct_colours_apart_from_the_other_classes() {
+        let limit = 32;
+        let octaves: Vec<Rgb> = [1, 2, 3, 5, 9, 17]
+            .iter()
+            .map(|&n| class_colour(n, limit))
+            .collect();
+        let others: Vec<Rgb> = (1..=4).map(|k| class_colour(limit + k, limit)).collect();
+        let all: Vec<Rgb> = octaves.iter().chain(&others).copied().collect();
+        for (i, a) in all.iter().enumerate() {
+            for b in &all[i + 1..] {
+                assert_ne!(a, b, "two classes share a colour");
+            }
+        }
+        assert_eq!(class_colour(3, limit), class_colour(4, limit));
+        assert_eq!(class_colour(17, limit), class_colour(32, limit));
+    }
+
+    #[test]
+    fn the_class_legend_lists_only_the_classes_present() {
+        let limit = 32;
+        let codes = [1.0, 1.0, 6.0, 7.0, f64::NAN, (limit + 2) as f64];
+        let labels: Vec<String> = class_legend(&codes, limit)
+            .into_iter()
+            .map(|(label, _)| label)
+            .collect();
+        assert_eq!(labels, ["period-1", "period-5…8", "chaotic"]);
+    }
+
+    #[test]
+    fn the_lle_scale_is_symmetric_only_when_the_data_is() {
+        let map = |values: Vec<f64>| MetricMap {
+            model: crate::model::Variant::Improved,
+            metric: MapMetric::Lle,
+            x_axis: crate::sweep::SweepAxis::SPEED,
+            y_axis: crate::sweep::SweepAxis::RA,
+            xs: vec![0.0; values.len()],
+            ys: vec![0.0],
+            values,
+        };
+        assert_eq!(
+            Scale::of(&map(vec![-40.0, 60.0]), 32),
+            Scale::Symmetric { max: 60.0 }
+        );
+        assert_eq!(
+            Scale::of(&map(vec![-100.0, 600.0]), 32),
+            Scale::Linear {
+                lo: -100.0,
+                hi: 600.0
+            }
+        );
+    }
 }

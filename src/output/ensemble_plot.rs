@@ -5,12 +5,9 @@
 
 use std::path::{Path, PathBuf};
 
-use plotters::prelude::*;
-
 use super::colour::Rgb;
-use super::plot::{
-    create_plot_directory, draw_error, labelled_chart, register_font, xy_plot, Series, FONT,
-};
+use super::figure::{render, FigureStyle};
+use super::plot::{Heat, Key, Mark, Panel, Plot, Series};
 use super::OutputError;
 use crate::model::Variant;
 use crate::sweep::attractors::{PointAttractors, UNPLACED};
@@ -38,26 +35,27 @@ pub struct Branch {
     pub points: Vec<(f64, f64)>,
 }
 
-/// `bifurcation_overlay_<model>.png`: the branches' Poincaré q against the axis.
+/// `bifurcation_overlay_<model>`: the branches' Poincaré q against the axis
+/// (`conditions`: what every member shares, for the title).
 pub fn branch_plot(
     dir: &Path,
     model: Variant,
-    x_label: &str,
+    (x_label, conditions): (&str, &str),
     branches: &[Branch],
-) -> Result<PathBuf, OutputError> {
-    create_plot_directory(dir)?;
-    let path = dir.join(format!("bifurcation_overlay_{}.png", model.name()));
-    let series: Vec<Series<'_>> = branches
+    style: &FigureStyle,
+) -> Result<Vec<PathBuf>, OutputError> {
+    let series: Vec<Series> = branches
         .iter()
         .enumerate()
-        .map(|(i, b)| {
-            let [r, g, bl] = ATTRACTOR_COLOURS[i % ATTRACTOR_COLOURS.len()];
-            Series {
-                name: &b.name,
-                points: b.points.clone(),
-                color: RGBColor(r, g, bl),
-                marker_px: Some(if branches.len() > 1 { 2 - i as u32 } else { 1 }),
-            }
+        .map(|(i, b)| Series {
+            name: b.name.clone(),
+            points: b.points.clone(),
+            colour: ATTRACTOR_COLOURS[i % ATTRACTOR_COLOURS.len()],
+            mark: Mark::Dots(if branches.len() > 1 {
+                0.9 - 0.3 * i as f64
+            } else {
+                0.5
+            }),
         })
         .collect();
     let what = if branches.len() > 1 {
@@ -65,54 +63,69 @@ pub fn branch_plot(
     } else {
         "the attractors of every start"
     };
-    xy_plot(
-        &path,
-        &format!("Bifurcation diagram, {} model: {what}", model.name()),
-        x_label,
-        "DTE q at the Poincaré section (µm)",
-        &series,
-    )?;
-    Ok(path)
+    let plot = Plot::single(
+        format!(
+            "Bifurcation diagram, {} model, {conditions}: {what}",
+            model.name()
+        ),
+        (x_label, "DTE q at the Poincaré section (µm)"),
+        series,
+    );
+    render(
+        dir,
+        &format!("bifurcation_overlay_{}", model.name()),
+        style,
+        &plot,
+    )
 }
 
-/// `starts_<model>.png`: the share of chaotic starts (%) and the number of
-/// coexisting attractors along the axis.
+/// `starts_<model>`: the share of chaotic starts (%) and the number of
+/// coexisting attractors along the axis, two panels sharing the axis.
 pub fn fraction_plot(
     dir: &Path,
     model: Variant,
-    x_label: &str,
-    chaotic_percent: &[(f64, f64)],
-    attractors: &[(f64, f64)],
-) -> Result<PathBuf, OutputError> {
-    create_plot_directory(dir)?;
-    let path = dir.join(format!("starts_{}.png", model.name()));
-    let [r, g, b] = ATTRACTOR_COLOURS[5];
-    let [r2, g2, b2] = ATTRACTOR_COLOURS[0];
-    xy_plot(
-        &path,
-        &format!(
-            "Initial-state ensemble, {} model: chaotic starts and attractors",
+    (x_label, conditions): (&str, &str),
+    (chaotic_percent, attractors): (&[Point], &[Point]),
+    style: &FigureStyle,
+) -> Result<Vec<PathBuf>, OutputError> {
+    let panel = |label: &str, points: &[(f64, f64)], colour: Rgb, top: f64| Panel {
+        series: vec![Series {
+            name: String::new(),
+            points: points.to_vec(),
+            colour,
+            mark: Mark::Line,
+        }],
+        own_y: Some((label.to_string(), (0.0, top))),
+        ..Panel::default()
+    };
+    let most = attractors.iter().map(|p| p.1).fold(1.0, f64::max);
+    let plot = Plot {
+        title: format!(
+            "Initial-state ensemble, {} model, {conditions}: chaotic starts and attractors",
             model.name()
         ),
-        x_label,
-        "chaotic starts (%) / attractors found",
-        &[
-            Series {
-                name: "chaotic starts (%)",
-                points: chaotic_percent.to_vec(),
-                color: RGBColor(r, g, b),
-                marker_px: None,
-            },
-            Series {
-                name: "attractors found",
-                points: attractors.to_vec(),
-                color: RGBColor(r2, g2, b2),
-                marker_px: None,
-            },
+        x_label: x_label.to_string(),
+        panels: vec![
+            panel(
+                "chaotic starts (%)",
+                chaotic_percent,
+                ATTRACTOR_COLOURS[5],
+                103.0,
+            ),
+            panel(
+                "attractors (count)",
+                attractors,
+                ATTRACTOR_COLOURS[0],
+                most + 0.5,
+            ),
         ],
-    )?;
-    Ok(path)
+        ..Plot::default()
+    };
+    render(dir, &format!("starts_{}", model.name()), style, &plot)
 }
+
+/// (axis value, y).
+pub type Point = (f64, f64);
 
 /// The attractor reached from each start of a regular grid of starts.
 #[derive(Clone, Debug, PartialEq)]
@@ -205,72 +218,29 @@ impl BasinImage {
     }
 }
 
-/// Cell edges of centres `v`.
-fn edges(v: &[f64]) -> Vec<f64> {
-    if v.len() == 1 {
-        return vec![v[0] - 0.5, v[0] + 0.5];
-    }
-    let mut e = vec![v[0] - 0.5 * (v[1] - v[0])];
-    e.extend(v.windows(2).map(|w| 0.5 * (w[0] + w[1])));
-    e.push(v[v.len() - 1] + 0.5 * (v[v.len() - 1] - v[v.len() - 2]));
-    e
-}
-
-/// `NAME.png`: the basin image with its legend.
+/// `NAME`: the basin image with its legend.
 pub fn basin_plot(
     dir: &Path,
     name: &str,
     title: &str,
     image: &BasinImage,
-) -> Result<PathBuf, OutputError> {
-    create_plot_directory(dir)?;
-    register_font();
-    let file = dir.join(format!("{name}.png"));
-    draw_basins(&file, title, image)?;
-    Ok(file)
-}
-
-fn draw_basins(path: &Path, title: &str, image: &BasinImage) -> Result<(), OutputError> {
-    let plot_error = |e: &dyn std::fmt::Display| draw_error(path, e);
-    let root = BitMapBackend::new(path, (1400, 900)).into_drawing_area();
-    root.fill(&WHITE).map_err(|e| plot_error(&e))?;
-    let (main, side) = root.split_horizontally(1100);
-    let (xe, ye) = (edges(&image.r_um), edges(&image.rate));
-    let mut chart = labelled_chart(
-        &main,
-        (title, 26, 110),
-        ((xe[0], xe[xe.len() - 1]), (ye[0], ye[ye.len() - 1])),
-        (
-            "initial Δr from the static equilibrium (µm)",
-            "initial Δr′ (µm per mesh period)",
-        ),
-        false,
-        path,
-    )?;
-    let nx = image.r_um.len();
-    chart
-        .draw_series((0..image.rate.len()).flat_map(|iy| {
-            let (xe, ye) = (&xe, &ye);
-            (0..nx).map(move |ix| {
-                let [r, g, b] = BasinImage::colour(image.cells[iy * nx + ix]);
-                Rectangle::new(
-                    [(xe[ix], ye[iy]), (xe[ix + 1], ye[iy + 1])],
-                    RGBColor(r, g, b).filled(),
-                )
-            })
-        }))
-        .map_err(|e| plot_error(&e))?;
-    for (i, label) in image.legend.iter().enumerate().take(20) {
-        let y = 100 + 40 * i as i32;
-        let [r, g, b] = BasinImage::colour(Some(i as u16));
-        side.draw(&Rectangle::new(
-            [(10, y), (40, y + 28)],
-            RGBColor(r, g, b).filled(),
-        ))
-        .map_err(|e| plot_error(&e))?;
-        side.draw(&Text::new(label.clone(), (50, y + 4), (FONT, 18)))
-            .map_err(|e| plot_error(&e))?;
-    }
-    root.present().map_err(|e| plot_error(&e))?;
-    Ok(())
+    style: &FigureStyle,
+) -> Result<Vec<PathBuf>, OutputError> {
+    let legend = image
+        .legend
+        .iter()
+        .enumerate()
+        .map(|(i, label)| (label.clone(), BasinImage::colour(Some(i as u16))))
+        .collect();
+    let heat = Heat {
+        title: title.to_string(),
+        x_label: "initial Δr from the static equilibrium (µm)".to_string(),
+        y_label: "initial Δr′ (µm per mesh period)".to_string(),
+        xs: image.r_um.clone(),
+        ys: image.rate.clone(),
+        cells: image.cells.iter().map(|&c| BasinImage::colour(c)).collect(),
+        key: Key::Categories(legend),
+        outline: None,
+    };
+    render(dir, name, style, &heat)
 }

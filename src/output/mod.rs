@@ -1,15 +1,18 @@
-//! Output: the MCAP record of a run (protobuf with schemas, docs/OUTPUT.md) and PNG plots.
+//! Output: the MCAP record of a run (protobuf with schemas, docs/OUTPUT.md) and the figures (PNG, SVG).
 
 pub mod colour;
 pub mod ensemble_plot;
+pub mod figure;
 pub mod foxglove;
 pub mod lock;
 pub mod plot;
 pub mod reader;
 pub mod recorder;
 pub mod run_file;
+pub mod run_plot;
 pub mod schema;
 pub mod sweep_file;
+pub mod sweep_plot;
 pub mod sweep_run;
 
 use std::error::Error;

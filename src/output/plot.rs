@@ -1,17 +1,24 @@
-//! PNG plots with an embedded font (DejaVu Sans, `assets/`), so they render on a
-//! machine without system fonts.
+//! The two kinds of figure every plot of the tool is made of, drawn with an
+//! embedded font (DejaVu Sans, `assets/`) so they render on a machine without
+//! system fonts: [`Plot`], curves, dots, stems and stacked bands over one or
+//! more panels sharing their axes (small multiples), and [`Heat`], a map of
+//! coloured cells with a colour bar or a legend of categories and an optional
+//! outline. The files, sizes and type are those of [`super::figure`].
 
 use std::path::Path;
 use std::sync::Once;
 
-use plotters::coord::types::RangedCoordf64;
+use plotters::coord::Shift;
 use plotters::prelude::*;
+use plotters::style::text_anchor;
 use plotters::style::FontStyle;
 
-use super::colour::{class_legend, Scale};
+use super::colour::{Rgb, Scale};
+use super::figure::{
+    axes, legend, tick_digits, tick_text, tick_width_pt, title, Drawn, DrawnExt, Figure,
+    LegendEntry, Pt, Size, Swatch, LABEL_PT, TICK_PT,
+};
 use super::OutputError;
-use crate::analysis::Trajectory;
-use crate::sweep::maps::MetricMap;
 
 pub(super) const FONT: &str = "sans-serif";
 static FONT_BYTES: &[u8] = include_bytes!("../../assets/DejaVuSans.ttf");
@@ -24,674 +31,501 @@ pub(super) fn register_font() {
     });
 }
 
-/// A named polyline, marker set or stem plot.
-pub struct Series<'a> {
-    pub name: &'a str,
+/// How a series is drawn.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Mark {
+    /// A polyline, 0.8 pt.
+    Line,
+    /// Filled dots of this radius, points.
+    Dots(f64),
+    /// A vertical line from the bottom of the axes to each point.
+    Stems,
+}
+
+/// A named set of points.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Series {
+    /// Its legend entry; empty for none.
+    pub name: String,
     pub points: Vec<(f64, f64)>,
-    pub color: RGBColor,
-    /// Draw as markers of this radius (px) instead of a line.
-    pub marker_px: Option<u32>,
+    pub colour: Rgb,
+    pub mark: Mark,
 }
 
-impl Series<'_> {
-    /// Marker radius 0 means stems: a vertical line from zero to each point.
-    fn is_stems(&self) -> bool {
-        self.marker_px == Some(0)
+/// The area between two curves over the same x values (a layer of a stack).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Band {
+    pub name: String,
+    pub x: Vec<f64>,
+    pub lower: Vec<f64>,
+    pub upper: Vec<f64>,
+    pub colour: Rgb,
+}
+
+/// One set of axes of a [`Plot`].
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Panel {
+    /// Above the axes (the model of a small multiple); empty for none.
+    pub caption: String,
+    pub bands: Vec<Band>,
+    pub series: Vec<Series>,
+    /// Its own y axis (description, range) instead of the plot's shared one.
+    pub own_y: Option<(String, (f64, f64))>,
+}
+
+/// One panel, or small multiples stacked vertically with shared axes (x
+/// ticks on the bottom panel only), a title and one legend above them all.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Plot {
+    pub title: String,
+    pub x_label: String,
+    pub y_label: String,
+    pub panels: Vec<Panel>,
+    /// The axes' ranges; None: the data's, padded.
+    pub x_range: Option<(f64, f64)>,
+    pub y_range: Option<(f64, f64)>,
+}
+
+impl Plot {
+    /// One panel of `series`.
+    pub fn single(title: String, (x_label, y_label): (&str, &str), series: Vec<Series>) -> Plot {
+        Plot {
+            title,
+            x_label: x_label.to_string(),
+            y_label: y_label.to_string(),
+            panels: vec![Panel {
+                series,
+                ..Panel::default()
+            }],
+            ..Plot::default()
+        }
     }
-}
 
-fn bounds(series: &[Series<'_>]) -> ((f64, f64), (f64, f64)) {
-    let mut x = (f64::INFINITY, f64::NEG_INFINITY);
-    let mut y = (f64::INFINITY, f64::NEG_INFINITY);
-    for s in series {
-        for &(px, py) in &s.points {
-            if px.is_finite() && py.is_finite() {
-                x = (x.0.min(px), x.1.max(px));
-                y = (y.0.min(py), y.1.max(py));
+    fn entries(&self) -> Vec<LegendEntry> {
+        let mut entries: Vec<LegendEntry> = Vec::new();
+        let panels = self.panels.iter();
+        let bands = panels.clone().flat_map(|p| &p.bands).map(|b| LegendEntry {
+            label: b.name.clone(),
+            colour: b.colour,
+            swatch: Swatch::Fill,
+        });
+        let series = panels.flat_map(|p| &p.series).map(|s| LegendEntry {
+            label: s.name.clone(),
+            colour: s.colour,
+            swatch: match s.mark {
+                Mark::Dots(_) => Swatch::Dot,
+                Mark::Line | Mark::Stems => Swatch::Line,
+            },
+        });
+        for entry in bands.chain(series) {
+            if !entry.label.is_empty() && !entries.iter().any(|e| e.label == entry.label) {
+                entries.push(entry);
             }
         }
+        if entries.len() == 1 && self.panels.len() == 1 {
+            entries.clear();
+        }
+        entries
     }
-    let pad = |(lo, hi): (f64, f64)| {
-        let span = if hi > lo {
-            hi - lo
+
+    /// The x and y ranges of every point of every panel, padded (x by 2 %,
+    /// y by 5 % of the span), or as set.
+    fn ranges(&self) -> ((f64, f64), (f64, f64)) {
+        let mut x = Extent::default();
+        let mut y = Extent::default();
+        for panel in &self.panels {
+            for s in &panel.series {
+                s.points.iter().for_each(|&(px, py)| {
+                    x.add(px);
+                    y.add(py);
+                });
+            }
+            for b in &panel.bands {
+                b.x.iter().for_each(|&v| x.add(v));
+                b.lower.iter().chain(&b.upper).for_each(|&v| y.add(v));
+            }
+        }
+        (
+            self.x_range.unwrap_or_else(|| x.padded(0.02)),
+            self.y_range.unwrap_or_else(|| y.padded(0.05)),
+        )
+    }
+}
+
+/// The least and largest finite value seen.
+#[derive(Clone, Copy, Debug)]
+pub struct Extent {
+    pub lo: f64,
+    pub hi: f64,
+}
+
+impl Default for Extent {
+    fn default() -> Self {
+        Extent {
+            lo: f64::INFINITY,
+            hi: f64::NEG_INFINITY,
+        }
+    }
+}
+
+impl Extent {
+    pub fn add(&mut self, v: f64) {
+        if v.is_finite() {
+            self.lo = self.lo.min(v);
+            self.hi = self.hi.max(v);
+        }
+    }
+
+    pub fn of(values: impl IntoIterator<Item = f64>) -> Extent {
+        let mut extent = Extent::default();
+        values.into_iter().for_each(|v| extent.add(v));
+        extent
+    }
+
+    /// The range widened by `fraction` of its span each side (a single value:
+    /// by 1e-3 of its size, at least 1e-3; none: 0–1).
+    pub fn padded(self, fraction: f64) -> (f64, f64) {
+        if self.lo > self.hi {
+            return (0.0, 1.0);
+        }
+        let span = if self.hi > self.lo {
+            self.hi - self.lo
         } else {
-            lo.abs().max(1.0) * 1e-3
+            self.lo.abs().max(1.0) * 1e-3 / fraction
         };
-        (lo - 0.05 * span, hi + 0.05 * span)
-    };
-    (pad(x), pad(y))
-}
-
-/// Decimals that tell ten ticks apart over `range`.
-fn label_digits((lo, hi): (f64, f64)) -> usize {
-    let step = (hi - lo).abs() / 10.0;
-    if step > 0.0 && step.is_finite() {
-        (-step.log10().floor()).clamp(0.0, 12.0) as usize
-    } else {
-        3
+        (self.lo - fraction * span, self.hi + fraction * span)
     }
 }
 
-pub(super) type Chart<'a, 'b> =
-    ChartContext<'a, BitMapBackend<'b>, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
-
-/// A chart over `ranges` with a caption (title, font size, y label area
-/// width), axis descriptions and tick labels with the decimals that tell ten
-/// ticks apart, and grid lines with `grid`.
-pub(super) fn labelled_chart<'a, 'b>(
-    area: &'a DrawingArea<BitMapBackend<'b>, plotters::coord::Shift>,
-    (title, title_size, y_area): (&str, u32, u32),
-    (x_range, y_range): ((f64, f64), (f64, f64)),
-    (x_label, y_label): (&str, &str),
-    grid: bool,
-    path: &Path,
-) -> Result<Chart<'a, 'b>, OutputError> {
-    let plot_error = |e: &dyn std::fmt::Display| draw_error(path, e);
-    let mut chart = ChartBuilder::on(area)
-        .caption(title, (FONT, title_size))
-        .margin(20)
-        .x_label_area_size(70)
-        .y_label_area_size(y_area)
-        .build_cartesian_2d(x_range.0..x_range.1, y_range.0..y_range.1)
-        .map_err(|e| plot_error(&e))?;
-    let x_digits = label_digits(x_range);
-    let y_digits = label_digits(y_range);
-    let x_format = move |v: &f64| format!("{v:.x_digits$}");
-    let y_format = move |v: &f64| format!("{v:.y_digits$}");
-    let mut mesh = chart.configure_mesh();
-    if !grid {
-        mesh.disable_mesh();
+impl Figure for Plot {
+    fn aspect(&self, size: Size) -> f64 {
+        let per_panel = match size {
+            Size::Column => 0.45,
+            Size::TwoColumn => 0.22,
+        };
+        (0.35 + per_panel * self.panels.len() as f64).min(1.6)
     }
-    mesh.x_label_formatter(&x_format)
-        .y_label_formatter(&y_format)
-        .x_desc(x_label)
-        .y_desc(y_label)
-        .label_style((FONT, 20))
-        .axis_desc_style((FONT, 24))
-        .draw()
-        .map_err(|e| plot_error(&e))?;
-    Ok(chart)
-}
 
-/// Draws `series` into a 1200×800 PNG with a title, axis labels and a legend.
-pub fn xy_plot(
-    path: &Path,
-    title: &str,
-    x_label: &str,
-    y_label: &str,
-    series: &[Series<'_>],
-) -> Result<(), OutputError> {
-    register_font();
-    let (x_range, y_range) = bounds(series);
-    let plot_error = |e: &dyn std::fmt::Display| draw_error(path, e);
-    write_png(path, (1200, 800), |root| {
-        root.fill(&WHITE).map_err(|e| plot_error(&e))?;
-        let mut chart = labelled_chart(
-            root,
-            (title, 30, 130),
-            (x_range, y_range),
-            (x_label, y_label),
-            true,
-            path,
-        )?;
-        for s in series {
-            let color = s.color;
-            match s.marker_px {
-                Some(_) if s.is_stems() => chart
-                    .draw_series(s.points.iter().map(|&(x, y)| {
-                        PathElement::new(vec![(x, 0.0), (x, y)], color.stroke_width(2))
-                    }))
-                    .map_err(|e| plot_error(&e))?
-                    .label(s.name)
-                    .legend(move |(x, y)| {
-                        PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(3))
-                    }),
-                Some(radius) => chart
-                    .draw_series(
-                        s.points
-                            .iter()
-                            .map(|&p| Circle::new(p, radius, color.filled())),
-                    )
-                    .map_err(|e| plot_error(&e))?
-                    .label(s.name)
-                    .legend(move |(x, y)| Circle::new((x + 10, y), 5, color.filled())),
-                None => chart
-                    .draw_series(LineSeries::new(
-                        s.points.iter().copied(),
-                        color.stroke_width(2),
-                    ))
-                    .map_err(|e| plot_error(&e))?
-                    .label(s.name)
-                    .legend(move |(x, y)| {
-                        PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(3))
-                    }),
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>, pt: Pt) -> Drawn {
+        let rest = title(root, &self.title, pt)?;
+        let rest = legend(&rest, &self.entries(), pt)?;
+        let ranges = self.ranges();
+        let last = self.panels.len().saturating_sub(1);
+        let y_ticks_pt = self
+            .panels
+            .iter()
+            .map(|p| tick_width_pt(p.own_y.as_ref().map_or(ranges.1, |y| y.1)))
+            .fold(0.0, f64::max);
+        let areas = rest.split_evenly((self.panels.len().max(1), 1));
+        for (i, (area, panel)) in areas.iter().zip(&self.panels).enumerate() {
+            let area = caption(area, &panel.caption, pt)?;
+            let (y_label, y_range) = match &panel.own_y {
+                Some((label, range)) => (label.as_str(), *range),
+                None => (self.y_label.as_str(), ranges.1),
             };
+            let labels = (self.x_label.as_str(), y_label);
+            let ticks = (i == last, y_ticks_pt);
+            let mut chart = axes(&area, (ranges.0, y_range), labels, ticks, pt)?;
+            draw_panel(&mut chart, panel, y_range.0, pt)?;
         }
-        chart
-            .configure_series_labels()
-            .label_font((FONT, 20))
-            .background_style(WHITE.mix(0.85))
-            .border_style(BLACK)
-            .position(SeriesLabelPosition::UpperRight)
-            .draw()
-            .map_err(|e| plot_error(&e))?;
         Ok(())
-    })
-}
-
-/// Cycles shown in the time histories (the last ones recorded).
-pub const HISTORY_CYCLES: u64 = 20;
-
-/// q against τ over the last cycles shown, with the dynamic half backlash ±b1.
-fn dte_history_plot(
-    path: &Path,
-    label: &str,
-    shown: &[&crate::analysis::Record],
-    tau: &dyn Fn(&crate::analysis::Record) -> f64,
-) -> Result<(), OutputError> {
-    xy_plot(
-        path,
-        &format!("DTE time history, {label}"),
-        "τ = t / T (mesh periods since recording start)",
-        "DTE q (µm)",
-        &[
-            Series {
-                name: "q",
-                points: shown.iter().map(|r| (tau(r), r.dte_um)).collect(),
-                color: BLUE,
-                marker_px: None,
-            },
-            Series {
-                name: "+b1",
-                points: shown.iter().map(|r| (tau(r), r.backlash_half_um)).collect(),
-                color: RGBColor(120, 120, 120),
-                marker_px: None,
-            },
-            Series {
-                name: "−b1",
-                points: shown
-                    .iter()
-                    .map(|r| (tau(r), -r.backlash_half_um))
-                    .collect(),
-                color: RGBColor(180, 180, 180),
-                marker_px: None,
-            },
-        ],
-    )
-}
-
-/// DTE time history, phase portrait with Poincaré points, the Poincaré map alone
-/// (scaled to its points), pressure-angle history, DTE amplitude spectrum.
-/// Returns the files written.
-pub fn simulation_plots(
-    dir: &Path,
-    label: &str,
-    trajectory: &Trajectory,
-    spectrum: &[(f64, f64)],
-) -> Result<Vec<std::path::PathBuf>, OutputError> {
-    create_plot_directory(dir)?;
-    let records = &trajectory.records;
-    let last_cycle = records.last().map(|r| r.cycle).unwrap_or(0);
-    let first_shown = (last_cycle + 1).saturating_sub(HISTORY_CYCLES);
-    let period = trajectory.period_s;
-    let start_cycle = records.first().map(|r| r.cycle).unwrap_or(0);
-    let tau = |r: &crate::analysis::Record| r.time_s / period - start_cycle as f64;
-    let shown: Vec<_> = records.iter().filter(|r| r.cycle >= first_shown).collect();
-    let mut written = Vec::new();
-
-    let path = dir.join("dte_history.png");
-    dte_history_plot(&path, label, &shown, &tau)?;
-    written.push(path);
-
-    let path = dir.join("phase_portrait.png");
-    xy_plot(
-        &path,
-        &format!("Phase portrait with Poincaré points, {label}"),
-        "DTE q (µm)",
-        "dq/dt (m/s)",
-        &[
-            Series {
-                name: "trajectory",
-                points: records
-                    .iter()
-                    .map(|r| (r.dte_um, r.dte_rate_m_per_s))
-                    .collect(),
-                color: RGBColor(70, 110, 200),
-                marker_px: None,
-            },
-            Series {
-                name: "Poincaré points",
-                points: trajectory.poincare(),
-                color: RGBColor(0, 160, 60),
-                marker_px: Some(4),
-            },
-        ],
-    )?;
-    written.push(path);
-
-    let path = dir.join("poincare_map.png");
-    xy_plot(
-        &path,
-        &format!("Poincaré map (one point per mesh period), {label}"),
-        "DTE q (µm)",
-        "dq/dt (m/s)",
-        &[Series {
-            name: "Poincaré points",
-            points: trajectory.poincare(),
-            color: RGBColor(0, 140, 50),
-            marker_px: Some(3),
-        }],
-    )?;
-    written.push(path);
-
-    let path = dir.join("pressure_angle.png");
-    xy_plot(
-        &path,
-        &format!("Dynamic pressure angle, {label}"),
-        "τ = t / T (mesh periods since recording start)",
-        "α (°)",
-        &[Series {
-            name: "α",
-            points: shown
-                .iter()
-                .map(|r| (tau(r), r.alpha_rad.to_degrees()))
-                .collect(),
-            color: RGBColor(200, 60, 30),
-            marker_px: None,
-        }],
-    )?;
-    written.push(path);
-    let path = dir.join("dte_spectrum.png");
-    xy_plot(
-        &path,
-        &format!("DTE amplitude spectrum, {label}"),
-        "frequency f / f_m (mesh orders)",
-        "amplitude of q (µm)",
-        &[Series {
-            name: "|Q(f)|",
-            points: spectrum.to_vec(),
-            color: RGBColor(90, 60, 160),
-            marker_px: Some(0),
-        }],
-    )?;
-    written.push(path);
-    Ok(written)
-}
-
-/// One member of a 1D sweep, as the sweep plots need it.
-#[derive(Clone, Debug)]
-pub struct SweepPoint {
-    pub model: crate::model::Variant,
-    /// The swept parameter's value.
-    pub x: f64,
-    /// The member's Poincaré q values, µm.
-    pub poincare_q: Vec<f64>,
-    /// Tooth-surface, separation, back-contact shares.
-    pub shares: [f64; 3],
-    pub ldmf: f64,
-    /// Largest Lyapunov exponent, 1/s (with `--lyapunov`).
-    pub lle_per_second: Option<f64>,
-    /// DTE amplitude spectrum, µm, bin k at f/f_m = k × `order_step` (empty
-    /// without a series).
-    pub spectrum: Vec<f32>,
-    pub order_step: f64,
-}
-
-impl SweepPoint {
-    /// The member at `x` along the swept axis, from its record and analyses.
-    pub fn new(
-        record: &crate::sweep::MemberRecord,
-        analysed: &crate::sweep::MemberAnalysis,
-        x: f64,
-        plan: &crate::sweep::RunPlan,
-    ) -> SweepPoint {
-        SweepPoint {
-            model: record.spec.model,
-            x,
-            poincare_q: record.poincare.iter().map(|p| p.0).collect(),
-            shares: record.shares(),
-            ldmf: record.ldmf(),
-            lle_per_second: record.lyapunov.map(|l| l.per_second),
-            spectrum: analysed.spectrum.iter().map(|s| s.1 as f32).collect(),
-            order_step: 1.0 / plan.recorded_cycles as f64,
-        }
     }
 }
 
-const MODEL_COLORS: [RGBColor; 3] = [
-    RGBColor(30, 90, 200),
-    RGBColor(200, 60, 30),
-    RGBColor(20, 140, 60),
-];
-
-fn model_color(model: crate::model::Variant) -> RGBColor {
-    match model {
-        crate::model::Variant::Traditional => MODEL_COLORS[0],
-        crate::model::Variant::Compared => MODEL_COLORS[1],
-        crate::model::Variant::Improved => MODEL_COLORS[2],
+/// `text` in small type at the top left of `area`; the rest below it.
+fn caption<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    text: &str,
+    pt: Pt,
+) -> Drawn<DrawingArea<DB, Shift>> {
+    if text.is_empty() {
+        return Ok(area.split_vertically(0).1);
     }
+    area.draw(&Text::new(
+        text.to_string(),
+        (pt.i(2.0 * LABEL_PT + 4.0), pt.i(1.0)),
+        pt.font(TICK_PT),
+    ))
+    .drawn()?;
+    Ok(area.split_vertically(pt.i(TICK_PT * 1.3)).1)
 }
 
-/// One line per model of `value` against the swept parameter (members
-/// without a value left out).
-fn line_per_model<'a>(
-    models: &[crate::model::Variant],
-    points: &[SweepPoint],
-    value: impl Fn(&SweepPoint) -> Option<f64>,
-) -> Vec<Series<'a>> {
-    models
-        .iter()
-        .map(|&model| Series {
-            name: model.name(),
-            points: points
-                .iter()
-                .filter(|p| p.model == model)
-                .filter_map(|p| value(p).map(|v| (p.x, v)))
-                .collect(),
-            color: model_color(model),
-            marker_px: None,
-        })
-        .collect()
+fn colour(rgb: Rgb) -> RGBColor {
+    RGBColor(rgb[0], rgb[1], rgb[2])
 }
 
-/// Plots of a sweep along one axis: a bifurcation diagram (Poincaré q against
-/// the swept parameter, one column of dots per member) per model, the
-/// meshing-state shares and the LDMF against the parameter.
-pub fn sweep_plots(
-    dir: &Path,
-    axis_label: &str,
-    points: &[SweepPoint],
-) -> Result<Vec<std::path::PathBuf>, OutputError> {
-    create_plot_directory(dir)?;
-    let mut models: Vec<crate::model::Variant> = Vec::new();
-    for p in points {
-        if !models.contains(&p.model) {
-            models.push(p.model);
-        }
+fn draw_panel<DB: DrawingBackend>(
+    chart: &mut super::figure::Chart<'_, DB>,
+    panel: &Panel,
+    y_bottom: f64,
+    pt: Pt,
+) -> Drawn {
+    for band in &panel.bands {
+        let upper = band.x.iter().copied().zip(band.upper.iter().copied());
+        let lower = band.x.iter().copied().zip(band.lower.iter().copied());
+        let outline: Vec<(f64, f64)> = upper.chain(lower.rev()).collect();
+        chart
+            .draw_series(std::iter::once(Polygon::new(
+                outline,
+                colour(band.colour).filled(),
+            )))
+            .drawn()?;
     }
-    let mut written = Vec::new();
-    for &model in &models {
-        let dots: Vec<(f64, f64)> = points
+    for s in &panel.series {
+        let style = colour(s.colour);
+        let points = s
+            .points
             .iter()
-            .filter(|p| p.model == model)
-            .flat_map(|p| p.poincare_q.iter().map(move |&q| (p.x, q)))
-            .collect();
-        let path = dir.join(format!("bifurcation_{}.png", model.name()));
-        xy_plot(
-            &path,
-            &format!(
-                "Bifurcation diagram, {} model (Poincaré points of q)",
-                model.name()
-            ),
-            axis_label,
-            "DTE q at the Poincaré section (µm)",
-            &[Series {
-                name: model.name(),
-                points: dots,
-                color: model_color(model),
-                marker_px: Some(1),
-            }],
-        )?;
-        written.push(path);
-    }
-    let share_names = ["tooth-surface contact", "separation", "back contact"];
-    for (slot, name) in share_names.iter().enumerate() {
-        let series = line_per_model(&models, points, |p| Some(100.0 * p.shares[slot]));
-        let path = dir.join(format!("share_{}.png", name.replace([' ', '-'], "_")));
-        xy_plot(
-            &path,
-            &format!("Share of {name}"),
-            axis_label,
-            &format!("{name} (% of recorded steps)"),
-            &series,
-        )?;
-        written.push(path);
-    }
-    let series = line_per_model(&models, points, |p| Some(p.ldmf));
-    let path = dir.join("ldmf.png");
-    xy_plot(
-        &path,
-        "Largest dynamic mesh force",
-        axis_label,
-        "LDMF = max F_p / F_s",
-        &series,
-    )?;
-    written.push(path);
-    if points.iter().any(|p| p.lle_per_second.is_some()) {
-        let series = line_per_model(&models, points, |p| p.lle_per_second);
-        let path = dir.join("lyapunov.png");
-        xy_plot(
-            &path,
-            "Largest Lyapunov exponent (> 0: chaotic)",
-            axis_label,
-            "largest Lyapunov exponent (1/s)",
-            &series,
-        )?;
-        written.push(path);
-    }
-    for &model in &models {
-        let members: Vec<&SweepPoint> = points
-            .iter()
-            .filter(|p| p.model == model && !p.spectrum.is_empty())
-            .collect();
-        if members.len() < 2 {
-            continue;
+            .copied()
+            .filter(|p| p.0.is_finite() && p.1.is_finite());
+        match s.mark {
+            Mark::Line => chart
+                .draw_series(LineSeries::new(points, style.stroke_width(pt.u(0.8))))
+                .map(|_| ()),
+            Mark::Dots(radius_pt) => chart
+                .draw_series(points.map(|p| Circle::new(p, pt.u(radius_pt), style.filled())))
+                .map(|_| ()),
+            Mark::Stems => chart
+                .draw_series(points.map(|(x, y)| {
+                    PathElement::new(vec![(x, y_bottom), (x, y)], style.stroke_width(pt.u(0.8)))
+                }))
+                .map(|_| ()),
         }
-        let path = dir.join(format!("waterfall_{}.png", model.name()));
-        waterfall(&path, model, axis_label, &members)?;
-        written.push(path);
+        .drawn()?;
     }
-    Ok(written)
+    Ok(())
 }
 
-/// Rows of a waterfall at most (bins are max-pooled into rows beyond it).
-const WATERFALL_ROWS: usize = 600;
-/// Decades of amplitude below the largest that the waterfall's colours span.
-const WATERFALL_DECADES: f64 = 3.0;
+/// What explains the colours of a [`Heat`].
+#[derive(Clone, Debug, PartialEq)]
+pub enum Key {
+    /// A colour bar of `scale` on the right, described by `label`.
+    Bar { scale: Scale, label: String },
+    /// A legend of categories above the map.
+    Categories(Vec<(String, Rgb)>),
+}
 
-/// The DTE spectrum of every member against the swept value (the paper's
-/// "three-dimensional spectrum" seen from above): log10 amplitude in colour.
-fn waterfall(
-    path: &Path,
-    model: crate::model::Variant,
-    axis_label: &str,
-    members: &[&SweepPoint],
-) -> Result<(), OutputError> {
-    let bins = members.iter().map(|m| m.spectrum.len()).min().unwrap_or(0);
-    let pool = bins.div_ceil(WATERFALL_ROWS).max(1);
-    let rows = bins.div_ceil(pool);
-    let order_step = members[0].order_step * pool as f64;
-    let xs: Vec<f64> = members.iter().map(|m| m.x).collect();
-    let ys: Vec<f64> = (0..rows).map(|r| (r as f64 + 0.5) * order_step).collect();
-    let mut values = vec![f64::NAN; rows * xs.len()];
-    for (ix, m) in members.iter().enumerate() {
-        for r in 0..rows {
-            let amplitude = m.spectrum[r * pool..((r + 1) * pool).min(bins)]
-                .iter()
-                .fold(0.0f32, |a, &b| a.max(b)) as f64;
-            values[r * xs.len() + ix] = amplitude.max(f64::MIN_POSITIVE).log10();
+/// Coloured cells centred on (xs, ys), `cells[iy * xs.len() + ix]`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Heat {
+    pub title: String,
+    pub x_label: String,
+    pub y_label: String,
+    pub xs: Vec<f64>,
+    pub ys: Vec<f64>,
+    pub cells: Vec<Rgb>,
+    pub key: Key,
+    /// Cells whose border with the others is drawn, and the legend entry
+    /// that says what they are.
+    pub outline: Option<(Vec<bool>, String)>,
+}
+
+impl Heat {
+    /// `values` coloured by `scale`: with a colour bar, or with the legend of
+    /// the classes present for a class scale.
+    pub fn of_values(
+        title: String,
+        (x_label, y_label): (&str, &str),
+        (xs, ys): (&[f64], &[f64]),
+        values: &[f64],
+        (scale, colour_label): (Scale, &str),
+    ) -> Heat {
+        let key = match scale {
+            Scale::Classes { period_limit } => {
+                Key::Categories(super::colour::class_legend(values, period_limit))
+            }
+            _ => Key::Bar {
+                scale,
+                label: colour_label.to_string(),
+            },
+        };
+        Heat {
+            title,
+            x_label: x_label.to_string(),
+            y_label: y_label.to_string(),
+            xs: xs.to_vec(),
+            ys: ys.to_vec(),
+            cells: values.iter().map(|&v| scale.colour(v)).collect(),
+            key,
+            outline: None,
         }
     }
-    let hi = values.iter().copied().fold(f64::NEG_INFINITY, f64::max);
-    let scale = Scale::Linear {
-        lo: hi - WATERFALL_DECADES,
-        hi,
-    };
-    heatmap(
-        path,
-        &format!(
-            "DTE spectrum against the swept parameter, {} model",
-            model.name()
-        ),
-        axis_label,
-        "frequency f / f_m",
-        (&xs, &ys),
-        &values,
-        &scale,
-        "log10 DTE amplitude (µm)",
-    )
+
+    fn entries(&self) -> Vec<LegendEntry> {
+        let mut entries = match &self.key {
+            Key::Categories(items) => items
+                .iter()
+                .map(|(label, colour)| LegendEntry {
+                    label: label.clone(),
+                    colour: *colour,
+                    swatch: Swatch::Fill,
+                })
+                .collect(),
+            Key::Bar { .. } => Vec::new(),
+        };
+        if let Some((_, label)) = &self.outline {
+            entries.push(LegendEntry {
+                label: label.clone(),
+                colour: [0, 0, 0],
+                swatch: Swatch::Line,
+            });
+        }
+        entries
+    }
 }
 
 /// Cell edges of centres `v` (midpoints; the ends mirror their neighbours).
-fn edges(v: &[f64]) -> Vec<f64> {
+pub fn edges(v: &[f64]) -> Vec<f64> {
     if v.len() == 1 {
         return vec![v[0] - 0.5, v[0] + 0.5];
     }
-    let mut e = Vec::with_capacity(v.len() + 1);
-    e.push(v[0] - 0.5 * (v[1] - v[0]));
-    for w in v.windows(2) {
-        e.push(0.5 * (w[0] + w[1]));
-    }
+    let mut e = vec![v[0] - 0.5 * (v[1] - v[0])];
+    e.extend(v.windows(2).map(|w| 0.5 * (w[0] + w[1])));
     e.push(v[v.len() - 1] + 0.5 * (v[v.len() - 1] - v[v.len() - 2]));
     e
 }
 
-/// A map: `values[iy * xs.len() + ix]` coloured by `scale` over cells centred
-/// on (xs, ys), with a colour bar (or the class legend) on the right.
-#[allow(clippy::too_many_arguments)]
-pub fn heatmap(
-    path: &Path,
-    title: &str,
-    x_label: &str,
-    y_label: &str,
-    (xs, ys): (&[f64], &[f64]),
-    values: &[f64],
-    scale: &Scale,
-    colour_label: &str,
-) -> Result<(), OutputError> {
-    register_font();
-    let plot_error = |e: &dyn std::fmt::Display| draw_error(path, e);
-    write_png(path, (1400, 800), |root| {
-        root.fill(&WHITE).map_err(|e| plot_error(&e))?;
-        let (main, side) = root.split_horizontally(1150);
-        let (xe, ye) = (edges(xs), edges(ys));
-        let x_range = (xe[0], xe[xe.len() - 1]);
-        let y_range = (ye[0], ye[ye.len() - 1]);
-        let mut chart = labelled_chart(
-            &main,
-            (title, 28, 110),
-            (x_range, y_range),
-            (x_label, y_label),
-            false,
-            path,
-        )?;
-        let nx = xs.len();
-        chart
-            .draw_series((0..ys.len()).flat_map(|iy| {
-                let (xe, ye) = (&xe, &ye);
-                (0..nx).map(move |ix| {
-                    let [r, g, b] = scale.colour(values[iy * nx + ix]);
-                    Rectangle::new(
-                        [(xe[ix], ye[iy]), (xe[ix + 1], ye[iy + 1])],
-                        RGBColor(r, g, b).filled(),
-                    )
-                })
-            }))
-            .map_err(|e| plot_error(&e))?;
-        match scale.range() {
-            Some((lo, hi)) => {
-                let mut bar = ChartBuilder::on(&side)
-                    .margin_top(70)
-                    .margin_bottom(90)
-                    .margin_right(10)
-                    .y_label_area_size(110)
-                    .build_cartesian_2d(0.0..1.0, lo..hi)
-                    .map_err(|e| plot_error(&e))?;
-                let digits = label_digits((lo, hi));
-                let format = move |v: &f64| format!("{v:.digits$}");
-                bar.configure_mesh()
-                    .disable_mesh()
-                    .disable_x_axis()
-                    .y_label_formatter(&format)
-                    .y_desc(colour_label)
-                    .label_style((FONT, 18))
-                    .axis_desc_style((FONT, 20))
-                    .draw()
-                    .map_err(|e| plot_error(&e))?;
-                const STEPS: usize = 200;
-                bar.draw_series((0..STEPS).map(|i| {
-                    let v0 = lo + (hi - lo) * i as f64 / STEPS as f64;
-                    let v1 = lo + (hi - lo) * (i + 1) as f64 / STEPS as f64;
-                    let [r, g, b] = scale.colour(0.5 * (v0 + v1));
-                    Rectangle::new([(0.0, v0), (1.0, v1)], RGBColor(r, g, b).filled())
-                }))
-                .map_err(|e| plot_error(&e))?;
+impl Figure for Heat {
+    fn aspect(&self, size: Size) -> f64 {
+        match size {
+            Size::Column => 0.9,
+            Size::TwoColumn => 0.6,
+        }
+    }
+
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>, pt: Pt) -> Drawn {
+        let rest = title(root, &self.title, pt)?;
+        let rest = legend(&rest, &self.entries(), pt)?;
+        let (main, bar) = match &self.key {
+            Key::Bar { scale, label } => {
+                let width = rest.dim_in_pixel().0 as i32;
+                let bar_width = pt.i(16.0 + 2.0 * LABEL_PT) + pt.i(bar_tick_pt(scale));
+                let (main, side) = rest.split_horizontally(width - bar_width);
+                (main, Some((side, scale, label)))
             }
-            None => {
-                let Scale::Classes { period_limit } = *scale else {
-                    unreachable!("invariant: only class scales have no range")
-                };
-                for (i, (label, [r, g, b])) in class_legend(period_limit).into_iter().enumerate() {
-                    let y = 100 + 40 * i as i32;
-                    side.draw(&Rectangle::new(
-                        [(10, y), (40, y + 28)],
-                        RGBColor(r, g, b).filled(),
-                    ))
-                    .map_err(|e| plot_error(&e))?;
-                    side.draw(&Text::new(label, (50, y + 4), (FONT, 20)))
-                        .map_err(|e| plot_error(&e))?;
-                }
+            Key::Categories(_) => (rest.clone(), None),
+        };
+        let (xe, ye) = (edges(&self.xs), edges(&self.ys));
+        let ranges = ((xe[0], xe[xe.len() - 1]), (ye[0], ye[ye.len() - 1]));
+        let labels = (self.x_label.as_str(), self.y_label.as_str());
+        let mut chart = axes(&main, ranges, labels, (true, 0.0), pt)?;
+        let nx = self.xs.len();
+        let rect = |ix: usize, iy: usize| [(xe[ix], ye[iy]), (xe[ix + 1], ye[iy + 1])];
+        chart
+            .draw_series(
+                (0..self.cells.len())
+                    .map(|i| Rectangle::new(rect(i % nx, i / nx), colour(self.cells[i]).filled())),
+            )
+            .drawn()?;
+        if let Some((inside, _)) = &self.outline {
+            let segments = outline_segments(inside, (&xe, &ye));
+            let style = BLACK.stroke_width(pt.u(0.9));
+            chart
+                .draw_series(
+                    segments
+                        .into_iter()
+                        .map(|s| PathElement::new(s.to_vec(), style)),
+                )
+                .drawn()?;
+        }
+        match bar {
+            Some((side, scale, label)) => colour_bar(&side, scale, label, pt),
+            None => Ok(()),
+        }
+    }
+}
+
+fn bar_tick_pt(scale: &Scale) -> f64 {
+    tick_width_pt(scale.range().unwrap_or((0.0, 1.0)))
+}
+
+/// The edges between cells inside and outside (or the map's border), in
+/// data coordinates.
+fn outline_segments(inside: &[bool], (xe, ye): (&[f64], &[f64])) -> Vec<[(f64, f64); 2]> {
+    let (nx, ny) = (xe.len() - 1, ye.len() - 1);
+    let at = |ix: isize, iy: isize| {
+        ix >= 0
+            && iy >= 0
+            && (ix as usize) < nx
+            && (iy as usize) < ny
+            && inside[iy as usize * nx + ix as usize]
+    };
+    let mut segments = Vec::new();
+    for iy in 0..ny {
+        for ix in 0..nx {
+            if !inside[iy * nx + ix] {
+                continue;
+            }
+            let (x0, x1, y0, y1) = (xe[ix], xe[ix + 1], ye[iy], ye[iy + 1]);
+            let (i, j) = (ix as isize, iy as isize);
+            if !at(i - 1, j) {
+                segments.push([(x0, y0), (x0, y1)]);
+            }
+            if !at(i + 1, j) {
+                segments.push([(x1, y0), (x1, y1)]);
+            }
+            if !at(i, j - 1) {
+                segments.push([(x0, y0), (x1, y0)]);
+            }
+            if !at(i, j + 1) {
+                segments.push([(x0, y1), (x1, y1)]);
             }
         }
-        Ok(())
-    })
+    }
+    segments
 }
 
-/// Every map as a PNG, `map_<model>_<metric>.png`.
-pub fn map_plots(
-    dir: &Path,
-    maps: &[MetricMap],
-    period_limit: u32,
-) -> Result<Vec<std::path::PathBuf>, OutputError> {
-    create_plot_directory(dir)?;
-    let mut written = Vec::new();
-    for map in maps {
-        let path = dir.join(format!(
-            "map_{}_{}.png",
-            map.model.name(),
-            map.metric.name()
+fn colour_bar<DB: DrawingBackend>(
+    side: &DrawingArea<DB, Shift>,
+    scale: &Scale,
+    label: &str,
+    pt: Pt,
+) -> Drawn {
+    let (lo, hi) = scale.range().unwrap_or((0.0, 1.0));
+    let mut bar = ChartBuilder::on(side)
+        .margin_top(pt.u(3.0))
+        .margin_bottom(pt.u(2.6 * LABEL_PT + 2.0))
+        .margin_left(pt.u(4.0))
+        .margin_right(pt.u(2.0 * LABEL_PT))
+        .y_label_area_size(pt.u(bar_tick_pt(scale) + 4.0))
+        .build_cartesian_2d(0.0..1.0, lo..hi)
+        .drawn()?;
+    let digits = tick_digits((lo, hi));
+    let format = move |v: &f64| tick_text(*v, digits);
+    bar.configure_mesh()
+        .disable_mesh()
+        .disable_x_axis()
+        .y_labels(6)
+        .y_label_formatter(&format)
+        .label_style(pt.font(TICK_PT))
+        .axis_style(BLACK.stroke_width(pt.u(0.6)))
+        .draw()
+        .drawn()?;
+    const STEPS: usize = 200;
+    bar.draw_series((0..STEPS).map(|i| {
+        let v0 = lo + (hi - lo) * i as f64 / STEPS as f64;
+        let v1 = lo + (hi - lo) * (i + 1) as f64 / STEPS as f64;
+        Rectangle::new(
+            [(0.0, v0), (1.0, v1)],
+            colour(scale.colour(0.5 * (v0 + v1))).filled(),
+        )
+    }))
+    .drawn()?;
+    // The description, rotated, to the right of the bar.
+    let (width, height) = side.dim_in_pixel();
+    let style = pt
+        .font(LABEL_PT)
+        .transform(FontTransform::Rotate90)
+        .pos(text_anchor::Pos::new(
+            text_anchor::HPos::Center,
+            text_anchor::VPos::Center,
         ));
-        heatmap(
-            &path,
-            &format!("{}, {} model", map.metric.label(), map.model.name()),
-            map.x_axis.label(),
-            map.y_axis.label(),
-            (&map.xs, &map.ys),
-            &map.values,
-            &Scale::of(map, period_limit),
-            map.metric.label(),
-        )?;
-        written.push(path);
-    }
-    Ok(written)
-}
-
-/// Draws a `(width, height)` image with `draw` in memory, encodes it as PNG and
-/// writes it to `path` whole or not at all ([`write_whole`]): a failed plot
-/// (a full disk) leaves no truncated PNG, and an earlier one stays as it was.
-fn write_png(
-    path: &Path,
-    (width, height): (u32, u32),
-    draw: impl FnOnce(
-        &DrawingArea<BitMapBackend<'_>, plotters::coord::Shift>,
-    ) -> Result<(), OutputError>,
-) -> Result<(), OutputError> {
-    let mut pixels = vec![0u8; 3 * width as usize * height as usize];
-    {
-        let root = BitMapBackend::with_buffer(&mut pixels, (width, height)).into_drawing_area();
-        draw(&root)?;
-        root.present().map_err(|e| draw_error(path, &e))?;
-    }
-    let mut png = Vec::new();
-    image::ImageEncoder::write_image(
-        image::codecs::png::PngEncoder::new(&mut png),
-        &pixels,
-        width,
-        height,
-        image::ColorType::Rgb8,
-    )
-    .map_err(|e| draw_error(path, &e))?;
-    write_whole(path, |file| std::io::Write::write_all(file, &png))
+    side.draw(&Text::new(
+        label.to_string(),
+        (width as i32 - pt.i(LABEL_PT), height as i32 / 2),
+        style,
+    ))
+    .drawn()
 }
 
 /// Writes `path` through `<path>.partial` in the same directory (created

@@ -7,7 +7,6 @@ use std::collections::{BTreeMap, BTreeSet};
 use std::path::{Path, PathBuf};
 
 use super::foxglove::LogLevel;
-use super::plot::SweepPoint;
 use super::reader::read_bounded;
 use super::recorder::partial_path;
 use super::run_file::Provenance;
@@ -15,6 +14,7 @@ use super::schema::MemberSummary;
 use super::sweep_file::{
     read_sweep_parts, recovered_parts_of, Part, Status, SweepIdentity, SweepParts, SweepRecorder,
 };
+use super::sweep_plot::SweepPoint;
 use super::OutputError;
 use crate::analysis::classify::ResponseClass;
 use crate::backend::reference_check::Checked;

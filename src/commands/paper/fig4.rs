@@ -7,9 +7,10 @@ use std::path::Path;
 use anyhow::{Context, Result};
 
 use gearsweep::model::Config;
-use gearsweep::output::plot::{sweep_plots, SweepPoint};
+use gearsweep::output::figure::FigureStyle;
 use gearsweep::output::run_file::now_utc;
 use gearsweep::output::sweep_file::{Part, Status, SweepIdentity};
+use gearsweep::output::sweep_plot::{sweep_conditions, sweep_plots, SweepContext, SweepPoint};
 use gearsweep::output::sweep_run::{PlotPoints, RecordSink};
 use gearsweep::paper::observe::SweepRows;
 use gearsweep::paper::statements::FIG4_FIRST_SPEED_RPM;
@@ -29,6 +30,7 @@ pub(super) struct Fig4Settings<'a> {
     pub speed_max: f64,
     /// The configuration the three models share (the defaults, or `--config`).
     pub base: &'a Config,
+    pub style: &'a FigureStyle,
 }
 
 /// Runs the sweep into `out/fig4/` and returns its claims.
@@ -62,7 +64,13 @@ pub(super) fn fig4(settings: &Fig4Settings<'_>, backend: &mut dyn Backend) -> Re
         info.adapter
     );
     let (rows, points) = fig4_records(&sweep, backend, &dir.join("fig4.mcap"))?;
-    sweep_plots(&dir, SweepAxis::SPEED.label(), &points)?;
+    let context = SweepContext {
+        axis_label: SweepAxis::SPEED.label().to_string(),
+        conditions: sweep_conditions(&sweep.grid, &sweep.base),
+        chaos_lle_per_cycle: sweep.base.analysis.chaos_lle_per_cycle,
+        style: settings.style.clone(),
+    };
+    sweep_plots(&dir, &points, &context)?;
     let sweep = Fig4Sweep {
         rows: &rows,
         speed_step_rpm: settings.speed_step,

@@ -57,6 +57,7 @@ fn figures(args: &PaperArgs) -> Result<Vec<u32>> {
 
 pub fn run(args: &PaperArgs) -> Result<()> {
     let figures = figures(args)?;
+    let style = args.figures.style()?;
     let base = crate::cli::load_config(args.config.as_deref())?;
     base.validate().map_err(UsageError::from)?;
     let out: PathBuf = args.out.clone();
@@ -84,17 +85,18 @@ pub fn run(args: &PaperArgs) -> Result<()> {
                     speed_step: args.speed_step,
                     speed_max: args.speed_max,
                     base: &base,
+                    style: &style,
                 },
                 backend.as_mut(),
             )?),
-            5 => claims.extend(singles::fig5(&out, &base)?),
+            5 => claims.extend(singles::fig5(&out, &base, &style)?),
             6 => {
-                let (runs, fig6) = singles::fig6(&out, &base)?;
+                let (runs, fig6) = singles::fig6(&out, &base, &style)?;
                 dims = runs;
                 claims.extend(fig6);
             }
             _ => {
-                let (runs, fig7) = singles::fig7(&out, &base)?;
+                let (runs, fig7) = singles::fig7(&out, &base, &style)?;
                 ras = runs;
                 claims.extend(fig7);
             }
@@ -109,7 +111,7 @@ pub fn run(args: &PaperArgs) -> Result<()> {
     let all = figures.len() == 4;
     let sensitivity_text = if all {
         let clock = Instant::now();
-        let text = sensitivity::sensitivity(&out, backend.as_mut(), args.speed_step)?;
+        let text = sensitivity::sensitivity(&out, backend.as_mut(), args.speed_step, &style)?;
         seconds.insert("sensitivity".to_string(), clock.elapsed().as_secs_f64());
         text
     } else {

@@ -11,7 +11,8 @@ use gearsweep::model::friction::FrictionLaw;
 use gearsweep::model::stiffness::StiffnessWave;
 use gearsweep::model::{Config, Variant};
 use gearsweep::output::colour::Scale;
-use gearsweep::output::plot::heatmap;
+use gearsweep::output::figure::FigureStyle;
+use gearsweep::output::sweep_plot::heatmap;
 use gearsweep::paper::observe::rpm;
 use gearsweep::paper::statement;
 use gearsweep::paper::statements::{FIG4_FIRST_SPEED_RPM, FIG4_LAST_SPEED_RPM};
@@ -79,6 +80,7 @@ pub(super) fn sensitivity(
     out: &Path,
     backend: &mut dyn Backend,
     speed_step: f64,
+    style: &FigureStyle,
 ) -> Result<String> {
     let dir = out.join("sensitivity");
     std::fs::create_dir_all(&dir).with_context(|| format!("cannot create {}", dir.display()))?;
@@ -101,7 +103,7 @@ pub(super) fn sensitivity(
         c.mesh.ste_amplitude_um = ae;
         lines.push((ae, improved_line(&c, &speeds, backend)?));
     }
-    amplitude_maps(&dir, &speeds, &amplitudes, &lines)?;
+    amplitude_maps((&dir, style), &speeds, &amplitudes, &lines)?;
     let mut alt_lines = Vec::new();
     for alt in alternatives() {
         let mut c = alt.config;
@@ -113,7 +115,7 @@ pub(super) fn sensitivity(
 
 /// The maps over speed × A_e of the class and of the back-contact share.
 fn amplitude_maps(
-    dir: &Path,
+    (dir, style): (&Path, &FigureStyle),
     speeds: &[f64],
     amplitudes: &[f64],
     lines: &[(f64, Line)],
@@ -126,30 +128,43 @@ fn amplitude_maps(
             .collect()
     };
     let classes = stack(&|l| &l.classes);
-    heatmap(
-        &dir.join("map_ste_amplitude_class.png"),
-        "Response class of the improved model over speed and A_e",
+    let base = Config::default();
+    let conditions = format!(
+        "improved model, {}, {} + {} cycles",
+        gearsweep::output::run_plot::surface(&base),
+        base.run.transient_cycles,
+        base.run.recorded_cycles
+    );
+    let labels = (
         SweepAxis::SPEED.label(),
-        "static transmission error amplitude A_e (µm)",
+        "static transmission error amplitude Aₑ (µm)",
+    );
+    heatmap(
+        (dir, "map_ste_amplitude_class", style),
+        format!("Response class over speed and Aₑ, {conditions}"),
+        labels,
         (speeds, amplitudes),
         &classes,
-        &Scale::Classes { period_limit },
-        "response class",
+        (Scale::Classes { period_limit }, "response class"),
     )?;
-    let backs = stack(&|l| &l.back_shares);
+    let backs: Vec<f64> = stack(&|l| &l.back_shares)
+        .iter()
+        .map(|b| 100.0 * b)
+        .collect();
     let hi = backs.iter().copied().fold(0.0, f64::max);
     heatmap(
-        &dir.join("map_ste_amplitude_back_share.png"),
-        "Back-contact share of the improved model over speed and A_e",
-        SweepAxis::SPEED.label(),
-        "static transmission error amplitude A_e (µm)",
+        (dir, "map_ste_amplitude_back_share", style),
+        format!("Back-contact share over speed and Aₑ, {conditions}"),
+        labels,
         (speeds, amplitudes),
         &backs,
-        &Scale::Linear {
-            lo: 0.0,
-            hi: hi.max(1e-6),
-        },
-        "back-contact share",
+        (
+            Scale::Linear {
+                lo: 0.0,
+                hi: hi.max(1e-4),
+            },
+            "back-contact share (% of recorded steps)",
+        ),
     )?;
     Ok(())
 }

@@ -11,8 +11,9 @@ use gearsweep::analysis::lyapunov::{largest_lyapunov, Lyapunov};
 use gearsweep::analysis::{Summary, Trajectory};
 use gearsweep::backend::cpu;
 use gearsweep::model::{Config, Variant};
-use gearsweep::output::plot::simulation_plots;
+use gearsweep::output::figure::FigureStyle;
 use gearsweep::output::run_file::{now_utc, write_simulations, Provenance, SimulationRun};
+use gearsweep::output::run_plot::{conditions, overlay_plots, simulation_plots, OverlaidRun};
 use gearsweep::paper::statements::{FIG5_SPEED_RPM, FIG67};
 use gearsweep::paper::{claims, Claim, Evidence, SingleRun};
 
@@ -65,25 +66,41 @@ fn single(label: &str, config: Config) -> Result<Single> {
     })
 }
 
-/// Plots per run in `dir/<label>/` and one MCAP `dir/<name>.mcap` of all runs.
-fn write_singles(dir: &Path, name: &str, runs: &[Single]) -> Result<()> {
+/// Plots per run in `dir/<label>/`, the overlays of all runs in `dir`
+/// (`overlay` names what they compare, `legend` each run), and
+/// one MCAP `dir/<name>.mcap` of all runs.
+fn write_singles(
+    dir: &Path,
+    name: &str,
+    runs: &[Single],
+    (overlay, legend): (&str, fn(&Config) -> String),
+    style: &FigureStyle,
+) -> Result<()> {
     std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
     let start_time = now_utc();
     for run in runs {
-        let title = format!(
-            "{} model, {} rpm, Ra {} µm, D {}",
-            run.config.run.model.name(),
-            run.config.run.speed_rpm,
-            run.config.surface.ra_1_um,
-            run.config.surface.dim_1
+        let figures = (
+            run.summary.spectrum.as_slice(),
+            run.summary.poincare_distinct,
         );
+        let title = conditions(&run.config);
         simulation_plots(
             &dir.join(&run.label),
             &title,
             &run.trajectory,
-            &run.summary.spectrum,
+            figures,
+            style,
         )?;
     }
+    let overlaid: Vec<OverlaidRun<'_>> = runs
+        .iter()
+        .map(|r| OverlaidRun {
+            label: legend(&r.config),
+            trajectory: &r.trajectory,
+            spectrum: &r.summary.spectrum,
+        })
+        .collect();
+    overlay_plots(dir, overlay, &overlaid, style)?;
     let records: Vec<SimulationRun<'_>> = runs
         .iter()
         .map(|r| SimulationRun {
@@ -121,7 +138,7 @@ fn measured(runs: &[Single]) -> Vec<SingleRun> {
 }
 
 /// Fig. 5: the three models at 8000 rpm.
-pub(super) fn fig5(out: &Path, base: &Config) -> Result<Vec<Claim>> {
+pub(super) fn fig5(out: &Path, base: &Config, style: &FigureStyle) -> Result<Vec<Claim>> {
     outln!("  Fig. 5: the three models at {FIG5_SPEED_RPM} rpm (CPU reference)");
     let runs: Vec<Single> = MODELS
         .iter()
@@ -132,7 +149,14 @@ pub(super) fn fig5(out: &Path, base: &Config) -> Result<Vec<Claim>> {
             single(m.name(), c)
         })
         .collect::<Result<_>>()?;
-    write_singles(&out.join("fig5"), "fig5", &runs)?;
+    let title = format!(
+        "the three models at {FIG5_SPEED_RPM} rpm, {}, {} + {} cycles",
+        gearsweep::output::run_plot::surface(&runs[0].config),
+        runs[0].config.run.transient_cycles,
+        runs[0].config.run.recorded_cycles
+    );
+    let legend = |c: &Config| format!("{} model", c.run.model.name());
+    write_singles(&out.join("fig5"), "fig5", &runs, (&title, legend), style)?;
     Ok(claims(&Evidence::Fig5(&measured(&runs)))?)
 }
 
@@ -152,13 +176,29 @@ fn fig67_config(base: &Config, ra: f64, dim: f64) -> Config {
     c
 }
 
+/// The overlay title of Figs. 6–7: what varies (`values`) and what the
+/// runs share (of `config`, one of them).
+fn study_title(config: &Config, values: &str) -> String {
+    format!(
+        "{values}, {} model, {} rpm, {} + {} cycles",
+        config.run.model.name(),
+        config.run.speed_rpm,
+        config.run.transient_cycles,
+        config.run.recorded_cycles
+    )
+}
+
 fn label(prefix: &str, v: f64) -> String {
     format!("{prefix}_{}", format!("{v}").replace('.', "_"))
 }
 
 /// Fig. 6: D = 1.1, 1.5, 1.9 at 7500 rpm; the runs as the statements read
 /// them (for conclusion 3) and the claims.
-pub(super) fn fig6(out: &Path, base: &Config) -> Result<(Vec<SingleRun>, Vec<Claim>)> {
+pub(super) fn fig6(
+    out: &Path,
+    base: &Config,
+    style: &FigureStyle,
+) -> Result<(Vec<SingleRun>, Vec<Claim>)> {
     let [d0, d1, d2] = FIG67.fig6_dims;
     outln!(
         "  Fig. 6: D = {d0}, {d1}, {d2} at {} rpm (CPU reference)",
@@ -169,14 +209,23 @@ pub(super) fn fig6(out: &Path, base: &Config) -> Result<(Vec<SingleRun>, Vec<Cla
         .iter()
         .map(|&d| single(&label("d", d), fig67_config(base, FIG67.fig6_ra_um, d)))
         .collect::<Result<_>>()?;
-    write_singles(&out.join("fig6"), "fig6", &runs)?;
+    let title = study_title(
+        &runs[0].config,
+        &format!("D = {d0}, {d1}, {d2}, Ra {} µm", FIG67.fig6_ra_um),
+    );
+    let legend = |c: &Config| format!("D {}", c.surface.dim_1);
+    write_singles(&out.join("fig6"), "fig6", &runs, (&title, legend), style)?;
     let runs = measured(&runs);
     let claims = claims(&Evidence::Fig6(&runs))?;
     Ok((runs, claims))
 }
 
 /// Fig. 7: Ra = 0.8, 1.6, 3.2 µm at 7500 rpm; as [`fig6`].
-pub(super) fn fig7(out: &Path, base: &Config) -> Result<(Vec<SingleRun>, Vec<Claim>)> {
+pub(super) fn fig7(
+    out: &Path,
+    base: &Config,
+    style: &FigureStyle,
+) -> Result<(Vec<SingleRun>, Vec<Claim>)> {
     let [r0, r1, r2] = FIG67.fig7_ras_um;
     outln!(
         "  Fig. 7: Ra = {r0}, {r1}, {r2} µm at {} rpm (CPU reference)",
@@ -187,7 +236,12 @@ pub(super) fn fig7(out: &Path, base: &Config) -> Result<(Vec<SingleRun>, Vec<Cla
         .iter()
         .map(|&ra| single(&label("ra", ra), fig67_config(base, ra, FIG67.fig7_dim)))
         .collect::<Result<_>>()?;
-    write_singles(&out.join("fig7"), "fig7", &runs)?;
+    let title = study_title(
+        &runs[0].config,
+        &format!("Ra = {r0}, {r1}, {r2} µm, D {}", FIG67.fig7_dim),
+    );
+    let legend = |c: &Config| format!("Ra {} µm", c.surface.ra_1_um);
+    write_singles(&out.join("fig7"), "fig7", &runs, (&title, legend), style)?;
     let runs = measured(&runs);
     let claims = claims(&Evidence::Fig7(&runs))?;
     Ok((runs, claims))

@@ -1,0 +1,324 @@
+//! The figures of single trajectories (`simulate`, the paper's Figs. 5–7):
+//! the DTE history with ±b1, the phase portrait with its Poincaré points,
+//! the Poincaré map in the window of the whole trajectory (a period-1 orbit
+//! is a point, not an autoscaled cloud), the pressure angle, the DTE
+//! spectrum in dB; and the overlays that compare several runs (Figs. 6–7:
+//! D and Ra).
+
+use std::path::{Path, PathBuf};
+
+use super::figure::{render, FigureStyle};
+use super::plot::{Extent, Mark, Plot, Series};
+use super::OutputError;
+use crate::analysis::{Record, Trajectory};
+use crate::model::Config;
+
+/// Cycles shown in the time histories (the last ones recorded).
+pub const HISTORY_CYCLES: u64 = 20;
+/// Decibels below the strongest line that a spectrum's axis shows.
+pub const SPECTRUM_DB_SPAN: f64 = 80.0;
+
+const BLUE: [u8; 3] = [0, 114, 178];
+const GREY: [u8; 3] = [120, 120, 120];
+/// Okabe–Ito colours of overlaid runs, in order.
+pub const RUN_COLOURS: [[u8; 3]; 4] = [[0, 114, 178], [213, 94, 0], [0, 158, 115], [204, 121, 167]];
+
+/// "improved model, 8000 rpm, Ra 0.8 µm, D 1.1, 2000 + 300 cycles": what a
+/// run's titles name.
+pub fn conditions(config: &Config) -> String {
+    format!(
+        "{} model, {}\u{a0}rpm, {}, {}\u{a0}+\u{a0}{}\u{a0}cycles",
+        config.run.model.name(),
+        config.run.speed_rpm,
+        surface(config),
+        config.run.transient_cycles,
+        config.run.recorded_cycles
+    )
+}
+
+/// "Ra 0.8 µm, D 1.1" (both gears' values where they differ).
+pub fn surface(config: &Config) -> String {
+    let s = &config.surface;
+    let pair = |a: f64, b: f64| {
+        if a == b {
+            format!("{a}")
+        } else {
+            format!("{a}/{b}")
+        }
+    };
+    format!(
+        "Ra\u{a0}{}\u{a0}µm, D\u{a0}{}",
+        pair(s.ra_1_um, s.ra_2_um),
+        pair(s.dim_1, s.dim_2)
+    )
+}
+
+/// Amplitude in dB re 1 µm, floored at `floor`.
+pub fn decibels(amplitude_um: f64, floor: f64) -> f64 {
+    (20.0 * amplitude_um.max(f64::MIN_POSITIVE).log10()).max(floor)
+}
+
+/// The dB axis of spectra whose strongest line is `peak_um`.
+fn db_range(peak_um: f64) -> (f64, f64) {
+    let top = decibels(peak_um, -400.0);
+    (top - SPECTRUM_DB_SPAN, top + 5.0)
+}
+
+/// τ = t/T since the recording began, and the records of the last cycles.
+fn shown(trajectory: &Trajectory) -> (Vec<&Record>, impl Fn(&Record) -> f64 + '_) {
+    let records = &trajectory.records;
+    let last_cycle = records.last().map(|r| r.cycle).unwrap_or(0);
+    let first_shown = (last_cycle + 1).saturating_sub(HISTORY_CYCLES);
+    let start_cycle = records.first().map(|r| r.cycle).unwrap_or(0);
+    let tau = move |r: &Record| r.time_s / trajectory.period_s - start_cycle as f64;
+    (
+        records.iter().filter(|r| r.cycle >= first_shown).collect(),
+        tau,
+    )
+}
+
+const TAU_LABEL: &str = "τ = t / T (mesh periods since recording start)";
+const Q_LABEL: &str = "DTE q (µm)";
+const RATE_LABEL: &str = "dq/dt (m/s)";
+
+fn line(name: &str, points: Vec<(f64, f64)>, colour: [u8; 3]) -> Series {
+    Series {
+        name: name.to_string(),
+        points,
+        colour,
+        mark: Mark::Line,
+    }
+}
+
+fn dte_history(trajectory: &Trajectory, label: &str) -> Plot {
+    let (shown, tau) = shown(trajectory);
+    let series = vec![
+        line(
+            "q",
+            shown.iter().map(|r| (tau(r), r.dte_um)).collect(),
+            BLUE,
+        ),
+        line(
+            "±b1 (dynamic half backlash)",
+            shown.iter().map(|r| (tau(r), r.backlash_half_um)).collect(),
+            GREY,
+        ),
+        line(
+            "",
+            shown
+                .iter()
+                .map(|r| (tau(r), -r.backlash_half_um))
+                .collect(),
+            GREY,
+        ),
+    ];
+    Plot::single(
+        format!("DTE time history, {label}"),
+        (TAU_LABEL, Q_LABEL),
+        series,
+    )
+}
+
+/// The window of the whole trajectory in (q, dq/dt), padded by 5 %.
+fn phase_window(trajectory: &Trajectory) -> ((f64, f64), (f64, f64)) {
+    let records = &trajectory.records;
+    (
+        Extent::of(records.iter().map(|r| r.dte_um)).padded(0.05),
+        Extent::of(records.iter().map(|r| r.dte_rate_m_per_s)).padded(0.05),
+    )
+}
+
+fn poincare_dots(trajectory: &Trajectory, radius_pt: f64) -> Series {
+    Series {
+        name: "Poincaré points (one per mesh period)".to_string(),
+        points: trajectory.poincare(),
+        colour: [213, 94, 0],
+        mark: Mark::Dots(radius_pt),
+    }
+}
+
+fn phase_portrait(trajectory: &Trajectory, label: &str) -> Plot {
+    let path = trajectory
+        .records
+        .iter()
+        .map(|r| (r.dte_um, r.dte_rate_m_per_s))
+        .collect();
+    Plot::single(
+        format!("Phase portrait with Poincaré points, {label}"),
+        (Q_LABEL, RATE_LABEL),
+        vec![
+            line("trajectory", path, BLUE),
+            poincare_dots(trajectory, 1.6),
+        ],
+    )
+}
+
+fn poincare_map(trajectory: &Trajectory, label: &str, distinct: usize) -> Plot {
+    let (x_range, y_range) = phase_window(trajectory);
+    Plot {
+        x_range: Some(x_range),
+        y_range: Some(y_range),
+        ..Plot::single(
+            format!(
+                "Poincaré map, {label}: {distinct} distinct point{} (window: the whole trajectory)",
+                if distinct == 1 { "" } else { "s" }
+            ),
+            (Q_LABEL, RATE_LABEL),
+            vec![poincare_dots(trajectory, 1.2)],
+        )
+    }
+}
+
+fn pressure_angle(trajectory: &Trajectory, label: &str) -> Plot {
+    let (shown, tau) = shown(trajectory);
+    let points = shown
+        .iter()
+        .map(|r| (tau(r), r.alpha_rad.to_degrees()))
+        .collect();
+    Plot::single(
+        format!("Dynamic pressure angle, {label}"),
+        (TAU_LABEL, "pressure angle α (°)"),
+        vec![line("α", points, [213, 94, 0])],
+    )
+}
+
+const ORDER_LABEL: &str = "frequency f / fₘ (mesh orders)";
+const DB_LABEL: &str = "amplitude of q (dB re 1 µm)";
+
+fn spectrum_plot(spectrum: &[(f64, f64)], label: &str) -> Plot {
+    let peak = spectrum.iter().map(|s| s.1).fold(0.0, f64::max);
+    let y_range = db_range(peak);
+    let points = spectrum
+        .iter()
+        .map(|&(f, a)| (f, decibels(a, y_range.0)))
+        .collect();
+    Plot {
+        y_range: Some(y_range),
+        ..Plot::single(
+            format!("DTE amplitude spectrum, {label}"),
+            (ORDER_LABEL, DB_LABEL),
+            vec![Series {
+                name: "|Q(f)|".to_string(),
+                points,
+                colour: [0, 114, 178],
+                mark: Mark::Stems,
+            }],
+        )
+    }
+}
+
+/// The five figures of one run into `dir` (titles name `label`, e.g.
+/// [`conditions`]); `distinct` is the run's count of distinct Poincaré
+/// points. Returns the files written.
+pub fn simulation_plots(
+    dir: &Path,
+    label: &str,
+    trajectory: &Trajectory,
+    (spectrum, distinct): (&[(f64, f64)], usize),
+    style: &FigureStyle,
+) -> Result<Vec<PathBuf>, OutputError> {
+    let mut written = render(dir, "dte_history", style, &dte_history(trajectory, label))?;
+    written.extend(render(
+        dir,
+        "phase_portrait",
+        style,
+        &phase_portrait(trajectory, label),
+    )?);
+    let poincare = poincare_map(trajectory, label, distinct);
+    written.extend(render(dir, "poincare_map", style, &poincare)?);
+    written.extend(render(
+        dir,
+        "pressure_angle",
+        style,
+        &pressure_angle(trajectory, label),
+    )?);
+    let spectrum = spectrum_plot(spectrum, label);
+    written.extend(render(dir, "dte_spectrum", style, &spectrum)?);
+    Ok(written)
+}
+
+/// One run of an overlay: its legend label, trajectory and spectrum.
+pub struct OverlaidRun<'a> {
+    pub label: String,
+    pub trajectory: &'a Trajectory,
+    pub spectrum: &'a [(f64, f64)],
+}
+
+/// Overlays of runs that differ in one value (`title` says which and the
+/// conditions they share): `overlay_dte_history`, `overlay_poincare` (in
+/// the window of all trajectories) and `overlay_spectrum` (dB).
+pub fn overlay_plots(
+    dir: &Path,
+    title: &str,
+    runs: &[OverlaidRun<'_>],
+    style: &FigureStyle,
+) -> Result<Vec<PathBuf>, OutputError> {
+    let colour = |i: usize| RUN_COLOURS[i % RUN_COLOURS.len()];
+    let history = runs.iter().enumerate().map(|(i, run)| {
+        let (shown, tau) = shown(run.trajectory);
+        line(
+            &run.label,
+            shown.iter().map(|r| (tau(r), r.dte_um)).collect(),
+            colour(i),
+        )
+    });
+    let history = Plot::single(
+        format!("DTE time history, {title}"),
+        (TAU_LABEL, Q_LABEL),
+        history.collect(),
+    );
+    let mut written = render(dir, "overlay_dte_history", style, &history)?;
+    let dots = runs.iter().enumerate().map(|(i, run)| Series {
+        colour: colour(i),
+        name: run.label.clone(),
+        ..poincare_dots(run.trajectory, 1.4)
+    });
+    let mut poincare = Plot::single(
+        format!("Poincaré maps, {title}"),
+        (Q_LABEL, RATE_LABEL),
+        dots.collect(),
+    );
+    let mut q = Extent::default();
+    let mut rate = Extent::default();
+    for run in runs {
+        let (q_window, rate_window) = phase_window(run.trajectory);
+        [q_window.0, q_window.1].into_iter().for_each(|v| q.add(v));
+        [rate_window.0, rate_window.1]
+            .into_iter()
+            .for_each(|v| rate.add(v));
+    }
+    poincare.x_range = Some((q.lo, q.hi));
+    poincare.y_range = Some((rate.lo, rate.hi));
+    written.extend(render(dir, "overlay_poincare", style, &poincare)?);
+    written.extend(render(
+        dir,
+        "overlay_spectrum",
+        style,
+        &spectrum_overlay(title, runs),
+    )?);
+    Ok(written)
+}
+
+fn spectrum_overlay(title: &str, runs: &[OverlaidRun<'_>]) -> Plot {
+    let peak = runs
+        .iter()
+        .flat_map(|r| r.spectrum.iter().map(|s| s.1))
+        .fold(0.0, f64::max);
+    let y_range = db_range(peak);
+    let lines = runs.iter().enumerate().map(|(i, run)| {
+        let points = run
+            .spectrum
+            .iter()
+            .map(|&(f, a)| (f, decibels(a, y_range.0)))
+            .collect();
+        line(&run.label, points, RUN_COLOURS[i % RUN_COLOURS.len()])
+    });
+    Plot {
+        y_range: Some(y_range),
+        ..Plot::single(
+            format!("DTE amplitude spectra, {title}"),
+            (ORDER_LABEL, DB_LABEL),
+            lines.collect(),
+        )
+    }
+}
