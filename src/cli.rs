@@ -21,6 +21,19 @@ pub struct Cli {
     pub command: Command,
 }
 
+impl Cli {
+    /// `--json` and `--quiet` of the commands that have them.
+    pub fn output_flags(&self) -> Option<OutputFlags> {
+        match &self.command {
+            Command::Simulate(args) => Some(args.output),
+            Command::Sweep(args) => Some(args.output),
+            Command::Bench(args) => Some(args.output),
+            Command::Compare { output, .. } | Command::Inspect { output, .. } => Some(*output),
+            _ => None,
+        }
+    }
+}
+
 #[derive(Subcommand, Debug)]
 pub enum Command {
     /// Integrate one trajectory on the CPU reference, print its summary, write MCAP and plots.
@@ -49,6 +62,8 @@ pub enum Command {
         reference: PathBuf,
         /// The sweep to judge against it.
         candidate: PathBuf,
+        #[command(flatten)]
+        output: OutputFlags,
     },
     /// Summarise a gearsweep MCAP file (channels, counts, configuration,
     /// provenance), or report it truncated or corrupt and what of it verified
@@ -57,6 +72,8 @@ pub enum Command {
     Inspect {
         /// The MCAP file.
         file: PathBuf,
+        #[command(flatten)]
+        output: OutputFlags,
     },
     /// List the GPU adapters wgpu finds and the limits that matter.
     Devices,
@@ -68,6 +85,33 @@ pub enum Command {
         #[arg(long, value_name = "FILE")]
         config: Option<PathBuf>,
     },
+    /// Print the shell completion script for bash, zsh or fish.
+    Completions {
+        #[arg(value_enum)]
+        shell: ShellArg,
+    },
+    /// Print the manual page (roff), e.g. `gearsweep man > gearsweep.1`.
+    Man,
+}
+
+/// A shell of `gearsweep completions`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum ShellArg {
+    Bash,
+    Zsh,
+    Fish,
+}
+
+/// What a command prints: `--json` and `--quiet`.
+#[derive(Args, Debug, Clone, Copy)]
+pub struct OutputFlags {
+    /// Print one JSON document on stdout (schema: docs/OUTPUT.md); the human
+    /// text goes to stderr.
+    #[arg(long)]
+    pub json: bool,
+    /// Leave out the human text (errors and warnings still go to stderr).
+    #[arg(long)]
+    pub quiet: bool,
 }
 
 /// Floating-point precision of the reference.
@@ -113,6 +157,8 @@ pub struct SimulateArgs {
     pub plot: Option<PathBuf>,
     #[command(flatten)]
     pub figures: FigureFlags,
+    #[command(flatten)]
+    pub output: OutputFlags,
     /// Precision of the reference integration.
     #[arg(long, value_enum, default_value = "f64")]
     pub precision: Precision,
@@ -257,6 +303,8 @@ pub struct SweepArgs {
     pub plot: Option<PathBuf>,
     #[command(flatten)]
     pub figures: FigureFlags,
+    #[command(flatten)]
+    pub output: OutputFlags,
     /// Poincaré points kept per member (the last K).
     #[arg(long, value_name = "K", default_value_t = 100)]
     pub poincare: u32,
@@ -399,6 +447,8 @@ pub struct BenchArgs {
     /// those with the Lyapunov shadow.
     #[arg(long)]
     pub analyses: bool,
+    #[command(flatten)]
+    pub output: OutputFlags,
 }
 
 /// The printed width of the figures.

@@ -50,14 +50,18 @@ fn main() -> ExitCode {
 }
 
 fn run(cli: Cli) -> Result<()> {
+    if let Some(output) = cli.output_flags() {
+        commands::out::set_mode(output.json, output.quiet);
+    }
     match cli.command {
         Command::Simulate(args) => commands::simulate::run(&args),
         Command::Sweep(args) => commands::sweep::run(&args),
         Command::Compare {
             reference,
             candidate,
+            ..
         } => commands::compare::run(&reference, &candidate),
-        Command::Inspect { file } => commands::inspect::run(&file),
+        Command::Inspect { file, .. } => commands::inspect::run(&file),
         Command::Merge { out, inputs } => commands::merge::run(&out, &inputs),
         Command::Paper(args) => commands::paper::run(&args),
         Command::Calibrate(args) => commands::calibrate::run(&args),
@@ -69,5 +73,7 @@ fn run(cli: Cli) -> Result<()> {
             out!("{}", config.to_toml());
             Ok(())
         }
+        Command::Completions { shell } => commands::docs::completions(shell),
+        Command::Man => commands::docs::man(),
     }
 }

@@ -803,3 +803,134 @@ fn a_huge_string_in_the_configuration_is_cut_on_the_error_line() {
     );
     assert!(stderr.len() < 1_000, "{} bytes of error", stderr.len());
 }
+
+/// stdout of `gearsweep ARGS` as one JSON document (the command succeeded).
+fn json_of(args: &[&str]) -> Value {
+    let output = gearsweep(args);
+    assert!(output.status.success(), "{args:?}: {}", text(&output));
+    serde_json::from_slice(&output.stdout).unwrap_or_else(|e| {
+        panic!(
+            "{args:?}: stdout is not one JSON document ({e}): {}",
+            text(&output)
+        )
+    })
+}
+
+#[test]
+fn json_puts_one_document_on_stdout_for_every_command_that_has_it() {
+    let dir = scratch("json");
+    let (a, b) = (dir.join("a.mcap"), dir.join("b.mcap"));
+    let (a_s, b_s) = (a.to_str().expect("utf-8"), b.to_str().expect("utf-8"));
+    let short = ["--transient", "10", "--cycles", "8"];
+    let mut simulate = vec!["simulate", "--json"];
+    simulate.extend_from_slice(&short);
+    let run = json_of(&simulate);
+    assert_eq!(run["command"], "simulate");
+    assert_eq!(run["recorded_cycles"], 8);
+    assert_eq!(run["lyapunov"], "not assessed");
+    for out in [a_s, b_s] {
+        let mut sweep = vec![
+            "sweep",
+            "--backend",
+            "cpu",
+            "--speed",
+            "3000,6000",
+            "--check",
+            "0",
+        ];
+        sweep.extend_from_slice(&short);
+        sweep.extend_from_slice(&["--out", out, "--json"]);
+        let swept = json_of(&sweep);
+        assert_eq!(swept["members"], 2);
+        assert_eq!(swept["files"][0], out);
+    }
+    let inspected = json_of(&["inspect", a_s, "--json"]);
+    assert_eq!(inspected["verified"], true);
+    let member = inspected["channels"]
+        .as_array()
+        .and_then(|c| c.iter().find(|c| c["topic"] == "/sweep/member"))
+        .expect("a /sweep/member channel");
+    assert_eq!(member["messages"], 2);
+    let compared = json_of(&["compare", a_s, b_s, "--json"]);
+    assert_eq!(compared["compared"], 2);
+    assert_eq!(compared["agree"], true);
+    let bench = json_of(&[
+        "bench",
+        "--backend",
+        "cpu",
+        "--members",
+        "4",
+        "--cycles",
+        "4",
+        "--json",
+    ]);
+    assert!(
+        bench["results"][0]["member_steps_per_s"]
+            .as_f64()
+            .expect("a rate")
+            > 0.0
+    );
+}
+
+#[test]
+fn quiet_leaves_stdout_empty_and_the_record_written() {
+    let dir = scratch("quiet");
+    let out = dir.join("run.mcap");
+    let output = gearsweep(&[
+        "simulate",
+        "--transient",
+        "10",
+        "--cycles",
+        "8",
+        "--quiet",
+        "--out",
+        out.to_str().expect("utf-8"),
+    ]);
+    assert!(output.status.success(), "{}", text(&output));
+    assert!(output.stdout.is_empty(), "{}", text(&output));
+    assert!(out.exists());
+}
+
+#[test]
+fn completions_and_the_man_page_name_every_subcommand() {
+    for shell in ["bash", "zsh", "fish"] {
+        let output = gearsweep(&["completions", shell]);
+        assert!(output.status.success(), "{}", text(&output));
+        let script = String::from_utf8_lossy(&output.stdout);
+        for command in ["simulate", "sweep", "inspect", "compare", "bench", "man"] {
+            assert!(script.contains(command), "{shell}: no {command}");
+        }
+    }
+    let page = gearsweep(&["man"]);
+    assert!(page.status.success(), "{}", text(&page));
+    let page = String::from_utf8_lossy(&page.stdout);
+    assert!(
+        page.starts_with(".ie") && page.contains(".TH gearsweep 1"),
+        "{page}"
+    );
+    assert!(page.contains("simulate") && page.contains("completions"));
+}
+
+#[test]
+fn without_lyapunov_the_chaos_onset_is_not_assessed() {
+    let output = gearsweep(&[
+        "sweep",
+        "--backend",
+        "cpu",
+        "--speed",
+        "3000,6000",
+        "--check",
+        "0",
+        "--transient",
+        "10",
+        "--cycles",
+        "8",
+    ]);
+    assert!(output.status.success(), "{}", text(&output));
+    let stdout = String::from_utf8_lossy(&output.stdout);
+    assert!(
+        stdout.contains("improved: chaos onset not assessed (no --lyapunov)"),
+        "{stdout}"
+    );
+    assert!(!stdout.contains("no member classed chaotic"), "{stdout}");
+}

@@ -15,7 +15,9 @@ use gearsweep::model::{Config, InvalidParameter, Requirement, Variant};
 use gearsweep::sweep::{jobs, run_sweep, Backend, Grid, RunPlan};
 
 use crate::cli::{BackendChoice, BenchArgs, UsageError};
-use crate::commands::out::outln;
+use serde_json::json;
+
+use crate::commands::out::{json, outln};
 
 /// Arithmetic operations (add, mul, div, sqrt, min/max; an FMA counts 2) of one
 /// RK4 step of the improved model, 1.71 tooth pairs on average, as the kernel
@@ -215,12 +217,14 @@ pub fn run(args: &BenchArgs) -> Result<()> {
     );
     outln!("  FLOPs per RK4 step: {FLOPS_PER_STEP} arithmetic + {TRANSCENDENTALS_PER_STEP} transcendental (docs/PERFORMANCE.md)");
 
+    let mut results = Vec::new();
     let mut cpu_rate = None;
     if matches!(args.backend, BackendChoice::Auto | BackendChoice::Cpu) {
         let mut cpu = CpuBackend;
         let m = time_backend(&mut cpu, &grid, &base, &plan, false)?;
         // The reference is scalar f64: its peak is one lane per FMA port.
         cpu_rate = Some(report("cpu", &cpu.info().adapter, &m, cpu_peak_gflops(1.0)));
+        results.push(measured("cpu", &cpu.info().adapter, &m));
         if args.analyses {
             analyses_overhead(&mut cpu, &grid, &base, &plan, &m)?;
         }
@@ -253,6 +257,7 @@ pub fn run(args: &BenchArgs) -> Result<()> {
                             .flatten()
                     });
                 let rate = report("gpu", &gpu.info().adapter, &m, peak);
+                results.push(measured("gpu", &gpu.info().adapter, &m));
                 outln!(
                     "       device bytes per member, Poincaré storage excluded: {} (parameters, state and its read-back copy; stage tables shared per surface)",
                     GpuContext::device_bytes_per_member()
@@ -275,5 +280,24 @@ pub fn run(args: &BenchArgs) -> Result<()> {
             None => outln!("  gpu  no adapter found (see `gearsweep devices`)"),
         }
     }
+    json(&json!({
+        "command": "bench",
+        "members": n,
+        "transient_cycles": plan.transient_cycles,
+        "recorded_cycles": plan.recorded_cycles,
+        "steps_per_cycle": plan.steps_per_cycle,
+        "results": results,
+    }));
     Ok(())
+}
+
+/// A backend's timing in the `--json` document.
+fn measured(backend: &str, adapter: &str, m: &Measurement) -> serde_json::Value {
+    json!({
+        "backend": backend,
+        "adapter": adapter,
+        "seconds": m.seconds,
+        "member_steps": m.member_steps,
+        "member_steps_per_s": m.member_steps / m.seconds,
+    })
 }

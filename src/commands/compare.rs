@@ -15,7 +15,9 @@ use gearsweep::sweep::check::{compare, list_um, MemberCheck, Tolerances};
 use gearsweep::sweep::{MemberJob, MemberRecord, MemberSpec, RunPlan, Start};
 
 use crate::cli::UsageError;
-use crate::commands::out::outln;
+use serde_json::json;
+
+use crate::commands::out::{json, outln};
 
 /// The error of flag `name` when `path` is not a verified sweep file.
 fn refuse<'a>(name: &'static str, path: &'a Path) -> impl Fn(OutputError) -> anyhow::Error + 'a {
@@ -79,6 +81,24 @@ pub fn run(reference_path: &Path, candidate_path: &Path) -> Result<()> {
         _ => failures.len(),
     };
     let one_sided = diverged.reference_only + diverged.candidate_only;
+    json(&json!({
+        "command": "compare",
+        "reference": reference_path.display().to_string(),
+        "candidate": candidate_path.display().to_string(),
+        "compared": compared,
+        "periodic": periodic,
+        "chaotic": compared - periodic,
+        "poincare_points": points,
+        "diverged": {
+            "both": diverged.both,
+            "reference_only": diverged.reference_only,
+            "candidate_only": diverged.candidate_only,
+        },
+        "tolerances": tol.to_string(),
+        "worst_periodic_poincare_error": worst_periodic,
+        "outside_tolerances": mismatches,
+        "agree": mismatches == 0 && one_sided == 0,
+    }));
     if mismatches == 0 && one_sided == 0 {
         outln!("  all {compared} members compared agree within the tolerances");
         return Ok(());

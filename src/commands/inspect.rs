@@ -12,7 +12,9 @@ use gearsweep::output::reader;
 use gearsweep::output::sweep_file::recovered_parts_of;
 
 use crate::cli::UsageError;
-use crate::commands::out::outln;
+use serde_json::json;
+
+use crate::commands::out::{json, outln};
 
 /// Messages per topic in the chunks whose CRC verified, in file order, and
 /// the check that failed first, if any (the scan stops there): the one
@@ -37,6 +39,20 @@ fn scan(bytes: &[u8]) -> (BTreeMap<String, u64>, Option<String>) {
 }
 
 pub fn run(path: &Path) -> Result<()> {
+    let mut doc = serde_json::Map::new();
+    let result = inspect(path, &mut doc);
+    doc.insert("command".into(), json!("inspect"));
+    doc.insert("file".into(), json!(path.display().to_string()));
+    doc.insert("verified".into(), json!(result.is_ok()));
+    if doc.contains_key("bytes") {
+        json(&serde_json::Value::Object(doc));
+    }
+    result
+}
+
+/// Prints what `path` holds and fills `doc` with the same (the `--json`
+/// document, docs/OUTPUT.md).
+fn inspect(path: &Path, doc: &mut serde_json::Map<String, serde_json::Value>) -> Result<()> {
     // A device, a FIFO or an oversized file is refused before it is read.
     let bytes = reader::read_bounded(path).map_err(|e| {
         UsageError::from(InvalidParameter::refused(
@@ -46,6 +62,7 @@ pub fn run(path: &Path) -> Result<()> {
         ))
     })?;
     outln!("{}: {} bytes", path.display(), bytes.len());
+    doc.insert("bytes".into(), json!(bytes.len()));
     let (counts, scan_error) = scan(&bytes);
     // The summary is read only from a file that verified whole.
     let summary = match &scan_error {
@@ -61,6 +78,9 @@ pub fn run(path: &Path) -> Result<()> {
                 (None, _) => "no summary section: the writer never finished it".to_string(),
             };
             outln!("TRUNCATED OR CORRUPT: {why}");
+            doc.insert("problem".into(), json!(why));
+            doc.insert("verified_messages".into(), json!(counts));
+            doc.insert("scan_error".into(), json!(scan_error));
             outln!("  verified from the start (whole chunks whose CRC matched):");
             for (topic, n) in &counts {
                 outln!("    {topic}: {n} messages");
@@ -69,6 +89,7 @@ pub fn run(path: &Path) -> Result<()> {
                 outln!("  the scan stopped at: {error}");
             }
             if let Ok(parts) = recovered_parts_of(&bytes, path) {
+                doc.insert("resumable_members".into(), json!(parts.members.len()));
                 outln!(
                     "  a sweep cut short (the .partial of a killed run?): `gearsweep sweep … --resume` keeps the {} members of its complete chunks",
                     parts.members.len()
@@ -87,30 +108,74 @@ pub fn run(path: &Path) -> Result<()> {
             "  {} messages on {} channels, {} attachment(s), {} metadata record(s), log times spanning {span_s:.6} s",
             stats.message_count, stats.channel_count, stats.attachment_count, stats.metadata_count
         );
+        doc.insert("messages".into(), json!(stats.message_count));
+        doc.insert("log_time_span_s".into(), json!(span_s));
     }
+    print_channels(&summary, doc);
+    print_metadata(&bytes, &summary, doc);
+    Ok(())
+}
+
+/// The channels in a table whose columns fit the longest topic and schema.
+fn print_channels(summary: &mcap::Summary, doc: &mut serde_json::Map<String, serde_json::Value>) {
     let mut channels: Vec<_> = summary.channels.values().collect();
     channels.sort_by_key(|c| c.id);
+    let rows: Vec<(&str, u64, String, &str)> = channels
+        .iter()
+        .map(|channel| {
+            let count = summary
+                .stats
+                .as_ref()
+                .and_then(|s| s.channel_message_counts.get(&channel.id))
+                .copied()
+                .unwrap_or(0);
+            let schema = channel
+                .schema
+                .as_ref()
+                .map(|s| format!("{} ({})", s.name, s.encoding))
+                .unwrap_or_else(|| "no schema".into());
+            (
+                channel.topic.as_str(),
+                count,
+                schema,
+                channel.message_encoding.as_str(),
+            )
+        })
+        .collect();
+    let topic_width = rows.iter().map(|r| r.0.chars().count()).max().unwrap_or(0);
+    let count_width = rows
+        .iter()
+        .map(|r| r.1.to_string().len())
+        .max()
+        .unwrap_or(0);
+    let schema_width = rows.iter().map(|r| r.2.chars().count()).max().unwrap_or(0);
     outln!("  channels:");
-    for channel in channels {
-        let count = summary
-            .stats
-            .as_ref()
-            .and_then(|s| s.channel_message_counts.get(&channel.id))
-            .copied()
-            .unwrap_or(0);
-        let schema = channel
-            .schema
-            .as_ref()
-            .map(|s| format!("{} ({})", s.name, s.encoding))
-            .unwrap_or_else(|| "no schema".into());
+    for (topic, count, schema, encoding) in &rows {
         outln!(
-            "    {:<18} {count:>9} messages  {schema}, {}",
-            channel.topic,
-            channel.message_encoding
+            "    {topic:<topic_width$}  {count:>count_width$} messages  {schema:<schema_width$}  {encoding}"
         );
     }
+    let channels: Vec<serde_json::Value> = rows
+        .iter()
+        .map(|(topic, count, schema, encoding)| {
+            json!({"topic": topic, "messages": count, "schema": schema, "encoding": encoding})
+        })
+        .collect();
+    doc.insert("channels".into(), json!(channels));
+}
+
+/// The metadata records and the attachments (the `[run]` table of the
+/// configuration).
+fn print_metadata(
+    bytes: &[u8],
+    summary: &mcap::Summary,
+    doc: &mut serde_json::Map<String, serde_json::Value>,
+) {
+    let mut metadata_doc = serde_json::Map::new();
+    let mut attachments = Vec::new();
     for index in &summary.metadata_indexes {
-        if let Ok(metadata) = mcap::read::metadata(&bytes, index) {
+        if let Ok(metadata) = mcap::read::metadata(bytes, index) {
+            metadata_doc.insert(metadata.name.clone(), json!(metadata.metadata));
             outln!("  metadata {}:", metadata.name);
             for (key, value) in &metadata.metadata {
                 outln!("    {key}: {value}");
@@ -124,8 +189,11 @@ pub fn run(path: &Path) -> Result<()> {
             index.media_type,
             index.data_size
         );
+        attachments.push(
+            json!({"name": index.name, "media_type": index.media_type, "bytes": index.data_size}),
+        );
         if index.name == "config.toml" {
-            if let Ok(attachment) = mcap::read::attachment(&bytes, index) {
+            if let Ok(attachment) = mcap::read::attachment(bytes, index) {
                 let text = String::from_utf8_lossy(&attachment.data);
                 let run: Vec<&str> = text.lines().skip_while(|l| *l != "[run]").take(8).collect();
                 for line in run {
@@ -134,5 +202,6 @@ pub fn run(path: &Path) -> Result<()> {
             }
         }
     }
-    Ok(())
+    doc.insert("metadata".into(), json!(metadata_doc));
+    doc.insert("attachments".into(), json!(attachments));
 }

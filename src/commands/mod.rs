@@ -4,6 +4,7 @@ pub mod bench;
 pub mod calibrate;
 pub mod compare;
 pub mod devices;
+pub mod docs;
 pub mod ensemble;
 pub mod inspect;
 pub mod merge;

@@ -6,19 +6,20 @@ use std::time::Instant;
 
 use anyhow::Result;
 
-use gearsweep::analysis::lyapunov::largest_lyapunov;
+use gearsweep::analysis::lyapunov::{largest_lyapunov, Lyapunov};
 use gearsweep::analysis::spectrum::strongest_lines;
 use gearsweep::analysis::{Summary, Trajectory};
 use gearsweep::backend::cpu;
 use gearsweep::model::Config;
 use gearsweep::output::run_file::{now_utc, write_simulation, Provenance};
 use gearsweep::output::run_plot::{conditions, simulation_plots};
+use serde_json::json;
 
 use super::stop::{check, Saving};
 use gearsweep::sweep::resources::check_simulation_resources;
 
 use crate::cli::{self, Precision, SimulateArgs, UsageError};
-use crate::commands::out::outln;
+use crate::commands::out::{json, outln};
 
 pub fn run(args: &SimulateArgs) -> Result<()> {
     let config = cli::resolve_simulate(args)?;
@@ -50,6 +51,7 @@ pub fn run(args: &SimulateArgs) -> Result<()> {
             None
         };
 
+    let mut files: Vec<String> = Vec::new();
     if let Some(path) = &args.out {
         let provenance = Provenance {
             command_line: super::command_line(),
@@ -73,15 +75,72 @@ pub fn run(args: &SimulateArgs) -> Result<()> {
             trajectory.records.len(),
             summary.poincare.len()
         );
+        files.push(written.display().to_string());
     }
     if let Some(dir) = &args.plot {
         let label = conditions(&config);
         let figures = (summary.spectrum.as_slice(), summary.poincare_distinct);
         for path in simulation_plots(dir, &label, &trajectory, figures, &style)? {
             outln!("  wrote {}", path.display());
+            files.push(path.display().to_string());
         }
     }
+    let run = (args.precision, elapsed.as_secs_f64());
+    json(&document(
+        &config,
+        run,
+        &summary,
+        (args.lyapunov, lyapunov),
+        &files,
+    ));
     Ok(())
+}
+
+/// The `--json` document of a run (docs/OUTPUT.md, "--json").
+fn document(
+    config: &Config,
+    (precision, seconds): (Precision, f64),
+    s: &Summary,
+    (asked, lyapunov): (bool, Option<Lyapunov>),
+    files: &[String],
+) -> serde_json::Value {
+    let (run, surface) = (&config.run, &config.surface);
+    let lines: Vec<serde_json::Value> = strongest_lines(&s.spectrum, 4)
+        .iter()
+        .map(|(f, a)| json!({"order": f, "amplitude_um": a}))
+        .collect();
+    let lyapunov = match (asked, lyapunov) {
+        (false, _) => json!("not assessed"),
+        (true, None) => json!("not estimated"),
+        (true, Some(l)) => {
+            json!({"per_cycle": l.per_cycle, "per_second": l.per_second, "cycles": l.cycles})
+        }
+    };
+    json!({
+        "command": "simulate",
+        "model": run.model.name(),
+        "speed_rpm": run.speed_rpm,
+        "ra_um": [surface.ra_1_um, surface.ra_2_um],
+        "dim": [surface.dim_1, surface.dim_2],
+        "steps_per_cycle": run.steps_per_cycle,
+        "transient_cycles": run.transient_cycles,
+        "recorded_cycles": run.recorded_cycles,
+        "precision": precision.name(),
+        "seconds": seconds,
+        "dte_pp_um": s.dte_pp_um,
+        "dte_min_um": s.dte_min_um,
+        "dte_max_um": s.dte_max_um,
+        "alpha_pp_deg": s.alpha_pp_deg,
+        "surface_share": s.surface_share,
+        "separation_share": s.separation_share,
+        "back_share": s.back_share,
+        "ldmf": s.ldmf,
+        "poincare_distinct": s.poincare_distinct,
+        "poincare_points": s.poincare.len(),
+        "spectrum_lines": lines,
+        "lyapunov": lyapunov,
+        "files": files,
+    })
 }
 
 fn print_summary(config: &Config, precision: Precision, s: &Summary, seconds: f64) {

@@ -38,7 +38,9 @@ use super::ensemble;
 use super::stop::Saving;
 use super::{open_backend, progress_bar, provenance};
 use crate::cli::{self, Interrupted, SweepArgs, UsageError};
-use crate::commands::out::{errln, outln};
+use serde_json::json;
+
+use crate::commands::out::{errln, json, outln};
 
 /// The grid the flags and the config file's `[sweep]` table ask for: the
 /// table's axes, then the shorthands and `--axis` (replacing an axis of the
@@ -429,8 +431,59 @@ pub fn run(args: &SweepArgs) -> Result<()> {
             return Err(error.into());
         }
     }
-    print_results(&setup, &sinks, clock.elapsed().as_secs_f64());
-    finish(setup, sinks, &backend, args, start_time)
+    let seconds = clock.elapsed().as_secs_f64();
+    print_results(&setup, &sinks, seconds);
+    let mut doc = document(&setup, &sinks, &info, seconds);
+    let finished = finish(setup, sinks, &backend, args, (start_time, &mut doc));
+    doc.insert("passed".into(), json!(finished.is_ok()));
+    json(&serde_json::Value::Object(doc));
+    finished
+}
+
+/// The `--json` document of a sweep so far (docs/OUTPUT.md): the grid, the
+/// backend, the timing, the classes, the along-axis landmarks.
+fn document(
+    setup: &Setup,
+    sinks: &Sinks,
+    info: &BackendInfo,
+    seconds: f64,
+) -> serde_json::Map<String, serde_json::Value> {
+    let sweep = &setup.sweep;
+    let tally = &sinks.tally;
+    let axes: Vec<&str> = sweep.grid.swept_axes().iter().map(|a| a.key.name).collect();
+    let models: Vec<&str> = sweep.grid.models.iter().map(|m| m.name()).collect();
+    let onsets: serde_json::Map<String, serde_json::Value> = match &sinks.along {
+        Some(along) if sweep.plan.lyapunov.is_some() => sweep
+            .grid
+            .models
+            .iter()
+            .map(|&m| (m.name().to_string(), json!(chaos_onset(&along.points, m))))
+            .collect(),
+        _ => serde_json::Map::new(),
+    };
+    let doc = json!({
+        "command": "sweep",
+        "members": sweep.selection.len(),
+        "models": models,
+        "axes": axes,
+        "transient_cycles": sweep.plan.transient_cycles,
+        "recorded_cycles": sweep.plan.recorded_cycles,
+        "steps_per_cycle": sweep.plan.steps_per_cycle,
+        "lyapunov": sweep.plan.lyapunov.is_some(),
+        "backend": info.backend,
+        "adapter": info.adapter,
+        "precision": info.precision,
+        "seconds": seconds,
+        "member_steps_per_s": sweep.total_steps() as f64 / seconds,
+        "diverged": tally.diverged.len(),
+        "shadow_failed": tally.shadow_failed,
+        "classes": tally.classes,
+        "chaos_onset": onsets,
+    });
+    match doc {
+        serde_json::Value::Object(map) => map,
+        _ => unreachable!("invariant: json! of an object literal is an object"),
+    }
 }
 
 /// The counts, the along-axis summary.
@@ -454,7 +507,13 @@ fn print_results(setup: &Setup, sinks: &Sinks, seconds: f64) {
         );
     }
     if let Some(along) = &sinks.along {
-        print_axis_summary(&setup.sweep.grid.models, along.axis, &along.points);
+        let assessed = setup.sweep.plan.lyapunov.is_some();
+        print_axis_summary(
+            &setup.sweep.grid.models,
+            along.axis,
+            &along.points,
+            assessed,
+        );
     }
     if let Some(attractors) = &sinks.attractors {
         let points: Vec<_> = attractors.points().cloned().collect();
@@ -469,7 +528,7 @@ fn finish(
     mut sinks: Sinks,
     backend: &FallbackBackend,
     args: &SweepArgs,
-    start_time: String,
+    (start_time, doc): (String, &mut serde_json::Map<String, serde_json::Value>),
 ) -> Result<()> {
     if let Some(Err(error)) = sinks.record.as_mut().map(|r| r.log_tally(&sinks.tally)) {
         abandon(sinks.record);
@@ -477,6 +536,9 @@ fn finish(
     }
     let checks = run_check(&setup.sweep, &sinks.kept);
     let failures = checks.iter().filter(|c| !c.check.passed).count();
+    doc.insert("checked".into(), json!(checks.len()));
+    doc.insert("check_failures".into(), json!(failures));
+    let mut files: Vec<String> = Vec::new();
     let tol = tolerances(&setup.sweep);
     if let Some(Err(error)) = sinks.record.as_mut().map(|r| r.write_checks(&checks, &tol)) {
         abandon(sinks.record);
@@ -506,6 +568,7 @@ fn finish(
             "  wrote {} ({members} members, {checks} checks, {logs} log lines, {map_count} maps)",
             path.display()
         );
+        files.push(path.display().to_string());
     }
     if let Some(dir) = &args.plot {
         let sweep = &setup.sweep;
@@ -534,8 +597,10 @@ fn finish(
         }
         for path in written {
             outln!("  wrote {}", path.display());
+            files.push(path.display().to_string());
         }
     }
+    doc.insert("files".into(), json!(files));
     if failures > 0 {
         bail!("the CPU reference check failed for {failures} member(s)");
     }
@@ -619,14 +684,17 @@ fn file_provenance(
     joined_provenance(new, &kept.unwrap_or_default(), by_backend)
 }
 
-/// Per model along the axis: the first value classed chaotic, and along
-/// speed up to which speed the teeth never leave the drive flank and where back
-/// contact first appears (and its share).
-fn print_axis_summary(models: &[Variant], axis: SweepAxis, points: &[AxisPoint]) {
+/// Per model along the axis: the first value classed chaotic (with the LLE
+/// `assessed`; without it no member can be), and along speed up to which
+/// speed the teeth never leave the drive flank and where back contact first
+/// appears (and its share).
+fn print_axis_summary(models: &[Variant], axis: SweepAxis, points: &[AxisPoint], assessed: bool) {
     for &model in models {
-        let onset = chaos_onset(points, model)
-            .map(|v| format!("first chaotic at {v} {}", axis.unit()))
-            .unwrap_or_else(|| "no member classed chaotic".to_string());
+        let onset = match chaos_onset(points, model) {
+            _ if !assessed => "chaos onset not assessed (no --lyapunov)".to_string(),
+            Some(v) => format!("first chaotic at {v} {}", axis.unit()),
+            None => "no member classed chaotic".to_string(),
+        };
         outln!("  {}: {onset}", model.name());
     }
     if axis != SweepAxis::SPEED {
