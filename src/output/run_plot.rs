@@ -58,6 +58,12 @@ pub fn decibels(amplitude_um: f64, floor: f64) -> f64 {
     (20.0 * amplitude_um.max(f64::MIN_POSITIVE).log10()).max(floor)
 }
 
+/// The frequency axis of spectra up to `last_order`: from 0, the last line
+/// clear of the edge.
+fn order_range(last_order: f64) -> (f64, f64) {
+    (-0.02 * last_order, 1.02 * last_order)
+}
+
 /// The dB axis of spectra whose strongest line is `peak_um`.
 fn db_range(peak_um: f64) -> (f64, f64) {
     let top = decibels(peak_um, -400.0);
@@ -192,7 +198,9 @@ fn spectrum_plot(spectrum: &[(f64, f64)], label: &str) -> Plot {
         .iter()
         .map(|&(f, a)| (f, decibels(a, y_range.0)))
         .collect();
+    let last = spectrum.last().map_or(1.0, |s| s.0);
     Plot {
+        x_range: Some(order_range(last)),
         y_range: Some(y_range),
         ..Plot::single(
             format!("DTE amplitude spectrum, {label}"),
@@ -217,23 +225,26 @@ pub fn simulation_plots(
     (spectrum, distinct): (&[(f64, f64)], usize),
     style: &FigureStyle,
 ) -> Result<Vec<PathBuf>, OutputError> {
-    let mut written = render(dir, "dte_history", style, &dte_history(trajectory, label))?;
-    written.extend(render(
-        dir,
-        "phase_portrait",
-        style,
-        &phase_portrait(trajectory, label),
-    )?);
-    let poincare = poincare_map(trajectory, label, distinct);
-    written.extend(render(dir, "poincare_map", style, &poincare)?);
-    written.extend(render(
-        dir,
-        "pressure_angle",
-        style,
-        &pressure_angle(trajectory, label),
-    )?);
-    let spectrum = spectrum_plot(spectrum, label);
-    written.extend(render(dir, "dte_spectrum", style, &spectrum)?);
+    let figures = [
+        ("dte_history", dte_history(trajectory, label)),
+        ("phase_portrait", phase_portrait(trajectory, label)),
+        ("poincare_map", poincare_map(trajectory, label, distinct)),
+        ("pressure_angle", pressure_angle(trajectory, label)),
+        ("dte_spectrum", spectrum_plot(spectrum, label)),
+    ];
+    render_all(dir, style, figures)
+}
+
+/// Every `(name, plot)` as `dir/name.<ext>`; the files written.
+fn render_all(
+    dir: &Path,
+    style: &FigureStyle,
+    figures: impl IntoIterator<Item = (&'static str, Plot)>,
+) -> Result<Vec<PathBuf>, OutputError> {
+    let mut written = Vec::new();
+    for (name, plot) in figures {
+        written.extend(render(dir, name, style, &plot)?);
+    }
     Ok(written)
 }
 
@@ -267,7 +278,6 @@ pub fn overlay_plots(
         (TAU_LABEL, Q_LABEL),
         history.collect(),
     );
-    let mut written = render(dir, "overlay_dte_history", style, &history)?;
     let dots = runs.iter().enumerate().map(|(i, run)| Series {
         colour: colour(i),
         name: run.label.clone(),
@@ -289,14 +299,12 @@ pub fn overlay_plots(
     }
     poincare.x_range = Some((q.lo, q.hi));
     poincare.y_range = Some((rate.lo, rate.hi));
-    written.extend(render(dir, "overlay_poincare", style, &poincare)?);
-    written.extend(render(
-        dir,
-        "overlay_spectrum",
-        style,
-        &spectrum_overlay(title, runs),
-    )?);
-    Ok(written)
+    let figures = [
+        ("overlay_dte_history", history),
+        ("overlay_poincare", poincare),
+        ("overlay_spectrum", spectrum_overlay(title, runs)),
+    ];
+    render_all(dir, style, figures)
 }
 
 fn spectrum_overlay(title: &str, runs: &[OverlaidRun<'_>]) -> Plot {
@@ -305,20 +313,33 @@ fn spectrum_overlay(title: &str, runs: &[OverlaidRun<'_>]) -> Plot {
         .flat_map(|r| r.spectrum.iter().map(|s| s.1))
         .fold(0.0, f64::max);
     let y_range = db_range(peak);
-    let lines = runs.iter().enumerate().map(|(i, run)| {
+    // Dots at the lines above the floor, smaller for each later run, so
+    // lines the runs share show every run's colour.
+    let dots = runs.iter().enumerate().map(|(i, run)| {
         let points = run
             .spectrum
             .iter()
             .map(|&(f, a)| (f, decibels(a, y_range.0)))
+            .filter(|&(_, db)| db > y_range.0)
             .collect();
-        line(&run.label, points, RUN_COLOURS[i % RUN_COLOURS.len()])
+        Series {
+            name: run.label.clone(),
+            points,
+            colour: RUN_COLOURS[i % RUN_COLOURS.len()],
+            mark: Mark::Dots(2.4 - 0.6 * i.min(3) as f64),
+        }
     });
+    let last = runs
+        .iter()
+        .filter_map(|r| r.spectrum.last().map(|s| s.0))
+        .fold(1.0, f64::max);
     Plot {
+        x_range: Some(order_range(last)),
         y_range: Some(y_range),
         ..Plot::single(
             format!("DTE amplitude spectra, {title}"),
             (ORDER_LABEL, DB_LABEL),
-            lines.collect(),
+            dots.collect(),
         )
     }
 }

@@ -363,16 +363,17 @@ pub fn map_plots(
 ) -> Result<Vec<PathBuf>, OutputError> {
     let mut written = Vec::new();
     for map in maps {
+        let (shown, label) = in_percent(map);
         let mut heat = Heat::of_values(
             format!(
                 "{}, {} model, {conditions}",
-                capitalised(map.metric.label()),
+                capitalised(label),
                 map.model.name()
             ),
             (map.x_axis.label(), map.y_axis.label()),
-            (&map.xs, &map.ys),
-            &map.values,
-            (Scale::of(map, period_limit), map.metric.label()),
+            (&shown.xs, &shown.ys),
+            &shown.values,
+            (Scale::of(&shown, period_limit), label),
         );
         if map.metric == MapMetric::Lle {
             heat.outline = chaotic_outline(maps, map, period_limit, chaos_lle_per_cycle);
@@ -381,6 +382,21 @@ pub fn map_plots(
         written.extend(render(dir, &name, style, &heat)?);
     }
     Ok(written)
+}
+
+/// The map as drawn: a share in % of the recorded steps (the record keeps
+/// 0–1), any other metric as it is; and its label with the unit.
+fn in_percent(map: &MetricMap) -> (MetricMap, &'static str) {
+    match map.metric {
+        MapMetric::BackShare => (
+            MetricMap {
+                values: map.values.iter().map(|v| 100.0 * v).collect(),
+                ..map.clone()
+            },
+            "back-contact share (% of recorded steps)",
+        ),
+        _ => (map.clone(), map.metric.label()),
+    }
 }
 
 /// `text` with its first letter upper case.
