@@ -41,25 +41,14 @@ impl Provenance {
     }
 }
 
-/// Seconds since the Unix epoch as ISO 8601 UTC (civil-from-days, H. Hinnant).
+/// Seconds since the Unix epoch as ISO 8601 UTC (jiff).
 pub fn iso8601_utc(unix_seconds: u64) -> String {
-    let days = (unix_seconds / 86_400) as i64;
-    let rem = unix_seconds % 86_400;
-    let z = days + 719_468;
-    let era = z.div_euclid(146_097);
-    let doe = z - era * 146_097;
-    let yoe = (doe - doe / 1460 + doe / 36_524 - doe / 146_096) / 365;
-    let doy = doe - (365 * yoe + yoe / 4 - yoe / 100);
-    let mp = (5 * doy + 2) / 153;
-    let day = doy - (153 * mp + 2) / 5 + 1;
-    let month = if mp < 10 { mp + 3 } else { mp - 9 };
-    let year = yoe + era * 400 + i64::from(month <= 2);
-    format!(
-        "{year:04}-{month:02}-{day:02}T{:02}:{:02}:{:02}Z",
-        rem / 3600,
-        (rem / 60) % 60,
-        rem % 60
-    )
+    // Whole seconds, so jiff prints no fraction: 2026-12-12T15:36:03Z.
+    i64::try_from(unix_seconds)
+        .ok()
+        .and_then(|s| jiff::Timestamp::from_second(s).ok())
+        .unwrap_or(jiff::Timestamp::MAX)
+        .to_string()
 }
 
 /// The current time as ISO 8601 UTC.
@@ -242,4 +231,14 @@ fn fill(
     };
     recorder.write(spectrum_channel, last_ns, &spectrum)?;
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn iso8601_utc_counts_whole_seconds_from_the_epoch() {
+        assert_eq!(super::iso8601_utc(0), "1970-01-01T00:00:00Z");
+        assert_eq!(super::iso8601_utc(1_796_830_563), "2026-12-09T15:36:03Z");
+        assert_eq!(super::iso8601_utc(951_782_400), "2000-02-29T00:00:00Z");
+    }
 }
