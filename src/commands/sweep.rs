@@ -24,7 +24,7 @@ use gearsweep::sweep::along::{
     chaos_onset, first_back_contact, full_surface_to, AxisPoint, AxisPoints, FullSurface,
 };
 use gearsweep::sweep::attractors::AttractorSink;
-use gearsweep::sweep::check::{Kept, MemberCheck, Tolerances};
+use gearsweep::sweep::check::{Kept, MemberCheck};
 use gearsweep::sweep::keys;
 use gearsweep::sweep::maps::MapCollector;
 use gearsweep::sweep::resources::{check_resources, gigabytes};
@@ -614,9 +614,12 @@ fn run_check(sweep: &Sweep, kept: &Kept) -> Vec<Checked> {
     }
     let tol = tolerances(sweep);
     let checks = check_kept(sweep, kept, &tol);
-    print_check_header(checks.len(), &tol);
-    for checked in &checks {
-        print_check_row(&checked.reference, &checked.candidate, &checked.check);
+    outln!(
+        "  check: {} members re-run on the CPU f64 reference; tolerances: {tol}",
+        checks.len()
+    );
+    for line in check_table(&checks).lines() {
+        outln!("   {}", line.trim_end());
     }
     let failures = checks.iter().filter(|c| !c.check.passed).count();
     if failures == 0 {
@@ -722,10 +725,12 @@ fn print_axis_summary(models: &[Variant], axis: SweepAxis, points: &[AxisPoint],
     }
 }
 
-fn print_check_header(count: usize, tol: &Tolerances) {
-    outln!("  check: {count} members re-run on the CPU f64 reference; tolerances: {tol}");
-    outln!(
-        "    {:>7}  {:<11} {:>8} {:>5} {:>5}  {:<8} {:>9} {:>9} {:>9} {:>9}  result",
+/// The check's rows as a table without borders (comfy-table), numbers right-aligned.
+fn check_table(checks: &[Checked]) -> comfy_table::Table {
+    use comfy_table::CellAlignment::{Left, Right};
+    let mut table = comfy_table::Table::new();
+    table.load_style(comfy_table::presets::NOTHING);
+    table.set_header([
         "member",
         "model",
         "rpm",
@@ -735,11 +740,31 @@ fn print_check_header(count: usize, tol: &Tolerances) {
         "poincaré",
         "shares",
         "LDMF",
-        "spread"
-    );
+        "spread",
+        "result",
+        "",
+    ]);
+    for checked in checks {
+        table.add_row(check_row(
+            &checked.reference,
+            &checked.candidate,
+            &checked.check,
+        ));
+    }
+    let alignments = [
+        Right, Left, Right, Right, Right, Left, Right, Right, Right, Right, Left, Left,
+    ];
+    for (column, alignment) in table.column_iter_mut().zip(alignments) {
+        column.set_cell_alignment(alignment);
+    }
+    table
 }
 
-fn print_check_row(reference: &MemberRecord, candidate: &MemberRecord, check: &MemberCheck) {
+fn check_row(
+    reference: &MemberRecord,
+    candidate: &MemberRecord,
+    check: &MemberCheck,
+) -> Vec<String> {
     let s = &reference.spec;
     let opt = |v: Option<f64>| {
         v.map(|x| format!("{x:.2e}"))
@@ -754,25 +779,25 @@ fn print_check_row(reference: &MemberRecord, candidate: &MemberRecord, check: &M
     } else {
         "chaotic"
     };
-    outln!(
-        "    {:>7}  {:<11} {:>8} {:>5} {:>5}  {:<8} {:>9} {:>9.2e} {:>9.2e} {:>9}  {}{}",
-        s.index,
-        s.model.name(),
-        s.speed_rpm,
-        s.ra_um,
-        s.dim,
-        regime,
+    let lle = match (candidate.lyapunov, reference.lyapunov) {
+        (Some(c), Some(r)) => format!(
+            "(LLE {:.1} /s here, {:.1} /s on the reference)",
+            c.per_second, r.per_second
+        ),
+        _ => String::new(),
+    };
+    vec![
+        s.index.to_string(),
+        s.model.name().to_string(),
+        s.speed_rpm.to_string(),
+        s.ra_um.to_string(),
+        s.dim.to_string(),
+        regime.to_string(),
         opt(check.poincare_error),
-        check.share_error,
-        check.ldmf_error,
+        format!("{:.2e}", check.share_error),
+        format!("{:.2e}", check.ldmf_error),
         opt(check.spread_error),
-        if check.passed { "pass" } else { "FAIL" },
-        match (candidate.lyapunov, reference.lyapunov) {
-            (Some(c), Some(r)) => format!(
-                "  (LLE {:.1} /s here, {:.1} /s on the reference)",
-                c.per_second, r.per_second
-            ),
-            _ => String::new(),
-        }
-    );
+        (if check.passed { "pass" } else { "FAIL" }).to_string(),
+        lle,
+    ]
 }
