@@ -545,6 +545,7 @@ pub fn load_study(path: Option<&Path>) -> Result<(Config, StudyTable), UsageErro
 pub fn resolve_sweep_base(args: &SweepArgs) -> Result<(Config, StudyTable), UsageError> {
     let (mut config, study) = load_study(args.config.as_deref())?;
     finish_run_flags(&mut config, &args.run, [&args.out, &args.plot])?;
+    args.figures.style()?;
     if args.poincare > 100_000 {
         return Err(InvalidParameter::new("--poincare", args.poincare, "0 to 100000").into());
     }
@@ -575,6 +576,7 @@ pub fn resolve_simulate(args: &SimulateArgs) -> Result<Config, UsageError> {
         config.surface.dim_2 = dim;
     }
     finish_run_flags(&mut config, &args.run, [&args.out, &args.plot])?;
+    args.figures.style()?;
     Ok(config)
 }
 

@@ -62,6 +62,7 @@ fn bad_values_exit_2_naming_the_parameter_and_write_nothing() {
             "(--steps-per-cycle) = 3: allowed >= 4",
         ),
         (&["--cycles", "0"], "(--cycles) = 0"),
+        (&["--format", "png,pdf"], "--format = pdf"),
     ];
     for (extra, names) in cases {
         let mut args = vec!["simulate", "--out", out_s, "--plot", plot_s];
@@ -337,6 +338,7 @@ fn sweep_rejects_bad_axes_with_exit_2_and_no_file() {
         (&["--ra", "-1"], "(--ra) = -1"),
         (&["--speed", "-100:100:50"], "(--speed) = -100"),
         (&["--poincare", "1000000"], "--poincare = 1000000"),
+        (&["--format", "jpeg"], "--format = jpeg"),
     ];
     for (extra, names) in cases {
         let mut args = vec!["sweep", "--backend", "cpu", "--out", out_s];
