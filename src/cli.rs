@@ -6,6 +6,7 @@ use clap::{Args, Parser, Subcommand, ValueEnum};
 
 use gearsweep::backend::BackendKind;
 use gearsweep::model::{Config, InvalidParameter, ModelError, Variant};
+use gearsweep::output::figure::{FigureStyle, Format, Size};
 use gearsweep::sweep::study::{read_study, StudyTable};
 use gearsweep::sweep::SweepOptions;
 
@@ -18,6 +19,19 @@ use gearsweep::sweep::SweepOptions;
 pub struct Cli {
     #[command(subcommand)]
     pub command: Command,
+}
+
+impl Cli {
+    /// `--json` and `--quiet` of the commands that have them.
+    pub fn output_flags(&self) -> Option<OutputFlags> {
+        match &self.command {
+            Command::Simulate(args) => Some(args.output),
+            Command::Sweep(args) => Some(args.output),
+            Command::Bench(args) => Some(args.output),
+            Command::Compare { output, .. } | Command::Inspect { output, .. } => Some(*output),
+            _ => None,
+        }
+    }
 }
 
 #[derive(Subcommand, Debug)]
@@ -48,6 +62,8 @@ pub enum Command {
         reference: PathBuf,
         /// The sweep to judge against it.
         candidate: PathBuf,
+        #[command(flatten)]
+        output: OutputFlags,
     },
     /// Summarise a gearsweep MCAP file (channels, counts, configuration,
     /// provenance), or report it truncated or corrupt and what of it verified
@@ -56,6 +72,8 @@ pub enum Command {
     Inspect {
         /// The MCAP file.
         file: PathBuf,
+        #[command(flatten)]
+        output: OutputFlags,
     },
     /// List the GPU adapters wgpu finds and the limits that matter.
     Devices,
@@ -67,6 +85,33 @@ pub enum Command {
         #[arg(long, value_name = "FILE")]
         config: Option<PathBuf>,
     },
+    /// Print the shell completion script for bash, zsh or fish.
+    Completions {
+        #[arg(value_enum)]
+        shell: ShellArg,
+    },
+    /// Print the manual page (roff), e.g. `gearsweep man > gearsweep.1`.
+    Man,
+}
+
+/// A shell of `gearsweep completions`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum ShellArg {
+    Bash,
+    Zsh,
+    Fish,
+}
+
+/// What a command prints: `--json` and `--quiet`.
+#[derive(Args, Debug, Clone, Copy)]
+pub struct OutputFlags {
+    /// Print one JSON document on stdout (schema: docs/OUTPUT.md); the human
+    /// text goes to stderr.
+    #[arg(long)]
+    pub json: bool,
+    /// Leave out the human text (errors and warnings still go to stderr).
+    #[arg(long)]
+    pub quiet: bool,
 }
 
 /// Floating-point precision of the reference.
@@ -107,9 +152,13 @@ pub struct SimulateArgs {
     /// Write the MCAP record of the run here.
     #[arg(long, value_name = "FILE.mcap")]
     pub out: Option<PathBuf>,
-    /// Write PNG plots into this directory.
+    /// Write the figures into this directory.
     #[arg(long, value_name = "DIR")]
     pub plot: Option<PathBuf>,
+    #[command(flatten)]
+    pub figures: FigureFlags,
+    #[command(flatten)]
+    pub output: OutputFlags,
     /// Precision of the reference integration.
     #[arg(long, value_enum, default_value = "f64")]
     pub precision: Precision,
@@ -247,11 +296,15 @@ pub struct SweepArgs {
     /// Write the MCAP record of the sweep here.
     #[arg(long, value_name = "FILE.mcap")]
     pub out: Option<PathBuf>,
-    /// Write PNG plots into this directory: along one axis bifurcation
-    /// diagrams, meshing-state shares, LDMF, LLE and the spectrum waterfall;
-    /// over two axes a map per metric.
+    /// Write the figures into this directory: along one axis the
+    /// bifurcation diagrams, meshing-state shares, LDMF, LLE and the spectrum
+    /// waterfalls; over two axes a map per metric.
     #[arg(long, value_name = "DIR")]
     pub plot: Option<PathBuf>,
+    #[command(flatten)]
+    pub figures: FigureFlags,
+    #[command(flatten)]
+    pub output: OutputFlags,
     /// Poincaré points kept per member (the last K).
     #[arg(long, value_name = "K", default_value_t = 100)]
     pub poincare: u32,
@@ -346,6 +399,8 @@ pub struct PaperArgs {
     /// tabulates: readings × statements, and each statement over initial states.
     #[arg(long, value_name = "DIR")]
     pub calibration: Option<PathBuf>,
+    #[command(flatten)]
+    pub figures: FigureFlags,
 }
 
 #[derive(Args, Debug)]
@@ -416,6 +471,47 @@ pub struct BenchArgs {
     /// those with the Lyapunov shadow.
     #[arg(long)]
     pub analyses: bool,
+    #[command(flatten)]
+    pub output: OutputFlags,
+}
+
+/// The printed width of the figures.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum SizeArg {
+    /// One journal column, 3.5 in.
+    Column,
+    /// The full text width, 7 in.
+    TwoColumn,
+}
+
+/// How the figures of `--plot` are written.
+#[derive(Args, Debug)]
+pub struct FigureFlags {
+    /// File formats of the figures, comma-separated: png (200 dpi), svg.
+    #[arg(long, value_name = "png,svg", default_value = "png")]
+    pub format: String,
+    /// Printed width of the figures (type stays 7–8 pt).
+    #[arg(long, value_enum, default_value = "two-column")]
+    pub size: SizeArg,
+}
+
+impl FigureFlags {
+    pub fn style(&self) -> Result<FigureStyle, UsageError> {
+        let mut formats = Vec::new();
+        for word in self.format.split(',') {
+            let format = Format::parse(word).ok_or_else(|| {
+                InvalidParameter::new("--format", word, "png or svg, comma-separated")
+            })?;
+            if !formats.contains(&format) {
+                formats.push(format);
+            }
+        }
+        let size = match self.size {
+            SizeArg::Column => Size::Column,
+            SizeArg::TwoColumn => Size::TwoColumn,
+        };
+        Ok(FigureStyle { formats, size })
+    }
 }
 
 /// Bad input: reported on one line, exit code 2, nothing written.
@@ -473,6 +569,7 @@ pub fn load_study(path: Option<&Path>) -> Result<(Config, StudyTable), UsageErro
 pub fn resolve_sweep_base(args: &SweepArgs) -> Result<(Config, StudyTable), UsageError> {
     let (mut config, study) = load_study(args.config.as_deref())?;
     finish_run_flags(&mut config, &args.run, [&args.out, &args.plot])?;
+    args.figures.style()?;
     if args.poincare > 100_000 {
         return Err(InvalidParameter::new("--poincare", args.poincare, "0 to 100000").into());
     }
@@ -503,6 +600,7 @@ pub fn resolve_simulate(args: &SimulateArgs) -> Result<Config, UsageError> {
         config.surface.dim_2 = dim;
     }
     finish_run_flags(&mut config, &args.run, [&args.out, &args.plot])?;
+    args.figures.style()?;
     Ok(config)
 }
 

@@ -62,6 +62,7 @@ fn bad_values_exit_2_naming_the_parameter_and_write_nothing() {
             "(--steps-per-cycle) = 3: allowed >= 4",
         ),
         (&["--cycles", "0"], "(--cycles) = 0"),
+        (&["--format", "png,pdf"], "--format = pdf"),
     ];
     for (extra, names) in cases {
         let mut args = vec!["simulate", "--out", out_s, "--plot", plot_s];
@@ -337,6 +338,7 @@ fn sweep_rejects_bad_axes_with_exit_2_and_no_file() {
         (&["--ra", "-1"], "(--ra) = -1"),
         (&["--speed", "-100:100:50"], "(--speed) = -100"),
         (&["--poincare", "1000000"], "--poincare = 1000000"),
+        (&["--format", "jpeg"], "--format = jpeg"),
     ];
     for (extra, names) in cases {
         let mut args = vec!["sweep", "--backend", "cpu", "--out", out_s];
@@ -385,37 +387,157 @@ fn cpu_sweep_file_reads_back_through_the_independent_reader() {
     assert_eq!(json["metadata"]["provenance"]["backend"], "cpu");
 }
 
-#[test]
-fn sweep_plot_writes_the_one_axis_figures() {
-    let dir = scratch("sweep-plot");
+/// The text of every `<text>` element of an SVG as plotters writes it.
+fn svg_texts(svg: &str) -> Vec<String> {
+    svg.split("<text")
+        .skip(1)
+        .filter_map(|element| {
+            let body = element.split_once('>')?.1;
+            Some(body.split_once("</text>")?.0.trim().to_string())
+        })
+        .collect()
+}
+
+/// `dir/name.png` is a PNG, `dir/name.svg` an SVG sized in points whose text
+/// holds every unit of `units` (the axis descriptions) and no "−0" tick.
+fn assert_figure(dir: &Path, name: &str, units: &[&str]) {
+    let png = dir.join(format!("{name}.png"));
+    let bytes = std::fs::read(&png).unwrap_or_else(|_| panic!("{} missing", png.display()));
+    assert_eq!(
+        &bytes[..8],
+        b"\x89PNG\r\n\x1a\n",
+        "{} is not a PNG",
+        png.display()
+    );
+    let svg = dir.join(format!("{name}.svg"));
+    let svg_text =
+        std::fs::read_to_string(&svg).unwrap_or_else(|_| panic!("{} missing", svg.display()));
+    assert!(
+        svg_text.starts_with("<svg width=\"") && svg_text.contains("pt\" height=\""),
+        "{}: not an SVG sized in points",
+        svg.display()
+    );
+    assert!(
+        svg_text.trim_end().ends_with("</svg>"),
+        "{} is cut short",
+        svg.display()
+    );
+    let texts = svg_texts(&svg_text);
+    for unit in units {
+        assert!(
+            texts.iter().any(|t| t.contains(unit)),
+            "{name}: no label with {unit:?} among {texts:?}"
+        );
+    }
+    let minus_zero = |t: &&String| {
+        let digits = t.trim_start_matches(['-', '−']);
+        digits.len() < t.len() && !digits.is_empty() && digits.chars().all(|c| c == '0' || c == '.')
+    };
+    assert!(
+        !texts.iter().any(|t| minus_zero(&t)),
+        "{name}: a minus-zero tick in {texts:?}"
+    );
+}
+
+fn sweep_figures(dir: &Path, extra: &[&str]) -> std::path::PathBuf {
     let plots = dir.join("plots");
-    let output = gearsweep(&[
+    let mut args = vec![
         "sweep",
         "--backend",
         "cpu",
-        "--model",
-        "all",
-        "--speed",
-        "3000:9000:3000",
+        "--check",
+        "0",
         "--transient",
         "10",
         "--cycles",
-        "5",
+        "8",
+        "--format",
+        "png,svg",
+        "--plot",
+        plots.to_str().expect("utf-8"),
+    ];
+    args.extend_from_slice(extra);
+    let output = gearsweep(&args);
+    assert!(output.status.success(), "{}", text(&output));
+    plots
+}
+
+#[test]
+fn sweep_along_one_axis_writes_png_and_svg_figures_with_units() {
+    let dir = scratch("sweep-plot");
+    let plots = sweep_figures(
+        &dir,
+        &["--model", "all", "--speed", "3000:9000:3000", "--lyapunov"],
+    );
+    assert_figure(
+        &plots,
+        "bifurcation",
+        &["(rpm)", "(µm)", "traditional model", "improved model"],
+    );
+    assert_figure(&plots, "shares", &["(rpm)", "(%)", "back contact"]);
+    assert_figure(&plots, "ldmf", &["(rpm)", "Fₚ / Fₛ"]);
+    assert_figure(
+        &plots,
+        "lyapunov",
+        &["(rpm)", "(per mesh period)", "chaos threshold"],
+    );
+    assert_figure(
+        &plots,
+        "waterfall_compared",
+        &["(rpm)", "(mesh orders)", "(dB re 1 µm)"],
+    );
+}
+
+#[test]
+fn maps_and_ensembles_write_png_and_svg_figures_with_units() {
+    let dir = scratch("map-plot");
+    let plots = sweep_figures(
+        &dir,
+        &["--speed", "3000,6000", "--ra", "0.8,1.6", "--lyapunov"],
+    );
+    for metric in ["class", "lle", "ldmf", "back_share", "dte_pp", "alpha_pp"] {
+        assert_figure(
+            &plots,
+            &format!("map_improved_{metric}"),
+            &["(rpm)", "(µm)"],
+        );
+    }
+    let ensemble = scratch("ensemble-plot");
+    let plots = sweep_figures(
+        &ensemble,
+        &["--speed", "3000,6000", "--initial-grid", "-5:5:2,-20:20:2"],
+    );
+    assert_figure(&plots, "bifurcation_overlay_improved", &["(rpm)", "(µm)"]);
+    assert_figure(
+        &plots,
+        "basins_improved_0",
+        &["(µm)", "(µm per mesh period)"],
+    );
+}
+
+#[test]
+fn simulate_writes_png_and_svg_figures_with_units() {
+    let dir = scratch("simulate-plot");
+    let plots = dir.join("plots");
+    let output = gearsweep(&[
+        "simulate",
+        "--transient",
+        "10",
+        "--cycles",
+        "20",
+        "--format",
+        "svg,png",
+        "--size",
+        "column",
         "--plot",
         plots.to_str().expect("utf-8"),
     ]);
     assert!(output.status.success(), "{}", text(&output));
-    for name in [
-        "bifurcation_traditional",
-        "bifurcation_compared",
-        "bifurcation_improved",
-        "share_back_contact",
-        "ldmf",
-    ] {
-        let path = plots.join(format!("{name}.png"));
-        let bytes = std::fs::read(&path).unwrap_or_else(|_| panic!("{} missing", path.display()));
-        assert_eq!(&bytes[1..4], b"PNG", "{} is not a PNG", path.display());
-    }
+    assert_figure(&plots, "dte_history", &["(mesh periods", "(µm)"]);
+    assert_figure(&plots, "phase_portrait", &["(µm)", "(m/s)"]);
+    assert_figure(&plots, "poincare_map", &["(µm)", "(m/s)"]);
+    assert_figure(&plots, "pressure_angle", &["(°)"]);
+    assert_figure(&plots, "dte_spectrum", &["(mesh orders)", "(dB re 1 µm)"]);
 }
 
 #[test]
@@ -777,4 +899,133 @@ fn the_shipped_foxglove_layouts_name_topics_and_fields_the_files_hold() {
             assert!(found, "{layout}: {topic} .{field} is in no file it is for");
         }
     }
+/// stdout of `gearsweep ARGS` as one JSON document (the command succeeded).
+fn json_of(args: &[&str]) -> Value {
+    let output = gearsweep(args);
+    assert!(output.status.success(), "{args:?}: {}", text(&output));
+    serde_json::from_slice(&output.stdout).unwrap_or_else(|e| {
+        panic!(
+            "{args:?}: stdout is not one JSON document ({e}): {}",
+            text(&output)
+        )
+    })
+}
+
+#[test]
+fn json_puts_one_document_on_stdout_for_every_command_that_has_it() {
+    let dir = scratch("json");
+    let (a, b) = (dir.join("a.mcap"), dir.join("b.mcap"));
+    let (a_s, b_s) = (a.to_str().expect("utf-8"), b.to_str().expect("utf-8"));
+    let short = ["--transient", "10", "--cycles", "8"];
+    let mut simulate = vec!["simulate", "--json"];
+    simulate.extend_from_slice(&short);
+    let run = json_of(&simulate);
+    assert_eq!(run["command"], "simulate");
+    assert_eq!(run["recorded_cycles"], 8);
+    assert_eq!(run["lyapunov"], "not assessed");
+    for out in [a_s, b_s] {
+        let mut sweep = vec![
+            "sweep",
+            "--backend",
+            "cpu",
+            "--speed",
+            "3000,6000",
+            "--check",
+            "0",
+        ];
+        sweep.extend_from_slice(&short);
+        sweep.extend_from_slice(&["--out", out, "--json"]);
+        let swept = json_of(&sweep);
+        assert_eq!(swept["members"], 2);
+        assert_eq!(swept["files"][0], out);
+    }
+    let inspected = json_of(&["inspect", a_s, "--json"]);
+    assert_eq!(inspected["verified"], true);
+    let member = inspected["channels"]
+        .as_array()
+        .and_then(|c| c.iter().find(|c| c["topic"] == "/sweep/member"))
+        .expect("a /sweep/member channel");
+    assert_eq!(member["messages"], 2);
+    let compared = json_of(&["compare", a_s, b_s, "--json"]);
+    assert_eq!(compared["compared"], 2);
+    assert_eq!(compared["agree"], true);
+    let bench = json_of(&[
+        "bench",
+        "--backend",
+        "cpu",
+        "--members",
+        "4",
+        "--cycles",
+        "4",
+        "--json",
+    ]);
+    assert!(
+        bench["results"][0]["member_steps_per_s"]
+            .as_f64()
+            .expect("a rate")
+            > 0.0
+    );
+}
+
+#[test]
+fn quiet_leaves_stdout_empty_and_the_record_written() {
+    let dir = scratch("quiet");
+    let out = dir.join("run.mcap");
+    let output = gearsweep(&[
+        "simulate",
+        "--transient",
+        "10",
+        "--cycles",
+        "8",
+        "--quiet",
+        "--out",
+        out.to_str().expect("utf-8"),
+    ]);
+    assert!(output.status.success(), "{}", text(&output));
+    assert!(output.stdout.is_empty(), "{}", text(&output));
+    assert!(out.exists());
+}
+
+#[test]
+fn completions_and_the_man_page_name_every_subcommand() {
+    for shell in ["bash", "zsh", "fish"] {
+        let output = gearsweep(&["completions", shell]);
+        assert!(output.status.success(), "{}", text(&output));
+        let script = String::from_utf8_lossy(&output.stdout);
+        for command in ["simulate", "sweep", "inspect", "compare", "bench", "man"] {
+            assert!(script.contains(command), "{shell}: no {command}");
+        }
+    }
+    let page = gearsweep(&["man"]);
+    assert!(page.status.success(), "{}", text(&page));
+    let page = String::from_utf8_lossy(&page.stdout);
+    assert!(
+        page.starts_with(".ie") && page.contains(".TH gearsweep 1"),
+        "{page}"
+    );
+    assert!(page.contains("simulate") && page.contains("completions"));
+}
+
+#[test]
+fn without_lyapunov_the_chaos_onset_is_not_assessed() {
+    let output = gearsweep(&[
+        "sweep",
+        "--backend",
+        "cpu",
+        "--speed",
+        "3000,6000",
+        "--check",
+        "0",
+        "--transient",
+        "10",
+        "--cycles",
+        "8",
+    ]);
+    assert!(output.status.success(), "{}", text(&output));
+    let stdout = String::from_utf8_lossy(&output.stdout);
+    assert!(
+        stdout.contains("improved: chaos onset not assessed (no --lyapunov)"),
+        "{stdout}"
+    );
+    assert!(!stdout.contains("no member classed chaotic"), "{stdout}");
 }

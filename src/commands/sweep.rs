@@ -13,10 +13,10 @@ use gearsweep::backend::reference_check::{check_kept, members_to_check, toleranc
 use gearsweep::backend::FallbackBackend;
 use gearsweep::model::{InvalidParameter, Variant};
 use gearsweep::output::foxglove::LogLevel;
-use gearsweep::output::plot::{map_plots, sweep_plots};
 use gearsweep::output::run_file::{now_utc, Provenance};
 use gearsweep::output::schema::MemberSummary;
 use gearsweep::output::sweep_file::{summary_map_row, Part, Status, SweepIdentity};
+use gearsweep::output::sweep_plot::{map_plots, sweep_conditions, sweep_plots, SweepContext};
 use gearsweep::output::sweep_run::{
     joined_provenance, resume_selection, KeptMember, PlotPoints, RecordSink, Resume, ResumeSource,
 };
@@ -24,7 +24,7 @@ use gearsweep::sweep::along::{
     chaos_onset, first_back_contact, full_surface_to, AxisPoint, AxisPoints, FullSurface,
 };
 use gearsweep::sweep::attractors::AttractorSink;
-use gearsweep::sweep::check::{Kept, MemberCheck, Tolerances};
+use gearsweep::sweep::check::{Kept, MemberCheck};
 use gearsweep::sweep::keys;
 use gearsweep::sweep::maps::MapCollector;
 use gearsweep::sweep::resources::{check_resources, gigabytes};
@@ -38,7 +38,9 @@ use super::ensemble;
 use super::stop::Saving;
 use super::{open_backend, progress_bar, provenance};
 use crate::cli::{self, Interrupted, SweepArgs, UsageError};
-use crate::commands::out::{errln, outln};
+use serde_json::json;
+
+use crate::commands::out::{errln, json, outln};
 
 /// The grid the flags and the config file's `[sweep]` table ask for: the
 /// table's axes, then the shorthands and `--axis` (replacing an axis of the
@@ -429,8 +431,59 @@ pub fn run(args: &SweepArgs) -> Result<()> {
             return Err(error.into());
         }
     }
-    print_results(&setup, &sinks, clock.elapsed().as_secs_f64());
-    finish(setup, sinks, &backend, args, start_time)
+    let seconds = clock.elapsed().as_secs_f64();
+    print_results(&setup, &sinks, seconds);
+    let mut doc = document(&setup, &sinks, &info, seconds);
+    let finished = finish(setup, sinks, &backend, args, (start_time, &mut doc));
+    doc.insert("passed".into(), json!(finished.is_ok()));
+    json(&serde_json::Value::Object(doc));
+    finished
+}
+
+/// The `--json` document of a sweep so far (docs/OUTPUT.md): the grid, the
+/// backend, the timing, the classes, the along-axis landmarks.
+fn document(
+    setup: &Setup,
+    sinks: &Sinks,
+    info: &BackendInfo,
+    seconds: f64,
+) -> serde_json::Map<String, serde_json::Value> {
+    let sweep = &setup.sweep;
+    let tally = &sinks.tally;
+    let axes: Vec<&str> = sweep.grid.swept_axes().iter().map(|a| a.key.name).collect();
+    let models: Vec<&str> = sweep.grid.models.iter().map(|m| m.name()).collect();
+    let onsets: serde_json::Map<String, serde_json::Value> = match &sinks.along {
+        Some(along) if sweep.plan.lyapunov.is_some() => sweep
+            .grid
+            .models
+            .iter()
+            .map(|&m| (m.name().to_string(), json!(chaos_onset(&along.points, m))))
+            .collect(),
+        _ => serde_json::Map::new(),
+    };
+    let doc = json!({
+        "command": "sweep",
+        "members": sweep.selection.len(),
+        "models": models,
+        "axes": axes,
+        "transient_cycles": sweep.plan.transient_cycles,
+        "recorded_cycles": sweep.plan.recorded_cycles,
+        "steps_per_cycle": sweep.plan.steps_per_cycle,
+        "lyapunov": sweep.plan.lyapunov.is_some(),
+        "backend": info.backend,
+        "adapter": info.adapter,
+        "precision": info.precision,
+        "seconds": seconds,
+        "member_steps_per_s": sweep.total_steps() as f64 / seconds,
+        "diverged": tally.diverged.len(),
+        "shadow_failed": tally.shadow_failed,
+        "classes": tally.classes,
+        "chaos_onset": onsets,
+    });
+    match doc {
+        serde_json::Value::Object(map) => map,
+        _ => unreachable!("invariant: json! of an object literal is an object"),
+    }
 }
 
 /// The counts, the along-axis summary.
@@ -454,7 +507,13 @@ fn print_results(setup: &Setup, sinks: &Sinks, seconds: f64) {
         );
     }
     if let Some(along) = &sinks.along {
-        print_axis_summary(&setup.sweep.grid.models, along.axis, &along.points);
+        let assessed = setup.sweep.plan.lyapunov.is_some();
+        print_axis_summary(
+            &setup.sweep.grid.models,
+            along.axis,
+            &along.points,
+            assessed,
+        );
     }
     if let Some(attractors) = &sinks.attractors {
         let points: Vec<_> = attractors.points().cloned().collect();
@@ -469,7 +528,7 @@ fn finish(
     mut sinks: Sinks,
     backend: &FallbackBackend,
     args: &SweepArgs,
-    start_time: String,
+    (start_time, doc): (String, &mut serde_json::Map<String, serde_json::Value>),
 ) -> Result<()> {
     if let Some(Err(error)) = sinks.record.as_mut().map(|r| r.log_tally(&sinks.tally)) {
         abandon(sinks.record);
@@ -477,6 +536,9 @@ fn finish(
     }
     let checks = run_check(&setup.sweep, &sinks.kept);
     let failures = checks.iter().filter(|c| !c.check.passed).count();
+    doc.insert("checked".into(), json!(checks.len()));
+    doc.insert("check_failures".into(), json!(failures));
+    let mut files: Vec<String> = Vec::new();
     let tol = tolerances(&setup.sweep);
     if let Some(Err(error)) = sinks.record.as_mut().map(|r| r.write_checks(&checks, &tol)) {
         abandon(sinks.record);
@@ -506,19 +568,39 @@ fn finish(
             "  wrote {} ({members} members, {checks} checks, {logs} log lines, {map_count} maps)",
             path.display()
         );
+        files.push(path.display().to_string());
     }
     if let Some(dir) = &args.plot {
-        let mut written = match (&sinks.plots, setup.sweep.one_axis()) {
-            (Some(plots), Some(axis)) => sweep_plots(dir, axis.label(), &plots.points)?,
-            _ => map_plots(dir, &maps, setup.sweep.base.analysis.period_limit)?,
+        let sweep = &setup.sweep;
+        let analysis = &sweep.base.analysis;
+        let context = SweepContext {
+            axis_label: sweep
+                .one_axis()
+                .map(|a| a.label())
+                .unwrap_or("")
+                .to_string(),
+            conditions: sweep_conditions(&sweep.grid, &sweep.base),
+            chaos_lle_per_cycle: analysis.chaos_lle_per_cycle,
+            style: args.figures.style()?,
+        };
+        let mut written = match (&sinks.plots, sweep.one_axis()) {
+            (Some(plots), Some(_)) => sweep_plots(dir, &plots.points, &context)?,
+            _ => map_plots(
+                dir,
+                &maps,
+                (analysis.period_limit, analysis.chaos_lle_per_cycle),
+                (&context.conditions, &context.style),
+            )?,
         };
         if let Some(attractors) = &points {
-            written.extend(ensemble::plots(dir, &setup.sweep.grid, attractors)?);
+            written.extend(ensemble::plots(dir, &sweep.grid, attractors, &context)?);
         }
         for path in written {
             outln!("  wrote {}", path.display());
+            files.push(path.display().to_string());
         }
     }
+    doc.insert("files".into(), json!(files));
     if failures > 0 {
         bail!("the CPU reference check failed for {failures} member(s)");
     }
@@ -532,9 +614,12 @@ fn run_check(sweep: &Sweep, kept: &Kept) -> Vec<Checked> {
     }
     let tol = tolerances(sweep);
     let checks = check_kept(sweep, kept, &tol);
-    print_check_header(checks.len(), &tol);
-    for checked in &checks {
-        print_check_row(&checked.reference, &checked.candidate, &checked.check);
+    outln!(
+        "  check: {} members re-run on the CPU f64 reference; tolerances: {tol}",
+        checks.len()
+    );
+    for line in check_table(&checks).lines() {
+        outln!("   {}", line.trim_end());
     }
     let failures = checks.iter().filter(|c| !c.check.passed).count();
     if failures == 0 {
@@ -602,14 +687,17 @@ fn file_provenance(
     joined_provenance(new, &kept.unwrap_or_default(), by_backend)
 }
 
-/// Per model along the axis: the first value classed chaotic, and along
-/// speed up to which speed the teeth never leave the drive flank and where back
-/// contact first appears (and its share).
-fn print_axis_summary(models: &[Variant], axis: SweepAxis, points: &[AxisPoint]) {
+/// Per model along the axis: the first value classed chaotic (with the LLE
+/// `assessed`; without it no member can be), and along speed up to which
+/// speed the teeth never leave the drive flank and where back contact first
+/// appears (and its share).
+fn print_axis_summary(models: &[Variant], axis: SweepAxis, points: &[AxisPoint], assessed: bool) {
     for &model in models {
-        let onset = chaos_onset(points, model)
-            .map(|v| format!("first chaotic at {v} {}", axis.unit()))
-            .unwrap_or_else(|| "no member classed chaotic".to_string());
+        let onset = match chaos_onset(points, model) {
+            _ if !assessed => "chaos onset not assessed (no --lyapunov)".to_string(),
+            Some(v) => format!("first chaotic at {v} {}", axis.unit()),
+            None => "no member classed chaotic".to_string(),
+        };
         outln!("  {}: {onset}", model.name());
     }
     if axis != SweepAxis::SPEED {
@@ -637,10 +725,12 @@ fn print_axis_summary(models: &[Variant], axis: SweepAxis, points: &[AxisPoint])
     }
 }
 
-fn print_check_header(count: usize, tol: &Tolerances) {
-    outln!("  check: {count} members re-run on the CPU f64 reference; tolerances: {tol}");
-    outln!(
-        "    {:>7}  {:<11} {:>8} {:>5} {:>5}  {:<8} {:>9} {:>9} {:>9} {:>9}  result",
+/// The check's rows as a table without borders (comfy-table), numbers right-aligned.
+fn check_table(checks: &[Checked]) -> comfy_table::Table {
+    use comfy_table::CellAlignment::{Left, Right};
+    let mut table = comfy_table::Table::new();
+    table.load_style(comfy_table::presets::NOTHING);
+    table.set_header([
         "member",
         "model",
         "rpm",
@@ -650,11 +740,31 @@ fn print_check_header(count: usize, tol: &Tolerances) {
         "poincaré",
         "shares",
         "LDMF",
-        "spread"
-    );
+        "spread",
+        "result",
+        "",
+    ]);
+    for checked in checks {
+        table.add_row(check_row(
+            &checked.reference,
+            &checked.candidate,
+            &checked.check,
+        ));
+    }
+    let alignments = [
+        Right, Left, Right, Right, Right, Left, Right, Right, Right, Right, Left, Left,
+    ];
+    for (column, alignment) in table.column_iter_mut().zip(alignments) {
+        column.set_cell_alignment(alignment);
+    }
+    table
 }
 
-fn print_check_row(reference: &MemberRecord, candidate: &MemberRecord, check: &MemberCheck) {
+fn check_row(
+    reference: &MemberRecord,
+    candidate: &MemberRecord,
+    check: &MemberCheck,
+) -> Vec<String> {
     let s = &reference.spec;
     let opt = |v: Option<f64>| {
         v.map(|x| format!("{x:.2e}"))
@@ -669,25 +779,25 @@ fn print_check_row(reference: &MemberRecord, candidate: &MemberRecord, check: &M
     } else {
         "chaotic"
     };
-    outln!(
-        "    {:>7}  {:<11} {:>8} {:>5} {:>5}  {:<8} {:>9} {:>9.2e} {:>9.2e} {:>9}  {}{}",
-        s.index,
-        s.model.name(),
-        s.speed_rpm,
-        s.ra_um,
-        s.dim,
-        regime,
+    let lle = match (candidate.lyapunov, reference.lyapunov) {
+        (Some(c), Some(r)) => format!(
+            "(LLE {:.1} /s here, {:.1} /s on the reference)",
+            c.per_second, r.per_second
+        ),
+        _ => String::new(),
+    };
+    vec![
+        s.index.to_string(),
+        s.model.name().to_string(),
+        s.speed_rpm.to_string(),
+        s.ra_um.to_string(),
+        s.dim.to_string(),
+        regime.to_string(),
         opt(check.poincare_error),
-        check.share_error,
-        check.ldmf_error,
+        format!("{:.2e}", check.share_error),
+        format!("{:.2e}", check.ldmf_error),
         opt(check.spread_error),
-        if check.passed { "pass" } else { "FAIL" },
-        match (candidate.lyapunov, reference.lyapunov) {
-            (Some(c), Some(r)) => format!(
-                "  (LLE {:.1} /s here, {:.1} /s on the reference)",
-                c.per_second, r.per_second
-            ),
-            _ => String::new(),
-        }
-    );
+        (if check.passed { "pass" } else { "FAIL" }).to_string(),
+        lle,
+    ]
 }
