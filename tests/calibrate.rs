@@ -44,7 +44,9 @@ fn a_tiny_search_writes_its_evaluations_and_resumes_without_rerunning() {
     let first = gearsweep(&args(false).iter().map(String::as_str).collect::<Vec<_>>());
     let printed = text(&first);
     assert!(first.status.success(), "{printed}");
-    assert!(printed.contains("defaults: fit loss"), "{printed}");
+    // The base is the --config file's configuration, named so.
+    assert!(printed.contains("base ("), "{printed}");
+    assert!(printed.contains("tiny.toml): fit loss"), "{printed}");
     assert!(printed.contains("best by fit loss (FITTED)"), "{printed}");
     let log = std::fs::read_to_string(out.join("evaluations.jsonl")).expect("log");
     let lines = log.lines().count();
@@ -128,7 +130,7 @@ fn a_screening_scores_each_reading_alone_and_ensembles_count_their_starts() {
     assert_eq!(log.lines().count(), 4, "{log}");
     let table = std::fs::read_to_string(out.join("SCREENING.md")).expect("table");
     for heading in [
-        "| defaults |",
+        "tiny.toml) |",
         "| bearing.damping_gate=velocity |",
         "| bearing.damping_gate=always |",
         "| mesh.ste_amplitude_um=30.0000 |",

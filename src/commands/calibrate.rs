@@ -43,13 +43,25 @@ struct Search<'a> {
     order: Vec<String>,
     interrupted: bool,
     swept: usize,
+    /// "defaults", or "base (FILE)" under --config: what the empty
+    /// candidate is.
+    base_name: String,
 }
 
 impl Search<'_> {
+    /// The candidate's label, the base's name for the base itself.
+    fn name(&self, candidate: &Candidate) -> String {
+        if candidate.readings.is_empty() && candidate.values.is_empty() {
+            self.base_name.clone()
+        } else {
+            candidate.label()
+        }
+    }
+
     /// The evaluation of `candidate`: from the log if scored before, else
     /// from its Fig. 4 sweep (appended to the log).
     fn evaluate(&mut self, candidate: Candidate) -> Result<Evaluation> {
-        let label = candidate.label();
+        let label = self.name(&candidate);
         let config = candidate.config(&self.base).map_err(UsageError::from)?;
         let key = config.to_toml();
         if let Some(done) = self.done.get(&key) {
@@ -285,6 +297,10 @@ pub fn run(args: &CalibrateArgs) -> Result<()> {
         done: HashMap::new(),
         interrupted: false,
         swept: 0,
+        base_name: match &args.config {
+            Some(path) => format!("base ({})", path.display()),
+            None => "defaults".to_string(),
+        },
     });
     for evaluation in earlier {
         if !evaluation.plan.is_empty() && evaluation.plan != plan.label() {
@@ -355,7 +371,7 @@ fn screening_report(
         .iter()
         .map(|key| {
             let e = &search.done[key];
-            (e.candidate.label(), e)
+            (search.name(&e.candidate), e)
         })
         .collect();
     let cost: f64 = search.done.values().map(|e| e.seconds).sum();
@@ -388,7 +404,7 @@ fn screening_report(
         } else {
             ""
         },
-        baseline.candidate.label()
+        search.name(&baseline.candidate)
     ));
     md.push_str(&statements_table(&columns));
     let path = out.join("SCREENING.md");
@@ -455,13 +471,14 @@ fn report(search: &Search<'_>, baseline: &Evaluation, out: &Path, seconds: f64) 
         search.swept
     );
     outln!(
-        "  defaults: fit loss {:.1}, held-out loss {:.1}",
+        "  {}: fit loss {:.1}, held-out loss {:.1}",
+        search.base_name,
         baseline.fit_loss,
         baseline.held_loss
     );
     outln!(
         "  best by fit loss (FITTED): {} — fit loss {:.1}, held-out loss {:.1}",
-        best.candidate.label(),
+        search.name(&best.candidate),
         best.fit_loss,
         best.held_loss
     );
@@ -470,11 +487,13 @@ fn report(search: &Search<'_>, baseline: &Evaluation, out: &Path, seconds: f64) 
         .toml(&search.base)
         .map_err(UsageError::from)?;
     let header = format!(
-        "# FITTED by `gearsweep calibrate` to the paper's Fig. 4 statements of the fit set\n# (gearsweep::paper::calibrate::FIT_SET): {}\n# fit loss {:.1} (defaults {:.1}), held-out loss {:.1} (defaults {:.1}); Fig. 4 sweeps at {} rpm steps.\n",
-        best.candidate.label(),
+        "# FITTED by `gearsweep calibrate` to the paper's Fig. 4 statements of the fit set\n# (gearsweep::paper::calibrate::FIT_SET): {}\n# fit loss {:.1} ({} {:.1}), held-out loss {:.1} ({} {:.1}); Fig. 4 sweeps at {} rpm steps.\n",
+        search.name(&best.candidate),
         best.fit_loss,
+        search.base_name,
         baseline.fit_loss,
         best.held_loss,
+        search.base_name,
         baseline.held_loss,
         search.plan.speed_step_rpm
     );
@@ -507,21 +526,22 @@ fn markdown(
     ));
     s.push_str("| rank | candidate | fit loss | held-out loss |\n|---|---|---|---|\n");
     s.push_str(&format!(
-        "| defaults | (docs/MODEL.md) | {:.1} | {:.1} |\n",
-        baseline.fit_loss, baseline.held_loss
+        "| base | {} | {:.1} | {:.1} |\n",
+        search.base_name, baseline.fit_loss, baseline.held_loss
     ));
     for (i, e) in ranked.iter().take(10).enumerate() {
         s.push_str(&format!(
             "| {} | {} | {:.1} | {:.1} |\n",
             i + 1,
-            e.candidate.label(),
+            search.name(&e.candidate),
             e.fit_loss,
             e.held_loss
         ));
     }
     s.push_str(&format!(
-        "\nThe best candidate is FITTED (chosen by its fit loss); its held-out loss is the prediction.\n\n| statement | set | defaults | best ({}) |\n|---|---|---|---|\n",
-        best.candidate.label()
+        "\nThe best candidate is FITTED (chosen by its fit loss); its held-out loss is the prediction.\n\n| statement | set | {} | best ({}) |\n|---|---|---|---|\n",
+        search.base_name,
+        search.name(&best.candidate)
     ));
     for (id, verdict, fit) in &best.verdicts {
         let default = baseline
