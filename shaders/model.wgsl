@@ -11,6 +11,14 @@
 
 // struct MemberParams: generated from layout::MemberParamsGpu (src/backend/gpu/layout.rs) into the header.
 
+// Specialisation per model (src/backend/gpu/mod.rs, ModelKernel): the host
+// dispatches the members of each model apart, on a pipeline whose friction and
+// dynamic geometry are compiled in only where the model uses them (traditional:
+// neither, compared: the geometry, improved: both). llvmpipe runs an untaken
+// branch's body under a mask, so a runtime flag alone would not save it.
+override FRICTION: bool = true;
+override DYNAMIC_GEOMETRY: bool = true;
+
 var<private> p: MemberParams;
 var<private> cycle_phase: array<vec4<f32>, WM_GROUPS>;
 
@@ -280,7 +288,7 @@ fn evaluate(s: State, ex: Excitation) -> Evaluation {
     let vm = s[2].w;
 
     var geometry: MeshGeometry;
-    if (p.dynamic_geometry != 0u) {
+    if (DYNAMIC_GEOMETRY && p.dynamic_geometry != 0u) {
         geometry = mesh_geometry(x2 - x1, y2 - y1);
     } else {
         geometry = nominal_geometry();
@@ -293,7 +301,7 @@ fn evaluate(s: State, ex: Excitation) -> Evaluation {
     let ste = ex.ste;
     let q = r + (x1 - x2) * sin_g + (y1 - y2) * cos_g - ste.x;
     var q_rate = vr + (vx1 - vx2) * sin_g + (vy1 - vy2) * cos_g - ste.y;
-    if (p.dte_rate_with_gamma != 0u && p.dynamic_geometry != 0u) {
+    if (DYNAMIC_GEOMETRY && p.dte_rate_with_gamma != 0u && p.dynamic_geometry != 0u) {
         let turn = gamma_rate(vec2<f32>(x2 - x1, y2 - y1), vec2<f32>(vx2 - vx1, vy2 - vy1));
         q_rate += ((x1 - x2) * cos_g - (y1 - y2) * sin_g) * turn;
     }
@@ -304,7 +312,7 @@ fn evaluate(s: State, ex: Excitation) -> Evaluation {
 
     var friction = FrictionForces(0.0, 0.0, 0.0);
     let touching = contact != 0.0 || p.friction_gate == FRICTION_LITERAL;
-    if (p.friction_enabled != 0u && touching) {
+    if (FRICTION && p.friction_enabled != 0u && touching) {
         friction = tooth_friction(tau_c, mesh_force, geometry.line_of_action_um);
     }
     let ff = friction.force_n;

@@ -15,7 +15,7 @@ use wgpu::util::DeviceExt;
 
 use crate::model::geometry::GearGeometry;
 use crate::model::params::{mesh_period_s, UM_PER_M};
-use crate::model::Params;
+use crate::model::{Params, Variant};
 use crate::sweep::{
     Backend, BackendError, BackendInfo, MemberJob, MemberRecord, RawAccumulator, RunPlan,
 };
@@ -103,6 +103,49 @@ pub fn list_adapters() -> Vec<AdapterSummary> {
         .collect()
 }
 
+/// What a model compiles into the kernel (override constants FRICTION and
+/// DYNAMIC_GEOMETRY of shaders/model.wgsl): traditional neither, compared the
+/// dynamic geometry, improved both. The members of one dispatch share it.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub struct ModelKernel {
+    pub friction: bool,
+    pub dynamic_geometry: bool,
+}
+
+impl ModelKernel {
+    /// Every model's code: what any member may run on.
+    pub const GENERIC: ModelKernel = ModelKernel {
+        friction: true,
+        dynamic_geometry: true,
+    };
+
+    /// The code `variant` uses, and no more.
+    pub fn of(variant: Variant) -> ModelKernel {
+        ModelKernel {
+            friction: variant.friction_enabled(),
+            dynamic_geometry: variant.dynamic_geometry_enabled(),
+        }
+    }
+}
+
+/// How the members of a chunk are given to the kernel.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Grouping {
+    /// One group per model, each on the kernel specialised for it (the default).
+    PerModel,
+    /// Every member on the generic kernel, in one group (tests: the
+    /// specialisation must not change a bit).
+    Generic,
+}
+
+/// One specialisation of the sweep kernel: its override constants.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+struct Specialisation {
+    shadow: bool,
+    series: bool,
+    model: ModelKernel,
+}
+
 /// A device, its queue and the compiled sweep pipeline.
 pub struct GpuContext {
     pub summary: AdapterSummary,
@@ -111,21 +154,22 @@ pub struct GpuContext {
     limits: wgpu::Limits,
     module: wgpu::ShaderModule,
     pipeline_layout: wgpu::PipelineLayout,
-    /// The sweep pipeline per (shadow, series) specialisation, built on first use.
-    pipelines: Mutex<std::collections::HashMap<(bool, bool), wgpu::ComputePipeline>>,
+    /// The sweep pipeline per specialisation, built on first use.
+    pipelines: Mutex<std::collections::HashMap<Specialisation, wgpu::ComputePipeline>>,
     layout: wgpu::BindGroupLayout,
     /// The first uncaptured device error, if any (validation, out of memory, loss).
     fault: Arc<Mutex<Option<String>>>,
 }
 
 /// The sweep kernel specialised by its override constants SHADOW and SERIES
-/// (shaders/sweep.wgsl): the driver compiles the unused paths out, which
-/// matters on llvmpipe, where a branch not taken still costs its body.
+/// (shaders/sweep.wgsl), FRICTION and DYNAMIC_GEOMETRY (shaders/model.wgsl):
+/// the driver compiles the unused paths out, which matters on llvmpipe, where
+/// a branch not taken still costs its body.
 fn sweep_pipeline(
     device: &wgpu::Device,
     layout: &wgpu::PipelineLayout,
     module: &wgpu::ShaderModule,
-    (shadow, series): (bool, bool),
+    key: Specialisation,
 ) -> wgpu::ComputePipeline {
     let flag = |on: bool| if on { 1.0 } else { 0.0 };
     device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
@@ -134,7 +178,12 @@ fn sweep_pipeline(
         module,
         entry_point: Some("main"),
         compilation_options: wgpu::PipelineCompilationOptions {
-            constants: &[("SHADOW", flag(shadow)), ("SERIES", flag(series))],
+            constants: &[
+                ("SHADOW", flag(key.shadow)),
+                ("SERIES", flag(key.series)),
+                ("FRICTION", flag(key.model.friction)),
+                ("DYNAMIC_GEOMETRY", flag(key.model.dynamic_geometry)),
+            ],
             ..Default::default()
         },
         cache: None,
@@ -222,7 +271,12 @@ impl GpuContext {
             bind_group_layouts: &[Some(&layout)],
             immediate_size: 0,
         });
-        let pipeline = sweep_pipeline(&device, &pipeline_layout, &module, (false, false));
+        let first = Specialisation {
+            shadow: false,
+            series: false,
+            model: ModelKernel::GENERIC,
+        };
+        let pipeline = sweep_pipeline(&device, &pipeline_layout, &module, first);
         // (The other specialisations compile on first use.)
         if let Some(error) = pollster::block_on(scope.pop()) {
             return Err(BackendError::Device(format!(
@@ -237,7 +291,7 @@ impl GpuContext {
             limits,
             module,
             pipeline_layout,
-            pipelines: Mutex::new([((false, false), pipeline)].into_iter().collect()),
+            pipelines: Mutex::new([(first, pipeline)].into_iter().collect()),
             layout,
             fault,
         })
@@ -261,8 +315,8 @@ impl GpuContext {
         })
     }
 
-    /// The pipeline with or without the shadow and the series.
-    fn pipeline(&self, key: (bool, bool)) -> Result<wgpu::ComputePipeline, BackendError> {
+    /// The pipeline of one specialisation.
+    fn pipeline(&self, key: Specialisation) -> Result<wgpu::ComputePipeline, BackendError> {
         let mut pipelines = self
             .pipelines
             .lock()
@@ -475,19 +529,63 @@ impl GpuContext {
 
     /// Integrates `jobs` for `plan`: uploads parameters and initial states, runs
     /// dispatches of `plan.dispatch_cycles` cycles, reads the accumulators back.
+    /// The members of each model run on the kernel specialised for it.
     pub fn integrate(
         &self,
         jobs: &[MemberJob],
         plan: &RunPlan,
         progress: &(dyn Fn(u64) + Sync),
     ) -> Result<Vec<MemberRecord>, BackendError> {
+        self.integrate_grouped(jobs, plan, progress, Grouping::PerModel)
+    }
+
+    /// As [`GpuContext::integrate`], with the members grouped as `grouping`
+    /// says. The groups of a chunk have buffers of their own and are
+    /// dispatched together, one pass per group, so they may overlap on the
+    /// device; the records come back in the order of `jobs`.
+    pub fn integrate_grouped(
+        &self,
+        jobs: &[MemberJob],
+        plan: &RunPlan,
+        progress: &(dyn Fn(u64) + Sync),
+        grouping: Grouping,
+    ) -> Result<Vec<MemberRecord>, BackendError> {
         if jobs.is_empty() {
             return Ok(Vec::new());
         }
-        let upload = Upload::new(jobs)?;
-        let buffers = self.allocate(&upload, plan)?;
-        self.dispatch_all(&buffers, &upload.params, plan, progress)?;
-        self.read_records(&buffers, jobs, plan)
+        let mut groups: Vec<(ModelKernel, Vec<usize>)> = Vec::new();
+        for (i, job) in jobs.iter().enumerate() {
+            let kernel = match grouping {
+                Grouping::PerModel => ModelKernel::of(job.config.run.model),
+                Grouping::Generic => ModelKernel::GENERIC,
+            };
+            match groups.iter_mut().find(|(k, _)| *k == kernel) {
+                Some((_, members)) => members.push(i),
+                None => groups.push((kernel, vec![i])),
+            }
+        }
+        let mut chunk = Vec::with_capacity(groups.len());
+        for (kernel, members) in &groups {
+            let group_jobs: Vec<&MemberJob> = members.iter().map(|&i| &jobs[i]).collect();
+            let upload = Upload::new(&group_jobs)?;
+            let buffers = self.allocate(&upload, plan)?;
+            chunk.push((*kernel, upload, buffers));
+        }
+        self.dispatch_all(&chunk, plan, progress)?;
+        let mut records: Vec<Option<MemberRecord>> = vec![None; jobs.len()];
+        for ((_, members), (_, _, buffers)) in groups.iter().zip(&chunk) {
+            let group_jobs: Vec<&MemberJob> = members.iter().map(|&i| &jobs[i]).collect();
+            for (&i, record) in members
+                .iter()
+                .zip(self.read_records(buffers, &group_jobs, plan)?)
+            {
+                records[i] = Some(record);
+            }
+        }
+        Ok(records
+            .into_iter()
+            .map(|r| r.expect("invariant: every member belongs to one group"))
+            .collect())
     }
 
     /// The chunk's buffers, inside an out-of-memory error scope.
@@ -571,18 +669,21 @@ impl GpuContext {
 
     /// Every dispatch of the chunk. Dispatches end where the shadow starts and
     /// where the recording starts, so each runs the specialisation it needs:
-    /// the transient pays for neither the shadow nor the series.
+    /// the transient pays for neither the shadow nor the series. Each window
+    /// of cycles is one submission with a pass per model group.
     fn dispatch_all(
         &self,
-        buffers: &ChunkBuffers,
-        params: &[MemberParamsGpu],
+        chunk: &[(ModelKernel, Upload, ChunkBuffers)],
         plan: &RunPlan,
         progress: &(dyn Fn(u64) + Sync),
     ) -> Result<(), BackendError> {
-        let n = buffers.members;
-        let workgroups = (n as u32).div_ceil(WORKGROUP_SIZE);
+        let members: usize = chunk.iter().map(|(_, _, b)| b.members).sum();
         let total = plan.total_cycles() as u32;
-        let dispatch_cycles = self.dispatch_cycles(plan, params);
+        let dispatch_cycles = chunk
+            .iter()
+            .map(|(_, upload, _)| self.dispatch_cycles(plan, &upload.params))
+            .min()
+            .unwrap_or(plan.dispatch_cycles);
         let shadow_from = lyapunov_from(plan);
         let series_from = if plan.series_per_cycle > 0 {
             plan.transient_cycles
@@ -600,36 +701,40 @@ impl GpuContext {
                     cycles = boundary - first;
                 }
             }
-            let pipeline = self.pipeline((first >= shadow_from, first >= series_from))?;
-            let info = DispatchInfoGpu {
-                first_cycle: first,
-                cycles,
-                transient: plan.transient_cycles,
-                member_count: n as u32,
-                poincare_k: plan.poincare_k,
-                lyapunov_from: lyapunov_from(plan),
-                lyapunov_separation: plan.lyapunov.map_or(0.0, |l| l.separation_um as f32),
-                series_decimation: plan.series_decimation(),
-                series_len: plan.series_len() as u32,
-                ..DispatchInfoGpu::zeroed()
-            };
-            self.queue
-                .write_buffer(&buffers.dispatch, 0, bytemuck::bytes_of(&info));
             let mut encoder = self
                 .device
                 .create_command_encoder(&wgpu::CommandEncoderDescriptor { label: None });
-            {
+            for (model, _, buffers) in chunk {
+                let pipeline = self.pipeline(Specialisation {
+                    shadow: first >= shadow_from,
+                    series: first >= series_from,
+                    model: *model,
+                })?;
+                let info = DispatchInfoGpu {
+                    first_cycle: first,
+                    cycles,
+                    transient: plan.transient_cycles,
+                    member_count: buffers.members as u32,
+                    poincare_k: plan.poincare_k,
+                    lyapunov_from: shadow_from,
+                    lyapunov_separation: plan.lyapunov.map_or(0.0, |l| l.separation_um as f32),
+                    series_decimation: plan.series_decimation(),
+                    series_len: plan.series_len() as u32,
+                    ..DispatchInfoGpu::zeroed()
+                };
+                self.queue
+                    .write_buffer(&buffers.dispatch, 0, bytemuck::bytes_of(&info));
                 let mut pass = encoder.begin_compute_pass(&wgpu::ComputePassDescriptor {
                     label: Some("gearsweep sweep"),
                     timestamp_writes: None,
                 });
                 pass.set_pipeline(&pipeline);
                 pass.set_bind_group(0, &buffers.bind_group, &[]);
-                pass.dispatch_workgroups(workgroups, 1, 1);
+                pass.dispatch_workgroups((buffers.members as u32).div_ceil(WORKGROUP_SIZE), 1, 1);
             }
             self.queue.submit([encoder.finish()]);
             self.wait()?;
-            progress(n as u64 * cycles as u64 * plan.steps_per_cycle as u64);
+            progress(members as u64 * cycles as u64 * plan.steps_per_cycle as u64);
             first += cycles;
         }
         Ok(())
@@ -640,7 +745,7 @@ impl GpuContext {
     fn read_records(
         &self,
         buffers: &ChunkBuffers,
-        jobs: &[MemberJob],
+        jobs: &[&MemberJob],
         plan: &RunPlan,
     ) -> Result<Vec<MemberRecord>, BackendError> {
         let n = buffers.members;
@@ -694,7 +799,7 @@ struct Upload {
 }
 
 impl Upload {
-    fn new(jobs: &[MemberJob]) -> Result<Upload, BackendError> {
+    fn new(jobs: &[&MemberJob]) -> Result<Upload, BackendError> {
         let mut params = Vec::with_capacity(jobs.len());
         let mut states = Vec::with_capacity(jobs.len());
         // Members with the same surface and step count share one stage table.
