@@ -1,11 +1,16 @@
 //! The CPU reference: one trajectory, generic over f32/f64, and the sweep
-//! backend that runs members in parallel (rayon) in f64.
+//! backend that runs members in parallel (rayon) in f64: [`LANES`] members of
+//! one model setting at a time in SIMD lanes (`backend::lanes`), the others
+//! one by one, both with the excitation read from stage tables. The reference
+//! itself ([`sweep_member`]) evaluates the excitation at every stage, as the
+//! model states it, and is what the check compares with.
 
 use rayon::prelude::*;
 
+use super::lanes::{lanes_apply, sweep_lanes, LaneKey, LANES};
 use crate::analysis::lyapunov::Shadow;
 use crate::analysis::{Record, Trajectory};
-use crate::integrate::{initial_state, member_start, run, Diverged};
+use crate::integrate::{initial_state, member_start, run, run_with, Diverged, StageTable, Stages};
 use crate::model::{Config, Params, Real};
 use crate::sweep::{
     stop_requested, Backend, BackendError, BackendInfo, MemberJob, MemberRecord, RawAccumulator,
@@ -55,7 +60,26 @@ pub fn sweep_member_from<T: Real>(
     plan: &RunPlan,
     perturbation_um: f64,
 ) -> MemberRecord {
+    member_run::<T>(job, plan, perturbation_um, false)
+}
+
+/// As [`sweep_member`] in f64 with the excitation read from the member's
+/// stage table: the same bits (the table holds what the model evaluates at
+/// each stage phase), without the sines of every step. The CPU backend's path
+/// for members that do not run in lanes.
+pub fn sweep_member_tabled(job: &MemberJob, plan: &RunPlan) -> MemberRecord {
+    member_run::<f64>(job, plan, 0.0, true)
+}
+
+fn member_run<T: Real>(
+    job: &MemberJob,
+    plan: &RunPlan,
+    perturbation_um: f64,
+    tabled: bool,
+) -> MemberRecord {
     let params = Params::<T>::new(&job.config);
+    let table = tabled.then(|| StageTable::new(&params));
+    let stages = table.as_ref().map_or(Stages::Evaluated, Stages::Table);
     let mut acc = RawAccumulator::for_plan(plan);
     let mut start = member_start(&params, &job.start);
     start[crate::sweep::starts::R] += T::c(perturbation_um);
@@ -63,8 +87,9 @@ pub fn sweep_member_from<T: Real>(
     let mut shadow = plan
         .lyapunov
         .map(|shadow_plan| Shadow::new(shadow_plan, transient));
-    let outcome = run(
+    let outcome = run_with(
         &params,
+        stages,
         start,
         transient,
         recorded,
@@ -109,12 +134,36 @@ pub fn reference_twins(
 /// Members per rayon thread in one CPU chunk. A chunk is the unit that an
 /// interruption drops and the pipeline streams to the file, so it should be
 /// small: at most this many members per thread are lost to a Ctrl-C. It must
-/// not be 1: members differ in cost (a diverged one stops early, a shadowed
-/// one costs twice), and at the end of each chunk the threads wait for its
-/// slowest member, so with k members per thread the cores idle for about
-/// 1/(2k) of a chunk's time; 8 keeps that near 6 % while an interrupt loses
-/// at most 8 members' time on each core. The records do not depend on it.
-pub const CPU_MEMBERS_PER_THREAD: usize = 8;
+/// hold several lane groups per thread: members differ in cost (a diverged
+/// one stops early, a shadowed one costs twice), and at the end of each chunk
+/// the threads wait for their slowest group, so with k groups per thread the
+/// cores idle for about 1/(2k) of a chunk's time; 8 groups of [`LANES`] keep
+/// that near 6 %. The records do not depend on it.
+pub const CPU_MEMBERS_PER_THREAD: usize = 8 * LANES;
+
+/// The units of work of a CPU chunk: groups of at most [`LANES`] members that
+/// share a [`LaneKey`] and may run in lanes, and single members (the time WM
+/// argument, a Lyapunov shadow) that take the scalar tabled path.
+fn work_units(jobs: &[MemberJob], plan: &RunPlan) -> Vec<(bool, Vec<usize>)> {
+    let mut lanes: Vec<(LaneKey, Vec<usize>)> = Vec::new();
+    let mut units = Vec::new();
+    for (i, job) in jobs.iter().enumerate() {
+        let p = Params::<f64>::new(&job.config);
+        if !lanes_apply(&p, plan) {
+            units.push((false, vec![i]));
+            continue;
+        }
+        let key = LaneKey::of(&p);
+        match lanes.iter_mut().find(|(k, _)| *k == key) {
+            Some((_, members)) => members.push(i),
+            None => lanes.push((key, vec![i])),
+        }
+    }
+    for (_, members) in lanes {
+        units.extend(members.chunks(LANES).map(|group| (true, group.to_vec())));
+    }
+    units
+}
 
 /// The CPU sweep backend: f64, members in parallel on every core, in chunks
 /// of [`CPU_MEMBERS_PER_THREAD`] members per thread.
@@ -125,7 +174,10 @@ impl Backend for CpuBackend {
     fn info(&self) -> BackendInfo {
         BackendInfo {
             backend: "cpu".to_string(),
-            adapter: format!("CPU reference, {} threads", rayon::current_num_threads()),
+            adapter: format!(
+                "CPU, {} threads, {LANES} members per thread in f64 SIMD lanes",
+                rayon::current_num_threads()
+            ),
             precision: "f64".to_string(),
         }
     }
@@ -140,21 +192,36 @@ impl Backend for CpuBackend {
         plan: &RunPlan,
         progress: &(dyn Fn(u64) + Sync),
     ) -> Result<Vec<MemberRecord>, BackendError> {
-        // A stop request skips the members not yet started and drops the chunk.
-        let records: Option<Vec<MemberRecord>> = jobs
-            .par_iter()
-            .map(|job| {
+        // A stop request skips the units not yet started and drops the chunk.
+        let done: Option<Vec<(Vec<usize>, Vec<MemberRecord>)>> = work_units(jobs, plan)
+            .into_par_iter()
+            .map(|(in_lanes, members)| {
                 if stop_requested() {
                     return None;
                 }
-                let record = sweep_member::<f64>(job, plan);
-                progress(plan.member_steps());
-                Some(record)
+                let records = if in_lanes {
+                    let group: Vec<&MemberJob> = members.iter().map(|&i| &jobs[i]).collect();
+                    sweep_lanes(&group, plan)
+                } else {
+                    vec![sweep_member_tabled(&jobs[members[0]], plan)]
+                };
+                progress(plan.member_steps() * records.len() as u64);
+                Some((members, records))
             })
             .collect();
-        match records {
-            Some(records) if !stop_requested() => Ok(records),
-            _ => Err(BackendError::Stopped),
+        let done = match done {
+            Some(done) if !stop_requested() => done,
+            _ => return Err(BackendError::Stopped),
+        };
+        let mut records: Vec<Option<MemberRecord>> = vec![None; jobs.len()];
+        for (members, group) in done {
+            for (i, record) in members.into_iter().zip(group) {
+                records[i] = Some(record);
+            }
         }
+        Ok(records
+            .into_iter()
+            .map(|r| r.expect("invariant: every member belongs to one unit"))
+            .collect())
     }
 }

@@ -5,6 +5,7 @@
 pub mod cpu;
 pub mod fallback;
 pub mod gpu;
+pub mod lanes;
 pub mod reference_check;
 
 pub use fallback::{open, BackendKind, FallbackBackend, OpenError};

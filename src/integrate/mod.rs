@@ -4,7 +4,7 @@
 //! optionally a Lyapunov shadow trajectory beside it.
 
 use crate::analysis::lyapunov::Shadow;
-use crate::model::backlash::wm_cycle_phase;
+use crate::model::backlash::{surface_heights, wm_cycle_phase, WmArgument};
 use crate::model::{evaluate, excitation, rhs, Excitation, MeshSnapshot, Params, Real, State};
 
 /// Phase τ_c = (k + offset) / N inside the mesh cycle, computed from the step index.
@@ -28,6 +28,73 @@ pub fn step_excitation<T: Real>(step: u32, cycle_phase: &[T], p: &Params<T>) -> 
         start: excitation(phase(step, 0.0, p), cycle_phase, p),
         mid: excitation(phase(step, 0.5, p), cycle_phase, p),
         end: excitation(phase(step, 1.0, p), cycle_phase, p),
+    }
+}
+
+/// The excitation at the 2N + 1 stage phases τ_c = j/(2N), j = 0..=2N, of a
+/// mesh cycle (step k's three stages are j = 2k, 2k + 1, 2k + 2): evaluated
+/// once per member instead of twice per step. The GPU kernel reads the same
+/// table in f32 (`backend::gpu::layout::stage_table`). For the time WM argument
+/// the heights change from cycle to cycle: the table holds them as zero and
+/// [`StageTable::at`] sums them at each stage.
+#[derive(Clone, Debug, PartialEq)]
+pub struct StageTable<T> {
+    pub entries: Vec<Excitation<T>>,
+    /// The WM heights are summed per stage (time argument), not tabled.
+    pub heights_per_cycle: bool,
+}
+
+impl<T: Real> StageTable<T> {
+    pub fn new(p: &Params<T>) -> StageTable<T> {
+        let phases = vec![T::zero(); p.wm_wavenumber.len()];
+        let heights_per_cycle = p.wm_argument == WmArgument::Time;
+        let n = 2 * p.steps_per_cycle;
+        let entries = (0..=n)
+            .map(|j| {
+                let mut ex = excitation(T::c(j as f64 / n as f64), &phases, p);
+                if heights_per_cycle {
+                    ex.heights = (T::zero(), T::zero());
+                }
+                ex
+            })
+            .collect();
+        StageTable {
+            entries,
+            heights_per_cycle,
+        }
+    }
+
+    /// The excitation at stage phase j/(2N) of the cycle whose WM start
+    /// phases are `cycle_phase`: bit for bit what [`excitation`] gives there.
+    pub fn at(&self, j: u32, cycle_phase: &[T], p: &Params<T>) -> Excitation<T> {
+        let mut ex = self.entries[j as usize];
+        if self.heights_per_cycle {
+            ex.heights = surface_heights(ex.tau_c, cycle_phase, p);
+        }
+        ex
+    }
+}
+
+/// Where a run takes the excitation at stage phase j/(2N) from.
+#[derive(Clone, Copy, Debug)]
+pub enum Stages<'a, T> {
+    /// Evaluated from the model at each stage (the reference).
+    Evaluated,
+    /// Read from a table (the CPU backend's fast path, as the kernel does).
+    Table(&'a StageTable<T>),
+}
+
+impl<T: Real> Stages<'_, T> {
+    fn at(&self, j: u32, cycle_phase: &[T], p: &Params<T>) -> Excitation<T> {
+        match self {
+            // (2k + o)/(2N) is (k + o/2)/N exactly: the same phase as `phase`.
+            Stages::Evaluated => excitation(
+                T::c(j as f64 / (2 * p.steps_per_cycle) as f64),
+                cycle_phase,
+                p,
+            ),
+            Stages::Table(table) => table.at(j, cycle_phase, p),
+        }
     }
 }
 
@@ -123,6 +190,27 @@ pub fn run<T: Real>(
     start: State<T>,
     transient: u64,
     recorded: u64,
+    shadow: Option<&mut Shadow<T>>,
+    observe: impl FnMut(Sample<'_, T>),
+) -> Result<State<T>, Diverged> {
+    run_with(
+        p,
+        Stages::Evaluated,
+        start,
+        transient,
+        recorded,
+        shadow,
+        observe,
+    )
+}
+
+/// As [`run`], with the excitation from `stages`.
+pub fn run_with<T: Real>(
+    p: &Params<T>,
+    stages: Stages<'_, T>,
+    start: State<T>,
+    transient: u64,
+    recorded: u64,
     mut shadow: Option<&mut Shadow<T>>,
     mut observe: impl FnMut(Sample<'_, T>),
 ) -> Result<State<T>, Diverged> {
@@ -145,13 +233,14 @@ pub fn run<T: Real>(
             .as_deref_mut()
             .and_then(|shadow| shadow.cycle_start(cycle, &state))
         {
-            Some(shadow_state) => advance_cycle(
+            Some(shadow_state) => advance_cycle_with(
                 &mut [&mut state, shadow_state],
+                stages,
                 &cycle_phase,
                 p,
                 &mut observer,
             ),
-            None => advance_cycle(&mut [&mut state], &cycle_phase, p, &mut observer),
+            None => advance_cycle_with(&mut [&mut state], stages, &cycle_phase, p, &mut observer),
         }
         if !bounded(&state) {
             return Err(Diverged {
@@ -173,14 +262,25 @@ pub fn advance_cycle<T: Real>(
     states: &mut [&mut State<T>],
     cycle_phase: &[T],
     p: &Params<T>,
+    observe: impl FnMut(u32, &State<T>, &MeshSnapshot<T>),
+) {
+    advance_cycle_with(states, Stages::Evaluated, cycle_phase, p, observe)
+}
+
+/// As [`advance_cycle`], with the excitation from `stages`.
+pub fn advance_cycle_with<T: Real>(
+    states: &mut [&mut State<T>],
+    stages: Stages<'_, T>,
+    cycle_phase: &[T],
+    p: &Params<T>,
     mut observe: impl FnMut(u32, &State<T>, &MeshSnapshot<T>),
 ) {
-    let mut start = excitation(phase(0, 0.0, p), cycle_phase, p);
+    let mut start = stages.at(0, cycle_phase, p);
     for step in 0..p.steps_per_cycle {
         let ex = StepExcitation {
             start,
-            mid: excitation(phase(step, 0.5, p), cycle_phase, p),
-            end: excitation(phase(step, 1.0, p), cycle_phase, p),
+            mid: stages.at(2 * step + 1, cycle_phase, p),
+            end: stages.at(2 * step + 2, cycle_phase, p),
         };
         for (i, state) in states.iter_mut().enumerate() {
             let (next, snapshot) = rk4_step(state, &ex, p);

@@ -437,27 +437,23 @@ pub fn wgsl_declarations() -> String {
     text
 }
 
-/// A member's stage table: `model::excitation` in f64 at τ = j/(2N), j = 0..=2N
-/// (the stage phases of every step; the last is the cycle's end). For the roll
-/// argument the WM heights repeat every cycle; for the time argument they are
-/// zero here and the kernel sums them itself.
+/// A member's stage table: `integrate::StageTable` in f64, τ = j/(2N),
+/// j = 0..=2N (the stage phases of every step; the last is the cycle's end),
+/// rounded to f32. For the time argument the WM heights are zero here and the
+/// kernel sums them itself.
 pub fn stage_table(config: &crate::model::Config) -> Vec<StageEntryGpu> {
     let p = Params::<f64>::new(config);
-    let phases = vec![0.0; p.wm_wavenumber.len()];
-    let time_argument = p.wm_argument == crate::model::backlash::WmArgument::Time;
-    let n = 2 * p.steps_per_cycle;
-    (0..=n)
-        .map(|j| {
-            let ex = crate::model::excitation(j as f64 / n as f64, &phases, &p);
-            let (z1, z2) = if time_argument {
-                (0.0, 0.0)
-            } else {
-                ex.heights
-            };
-            StageEntryGpu {
-                heights_ste: [z1 as f32, z2 as f32, ex.ste.0 as f32, ex.ste.1 as f32],
-                stiffness: [ex.stiffness as f32, 0.0, 0.0, 0.0],
-            }
+    crate::integrate::StageTable::new(&p)
+        .entries
+        .iter()
+        .map(|ex| StageEntryGpu {
+            heights_ste: [
+                ex.heights.0 as f32,
+                ex.heights.1 as f32,
+                ex.ste.0 as f32,
+                ex.ste.1 as f32,
+            ],
+            stiffness: [ex.stiffness as f32, 0.0, 0.0, 0.0],
         })
         .collect()
 }
