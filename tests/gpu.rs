@@ -5,6 +5,7 @@
 mod common;
 
 use gearsweep::backend::cpu::{reference_twins, sweep_member};
+use gearsweep::backend::gpu::Grouping;
 use gearsweep::model::backlash::{surface_heights, wm_cycle_phase, WmArgument};
 use gearsweep::model::{Config, Params, Variant};
 use gearsweep::sweep::check::{compare, Tolerances};
@@ -140,39 +141,68 @@ fn gpu_f32_matches_cpu_f32_over_a_short_horizon() {
     }
 }
 
-/// Every reading of the ambiguous equations (docs/MODEL.md, "Readings") as
-/// a word axis: the kernel follows the CPU f32 reference under each.
-#[test]
-fn gpu_f32_matches_cpu_f32_under_every_reading() {
-    let Some(gpu) = common::gpu_context() else {
-        return;
-    };
-    let base = common::config(Variant::Improved, 8000.0);
+/// Every reading of the ambiguous equations (docs/MODEL.md, "Readings") and
+/// both stiffness waves as word axes, over the three models (each on the
+/// kernel specialised for it): a grid of every combination.
+fn every_reading_jobs(base: &Config) -> Vec<MemberJob> {
     let axes = [
         "bearing.damping_gate=displacement,velocity,always",
         "friction.gate=literal,contact",
         "mesh.dte_rate=without_gamma_rate,with_gamma_rate",
         "gear.centre_distance_frame=single,printed",
+        "mesh.stiffness_wave=rectangular,harmonic",
     ];
     let grid = Grid::new(
-        vec![Variant::Compared, Variant::Improved],
+        vec![Variant::Traditional, Variant::Compared, Variant::Improved],
         std::iter::once(Axis::numbers(keys::SPEED, vec![2000.0, 9000.0]))
             .chain(
                 axes.iter()
                     .map(|a| Axis::parse_assignment(a).expect("axis")),
             )
             .collect(),
-        &base,
+        base,
     )
     .expect("grid");
+    all_jobs(&grid, base)
+}
+
+/// The kernel follows the CPU f32 reference under every reading, in every
+/// specialisation.
+#[test]
+fn gpu_f32_matches_cpu_f32_under_every_reading() {
+    let Some(gpu) = common::gpu_context() else {
+        return;
+    };
+    let base = common::config(Variant::Improved, 8000.0);
     let plan = plan(&base, 3, 3, 4, 2);
-    let js = all_jobs(&grid, &base);
+    let js = every_reading_jobs(&base);
     let gpu_records = gpu.integrate(&js, &plan, &|_| {}).expect("the kernel runs");
     let worst = assert_gpu_matches_cpu_f32(&js, &gpu_records, &plan, "readings");
     eprintln!(
         "readings: worst GPU–CPU f32 difference {worst:.3} of the bound over {} members",
         js.len()
     );
+}
+
+/// The per-model kernels compile out only what their model does not use:
+/// under every reading their records are bit for bit those of the generic
+/// kernel (friction and dynamic geometry compiled in, taken per member).
+#[test]
+fn specialised_kernels_give_the_generic_kernels_bits() {
+    let Some(gpu) = common::gpu_context() else {
+        return;
+    };
+    let base = common::config(Variant::Improved, 8000.0);
+    let plan = plan(&base, 3, 3, 4, 2);
+    let js = every_reading_jobs(&base);
+    let specialised = gpu.integrate(&js, &plan, &|_| {}).expect("the kernel runs");
+    let generic = gpu
+        .integrate_grouped(&js, &plan, &|_| {}, Grouping::Generic)
+        .expect("the kernel runs");
+    assert_eq!(specialised.len(), js.len());
+    for ((job, a), b) in js.iter().zip(&specialised).zip(&generic) {
+        assert_eq!(a, b, "{:?} member {}", job.spec.model, job.spec.index);
+    }
 }
 
 #[test]
@@ -481,4 +511,54 @@ fn a_sweep_begun_on_the_gpu_and_finished_on_the_cpu_records_both() {
     let provenance = common::metadata(&out, "provenance");
     assert_eq!(provenance["backend"], "cpu | gpu", "{provenance:?}");
     assert_eq!(provenance["precision"], "f64 | f32", "{provenance:?}");
+}
+
+/// scripts/gpu-bench.sh, the measurement prepared for the first real GPU, in
+/// its reduced size on this adapter (lavapipe in CI): every step runs and
+/// leaves its output, its figures and its row of timings under $OUT.
+#[test]
+fn gpu_bench_script_runs_end_to_end_in_its_reduced_size() {
+    if common::gpu_context().is_none() {
+        return;
+    }
+    let out = common::scratch("gpu-bench");
+    let run = std::process::Command::new("bash")
+        .arg(concat!(env!("CARGO_MANIFEST_DIR"), "/scripts/gpu-bench.sh"))
+        .env("OUT", &out)
+        .env("GPU_BENCH_SIZE", "reduced")
+        .env("GEARSWEEP_BIN", env!("CARGO_BIN_EXE_gearsweep"))
+        .output()
+        .expect("bash runs the script");
+    assert!(
+        run.status.success(),
+        "the script failed: {}",
+        common::text(&run)
+    );
+    for file in [
+        "machine.txt",
+        "nvidia-smi.txt",
+        "devices.txt",
+        "bench.log",
+        "map.log",
+        "ensemble.log",
+        "map/map_improved_class.png",
+        "ensemble/starts_improved.png",
+    ] {
+        assert!(
+            out.join(file).is_file(),
+            "no {file} under {}",
+            out.display()
+        );
+    }
+    let timings = std::fs::read_to_string(out.join("timings.txt")).expect("timings.txt");
+    for name in ["bench", "map", "ensemble"] {
+        assert!(
+            timings.lines().any(|l| l.starts_with(name)),
+            "no {name} row in timings.txt:\n{timings}"
+        );
+    }
+    let bench = std::fs::read_to_string(out.join("bench.log")).expect("bench.log");
+    assert!(bench.contains("member-steps/s"), "{bench}");
+    let map = std::fs::read_to_string(out.join("map.log")).expect("map.log");
+    assert!(map.contains("check passed"), "{map}");
 }

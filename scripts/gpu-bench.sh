@@ -1,0 +1,113 @@
+#!/usr/bin/env bash
+# gpu-bench.sh: the measurement for the first real GPU this project runs on.
+# Builds the release binary, runs the GPU tests, `gearsweep bench`, a
+# 1024 × 1024 speed × Ra map (2000 + 300 cycles, improved model) with the CPU
+# check, and an initial-state ensemble (1,000,000 members); writes the
+# adapter information (nvidia-smi, `gearsweep devices`), every command's
+# output, its /usr/bin/time -v report, the figures and a timings table under
+# $OUT. Sized to fit in 8 minutes on an H100 (docs/PERFORMANCE.md).
+#
+#   OUT=DIR scripts/gpu-bench.sh
+#
+# Environment:
+#   OUT               where everything goes (default: ./gpu-bench-out)
+#   GPU_BENCH_SIZE    full (default) or reduced: a 16 × 16 map of 20 + 10
+#                     cycles, a 64-member bench of 4 cycles and a 160-member
+#                     ensemble, which runs end to end on lavapipe in seconds
+#   GEARSWEEP_BIN     an already built binary: skips the build
+#   GPU_BENCH_TESTS   1 runs `cargo test --release --test gpu` (default 1 in
+#                     full mode, 0 in reduced mode)
+#   STEP_TIMEOUT      seconds allowed to each step (default 420)
+set -euo pipefail
+cd "$(dirname "$0")/.."
+OUT="${OUT:-$PWD/gpu-bench-out}"
+SIZE="${GPU_BENCH_SIZE:-full}"
+STEP_TIMEOUT="${STEP_TIMEOUT:-420}"
+mkdir -p "$OUT"
+OUT="$(realpath "$OUT")"
+export XDG_RUNTIME_DIR="${XDG_RUNTIME_DIR:-$(mktemp -d)}"
+chmod 700 "$XDG_RUNTIME_DIR"
+
+case "$SIZE" in
+    full)
+        TESTS="${GPU_BENCH_TESTS:-1}"
+        BENCH=(bench --backend gpu --analyses --members 262144)
+        SPEEDS="$(seq -s, 2000 12 14276)"                                  # 1024 speeds, rpm
+        RAS="$(awk 'BEGIN { for (i = 0; i < 1024; i++) printf "%s%.3f", (i ? "," : ""), 0.1 + 0.003 * i }')"
+        MAP_CYCLES=(--transient 2000 --cycles 300)
+        ENSEMBLE=(--speed 2000:11990:10 --initial 1000)
+        ;;
+    reduced)
+        TESTS="${GPU_BENCH_TESTS:-0}"
+        BENCH=(bench --backend gpu --members 64 --cycles 4)
+        SPEEDS="$(seq -s, 2000 500 9500)"                                  # 16 speeds, rpm
+        RAS="$(awk 'BEGIN { for (i = 0; i < 16; i++) printf "%s%.1f", (i ? "," : ""), 0.1 + 0.2 * i }')"
+        MAP_CYCLES=(--transient 20 --cycles 10)
+        ENSEMBLE=(--speed 2000:2090:10 --initial 16)
+        ;;
+    *)
+        echo "GPU_BENCH_SIZE must be full or reduced, not '$SIZE'" >&2
+        exit 2
+        ;;
+esac
+
+TIMINGS="$OUT/timings.txt"
+printf '%-10s %9s  %s\n' step wall_s command > "$TIMINGS"
+
+# step NAME COMMAND…: runs COMMAND under /usr/bin/time -v (where installed) and the step
+# timeout, its output in $OUT/NAME.log, the time report in $OUT/NAME.time, a
+# row in timings.txt; a failing step fails the script after its row is written.
+step() {
+    local name="$1"
+    shift
+    echo "== $name: $*"
+    local start end status=0
+    start="$(date +%s.%N)"
+    local timer=()
+    if [[ -x /usr/bin/time ]]; then
+        timer=(/usr/bin/time -v -o "$OUT/$name.time")
+    fi
+    timeout "$STEP_TIMEOUT" "${timer[@]}" "$@" > "$OUT/$name.log" 2>&1 || status=$?
+    end="$(date +%s.%N)"
+    local command="$*"
+    printf '%-10s %9.2f  %s\n' "$name" "$(awk "BEGIN { print $end - $start }")" "${command:0:160}" >> "$TIMINGS"
+    tail -n 5 "$OUT/$name.log"
+    if [[ "$status" != 0 ]]; then
+        echo "step $name failed with status $status (see $OUT/$name.log)" >&2
+        exit "$status"
+    fi
+}
+
+{
+    echo "date: $(date -u +%FT%TZ)"
+    echo "host: $(uname -a)"
+    echo "commit: $(git rev-parse HEAD 2>/dev/null || echo unknown)"
+    echo "size: $SIZE"
+    nproc | sed 's/^/cpus: /'
+} > "$OUT/machine.txt"
+if command -v nvidia-smi > /dev/null 2>&1; then
+    nvidia-smi > "$OUT/nvidia-smi.txt" 2>&1 || true
+    nvidia-smi --query-gpu=name,driver_version,memory.total,clocks.max.sm,power.limit --format=csv \
+        >> "$OUT/nvidia-smi.txt" 2>&1 || true
+else
+    echo "nvidia-smi not found" > "$OUT/nvidia-smi.txt"
+fi
+
+if [[ -n "${GEARSWEEP_BIN:-}" ]]; then
+    BIN="$(realpath "$GEARSWEEP_BIN")"
+else
+    step build cargo build --release
+    BIN="$(cargo metadata --format-version 1 --no-deps | python3 -c 'import json, sys; print(json.load(sys.stdin)["target_directory"])')/release/gearsweep"
+fi
+"$BIN" devices > "$OUT/devices.txt" 2>&1
+
+if [[ "$TESTS" == 1 ]]; then
+    step tests env GEARSWEEP_REQUIRE_GPU=1 cargo test --release --test gpu
+fi
+step bench "$BIN" "${BENCH[@]}"
+step map "$BIN" sweep --backend gpu --model improved --speed "$SPEEDS" --ra "$RAS" \
+    "${MAP_CYCLES[@]}" --poincare 16 --check 8 --plot "$OUT/map"
+step ensemble "$BIN" sweep --backend gpu --model improved "${ENSEMBLE[@]}" \
+    --transient 20 --cycles 20 --steps-per-cycle 32 --poincare 20 --check 2 --plot "$OUT/ensemble"
+echo "== done: $OUT"
+cat "$TIMINGS"
