@@ -193,11 +193,13 @@ fn lane_stages(members: &[&Params<f64>]) -> Vec<LaneStage> {
 }
 
 /// Each lane of `x` through a scalar function (the rare large-angle branch).
+#[inline(always)]
 fn per_lane(x: V, f: impl Fn(f64) -> f64) -> V {
     V::from(x.to_array().map(f))
 }
 
 /// Mirror: model::backlash::dead_zone.
+#[inline(always)]
 fn dead_zone(q: V, b1: V) -> V {
     q.cmp_gt(b1)
         .blend(q - b1, q.cmp_lt(-b1).blend(q + b1, V::ZERO))
@@ -205,6 +207,7 @@ fn dead_zone(q: V, b1: V) -> V {
 
 /// Mirror: model::geometry::small_atan; a lane beyond the series' range takes
 /// the scalar function (atan), as the reference does.
+#[inline(always)]
 fn small_atan_lanes(x: V) -> V {
     if x.abs().cmp_lt(V::splat(SERIES_LIMIT)).all() {
         let x2 = x * x;
@@ -219,6 +222,7 @@ fn small_atan_lanes(x: V) -> V {
 }
 
 /// Mirror: model::geometry::small_sin_cos.
+#[inline(always)]
 fn small_sin_cos_lanes(x: V) -> (V, V) {
     if x.abs().cmp_lt(V::splat(SERIES_LIMIT)).all() {
         let x2 = x * x;
@@ -245,6 +249,7 @@ fn small_sin_cos_lanes(x: V) -> (V, V) {
 }
 
 /// Mirror: model::geometry::centre_offsets.
+#[inline(always)]
 fn centre_offsets(dx: V, dy: V, frame: CentreFrame) -> (V, V) {
     match frame {
         CentreFrame::Single => (dx, dy),
@@ -262,6 +267,7 @@ struct LaneGeometry {
 }
 
 /// Mirror: model::geometry::mesh_geometry.
+#[inline(always)]
 fn mesh_geometry(dx: V, dy: V, p: &LaneParams) -> LaneGeometry {
     let a_s = p.centre_distance_um;
     let c = p.base_sum_um;
@@ -283,6 +289,7 @@ fn mesh_geometry(dx: V, dy: V, p: &LaneParams) -> LaneGeometry {
 }
 
 /// Mirror: model::geometry::gamma_rate.
+#[inline(always)]
 fn gamma_rate((dx, dy): (V, V), (dx_rate, dy_rate): (V, V), p: &LaneParams) -> V {
     let a_s = p.centre_distance_um;
     let c = p.base_sum_um;
@@ -298,12 +305,14 @@ fn gamma_rate((dx, dy): (V, V), (dx_rate, dy_rate): (V, V), p: &LaneParams) -> V
 }
 
 /// tanh from one exp, odd by construction: sign(x) (1 − e^{−2|x|}) / (1 + e^{−2|x|}).
+#[inline(always)]
 fn tanh(x: V) -> V {
     let e = (V::splat(-2.0) * x.abs()).exp();
     ((V::ONE - e) / (V::ONE + e)).copysign(x)
 }
 
 /// Mirror: model::friction::friction_coefficient (the early returns as masks).
+#[inline(always)]
 fn friction_coefficient(s1: V, s2: V, load: V, p: &LaneParams) -> V {
     if p.key.friction_law == FrictionLaw::Constant {
         return p.friction_coefficient;
@@ -335,6 +344,7 @@ fn friction_coefficient(s1: V, s2: V, load: V, p: &LaneParams) -> V {
 
 /// Mirror: model::friction::tooth_friction and pair_friction: (F_f, M1, M2);
 /// the pairs beyond a lane's count add zero.
+#[inline(always)]
 fn tooth_friction(ex: &LaneStage, mesh_force: V, line_of_action_um: V, p: &LaneParams) -> [V; 3] {
     let load = match p.key.load_sharing {
         LoadSharing::Equal => mesh_force / ex.pairs,
@@ -356,6 +366,7 @@ fn tooth_friction(ex: &LaneStage, mesh_force: V, line_of_action_um: V, p: &LaneP
 }
 
 /// Mirror: model::backlash::bearing_damping_gate.
+#[inline(always)]
 fn bearing_damping_gate(delta: V, rate: V, p: &LaneParams) -> V {
     let on = match p.key.bearing_gate {
         BearingDampingGate::Displacement => delta.abs().cmp_gt(p.clearance_half_um),
@@ -376,6 +387,7 @@ struct LaneSnapshot {
 }
 
 /// Mirror: model::rhs::evaluate.
+#[inline(always)]
 fn evaluate(s: &LaneState, ex: &LaneStage, p: &LaneParams) -> (LaneState, LaneSnapshot) {
     let [x1, y1, x2, y2, r, _, vx1, vy1, vx2, vy2, vr, vm] = *s;
     let dynamic = p.key.variant.dynamic_geometry_enabled();
@@ -462,11 +474,13 @@ fn evaluate(s: &LaneState, ex: &LaneStage, p: &LaneParams) -> (LaneState, LaneSn
 }
 
 /// s + k h, component by component.
+#[inline(always)]
 fn advanced(s: &LaneState, k: &LaneState, h: V) -> LaneState {
     std::array::from_fn(|i| s[i] + k[i] * h)
 }
 
 /// Mirror: integrate::rk4_step.
+#[inline(always)]
 fn rk4_step(s: &LaneState, stages: &[LaneStage], p: &LaneParams) -> (LaneState, LaneSnapshot) {
     let h = V::splat(p.step);
     let half = V::splat(0.5 * p.step);
@@ -531,30 +545,7 @@ pub fn sweep_lanes(jobs: &[&MemberJob], plan: &RunPlan) -> Vec<MemberRecord> {
         .iter()
         .map(|_| RawAccumulator::for_plan(plan))
         .collect();
-    let (transient, total) = (plan.transient_cycles as u64, plan.total_cycles());
-    for cycle in 0..total {
-        let recording = cycle >= transient;
-        for step in 0..p.key.steps_per_cycle {
-            let j = 2 * step as usize;
-            let (next, snapshot) = rk4_step(&s, &stages[j..j + 3], &p);
-            if recording {
-                for (lane, acc) in accs.iter_mut().enumerate() {
-                    if acc.diverged_cycle.is_none() {
-                        acc.record(step, &lane_snapshot(&snapshot, lane));
-                    }
-                }
-            }
-            s = next;
-        }
-        for (lane, acc) in accs.iter_mut().enumerate() {
-            if acc.diverged_cycle.is_none() && !bounded(&lane_state(&s, lane)) {
-                acc.diverged_cycle = Some(cycle);
-            }
-        }
-        if accs.iter().all(|acc| acc.diverged_cycle.is_some()) {
-            break;
-        }
-    }
+    integrate_lanes(&mut s, &mut accs, &stages, &p, plan);
     jobs.iter()
         .zip(accs.iter_mut())
         .zip(&members)
@@ -573,4 +564,73 @@ pub fn sweep_lanes(jobs: &[&MemberJob], plan: &RunPlan) -> Vec<MemberRecord> {
             )
         })
         .collect()
+}
+
+/// The cycle loop of [`sweep_lanes`]: the AVX2 build of [`cycles`] where the
+/// CPU has AVX2 and FMA, else the baseline (SSE2) one. Both round alike: the
+/// compiler contracts no multiply and add into an FMA, and wide chose its
+/// own code paths when it was compiled.
+fn integrate_lanes(
+    s: &mut LaneState,
+    accs: &mut [RawAccumulator],
+    stages: &[LaneStage],
+    p: &LaneParams,
+    plan: &RunPlan,
+) {
+    #[cfg(target_arch = "x86_64")]
+    if std::is_x86_feature_detected!("avx2") && std::is_x86_feature_detected!("fma") {
+        // SAFETY: the CPU has the features `cycles_avx2` is compiled for.
+        return unsafe { cycles_avx2(s, accs, stages, p, plan) };
+    }
+    cycles(s, accs, stages, p, plan)
+}
+
+/// [`cycles`] compiled for AVX2 and FMA: wide's f64x4 halves are fused into
+/// 256-bit registers where the compiler can.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+fn cycles_avx2(
+    s: &mut LaneState,
+    accs: &mut [RawAccumulator],
+    stages: &[LaneStage],
+    p: &LaneParams,
+    plan: &RunPlan,
+) {
+    cycles(s, accs, stages, p, plan)
+}
+
+/// Every cycle of the plan for the lanes of `s`, recording into `accs` (one
+/// per member; lanes beyond them are padding) until every member diverged.
+#[inline(always)]
+fn cycles(
+    s: &mut LaneState,
+    accs: &mut [RawAccumulator],
+    stages: &[LaneStage],
+    p: &LaneParams,
+    plan: &RunPlan,
+) {
+    let (transient, total) = (plan.transient_cycles as u64, plan.total_cycles());
+    for cycle in 0..total {
+        let recording = cycle >= transient;
+        for step in 0..p.key.steps_per_cycle {
+            let j = 2 * step as usize;
+            let (next, snapshot) = rk4_step(s, &stages[j..j + 3], p);
+            if recording {
+                for (lane, acc) in accs.iter_mut().enumerate() {
+                    if acc.diverged_cycle.is_none() {
+                        acc.record(step, &lane_snapshot(&snapshot, lane));
+                    }
+                }
+            }
+            *s = next;
+        }
+        for (lane, acc) in accs.iter_mut().enumerate() {
+            if acc.diverged_cycle.is_none() && !bounded(&lane_state(s, lane)) {
+                acc.diverged_cycle = Some(cycle);
+            }
+        }
+        if accs.iter().all(|acc| acc.diverged_cycle.is_some()) {
+            break;
+        }
+    }
 }

@@ -219,8 +219,10 @@ pub fn run(args: &BenchArgs) -> Result<()> {
     if matches!(args.backend, BackendChoice::Auto | BackendChoice::Cpu) {
         let mut cpu = CpuBackend;
         let m = time_backend(&mut cpu, &grid, &base, &plan, false)?;
-        // The reference is scalar f64: its peak is one lane per FMA port.
-        cpu_rate = Some(report("cpu", &cpu.info().adapter, &m, cpu_peak_gflops(1.0)));
+        // The backend runs f64x4 lanes (SSE2, or AVX2 where the CPU has it):
+        // its peak is f64 at 128 bits (two lanes) per FMA port, the width of
+        // SSE2 and of Zen 1's pipes; a core with 256-bit FMA pipes has twice it.
+        cpu_rate = Some(report("cpu", &cpu.info().adapter, &m, cpu_peak_gflops(2.0)));
         if args.analyses {
             analyses_overhead(&mut cpu, &grid, &base, &plan, &m)?;
         }
