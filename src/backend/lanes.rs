@@ -352,12 +352,16 @@ fn tooth_friction(ex: &LaneStage, mesh_force: V, line_of_action_um: V, p: &LaneP
     };
     let mut forces = [V::ZERO; 3];
     for pair in 0..p.key.max_pairs.max(1) {
+        // The reference adds only the pairs in contact; skip a pair no lane has.
+        let active = V::splat(pair as f64).cmp_lt(ex.pairs);
+        if pair > 0 && active.none() {
+            continue;
+        }
         let roll = p.base_pitch_um * V::splat(ex.tau_c + pair as f64);
         let s1 = line_of_action_um - p.approach_2_um + roll;
         let s2 = p.approach_2_um - roll;
         let direction = tanh((s1 / p.rb1_um - s2 / p.rb2_um) / p.sign_smoothing);
         let force = direction * friction_coefficient(s1, s2, load, p) * load;
-        let active = V::splat(pair as f64).cmp_lt(ex.pairs);
         forces[0] += active.blend(force, V::ZERO);
         forces[1] += active.blend(force * s1 / p.rb1_um, V::ZERO);
         forces[2] += active.blend(force * s2 / p.rb2_um, V::ZERO);
