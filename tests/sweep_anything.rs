@@ -4,7 +4,7 @@
 
 mod common;
 
-use gearsweep::backend::cpu::{sweep_member, CpuBackend};
+use gearsweep::backend::cpu::CpuBackend;
 use gearsweep::model::{Config, Variant};
 use gearsweep::output::sweep_file::read_sweep_records;
 use gearsweep::sweep::attractors::AttractorSink;
@@ -12,7 +12,7 @@ use gearsweep::sweep::keys::{self, Setter, KEYS};
 use gearsweep::sweep::pipeline::Collected;
 use gearsweep::sweep::starts::{carried, Start, Starts};
 use gearsweep::sweep::study::GridRequest;
-use gearsweep::sweep::{Axis, Branches, Grid, Outcome, Sweep, SweepOptions};
+use gearsweep::sweep::{Axis, Backend, Branches, Grid, Outcome, Sweep, SweepOptions};
 
 use common::{gearsweep, gpu_available, scratch, text};
 
@@ -361,14 +361,16 @@ fn continuation_starts_each_member_from_its_neighbours_final_state() {
                 assert_eq!(s[4], f[4]);
             }
         }
-        // The record is what the reference gives from that start.
+        // The record is what the CPU backend gives from that start, run
+        // alone: its lanes do not depend on each other. (It is the reference's
+        // record from that start bit for bit where no friction enters, within
+        // the rounding of the lanes' exp and ln otherwise: tests/cpu_lanes.rs.)
         let mut again = job.clone();
         again.start = record.start;
-        assert_eq!(
-            &sweep_member::<f64>(&again, &sweep.plan),
-            record,
-            "member {index}"
-        );
+        let alone = CpuBackend
+            .integrate(std::slice::from_ref(&again), &sweep.plan, &|_| {})
+            .expect("integrates");
+        assert_eq!(&alone[0], record, "member {index}");
     }
     // The up branch climbs: its member at 3400 continues 3000; the down
     // branch descends: its member at 3400 continues 3800.
