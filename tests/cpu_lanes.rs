@@ -4,10 +4,9 @@
 
 mod common;
 
-use gearsweep::backend::cpu::{reference_twins, sweep_member, sweep_member_tabled, CpuBackend};
+use gearsweep::backend::cpu::{sweep_member, sweep_member_tabled, CpuBackend};
 use gearsweep::model::backlash::WmArgument;
 use gearsweep::model::{Config, Variant};
-use gearsweep::sweep::check::{compare, Tolerances};
 use gearsweep::sweep::{jobs, keys, Axis, Backend, Grid, MemberJob, MemberRecord, RunPlan};
 
 fn plan(config: &Config, transient: u32, recorded: u32, poincare_k: u32) -> RunPlan {
@@ -146,50 +145,10 @@ fn tabled_excitation_gives_the_reference_bits() {
 #[test]
 fn cpu_lanes_pass_the_check_in_periodic_and_chaotic_regimes() {
     let base = common::config(Variant::Improved, 8000.0);
-    let members = [
-        (Variant::Improved, 8000.0),
-        (Variant::Traditional, 8000.0),
-        (Variant::Compared, 12000.0),
-        (Variant::Improved, 2120.0),
-        (Variant::Traditional, 2160.0),
-    ];
-    let js: Vec<MemberJob> = members
-        .iter()
-        .map(|&(model, speed)| {
-            let grid = Grid::new(
-                vec![model],
-                vec![Axis::numbers(keys::SPEED, vec![speed])],
-                &base,
-            )
-            .expect("grid");
-            jobs(&grid, &base, 0..1).remove(0)
-        })
-        .collect();
+    let js = common::regime_members(&base);
     let plan = RunPlan::new(&base, 100, 100);
     let records = CpuBackend
         .integrate(&js, &plan, &|_| {})
         .expect("integrates");
-    let tol = Tolerances::new(
-        plan.steps_per_cycle,
-        plan.recorded_cycles,
-        plan.poincare_k,
-        base.run.poincare_tolerance,
-    );
-    let mut periodic = 0;
-    for (job, fast) in js.iter().zip(&records) {
-        let reference = sweep_member::<f64>(job, &plan);
-        let twins = reference_twins(job, &plan, &tol.perturbations_um);
-        let check = compare(fast, &reference, &twins, &tol);
-        eprintln!("{:?} {} rpm: {check:?}", job.spec.model, job.spec.speed_rpm);
-        assert!(
-            check.passed,
-            "{:?} {} rpm: {check:?}",
-            job.spec.model, job.spec.speed_rpm
-        );
-        periodic += check.periodic as u32;
-    }
-    assert!(
-        periodic >= 2,
-        "the members must include periodic ones: {periodic}"
-    );
+    common::assert_passes_the_check(&js, &records, &plan, &base);
 }

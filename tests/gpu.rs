@@ -4,11 +4,10 @@
 
 mod common;
 
-use gearsweep::backend::cpu::{reference_twins, sweep_member};
+use gearsweep::backend::cpu::sweep_member;
 use gearsweep::backend::gpu::Grouping;
 use gearsweep::model::backlash::{surface_heights, wm_cycle_phase, WmArgument};
 use gearsweep::model::{Config, Params, Variant};
-use gearsweep::sweep::check::{compare, Tolerances};
 use gearsweep::sweep::{
     jobs, keys, run_sweep, Axis, BackendError, Grid, MemberJob, MemberRecord, RunPlan,
 };
@@ -211,58 +210,10 @@ fn gpu_matches_cpu_f64_in_periodic_and_chaotic_regimes() {
         return;
     };
     let base = common::config(Variant::Improved, 8000.0);
-    let members = [
-        (Variant::Improved, 8000.0),
-        (Variant::Traditional, 8000.0),
-        (Variant::Compared, 12000.0),
-        (Variant::Improved, 2120.0),
-        (Variant::Traditional, 2160.0),
-    ];
-    let js: Vec<MemberJob> = members
-        .iter()
-        .map(|&(model, speed)| {
-            let grid = Grid::new(
-                vec![model],
-                vec![
-                    Axis::numbers(keys::SPEED, vec![speed]),
-                    Axis::numbers(&keys::RA, vec![0.8]),
-                    Axis::numbers(&keys::DIM, vec![1.1]),
-                ],
-                &base,
-            )
-            .expect("grid");
-            all_jobs(&grid, &base).remove(0)
-        })
-        .collect();
+    let js = common::regime_members(&base);
     let plan = RunPlan::new(&base, 100, 100);
     let gpu_records = gpu.integrate(&js, &plan, &|_| {}).expect("the kernel runs");
-    let tol = Tolerances::new(
-        plan.steps_per_cycle,
-        plan.recorded_cycles,
-        plan.poincare_k,
-        base.run.poincare_tolerance,
-    );
-    let (mut periodic, mut chaotic) = (0, 0);
-    for (job, g) in js.iter().zip(&gpu_records) {
-        let reference = sweep_member::<f64>(job, &plan);
-        let twins: Vec<MemberRecord> = reference_twins(job, &plan, &tol.perturbations_um);
-        let check = compare(g, &reference, &twins, &tol);
-        eprintln!("{:?} {} rpm: {check:?}", job.spec.model, job.spec.speed_rpm);
-        assert!(
-            check.passed,
-            "{:?} {} rpm outside the stated tolerances: {check:?}",
-            job.spec.model, job.spec.speed_rpm
-        );
-        if check.periodic {
-            periodic += 1;
-        } else {
-            chaotic += 1;
-        }
-    }
-    assert!(
-        periodic >= 2 && chaotic >= 1,
-        "the members must cover both regimes: {periodic} periodic, {chaotic} chaotic"
-    );
+    common::assert_passes_the_check(&js, &gpu_records, &plan, &base);
 }
 
 #[test]

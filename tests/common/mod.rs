@@ -8,9 +8,13 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 use std::sync::OnceLock;
 
+use gearsweep::backend::cpu::{reference_twins, sweep_member};
 use gearsweep::backend::gpu::GpuContext;
 use gearsweep::model::{Config, Variant};
-use gearsweep::sweep::{Backend, BackendError, BackendInfo, MemberJob, MemberRecord, RunPlan};
+use gearsweep::sweep::check::{compare, Tolerances};
+use gearsweep::sweep::{
+    jobs, keys, Axis, Backend, BackendError, BackendInfo, Grid, MemberJob, MemberRecord, RunPlan,
+};
 
 /// The defaults with the given model and speed, validated.
 pub fn config(model: Variant, speed_rpm: f64) -> Config {
@@ -231,4 +235,70 @@ pub fn metadata(path: &Path, name: &str) -> std::collections::BTreeMap<String, S
         })
         .last()
         .unwrap_or_else(|| panic!("no {name} metadata in {}", path.display()))
+}
+
+/// Members of every model in periodic and in chaotic regimes (defaults, Ra
+/// 0.8 µm, D 1.1): what a backend's check against the reference must cover.
+pub fn regime_members(base: &Config) -> Vec<MemberJob> {
+    let members = [
+        (Variant::Improved, 8000.0),
+        (Variant::Traditional, 8000.0),
+        (Variant::Compared, 12000.0),
+        (Variant::Improved, 2120.0),
+        (Variant::Traditional, 2160.0),
+    ];
+    members
+        .iter()
+        .map(|&(model, speed)| {
+            let grid = Grid::new(
+                vec![model],
+                vec![
+                    Axis::numbers(keys::SPEED, vec![speed]),
+                    Axis::numbers(&keys::RA, vec![0.8]),
+                    Axis::numbers(&keys::DIM, vec![1.1]),
+                ],
+                base,
+            )
+            .expect("grid");
+            jobs(&grid, base, 0..1).remove(0)
+        })
+        .collect()
+}
+
+/// Asserts that every record of `js` (a backend's) passes the sweep's check
+/// against the f64 reference and its twins, and that the members covered at
+/// least two periodic and one chaotic regime.
+pub fn assert_passes_the_check(
+    js: &[MemberJob],
+    records: &[MemberRecord],
+    plan: &RunPlan,
+    base: &Config,
+) {
+    let tol = Tolerances::new(
+        plan.steps_per_cycle,
+        plan.recorded_cycles,
+        plan.poincare_k,
+        base.run.poincare_tolerance,
+    );
+    let (mut periodic, mut chaotic) = (0, 0);
+    for (job, record) in js.iter().zip(records) {
+        let reference = sweep_member::<f64>(job, plan);
+        let twins = reference_twins(job, plan, &tol.perturbations_um);
+        let check = compare(record, &reference, &twins, &tol);
+        eprintln!("{:?} {} rpm: {check:?}", job.spec.model, job.spec.speed_rpm);
+        assert!(
+            check.passed,
+            "{:?} {} rpm outside the stated tolerances: {check:?}",
+            job.spec.model, job.spec.speed_rpm
+        );
+        if check.periodic {
+            periodic += 1;
+        } else {
+            chaotic += 1;
+        }
+    }
+    assert!(
+        periodic >= 2 && chaotic >= 1,
+        "the members must cover both regimes: {periodic} periodic, {chaotic} chaotic"
+    );
 }
