@@ -7,7 +7,7 @@ mod common;
 use gearsweep::backend::cpu::{sweep_member, sweep_member_tabled, CpuBackend};
 use gearsweep::model::backlash::WmArgument;
 use gearsweep::model::{Config, Variant};
-use gearsweep::sweep::{jobs, keys, Axis, Backend, Grid, MemberJob, MemberRecord, RunPlan};
+use gearsweep::sweep::{Backend, MemberJob, MemberRecord, RunPlan};
 
 fn plan(config: &Config, transient: u32, recorded: u32, poincare_k: u32) -> RunPlan {
     let mut c = config.clone();
@@ -16,31 +16,10 @@ fn plan(config: &Config, transient: u32, recorded: u32, poincare_k: u32) -> RunP
     RunPlan::new(&c, poincare_k, 8)
 }
 
-/// Every reading switch as a word axis, over all three models and five speeds
-/// (a lane group of four and one of a single member per setting).
+/// Every reading switch over all three models and five speeds (a lane group
+/// of four and one of a single member per setting).
 fn every_reading(base: &Config) -> Vec<MemberJob> {
-    let axes = [
-        "bearing.damping_gate=displacement,velocity,always",
-        "friction.gate=literal,contact",
-        "mesh.dte_rate=without_gamma_rate,with_gamma_rate",
-        "gear.centre_distance_frame=single,printed",
-        "mesh.stiffness_wave=rectangular,harmonic",
-    ];
-    let grid = Grid::new(
-        vec![Variant::Traditional, Variant::Compared, Variant::Improved],
-        std::iter::once(Axis::numbers(
-            keys::SPEED,
-            vec![2000.0, 5000.0, 9000.0, 13000.0, 15000.0],
-        ))
-        .chain(
-            axes.iter()
-                .map(|a| Axis::parse_assignment(a).expect("axis")),
-        )
-        .collect(),
-        base,
-    )
-    .expect("grid");
-    jobs(&grid, base, 0..grid.len())
+    common::every_reading_jobs(base, &[2000.0, 5000.0, 9000.0, 13000.0, 15000.0])
 }
 
 /// Bound on the difference of two f64 runs of `steps` RK4 steps whose only

@@ -140,31 +140,6 @@ fn gpu_f32_matches_cpu_f32_over_a_short_horizon() {
     }
 }
 
-/// Every reading of the ambiguous equations (docs/MODEL.md, "Readings") and
-/// both stiffness waves as word axes, over the three models (each on the
-/// kernel specialised for it): a grid of every combination.
-fn every_reading_jobs(base: &Config) -> Vec<MemberJob> {
-    let axes = [
-        "bearing.damping_gate=displacement,velocity,always",
-        "friction.gate=literal,contact",
-        "mesh.dte_rate=without_gamma_rate,with_gamma_rate",
-        "gear.centre_distance_frame=single,printed",
-        "mesh.stiffness_wave=rectangular,harmonic",
-    ];
-    let grid = Grid::new(
-        vec![Variant::Traditional, Variant::Compared, Variant::Improved],
-        std::iter::once(Axis::numbers(keys::SPEED, vec![2000.0, 9000.0]))
-            .chain(
-                axes.iter()
-                    .map(|a| Axis::parse_assignment(a).expect("axis")),
-            )
-            .collect(),
-        base,
-    )
-    .expect("grid");
-    all_jobs(&grid, base)
-}
-
 /// The kernel follows the CPU f32 reference under every reading, in every
 /// specialisation.
 #[test]
@@ -174,7 +149,7 @@ fn gpu_f32_matches_cpu_f32_under_every_reading() {
     };
     let base = common::config(Variant::Improved, 8000.0);
     let plan = plan(&base, 3, 3, 4, 2);
-    let js = every_reading_jobs(&base);
+    let js = common::every_reading_jobs(&base, &[2000.0, 9000.0]);
     let gpu_records = gpu.integrate(&js, &plan, &|_| {}).expect("the kernel runs");
     let worst = assert_gpu_matches_cpu_f32(&js, &gpu_records, &plan, "readings");
     eprintln!(
@@ -193,7 +168,7 @@ fn specialised_kernels_give_the_generic_kernels_bits() {
     };
     let base = common::config(Variant::Improved, 8000.0);
     let plan = plan(&base, 3, 3, 4, 2);
-    let js = every_reading_jobs(&base);
+    let js = common::every_reading_jobs(&base, &[2000.0, 9000.0]);
     let specialised = gpu.integrate(&js, &plan, &|_| {}).expect("the kernel runs");
     let generic = gpu
         .integrate_grouped(&js, &plan, &|_| {}, Grouping::Generic)

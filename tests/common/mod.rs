@@ -302,3 +302,28 @@ pub fn assert_passes_the_check(
         "the members must cover both regimes: {periodic} periodic, {chaotic} chaotic"
     );
 }
+
+/// Every reading of the ambiguous equations (docs/MODEL.md, "Readings") and
+/// both stiffness waves as word axes, over the three models and `speeds_rpm`:
+/// a grid of every combination.
+pub fn every_reading_jobs(base: &Config, speeds_rpm: &[f64]) -> Vec<MemberJob> {
+    let axes = [
+        "bearing.damping_gate=displacement,velocity,always",
+        "friction.gate=literal,contact",
+        "mesh.dte_rate=without_gamma_rate,with_gamma_rate",
+        "gear.centre_distance_frame=single,printed",
+        "mesh.stiffness_wave=rectangular,harmonic",
+    ];
+    let grid = Grid::new(
+        vec![Variant::Traditional, Variant::Compared, Variant::Improved],
+        std::iter::once(Axis::numbers(keys::SPEED, speeds_rpm.to_vec()))
+            .chain(
+                axes.iter()
+                    .map(|a| Axis::parse_assignment(a).expect("axis")),
+            )
+            .collect(),
+        base,
+    )
+    .expect("grid");
+    jobs(&grid, base, 0..grid.len())
+}
