@@ -4,10 +4,10 @@
 
 mod common;
 
-use gearsweep::backend::cpu::{reference_twins, sweep_member};
+use gearsweep::backend::cpu::sweep_member;
+use gearsweep::backend::gpu::Grouping;
 use gearsweep::model::backlash::{surface_heights, wm_cycle_phase, WmArgument};
 use gearsweep::model::{Config, Params, Variant};
-use gearsweep::sweep::check::{compare, Tolerances};
 use gearsweep::sweep::{
     jobs, keys, run_sweep, Axis, BackendError, Grid, MemberJob, MemberRecord, RunPlan,
 };
@@ -140,34 +140,16 @@ fn gpu_f32_matches_cpu_f32_over_a_short_horizon() {
     }
 }
 
-/// Every reading of the ambiguous equations (docs/MODEL.md, "Readings") as
-/// a word axis: the kernel follows the CPU f32 reference under each.
+/// The kernel follows the CPU f32 reference under every reading, in every
+/// specialisation.
 #[test]
 fn gpu_f32_matches_cpu_f32_under_every_reading() {
     let Some(gpu) = common::gpu_context() else {
         return;
     };
     let base = common::config(Variant::Improved, 8000.0);
-    let axes = [
-        "bearing.damping_gate=displacement,velocity,always",
-        "friction.gate=literal,contact",
-        "mesh.dte_rate=without_gamma_rate,with_gamma_rate",
-        "gear.centre_distance_frame=single,printed",
-        "surface.wm_scaling=mean_deviation,unnormalised",
-    ];
-    let grid = Grid::new(
-        vec![Variant::Compared, Variant::Improved],
-        std::iter::once(Axis::numbers(keys::SPEED, vec![2000.0, 9000.0]))
-            .chain(
-                axes.iter()
-                    .map(|a| Axis::parse_assignment(a).expect("axis")),
-            )
-            .collect(),
-        &base,
-    )
-    .expect("grid");
     let plan = plan(&base, 3, 3, 4, 2);
-    let js = all_jobs(&grid, &base);
+    let js = common::every_reading_jobs(&base, &[2000.0, 9000.0]);
     let gpu_records = gpu.integrate(&js, &plan, &|_| {}).expect("the kernel runs");
     let worst = assert_gpu_matches_cpu_f32(&js, &gpu_records, &plan, "readings");
     eprintln!(
@@ -176,64 +158,37 @@ fn gpu_f32_matches_cpu_f32_under_every_reading() {
     );
 }
 
+/// The per-model kernels compile out only what their model does not use:
+/// under every reading their records are bit for bit those of the generic
+/// kernel (friction and dynamic geometry compiled in, taken per member).
+#[test]
+fn specialised_kernels_give_the_generic_kernels_bits() {
+    let Some(gpu) = common::gpu_context() else {
+        return;
+    };
+    let base = common::config(Variant::Improved, 8000.0);
+    let plan = plan(&base, 3, 3, 4, 2);
+    let js = common::every_reading_jobs(&base, &[2000.0, 9000.0]);
+    let specialised = gpu.integrate(&js, &plan, &|_| {}).expect("the kernel runs");
+    let generic = gpu
+        .integrate_grouped(&js, &plan, &|_| {}, Grouping::Generic)
+        .expect("the kernel runs");
+    assert_eq!(specialised.len(), js.len());
+    for ((job, a), b) in js.iter().zip(&specialised).zip(&generic) {
+        assert_eq!(a, b, "{:?} member {}", job.spec.model, job.spec.index);
+    }
+}
+
 #[test]
 fn gpu_matches_cpu_f64_in_periodic_and_chaotic_regimes() {
     let Some(gpu) = common::gpu_context() else {
         return;
     };
     let base = common::config(Variant::Improved, 8000.0);
-    let members = [
-        (Variant::Improved, 8000.0),
-        (Variant::Traditional, 8000.0),
-        (Variant::Compared, 12000.0),
-        (Variant::Improved, 2120.0),
-        (Variant::Traditional, 2160.0),
-    ];
-    let js: Vec<MemberJob> = members
-        .iter()
-        .map(|&(model, speed)| {
-            let grid = Grid::new(
-                vec![model],
-                vec![
-                    Axis::numbers(keys::SPEED, vec![speed]),
-                    Axis::numbers(&keys::RA, vec![0.8]),
-                    Axis::numbers(&keys::DIM, vec![1.1]),
-                ],
-                &base,
-            )
-            .expect("grid");
-            all_jobs(&grid, &base).remove(0)
-        })
-        .collect();
+    let js = common::regime_members(&base);
     let plan = RunPlan::new(&base, 100, 100);
     let gpu_records = gpu.integrate(&js, &plan, &|_| {}).expect("the kernel runs");
-    let tol = Tolerances::new(
-        plan.steps_per_cycle,
-        plan.recorded_cycles,
-        plan.poincare_k,
-        base.run.poincare_tolerance,
-    );
-    let (mut periodic, mut chaotic) = (0, 0);
-    for (job, g) in js.iter().zip(&gpu_records) {
-        let reference = sweep_member::<f64>(job, &plan);
-        let twins: Vec<MemberRecord> = reference_twins(job, &plan, &tol.perturbations_um);
-        let check = compare(g, &reference, &twins, &tol);
-        eprintln!("{:?} {} rpm: {check:?}", job.spec.model, job.spec.speed_rpm);
-        assert!(
-            check.passed,
-            "{:?} {} rpm outside the stated tolerances: {check:?}",
-            job.spec.model, job.spec.speed_rpm
-        );
-        if check.periodic {
-            periodic += 1;
-        } else {
-            chaotic += 1;
-        }
-    }
-    assert!(
-        periodic >= 2 && chaotic >= 1,
-        "the members must cover both regimes: {periodic} periodic, {chaotic} chaotic"
-    );
+    common::assert_passes_the_check(&js, &gpu_records, &plan, &base);
 }
 
 #[test]
@@ -482,4 +437,54 @@ fn a_sweep_begun_on_the_gpu_and_finished_on_the_cpu_records_both() {
     let provenance = common::metadata(&out, "provenance");
     assert_eq!(provenance["backend"], "cpu | gpu", "{provenance:?}");
     assert_eq!(provenance["precision"], "f64 | f32", "{provenance:?}");
+}
+
+/// scripts/gpu-bench.sh, the measurement prepared for the first real GPU, in
+/// its reduced size on this adapter (lavapipe in CI): every step runs and
+/// leaves its output, its figures and its row of timings under $OUT.
+#[test]
+fn gpu_bench_script_runs_end_to_end_in_its_reduced_size() {
+    if common::gpu_context().is_none() {
+        return;
+    }
+    let out = common::scratch("gpu-bench");
+    let run = std::process::Command::new("bash")
+        .arg(concat!(env!("CARGO_MANIFEST_DIR"), "/scripts/gpu-bench.sh"))
+        .env("OUT", &out)
+        .env("GPU_BENCH_SIZE", "reduced")
+        .env("GEARSWEEP_BIN", env!("CARGO_BIN_EXE_gearsweep"))
+        .output()
+        .expect("bash runs the script");
+    assert!(
+        run.status.success(),
+        "the script failed: {}",
+        common::text(&run)
+    );
+    for file in [
+        "machine.txt",
+        "nvidia-smi.txt",
+        "devices.txt",
+        "bench.log",
+        "map.log",
+        "ensemble.log",
+        "map/map_improved_class.png",
+        "ensemble/starts_improved.png",
+    ] {
+        assert!(
+            out.join(file).is_file(),
+            "no {file} under {}",
+            out.display()
+        );
+    }
+    let timings = std::fs::read_to_string(out.join("timings.txt")).expect("timings.txt");
+    for name in ["bench", "map", "ensemble"] {
+        assert!(
+            timings.lines().any(|l| l.starts_with(name)),
+            "no {name} row in timings.txt:\n{timings}"
+        );
+    }
+    let bench = std::fs::read_to_string(out.join("bench.log")).expect("bench.log");
+    assert!(bench.contains("member-steps/s"), "{bench}");
+    let map = std::fs::read_to_string(out.join("map.log")).expect("map.log");
+    assert!(map.contains("check passed"), "{map}");
 }
