@@ -899,6 +899,8 @@ fn the_shipped_foxglove_layouts_name_topics_and_fields_the_files_hold() {
             assert!(found, "{layout}: {topic} .{field} is in no file it is for");
         }
     }
+}
+
 /// stdout of `gearsweep ARGS` as one JSON document (the command succeeded).
 fn json_of(args: &[&str]) -> Value {
     let output = gearsweep(args);

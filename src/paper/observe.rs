@@ -27,14 +27,25 @@ pub struct SweepRow {
 
 impl SweepRow {
     /// The row of a member of a sweep along speed.
+    /// A member that diverged has no statistics of its recorded window: they
+    /// are NaN, and the means over a sweep leave them out.
     pub fn of(member: &crate::sweep::Analysed) -> SweepRow {
         let record = &member.record;
+        let unless_diverged = |v: f64| {
+            if record.diverged_cycle.is_some() {
+                f64::NAN
+            } else {
+                v
+            }
+        };
         SweepRow {
             point: AxisPoint::of(member, crate::sweep::SweepAxis::SPEED),
-            ldmf: record.ldmf(),
-            dte_pp_um: record.dte_pp_um(),
-            dte_rate_pp_m_per_s: record.dte_rate_max_m_per_s - record.dte_rate_min_m_per_s,
-            alpha_pp_deg: record.alpha_pp_deg(),
+            ldmf: unless_diverged(record.ldmf()),
+            dte_pp_um: unless_diverged(record.dte_pp_um()),
+            dte_rate_pp_m_per_s: unless_diverged(
+                record.dte_rate_max_m_per_s - record.dte_rate_min_m_per_s,
+            ),
+            alpha_pp_deg: unless_diverged(record.alpha_pp_deg()),
         }
     }
 }
@@ -267,8 +278,11 @@ fn list(values: &[f64], digits: usize) -> String {
         .join(" / ")
 }
 
+/// The mean of the finite values (a diverged member's NaN left out).
 fn mean(values: impl Iterator<Item = f64>) -> f64 {
-    let (sum, n) = values.fold((0.0, 0usize), |(s, n), v| (s + v, n + 1));
+    let (sum, n) = values
+        .filter(|v| v.is_finite())
+        .fold((0.0, 0usize), |(s, n), v| (s + v, n + 1));
     sum / n.max(1) as f64
 }
 
@@ -805,5 +819,11 @@ mod tests {
         assert_eq!(thousands(13000.0), "13,000");
         assert_eq!(thousands(999.0), "999");
         assert_eq!(thousands(1234567.5), "1,234,567.5");
+    }
+
+    #[test]
+    fn a_diverged_members_nan_statistics_stay_out_of_the_means() {
+        assert_eq!(mean([1.0, f64::NAN, 3.0].into_iter()), 2.0);
+        assert_eq!(mean([f64::NAN].into_iter()), 0.0);
     }
 }
