@@ -137,9 +137,12 @@ pub fn reference_twins(
 /// hold several lane groups per thread: members differ in cost (a diverged
 /// one stops early, a shadowed one costs twice), and at the end of each chunk
 /// the threads wait for their slowest group, so with k groups per thread the
-/// cores idle for about 1/(2k) of a chunk's time; 8 groups of [`LANES`] keep
-/// that near 6 %. The records do not depend on it.
-pub const CPU_MEMBERS_PER_THREAD: usize = 8 * LANES;
+/// cores idle for about 1/(2k) of a chunk's time. Two groups of [`LANES`]
+/// keep the loss to an interrupt at 8 members per thread, as before the
+/// lanes (docs/RELIABILITY.md); 8 groups made it 32 and lost a whole
+/// 64-member chunk of a 71-member sweep to a Ctrl-C halfway
+/// (`reliability_runs`). The records do not depend on it.
+pub const CPU_MEMBERS_PER_THREAD: usize = 2 * LANES;
 
 /// The units of work of a CPU chunk: groups of at most [`LANES`] members that
 /// share a [`LaneKey`] and may run in lanes, and single members (the time WM
