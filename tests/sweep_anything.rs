@@ -91,6 +91,7 @@ fn each_key_sets_the_field_its_toml_name_names() {
                     "without_gamma_rate" => "with_gamma_rate",
                     "displacement" => "velocity",
                     "literal" => "contact",
+                    "mean_deviation" => "unnormalised",
                     w => panic!("no other word for {w} in this test"),
                 };
                 let word = match printed {
