@@ -58,6 +58,35 @@ impl Search<'_> {
         }
     }
 
+    /// The evaluations of an earlier run, refused when scored with another
+    /// plan; a configuration scored twice is kept once.
+    fn take_earlier(&mut self, earlier: Vec<Evaluation>, out: &Path) -> Result<()> {
+        for evaluation in earlier {
+            if !evaluation.plan.is_empty() && evaluation.plan != self.plan.label() {
+                return Err(UsageError::from(InvalidParameter::refused(
+                    "--resume",
+                    out.display(),
+                    format!(
+                        "its evaluations were scored with {}, this run with {}: give the same --speed-step, --speed-max and --initial, or another --out",
+                        evaluation.plan,
+                        self.plan.label()
+                    ),
+                ))
+                .into());
+            }
+            let key = evaluation
+                .candidate
+                .config(&self.base)
+                .map_err(UsageError::from)?
+                .to_toml();
+            if !self.done.contains_key(&key) {
+                self.order.push(key.clone());
+                self.done.insert(key, evaluation);
+            }
+        }
+        Ok(())
+    }
+
     /// The evaluation of `candidate`: from the log if scored before, else
     /// from its Fig. 4 sweep (appended to the log).
     fn evaluate(&mut self, candidate: Candidate) -> Result<Evaluation> {
@@ -208,15 +237,9 @@ fn check_args(args: &CalibrateArgs) -> Result<()> {
     Ok(())
 }
 
-pub fn run(args: &CalibrateArgs) -> Result<()> {
-    check_args(args)?;
-    let base = cli::load_config(args.config.as_deref())?;
-    base.validate().map_err(UsageError::from)?;
-    let space = if args.readings.is_empty() && args.values.is_empty() {
-        Space::defaults()
-    } else {
-        Space::new(&args.readings, &args.values).map_err(UsageError::from)?
-    };
+/// DIR/evaluations.jsonl, refused if it exists without --resume, and the
+/// evaluations of an earlier run (with the number of cut lines) under it.
+fn open_log(args: &CalibrateArgs) -> Result<(PathBuf, Vec<Evaluation>, usize)> {
     std::fs::create_dir_all(&args.out)
         .with_context(|| format!("cannot create {}", args.out.display()))?;
     let log = args.out.join("evaluations.jsonl");
@@ -233,6 +256,45 @@ pub fn run(args: &CalibrateArgs) -> Result<()> {
     } else {
         (Vec::new(), 0)
     };
+    Ok((log, earlier, cut))
+}
+
+/// The opening line: what is scored, how, on which adapter.
+fn announce(args: &CalibrateArgs, space: &Space, screened: usize, adapter: &str) {
+    let (fit, held) = split_sizes();
+    let what = if args.base_only {
+        "the base configuration alone".to_string()
+    } else if args.screen {
+        format!("a screening: the base, then each of {screened} readings and values alone")
+    } else {
+        format!(
+            "{} combinations of readings × Nelder–Mead over {} values ({} iterations each)",
+            space.reading_combinations().len(),
+            space.ranges.len(),
+            args.iterations
+        )
+    };
+    outln!(
+        "gearsweep calibrate: {what}; each candidate a Fig. 4 sweep at {} rpm steps{} on {adapter}; fit on {fit} statements, {held} held out",
+        args.speed_step,
+        if args.initial > 1 {
+            format!(" from {} initial states per speed", args.initial)
+        } else {
+            String::new()
+        },
+    );
+}
+
+pub fn run(args: &CalibrateArgs) -> Result<()> {
+    check_args(args)?;
+    let base = cli::load_config(args.config.as_deref())?;
+    base.validate().map_err(UsageError::from)?;
+    let space = if args.readings.is_empty() && args.values.is_empty() {
+        Space::defaults()
+    } else {
+        Space::new(&args.readings, &args.values).map_err(UsageError::from)?
+    };
+    let (log, earlier, cut) = open_log(args)?;
     let (backend, _) = open_backend(args.backend)?;
     let plan = Fig4Plan {
         speed_step_rpm: args.speed_step,
@@ -245,32 +307,7 @@ pub fn run(args: &CalibrateArgs) -> Result<()> {
     } else {
         Vec::new()
     };
-    let (fit, held) = split_sizes();
-    let what = if args.base_only {
-        "the base configuration alone".to_string()
-    } else if args.screen {
-        format!(
-            "a screening: the base, then each of {} readings and values alone",
-            screened.len()
-        )
-    } else {
-        format!(
-            "{} combinations of readings × Nelder–Mead over {} values ({} iterations each)",
-            combinations.len(),
-            space.ranges.len(),
-            args.iterations
-        )
-    };
-    outln!(
-        "gearsweep calibrate: {what}; each candidate a Fig. 4 sweep at {} rpm steps{} on {}; fit on {fit} statements, {held} held out",
-        args.speed_step,
-        if args.initial > 1 {
-            format!(" from {} initial states per speed", args.initial)
-        } else {
-            String::new()
-        },
-        backend.info().adapter
-    );
+    announce(args, &space, screened.len(), &backend.info().adapter);
     if args.resume {
         outln!(
             "  resumed: {} evaluations from {}{}",
@@ -302,30 +339,7 @@ pub fn run(args: &CalibrateArgs) -> Result<()> {
             None => "defaults".to_string(),
         },
     });
-    for evaluation in earlier {
-        if !evaluation.plan.is_empty() && evaluation.plan != plan.label() {
-            return Err(UsageError::from(InvalidParameter::refused(
-                "--resume",
-                args.out.display(),
-                format!(
-                    "its evaluations were scored with {}, this run with {}: give the same --speed-step, --speed-max and --initial, or another --out",
-                    evaluation.plan,
-                    plan.label()
-                ),
-            ))
-            .into());
-        }
-        let mut search = search.borrow_mut();
-        let key = evaluation
-            .candidate
-            .config(&base)
-            .map_err(UsageError::from)?
-            .to_toml();
-        if !search.done.contains_key(&key) {
-            search.order.push(key.clone());
-            search.done.insert(key, evaluation);
-        }
-    }
+    search.borrow_mut().take_earlier(earlier, &args.out)?;
     // The documented defaults first: the baseline every candidate is read against.
     let defaults = Candidate {
         readings: Vec::new(),
