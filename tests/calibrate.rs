@@ -9,39 +9,24 @@ use common::{gearsweep, scratch, text};
 #[test]
 fn a_tiny_search_writes_its_evaluations_and_resumes_without_rerunning() {
     let dir = scratch("calibrate");
-    let config = dir.join("tiny.toml");
-    std::fs::write(
-        &config,
-        "[run]\ntransient_cycles = 60\nrecorded_cycles = 20\nsteps_per_cycle = 64\n",
-    )
-    .expect("write");
+    let config = tiny_config(&dir);
     let out = dir.join("out");
-    let args = |resume: bool| {
-        let mut a = vec![
-            "calibrate".to_string(),
-            "--backend".into(),
-            "cpu".into(),
-            "--config".into(),
-            config.display().to_string(),
-            "--speed-step".into(),
-            "1000".into(),
-            "--speed-max".into(),
-            "4000".into(),
-            "--readings".into(),
-            "bearing.damping_gate=displacement,always".into(),
-            "--values".into(),
-            "mesh.ste_amplitude_um=10:30".into(),
-            "--iterations".into(),
-            "1".into(),
-            "--out".into(),
-            out.display().to_string(),
-        ];
+    const SEARCH: [&str; 6] = [
+        "--readings",
+        "bearing.damping_gate=displacement,always",
+        "--values",
+        "mesh.ste_amplitude_um=10:30",
+        "--iterations",
+        "1",
+    ];
+    let args = |resume: bool| -> Vec<&str> {
+        let mut a = SEARCH.to_vec();
         if resume {
-            a.push("--resume".into());
+            a.push("--resume");
         }
         a
     };
-    let first = gearsweep(&args(false).iter().map(String::as_str).collect::<Vec<_>>());
+    let first = tiny(&config, &out, &args(false));
     let printed = text(&first);
     assert!(first.status.success(), "{printed}");
     // The base is the --config file's configuration, named so.
@@ -66,9 +51,9 @@ fn a_tiny_search_writes_its_evaluations_and_resumes_without_rerunning() {
     );
 
     // An existing search is not overwritten; --resume re-runs nothing.
-    let again = gearsweep(&args(false).iter().map(String::as_str).collect::<Vec<_>>());
+    let again = tiny(&config, &out, &args(false));
     assert_eq!(again.status.code(), Some(2), "{}", text(&again));
-    let resumed = gearsweep(&args(true).iter().map(String::as_str).collect::<Vec<_>>());
+    let resumed = tiny(&config, &out, &args(true));
     let printed = text(&resumed);
     assert!(resumed.status.success(), "{printed}");
     assert!(
@@ -78,6 +63,17 @@ fn a_tiny_search_writes_its_evaluations_and_resumes_without_rerunning() {
     assert!(printed.contains("(0 swept in this run"), "{printed}");
     let log_again = std::fs::read_to_string(out.join("evaluations.jsonl")).expect("log");
     assert_eq!(log_again, log);
+}
+
+/// A short plan's configuration, written into `dir`.
+fn tiny_config(dir: &std::path::Path) -> std::path::PathBuf {
+    let config = dir.join("tiny.toml");
+    std::fs::write(
+        &config,
+        "[run]\ntransient_cycles = 60\nrecorded_cycles = 20\nsteps_per_cycle = 64\n",
+    )
+    .expect("write");
+    config
 }
 
 /// `calibrate` on the tiny plan with `extra` arguments into `out`.
@@ -104,12 +100,7 @@ fn tiny(config: &std::path::Path, out: &std::path::Path, extra: &[&str]) -> std:
 #[test]
 fn a_screening_scores_each_reading_alone_and_ensembles_count_their_starts() {
     let dir = scratch("calibrate-screen");
-    let config = dir.join("tiny.toml");
-    std::fs::write(
-        &config,
-        "[run]\ntransient_cycles = 60\nrecorded_cycles = 20\nsteps_per_cycle = 64\n",
-    )
-    .expect("write");
+    let config = tiny_config(&dir);
     let out = dir.join("screen");
     let screen = tiny(
         &config,
