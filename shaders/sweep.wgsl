@@ -70,8 +70,20 @@ fn renormalise(acc: ptr<function, MemberState>, reference: State, averaging: boo
         return;
     }
     if (averaging) {
-        (*acc).lyapunov_sum += log(distance / dispatch.lyapunov_separation);
+        let growth = log(distance / dispatch.lyapunov_separation);
+        (*acc).lyapunov_sum += growth;
         (*acc).lyapunov_cycles += 1u;
+        // Mirror: analysis::lyapunov::BlockSpread::add.
+        (*acc).lyapunov_block_sum += growth;
+        let block = dispatch.lyapunov_block_cycles;
+        if ((*acc).lyapunov_cycles % block == 0u) {
+            let k = f32((*acc).lyapunov_cycles / block);
+            let x = (*acc).lyapunov_block_sum / f32(block);
+            let delta = x - (*acc).lyapunov_block_mean;
+            (*acc).lyapunov_block_mean += delta / k;
+            (*acc).lyapunov_block_m2 += delta * (x - (*acc).lyapunov_block_mean);
+            (*acc).lyapunov_block_sum = 0.0;
+        }
     }
     let k = dispatch.lyapunov_separation / distance;
     let pull = State(d[0] * k, d[1] * k * vec4<f32>(1.0, 0.0, TWO_PI, TWO_PI), d[2] * k * vec4<f32>(TWO_PI, TWO_PI, TWO_PI, 0.0));

@@ -13,23 +13,54 @@ use gearsweep::sweep::{jobs, keys, Axis, Grid, RunPlan};
 #[test]
 fn classes_follow_the_stated_rules() {
     let limits = AnalysisConfig::default();
-    assert_eq!(classify(3, None, &limits), ResponseClass::Periodic(3));
     assert_eq!(
-        classify(32, Some(1.0), &limits),
+        classify((3, 300), None, &limits),
+        ResponseClass::Periodic(3)
+    );
+    assert_eq!(
+        classify((32, 300), Some(1.0), &limits),
         ResponseClass::Periodic(32)
     );
-    assert_eq!(classify(33, Some(0.5), &limits), ResponseClass::Chaotic);
     assert_eq!(
-        classify(33, Some(0.0), &limits),
+        classify((33, 300), Some(0.5), &limits),
+        ResponseClass::Chaotic
+    );
+    assert_eq!(
+        classify((33, 300), Some(0.0), &limits),
         ResponseClass::QuasiPeriodic
     );
     assert_eq!(
-        classify(33, Some(limits.chaos_lle_per_cycle), &limits),
+        classify((33, 300), Some(limits.chaos_lle_per_cycle), &limits),
         ResponseClass::QuasiPeriodic,
         "the threshold itself is not chaotic"
     );
-    assert_eq!(classify(33, None, &limits), ResponseClass::Aperiodic);
-    assert_eq!(classify(0, None, &limits), ResponseClass::Unknown);
+    assert_eq!(classify((33, 300), None, &limits), ResponseClass::Aperiodic);
+    assert_eq!(classify((0, 0), None, &limits), ResponseClass::Unknown);
+    // Period-n needs 2n kept points: from 50 recorded cycles, 31 distinct
+    // points cannot all have been seen twice (the CPU and the GPU once called
+    // such a member period-31 and period-30).
+    assert_eq!(classify((31, 50), None, &limits), ResponseClass::Unresolved);
+    assert_eq!(
+        classify((31, 50), Some(0.0), &limits),
+        ResponseClass::Unresolved
+    );
+    assert_eq!(
+        classify((31, 50), Some(0.5), &limits),
+        ResponseClass::Chaotic
+    );
+    assert_eq!(
+        classify((25, 50), None, &limits),
+        ResponseClass::Periodic(25)
+    );
+    assert_eq!(classify((26, 51), None, &limits), ResponseClass::Unresolved);
+    assert_eq!(classify((1, 2), None, &limits), ResponseClass::Periodic(1));
+    assert_eq!(classify((1, 1), None, &limits), ResponseClass::Unresolved);
+    // With 2 × period_limit kept, every period up to the limit resolves.
+    let kept = 2 * limits.period_limit as usize;
+    assert_eq!(
+        classify((limits.period_limit as usize, kept), None, &limits),
+        ResponseClass::Periodic(limits.period_limit)
+    );
     // Codes keep the classes apart on a map.
     let codes: Vec<u32> = [
         ResponseClass::Periodic(1),
@@ -38,11 +69,15 @@ fn classes_follow_the_stated_rules() {
         ResponseClass::Chaotic,
         ResponseClass::Aperiodic,
         ResponseClass::Diverged,
+        ResponseClass::Unresolved,
     ]
     .iter()
     .map(|c| c.code(32))
     .collect();
-    assert_eq!(codes, vec![1, 32, 33, 34, 35, 36]);
+    assert_eq!(codes, vec![1, 32, 33, 34, 35, 36, 37]);
+    for class in [ResponseClass::Unresolved, ResponseClass::Periodic(7)] {
+        assert_eq!(ResponseClass::from_name(&class.name()), Some(class));
+    }
 }
 
 /// The sweep's decimated series is the block mean of the CPU trajectory's q

@@ -940,7 +940,31 @@ fn json_puts_one_document_on_stdout_for_every_command_that_has_it() {
         let swept = json_of(&sweep);
         assert_eq!(swept["members"], 2);
         assert_eq!(swept["files"][0], out);
+        // 8 kept Poincaré points resolve periods up to 4 only.
+        let classes = swept["classes"].as_object().expect("classes");
+        for class in classes.keys() {
+            let period = class.strip_prefix("period-").map(|n| n.parse::<u32>());
+            assert!(
+                period.is_none_or(|n| n.is_ok_and(|n| n <= 4)),
+                "{class} from 8 recorded cycles"
+            );
+        }
     }
+    let mut lle = vec![
+        "simulate",
+        "--json",
+        "--model",
+        "traditional",
+        "--speed",
+        "2100",
+        "--lyapunov",
+    ];
+    lle.extend_from_slice(&["--transient", "100", "--cycles", "40"]);
+    let estimated = json_of(&lle)["lyapunov"].clone();
+    assert_eq!(estimated["cycles"], 40);
+    assert_eq!(estimated["blocks"], 10);
+    let error = estimated["error_per_cycle"].as_f64().expect("an error");
+    assert!(error > 0.0 && error < estimated["per_cycle"].as_f64().expect("an LLE").abs());
     let inspected = json_of(&["inspect", a_s, "--json"]);
     assert_eq!(inspected["verified"], true);
     let member = inspected["channels"]

@@ -297,7 +297,8 @@ fn records_do_not_depend_on_chunk_size_dispatch_length_or_order() {
 /// docs/MODEL.md) and a clearly chaotic one (4000 rpm, about +400 /s), and on
 /// the periodic ones the values agree within 10 % (measured: 0.2 %, 0.03 %,
 /// 4 %); the chaotic value is only a statistic (f32 and f64 part ways within
-/// a few hundred cycles).
+/// a few hundred cycles). The error estimates (spread of ten block means)
+/// agree within 10 % on the periodic ones too.
 #[test]
 fn gpu_lyapunov_shadow_matches_the_cpu_reference() {
     let Some(ctx) = common::gpu_context() else {
@@ -325,16 +326,22 @@ fn gpu_lyapunov_shadow_matches_the_cpu_reference() {
             reference.lyapunov.expect("CPU estimate"),
         );
         eprintln!(
-            "{speed} rpm, Ra {ra}: GPU {:.2} /s, CPU {:.2} /s over {} cycles",
-            g.per_second, c.per_second, g.cycles
+            "{speed} rpm, Ra {ra}: GPU {:.2} ± {:.3} /s, CPU {:.2} ± {:.3} /s over {} cycles",
+            g.per_second, g.error_per_second, c.per_second, c.error_per_second, g.cycles
         );
         assert_eq!(g.cycles, c.cycles);
+        // The error estimate: the same ten blocks of ten cycles on both.
+        assert_eq!((g.blocks, c.blocks), (10, 10));
+        assert!(g.error_per_second > 0.0 && c.error_per_second > 0.0);
         if speed == 4000.0 {
             let threshold = base.analysis.chaos_lle_per_cycle;
             assert!(c.per_cycle > threshold && g.per_cycle > threshold);
         } else {
             assert!(c.per_second < 0.0 && g.per_second < 0.0);
             assert!((g.per_second - c.per_second).abs() < 0.10 * c.per_second.abs());
+            // Measured: 0.07 %, 0.05 %, 6 %.
+            let spread = (g.error_per_second - c.error_per_second).abs();
+            assert!(spread < 0.10 * c.error_per_second);
         }
     }
 }

@@ -143,6 +143,15 @@ pub fn member_table(rows: &[MemberRow]) -> Table {
     t.push("lyapunov_per_cycle", f(|m| m.lyapunov_per_cycle));
     t.push("lyapunov_per_second", f(|m| m.lyapunov_per_second));
     t.push("lyapunov_cycles", u(|m| m.lyapunov_cycles));
+    t.push(
+        "lyapunov_error_per_cycle",
+        f(|m| m.lyapunov_error_per_cycle),
+    );
+    t.push(
+        "lyapunov_error_per_second",
+        f(|m| m.lyapunov_error_per_second),
+    );
+    t.push("lyapunov_blocks", u(|m| m.lyapunov_blocks));
     t.push("spectrum_peak_order", f(|m| m.spectrum_peak_order));
     t.push("spectrum_peak_um", f(|m| m.spectrum_peak_um));
     t.push("diverged", b(|m| m.diverged));

@@ -128,6 +128,9 @@ pub fn summary_dict<'py>(py: Python<'py>, s: &RunSummary) -> PyResult<Bound<'py,
     d.set_item("lyapunov_computed", s.lyapunov_computed)?;
     d.set_item("lyapunov_per_cycle", s.lyapunov_per_cycle)?;
     d.set_item("lyapunov_per_second", s.lyapunov_per_second)?;
+    d.set_item("lyapunov_error_per_cycle", s.lyapunov_error_per_cycle)?;
+    d.set_item("lyapunov_error_per_second", s.lyapunov_error_per_second)?;
+    d.set_item("lyapunov_blocks", s.lyapunov_blocks)?;
     Ok(d)
 }
 
@@ -253,6 +256,9 @@ fn simulate<'py>(
         lyapunov_computed: lle.is_some(),
         lyapunov_per_cycle: lle.map(|l| l.per_cycle).unwrap_or(0.0),
         lyapunov_per_second: lle.map(|l| l.per_second).unwrap_or(0.0),
+        lyapunov_error_per_cycle: lle.map_or(0.0, |l| l.error_per_cycle),
+        lyapunov_error_per_second: lle.map_or(0.0, |l| l.error_per_second),
+        lyapunov_blocks: lle.map_or(0, |l| l.blocks),
     };
     let mut provenance = None;
     if let Some(path) = &out {

@@ -3,7 +3,13 @@
 //! exponent:
 //!
 //! - period-n: n ≤ `analysis.period_limit` distinct Poincaré points (within
-//!   `run.poincare_tolerance` of the recorded ranges);
+//!   `run.poincare_tolerance` of the recorded ranges) among at least 2n kept
+//!   points, so that the points can have been seen twice each;
+//! - unresolved: n ≤ `analysis.period_limit` distinct points but fewer than 2n
+//!   kept (too few recorded cycles to tell a long period from a cloud), unless
+//!   an LLE above the threshold says chaotic. With at least 2 ×
+//!   `analysis.period_limit` points kept (64; a sweep keeps 100 by default)
+//!   every period up to the limit can be resolved;
 //! - otherwise, with an LLE: chaotic when it exceeds
 //!   `analysis.chaos_lle_per_cycle` per mesh period, quasi-periodic when not;
 //! - without an LLE: aperiodic. A few hundred Poincaré points do not tell a
@@ -27,6 +33,9 @@ pub enum ResponseClass {
     Diverged,
     /// No Poincaré points kept and no LLE: nothing to classify from.
     Unknown,
+    /// n ≤ period_limit distinct points, but fewer than 2n kept: the
+    /// recording is too short to call it period-n.
+    Unresolved,
 }
 
 impl ResponseClass {
@@ -39,6 +48,7 @@ impl ResponseClass {
             ResponseClass::Aperiodic => "aperiodic".to_string(),
             ResponseClass::Diverged => "diverged".to_string(),
             ResponseClass::Unknown => "unknown".to_string(),
+            ResponseClass::Unresolved => "unresolved".to_string(),
         }
     }
 
@@ -50,13 +60,14 @@ impl ResponseClass {
             "aperiodic" => ResponseClass::Aperiodic,
             "diverged" => ResponseClass::Diverged,
             "unknown" => ResponseClass::Unknown,
+            "unresolved" => ResponseClass::Unresolved,
             other => ResponseClass::Periodic(other.strip_prefix("period-")?.parse().ok()?),
         })
     }
 
     /// One number per class, for maps: n for period-n, then
     /// period_limit + 1 quasi-periodic, + 2 chaotic, + 3 aperiodic,
-    /// + 4 diverged; 0 unknown.
+    /// + 4 diverged, + 5 unresolved; 0 unknown.
     pub fn code(&self, period_limit: u32) -> u32 {
         match self {
             ResponseClass::Periodic(n) => *n,
@@ -65,6 +76,7 @@ impl ResponseClass {
             ResponseClass::Aperiodic => period_limit + 3,
             ResponseClass::Diverged => period_limit + 4,
             ResponseClass::Unknown => 0,
+            ResponseClass::Unresolved => period_limit + 5,
         }
     }
 
@@ -77,18 +89,24 @@ impl ResponseClass {
     }
 }
 
-/// Classifies a trajectory from its count of distinct Poincaré points (0
-/// when none were kept) and, if estimated, its LLE per mesh period.
+/// Classifies a trajectory from its Poincaré points — `distinct` of the
+/// `kept` (both 0 when none were kept) — and, if estimated, its LLE per mesh
+/// period.
 pub fn classify(
-    distinct: usize,
+    (distinct, kept): (usize, usize),
     lle_per_cycle: Option<f64>,
     limits: &AnalysisConfig,
 ) -> ResponseClass {
+    let chaotic = lle_per_cycle.is_some_and(|lle| lle > limits.chaos_lle_per_cycle);
     if distinct >= 1 && distinct <= limits.period_limit as usize {
-        return ResponseClass::Periodic(distinct as u32);
+        return match (kept >= 2 * distinct, chaotic) {
+            (true, _) => ResponseClass::Periodic(distinct as u32),
+            (false, true) => ResponseClass::Chaotic,
+            (false, false) => ResponseClass::Unresolved,
+        };
     }
     match lle_per_cycle {
-        Some(lle) if lle > limits.chaos_lle_per_cycle => ResponseClass::Chaotic,
+        Some(_) if chaotic => ResponseClass::Chaotic,
         Some(_) => ResponseClass::QuasiPeriodic,
         None if distinct == 0 => ResponseClass::Unknown,
         None => ResponseClass::Aperiodic,

@@ -13,6 +13,14 @@
 //! free rigid-body rotation m, m' (which does not feed back into the forces and
 //! has a zero exponent) is left out and copied from the reference.
 //!
+//! Its error: the recorded cycles are cut into `analysis.lyapunov_blocks`
+//! blocks of equal length (the cycles left over count in the estimate but in
+//! no block), and the standard error of the estimate is the spread of the
+//! block means over √blocks (Flyvbjerg & Petersen 1989). Block means of
+//! a few tens of cycles are nearly uncorrelated where a per-cycle spread is
+//! not: ln(d/d0) of one cycle correlates with the next. The blocks' mean and
+//! spread are accumulated by Welford's update, stable in the kernel's f32.
+//!
 //! Both backends run this: the CPU through [`crate::integrate::run`] with a
 //! [`Shadow`], the GPU kernel through its mirror `renormalise` in
 //! shaders/sweep.wgsl.
@@ -32,19 +40,95 @@ pub struct Lyapunov {
     pub per_second: f64,
     /// Mesh cycles averaged over.
     pub cycles: u64,
+    /// Standard error of `per_cycle` from the spread of the block means
+    /// (NaN with fewer than two blocks).
+    pub error_per_cycle: f64,
+    /// The same per second.
+    pub error_per_second: f64,
+    /// Blocks the error was estimated from.
+    pub blocks: u64,
 }
 
 impl Lyapunov {
-    /// From the sum of ln(d/d0) over `cycles` renormalisations.
-    pub fn from_sum(log_sum: f64, cycles: u64, period_s: f64) -> Option<Lyapunov> {
-        (cycles > 0 && log_sum.is_finite()).then(|| {
-            let per_cycle = log_sum / cycles as f64;
+    /// From a shadow's sums; None without an averaged cycle or for a
+    /// non-finite sum. T = `period_s`.
+    pub fn from_sums(sums: &LyapunovSums, period_s: f64) -> Option<Lyapunov> {
+        let cycles = sums.cycles;
+        (cycles > 0 && sums.log_sum.is_finite()).then(|| {
+            let per_cycle = sums.log_sum / cycles as f64;
+            let blocks = sums.blocks.count(cycles);
+            let error_per_cycle = sums.blocks.standard_error(blocks);
             Lyapunov {
                 per_cycle,
                 per_second: per_cycle / period_s,
                 cycles,
+                error_per_cycle,
+                error_per_second: error_per_cycle / period_s,
+                blocks,
             }
         })
+    }
+}
+
+/// What a shadow accumulates, on either backend: Σ ln(d/d0) over the
+/// averaged renormalisations and the spread of its block means.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LyapunovSums {
+    pub log_sum: f64,
+    /// Averaged renormalisations.
+    pub cycles: u64,
+    pub blocks: BlockSpread,
+}
+
+/// Welford's running mean and sum of squared deviations of the block means
+/// of ln(d/d0), blocks of `block_cycles` averaged cycles. Mirror: the block
+/// update in `renormalise` of shaders/sweep.wgsl.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct BlockSpread {
+    pub block_cycles: u64,
+    /// Σ ln(d/d0) of the block in progress.
+    pub block_sum: f64,
+    pub mean: f64,
+    pub m2: f64,
+}
+
+impl BlockSpread {
+    /// Blocks of `recorded / blocks` cycles (at least 1).
+    pub fn new(recorded_cycles: u64, blocks: u32) -> BlockSpread {
+        BlockSpread {
+            block_cycles: (recorded_cycles / blocks.max(1) as u64).max(1),
+            block_sum: 0.0,
+            mean: 0.0,
+            m2: 0.0,
+        }
+    }
+
+    /// Adds the `averaged`-th averaged value (counted from 1), closing a block
+    /// after every `block_cycles` of them.
+    pub fn add(&mut self, value: f64, averaged: u64) {
+        self.block_sum += value;
+        if averaged.is_multiple_of(self.block_cycles) {
+            let k = (averaged / self.block_cycles) as f64;
+            let x = self.block_sum / self.block_cycles as f64;
+            let delta = x - self.mean;
+            self.mean += delta / k;
+            self.m2 += delta * (x - self.mean);
+            self.block_sum = 0.0;
+        }
+    }
+
+    /// Whole blocks among `averaged` values.
+    pub fn count(&self, averaged: u64) -> u64 {
+        averaged / self.block_cycles
+    }
+
+    /// The standard error of the mean from `blocks` block means:
+    /// sqrt(m2 / (blocks − 1) / blocks); NaN below two blocks.
+    pub fn standard_error(&self, blocks: u64) -> f64 {
+        match blocks {
+            0 | 1 => f64::NAN,
+            b => (self.m2.max(0.0) / (b - 1) as f64 / b as f64).sqrt(),
+        }
     }
 }
 
@@ -55,6 +139,8 @@ pub struct ShadowPlan {
     pub separation_um: f64,
     /// Cycles before the recording in which the shadow runs without averaging.
     pub align_cycles: u32,
+    /// Blocks of the recorded cycles for the error estimate.
+    pub blocks: u32,
 }
 
 impl ShadowPlan {
@@ -62,7 +148,13 @@ impl ShadowPlan {
         ShadowPlan {
             separation_um: config.analysis.lyapunov_separation_um,
             align_cycles: config.analysis.lyapunov_align_cycles,
+            blocks: config.analysis.lyapunov_blocks,
         }
+    }
+
+    /// Averaged cycles per block, for `recorded` recorded cycles.
+    pub fn block_cycles(&self, recorded: u64) -> u64 {
+        BlockSpread::new(recorded, self.blocks).block_cycles
     }
 
     /// The cycle in which the shadow starts, for a transient of `transient` cycles.
@@ -84,6 +176,8 @@ pub struct Shadow<T: Real> {
     pub log_sum: f64,
     /// Averaged renormalisations.
     pub cycles: u64,
+    /// The spread of the block means.
+    pub blocks: BlockSpread,
     /// The shadow left the physical bound (or coincided with the reference):
     /// no estimate.
     pub failed: bool,
@@ -103,15 +197,16 @@ fn scaled_difference<T: Real>(a: &State<T>, b: &State<T>) -> State<T> {
 }
 
 impl<T: Real> Shadow<T> {
-    /// The shadow of a run with `transient` cycles, to start at `plan`'s start
-    /// cycle; until then its state is zero.
-    pub fn new(plan: ShadowPlan, transient: u64) -> Shadow<T> {
+    /// The shadow of a run with `transient` then `recorded` cycles, to start
+    /// at `plan`'s start cycle; until then its state is zero.
+    pub fn new(plan: ShadowPlan, (transient, recorded): (u64, u64)) -> Shadow<T> {
         Shadow {
             state: State::<T>::zeros(),
             separation: T::c(plan.separation_um),
             start_cycle: plan.start_cycle(transient),
             log_sum: 0.0,
             cycles: 0,
+            blocks: BlockSpread::new(recorded, plan.blocks),
             failed: false,
         }
     }
@@ -158,8 +253,10 @@ impl<T: Real> Shadow<T> {
             return;
         }
         if averaging {
-            self.log_sum += (distance / self.separation).to_f64().ln();
+            let growth = (distance / self.separation).to_f64().ln();
+            self.log_sum += growth;
             self.cycles += 1;
+            self.blocks.add(growth, self.cycles);
         }
         let mut pull = d * (self.separation / distance);
         let unscale = T::c(std::f64::consts::TAU);
@@ -172,11 +269,17 @@ impl<T: Real> Shadow<T> {
         }
     }
 
+    /// What the shadow accumulated; None when it failed.
+    pub fn sums(&self) -> Option<LyapunovSums> {
+        (!self.failed).then_some(LyapunovSums {
+            log_sum: self.log_sum,
+            cycles: self.cycles,
+            blocks: self.blocks,
+        })
+    }
+
     pub fn estimate(&self, period_s: f64) -> Option<Lyapunov> {
-        if self.failed {
-            return None;
-        }
-        Lyapunov::from_sum(self.log_sum, self.cycles, period_s)
+        Lyapunov::from_sums(&self.sums()?, period_s)
     }
 }
 
@@ -186,7 +289,7 @@ impl<T: Real> Shadow<T> {
 pub fn largest_lyapunov(config: &Config, cycles: u64) -> Option<Lyapunov> {
     let p = Params::<f64>::new(config);
     let transient = config.run.transient_cycles as u64;
-    let mut shadow = Shadow::new(ShadowPlan::new(config), transient);
+    let mut shadow = Shadow::new(ShadowPlan::new(config), (transient, cycles));
     run(
         &p,
         initial_state(&p),
@@ -197,4 +300,40 @@ pub fn largest_lyapunov(config: &Config, cycles: u64) -> Option<Lyapunov> {
     )
     .ok()?;
     shadow.estimate(p.period_s)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::BlockSpread;
+
+    #[test]
+    fn block_spread_is_the_standard_error_of_the_block_means() {
+        // 23 values in blocks of 23 / 4 = 5: four blocks, the last three
+        // values in none.
+        let values: Vec<f64> = (0..23).map(|i| ((i * 7) % 11) as f64 * 0.1 - 0.3).collect();
+        let mut spread = BlockSpread::new(values.len() as u64, 4);
+        for (i, &v) in values.iter().enumerate() {
+            spread.add(v, i as u64 + 1);
+        }
+        let means: Vec<f64> = values
+            .chunks(5)
+            .take(4)
+            .map(|c| c.iter().sum::<f64>() / 5.0)
+            .collect();
+        let mean = means.iter().sum::<f64>() / 4.0;
+        let variance = means.iter().map(|m| (m - mean).powi(2)).sum::<f64>() / 3.0;
+        assert_eq!(spread.count(23), 4);
+        assert!((spread.mean - mean).abs() < 1e-15);
+        let error = spread.standard_error(4);
+        assert!((error - (variance / 4.0).sqrt()).abs() < 1e-15, "{error}");
+        assert!(error > 0.0);
+        assert!(spread.standard_error(1).is_nan());
+    }
+
+    #[test]
+    fn fewer_cycles_than_blocks_make_blocks_of_one() {
+        let spread = BlockSpread::new(3, 10);
+        assert_eq!(spread.block_cycles, 1);
+        assert_eq!(spread.count(3), 3);
+    }
 }

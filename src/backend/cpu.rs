@@ -86,7 +86,7 @@ fn member_run<T: Real>(
     let (transient, recorded) = (plan.transient_cycles as u64, plan.recorded_cycles as u64);
     let mut shadow = plan
         .lyapunov
-        .map(|shadow_plan| Shadow::new(shadow_plan, transient));
+        .map(|shadow_plan| Shadow::new(shadow_plan, (transient, recorded)));
     let outcome = run_with(
         &params,
         stages,
@@ -99,9 +99,7 @@ fn member_run<T: Real>(
     match outcome {
         Ok(end) => {
             acc.final_state = Some(std::array::from_fn(|i| end[i].to_f64()));
-            acc.lyapunov_sum = shadow
-                .filter(|shadow| !shadow.failed)
-                .map(|shadow| (shadow.log_sum, shadow.cycles))
+            acc.lyapunov_sum = shadow.and_then(|shadow| shadow.sums())
         }
         Err(diverged) => acc.diverged_cycle = Some(diverged.cycle),
     }

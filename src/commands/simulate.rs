@@ -34,22 +34,21 @@ pub fn run(args: &SimulateArgs) -> Result<()> {
     let elapsed = clock.elapsed();
     let summary = trajectory.summary(config.run.poincare_tolerance);
     print_summary(&config, args.precision, &summary, elapsed.as_secs_f64());
-    let lyapunov =
-        if args.lyapunov {
-            let estimate = largest_lyapunov(&config, config.run.recorded_cycles as u64);
-            match estimate {
+    let lyapunov = if args.lyapunov {
+        let estimate = largest_lyapunov(&config, config.run.recorded_cycles as u64);
+        match estimate {
                 Some(l) => outln!(
-                "  largest Lyapunov exponent {:>+10.4} per mesh period, {:+.2} /s (over {} cycles)",
-                l.per_cycle, l.per_second, l.cycles
+                "  largest Lyapunov exponent {:>+10.4} ± {:.4} per mesh period, {:+.2} ± {:.2} /s (over {} cycles; error from {} block means)",
+                l.per_cycle, l.error_per_cycle, l.per_second, l.error_per_second, l.cycles, l.blocks
             ),
                 None => outln!(
                 "  largest Lyapunov exponent: not estimated (the shadow trajectory left the bound)"
             ),
             }
-            estimate
-        } else {
-            None
-        };
+        estimate
+    } else {
+        None
+    };
 
     let mut files: Vec<String> = Vec::new();
     if let Some(path) = &args.out {
@@ -113,7 +112,14 @@ fn document(
         (false, _) => json!("not assessed"),
         (true, None) => json!("not estimated"),
         (true, Some(l)) => {
-            json!({"per_cycle": l.per_cycle, "per_second": l.per_second, "cycles": l.cycles})
+            json!({
+                "per_cycle": l.per_cycle,
+                "per_second": l.per_second,
+                "cycles": l.cycles,
+                "error_per_cycle": l.error_per_cycle,
+                "error_per_second": l.error_per_second,
+                "blocks": l.blocks,
+            })
         }
     };
     json!({

@@ -149,8 +149,8 @@ fn setup(args: &SweepArgs) -> Result<Setup> {
 fn print_header(setup: &Setup, info: &BackendInfo, args: &SweepArgs) {
     let (grid, plan) = (&setup.sweep.grid, &setup.sweep.plan);
     outln!(
-        "gearsweep sweep: {} members ({}), {} + {} cycles × {} steps = {:.3e} member-steps{}",
-        grid.len(),
+        "gearsweep sweep: {} ({}), {} + {} cycles × {} steps = {:.3e} member-steps{}",
+        plural(grid.len() as usize, "member", "members"),
         grid_shape(grid),
         plan.transient_cycles,
         plan.recorded_cycles,
@@ -182,10 +182,13 @@ fn print_header(setup: &Setup, info: &BackendInfo, args: &SweepArgs) {
     }
 }
 
+/// "1 member", "3 models".
+fn plural(n: usize, one: &str, many: &str) -> String {
+    format!("{n} {}", if n == 1 { one } else { many })
+}
+
 /// "3 models × 21 run.speed_rpm × 5 mesh.ste_amplitude_um × 64 starts".
 fn grid_shape(grid: &Grid) -> String {
-    let plural =
-        |n: usize, one: &str, many: &str| format!("{n} {}", if n == 1 { one } else { many });
     let mut parts = vec![plural(grid.models.len(), "model", "models")];
     parts.extend(
         grid.axes

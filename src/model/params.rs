@@ -283,6 +283,9 @@ pub struct AnalysisConfig {
     /// Lyapunov shadow: cycles before the recording in which the separation
     /// aligns with the most expanding direction (renormalised, not averaged).
     pub lyapunov_align_cycles: u32,
+    /// The LLE's error estimate: blocks of the recorded cycles whose means'
+    /// spread gives the standard error (docs/MODEL.md).
+    pub lyapunov_blocks: u32,
     /// A non-periodic member with an LLE above this (per mesh period) is chaotic.
     pub chaos_lle_per_cycle: f64,
     /// Decimated DTE series kept for a sweep's spectra: samples per mesh period
@@ -300,6 +303,7 @@ impl Default for AnalysisConfig {
             period_limit: 32,
             lyapunov_separation_um: 0.1,
             lyapunov_align_cycles: 50,
+            lyapunov_blocks: 10,
             chaos_lle_per_cycle: 0.01,
             spectrum_samples_per_cycle: 16,
             spectrum_max_order: 4.0,
@@ -510,6 +514,14 @@ impl Config {
             a.lyapunov_separation_um > 0.0 && a.lyapunov_separation_um <= 1.0,
             "0 < d0 <= 1 um",
         )?;
+        if a.lyapunov_blocks < 2 || a.lyapunov_blocks > 1000 {
+            return Err(InvalidParameter::new(
+                "analysis.lyapunov_blocks",
+                a.lyapunov_blocks,
+                "2 to 1000",
+            )
+            .into());
+        }
         check(
             "analysis.chaos_lle_per_cycle",
             a.chaos_lle_per_cycle,

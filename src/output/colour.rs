@@ -31,6 +31,7 @@ const QUASI_PERIODIC: Rgb = [230, 159, 0];
 const CHAOTIC: Rgb = [213, 94, 0];
 const APERIODIC: Rgb = [204, 121, 167];
 const DIVERGED: Rgb = [0, 0, 0];
+const UNRESOLVED: Rgb = [86, 180, 233];
 /// Viridis is used up to here for the periods (its last yellows sit too
 /// close to the Okabe–Ito orange).
 const PERIOD_T_MAX: f64 = 0.85;
@@ -54,7 +55,8 @@ fn period_colour(n: u32, period_limit: u32) -> Rgb {
 }
 
 /// The colour of class `code` (ResponseClass::code): period-1 … period-limit,
-/// then quasi-periodic, chaotic, aperiodic, diverged; 0 (unknown) grey.
+/// then quasi-periodic, chaotic, aperiodic, diverged, unresolved; 0
+/// (unknown) grey.
 pub fn class_colour(code: u32, period_limit: u32) -> Rgb {
     match code {
         0 => MISSING,
@@ -62,6 +64,7 @@ pub fn class_colour(code: u32, period_limit: u32) -> Rgb {
         n if n == period_limit + 1 => QUASI_PERIODIC,
         n if n == period_limit + 2 => CHAOTIC,
         n if n == period_limit + 3 => APERIODIC,
+        n if n == period_limit + 5 => UNRESOLVED,
         _ => DIVERGED,
     }
 }
@@ -96,6 +99,7 @@ pub fn class_legend(codes: &[f64], period_limit: u32) -> Vec<(String, Rgb)> {
             n if n == period_limit + 1 => "quasi-periodic".to_string(),
             n if n == period_limit + 2 => "chaotic".to_string(),
             n if n == period_limit + 3 => "aperiodic (no LLE)".to_string(),
+            n if n == period_limit + 5 => "unresolved (too few cycles)".to_string(),
             _ => "diverged".to_string(),
         };
         legend.push((label, class_colour(code, period_limit)));
@@ -185,7 +189,7 @@ mod tests {
             .iter()
             .map(|&n| class_colour(n, limit))
             .collect();
-        let others: Vec<Rgb> = (1..=4).map(|k| class_colour(limit + k, limit)).collect();
+        let others: Vec<Rgb> = (1..=5).map(|k| class_colour(limit + k, limit)).collect();
         let all: Vec<Rgb> = octaves.iter().chain(&others).copied().collect();
         for (i, a) in all.iter().enumerate() {
             for b in &all[i + 1..] {
@@ -199,12 +203,28 @@ mod tests {
     #[test]
     fn the_class_legend_lists_only_the_classes_present() {
         let limit = 32;
-        let codes = [1.0, 1.0, 6.0, 7.0, f64::NAN, (limit + 2) as f64];
+        let codes = [
+            1.0,
+            1.0,
+            6.0,
+            7.0,
+            f64::NAN,
+            (limit + 2) as f64,
+            (limit + 5) as f64,
+        ];
         let labels: Vec<String> = class_legend(&codes, limit)
             .into_iter()
             .map(|(label, _)| label)
             .collect();
-        assert_eq!(labels, ["period-1", "period-5…8", "chaotic"]);
+        assert_eq!(
+            labels,
+            [
+                "period-1",
+                "period-5…8",
+                "chaotic",
+                "unresolved (too few cycles)"
+            ]
+        );
     }
 
     #[test]

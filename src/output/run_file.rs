@@ -223,6 +223,9 @@ fn fill(
         lyapunov_computed: lyapunov.is_some(),
         lyapunov_per_cycle: lyapunov.map(|l| l.per_cycle).unwrap_or(0.0),
         lyapunov_per_second: lyapunov.map(|l| l.per_second).unwrap_or(0.0),
+        lyapunov_error_per_cycle: lyapunov.map_or(0.0, |l| l.error_per_cycle),
+        lyapunov_error_per_second: lyapunov.map_or(0.0, |l| l.error_per_second),
+        lyapunov_blocks: lyapunov.map_or(0, |l| l.blocks),
     };
     recorder.write(summary_channel, last_ns, &message)?;
     let spectrum = DteSpectrum {

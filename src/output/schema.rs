@@ -157,6 +157,12 @@ proto_message! {
         /// Largest Lyapunov exponent per mesh period and per second.
         lyapunov_per_cycle: f64 = "17" as double,
         lyapunov_per_second: f64 = "18" as double,
+        /// The LLE's standard error from the spread of its block means, per
+        /// mesh period and per second (NaN with fewer than two blocks, 0 if
+        /// not computed), and the blocks.
+        lyapunov_error_per_cycle: f64 = "19" as double,
+        lyapunov_error_per_second: f64 = "20" as double,
+        lyapunov_blocks: u64 = "21" as uint64,
     }
 }
 
@@ -196,7 +202,9 @@ proto_message! {
         alpha_max_deg: f64 = "21" as double,
         steps_per_cycle: u32 = "22" as uint32,
         recorded_cycles: u32 = "23" as uint32,
-        /// "period-n", "quasi-periodic", "chaotic", "aperiodic" (no LLE), "diverged", "unknown".
+        /// "period-n", "quasi-periodic", "chaotic", "aperiodic" (no LLE),
+        /// "unresolved" (n ≤ period_limit distinct points among fewer than 2n
+        /// kept), "diverged", "unknown".
         class: String = "24" as string,
         /// n of a period-n member, 0 otherwise.
         period: u32 = "25" as uint32,
@@ -227,6 +235,12 @@ proto_message! {
         /// empty in files written before they were recorded).
         backend: String = "40" as string,
         precision: String = "41" as string,
+        /// The LLE's standard error from the spread of its block means, per
+        /// mesh period and per second (NaN with fewer than two blocks, 0 if
+        /// not computed), and the blocks.
+        lyapunov_error_per_cycle: f64 = "42" as double,
+        lyapunov_error_per_second: f64 = "43" as double,
+        lyapunov_blocks: u64 = "44" as uint64,
     }
 }
 

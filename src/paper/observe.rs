@@ -754,6 +754,9 @@ mod tests {
                 per_cycle: lle / 1000.0,
                 per_second: lle,
                 cycles: 200,
+                error_per_cycle: f64::NAN,
+                error_per_second: f64::NAN,
+                blocks: 0,
             }),
         }
     }

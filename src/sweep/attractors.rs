@@ -188,6 +188,7 @@ impl PointAttractors {
             ResponseClass::QuasiPeriodic => (1, 0),
             ResponseClass::Chaotic => (2, 0),
             ResponseClass::Aperiodic => (3, 0),
+            ResponseClass::Unresolved => (3, 1),
             ResponseClass::Diverged => (4, 0),
             ResponseClass::Unknown => (5, 0),
         };

@@ -7,7 +7,7 @@ use super::grid::MemberSpec;
 use super::starts::{Start, STATE_LEN};
 use super::{MemberJob, RunPlan};
 use crate::analysis::classify::{classify, ResponseClass};
-use crate::analysis::lyapunov::Lyapunov;
+use crate::analysis::lyapunov::{Lyapunov, LyapunovSums};
 use crate::analysis::spectrum::amplitude_spectrum;
 use crate::analysis::trajectory::distinct_points;
 use crate::model::params::AnalysisConfig;
@@ -39,9 +39,9 @@ pub struct RawAccumulator {
     pub block_sum: f64,
     /// Block means of q over the recorded cycles, µm.
     pub series: Vec<f64>,
-    /// Lyapunov shadow: Σ ln(d/d0) and the averaged cycles; None without a
-    /// shadow or when it failed.
-    pub lyapunov_sum: Option<(f64, u64)>,
+    /// Lyapunov shadow: Σ ln(d/d0), the averaged cycles and the block
+    /// spread; None without a shadow or when it failed.
+    pub lyapunov_sum: Option<LyapunovSums>,
     /// The state after the last recorded cycle (a continuation neighbour's
     /// start); None when the member diverged or the backend did not say.
     pub final_state: Option<[f64; STATE_LEN]>,
@@ -210,7 +210,7 @@ impl MemberRecord {
             lyapunov: raw
                 .lyapunov_sum
                 .filter(|_| !diverged)
-                .and_then(|(sum, cycles)| Lyapunov::from_sum(sum, cycles, period_s)),
+                .and_then(|sums| Lyapunov::from_sums(&sums, period_s)),
             lyapunov_requested: plan.lyapunov.is_some(),
             series: if diverged {
                 Vec::new()
@@ -244,7 +244,11 @@ impl MemberRecord {
         let class = if self.diverged() {
             ResponseClass::Diverged
         } else {
-            classify(distinct, self.lyapunov.map(|l| l.per_cycle), limits)
+            classify(
+                (distinct, self.poincare.len()),
+                self.lyapunov.map(|l| l.per_cycle),
+                limits,
+            )
         };
         // A member that diverged has no statistics of its recorded window
         // (the extremes would be ±∞, or ±3.4e38 from the GPU's f32): NaN.

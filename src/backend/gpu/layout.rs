@@ -278,8 +278,15 @@ gpu_struct! {
         lyapunov_failed: u32,
         /// Running sum of the current block of the decimated series (µm).
         block_sum: f32,
+        /// The LLE's block spread (analysis::lyapunov::BlockSpread): Σ
+        /// ln(d/d0) of the block in progress, Welford's mean and m2 of the
+        /// block means.
+        lyapunov_block_sum: f32,
+        lyapunov_block_mean: f32,
+        lyapunov_block_m2: f32,
         pad_0: u32,
         pad_1: u32,
+        pad_2: u32,
         shadow: [f32; STATE_DIM] as StateGpu,
     }
 }
@@ -300,14 +307,15 @@ gpu_struct! {
         series_decimation: u32,
         /// Series samples per member.
         series_len: u32,
+        /// Averaged cycles per block of the LLE's error estimate.
+        lyapunov_block_cycles: u32,
         pad_0: u32,
         pad_1: u32,
-        pad_2: u32,
     }
 }
 
 const _: () = assert!(std::mem::size_of::<MemberParamsGpu>() == (56 + 4 * MAX_WM_TERMS) * 4);
-const _: () = assert!(std::mem::size_of::<MemberStateGpu>() == 44 * 4);
+const _: () = assert!(std::mem::size_of::<MemberStateGpu>() == 48 * 4);
 const _: () = assert!(std::mem::size_of::<DispatchInfoGpu>() == 48);
 
 /// Too many WM terms for the shader's fixed arrays.

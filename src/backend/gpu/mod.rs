@@ -13,6 +13,7 @@ use std::sync::{Arc, Mutex};
 use bytemuck::Zeroable;
 use wgpu::util::DeviceExt;
 
+use crate::analysis::lyapunov::{BlockSpread, LyapunovSums};
 use crate::model::geometry::GearGeometry;
 use crate::model::params::{mesh_period_s, UM_PER_M};
 use crate::model::{Params, Variant};
@@ -720,6 +721,9 @@ impl GpuContext {
                     lyapunov_separation: plan.lyapunov.map_or(0.0, |l| l.separation_um as f32),
                     series_decimation: plan.series_decimation(),
                     series_len: plan.series_len() as u32,
+                    lyapunov_block_cycles: plan
+                        .lyapunov
+                        .map_or(1, |l| l.block_cycles(plan.recorded_cycles as u64) as u32),
                     ..DispatchInfoGpu::zeroed()
                 };
                 self.queue
@@ -877,8 +881,19 @@ fn raw_accumulator(
         series_decimation: plan.series_decimation(),
         block_sum: state.block_sum as f64,
         series: series.iter().map(|&q| q as f64).collect(),
-        lyapunov_sum: (plan.lyapunov.is_some() && state.lyapunov_failed == 0)
-            .then_some((state.lyapunov_sum as f64, state.lyapunov_cycles as u64)),
+        lyapunov_sum: plan
+            .lyapunov
+            .filter(|_| state.lyapunov_failed == 0)
+            .map(|shadow| LyapunovSums {
+                log_sum: state.lyapunov_sum as f64,
+                cycles: state.lyapunov_cycles as u64,
+                blocks: BlockSpread {
+                    block_cycles: shadow.block_cycles(plan.recorded_cycles as u64),
+                    block_sum: state.lyapunov_block_sum as f64,
+                    mean: state.lyapunov_block_mean as f64,
+                    m2: state.lyapunov_block_m2 as f64,
+                },
+            }),
         final_state: (state.diverged == 0).then(|| state.s.map(f64::from)),
     }
 }

@@ -52,7 +52,7 @@ fn single(label: &str, config: Config) -> Result<Single> {
     let summary = trajectory.summary(config.run.poincare_tolerance);
     let lyapunov = largest_lyapunov(&config, config.run.recorded_cycles as u64);
     let class = classify(
-        summary.poincare_distinct,
+        (summary.poincare_distinct, summary.poincare.len()),
         lyapunov.map(|l| l.per_cycle),
         &config.analysis,
     );
