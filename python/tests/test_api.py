@@ -137,6 +137,17 @@ def test_simulate_equals_the_cli_record(tmp_path):
     np.testing.assert_array_equal(live.poincare_q_um, live.q[live.step == 0])
 
 
+def test_the_lle_and_its_error_equal_the_cli_record(tmp_path):
+    path = tmp_path / "lle.mcap"
+    flags = ("--transient", "100", "--cycles", "40")
+    run_cli("simulate", "--model", "traditional", "--speed", "2100", "--lyapunov", *flags, "--out", str(path))
+    live = g.simulate(model="traditional", speed=2100, lyapunov=True, transient=100, cycles=40)
+    assert live.summary == g.read(path).summary
+    s = live.summary
+    assert s["lyapunov_computed"] and s["lyapunov_blocks"] == 10
+    assert 0 < s["lyapunov_error_per_cycle"] < abs(s["lyapunov_per_cycle"])
+
+
 def cli_error(*args):
     return run_cli(*args, expect=2).stderr.strip().removeprefix("error: ")
 
