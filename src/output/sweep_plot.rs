@@ -28,6 +28,8 @@ pub struct SweepPoint {
     pub ldmf: f64,
     /// Largest Lyapunov exponent per mesh period (with `--lyapunov`).
     pub lle_per_cycle: Option<f64>,
+    /// Its standard error from the block means (NaN below two blocks).
+    pub lle_error_per_cycle: Option<f64>,
     /// DTE amplitude spectrum, µm, bin k at f/f_m = k × `order_step` (empty
     /// without a series).
     pub spectrum: Vec<f32>,
@@ -49,6 +51,7 @@ impl SweepPoint {
             shares: record.shares(),
             ldmf: record.ldmf(),
             lle_per_cycle: record.lyapunov.map(|l| l.per_cycle),
+            lle_error_per_cycle: record.lyapunov.map(|l| l.error_per_cycle),
             spectrum: analysed.spectrum.iter().map(|s| s.1 as f32).collect(),
             order_step: 1.0 / plan.recorded_cycles as f64,
         }
@@ -232,7 +235,7 @@ fn lyapunov(models: &[Variant], points: &[SweepPoint], context: &SweepContext) -
         colour: [0, 0, 0],
         mark: Mark::Line,
     });
-    Plot::single(
+    let mut plot = Plot::single(
         format!(
             "Largest Lyapunov exponent, {}, {}",
             model_names(models),
@@ -240,7 +243,35 @@ fn lyapunov(models: &[Variant], points: &[SweepPoint], context: &SweepContext) -
         ),
         (&context.axis_label, "LLE (per mesh period)"),
         series,
-    )
+    );
+    plot.panels[0].bands = lle_error_bands(models, points);
+    plot
+}
+
+/// ± one standard error of the LLE (the spread of its block means) about
+/// each model's line, in a tint of its colour; only where the model's
+/// values rise monotonically along the axis (not over a continuation's two
+/// branches) and both are finite.
+fn lle_error_bands(models: &[Variant], points: &[SweepPoint]) -> Vec<Band> {
+    models
+        .iter()
+        .filter_map(|&model| {
+            let members: Vec<(f64, f64, f64)> = points
+                .iter()
+                .filter(|p| p.model == model)
+                .filter_map(|p| Some((p.x, p.lle_per_cycle?, p.lle_error_per_cycle?)))
+                .filter(|(_, lle, error)| lle.is_finite() && error.is_finite())
+                .collect();
+            let rising = members.windows(2).all(|w| w[0].0 < w[1].0);
+            (members.len() >= 2 && rising).then(|| Band {
+                name: "± standard error (block means)".to_string(),
+                x: members.iter().map(|m| m.0).collect(),
+                lower: members.iter().map(|m| m.1 - m.2).collect(),
+                upper: members.iter().map(|m| m.1 + m.2).collect(),
+                colour: model_colour(model).map(|c| 255 - (255 - c) / 3),
+            })
+        })
+        .collect()
 }
 
 /// The figures of a sweep along one axis into `dir`; returns the files.
