@@ -487,8 +487,9 @@ pub enum SizeArg {
 /// How the figures of `--plot` are written.
 #[derive(Args, Debug)]
 pub struct FigureFlags {
-    /// File formats of the figures, comma-separated: png (200 dpi), svg.
-    #[arg(long, value_name = "png,svg", default_value = "png")]
+    /// File formats of the figures, comma-separated: png (200 dpi), svg, pdf
+    /// (vector, the font embedded).
+    #[arg(long, value_name = "png,svg,pdf", default_value = "png")]
     pub format: String,
     /// Printed width of the figures (type stays 7–8 pt).
     #[arg(long, value_enum, default_value = "two-column")]
@@ -500,7 +501,7 @@ impl FigureFlags {
         let mut formats = Vec::new();
         for word in self.format.split(',') {
             let format = Format::parse(word).ok_or_else(|| {
-                InvalidParameter::new("--format", word, "png or svg, comma-separated")
+                InvalidParameter::new("--format", word, "png, svg or pdf, comma-separated")
             })?;
             if !formats.contains(&format) {
                 formats.push(format);

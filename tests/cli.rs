@@ -398,9 +398,170 @@ fn svg_texts(svg: &str) -> Vec<String> {
         .collect()
 }
 
+/// The text of a PDF as svg2pdf writes it, one string per content stream:
+/// the glyph codes of its string operands (literal or hex, two bytes each,
+/// Identity-H) read in order through the font's `ToUnicode` map.
+fn pdf_texts(pdf: &[u8]) -> Vec<String> {
+    let streams: Vec<Vec<u8>> = split_after(pdf, b"stream")
+        .into_iter()
+        .filter_map(|rest| {
+            let body = rest.strip_prefix(b"\r\n").or(rest.strip_prefix(b"\n"))?;
+            let body = &body[..find(body, b"endstream")?];
+            Some(miniz_oxide::inflate::decompress_to_vec_zlib(body).unwrap_or(body.to_vec()))
+        })
+        .collect();
+    let mut unicode: std::collections::BTreeMap<u16, String> = Default::default();
+    for cmap in streams.iter().map(|s| String::from_utf8_lossy(s)) {
+        for section in cmap.split("beginbfchar").skip(1) {
+            let section = section.split("endbfchar").next().unwrap_or("");
+            let hex: Vec<u16> = section
+                .split(['<', '>'])
+                .map(str::trim)
+                .filter(|t| !t.is_empty())
+                .map(|t| u16::from_str_radix(t, 16).unwrap_or(0))
+                .collect();
+            for pair in hex.chunks(2) {
+                unicode.insert(pair[0], String::from_utf16_lossy(&pair[1..]));
+            }
+        }
+    }
+    streams
+        .iter()
+        .filter(|s| find(s, b" Tf").is_some())
+        .map(|content| {
+            let codes = pdf_strings(content).concat();
+            codes
+                .chunks(2)
+                .filter_map(|c| unicode.get(&u16::from_be_bytes([c[0], *c.get(1)?])))
+                .cloned()
+                .collect()
+        })
+        .collect()
+}
+
+/// The bytes of every string operand of a content stream: `(…)` with its
+/// escapes (`\ddd`, `\n`, `\(` …) and `<hex>`.
+fn pdf_strings(content: &[u8]) -> Vec<Vec<u8>> {
+    let mut strings = Vec::new();
+    let mut i = 0;
+    while i < content.len() {
+        match content[i] {
+            b'(' => {
+                let (mut bytes, mut depth) = (Vec::new(), 1);
+                i += 1;
+                while i < content.len() {
+                    match content[i] {
+                        b'\\' if i + 1 < content.len() => {
+                            i += 1;
+                            let octal = content[i..]
+                                .iter()
+                                .take(3)
+                                .take_while(|b| b.is_ascii_digit());
+                            let digits: Vec<u8> = octal.copied().collect();
+                            if digits.is_empty() {
+                                bytes.push(match content[i] {
+                                    b'n' => b'\n',
+                                    b'r' => b'\r',
+                                    b't' => b'\t',
+                                    b'b' => 8,
+                                    b'f' => 12,
+                                    other => other,
+                                });
+                            } else {
+                                let text = std::str::from_utf8(&digits).expect("ascii");
+                                bytes.push(u8::from_str_radix(text, 8).unwrap_or(0));
+                                i += digits.len() - 1;
+                            }
+                        }
+                        b'(' => {
+                            depth += 1;
+                            bytes.push(b'(');
+                        }
+                        b')' => {
+                            depth -= 1;
+                            if depth == 0 {
+                                break;
+                            }
+                            bytes.push(b')');
+                        }
+                        other => bytes.push(other),
+                    }
+                    i += 1;
+                }
+                strings.push(bytes);
+            }
+            b'<' if content.get(i + 1) != Some(&b'<') => {
+                let end = i + find(&content[i..], b">").unwrap_or(content.len() - i);
+                let hex: String = String::from_utf8_lossy(&content[i + 1..end])
+                    .split_whitespace()
+                    .collect();
+                let bytes = (0..hex.len() / 2)
+                    .map(|k| u8::from_str_radix(&hex[2 * k..2 * k + 2], 16).unwrap_or(0))
+                    .collect();
+                strings.push(bytes);
+                i = end;
+            }
+            _ => {}
+        }
+        i += 1;
+    }
+    strings
+}
+
+fn find(haystack: &[u8], needle: &[u8]) -> Option<usize> {
+    haystack.windows(needle.len()).position(|w| w == needle)
+}
+
+/// What follows each occurrence of `marker` (not `endstream`'s).
+fn split_after<'a>(bytes: &'a [u8], marker: &[u8]) -> Vec<&'a [u8]> {
+    let mut out = Vec::new();
+    let mut at = 0;
+    while let Some(i) = find(&bytes[at..], marker) {
+        let start = at + i;
+        let is_end = start >= 3 && &bytes[start - 3..start] == b"end";
+        at = start + marker.len();
+        if !is_end {
+            out.push(&bytes[at..]);
+        }
+    }
+    out
+}
+
+/// `dir/name.pdf` is a whole PDF (`%PDF-` to `%%EOF`) with an embedded
+/// TrueType font whose text, read through the font's `ToUnicode` map, holds
+/// every unit of `units`.
+fn assert_pdf(dir: &Path, name: &str, units: &[&str]) {
+    let pdf = dir.join(format!("{name}.pdf"));
+    let bytes = std::fs::read(&pdf).unwrap_or_else(|_| panic!("{} missing", pdf.display()));
+    assert!(
+        bytes.starts_with(b"%PDF-"),
+        "{} is not a PDF",
+        pdf.display()
+    );
+    assert!(
+        bytes.trim_ascii_end().ends_with(b"%%EOF"),
+        "{} is cut short",
+        pdf.display()
+    );
+    assert!(
+        find(&bytes, b"/FontFile2").is_some(),
+        "{}: no embedded TrueType font",
+        pdf.display()
+    );
+    let texts = pdf_texts(&bytes);
+    for unit in units {
+        assert!(
+            texts.iter().any(|t| t.contains(unit)),
+            "{name}.pdf: no {unit:?} in its text {texts:?}"
+        );
+    }
+}
+
 /// `dir/name.png` is a PNG, `dir/name.svg` an SVG sized in points whose text
-/// holds every unit of `units` (the axis descriptions) and no "−0" tick.
+/// holds every unit of `units` (the axis descriptions) and no "−0" tick,
+/// and `dir/name.pdf` a PDF whose text holds them too.
 fn assert_figure(dir: &Path, name: &str, units: &[&str]) {
+    assert_pdf(dir, name, units);
     let png = dir.join(format!("{name}.png"));
     let bytes = std::fs::read(&png).unwrap_or_else(|_| panic!("{} missing", png.display()));
     assert_eq!(
@@ -452,7 +613,7 @@ fn sweep_figures(dir: &Path, extra: &[&str]) -> std::path::PathBuf {
         "--cycles",
         "8",
         "--format",
-        "png,svg",
+        "png,svg,pdf",
         "--plot",
         plots.to_str().expect("utf-8"),
     ];
@@ -463,7 +624,7 @@ fn sweep_figures(dir: &Path, extra: &[&str]) -> std::path::PathBuf {
 }
 
 #[test]
-fn sweep_along_one_axis_writes_png_and_svg_figures_with_units() {
+fn sweep_along_one_axis_writes_png_svg_and_pdf_figures_with_units() {
     let dir = scratch("sweep-plot");
     let plots = sweep_figures(
         &dir,
@@ -489,7 +650,7 @@ fn sweep_along_one_axis_writes_png_and_svg_figures_with_units() {
 }
 
 #[test]
-fn maps_and_ensembles_write_png_and_svg_figures_with_units() {
+fn maps_and_ensembles_write_png_svg_and_pdf_figures_with_units() {
     let dir = scratch("map-plot");
     let plots = sweep_figures(
         &dir,
@@ -516,7 +677,7 @@ fn maps_and_ensembles_write_png_and_svg_figures_with_units() {
 }
 
 #[test]
-fn simulate_writes_png_and_svg_figures_with_units() {
+fn simulate_writes_png_svg_and_pdf_figures_with_units() {
     let dir = scratch("simulate-plot");
     let plots = dir.join("plots");
     let output = gearsweep(&[
@@ -526,7 +687,7 @@ fn simulate_writes_png_and_svg_figures_with_units() {
         "--cycles",
         "20",
         "--format",
-        "svg,png",
+        "svg,png,pdf",
         "--size",
         "column",
         "--plot",

@@ -4,7 +4,8 @@
 //! wrapped title, the legend strip between the title and the axes (so a
 //! legend never covers data) and the axes with tick labels that never read
 //! "-0.0". A figure is a type that draws itself on any plotters backend
-//! ([`Figure`]); [`render`] writes it in every format asked for.
+//! ([`Figure`]); [`render`] writes it in every format asked for (a PDF is
+//! its SVG converted by svg2pdf, the text kept as text in the embedded font).
 
 use std::path::{Path, PathBuf};
 
@@ -14,7 +15,9 @@ use plotters::prelude::*;
 use plotters::style::text_anchor;
 
 use super::colour::Rgb;
-use super::plot::{create_plot_directory, draw_error, register_font, write_whole, FONT};
+use super::plot::{
+    create_plot_directory, draw_error, register_font, write_whole, FONT, FONT_BYTES, FONT_FAMILY,
+};
 use super::OutputError;
 
 /// A file format of the figures.
@@ -24,6 +27,8 @@ pub enum Format {
     Png,
     /// Vector, sized in points.
     Svg,
+    /// Vector, one page the figure's size, the font embedded (subset).
+    Pdf,
 }
 
 impl Format {
@@ -31,14 +36,16 @@ impl Format {
         match self {
             Format::Png => "png",
             Format::Svg => "svg",
+            Format::Pdf => "pdf",
         }
     }
 
-    /// `png`, `svg` (as typed after `--format`).
+    /// `png`, `svg`, `pdf` (as typed after `--format`).
     pub fn parse(word: &str) -> Option<Format> {
         match word.trim() {
             "png" => Some(Format::Png),
             "svg" => Some(Format::Svg),
+            "pdf" => Some(Format::Pdf),
             _ => None,
         }
     }
@@ -147,6 +154,7 @@ pub fn render(
         let bytes = match format {
             Format::Png => png_bytes(figure, (width_pt, height_pt)),
             Format::Svg => svg_bytes(figure, (width_pt, height_pt)),
+            Format::Pdf => pdf_bytes(figure, (width_pt, height_pt)),
         }
         .map_err(|message| draw_error(&path, &message))?;
         write_whole(&path, |file| std::io::Write::write_all(file, &bytes))?;
@@ -191,6 +199,25 @@ fn svg_bytes(figure: &impl Figure, (width_pt, height_pt): (f64, f64)) -> Drawn<V
     let units = format!("width=\"{width}\" height=\"{height}\"");
     let printed = format!("width=\"{width_pt}pt\" height=\"{height_pt}pt\"");
     Ok(text.replacen(&units, &printed, 1).into_bytes())
+}
+
+/// The figure's SVG as a one-page PDF (svg2pdf): paths stay paths, text
+/// stays text in the embedded DejaVu Sans (the font the PNGs are drawn
+/// with; no system font is looked up, so a machine without fonts writes the
+/// same file), the page `width_pt` × `height_pt`.
+fn pdf_bytes(figure: &impl Figure, size_pt: (f64, f64)) -> Drawn<Vec<u8>> {
+    let svg = svg_bytes(figure, size_pt)?;
+    let mut options = svg2pdf::usvg::Options {
+        font_family: FONT_FAMILY.to_string(),
+        ..svg2pdf::usvg::Options::default()
+    };
+    let fonts = options.fontdb_mut();
+    fonts.load_font_data(FONT_BYTES.to_vec());
+    fonts.set_sans_serif_family(FONT_FAMILY);
+    let tree = svg2pdf::usvg::Tree::from_data(&svg, &options).drawn()?;
+    // usvg reads the SVG's points at its own dpi; the page keeps them points.
+    let page = svg2pdf::PageOptions { dpi: options.dpi };
+    svg2pdf::to_pdf(&tree, svg2pdf::ConversionOptions::default(), page).drawn()
 }
 
 /// A tick label: `digits` decimals, a true minus sign, never "−0.0".

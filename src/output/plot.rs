@@ -21,7 +21,9 @@ use super::figure::{
 use super::OutputError;
 
 pub(super) const FONT: &str = "sans-serif";
-static FONT_BYTES: &[u8] = include_bytes!("../../assets/DejaVuSans.ttf");
+/// The family name inside `FONT_BYTES` (what a PDF's text is set in).
+pub(super) const FONT_FAMILY: &str = "DejaVu Sans";
+pub(super) static FONT_BYTES: &[u8] = include_bytes!("../../assets/DejaVuSans.ttf");
 
 pub(super) fn register_font() {
     static ONCE: Once = Once::new();
