@@ -28,6 +28,7 @@ impl Cli {
             Command::Simulate(args) => Some(args.output),
             Command::Sweep(args) => Some(args.output),
             Command::Bench(args) => Some(args.output),
+            Command::Plot(args) => Some(args.output),
             Command::Compare { output, .. } | Command::Inspect { output, .. } => Some(*output),
             _ => None,
         }
@@ -43,6 +44,9 @@ pub enum Command {
     Sweep(Box<SweepArgs>),
     /// Regenerate the paper's Figs. 4–7 and the reproduction report
     Paper(PaperArgs),
+    /// Draw the figures of a sweep file again from its records, in any
+    /// --format and --size (nothing is integrated)
+    Plot(PlotArgs),
     /// Search readings and unreported values for agreement with the paper's
     /// Fig. 4 statements (fit on a declared subset, the rest held out)
     Calibrate(CalibrateArgs),
@@ -404,6 +408,19 @@ pub struct PaperArgs {
 }
 
 #[derive(Args, Debug)]
+pub struct PlotArgs {
+    /// The sweep file (`sweep --out`, finished or interrupted).
+    pub file: PathBuf,
+    /// Write the figures into this directory (the files `sweep --plot` writes).
+    #[arg(long, value_name = "DIR")]
+    pub plot: PathBuf,
+    #[command(flatten)]
+    pub figures: FigureFlags,
+    #[command(flatten)]
+    pub output: OutputFlags,
+}
+
+#[derive(Args, Debug)]
 pub struct CalibrateArgs {
     /// TOML configuration the candidates start from [default: the defaults].
     #[arg(long, value_name = "FILE")]
@@ -631,6 +648,13 @@ fn finish_run_flags(
         check_plot_directory(dir)?;
     }
     Ok(())
+}
+
+/// A `--plot` directory whose parent exists and that is (or can be made) a
+/// directory this process can write into: checked before any work.
+pub fn check_plot_target(dir: &Path) -> Result<(), UsageError> {
+    check_writable_parent("--plot", dir)?;
+    check_plot_directory(dir)
 }
 
 /// An output record that can be written safely (not a directory, a special

@@ -701,6 +701,126 @@ fn simulate_writes_png_svg_and_pdf_figures_with_units() {
     assert_figure(&plots, "dte_spectrum", &["(mesh orders)", "(dB re 1 µm)"]);
 }
 
+/// The files of `dir`, by name, with their bytes.
+fn files_of(dir: &Path) -> std::collections::BTreeMap<String, Vec<u8>> {
+    std::fs::read_dir(dir)
+        .unwrap_or_else(|e| panic!("{}: {e}", dir.display()))
+        .map(|entry| {
+            let path = entry.expect("directory entry").path();
+            let name = path
+                .file_name()
+                .expect("a name")
+                .to_string_lossy()
+                .into_owned();
+            (name, std::fs::read(&path).expect("readable"))
+        })
+        .collect()
+}
+
+#[test]
+fn plot_redraws_a_sweep_files_figures_byte_for_byte() {
+    let dir = scratch("replot");
+    let sweeps: [(&str, &[&str]); 4] = [
+        (
+            "axis",
+            &["--model", "all", "--speed", "3000:9000:3000", "--lyapunov"],
+        ),
+        (
+            "map",
+            &["--speed", "3000,6000", "--ra", "0.8,1.6", "--lyapunov"],
+        ),
+        (
+            "grid",
+            &["--speed", "3000,6000", "--initial-grid", "-5:5:2,-20:20:2"],
+        ),
+        (
+            "continuation",
+            &["--speed", "3000:4000:500", "--continuation", "both"],
+        ),
+    ];
+    for (name, extra) in sweeps {
+        let file = dir.join(format!("{name}.mcap"));
+        let (swept, redrawn) = (dir.join(format!("{name}-a")), dir.join(format!("{name}-b")));
+        let mut args = vec![
+            "sweep",
+            "--backend",
+            "cpu",
+            "--check",
+            "0",
+            "--transient",
+            "10",
+        ];
+        args.extend_from_slice(&["--cycles", "8", "--size", "column"]);
+        args.extend_from_slice(&["--out", file.to_str().expect("utf-8")]);
+        args.extend_from_slice(&["--plot", swept.to_str().expect("utf-8")]);
+        args.extend_from_slice(extra);
+        let output = gearsweep(&args);
+        assert!(output.status.success(), "{name}: {}", text(&output));
+        let output = gearsweep(&[
+            "plot",
+            file.to_str().expect("utf-8"),
+            "--size",
+            "column",
+            "--plot",
+            redrawn.to_str().expect("utf-8"),
+        ]);
+        assert!(output.status.success(), "{name}: {}", text(&output));
+        let (a, b) = (files_of(&swept), files_of(&redrawn));
+        assert!(!a.is_empty(), "{name}: the sweep drew nothing");
+        assert_eq!(
+            a.keys().collect::<Vec<_>>(),
+            b.keys().collect::<Vec<_>>(),
+            "{name}: other files"
+        );
+        for (figure, bytes) in &a {
+            assert!(bytes == &b[figure], "{name}: {figure} differs when redrawn");
+        }
+    }
+}
+
+#[test]
+fn plot_refuses_a_file_that_is_not_a_whole_sweep_with_exit_2_and_draws_nothing() {
+    let dir = scratch("replot-refused");
+    let run = dir.join("run.mcap");
+    let output = gearsweep(&[
+        "simulate",
+        "--transient",
+        "10",
+        "--cycles",
+        "8",
+        "--out",
+        run.to_str().expect("utf-8"),
+    ]);
+    assert!(output.status.success(), "{}", text(&output));
+    let sweep = dir.join("sweep.mcap");
+    let output = gearsweep(&[
+        "sweep",
+        "--backend",
+        "cpu",
+        "--check",
+        "0",
+        "--transient",
+        "10",
+        "--cycles",
+        "8",
+        "--speed",
+        "3000,4000",
+        "--out",
+        sweep.to_str().expect("utf-8"),
+    ]);
+    assert!(output.status.success(), "{}", text(&output));
+    let bytes = std::fs::read(&sweep).expect("sweep file");
+    let cut = dir.join("cut.mcap");
+    std::fs::write(&cut, &bytes[..bytes.len() / 2]).expect("write the cut copy");
+    let missing = dir.join("missing.mcap");
+    for file in [&run, &cut, &missing] {
+        let plots = dir.join("plots");
+        let path = file.to_str().expect("utf-8");
+        let plots_s = plots.to_str().expect("utf-8");
+        assert_rejected(&["plot", path, "--plot", plots_s], path, &plots);
+    }
+}
+
 #[test]
 fn inspect_summarises_a_file_and_reports_truncation_and_corruption() {
     let dir = scratch("inspect");

@@ -10,6 +10,7 @@ pub mod inspect;
 pub mod merge;
 pub mod out;
 pub mod paper;
+pub mod plot;
 pub mod simulate;
 pub mod stop;
 pub mod sweep;

@@ -4,7 +4,7 @@
 //! work, 1 for a failed check or a failure.
 
 use std::collections::BTreeMap;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use anyhow::{bail, Result};
@@ -12,21 +12,24 @@ use anyhow::{bail, Result};
 use gearsweep::backend::reference_check::{check_kept, members_to_check, tolerances, Checked};
 use gearsweep::backend::FallbackBackend;
 use gearsweep::model::{InvalidParameter, Variant};
+use gearsweep::output::figure::FigureStyle;
 use gearsweep::output::foxglove::LogLevel;
 use gearsweep::output::run_file::{now_utc, Provenance};
 use gearsweep::output::schema::MemberSummary;
 use gearsweep::output::sweep_file::{summary_map_row, Part, Status, SweepIdentity};
-use gearsweep::output::sweep_plot::{map_plots, sweep_conditions, sweep_plots, SweepContext};
+use gearsweep::output::sweep_plot::{
+    map_plots, sweep_conditions, sweep_plots, SweepContext, SweepPoint,
+};
 use gearsweep::output::sweep_run::{
     joined_provenance, resume_selection, KeptMember, PlotPoints, RecordSink, Resume, ResumeSource,
 };
 use gearsweep::sweep::along::{
     chaos_onset, first_back_contact, full_surface_to, AxisPoint, AxisPoints, FullSurface,
 };
-use gearsweep::sweep::attractors::AttractorSink;
+use gearsweep::sweep::attractors::{AttractorSink, PointAttractors};
 use gearsweep::sweep::check::{Kept, MemberCheck};
 use gearsweep::sweep::keys;
-use gearsweep::sweep::maps::MapCollector;
+use gearsweep::sweep::maps::{MapCollector, MetricMap};
 use gearsweep::sweep::resources::{check_resources, gigabytes};
 use gearsweep::sweep::study::{GridRequest, StudyTable};
 use gearsweep::sweep::{
@@ -571,30 +574,12 @@ fn finish(
         files.push(path.display().to_string());
     }
     if let Some(dir) = &args.plot {
-        let sweep = &setup.sweep;
-        let analysis = &sweep.base.analysis;
-        let context = SweepContext {
-            axis_label: sweep
-                .one_axis()
-                .map(|a| a.label())
-                .unwrap_or("")
-                .to_string(),
-            conditions: sweep_conditions(&sweep.grid, &sweep.base),
-            chaos_lle_per_cycle: analysis.chaos_lle_per_cycle,
-            style: args.figures.style()?,
+        let figures = Figures {
+            points: sinks.plots.as_ref().map(|p| p.points.as_slice()),
+            maps: &maps,
+            attractors: points.as_deref(),
         };
-        let mut written = match (&sinks.plots, sweep.one_axis()) {
-            (Some(plots), Some(_)) => sweep_plots(dir, &plots.points, &context)?,
-            _ => map_plots(
-                dir,
-                &maps,
-                (analysis.period_limit, analysis.chaos_lle_per_cycle),
-                (&context.conditions, &context.style),
-            )?,
-        };
-        if let Some(attractors) = &points {
-            written.extend(ensemble::plots(dir, &sweep.grid, attractors, &context)?);
-        }
+        let written = draw_figures(dir, &setup.sweep, &figures, args.figures.style()?)?;
         for path in written {
             outln!("  wrote {}", path.display());
             files.push(path.display().to_string());
@@ -605,6 +590,50 @@ fn finish(
         bail!("the CPU reference check failed for {failures} member(s)");
     }
     Ok(())
+}
+
+/// What a sweep's figures are drawn from (a run's sinks, or a file read back).
+pub struct Figures<'a> {
+    /// Along one axis without ensembles or continuation.
+    pub points: Option<&'a [SweepPoint]>,
+    pub maps: &'a [MetricMap],
+    /// Ensembles and continuation.
+    pub attractors: Option<&'a [PointAttractors]>,
+}
+
+/// The figures of `sweep` into `dir`: along one axis the sweep plots, else
+/// the maps (none unless over two axes), and the ensemble or continuation
+/// figures. `sweep` and `gearsweep plot` both draw through here.
+pub fn draw_figures(
+    dir: &Path,
+    sweep: &Sweep,
+    figures: &Figures<'_>,
+    style: FigureStyle,
+) -> Result<Vec<PathBuf>> {
+    let analysis = &sweep.base.analysis;
+    let context = SweepContext {
+        axis_label: sweep
+            .one_axis()
+            .map(|a| a.label())
+            .unwrap_or("")
+            .to_string(),
+        conditions: sweep_conditions(&sweep.grid, &sweep.base),
+        chaos_lle_per_cycle: analysis.chaos_lle_per_cycle,
+        style,
+    };
+    let mut written = match (figures.points, sweep.one_axis()) {
+        (Some(points), Some(_)) => sweep_plots(dir, points, &context)?,
+        _ => map_plots(
+            dir,
+            figures.maps,
+            (analysis.period_limit, analysis.chaos_lle_per_cycle),
+            (&context.conditions, &context.style),
+        )?,
+    };
+    if let Some(attractors) = figures.attractors {
+        written.extend(ensemble::plots(dir, &sweep.grid, attractors, &context)?);
+    }
+    Ok(written)
 }
 
 /// Re-runs the kept members on the CPU f64 reference and prints the table.

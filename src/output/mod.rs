@@ -7,6 +7,7 @@ pub mod foxglove;
 pub mod lock;
 pub mod plot;
 pub mod reader;
+pub mod recorded_sweep;
 pub mod recorder;
 pub mod run_file;
 pub mod run_plot;

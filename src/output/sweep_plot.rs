@@ -55,6 +55,37 @@ impl SweepPoint {
     }
 }
 
+impl SweepPoint {
+    /// The member as a sweep file holds it: its `/sweep/member` summary,
+    /// the q of its `/sweep/poincare` and its `/sweep/spectrum` (if any),
+    /// at `x` along the swept axis. The values are those [`SweepPoint::new`]
+    /// takes, as stored (f64, the spectrum f32); a diverged member's shares
+    /// and LDMF are NaN in the record.
+    pub fn recorded(
+        summary: &super::schema::MemberSummary,
+        poincare_q: Vec<f64>,
+        spectrum: Option<&super::schema::MemberSpectrum>,
+        x: f64,
+    ) -> Option<SweepPoint> {
+        Some(SweepPoint {
+            model: Variant::from_name(&summary.model)?,
+            x,
+            poincare_q,
+            shares: [
+                summary.surface_share,
+                summary.separation_share,
+                summary.back_share,
+            ],
+            ldmf: summary.ldmf,
+            lle_per_cycle: summary
+                .lyapunov_computed
+                .then_some(summary.lyapunov_per_cycle),
+            spectrum: spectrum.map_or_else(Vec::new, |s| s.amplitude_um.clone()),
+            order_step: spectrum.map_or(1.0 / summary.recorded_cycles as f64, |s| s.order_step),
+        })
+    }
+}
+
 /// What the figures of a sweep say beside the data.
 #[derive(Clone, Debug, PartialEq)]
 pub struct SweepContext {

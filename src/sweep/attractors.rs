@@ -78,6 +78,16 @@ impl Attractor {
         }
     }
 
+    /// The attractor a file records as reached by `starts` starts, the first
+    /// of them `record` (read back): its points and grouping scale are that
+    /// member's, as when the sweep found it.
+    pub fn recorded(record: &MemberRecord, class: ResponseClass, starts: u32) -> Attractor {
+        Attractor {
+            starts,
+            ..Attractor::of(record, class)
+        }
+    }
+
     /// Whether `record` (of `class`) reaches this attractor.
     fn holds(&self, record: &MemberRecord, class: ResponseClass) -> bool {
         if class != self.class {
