@@ -62,7 +62,7 @@ fn bad_values_exit_2_naming_the_parameter_and_write_nothing() {
             "(--steps-per-cycle) = 3: allowed >= 4",
         ),
         (&["--cycles", "0"], "(--cycles) = 0"),
-        (&["--format", "png,pdf"], "--format = pdf"),
+        (&["--format", "png,eps"], "--format = eps"),
     ];
     for (extra, names) in cases {
         let mut args = vec!["simulate", "--out", out_s, "--plot", plot_s];
