@@ -161,29 +161,40 @@ pub struct GpuContext {
     fault: Arc<Mutex<Option<String>>>,
 }
 
-/// The sweep kernel specialised by its override constants SHADOW and SERIES
-/// (shaders/sweep.wgsl), FRICTION and DYNAMIC_GEOMETRY (shaders/model.wgsl):
-/// the driver compiles the unused paths out, which matters on llvmpipe, where
-/// a branch not taken still costs its body.
+/// The override constants of one specialisation of the sweep kernel: SHADOW
+/// and SERIES (shaders/sweep.wgsl), FRICTION and DYNAMIC_GEOMETRY
+/// (shaders/model.wgsl). `sweep_pipeline` passes them to wgpu;
+/// examples/kernel_registers.rs to naga and a Vulkan driver directly.
+pub fn kernel_constants(
+    model: ModelKernel,
+    shadow: bool,
+    series: bool,
+) -> [(&'static str, f64); 4] {
+    let flag = |on: bool| if on { 1.0 } else { 0.0 };
+    [
+        ("SHADOW", flag(shadow)),
+        ("SERIES", flag(series)),
+        ("FRICTION", flag(model.friction)),
+        ("DYNAMIC_GEOMETRY", flag(model.dynamic_geometry)),
+    ]
+}
+
+/// The sweep kernel specialised by its override constants
+/// ([`kernel_constants`]): the driver compiles the unused paths out, which
+/// matters on llvmpipe, where a branch not taken still costs its body.
 fn sweep_pipeline(
     device: &wgpu::Device,
     layout: &wgpu::PipelineLayout,
     module: &wgpu::ShaderModule,
     key: Specialisation,
 ) -> wgpu::ComputePipeline {
-    let flag = |on: bool| if on { 1.0 } else { 0.0 };
     device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
         label: Some("gearsweep sweep pipeline"),
         layout: Some(layout),
         module,
         entry_point: Some("main"),
         compilation_options: wgpu::PipelineCompilationOptions {
-            constants: &[
-                ("SHADOW", flag(key.shadow)),
-                ("SERIES", flag(key.series)),
-                ("FRICTION", flag(key.model.friction)),
-                ("DYNAMIC_GEOMETRY", flag(key.model.dynamic_geometry)),
-            ],
+            constants: &kernel_constants(key.model, key.shadow, key.series),
             ..Default::default()
         },
         cache: None,
