@@ -37,11 +37,12 @@ fn rk4_step(s: State, ex: StepExcitation) -> StepResult {
     return StepResult(next, first.snapshot);
 }
 
-// Mirror: model::backlash::wm_cycle_phase: makes `cycle` the one whose WM
-// start phases `surface_heights` reduces, exactly as (cycle × advance) mod 2^32
-// turns (there, term by term, rather than into a private array here).
+// Mirror: model::backlash::wm_cycle_phase: the phase of each WM term at the
+// start of `cycle`, reduced exactly as (cycle × advance) mod 2^32 turns.
 fn wm_cycle_phase(cycle: u32) {
-    wm_cycle = cycle;
+    for (var g = 0u; g < p.wm_groups; g++) {
+        cycle_phase[g] = vec4<f32>(cycle * p.wm_cycle_advance[g]) * RADIANS_PER_TURN_FRACTION;
+    }
 }
 
 // Mirror: integrate::bounded: finite; x_i, y_i and r within POSITION_BOUND_UM,

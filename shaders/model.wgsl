@@ -3,8 +3,7 @@
 // friction, rhs). Units: µm, mesh periods, N. The constants (STATE_DIM,
 // MAX_WM_TERMS, codes, TWO_PI), the State alias and the buffer structs come from
 // the header the Rust side generates (src/backend/gpu/shader.rs, layout.rs); `p` is the invocation's private copy of its
-// member's parameters (`params[p_index]`) and `wm_cycle` the cycle whose WM
-// start phases `surface_heights` uses.
+// member's parameters and `cycle_phase` the WM phases at the current cycle start.
 //
 // Loops are kept to the cycle, step and WM-group loops: Mesa's llvmpipe caps the
 // loop iterations of one invocation (65,535), and the host sizes each dispatch
@@ -24,10 +23,8 @@ override FRICTION: bool = true;
 override DYNAMIC_GEOMETRY: bool = true;
 override GAMMA_RATE: bool = true;
 
-@group(0) @binding(0) var<storage, read> params: array<MemberParams>;
 var<private> p: MemberParams;
-var<private> p_index: u32;
-var<private> wm_cycle: u32;
+var<private> cycle_phase: array<vec4<f32>, WM_GROUPS>;
 
 // ---- stiffness (src/model/stiffness.rs) ----
 
@@ -123,22 +120,13 @@ fn gamma_rate(d: vec2<f32>, d_rate: vec2<f32>) -> f32 {
 // ---- backlash (src/model/backlash.rs) ----
 
 // Mirror: model::backlash::surface_heights (Eqs. 3, 5): (z1, z2) in µm.
-// Each term's start phase in `wm_cycle` is reduced here, as (cycle × advance)
-// mod 2^32 turns (model::backlash::wm_cycle_phase on the host), and the terms
-// are read from the parameter buffer, not from `p`: a private array of the
-// phases, and `p`'s copies of the four 12-vec4 term arrays, are small enough
-// that a driver keeps them in registers with every index a select chain; AMD's
-// compiler (ACO) then needed all 256 VGPRs and spilled 950 values to scratch
-// (docs/PERFORMANCE.md, "Register pressure").
 fn surface_heights(tau_c: f32) -> vec2<f32> {
-    let terms = &params[p_index];
     var z1 = 0.0;
     var z2 = 0.0;
     for (var g = 0u; g < p.wm_groups; g++) {
-        let start = vec4<f32>(wm_cycle * (*terms).wm_cycle_advance[g]) * RADIANS_PER_TURN_FRACTION;
-        let wave = sin(start + (*terms).wm_wavenumber[g] * tau_c);
-        z1 += dot((*terms).wm_weight_1[g], wave);
-        z2 += dot((*terms).wm_weight_2[g], wave);
+        let wave = sin(cycle_phase[g] + p.wm_wavenumber[g] * tau_c);
+        z1 += dot(p.wm_weight_1[g], wave);
+        z2 += dot(p.wm_weight_2[g], wave);
     }
     return vec2<f32>(z1, z2);
 }

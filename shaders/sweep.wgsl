@@ -11,7 +11,7 @@ override SERIES: bool = false;
 
 // struct DispatchInfo: generated from layout::DispatchInfoGpu (src/backend/gpu/layout.rs) into the header.
 
-// Binding 0, `params`, is declared in model.wgsl, which reads the WM terms from it.
+@group(0) @binding(0) var<storage, read> params: array<MemberParams>;
 @group(0) @binding(1) var<storage, read_write> states: array<MemberState>;
 @group(0) @binding(2) var<storage, read_write> poincare: array<vec2<f32>>;
 @group(0) @binding(3) var<uniform> dispatch: DispatchInfo;
@@ -89,7 +89,6 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>) {
         return;
     }
     p = params[member];
-    p_index = member;
     var s = acc.s;
     for (var c = 0u; c < dispatch.cycles; c++) {
         let cycle = dispatch.first_cycle + c;
@@ -141,7 +140,6 @@ fn probe_surface(@builtin(global_invocation_id) gid: vec3<u32>) {
         return;
     }
     p = params[0];
-    p_index = 0u;
     wm_cycle_phase(dispatch.first_cycle);
     for (var k = 0u; k < dispatch.cycles; k++) {
         poincare[k] = excitation(phase(k, 0.0), stage_tables[2u * k]).heights;
