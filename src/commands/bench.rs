@@ -54,22 +54,72 @@ fn cpu_mhz() -> Option<f64> {
         .and_then(|v| v.trim().parse().ok())
 }
 
-/// Peak of a CPU running `lanes`-wide FMA on two ports per core, GFLOP/s.
-fn cpu_peak_gflops(lanes: f64) -> Option<f64> {
-    let cores = std::thread::available_parallelism().ok()?.get() as f64;
-    Some(cores * lanes * 2.0 * 2.0 * cpu_mhz()? / 1000.0)
+/// FMA pipes per core in the CPU peak model, and their width: Zen 1's two
+/// 128-bit pipes, on which AVX2's 256-bit operations issue as two halves. A
+/// core with 256-bit (or 512-bit) pipes has twice (four times) the peak.
+const FMA_PIPES_PER_CORE: u32 = 2;
+const FMA_PIPE_BITS: u32 = 128;
+
+/// The peak FMA rate of a CPU running `vector_bits`-wide vectors of
+/// `element_bits`-wide numbers, one model for the CPU backend (f64x4 lanes)
+/// and for lavapipe (llvmpipe's f32 vectors):
+///
+/// ```text
+/// peak = cores × lanes per pipe × pipes × 2 flops × clock,
+/// lanes per pipe = min(vector_bits, FMA_PIPE_BITS) / element_bits
+/// ```
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct CpuPeak {
+    cores: u32,
+    mhz: f64,
+    vector_bits: u32,
+    element_bits: u32,
+}
+
+impl CpuPeak {
+    /// This machine's cores and clock.
+    fn here(vector_bits: u32, element_bits: u32) -> Option<CpuPeak> {
+        Some(CpuPeak {
+            cores: std::thread::available_parallelism().ok()?.get() as u32,
+            mhz: cpu_mhz()?,
+            vector_bits,
+            element_bits,
+        })
+    }
+
+    fn lanes_per_pipe(&self) -> u32 {
+        self.vector_bits.min(FMA_PIPE_BITS) / self.element_bits
+    }
+
+    fn gflops(&self) -> f64 {
+        let lanes = f64::from(self.cores * self.lanes_per_pipe() * FMA_PIPES_PER_CORE);
+        lanes * 2.0 * self.mhz / 1000.0
+    }
+
+    /// The derivation, for the report.
+    fn describe(&self) -> String {
+        format!(
+            "peak {:.0} GFLOP/s = {} cores × {} f{} lanes ({}-bit vectors on {}-bit FMA pipes) × {} pipes × 2 flops × {:.2} GHz",
+            self.gflops(),
+            self.cores,
+            self.lanes_per_pipe(),
+            self.element_bits,
+            self.vector_bits,
+            FMA_PIPE_BITS,
+            FMA_PIPES_PER_CORE,
+            self.mhz / 1000.0
+        )
+    }
 }
 
 /// lavapipe's adapter name carries its vector width: "llvmpipe (LLVM 15.0.6, 256 bits)".
-fn software_lanes(name: &str) -> Option<f64> {
-    let bits: f64 = name
-        .split(", ")
+fn software_vector_bits(name: &str) -> Option<u32> {
+    name.split(", ")
         .nth(1)?
         .split_whitespace()
         .next()?
         .parse()
-        .ok()?;
-    Some(bits / 32.0)
+        .ok()
 }
 
 fn bench_config(cycles: u32) -> Config {
@@ -222,10 +272,18 @@ pub fn run(args: &BenchArgs) -> Result<()> {
     if matches!(args.backend, BackendChoice::Auto | BackendChoice::Cpu) {
         let mut cpu = CpuBackend;
         let m = time_backend(&mut cpu, &grid, &base, &plan, false)?;
-        // The backend runs f64x4 lanes (SSE2, or AVX2 where the CPU has it):
-        // its peak is f64 at 128 bits (two lanes) per FMA port, the width of
-        // SSE2 and of Zen 1's pipes; a core with 256-bit FMA pipes has twice it.
-        cpu_rate = Some(report("cpu", &cpu.info().adapter, &m, cpu_peak_gflops(2.0)));
+        // The backend runs f64x4 lanes (256 bits with AVX2, two 128-bit halves
+        // with SSE2): two f64 lanes per 128-bit pipe.
+        let peak = CpuPeak::here(256, 64);
+        cpu_rate = Some(report(
+            "cpu",
+            &cpu.info().adapter,
+            &m,
+            peak.map(|p| p.gflops()),
+        ));
+        if let Some(peak) = peak {
+            outln!("       {}", peak.describe());
+        }
         results.push(measured("cpu", &cpu.info().adapter, &m));
         if args.analyses {
             analyses_overhead(&mut cpu, &grid, &base, &plan, &m)?;
@@ -248,17 +306,22 @@ pub fn run(args: &BenchArgs) -> Result<()> {
                 )?;
                 let m = time_backend(&mut gpu, &grid, &base, &plan, false)?;
                 let name = gpu.context.summary.name.clone();
+                // lavapipe: llvmpipe's f32 vectors on the CPU's FMA pipes, the
+                // same model as the CPU backend's peak.
+                let software_peak = gpu
+                    .context
+                    .summary
+                    .is_software()
+                    .then(|| software_vector_bits(&name).and_then(|bits| CpuPeak::here(bits, 32)))
+                    .flatten();
                 let peak = args
                     .peak_gflops
                     .or_else(|| known_peak_gflops(&name))
-                    .or_else(|| {
-                        gpu.context
-                            .summary
-                            .is_software()
-                            .then(|| software_lanes(&name).and_then(cpu_peak_gflops))
-                            .flatten()
-                    });
+                    .or_else(|| software_peak.map(|p| p.gflops()));
                 let rate = report("gpu", &gpu.info().adapter, &m, peak);
+                if let (None, Some(software_peak)) = (args.peak_gflops, software_peak) {
+                    outln!("       {}", software_peak.describe());
+                }
                 results.push(measured("gpu", &gpu.info().adapter, &m));
                 outln!(
                     "       device bytes per member, Poincaré storage excluded: {} (parameters, state and its read-back copy; stage tables shared per surface)",
@@ -302,4 +365,40 @@ fn measured(backend: &str, adapter: &str, m: &Measurement) -> serde_json::Value 
         "member_steps": m.member_steps,
         "member_steps_per_s": m.member_steps / m.seconds,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn zen1(vector_bits: u32, element_bits: u32) -> CpuPeak {
+        CpuPeak {
+            cores: 2,
+            mhz: 2000.0,
+            vector_bits,
+            element_bits,
+        }
+    }
+
+    #[test]
+    fn cpu_peak_counts_lanes_per_128_bit_pipe() {
+        // Two Zen 1 cores at 2.0 GHz: 2 × 2 f64 lanes × 2 pipes × 2 × 2 GHz.
+        assert_eq!(zen1(256, 64).gflops(), 32.0);
+        // llvmpipe's 256-bit f32 vectors issue as two 128-bit halves: 4 lanes
+        // per pipe, 64 GFLOP/s, not the 8 lanes (128 GFLOP/s) of its width.
+        assert_eq!(zen1(256, 32).lanes_per_pipe(), 4);
+        assert_eq!(zen1(256, 32).gflops(), 64.0);
+        // A vector narrower than the pipe fills only its own width: two f32
+        // lanes of 64 bits issue as two lanes, as many as f64 at 128.
+        assert_eq!(zen1(64, 32).gflops(), 32.0);
+    }
+
+    #[test]
+    fn llvmpipe_names_its_vector_width() {
+        assert_eq!(
+            software_vector_bits("llvmpipe (LLVM 15.0.6, 256 bits)"),
+            Some(256)
+        );
+        assert_eq!(software_vector_bits("NVIDIA H100"), None);
+    }
 }
