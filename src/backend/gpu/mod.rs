@@ -13,9 +13,9 @@ use std::sync::{Arc, Mutex};
 use bytemuck::Zeroable;
 use wgpu::util::DeviceExt;
 
-use crate::model::geometry::DteRate;
 use crate::model::geometry::GearGeometry;
 use crate::model::params::{mesh_period_s, UM_PER_M};
+use crate::model::geometry::DteRate;
 use crate::model::{Params, Variant};
 use crate::sweep::{
     Backend, BackendError, BackendInfo, MemberJob, MemberRecord, RawAccumulator, RunPlan,
