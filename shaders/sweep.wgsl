@@ -21,19 +21,15 @@ override SERIES: bool = false;
 @group(0) @binding(5) var<storage, read_write> series: array<f32>;
 
 // Mirror: sweep::records::RawAccumulator::record.
-// `recorded` is the cycle's index among the recorded cycles, `poincare_slot`
-// the ring slot of its Poincaré point (poincare_seen mod K at the cycle's
-// start, taken once per cycle by the caller: llvmpipe runs the step-0 branch
-// below under a mask at every step, and a u32 remainder there is eight scalar
-// divisions). The meshing-state counts are added without an index for the
-// same reason (a per-lane index into a private array is a gather and a
-// scatter on llvmpipe).
-fn accumulate(acc: ptr<function, MemberState>, member: u32, recorded: u32, step: u32, snapshot: MeshSnapshot, poincare_slot: u32) {
-    let tooth = snapshot.state == MESH_TOOTH_SURFACE;
-    let back = snapshot.state == MESH_BACK_SIDE;
-    (*acc).counts[0] += select(0u, 1u, tooth);
-    (*acc).counts[1] += select(0u, 1u, !tooth && !back);
-    (*acc).counts[2] += select(0u, 1u, back);
+// `recorded` is the cycle's index among the recorded cycles.
+fn accumulate(acc: ptr<function, MemberState>, member: u32, recorded: u32, step: u32, snapshot: MeshSnapshot) {
+    var slot = 1u;
+    if (snapshot.state == MESH_TOOTH_SURFACE) {
+        slot = 0u;
+    } else if (snapshot.state == MESH_BACK_SIDE) {
+        slot = 2u;
+    }
+    (*acc).counts[slot] += 1u;
     (*acc).max_force_n = max((*acc).max_force_n, snapshot.mesh_force_n);
     (*acc).dte_min_um = min((*acc).dte_min_um, snapshot.dte_um);
     (*acc).dte_max_um = max((*acc).dte_max_um, snapshot.dte_um);
@@ -42,7 +38,8 @@ fn accumulate(acc: ptr<function, MemberState>, member: u32, recorded: u32, step:
     (*acc).alpha_min_rad = min((*acc).alpha_min_rad, snapshot.alpha);
     (*acc).alpha_max_rad = max((*acc).alpha_max_rad, snapshot.alpha);
     if (step == 0u && dispatch.poincare_k > 0u) {
-        poincare[member * dispatch.poincare_k + poincare_slot] = vec2<f32>(snapshot.dte_um, snapshot.dte_rate);
+        let slot_k = (*acc).poincare_seen % dispatch.poincare_k;
+        poincare[member * dispatch.poincare_k + slot_k] = vec2<f32>(snapshot.dte_um, snapshot.dte_rate);
         (*acc).poincare_seen += 1u;
     }
     let d = dispatch.series_decimation;
@@ -104,7 +101,6 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>) {
         }
         let shadowing = SHADOW && cycle >= dispatch.lyapunov_from && acc.lyapunov_failed == 0u;
         let row = p.stage_table * (2u * p.steps_per_cycle + 1u);
-        let poincare_slot = acc.poincare_seen % max(dispatch.poincare_k, 1u);
         var start = excitation(phase(0u, 0.0), stage_tables[row]);
         for (var k = 0u; k < p.steps_per_cycle; k++) {
             let mid = excitation(phase(k, 0.5), stage_tables[row + 2u * k + 1u]);
@@ -115,7 +111,7 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>) {
                 acc.shadow = rk4_step(acc.shadow, ex).next;
             }
             if (recording) {
-                accumulate(&acc, member, cycle - dispatch.transient, k, result.snapshot, poincare_slot);
+                accumulate(&acc, member, cycle - dispatch.transient, k, result.snapshot);
             }
             s = result.next;
             start = ex.end;
