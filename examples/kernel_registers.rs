@@ -27,7 +27,6 @@ use std::ffi::CStr;
 use anyhow::{anyhow, Context};
 use ash::vk;
 use gearsweep::backend::gpu::{kernel_constants, shader, ModelKernel};
-use gearsweep::model::geometry::DteRate;
 use gearsweep::model::Variant;
 
 /// One specialisation: its name in the table and its override constants.
@@ -41,8 +40,7 @@ fn kernels() -> Vec<Kernel> {
     for variant in [Variant::Improved, Variant::Compared, Variant::Traditional] {
         for shadow in [false, true] {
             let mut constants = naga::back::PipelineConstants::default();
-            let model = ModelKernel::of(variant, DteRate::WithoutGammaRate);
-            for (name, value) in kernel_constants(model, shadow, false) {
+            for (name, value) in kernel_constants(ModelKernel::of(variant), shadow, false) {
                 constants.insert(name.to_string(), value);
             }
             let name = format!(

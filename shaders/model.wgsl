@@ -16,12 +16,8 @@
 // dynamic geometry are compiled in only where the model uses them (traditional:
 // neither, compared: the geometry, improved: both). llvmpipe runs an untaken
 // branch's body under a mask, so a runtime flag alone would not save it.
-// GAMMA_RATE likewise compiles in the DTE rate's γ' term (`gamma_rate`) only
-// for members that read it (mesh.dte_rate = "with_gamma_rate", not the
-// default); the compared and improved kernels ran it, masked, for every member.
 override FRICTION: bool = true;
 override DYNAMIC_GEOMETRY: bool = true;
-override GAMMA_RATE: bool = true;
 
 var<private> p: MemberParams;
 var<private> cycle_phase: array<vec4<f32>, WM_GROUPS>;
@@ -305,7 +301,7 @@ fn evaluate(s: State, ex: Excitation) -> Evaluation {
     let ste = ex.ste;
     let q = r + (x1 - x2) * sin_g + (y1 - y2) * cos_g - ste.x;
     var q_rate = vr + (vx1 - vx2) * sin_g + (vy1 - vy2) * cos_g - ste.y;
-    if (DYNAMIC_GEOMETRY && GAMMA_RATE && p.dte_rate_with_gamma != 0u && p.dynamic_geometry != 0u) {
+    if (DYNAMIC_GEOMETRY && p.dte_rate_with_gamma != 0u && p.dynamic_geometry != 0u) {
         let turn = gamma_rate(vec2<f32>(x2 - x1, y2 - y1), vec2<f32>(vx2 - vx1, vy2 - vy1));
         q_rate += ((x1 - x2) * cos_g - (y1 - y2) * sin_g) * turn;
     }

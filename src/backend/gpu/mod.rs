@@ -15,7 +15,6 @@ use wgpu::util::DeviceExt;
 
 use crate::model::geometry::GearGeometry;
 use crate::model::params::{mesh_period_s, UM_PER_M};
-use crate::model::geometry::DteRate;
 use crate::model::{Params, Variant};
 use crate::sweep::{
     Backend, BackendError, BackendInfo, MemberJob, MemberRecord, RawAccumulator, RunPlan,
@@ -104,17 +103,13 @@ pub fn list_adapters() -> Vec<AdapterSummary> {
         .collect()
 }
 
-/// What a member's model and reading compile into the kernel (override
-/// constants FRICTION, DYNAMIC_GEOMETRY and GAMMA_RATE of shaders/model.wgsl):
-/// traditional none, compared the dynamic geometry, improved the geometry and
-/// the friction; the DTE rate's γ' term only under `mesh.dte_rate =
-/// "with_gamma_rate"` (not the default), with the dynamic geometry. The
-/// members of one dispatch share it.
+/// What a model compiles into the kernel (override constants FRICTION and
+/// DYNAMIC_GEOMETRY of shaders/model.wgsl): traditional neither, compared the
+/// dynamic geometry, improved both. The members of one dispatch share it.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub struct ModelKernel {
     pub friction: bool,
     pub dynamic_geometry: bool,
-    pub gamma_rate: bool,
 }
 
 impl ModelKernel {
@@ -122,15 +117,13 @@ impl ModelKernel {
     pub const GENERIC: ModelKernel = ModelKernel {
         friction: true,
         dynamic_geometry: true,
-        gamma_rate: true,
     };
 
-    /// The code `variant` under `dte_rate` uses, and no more.
-    pub fn of(variant: Variant, dte_rate: DteRate) -> ModelKernel {
+    /// The code `variant` uses, and no more.
+    pub fn of(variant: Variant) -> ModelKernel {
         ModelKernel {
             friction: variant.friction_enabled(),
             dynamic_geometry: variant.dynamic_geometry_enabled(),
-            gamma_rate: variant.dynamic_geometry_enabled() && dte_rate == DteRate::WithGammaRate,
         }
     }
 }
@@ -169,21 +162,20 @@ pub struct GpuContext {
 }
 
 /// The override constants of one specialisation of the sweep kernel: SHADOW
-/// and SERIES (shaders/sweep.wgsl), FRICTION, DYNAMIC_GEOMETRY and GAMMA_RATE
+/// and SERIES (shaders/sweep.wgsl), FRICTION and DYNAMIC_GEOMETRY
 /// (shaders/model.wgsl). `sweep_pipeline` passes them to wgpu;
 /// examples/kernel_registers.rs to naga and a Vulkan driver directly.
 pub fn kernel_constants(
     model: ModelKernel,
     shadow: bool,
     series: bool,
-) -> [(&'static str, f64); 5] {
+) -> [(&'static str, f64); 4] {
     let flag = |on: bool| if on { 1.0 } else { 0.0 };
     [
         ("SHADOW", flag(shadow)),
         ("SERIES", flag(series)),
         ("FRICTION", flag(model.friction)),
         ("DYNAMIC_GEOMETRY", flag(model.dynamic_geometry)),
-        ("GAMMA_RATE", flag(model.gamma_rate)),
     ]
 }
 
@@ -575,9 +567,7 @@ impl GpuContext {
         let mut groups: Vec<(ModelKernel, Vec<usize>)> = Vec::new();
         for (i, job) in jobs.iter().enumerate() {
             let kernel = match grouping {
-                Grouping::PerModel => {
-                    ModelKernel::of(job.config.run.model, job.config.mesh.dte_rate)
-                }
+                Grouping::PerModel => ModelKernel::of(job.config.run.model),
                 Grouping::Generic => ModelKernel::GENERIC,
             };
             match groups.iter_mut().find(|(k, _)| *k == kernel) {
