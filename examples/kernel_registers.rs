@@ -26,7 +26,7 @@ use std::ffi::CStr;
 
 use anyhow::{anyhow, Context};
 use ash::vk;
-use gearsweep::backend::gpu::{kernel_constants, shader, ModelKernel};
+use gearsweep::backend::gpu::{kernel_constants, shader, ModelKernel, WmTerms};
 use gearsweep::model::Variant;
 
 /// One specialisation: its name in the table and its override constants.
@@ -37,18 +37,26 @@ struct Kernel {
 
 fn kernels() -> Vec<Kernel> {
     let mut all = Vec::new();
-    for variant in [Variant::Improved, Variant::Compared, Variant::Traditional] {
-        for shadow in [false, true] {
-            let mut constants = naga::back::PipelineConstants::default();
-            for (name, value) in kernel_constants(ModelKernel::of(variant), shadow, false) {
-                constants.insert(name.to_string(), value);
+    for wm_terms in [WmTerms::Private, WmTerms::Buffer] {
+        for variant in [Variant::Improved, Variant::Compared, Variant::Traditional] {
+            for shadow in [false, true] {
+                let mut constants = naga::back::PipelineConstants::default();
+                let specialisation =
+                    kernel_constants(ModelKernel::of(variant), (shadow, false), wm_terms);
+                for (name, value) in specialisation {
+                    constants.insert(name.to_string(), value);
+                }
+                let name = format!(
+                    "{}{}, WM terms {}",
+                    variant.name(),
+                    if shadow { " + shadow" } else { "" },
+                    match wm_terms {
+                        WmTerms::Private => "private",
+                        WmTerms::Buffer => "from the buffer",
+                    }
+                );
+                all.push(Kernel { name, constants });
             }
-            let name = format!(
-                "{}{}",
-                variant.name(),
-                if shadow { " + shadow" } else { "" }
-            );
-            all.push(Kernel { name, constants });
         }
     }
     all

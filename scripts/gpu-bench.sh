@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # gpu-bench.sh: the measurement for the first real GPU this project runs on.
-# Builds the release binary, runs the GPU tests, `gearsweep bench`, a
+# Builds the release binary, runs the GPU tests, `gearsweep bench` (with the
+# WM terms from the buffer, the GPU default, then private), a
 # 1024 × 1024 speed × Ra map (2000 + 300 cycles, improved model) with the CPU
 # check, and an initial-state ensemble (1,000,000 members); writes the
 # adapter information (nvidia-smi, `gearsweep devices`), every command's
@@ -105,6 +106,9 @@ if [[ "$TESTS" == 1 ]]; then
     step tests env GEARSWEEP_REQUIRE_GPU=1 cargo test --release --test gpu
 fi
 step bench "$BIN" "${BENCH[@]}"
+# The other place of the WM terms (WmTerms, docs/PERFORMANCE.md "Register
+# pressure"): the buffer is a GPU's default, the private copies lavapipe's.
+step bench_wm_private env GEARSWEEP_WM_TERMS=private "$BIN" "${BENCH[@]}"
 step map "$BIN" sweep --backend gpu --model improved --speed "$SPEEDS" --ra "$RAS" \
     "${MAP_CYCLES[@]}" --poincare 16 --check 8 --plot "$OUT/map"
 step ensemble "$BIN" sweep --backend gpu --model improved "${ENSEMBLE[@]}" \

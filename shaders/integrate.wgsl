@@ -38,10 +38,14 @@ fn rk4_step(s: State, ex: StepExcitation) -> StepResult {
 }
 
 // Mirror: model::backlash::wm_cycle_phase: the phase of each WM term at the
-// start of `cycle`, reduced exactly as (cycle × advance) mod 2^32 turns.
+// start of `cycle`, reduced exactly as (cycle × advance) mod 2^32 turns (with
+// WM_FROM_BUFFER, where surface_heights uses it).
 fn wm_cycle_phase(cycle: u32) {
-    for (var g = 0u; g < p.wm_groups; g++) {
-        cycle_phase[g] = vec4<f32>(cycle * p.wm_cycle_advance[g]) * RADIANS_PER_TURN_FRACTION;
+    wm_cycle = cycle;
+    if (!WM_FROM_BUFFER) {
+        for (var g = 0u; g < p.wm_groups; g++) {
+            cycle_phase[g] = vec4<f32>(cycle * p.wm_cycle_advance[g]) * RADIANS_PER_TURN_FRACTION;
+        }
     }
 }
 

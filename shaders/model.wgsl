@@ -3,7 +3,8 @@
 // friction, rhs). Units: µm, mesh periods, N. The constants (STATE_DIM,
 // MAX_WM_TERMS, codes, TWO_PI), the State alias and the buffer structs come from
 // the header the Rust side generates (src/backend/gpu/shader.rs, layout.rs); `p` is the invocation's private copy of its
-// member's parameters and `cycle_phase` the WM phases at the current cycle start.
+// member's parameters (`params[p_index]`), `wm_cycle` the current mesh cycle and
+// `cycle_phase` (unless WM_FROM_BUFFER) the WM phases at its start.
 //
 // Loops are kept to the cycle, step and WM-group loops: Mesa's llvmpipe caps the
 // loop iterations of one invocation (65,535), and the host sizes each dispatch
@@ -18,8 +19,21 @@
 // branch's body under a mask, so a runtime flag alone would not save it.
 override FRICTION: bool = true;
 override DYNAMIC_GEOMETRY: bool = true;
+// Where the WM terms are read (src/backend/gpu/mod.rs, WmTerms): false, from the
+// private copies `p.wm_*` and the phases of `cycle_phase`; true, from the
+// parameter buffer with each start phase reduced where it is used. The same
+// f32 expressions either way (equal records on lavapipe, tests/gpu.rs). A GPU
+// compiler keeps the small private arrays in registers with every index a
+// select chain: AMD's (RADV/ACO) then spills 950 values in the improved kernel
+// and none with the buffer (docs/PERFORMANCE.md, "Register pressure");
+// llvmpipe runs the private form 1.33× faster.
+override WM_FROM_BUFFER: bool = false;
+
+@group(0) @binding(0) var<storage, read> params: array<MemberParams>;
 
 var<private> p: MemberParams;
+var<private> p_index: u32;
+var<private> wm_cycle: u32;
 var<private> cycle_phase: array<vec4<f32>, WM_GROUPS>;
 
 // ---- stiffness (src/model/stiffness.rs) ----
@@ -119,10 +133,20 @@ fn gamma_rate(d: vec2<f32>, d_rate: vec2<f32>) -> f32 {
 fn surface_heights(tau_c: f32) -> vec2<f32> {
     var z1 = 0.0;
     var z2 = 0.0;
-    for (var g = 0u; g < p.wm_groups; g++) {
-        let wave = sin(cycle_phase[g] + p.wm_wavenumber[g] * tau_c);
-        z1 += dot(p.wm_weight_1[g], wave);
-        z2 += dot(p.wm_weight_2[g], wave);
+    if (WM_FROM_BUFFER) {
+        let terms = &params[p_index];
+        for (var g = 0u; g < p.wm_groups; g++) {
+            let start = vec4<f32>(wm_cycle * (*terms).wm_cycle_advance[g]) * RADIANS_PER_TURN_FRACTION;
+            let wave = sin(start + (*terms).wm_wavenumber[g] * tau_c);
+            z1 += dot((*terms).wm_weight_1[g], wave);
+            z2 += dot((*terms).wm_weight_2[g], wave);
+        }
+    } else {
+        for (var g = 0u; g < p.wm_groups; g++) {
+            let wave = sin(cycle_phase[g] + p.wm_wavenumber[g] * tau_c);
+            z1 += dot(p.wm_weight_1[g], wave);
+            z2 += dot(p.wm_weight_2[g], wave);
+        }
     }
     return vec2<f32>(z1, z2);
 }

@@ -11,7 +11,7 @@ override SERIES: bool = false;
 
 // struct DispatchInfo: generated from layout::DispatchInfoGpu (src/backend/gpu/layout.rs) into the header.
 
-@group(0) @binding(0) var<storage, read> params: array<MemberParams>;
+// Binding 0, `params`, is declared in model.wgsl, which can read the WM terms from it.
 @group(0) @binding(1) var<storage, read_write> states: array<MemberState>;
 @group(0) @binding(2) var<storage, read_write> poincare: array<vec2<f32>>;
 @group(0) @binding(3) var<uniform> dispatch: DispatchInfo;
@@ -101,6 +101,7 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>) {
         return;
     }
     p = params[member];
+    p_index = member;
     var s = acc.s;
     for (var c = 0u; c < dispatch.cycles; c++) {
         let cycle = dispatch.first_cycle + c;
@@ -152,6 +153,7 @@ fn probe_surface(@builtin(global_invocation_id) gid: vec3<u32>) {
         return;
     }
     p = params[0];
+    p_index = 0u;
     wm_cycle_phase(dispatch.first_cycle);
     for (var k = 0u; k < dispatch.cycles; k++) {
         poincare[k] = excitation(phase(k, 0.0), stage_tables[2u * k]).heights;

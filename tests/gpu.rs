@@ -5,7 +5,7 @@
 mod common;
 
 use gearsweep::backend::cpu::sweep_member;
-use gearsweep::backend::gpu::Grouping;
+use gearsweep::backend::gpu::{GpuContext, Grouping, WmTerms};
 use gearsweep::model::backlash::{surface_heights, wm_cycle_phase, WmArgument};
 use gearsweep::model::{Config, Params, Variant};
 use gearsweep::sweep::{
@@ -175,6 +175,47 @@ fn specialised_kernels_give_the_generic_kernels_bits() {
         .expect("the kernel runs");
     assert_eq!(specialised.len(), js.len());
     for ((job, a), b) in js.iter().zip(&specialised).zip(&generic) {
+        assert_eq!(a, b, "{:?} member {}", job.spec.model, job.spec.index);
+    }
+}
+
+/// The WM terms read from the parameter buffer (a GPU's default) or from the
+/// private copies (a CPU adapter's) give the same records bit for bit, under
+/// both WM arguments (the time argument's terms change every step), on every
+/// model.
+#[test]
+fn wm_terms_from_the_buffer_or_private_give_the_same_bits() {
+    let Some(shared) = common::gpu_context() else {
+        return;
+    };
+    let mut other = GpuContext::new()
+        .expect("the adapter opens twice")
+        .expect("an adapter");
+    other.wm_terms = match shared.wm_terms {
+        WmTerms::Private => WmTerms::Buffer,
+        WmTerms::Buffer => WmTerms::Private,
+    };
+    let base = common::config(Variant::Improved, 8000.0);
+    let plan = plan(&base, 3, 3, 4, 2);
+    let grid = Grid::new(
+        vec![Variant::Traditional, Variant::Compared, Variant::Improved],
+        vec![
+            Axis::numbers(keys::SPEED, vec![2000.0, 9000.0]),
+            Axis::parse_assignment("surface.wm_argument=roll,time").expect("axis"),
+            Axis::numbers(&keys::DIM, vec![1.1, 1.7]),
+        ],
+        &base,
+    )
+    .expect("grid");
+    let js = all_jobs(&grid, &base);
+    let a = shared
+        .integrate(&js, &plan, &|_| {})
+        .expect("the kernel runs");
+    let b = other
+        .integrate(&js, &plan, &|_| {})
+        .expect("the kernel runs");
+    assert_eq!(a.len(), js.len());
+    for ((job, a), b) in js.iter().zip(&a).zip(&b) {
         assert_eq!(a, b, "{:?} member {}", job.spec.model, job.spec.index);
     }
 }

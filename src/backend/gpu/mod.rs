@@ -145,6 +145,36 @@ struct Specialisation {
     shadow: bool,
     series: bool,
     model: ModelKernel,
+    wm_terms: WmTerms,
+}
+
+/// Where the kernel reads the WM terms (override WM_FROM_BUFFER,
+/// shaders/model.wgsl); the records are the same either way.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum WmTerms {
+    /// From the invocation's private parameter copy and phase array: 1.33×
+    /// faster on llvmpipe.
+    Private,
+    /// From the parameter buffer: a GPU compiler keeps the private arrays in
+    /// registers and spills (AMD's ACO: 950 values in the improved kernel,
+    /// none this way; docs/PERFORMANCE.md, "Register pressure").
+    Buffer,
+}
+
+impl WmTerms {
+    /// Private on a CPU adapter, the buffer on a GPU; `GEARSWEEP_WM_TERMS=
+    /// private|buffer` chooses (to time both on a new device).
+    pub fn for_adapter(summary: &AdapterSummary) -> Result<WmTerms, BackendError> {
+        match std::env::var("GEARSWEEP_WM_TERMS").as_deref() {
+            Err(_) if summary.is_software() => Ok(WmTerms::Private),
+            Err(_) => Ok(WmTerms::Buffer),
+            Ok("private") => Ok(WmTerms::Private),
+            Ok("buffer") => Ok(WmTerms::Buffer),
+            Ok(other) => Err(BackendError::Device(format!(
+                "GEARSWEEP_WM_TERMS = {other}: allowed private or buffer"
+            ))),
+        }
+    }
 }
 
 /// A device, its queue and the compiled sweep pipeline.
@@ -160,23 +190,27 @@ pub struct GpuContext {
     layout: wgpu::BindGroupLayout,
     /// The first uncaptured device error, if any (validation, out of memory, loss).
     fault: Arc<Mutex<Option<String>>>,
+    /// Where the sweep kernels read the WM terms ([`WmTerms::for_adapter`];
+    /// the tests set both).
+    pub wm_terms: WmTerms,
 }
 
 /// The override constants of one specialisation of the sweep kernel: SHADOW
-/// and SERIES (shaders/sweep.wgsl), FRICTION and DYNAMIC_GEOMETRY
-/// (shaders/model.wgsl). `sweep_pipeline` passes them to wgpu;
+/// and SERIES (shaders/sweep.wgsl), FRICTION, DYNAMIC_GEOMETRY and
+/// WM_FROM_BUFFER (shaders/model.wgsl). `sweep_pipeline` passes them to wgpu;
 /// examples/kernel_registers.rs to naga and a Vulkan driver directly.
 pub fn kernel_constants(
     model: ModelKernel,
-    shadow: bool,
-    series: bool,
-) -> [(&'static str, f64); 4] {
+    (shadow, series): (bool, bool),
+    wm_terms: WmTerms,
+) -> [(&'static str, f64); 5] {
     let flag = |on: bool| if on { 1.0 } else { 0.0 };
     [
         ("SHADOW", flag(shadow)),
         ("SERIES", flag(series)),
         ("FRICTION", flag(model.friction)),
         ("DYNAMIC_GEOMETRY", flag(model.dynamic_geometry)),
+        ("WM_FROM_BUFFER", flag(wm_terms == WmTerms::Buffer)),
     ]
 }
 
@@ -195,7 +229,7 @@ fn sweep_pipeline(
         module,
         entry_point: Some("main"),
         compilation_options: wgpu::PipelineCompilationOptions {
-            constants: &kernel_constants(key.model, key.shadow, key.series),
+            constants: &kernel_constants(key.model, (key.shadow, key.series), key.wm_terms),
             ..Default::default()
         },
         cache: None,
@@ -283,10 +317,12 @@ impl GpuContext {
             bind_group_layouts: &[Some(&layout)],
             immediate_size: 0,
         });
+        let wm_terms = WmTerms::for_adapter(&summary)?;
         let first = Specialisation {
             shadow: false,
             series: false,
             model: ModelKernel::GENERIC,
+            wm_terms,
         };
         let pipeline = sweep_pipeline(&device, &pipeline_layout, &module, first);
         // (The other specialisations compile on first use.)
@@ -306,6 +342,7 @@ impl GpuContext {
             pipelines: Mutex::new([(first, pipeline)].into_iter().collect()),
             layout,
             fault,
+            wm_terms,
         })
     }
 
@@ -721,6 +758,7 @@ impl GpuContext {
                     shadow: first >= shadow_from,
                     series: first >= series_from,
                     model: *model,
+                    wm_terms: self.wm_terms,
                 })?;
                 let info = DispatchInfoGpu {
                     first_cycle: first,
