@@ -27,6 +27,7 @@ use std::ffi::CStr;
 use anyhow::{anyhow, Context};
 use ash::vk;
 use gearsweep::backend::gpu::{kernel_constants, shader, ModelKernel, WmTerms};
+use gearsweep::model::backlash::WmArgument;
 use gearsweep::model::Variant;
 
 /// One specialisation: its name in the table and its override constants.
@@ -37,22 +38,32 @@ struct Kernel {
 
 fn kernels() -> Vec<Kernel> {
     let mut all = Vec::new();
-    for wm_terms in [WmTerms::Private, WmTerms::Buffer] {
+    // Under the roll argument the kernel has no WM sum, so where it would read
+    // the terms does not matter: one row per model.
+    let forms = [
+        (WmArgument::Roll, WmTerms::Private),
+        (WmArgument::Time, WmTerms::Private),
+        (WmArgument::Time, WmTerms::Buffer),
+    ];
+    for (wm_argument, wm_terms) in forms {
         for variant in [Variant::Improved, Variant::Compared, Variant::Traditional] {
             for shadow in [false, true] {
                 let mut constants = naga::back::PipelineConstants::default();
-                let specialisation =
-                    kernel_constants(ModelKernel::of(variant), (shadow, false), wm_terms);
+                let model = ModelKernel::of(variant, wm_argument);
+                let specialisation = kernel_constants(model, (shadow, false), wm_terms);
                 for (name, value) in specialisation {
                     constants.insert(name.to_string(), value);
                 }
                 let name = format!(
-                    "{}{}, WM terms {}",
+                    "{}{}, {}",
                     variant.name(),
                     if shadow { " + shadow" } else { "" },
-                    match wm_terms {
-                        WmTerms::Private => "private",
-                        WmTerms::Buffer => "from the buffer",
+                    match (wm_argument, wm_terms) {
+                        (WmArgument::Roll, _) => "roll argument",
+                        (WmArgument::Time, WmTerms::Private) => "time argument, WM terms private",
+                        (WmArgument::Time, WmTerms::Buffer) => {
+                            "time argument, WM terms from the buffer"
+                        }
                     }
                 );
                 all.push(Kernel { name, constants });

@@ -42,7 +42,7 @@ fn rk4_step(s: State, ex: StepExcitation) -> StepResult {
 // WM_FROM_BUFFER, where surface_heights uses it).
 fn wm_cycle_phase(cycle: u32) {
     wm_cycle = cycle;
-    if (!WM_FROM_BUFFER) {
+    if (WM_IN_KERNEL && !WM_FROM_BUFFER) {
         for (var g = 0u; g < p.wm_groups; g++) {
             cycle_phase[g] = vec4<f32>(cycle * p.wm_cycle_advance[g]) * RADIANS_PER_TURN_FRACTION;
         }

@@ -19,6 +19,12 @@
 // branch's body under a mask, so a runtime flag alone would not save it.
 override FRICTION: bool = true;
 override DYNAMIC_GEOMETRY: bool = true;
+// The in-kernel WM sum of the time argument (`surface_heights`), compiled in
+// only for the members that use it (ModelKernel::wm_in_kernel). Under the roll
+// argument the loop runs no iteration, but its mere presence in the step loop
+// cost llvmpipe 1.7× the improved kernel's time and 2.5× the Fig. 4 sweep's
+// (docs/PERFORMANCE.md, "The third round").
+override WM_IN_KERNEL: bool = true;
 // Where the WM terms are read (src/backend/gpu/mod.rs, WmTerms): false, from the
 // private copies `p.wm_*` and the phases of `cycle_phase`; true, from the
 // parameter buffer with each start phase reduced where it is used. The same
@@ -26,7 +32,8 @@ override DYNAMIC_GEOMETRY: bool = true;
 // compiler keeps the small private arrays in registers with every index a
 // select chain: AMD's (RADV/ACO) then spills 950 values in the improved kernel
 // and none with the buffer (docs/PERFORMANCE.md, "Register pressure");
-// llvmpipe runs the private form 1.33× faster.
+// llvmpipe runs the private form about 2× faster. Only the time argument's
+// kernels (WM_IN_KERNEL) read the terms at all.
 override WM_FROM_BUFFER: bool = false;
 
 @group(0) @binding(0) var<storage, read> params: array<MemberParams>;
@@ -285,7 +292,7 @@ struct Excitation {
 // the time argument change every cycle and are summed here instead.
 fn excitation(tau_c: f32, stage: StageEntry) -> Excitation {
     var heights = stage.heights_ste.xy;
-    if (p.wm_in_kernel != 0u) {
+    if (WM_IN_KERNEL && p.wm_in_kernel != 0u) {
         heights = surface_heights(tau_c);
     }
     return Excitation(tau_c, heights, stage.heights_ste.zw, stage.stiffness.x);

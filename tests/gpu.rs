@@ -158,9 +158,10 @@ fn gpu_f32_matches_cpu_f32_under_every_reading() {
     );
 }
 
-/// The per-model kernels compile out only what their model does not use:
-/// under every reading their records are bit for bit those of the generic
-/// kernel (friction and dynamic geometry compiled in, taken per member).
+/// The per-model kernels compile out only what their members do not use:
+/// under every reading, and under both WM arguments, their records are bit for
+/// bit those of the generic kernel (friction, dynamic geometry and the
+/// in-kernel WM sum compiled in, taken per member).
 #[test]
 fn specialised_kernels_give_the_generic_kernels_bits() {
     let Some(gpu) = common::gpu_context() else {
@@ -168,7 +169,13 @@ fn specialised_kernels_give_the_generic_kernels_bits() {
     };
     let base = common::config(Variant::Improved, 8000.0);
     let plan = plan(&base, 3, 3, 4, 2);
-    let js = common::every_reading_jobs(&base, &[2000.0, 9000.0]);
+    let mut time_argument = base.clone();
+    time_argument.surface.wm_argument = WmArgument::Time;
+    let mut js = common::every_reading_jobs(&base, &[2000.0, 9000.0]);
+    js.extend(common::every_reading_jobs(
+        &time_argument,
+        &[2000.0, 9000.0],
+    ));
     let specialised = gpu.integrate(&js, &plan, &|_| {}).expect("the kernel runs");
     let generic = gpu
         .integrate_grouped(&js, &plan, &|_| {}, Grouping::Generic)

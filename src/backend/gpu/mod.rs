@@ -14,6 +14,7 @@ use bytemuck::Zeroable;
 use wgpu::util::DeviceExt;
 
 use crate::analysis::lyapunov::{BlockSpread, LyapunovSums};
+use crate::model::backlash::WmArgument;
 use crate::model::geometry::GearGeometry;
 use crate::model::params::{mesh_period_s, UM_PER_M};
 use crate::model::{Params, Variant};
@@ -104,13 +105,17 @@ pub fn list_adapters() -> Vec<AdapterSummary> {
         .collect()
 }
 
-/// What a model compiles into the kernel (override constants FRICTION and
-/// DYNAMIC_GEOMETRY of shaders/model.wgsl): traditional neither, compared the
-/// dynamic geometry, improved both. The members of one dispatch share it.
+/// What a member compiles into the kernel (override constants FRICTION,
+/// DYNAMIC_GEOMETRY and WM_IN_KERNEL of shaders/model.wgsl): the traditional
+/// model neither friction nor the dynamic geometry, compared the geometry,
+/// improved both; the in-kernel WM sum only under the time WM argument (the
+/// roll argument's heights are in the stage table). The members of one
+/// dispatch share it.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub struct ModelKernel {
     pub friction: bool,
     pub dynamic_geometry: bool,
+    pub wm_in_kernel: bool,
 }
 
 impl ModelKernel {
@@ -118,13 +123,15 @@ impl ModelKernel {
     pub const GENERIC: ModelKernel = ModelKernel {
         friction: true,
         dynamic_geometry: true,
+        wm_in_kernel: true,
     };
 
-    /// The code `variant` uses, and no more.
-    pub fn of(variant: Variant) -> ModelKernel {
+    /// The code `variant` under `wm_argument` uses, and no more.
+    pub fn of(variant: Variant, wm_argument: WmArgument) -> ModelKernel {
         ModelKernel {
             friction: variant.friction_enabled(),
             dynamic_geometry: variant.dynamic_geometry_enabled(),
+            wm_in_kernel: wm_argument == WmArgument::Time,
         }
     }
 }
@@ -132,7 +139,8 @@ impl ModelKernel {
 /// How the members of a chunk are given to the kernel.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Grouping {
-    /// One group per model, each on the kernel specialised for it (the default).
+    /// One group per model and WM argument, each on the kernel specialised for
+    /// it ([`ModelKernel::of`]; the default).
     PerModel,
     /// Every member on the generic kernel, in one group (tests: the
     /// specialisation must not change a bit).
@@ -152,8 +160,9 @@ struct Specialisation {
 /// shaders/model.wgsl); the records are the same either way.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum WmTerms {
-    /// From the invocation's private parameter copy and phase array: 1.33×
-    /// faster on llvmpipe.
+    /// From the invocation's private parameter copy and phase array: about
+    /// 2× faster on llvmpipe (time argument; the roll argument's kernels read
+    /// no WM term).
     Private,
     /// From the parameter buffer: a GPU compiler keeps the private arrays in
     /// registers and spills (AMD's ACO: 950 values in the improved kernel,
@@ -196,20 +205,21 @@ pub struct GpuContext {
 }
 
 /// The override constants of one specialisation of the sweep kernel: SHADOW
-/// and SERIES (shaders/sweep.wgsl), FRICTION, DYNAMIC_GEOMETRY and
-/// WM_FROM_BUFFER (shaders/model.wgsl). `sweep_pipeline` passes them to wgpu;
+/// and SERIES (shaders/sweep.wgsl), FRICTION, DYNAMIC_GEOMETRY, WM_IN_KERNEL
+/// and WM_FROM_BUFFER (shaders/model.wgsl). `sweep_pipeline` passes them to wgpu;
 /// examples/kernel_registers.rs to naga and a Vulkan driver directly.
 pub fn kernel_constants(
     model: ModelKernel,
     (shadow, series): (bool, bool),
     wm_terms: WmTerms,
-) -> [(&'static str, f64); 5] {
+) -> [(&'static str, f64); 6] {
     let flag = |on: bool| if on { 1.0 } else { 0.0 };
     [
         ("SHADOW", flag(shadow)),
         ("SERIES", flag(series)),
         ("FRICTION", flag(model.friction)),
         ("DYNAMIC_GEOMETRY", flag(model.dynamic_geometry)),
+        ("WM_IN_KERNEL", flag(model.wm_in_kernel)),
         ("WM_FROM_BUFFER", flag(wm_terms == WmTerms::Buffer)),
     ]
 }
@@ -605,7 +615,9 @@ impl GpuContext {
         let mut groups: Vec<(ModelKernel, Vec<usize>)> = Vec::new();
         for (i, job) in jobs.iter().enumerate() {
             let kernel = match grouping {
-                Grouping::PerModel => ModelKernel::of(job.config.run.model),
+                Grouping::PerModel => {
+                    ModelKernel::of(job.config.run.model, job.config.surface.wm_argument)
+                }
                 Grouping::Generic => ModelKernel::GENERIC,
             };
             match groups.iter_mut().find(|(k, _)| *k == kernel) {
