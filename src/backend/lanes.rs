@@ -570,12 +570,10 @@ pub fn sweep_lanes(jobs: &[&MemberJob], plan: &RunPlan) -> Vec<MemberRecord> {
         .collect()
 }
 
-/// The cycle loop of [`sweep_lanes`]: the AVX-512VL build of [`cycles`] where
-/// the CPU has it, else the AVX2 build where it has AVX2 and FMA, else the
-/// baseline (SSE2) one. All round alike: the compiler contracts no multiply
-/// and add into an FMA, and wide chose its own code paths when it was
-/// compiled (the records of the AVX-512VL and AVX2 builds are equal, checked
-/// by digest on a Zen 4).
+/// The cycle loop of [`sweep_lanes`]: the AVX2 build of [`cycles`] where the
+/// CPU has AVX2 and FMA, else the baseline (SSE2) one. Both round alike: the
+/// compiler contracts no multiply and add into an FMA, and wide chose its
+/// own code paths when it was compiled.
 fn integrate_lanes(
     s: &mut LaneState,
     accs: &mut [RawAccumulator],
@@ -583,11 +581,6 @@ fn integrate_lanes(
     p: &LaneParams,
     plan: &RunPlan,
 ) {
-    #[cfg(target_arch = "x86_64")]
-    if std::is_x86_feature_detected!("avx512vl") && std::is_x86_feature_detected!("fma") {
-        // SAFETY: the CPU has the features `cycles_avx512` is compiled for.
-        return unsafe { cycles_avx512(s, accs, stages, p, plan) };
-    }
     #[cfg(target_arch = "x86_64")]
     if std::is_x86_feature_detected!("avx2") && std::is_x86_feature_detected!("fma") {
         // SAFETY: the CPU has the features `cycles_avx2` is compiled for.
@@ -601,21 +594,6 @@ fn integrate_lanes(
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2,fma")]
 fn cycles_avx2(
-    s: &mut LaneState,
-    accs: &mut [RawAccumulator],
-    stages: &[LaneStage],
-    p: &LaneParams,
-    plan: &RunPlan,
-) {
-    cycles(s, accs, stages, p, plan)
-}
-
-/// [`cycles`] compiled for AVX-512VL: the same 256-bit operations with 32
-/// vector registers instead of 16, and mask registers for the blends (0.93×
-/// the AVX2 build's time on a Zen 4; docs/PERFORMANCE.md).
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2,fma,avx512f,avx512vl")]
-fn cycles_avx512(
     s: &mut LaneState,
     accs: &mut [RawAccumulator],
     stages: &[LaneStage],
