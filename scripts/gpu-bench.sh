@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # gpu-bench.sh: the measurement for the first real GPU this project runs on.
-# Builds the release binary, runs the GPU tests, `gearsweep bench` (with the
-# WM terms from the buffer, the GPU default, then private), a
+# Builds the release binary, runs the GPU tests, `gearsweep bench`, a
+# time-WM-argument sweep with the WM terms from the buffer (the GPU default)
+# and then private (the only kernels that read them), a
 # 1024 × 1024 speed × Ra map (2000 + 300 cycles, improved model) with the CPU
 # check, and an initial-state ensemble (1,000,000 members); writes the
 # adapter information (nvidia-smi, `gearsweep devices`), every command's
@@ -37,6 +38,7 @@ case "$SIZE" in
         RAS="$(awk 'BEGIN { for (i = 0; i < 1024; i++) printf "%s%.3f", (i ? "," : ""), 0.1 + 0.003 * i }')"
         MAP_CYCLES=(--transient 2000 --cycles 300)
         ENSEMBLE=(--speed 2000:11990:10 --initial 1000)
+        TIME_WM=(--speed 2000:14999:0.1 --transient 100 --cycles 100)    # 129,991 members
         ;;
     reduced)
         TESTS="${GPU_BENCH_TESTS:-0}"
@@ -45,6 +47,7 @@ case "$SIZE" in
         RAS="$(awk 'BEGIN { for (i = 0; i < 16; i++) printf "%s%.1f", (i ? "," : ""), 0.1 + 0.2 * i }')"
         MAP_CYCLES=(--transient 20 --cycles 10)
         ENSEMBLE=(--speed 2000:2090:10 --initial 16)
+        TIME_WM=(--speed 2000:2300:100 --transient 4 --cycles 4)
         ;;
     *)
         echo "GPU_BENCH_SIZE must be full or reduced, not '$SIZE'" >&2
@@ -106,9 +109,13 @@ if [[ "$TESTS" == 1 ]]; then
     step tests env GEARSWEEP_REQUIRE_GPU=1 cargo test --release --test gpu
 fi
 step bench "$BIN" "${BENCH[@]}"
-# The other place of the WM terms (WmTerms, docs/PERFORMANCE.md "Register
-# pressure"): the buffer is a GPU's default, the private copies lavapipe's.
-step bench_wm_private env GEARSWEEP_WM_TERMS=private "$BIN" "${BENCH[@]}"
+# Where the time argument's kernels read the WM terms (WmTerms, docs/PERFORMANCE.md
+# "Register pressure"): the buffer is a GPU's default, the private copies
+# lavapipe's. The roll argument (bench, the map) compiles the WM sum out.
+TIME_SWEEP=(sweep --backend gpu --model improved "${TIME_WM[@]}"
+    --axis surface.wm_argument=time --poincare 16 --check 0)
+step wm_buffer env GEARSWEEP_WM_TERMS=buffer "$BIN" "${TIME_SWEEP[@]}"
+step wm_private env GEARSWEEP_WM_TERMS=private "$BIN" "${TIME_SWEEP[@]}"
 step map "$BIN" sweep --backend gpu --model improved --speed "$SPEEDS" --ra "$RAS" \
     "${MAP_CYCLES[@]}" --poincare 16 --check 8 --plot "$OUT/map"
 step ensemble "$BIN" sweep --backend gpu --model improved "${ENSEMBLE[@]}" \

@@ -54,11 +54,36 @@ fn cpu_mhz() -> Option<f64> {
         .and_then(|v| v.trim().parse().ok())
 }
 
-/// FMA pipes per core in the CPU peak model, and their width: Zen 1's two
-/// 128-bit pipes, on which AVX2's 256-bit operations issue as two halves. A
-/// core with 256-bit (or 512-bit) pipes has twice (four times) the peak.
+/// FMA pipes per core in the CPU peak model (their width is [`fma_pipe_bits`]).
 const FMA_PIPES_PER_CORE: u32 = 2;
-const FMA_PIPE_BITS: u32 = 128;
+
+/// The width of a core's FMA pipes, from /proc/cpuinfo's first processor:
+/// 128 bits on AMD Zen and Zen+ (family 23 below model 0x30, and Hygon's
+/// family 24), where AVX2's 256-bit operations issue as two halves, and on any
+/// core without AVX2; 256 bits on Zen 2 and later and on Intel's AVX2 cores
+/// (Haswell and later). Cores with 512-bit pipes (Intel's AVX-512 server
+/// parts, Zen 5) are counted at 256, so their peak is understated.
+fn fma_pipe_bits(cpuinfo: &str) -> u32 {
+    let field = |name: &str| {
+        cpuinfo
+            .lines()
+            .find(|l| l.split(':').next().map(str::trim) == Some(name))
+            .and_then(|l| l.split_once(':'))
+            .map(|(_, v)| v.trim())
+    };
+    let number = |name: &str| field(name).and_then(|v| v.parse::<u32>().ok());
+    let avx2 = field("flags").is_some_and(|f| f.split_whitespace().any(|w| w == "avx2"));
+    let zen1 = match (field("vendor_id"), number("cpu family"), number("model")) {
+        (Some("AuthenticAMD"), Some(23), Some(model)) => model < 0x30,
+        (Some("HygonGenuine"), Some(24), _) => true,
+        _ => false,
+    };
+    if avx2 && !zen1 {
+        256
+    } else {
+        128
+    }
+}
 
 /// The peak FMA rate of a CPU running `vector_bits`-wide vectors of
 /// `element_bits`-wide numbers, one model for the CPU backend (f64x4 lanes)
@@ -66,12 +91,13 @@ const FMA_PIPE_BITS: u32 = 128;
 ///
 /// ```text
 /// peak = cores × lanes per pipe × pipes × 2 flops × clock,
-/// lanes per pipe = min(vector_bits, FMA_PIPE_BITS) / element_bits
+/// lanes per pipe = min(vector_bits, pipe_bits) / element_bits
 /// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
 struct CpuPeak {
     cores: u32,
     mhz: f64,
+    pipe_bits: u32,
     vector_bits: u32,
     element_bits: u32,
 }
@@ -82,13 +108,14 @@ impl CpuPeak {
         Some(CpuPeak {
             cores: std::thread::available_parallelism().ok()?.get() as u32,
             mhz: cpu_mhz()?,
+            pipe_bits: fma_pipe_bits(&std::fs::read_to_string("/proc/cpuinfo").ok()?),
             vector_bits,
             element_bits,
         })
     }
 
     fn lanes_per_pipe(&self) -> u32 {
-        self.vector_bits.min(FMA_PIPE_BITS) / self.element_bits
+        self.vector_bits.min(self.pipe_bits) / self.element_bits
     }
 
     fn gflops(&self) -> f64 {
@@ -105,7 +132,7 @@ impl CpuPeak {
             self.lanes_per_pipe(),
             self.element_bits,
             self.vector_bits,
-            FMA_PIPE_BITS,
+            self.pipe_bits,
             FMA_PIPES_PER_CORE,
             self.mhz / 1000.0
         )
@@ -375,6 +402,7 @@ mod tests {
         CpuPeak {
             cores: 2,
             mhz: 2000.0,
+            pipe_bits: 128,
             vector_bits,
             element_bits,
         }
@@ -391,6 +419,43 @@ mod tests {
         // A vector narrower than the pipe fills only its own width: two f32
         // lanes of 64 bits issue as two lanes, as many as f64 at 128.
         assert_eq!(zen1(64, 32).gflops(), 32.0);
+    }
+
+    #[test]
+    fn fma_pipe_width_follows_the_core() {
+        let cpu = |vendor: &str, family: u32, model: u32, flags: &str| {
+            format!(
+                "processor\t: 0\nvendor_id\t: {vendor}\ncpu family\t: {family}\nmodel\t\t: {model}\nmodel name\t: x\nflags\t\t: fpu sse2 {flags}\n"
+            )
+        };
+        // Zen 1 (EPYC 7001: family 23 model 1), Zen+ (model 8): 128-bit pipes.
+        assert_eq!(fma_pipe_bits(&cpu("AuthenticAMD", 23, 1, "avx2 fma")), 128);
+        assert_eq!(fma_pipe_bits(&cpu("AuthenticAMD", 23, 8, "avx2 fma")), 128);
+        assert_eq!(fma_pipe_bits(&cpu("HygonGenuine", 24, 1, "avx2 fma")), 128);
+        // Zen 2 (model 0x31), Zen 4 (family 25 model 17), Intel AVX2: 256.
+        assert_eq!(fma_pipe_bits(&cpu("AuthenticAMD", 23, 49, "avx2 fma")), 256);
+        assert_eq!(
+            fma_pipe_bits(&cpu("AuthenticAMD", 25, 17, "avx2 fma avx512f")),
+            256
+        );
+        assert_eq!(
+            fma_pipe_bits(&cpu("GenuineIntel", 6, 85, "avx2 fma avx512f")),
+            256
+        );
+        // No AVX2, or nothing to read: 128.
+        assert_eq!(
+            fma_pipe_bits(&cpu("GenuineIntel", 6, 44, "sse4_2 avx")),
+            128
+        );
+        assert_eq!(fma_pipe_bits(""), 128);
+        // A Zen 4 core's 256-bit pipes hold all 8 lanes of llvmpipe's f32.
+        let zen4 = CpuPeak {
+            pipe_bits: 256,
+            mhz: 2600.0,
+            ..zen1(256, 32)
+        };
+        assert_eq!(zen4.lanes_per_pipe(), 8);
+        assert_eq!(zen4.gflops(), 166.4);
     }
 
     #[test]
