@@ -45,13 +45,19 @@ fn known_peak_gflops(name: &str) -> Option<f64> {
         .map(|(_, peak)| *peak)
 }
 
-/// CPU clock from /proc/cpuinfo, MHz.
-fn cpu_mhz() -> Option<f64> {
-    let text = std::fs::read_to_string("/proc/cpuinfo").ok()?;
-    text.lines()
-        .find(|l| l.starts_with("cpu MHz"))
-        .and_then(|l| l.split(':').nth(1))
-        .and_then(|v| v.trim().parse().ok())
+/// The value of the first `name : value` line of /proc/cpuinfo's text (the
+/// first processor's).
+fn cpuinfo_field<'a>(cpuinfo: &'a str, name: &str) -> Option<&'a str> {
+    cpuinfo
+        .lines()
+        .filter_map(|l| l.split_once(':'))
+        .find(|(key, _)| key.trim() == name)
+        .map(|(_, value)| value.trim())
+}
+
+/// CPU clock from /proc/cpuinfo's text, MHz.
+fn cpu_mhz(cpuinfo: &str) -> Option<f64> {
+    cpuinfo_field(cpuinfo, "cpu MHz")?.parse().ok()
 }
 
 /// FMA pipes per core in the CPU peak model (their width is [`fma_pipe_bits`]).
@@ -64,13 +70,7 @@ const FMA_PIPES_PER_CORE: u32 = 2;
 /// (Haswell and later). Cores with 512-bit pipes (Intel's AVX-512 server
 /// parts, Zen 5) are counted at 256, so their peak is understated.
 fn fma_pipe_bits(cpuinfo: &str) -> u32 {
-    let field = |name: &str| {
-        cpuinfo
-            .lines()
-            .find(|l| l.split(':').next().map(str::trim) == Some(name))
-            .and_then(|l| l.split_once(':'))
-            .map(|(_, v)| v.trim())
-    };
+    let field = |name: &str| cpuinfo_field(cpuinfo, name);
     let number = |name: &str| field(name).and_then(|v| v.parse::<u32>().ok());
     let avx2 = field("flags").is_some_and(|f| f.split_whitespace().any(|w| w == "avx2"));
     let zen1 = match (field("vendor_id"), number("cpu family"), number("model")) {
@@ -105,10 +105,11 @@ struct CpuPeak {
 impl CpuPeak {
     /// This machine's cores and clock.
     fn here(vector_bits: u32, element_bits: u32) -> Option<CpuPeak> {
+        let cpuinfo = std::fs::read_to_string("/proc/cpuinfo").ok()?;
         Some(CpuPeak {
             cores: std::thread::available_parallelism().ok()?.get() as u32,
-            mhz: cpu_mhz()?,
-            pipe_bits: fma_pipe_bits(&std::fs::read_to_string("/proc/cpuinfo").ok()?),
+            mhz: cpu_mhz(&cpuinfo)?,
+            pipe_bits: fma_pipe_bits(&cpuinfo),
             vector_bits,
             element_bits,
         })
@@ -448,6 +449,10 @@ mod tests {
             128
         );
         assert_eq!(fma_pipe_bits(""), 128);
+        // "model name" is not "model"; the clock is the first processor's.
+        let text = cpu("AuthenticAMD", 25, 17, "avx2") + "cpu MHz\t\t: 2600.000\n";
+        assert_eq!(cpuinfo_field(&text, "model"), Some("17"));
+        assert_eq!(cpu_mhz(&text), Some(2600.0));
         // A Zen 4 core's 256-bit pipes hold all 8 lanes of llvmpipe's f32.
         let zen4 = CpuPeak {
             pipe_bits: 256,
