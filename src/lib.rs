@@ -9,11 +9,13 @@
 //! per-trajectory statistics, [`sweep`] grids, run plans, member records and the
 //! sweep pipeline (a [`sweep::Sweep`] run against a [`sweep::Backend`] into
 //! [`sweep::Sink`]s), [`backend`] the CPU reference, the WGSL kernel and the
-//! fall-back between them, [`output`] MCAP files, their readers and plots.
+//! fall-back between them, [`output`] MCAP files, their readers and plots, and [`job`] the whole run of
+//! a sweep that every front door (the CLI, Python, `paper`) calls.
 
 pub mod analysis;
 pub mod backend;
 pub mod integrate;
+pub mod job;
 pub mod model;
 pub mod output;
 pub mod paper;

@@ -451,7 +451,7 @@ fn sweep<'py>(
             return Err(error);
         }
     };
-    let provenance = run::provenance(&result.info, now_utc(), &command_line).entries();
+    let provenance = result.provenance.entries();
     let d = sweep_dict(
         py,
         &result.grid,

@@ -1,7 +1,8 @@
-//! A sweep from Python: the library pipeline (`Sweep::run`) into the sinks
-//! the `sweep` command uses (the record, maps, attractors, the members kept
-//! for the check) plus one that keeps every member's `MemberSummary` row, on
-//! a backend opened once per process and kind. The integration runs without
+//! A sweep from Python: the library's sweep job (`gearsweep::job`, what
+//! `gearsweep sweep` runs: the options checked, the resource estimate, the
+//! record, the check, provenance, the attractors) with one more sink that
+//! keeps every member's `MemberSummary` row, on a backend opened once per
+//! process and kind. The integration runs without
 //! the GIL; between chunks the backend wrapper ([`Watched`]) takes it back
 //! for a moment to report progress and to look for Ctrl-C, and a Ctrl-C
 //! stops the sweep there (the pipeline's `Outcome::Interrupted`) without
@@ -14,23 +15,17 @@ use std::sync::atomic::{AtomicU64, Ordering};
 
 use pyo3::prelude::*;
 
-use gearsweep::backend::reference_check::{check_kept, members_to_check, tolerances, Checked};
+use gearsweep::backend::reference_check::Checked;
 use gearsweep::backend::{open, BackendKind, FallbackBackend};
+use gearsweep::job::{JobError, SweepJob, SweepSpec};
 use gearsweep::model::InvalidParameter;
-use gearsweep::output::foxglove::LogLevel;
-use gearsweep::output::run_file::{now_utc, Provenance};
+use gearsweep::output::run_file::Provenance;
 use gearsweep::output::schema::{CheckResult, PointAttractorSet};
-use gearsweep::output::sweep_file::{
-    check_result, member_summary, MemberLayout, Part, Status, SweepIdentity,
-};
-use gearsweep::output::sweep_run::RecordSink;
-use gearsweep::sweep::attractors::{AttractorSink, PointAttractors};
-use gearsweep::sweep::check::Kept;
-use gearsweep::sweep::maps::MapCollector;
-use gearsweep::sweep::resources::check_resources;
+use gearsweep::output::sweep_file::{check_result, member_summary, MemberLayout, Part};
+use gearsweep::sweep::attractors::PointAttractors;
 use gearsweep::sweep::{
     Analysed, Backend, BackendError, BackendInfo, Grid, MemberJob, MemberRecord, Outcome, RunPlan,
-    Sink, Sweep, SweepAxis, SweepError, SweepOptions, Tally,
+    Sink, SweepAxis, SweepError, SweepOptions,
 };
 
 use crate::columns::MemberRow;
@@ -57,7 +52,8 @@ pub struct SweepResult {
     pub rows: Vec<MemberRow>,
     pub attractors: Vec<PointAttractorSet>,
     pub checks: Vec<CheckResult>,
-    pub info: BackendInfo,
+    /// The run's provenance, as its file records it.
+    pub provenance: Provenance,
     /// The base configuration as JSON.
     pub config_json: String,
     pub notices: Vec<String>,
@@ -284,7 +280,8 @@ pub fn attractor_messages(grid: &Grid, points: &[PointAttractors]) -> Vec<PointA
         .collect()
 }
 
-/// The sweep, its sinks and its file, as `gearsweep sweep` runs them.
+/// The sweep job (`gearsweep::job`, as `gearsweep sweep` runs it) with one
+/// more sink that keeps every member's row.
 pub fn sweep(
     py: Python<'_>,
     request: SweepRequest,
@@ -292,62 +289,44 @@ pub fn sweep(
 ) -> Result<SweepResult, Stopped> {
     let (mut base, study) = load_study(&request.config)?;
     request.run.apply(&mut base)?;
-    let options = &request.options;
-    if options.poincare_k > 100_000 {
-        return Err(Failure::from(InvalidParameter::new(
-            "--poincare",
-            options.poincare_k,
-            "0 to 100000",
-        ))
-        .into());
-    }
-    if options.dispatch_cycles == 0 {
-        return Err(Failure::from(InvalidParameter::new("--dispatch-cycles", 0, ">= 1")).into());
-    }
-    if options.chunk_limit == Some(0) {
-        return Err(Failure::from(InvalidParameter::new("--chunk", 0, ">= 1")).into());
-    }
     let grid = grid_request(models(&request.models)?, &study, &request.grid)?
         .build(&base)
         .map_err(Failure::from)?;
-    let sweep = Sweep::new(grid, base, options).map_err(Failure::from)?;
-    let out = request.out.as_ref().map(PathBuf::from);
+    let job = SweepJob::prepare(SweepSpec {
+        base,
+        grid,
+        options: request.options,
+        part: Part::All,
+        out: request.out.as_ref().map(PathBuf::from),
+        resume: None,
+        check: request.check,
+        figures: false,
+        command_line: request.command_line.clone(),
+    })
+    .map_err(job_failure)?;
     let backend_name = request.backend.clone();
     with_backend(&backend_name, |backend, notice| {
-        run_opened(py, &sweep, &request, out, backend, notice, progress)
+        run_opened(py, job, backend, notice, progress)
     })?
 }
 
-#[allow(clippy::too_many_arguments)]
+/// A job's error as the CLI's exit code would class it.
+fn job_failure(error: JobError) -> Failure {
+    match error.is_input() {
+        true => Failure::Input(error.to_string()),
+        false => Failure::Other(error.to_string()),
+    }
+}
+
 fn run_opened(
     py: Python<'_>,
-    sweep: &Sweep,
-    request: &SweepRequest,
-    out: Option<PathBuf>,
+    job: SweepJob,
     backend: &mut FallbackBackend,
     notice: Option<String>,
     progress: Option<Py<PyAny>>,
 ) -> Result<SweepResult, Stopped> {
-    // The estimate of the record and of the chunk in flight, before any work.
-    let chunk_members = (backend.max_chunk_members(&sweep.plan) as u64)
-        .min(sweep.chunk_limit.map_or(u64::MAX, |limit| limit as u64))
-        .min(sweep.selection.len());
-    check_resources(
-        sweep,
-        false,
-        out.as_deref(),
-        sweep.selection.len(),
-        chunk_members,
-    )
-    .map_err(Failure::from)?;
+    let sweep = job.sweep.clone();
     let info = backend.info();
-    let start_time = now_utc();
-    let kept = if info.backend == "cpu" {
-        Kept::default()
-    } else {
-        Kept::new(members_to_check(sweep, request.check))
-    };
-    let per_point = sweep.grid.starts.is_ensemble() || sweep.grid.branches.slot().is_some();
     let mut rows = Rows {
         time_axis: sweep.time_axis(),
         axes: sweep.grid.axes.len(),
@@ -355,39 +334,7 @@ fn run_opened(
         period_limit: sweep.base.analysis.period_limit,
         rows: Vec::with_capacity(sweep.selection.len() as usize),
         notices: notice.iter().cloned().collect(),
-        computed_on: info.clone(),
-    };
-    let mut kept = kept;
-    let mut tally = Tally::default();
-    let mut attractors = per_point.then(|| AttractorSink::new(&sweep.grid));
-    let mut maps = out
-        .as_ref()
-        .and_then(|_| MapCollector::new(&sweep.grid, sweep.base.analysis.period_limit));
-    let mut record = match &out {
-        Some(path) => {
-            let mut sink = RecordSink::create(path, sweep, Part::All)?;
-            let opened = sink
-                .log(
-                    LogLevel::Info,
-                    format!(
-                        "sweep of {} members on {} ({}, {})",
-                        sweep.grid.len(),
-                        info.backend,
-                        info.adapter,
-                        info.precision
-                    ),
-                )
-                .and_then(|()| match &notice {
-                    Some(text) => sink.log(LogLevel::Warning, text.clone()),
-                    None => Ok(()),
-                });
-            if let Err(error) = opened {
-                sink.recorder.abandon();
-                return Err(error.into());
-            }
-            Some(sink)
-        }
-        None => None,
+        computed_on: info,
     };
     let mut watched = Watched {
         inner: backend,
@@ -398,137 +345,62 @@ fn run_opened(
         raised: None,
     };
     let ran = {
-        let mut sinks: Vec<&mut dyn Sink> = vec![&mut rows, &mut tally, &mut kept];
-        if let Some(r) = record.as_mut() {
-            sinks.push(r);
-        }
-        if let Some(m) = maps.as_mut() {
-            sinks.push(m);
-        }
-        if let Some(a) = attractors.as_mut() {
-            sinks.push(a);
-        }
-        let job = SameThread((&mut watched, sinks));
+        let work = SameThread((job, &mut watched, &mut rows, notice));
         py.detach(move || {
-            let (watched, mut sinks) = job.into_inner();
-            SameThread(sweep.run(watched, &mut sinks, &|_| {}))
+            let (job, watched, rows, notice) = work.into_inner();
+            SameThread(job.run(
+                watched,
+                notice,
+                &mut [rows as &mut dyn Sink],
+                &mut |_| {},
+                &|_| {},
+            ))
         })
         .0
     };
     // The last chunk's steps; a signal from here on is Python's to raise.
     watched.poll(false);
     let raised = watched.raised.take();
-    match (ran, raised) {
-        (Err(error), _) => {
-            if let Some(r) = record {
-                r.recorder.abandon();
-            }
-            Err(error.into())
-        }
-        (Ok(Outcome::Interrupted), raised) | (Ok(Outcome::Complete), raised @ Some(_)) => {
-            let error = raised
-                .unwrap_or_else(|| pyo3::exceptions::PyKeyboardInterrupt::new_err("interrupted"));
-            let members = rows.rows.len();
-            let message = match (record, &out) {
-                (Some(mut r), Some(path)) => {
-                    let logged = r.log(
-                        LogLevel::Warning,
-                        format!(
-                            "interrupted: {members} of {} members completed and kept",
-                            sweep.grid.len()
-                        ),
-                    );
-                    if let Err(e) = logged {
-                        r.recorder.abandon();
-                        return Err(e.into());
-                    }
-                    let identity = SweepIdentity::new(&sweep.grid, &sweep.base, &sweep.plan);
-                    let provenance = provenance(&info, start_time, &request.command_line);
-                    r.finish(&[], &provenance, &identity, Part::All, Status::Interrupted)?;
-                    format!(
-                        "interrupted: kept {members} of {} members in {} (continue with gearsweep sweep --resume {})",
-                        sweep.grid.len(),
-                        path.display(),
-                        path.display()
-                    )
-                }
-                _ => "interrupted: nothing saved (no out=)".to_string(),
-            };
-            Err(Stopped::Interrupted(message, error))
-        }
-        (Ok(Outcome::Complete), None) => {
-            let checks = if kept.records.is_empty() {
-                Vec::new()
-            } else {
-                let tol = tolerances(sweep);
-                let job = SameThread(&kept);
-                py.detach(move || {
-                    let kept = job.into_inner();
-                    SameThread(check_kept(sweep, kept, &tol))
-                })
-                .0
-            };
-            let points = attractors.map(AttractorSink::into_points);
-            if let Some(mut r) = record {
-                let tol = tolerances(sweep);
-                let written = r
-                    .log_tally(&tally)
-                    .and_then(|()| r.write_checks(&checks, &tol))
-                    .and_then(|()| match &points {
-                        Some(points) => r.write_attractors(&sweep.grid, points),
-                        None => Ok(()),
-                    });
-                if let Err(error) = written {
-                    r.recorder.abandon();
-                    return Err(error.into());
-                }
-                let map_list = maps.map(|m| m.maps()).unwrap_or_default();
-                let identity = SweepIdentity::new(&sweep.grid, &sweep.base, &sweep.plan);
-                let provenance =
-                    provenance(&watched.inner.info(), start_time, &request.command_line);
-                r.finish(
-                    &map_list,
-                    &provenance,
-                    &identity,
-                    Part::All,
-                    Status::Complete,
-                )?;
-            }
-            let tol = tolerances(sweep);
-            let checks = checks
-                .iter()
-                .map(|c| check_message(c, &format!("{tol:?}")))
-                .collect();
-            let mut member_rows = rows.rows;
-            member_rows.sort_by_key(|r| r.summary.index);
-            Ok(SweepResult {
-                attractors: points
-                    .map(|p| attractor_messages(&sweep.grid, &p))
-                    .unwrap_or_default(),
-                grid: sweep.grid.clone(),
-                rows: member_rows,
-                checks,
-                info: watched.inner.info(),
-                config_json: serde_json::to_string(&sweep.base)
-                    .expect("invariant: the configuration is serialisable"),
-                notices: rows.notices,
-                order_step: 1.0 / sweep.plan.recorded_cycles as f64,
-                out,
-            })
-        }
+    let report = ran.map_err(job_failure)?;
+    if report.outcome == Outcome::Interrupted || raised.is_some() {
+        let error =
+            raised.unwrap_or_else(|| pyo3::exceptions::PyKeyboardInterrupt::new_err("interrupted"));
+        let message = match &report.written {
+            Some(w) => format!(
+                "interrupted: kept {} of {} members in {} (continue with gearsweep sweep --resume {})",
+                w.members,
+                sweep.grid.len(),
+                w.path.display(),
+                w.path.display()
+            ),
+            None => "interrupted: nothing saved (no out=)".to_string(),
+        };
+        return Err(Stopped::Interrupted(message, error));
     }
-}
-
-/// The provenance of a Python run: the call as the package typed it.
-pub fn provenance(info: &BackendInfo, start_time: String, command_line: &str) -> Provenance {
-    Provenance {
-        command_line: command_line.to_string(),
-        backend: info.backend.clone(),
-        adapter: info.adapter.clone(),
-        precision: info.precision.clone(),
-        start_time,
-        end_time: now_utc(),
-    }
+    let tol = format!("{:?}", report.tolerances);
+    let checks = report
+        .checks
+        .iter()
+        .map(|c| check_message(c, &tol))
+        .collect();
+    let mut member_rows = rows.rows;
+    member_rows.sort_by_key(|r| r.summary.index);
+    Ok(SweepResult {
+        attractors: report
+            .attractors
+            .as_ref()
+            .map(|p| attractor_messages(&sweep.grid, p))
+            .unwrap_or_default(),
+        grid: sweep.grid.clone(),
+        rows: member_rows,
+        checks,
+        provenance: report.provenance.clone(),
+        config_json: serde_json::to_string(&sweep.base)
+            .expect("invariant: the configuration is serialisable"),
+        notices: rows.notices,
+        order_step: 1.0 / sweep.plan.recorded_cycles as f64,
+        out: report.written.map(|w| w.path),
+    })
 }
 
 /// A check as `/sweep/check` holds it (`sweep_file::check_result`).

@@ -10,13 +10,13 @@ use anyhow::Result;
 
 use gearsweep::model::{Config, InvalidParameter, Requirement};
 use gearsweep::output::foxglove::LogLevel;
+use gearsweep::output::kept::MemberAssembler;
 use gearsweep::output::run_file::{now_utc, Provenance};
-use gearsweep::output::sweep_file::{
-    read_sweep_parts, summary_map_row, Part, Status, SweepParts, SweepRecorder,
-};
+use gearsweep::output::sweep_file::{read_sweep_parts, Part, Status, SweepParts, SweepRecorder};
+use gearsweep::sweep::attractors::AttractorSink;
 use gearsweep::sweep::maps::MapCollector;
 use gearsweep::sweep::resources::check_merge_resources;
-use gearsweep::sweep::{shard_range, Grid, SweepAxis};
+use gearsweep::sweep::{shard_range, Analysed, Grid, Sink, SweepAxis, SweepError};
 
 use super::command_line;
 use super::stop::{check, Saving};
@@ -174,14 +174,27 @@ fn copy_shards(
     n: u64,
 ) -> Result<()> {
     let unfinished = || "the unfinished merged file was removed".to_string();
+    // The records derived from members, from every shard's members
+    // (docs/ARCHITECTURE.md, "One job"): the maps, and the attractors and
+    // basins of points whose starts the shards split.
     let mut maps = MapCollector::new(grid, config.analysis.period_limit);
+    let per_point = grid.starts.is_ensemble() || grid.branches.slot().is_some();
+    let mut attractors = per_point.then(|| AttractorSink::new(grid));
+    let lyapunov = shards.first().is_some_and(|(_, p)| p.identity.lyapunov);
+    let mut derive = |members: &[Analysed]| -> Result<(), SweepError> {
+        if let Some(maps) = maps.as_mut() {
+            maps.accept(members)?;
+        }
+        if let Some(attractors) = attractors.as_mut() {
+            attractors.accept(members)?;
+        }
+        Ok(())
+    };
     for (path, _) in shards {
         check(unfinished)?;
-        recorder.copy_from(path, |summary| {
-            if let Some(maps) = maps.as_mut() {
-                maps.add_row(summary.index, summary_map_row(summary));
-            }
-        })?;
+        let mut assembler = MemberAssembler::new(lyapunov);
+        recorder.copy_from(path, |topic, data| assembler.message(topic, data))?;
+        derive(&assembler.finish())?;
     }
     check(unfinished)?;
     recorder.log(
@@ -189,6 +202,9 @@ fn copy_shards(
         0,
         format!("merged {n} shards of {} members", grid.len()),
     )?;
+    if let Some(attractors) = attractors {
+        recorder.write_attractors(grid, &attractors.into_points())?;
+    }
     for map in maps.map(|m| m.maps()).unwrap_or_default() {
         recorder.write_map(&map)?;
     }
@@ -213,10 +229,8 @@ fn write_merged(
     let start_time = now_utc();
     let _saving = Saving::begin("removing the unfinished merged file");
     let mut recorder = SweepRecorder::create(out, config, time_axis, grid.axes.len())?;
-    if let Err(error) = copy_shards(&mut recorder, shards, grid, config, n) {
-        recorder.abandon();
-        return Err(error);
-    }
+    // An error drops the recorder, which removes the unfinished file.
+    copy_shards(&mut recorder, shards, grid, config, n)?;
     let field = |name: &str| -> String {
         let mut values: Vec<String> = shards
             .iter()

@@ -22,22 +22,6 @@ use gearsweep::sweep::Backend;
 use crate::cli::{BackendChoice, UsageError};
 use crate::commands::out::errln;
 
-/// Provenance of a run on `info`'s backend that started at `start_time` and
-/// ends now.
-pub fn provenance(
-    info: &gearsweep::sweep::BackendInfo,
-    start_time: String,
-) -> gearsweep::output::run_file::Provenance {
-    gearsweep::output::run_file::Provenance {
-        command_line: command_line(),
-        backend: info.backend.clone(),
-        adapter: info.adapter.clone(),
-        precision: info.precision.clone(),
-        start_time,
-        end_time: gearsweep::output::run_file::now_utc(),
-    }
-}
-
 /// The command line as typed, for provenance (lossy where an argument is not
 /// UTF-8: `std::env::args` would panic on it).
 pub fn command_line() -> String {

@@ -3,43 +3,33 @@
 //! it did; exit codes: 2 for bad input, 130 for an interruption that saved its
 //! work, 1 for a failed check or a failure.
 
-use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
-use std::time::Instant;
 
 use anyhow::{bail, Result};
 
-use gearsweep::backend::reference_check::{check_kept, members_to_check, tolerances, Checked};
-use gearsweep::backend::FallbackBackend;
-use gearsweep::model::{InvalidParameter, Variant};
+use gearsweep::backend::reference_check::Checked;
+use gearsweep::job::{JobError, JobEvent, SweepJob, SweepReport, SweepSpec};
+use gearsweep::model::Variant;
 use gearsweep::output::figure::FigureStyle;
-use gearsweep::output::foxglove::LogLevel;
-use gearsweep::output::run_file::{now_utc, Provenance};
-use gearsweep::output::schema::MemberSummary;
-use gearsweep::output::sweep_file::{summary_map_row, Part, Status, SweepIdentity};
+use gearsweep::output::sweep_file::Part;
 use gearsweep::output::sweep_plot::{
     map_plots, sweep_conditions, sweep_plots, SweepContext, SweepPoint,
 };
-use gearsweep::output::sweep_run::{
-    joined_provenance, resume_selection, KeptMember, PlotPoints, RecordSink, Resume, ResumeSource,
-};
+use gearsweep::output::sweep_run::ResumeSource;
 use gearsweep::sweep::along::{
-    chaos_onset, first_back_contact, full_surface_to, AxisPoint, AxisPoints, FullSurface,
+    chaos_onset, first_back_contact, full_surface_to, AxisPoint, FullSurface,
 };
-use gearsweep::sweep::attractors::{AttractorSink, PointAttractors};
-use gearsweep::sweep::check::{Kept, MemberCheck};
+use gearsweep::sweep::attractors::PointAttractors;
+use gearsweep::sweep::check::{MemberCheck, Tolerances};
 use gearsweep::sweep::keys;
-use gearsweep::sweep::maps::{MapCollector, MetricMap};
-use gearsweep::sweep::resources::{check_resources, gigabytes};
+use gearsweep::sweep::maps::MetricMap;
+use gearsweep::sweep::resources::gigabytes;
 use gearsweep::sweep::study::{GridRequest, StudyTable};
-use gearsweep::sweep::{
-    shard_range, Analysed, Axis, Backend, BackendInfo, Grid, MemberRecord, Outcome, Selection,
-    Sink, Sweep, SweepAxis, SweepError, Tally,
-};
+use gearsweep::sweep::{Axis, Backend, BackendInfo, Grid, MemberRecord, Outcome, Sweep, SweepAxis};
 
 use super::ensemble;
 use super::stop::Saving;
-use super::{open_backend, progress_bar, provenance};
+use super::{command_line, open_backend, progress_bar};
 use crate::cli::{self, Interrupted, SweepArgs, UsageError};
 use serde_json::json;
 
@@ -71,40 +61,17 @@ fn grid_request(args: &SweepArgs, study: &StudyTable) -> Result<GridRequest, Usa
         continuation: args.continuation.clone(),
         continuation_axis: args.continuation_axis.clone(),
     };
-    let request = GridRequest::of_table(args.model.variants(), study)?.overlaid(flags)?;
-    if request.continuation.is_some() && (args.shard.is_some() || args.resume.is_some()) {
-        let flag = if args.shard.is_some() {
-            "--shard"
-        } else {
-            "--resume"
-        };
-        return Err(InvalidParameter::refused(
-            flag,
-            args.shard.clone().unwrap_or_else(|| {
-                args.resume.as_ref().map(|p| p.display().to_string()).unwrap_or_default()
-            }),
-            "a continuation sweep runs its axis in order from its first value: run it whole (no --shard or --resume)",
-        )
-        .into());
-    }
-    Ok(request)
+    Ok(GridRequest::of_table(args.model.variants(), study)?.overlaid(flags)?)
 }
 
-/// What the flags ask for: the sweep (with its selection), its part of the
-/// grid and the file it completes.
-struct Setup {
-    sweep: Sweep,
-    part: Part,
-    out: Option<PathBuf>,
-    resume: Option<Resume>,
-}
-
-fn setup(args: &SweepArgs) -> Result<Setup> {
+/// The library job the flags ask for (`gearsweep::job`): the configuration
+/// file and the flags over it, the grid, the part, the file and what a
+/// resumed file keeps.
+fn prepare(args: &SweepArgs) -> Result<SweepJob> {
     let (base, study) = cli::resolve_sweep_base(args)?;
     let grid = grid_request(args, &study)?
         .build(&base)
         .map_err(UsageError::from)?;
-    let sweep = Sweep::new(grid, base, &args.options()).map_err(UsageError::from)?;
     let part = match &args.shard {
         Some(text) => {
             let (k, n) = cli::parse_shard(text)?;
@@ -112,45 +79,32 @@ fn setup(args: &SweepArgs) -> Result<Setup> {
         }
         None => Part::All,
     };
-    let out = match (&args.out, &args.resume) {
-        (Some(out), Some(resume)) if out != resume => {
-            return Err(UsageError::from(InvalidParameter::refused(
-                "--out",
-                out.display(),
-                format!(
-                    "a resumed sweep completes its own file (--resume {}); leave --out out",
-                    resume.display()
-                ),
-            ))
-            .into())
-        }
-        (out, resume) => out.clone().or_else(|| resume.clone()),
-    };
-    let resume = match &args.resume {
-        Some(path) => Some(resume_selection(path, &sweep, part).map_err(|e| {
-            UsageError::from(InvalidParameter::refused("--resume", path.display(), e))
-        })?),
-        None => None,
-    };
-    let selection = match &resume {
-        Some(resume) => resume.selection.clone(),
-        None => Selection::Range(match part {
-            Part::All => 0..sweep.grid.len(),
-            Part::Shard(k, n) => shard_range(sweep.grid.len(), k, n),
-        }),
-    };
-    // `--resume X.mcap.partial` completes X.mcap.
-    let out = resume.as_ref().map(|r| r.target.clone()).or(out);
-    Ok(Setup {
-        sweep: sweep.with_selection(selection),
+    let spec = SweepSpec {
+        base,
+        grid,
+        options: args.options(),
         part,
-        out,
-        resume,
-    })
+        out: args.out.clone(),
+        resume: args.resume.clone(),
+        check: args.check,
+        figures: args.plot.is_some(),
+        command_line: command_line(),
+    };
+    SweepJob::prepare(spec).map_err(job_error)
 }
 
-fn print_header(setup: &Setup, info: &BackendInfo, args: &SweepArgs) {
-    let (grid, plan) = (&setup.sweep.grid, &setup.sweep.plan);
+/// A job's error with the exit code its kind asks for (2 for bad input).
+pub fn job_error(error: JobError) -> anyhow::Error {
+    match error {
+        JobError::Input(e) => UsageError::from(e).into(),
+        JobError::Model(e) => UsageError::from(e).into(),
+        JobError::Output(e) => e.into(),
+        JobError::Sweep(e) => e.into(),
+    }
+}
+
+fn print_header(job: &SweepJob, info: &BackendInfo, args: &SweepArgs) {
+    let (grid, plan) = (&job.sweep.grid, &job.sweep.plan);
     outln!(
         "gearsweep sweep: {} ({}), {} + {} cycles × {} steps = {:.3e} member-steps{}",
         plural(grid.len() as usize, "member", "members"),
@@ -158,7 +112,7 @@ fn print_header(setup: &Setup, info: &BackendInfo, args: &SweepArgs) {
         plan.transient_cycles,
         plan.recorded_cycles,
         plan.steps_per_cycle,
-        setup.sweep.total_steps() as f64,
+        job.sweep.total_steps() as f64,
         if plan.lyapunov.is_some() {
             ", with the Lyapunov shadow"
         } else {
@@ -171,12 +125,12 @@ fn print_header(setup: &Setup, info: &BackendInfo, args: &SweepArgs) {
         info.adapter,
         info.precision
     );
-    let selected = setup.sweep.selection.len();
+    let selected = job.sweep.selection.len();
     if selected != grid.len() {
         outln!(
             "  this run: {selected} of the {} members ({})",
             grid.len(),
-            match (&args.resume, setup.part) {
+            match (&args.resume, job.part) {
                 (Some(path), _) => format!("the rest of {}", path.display()),
                 (None, Part::Shard(k, n)) => format!("shard {k}/{n}"),
                 (None, Part::All) => "all".to_string(),
@@ -211,236 +165,68 @@ fn grid_shape(grid: &Grid) -> String {
     parts.join(" × ")
 }
 
-/// Backend notices on the terminal as they arrive.
-struct Terminal;
-
-impl Sink for Terminal {
-    fn accept(&mut self, _members: &[Analysed]) -> Result<(), SweepError> {
-        Ok(())
-    }
-
-    fn notice(&mut self, text: &str) -> Result<(), SweepError> {
-        errln!("notice: {text}");
-        Ok(())
-    }
-}
-
-/// Every sink a `sweep` run may feed.
-struct Sinks {
-    record: Option<RecordSink>,
-    attractors: Option<AttractorSink>,
-    maps: Option<MapCollector>,
-    along: Option<AxisPoints>,
-    plots: Option<PlotPoints>,
-    kept: Kept,
-    tally: Tally,
-    terminal: Terminal,
-}
-
-impl Sinks {
-    fn new(
-        setup: &Setup,
-        args: &SweepArgs,
-        info: &BackendInfo,
-        notice: Option<String>,
-    ) -> Result<Sinks> {
-        let sweep = &setup.sweep;
-        let kept = if info.backend == "cpu" {
-            if args.check > 0 {
-                outln!("  check skipped: the CPU backend is the f64 reference");
-            }
-            Kept::default()
-        } else {
-            Kept::new(members_to_check(sweep, args.check))
-        };
-        let maps = MapCollector::new(&sweep.grid, sweep.base.analysis.period_limit);
-        // Ensembles and continuation report per parameter point, not per member.
-        let per_point = sweep.grid.starts.is_ensemble() || sweep.grid.branches.slot().is_some();
-        let one_axis = sweep.one_axis().filter(|_| !per_point);
-        let mut counted = Counted {
-            maps,
-            along: one_axis.map(AxisPoints::new),
-            tally: Tally::default(),
-            lyapunov_requested: sweep.plan.lyapunov.is_some(),
-        };
-        let mut record = match (&setup.out, &setup.resume) {
-            (Some(path), Some(resume)) => {
-                Some(RecordSink::resume(path, sweep, setup.part, resume)?)
-            }
-            (Some(path), None) => Some(RecordSink::create(path, sweep, setup.part)?),
-            (None, _) => None,
-        };
-        if let Some(sink) = record.as_mut() {
-            if let Err(error) = start_record(sink, setup, info, &mut counted, notice) {
-                abandon(record);
-                return Err(error);
-            }
-        }
-        let Counted {
-            maps, along, tally, ..
-        } = counted;
-        if args.plot.is_some() && one_axis.is_none() && maps.is_none() && !per_point {
-            outln!(
-                "  notice: --plot draws sweeps along one axis and maps over two; this grid sweeps {}",
-                sweep.grid.swept_axes().len()
-            );
-        }
-        Ok(Sinks {
-            record,
-            attractors: per_point.then(|| AttractorSink::new(&sweep.grid)),
-            maps,
-            along,
-            plots: one_axis
-                .filter(|_| args.plot.is_some())
-                .map(|axis| PlotPoints::new(axis, sweep.plan)),
-            kept,
-            tally,
-            terminal: Terminal,
-        })
-    }
-
-    fn list(&mut self) -> Vec<&mut dyn Sink> {
-        let mut list: Vec<&mut dyn Sink> =
-            vec![&mut self.terminal, &mut self.tally, &mut self.kept];
-        if let Some(record) = self.record.as_mut() {
-            list.push(record);
-        }
-        if let Some(maps) = self.maps.as_mut() {
-            list.push(maps);
-        }
-        if let Some(attractors) = self.attractors.as_mut() {
-            list.push(attractors);
-        }
-        if let Some(along) = self.along.as_mut() {
-            list.push(along);
-        }
-        if let Some(plots) = self.plots.as_mut() {
-            list.push(plots);
-        }
-        list
-    }
-}
-
-/// What the summary of a run counts of the kept members of a resumed file,
-/// so that it describes the whole sweep, not only the members run now.
-struct Counted {
-    maps: Option<MapCollector>,
-    along: Option<AxisPoints>,
-    tally: Tally,
-    lyapunov_requested: bool,
-}
-
-impl Counted {
-    fn add(&mut self, summary: &MemberSummary) {
-        if let Some(maps) = self.maps.as_mut() {
-            maps.add_row(summary.index, summary_map_row(summary));
-        }
-        let Some(kept) = KeptMember::of(summary, self.lyapunov_requested) else {
-            return;
-        };
-        self.tally
-            .add(kept.spec, kept.class, kept.diverged, kept.shadow_failed);
-        if let Some(along) = self.along.as_mut() {
-            along.points.push(AxisPoint {
-                model: kept.spec.model,
-                value: along.axis.value(&kept.spec),
-                shares: kept.shares,
-                class: kept.class,
-            });
-        }
-    }
-}
-
-/// The record's opening log lines and, on `--resume`, the kept members.
-fn start_record(
-    record: &mut RecordSink,
-    setup: &Setup,
-    info: &BackendInfo,
-    counted: &mut Counted,
-    notice: Option<String>,
-) -> Result<()> {
-    record.log(
-        LogLevel::Info,
-        format!(
-            "sweep of {} members on {} ({}, {})",
-            setup.sweep.grid.len(),
-            info.backend,
-            info.adapter,
-            info.precision
+/// What the job says while it runs, on the terminal.
+fn print_event(event: JobEvent<'_>) {
+    match event {
+        JobEvent::Estimate(estimate) => outln!(
+            "  estimate: about {} of record, {} of memory (the members' summaries and the chunk in flight)",
+            gigabytes(estimate.record_bytes),
+            gigabytes(estimate.memory_bytes)
         ),
-    )?;
-    if let Some(resume) = &setup.resume {
-        let copied = record.copy_kept(resume, |summary| counted.add(summary))?;
-        match resume.source {
-            ResumeSource::File => outln!("  kept {copied} members from {}", resume.path.display()),
-            ResumeSource::Partial => outln!(
-                "  kept {copied} members from {}, left by a run that was killed (the members it was writing are run again)",
-                resume.path.display()
-            ),
+        JobEvent::CheckSkipped => {
+            outln!("  check skipped: the CPU backend is the f64 reference")
         }
-    }
-    if let Some(notice) = notice {
-        record.log(LogLevel::Warning, notice)?;
-    }
-    Ok(())
-}
-
-/// A failed run removes its unfinished file.
-fn abandon(record: Option<RecordSink>) {
-    if let Some(record) = record {
-        record.recorder.abandon();
+        JobEvent::Kept {
+            members,
+            path,
+            source: ResumeSource::File,
+        } => outln!("  kept {members} members from {}", path.display()),
+        JobEvent::Kept {
+            members,
+            path,
+            source: ResumeSource::Partial,
+        } => outln!(
+            "  kept {members} members from {}, left by a run that was killed (the members it was writing are run again)",
+            path.display()
+        ),
+        JobEvent::NothingToDraw { swept } => outln!(
+            "  notice: --plot draws sweeps along one axis and maps over two; this grid sweeps {swept}"
+        ),
+        JobEvent::Notice(text) => errln!("notice: {text}"),
+        JobEvent::Checking { .. } => {}
     }
 }
 
 pub fn run(args: &SweepArgs) -> Result<()> {
-    let setup = setup(args)?;
+    let job = prepare(args)?;
     let (mut backend, notice) = open_backend(args.backend)?;
     let info = backend.info();
-    print_header(&setup, &info, args);
-    let sweep = &setup.sweep;
-    // A resumed file is written whole: the members kept and those to run.
-    let kept = setup.resume.as_ref().map_or(0, |r| r.kept.len() as u64);
-    let file_members = sweep.selection.len() + kept;
-    let chunk_members = (backend.max_chunk_members(&sweep.plan) as u64)
-        .min(sweep.chunk_limit.map_or(u64::MAX, |limit| limit as u64))
-        .min(sweep.selection.len());
-    let estimate = check_resources(
-        sweep,
-        args.plot.is_some(),
-        setup.out.as_deref(),
-        file_members,
-        chunk_members,
-    )
-    .map_err(UsageError::from)?;
-    if setup.out.is_some() {
-        outln!(
-            "  estimate: about {} of record, {} of memory (the members' summaries and the chunk in flight)",
-            gigabytes(estimate.record_bytes),
-            gigabytes(estimate.memory_bytes)
-        );
-    }
+    print_header(&job, &info, args);
+    let sweep = job.sweep.clone();
     // Ctrl-C and SIGTERM from here on: drop the chunk in flight, keep what is done.
     let _saving = Saving::begin("dropping the chunk in flight, saving the completed members");
-    let start_time = now_utc();
-    let clock = Instant::now();
-    let mut sinks = Sinks::new(&setup, args, &info, notice)?;
-    let bar = progress_bar(setup.sweep.total_steps());
-    let outcome = setup
-        .sweep
-        .run(&mut backend, &mut sinks.list(), &|n| bar.inc(n));
+    let bar = progress_bar(sweep.total_steps());
+    let ran = job.run(&mut backend, notice, &mut [], &mut print_event, &|n| {
+        bar.inc(n)
+    });
     bar.finish_and_clear();
-    match outcome {
-        Ok(Outcome::Complete) => {}
-        Ok(Outcome::Interrupted) => return finish_interrupted(sinks, &setup, &info, start_time),
-        Err(error) => {
-            abandon(sinks.record);
-            return Err(error.into());
-        }
+    let report = ran.map_err(job_error)?;
+    if report.outcome == Outcome::Interrupted {
+        return Err(Interrupted(match &report.written {
+            Some(w) => format!(
+                "interrupted: kept {} of {} members in {} (continue with --resume {})",
+                w.members,
+                sweep.grid.len(),
+                w.path.display(),
+                w.path.display()
+            ),
+            None => "interrupted: nothing saved (no --out)".to_string(),
+        })
+        .into());
     }
-    let seconds = clock.elapsed().as_secs_f64();
-    print_results(&setup, &sinks, seconds);
-    let mut doc = document(&setup, &sinks, &info, seconds);
-    let finished = finish(setup, sinks, &backend, args, (start_time, &mut doc));
+    print_results(&sweep, &report);
+    let mut doc = document(&sweep, &report);
+    let finished = finish(&sweep, &report, args, &mut doc);
     doc.insert("passed".into(), json!(finished.is_ok()));
     json(&serde_json::Value::Object(doc));
     finished
@@ -448,17 +234,11 @@ pub fn run(args: &SweepArgs) -> Result<()> {
 
 /// The `--json` document of a sweep so far (docs/OUTPUT.md): the grid, the
 /// backend, the timing, the classes, the along-axis landmarks.
-fn document(
-    setup: &Setup,
-    sinks: &Sinks,
-    info: &BackendInfo,
-    seconds: f64,
-) -> serde_json::Map<String, serde_json::Value> {
-    let sweep = &setup.sweep;
-    let tally = &sinks.tally;
+fn document(sweep: &Sweep, report: &SweepReport) -> serde_json::Map<String, serde_json::Value> {
+    let (tally, info, seconds) = (&report.tally, &report.info, report.seconds);
     let axes: Vec<&str> = sweep.grid.swept_axes().iter().map(|a| a.key.name).collect();
     let models: Vec<&str> = sweep.grid.models.iter().map(|m| m.name()).collect();
-    let onsets: serde_json::Map<String, serde_json::Value> = match &sinks.along {
+    let onsets: serde_json::Map<String, serde_json::Value> = match &report.along {
         Some(along) if sweep.plan.lyapunov.is_some() => sweep
             .grid
             .models
@@ -492,12 +272,13 @@ fn document(
     }
 }
 
-/// The counts, the along-axis summary.
-fn print_results(setup: &Setup, sinks: &Sinks, seconds: f64) {
-    let tally = &sinks.tally;
+/// The counts, the along-axis summary, the attractors.
+fn print_results(sweep: &Sweep, report: &SweepReport) {
+    let tally = &report.tally;
     outln!(
-        "  integrated in {seconds:.1} s: {:.3e} member-steps/s; {} member(s) diverged",
-        setup.sweep.total_steps() as f64 / seconds,
+        "  integrated in {:.1} s: {:.3e} member-steps/s; {} member(s) diverged",
+        report.seconds,
+        sweep.total_steps() as f64 / report.seconds,
         tally.diverged.len()
     );
     let counts: Vec<String> = tally
@@ -512,77 +293,47 @@ fn print_results(setup: &Setup, sinks: &Sinks, seconds: f64) {
             tally.shadow_failed
         );
     }
-    if let Some(along) = &sinks.along {
-        let assessed = setup.sweep.plan.lyapunov.is_some();
-        print_axis_summary(
-            &setup.sweep.grid.models,
-            along.axis,
-            &along.points,
-            assessed,
-        );
+    if let Some(along) = &report.along {
+        let assessed = sweep.plan.lyapunov.is_some();
+        print_axis_summary(&sweep.grid.models, along.axis, &along.points, assessed);
     }
-    if let Some(attractors) = &sinks.attractors {
-        let points: Vec<_> = attractors.points().cloned().collect();
-        ensemble::print_attractors(&setup.sweep.grid, &points);
-        ensemble::print_jumps(&setup.sweep.grid, &points);
+    if let Some(points) = &report.attractors {
+        ensemble::print_attractors(&sweep.grid, points);
+        ensemble::print_jumps(&sweep.grid, points);
     }
 }
 
-/// The check, the file's end, the plots; an error when the check failed.
+/// The check's table, the file written, the plots; an error when the check
+/// failed.
 fn finish(
-    setup: Setup,
-    mut sinks: Sinks,
-    backend: &FallbackBackend,
+    sweep: &Sweep,
+    report: &SweepReport,
     args: &SweepArgs,
-    (start_time, doc): (String, &mut serde_json::Map<String, serde_json::Value>),
+    doc: &mut serde_json::Map<String, serde_json::Value>,
 ) -> Result<()> {
-    if let Some(Err(error)) = sinks.record.as_mut().map(|r| r.log_tally(&sinks.tally)) {
-        abandon(sinks.record);
-        return Err(error.into());
-    }
-    let checks = run_check(&setup.sweep, &sinks.kept);
-    let failures = checks.iter().filter(|c| !c.check.passed).count();
-    doc.insert("checked".into(), json!(checks.len()));
+    print_check(&report.checks, &report.tolerances);
+    let failures = report.checks.iter().filter(|c| !c.check.passed).count();
+    doc.insert("checked".into(), json!(report.checks.len()));
     doc.insert("check_failures".into(), json!(failures));
     let mut files: Vec<String> = Vec::new();
-    let tol = tolerances(&setup.sweep);
-    if let Some(Err(error)) = sinks.record.as_mut().map(|r| r.write_checks(&checks, &tol)) {
-        abandon(sinks.record);
-        return Err(error.into());
-    }
-    let maps = sinks.maps.map(|m| m.maps()).unwrap_or_default();
-    let points = sinks.attractors.map(AttractorSink::into_points);
-    if let (Some(record), Some(points)) = (sinks.record.as_mut(), &points) {
-        if let Err(error) = record.write_attractors(&setup.sweep.grid, points) {
-            abandon(sinks.record);
-            return Err(error.into());
-        }
-    }
-    if let (Some(record), Some(path)) = (sinks.record, &setup.out) {
-        let r = &record.recorder;
-        let (members, checks, logs, map_count) = (
-            r.members_written,
-            r.checks_written,
-            r.logs_written,
-            r.maps_written + maps.len() as u64,
-        );
-        let identity = SweepIdentity::new(&setup.sweep.grid, &setup.sweep.base, &setup.sweep.plan);
-        let by_backend = &record.recorder.members_by_backend;
-        let provenance = file_provenance(&setup, &backend.info(), start_time, by_backend);
-        record.finish(&maps, &provenance, &identity, setup.part, Status::Complete)?;
+    if let Some(w) = &report.written {
         outln!(
-            "  wrote {} ({members} members, {checks} checks, {logs} log lines, {map_count} maps)",
-            path.display()
+            "  wrote {} ({} members, {} checks, {} log lines, {} maps)",
+            w.path.display(),
+            w.members,
+            w.checks,
+            w.logs,
+            w.maps
         );
-        files.push(path.display().to_string());
+        files.push(w.path.display().to_string());
     }
     if let Some(dir) = &args.plot {
         let figures = Figures {
-            points: sinks.plots.as_ref().map(|p| p.points.as_slice()),
-            maps: &maps,
-            attractors: points.as_deref(),
+            points: report.plot_points.as_deref(),
+            maps: &report.maps,
+            attractors: report.attractors.as_deref(),
         };
-        let written = draw_figures(dir, &setup.sweep, &figures, args.figures.style()?)?;
+        let written = draw_figures(dir, sweep, &figures, args.figures.style()?)?;
         for path in written {
             outln!("  wrote {}", path.display());
             files.push(path.display().to_string());
@@ -639,18 +390,16 @@ pub fn draw_figures(
     Ok(written)
 }
 
-/// Re-runs the kept members on the CPU f64 reference and prints the table.
-fn run_check(sweep: &Sweep, kept: &Kept) -> Vec<Checked> {
-    if kept.records.is_empty() {
-        return Vec::new();
+/// The check's table and verdict (nothing when no member was checked).
+fn print_check(checks: &[Checked], tol: &Tolerances) {
+    if checks.is_empty() {
+        return;
     }
-    let tol = tolerances(sweep);
-    let checks = check_kept(sweep, kept, &tol);
     outln!(
         "  check: {} members re-run on the CPU f64 reference; tolerances: {tol}",
         checks.len()
     );
-    for line in check_table(&checks).lines() {
+    for line in check_table(checks).lines() {
         outln!("   {}", line.trim_end());
     }
     let failures = checks.iter().filter(|c| !c.check.passed).count();
@@ -666,57 +415,6 @@ fn run_check(sweep: &Sweep, kept: &Kept) -> Vec<Checked> {
             checks.len()
         );
     }
-    checks
-}
-
-/// After a stop: the file keeps every completed member, is finished (summary,
-/// `sweep` metadata with status "interrupted") and can be resumed.
-fn finish_interrupted(
-    sinks: Sinks,
-    setup: &Setup,
-    info: &BackendInfo,
-    start_time: String,
-) -> Result<()> {
-    let (Some(mut record), Some(path)) = (sinks.record, &setup.out) else {
-        return Err(Interrupted("interrupted: nothing saved (no --out)".to_string()).into());
-    };
-    let members = record.recorder.members_written;
-    let grid = &setup.sweep.grid;
-    let logged = record.log(
-        LogLevel::Warning,
-        format!(
-            "interrupted: {members} of {} members completed and kept",
-            grid.len()
-        ),
-    );
-    if let Err(error) = logged {
-        abandon(Some(record));
-        return Err(error.into());
-    }
-    let identity = SweepIdentity::new(grid, &setup.sweep.base, &setup.sweep.plan);
-    let by_backend = &record.recorder.members_by_backend;
-    let provenance = file_provenance(setup, info, start_time, by_backend);
-    record.finish(&[], &provenance, &identity, setup.part, Status::Interrupted)?;
-    Err(Interrupted(format!(
-        "interrupted: kept {members} of {} members in {} (continue with --resume {})",
-        grid.len(),
-        path.display(),
-        path.display()
-    ))
-    .into())
-}
-
-/// This run's provenance, joined with the resumed file's and with the
-/// backends its members record.
-fn file_provenance(
-    setup: &Setup,
-    info: &BackendInfo,
-    start_time: String,
-    by_backend: &BTreeMap<String, u64>,
-) -> Provenance {
-    let new = provenance(info, start_time);
-    let kept = setup.resume.as_ref().map(|r| r.provenance.clone());
-    joined_provenance(new, &kept.unwrap_or_default(), by_backend)
 }
 
 /// Per model along the axis: the first value classed chaotic (with the LLE

@@ -4,6 +4,7 @@ pub mod colour;
 pub mod ensemble_plot;
 pub mod figure;
 pub mod foxglove;
+pub mod kept;
 pub mod lock;
 pub mod plot;
 pub mod reader;

@@ -30,8 +30,14 @@ pub enum Chunking {
 }
 
 /// An open MCAP file being written.
+///
+/// Dropped unfinished (an error returned through `?`, or [`Recorder::abandon`]),
+/// it removes its `.partial`, then releases the lock: no caller writes the
+/// clean-up by hand. While a panic unwinds, the `.partial` is kept, as after a
+/// kill, so the completed chunks can still be resumed.
 pub struct Recorder {
-    writer: mcap::Writer<BufWriter<File>>,
+    /// None once finished.
+    writer: Option<mcap::Writer<BufWriter<File>>>,
     partial: PathBuf,
     target: PathBuf,
     sequence: u32,
@@ -39,7 +45,7 @@ pub struct Recorder {
     bytes_in_chunk: usize,
     /// Dropped last: the file is closed (and renamed or removed) before another
     /// run may take it.
-    lock: OutputLock,
+    _lock: OutputLock,
 }
 
 /// A channel added to a [`Recorder`].
@@ -96,12 +102,12 @@ impl Recorder {
             .create(BufWriter::new(file))
             .map_err(mcap_write("start the MCAP file"))?;
         let recorder = Recorder {
-            writer,
+            writer: Some(writer),
             partial,
             target: target.to_path_buf(),
             sequence: 0,
             bytes_in_chunk: 0,
-            lock,
+            _lock: lock,
         };
         Ok((recorder, left))
     }
@@ -110,7 +116,7 @@ impl Recorder {
     /// to the OS, so that they survive a kill of this process.
     pub fn close_chunk(&mut self) -> Result<(), OutputError> {
         self.bytes_in_chunk = 0;
-        self.writer
+        self.writer()
             .flush()
             .map_err(mcap_write("close an MCAP chunk"))
     }
@@ -126,11 +132,11 @@ impl Recorder {
     /// Adds the schema of `M` and a protobuf channel on `topic`.
     pub fn channel<M: Schema>(&mut self, topic: &str) -> Result<Channel, OutputError> {
         let schema = self
-            .writer
+            .writer()
             .add_schema(&M::full_name(), "protobuf", &M::file_descriptor_set())
             .map_err(mcap_write("add an MCAP schema"))?;
         let id = self
-            .writer
+            .writer()
             .add_channel(schema, topic, "protobuf", &BTreeMap::new())
             .map_err(mcap_write("add an MCAP channel"))?;
         Ok(Channel(id))
@@ -161,7 +167,7 @@ impl Recorder {
             log_time: time_ns,
             publish_time: time_ns,
         };
-        self.writer
+        self.writer()
             .write_to_known_channel(&header, data)
             .map_err(mcap_write("write an MCAP message"))
     }
@@ -180,7 +186,7 @@ impl Recorder {
             media_type: media_type.to_string(),
             data: std::borrow::Cow::Borrowed(data),
         };
-        self.writer
+        self.writer()
             .attach(&attachment)
             .map_err(mcap_write("write an MCAP attachment"))
     }
@@ -194,48 +200,56 @@ impl Recorder {
             name: name.to_string(),
             metadata: entries,
         };
-        self.writer
+        self.writer()
             .write_metadata(&metadata)
             .map_err(mcap_write("write MCAP metadata"))
     }
 
-    /// Writes the summary, flushes and renames `<name>.partial` to `<name>`.
-    pub fn finish(mut self) -> Result<PathBuf, OutputError> {
+    /// The open writer (invariant: present until `finish` or the drop).
+    fn writer(&mut self) -> &mut mcap::Writer<BufWriter<File>> {
         self.writer
+            .as_mut()
+            .expect("invariant: the writer lives until finish or drop")
+    }
+
+    /// Writes the summary, flushes and renames `<name>.partial` to `<name>`.
+    /// A failure here keeps the `.partial` (its complete chunks can be
+    /// resumed) and releases the lock.
+    pub fn finish(mut self) -> Result<PathBuf, OutputError> {
+        let mut writer = self
+            .writer
+            .take()
+            .expect("invariant: the writer lives until finish or drop");
+        writer
             .finish()
             .map_err(mcap_write("finish the MCAP file"))?;
-        let Recorder {
-            writer,
-            partial,
-            target,
-            lock,
-            ..
-        } = self;
         let mut inner = writer.into_inner();
         std::io::Write::flush(&mut inner).map_err(|error| OutputError::Flush { error })?;
         drop(inner);
-        if let Err(error) = std::fs::rename(&partial, &target) {
+        if let Err(error) = std::fs::rename(&self.partial, &self.target) {
             return Err(OutputError::Rename {
-                from: partial,
-                to: target,
+                from: self.partial.clone(),
+                to: self.target.clone(),
                 error,
             });
         }
-        drop(lock);
-        Ok(target)
+        Ok(self.target.clone())
     }
 
-    /// Drops the unfinished file, then the lock.
+    /// Drops the unfinished file, then the lock (what dropping it does).
     pub fn abandon(self) {
-        let Recorder {
-            writer,
-            partial,
-            lock,
-            ..
-        } = self;
-        drop(writer);
-        let _ = std::fs::remove_file(partial);
-        drop(lock);
+        drop(self);
+    }
+}
+
+impl Drop for Recorder {
+    fn drop(&mut self) {
+        if let Some(writer) = self.writer.take() {
+            drop(writer);
+            if !std::thread::panicking() {
+                let _ = std::fs::remove_file(&self.partial);
+            }
+        }
     }
 }
 

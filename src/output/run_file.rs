@@ -101,20 +101,13 @@ pub fn write_simulations(
     runs: &[SimulationRun<'_>],
     provenance: &Provenance,
 ) -> Result<PathBuf, OutputError> {
+    // An error drops the recorder, which removes the unfinished file.
     let mut recorder = Recorder::create(path)?;
-    let filled = recorder
-        .metadata("provenance", provenance.entries())
-        .and_then(|()| {
-            runs.iter()
-                .try_for_each(|run| fill(&mut recorder, run, &provenance.precision))
-        });
-    match filled {
-        Ok(()) => recorder.finish(),
-        Err(error) => {
-            recorder.abandon();
-            Err(error)
-        }
+    recorder.metadata("provenance", provenance.entries())?;
+    for run in runs {
+        fill(&mut recorder, run, &provenance.precision)?;
     }
+    recorder.finish()
 }
 
 /// The `/gear/state` message of one recorded step (the record's and the

@@ -469,13 +469,14 @@ impl SweepRecorder {
         Ok(channel)
     }
 
-    /// Copies every message of `path` but its maps (which are recomputed over
-    /// the whole grid) verbatim, with its log time, and hands each member's
-    /// summary to `member`. Returns the members copied.
+    /// Copies every message of `path` but its maps and attractors (which
+    /// are derived again from the whole member set) verbatim, with its log
+    /// time, and hands each copied message's topic and data to `member`
+    /// (e.g. a [`super::kept::MemberAssembler`]). Returns the members copied.
     pub fn copy_from(
         &mut self,
         path: &Path,
-        mut member: impl FnMut(&MemberSummary),
+        mut member: impl FnMut(&str, &[u8]) -> Result<(), OutputError>,
     ) -> Result<u64, OutputError> {
         let bytes = super::reader::read_verified(path)?;
         let copied_before = self.members_written;
@@ -496,7 +497,7 @@ impl SweepRecorder {
     pub fn copy_recovered(
         &mut self,
         bytes: &[u8],
-        mut member: impl FnMut(&MemberSummary),
+        mut member: impl FnMut(&str, &[u8]) -> Result<(), OutputError>,
     ) -> Result<u64, OutputError> {
         let copied_before = self.members_written;
         for message in recovered_messages(bytes).messages {
@@ -512,7 +513,7 @@ impl SweepRecorder {
         topic: &str,
         log_time: u64,
         data: &[u8],
-        member: &mut impl FnMut(&MemberSummary),
+        member: &mut impl FnMut(&str, &[u8]) -> Result<(), OutputError>,
     ) -> Result<(), OutputError> {
         use prost::Message;
         let channel = match topic {
@@ -520,7 +521,6 @@ impl SweepRecorder {
                 self.recorder.close_chunk_over(CHUNK_BYTES)?;
                 let summary = MemberSummary::decode(data)?;
                 self.count_backend(&summary);
-                member(&summary);
                 self.members_written += 1;
                 self.member
             }
@@ -537,6 +537,12 @@ impl SweepRecorder {
             }
             _ => return Ok(()),
         };
+        if matches!(
+            topic,
+            "/sweep/member" | "/sweep/poincare" | "/sweep/spectrum"
+        ) {
+            member(topic, data)?;
+        }
         self.recorder.write_raw(channel, log_time, data)
     }
 
@@ -687,51 +693,10 @@ pub fn sweep_records_of(
     let records: Result<Vec<MemberRecord>, OutputError> = summaries
         .into_values()
         .map(|m| {
-            let spec = member_spec(&m).ok_or_else(|| OutputError::UnknownMemberModel {
-                model: m.model.clone(),
-            })?;
-            let start = if m.start_r_offset_um.is_nan() {
-                crate::sweep::Start::State([f64::NAN; crate::sweep::starts::STATE_LEN])
-            } else {
-                crate::sweep::Start::Offset {
-                    r_um: m.start_r_offset_um,
-                    rate: m.start_r_rate_offset,
+            super::kept::recorded_record(&m, points.get(&m.index), false).ok_or_else(|| {
+                OutputError::UnknownMemberModel {
+                    model: m.model.clone(),
                 }
-            };
-            let poincare = points
-                .get(&m.index)
-                .map(|p| {
-                    p.dte_um
-                        .iter()
-                        .copied()
-                        .zip(p.dte_rate_m_per_s.iter().copied())
-                        .collect()
-                })
-                .unwrap_or_default();
-            let count = |share: f64| (share * m.samples as f64).round() as u64;
-            Ok(MemberRecord {
-                spec,
-                poincare,
-                counts: [
-                    count(m.surface_share),
-                    count(m.separation_share),
-                    count(m.back_share),
-                ],
-                max_force_n: m.ldmf,
-                static_force_n: 1.0,
-                dte_min_um: m.dte_min_um,
-                dte_max_um: m.dte_max_um,
-                dte_rate_min_m_per_s: m.dte_rate_min_m_per_s,
-                dte_rate_max_m_per_s: m.dte_rate_max_m_per_s,
-                alpha_min_rad: m.alpha_min_deg.to_radians(),
-                alpha_max_rad: m.alpha_max_deg.to_radians(),
-                diverged_cycle: m.diverged.then_some(m.diverged_cycle),
-                lyapunov: None,
-                lyapunov_requested: false,
-                series: Vec::new(),
-                series_per_cycle: 0,
-                start,
-                final_state: None,
             })
         })
         .collect();
@@ -888,7 +853,7 @@ pub enum Part {
 
 impl Part {
     /// "all" or "shard K/N", as the `sweep` metadata writes it.
-    fn text(self) -> String {
+    pub fn text(self) -> String {
         match self {
             Part::All => "all".to_string(),
             Part::Shard(k, n) => format!("shard {k}/{n}"),

@@ -67,12 +67,10 @@ impl RecordSink {
             .map(|bytes| super::sweep_file::recovered_parts_of(bytes, &resume.path));
         match parts {
             Some(Ok(parts)) if parts.members == resume.kept => Ok(sink),
-            _ => {
-                sink.recorder.abandon();
-                Err(OutputError::ChangedWhileStarting {
-                    path: resume.path.clone(),
-                })
-            }
+            // Dropping the sink removes the file it began.
+            _ => Err(OutputError::ChangedWhileStarting {
+                path: resume.path.clone(),
+            }),
         }
     }
 
@@ -90,10 +88,7 @@ impl RecordSink {
             take_partial,
         )?;
         let identity = SweepIdentity::new(&sweep.grid, &sweep.base, &sweep.plan);
-        if let Err(error) = recorder.begin(&identity, part) {
-            recorder.abandon();
-            return Err(error);
-        }
+        recorder.begin(&identity, part)?;
         Ok(RecordSink {
             recorder,
             plan: sweep.plan,
@@ -112,12 +107,13 @@ impl RecordSink {
         self.recorder.log(level, 0, message)
     }
 
-    /// Copies the members `resume` keeps (maps are recomputed), handing each
-    /// one's summary to `add`. Returns the members copied.
+    /// Copies the members `resume` keeps (maps and attractors are derived
+    /// again), handing each copied member message's topic and data to `add`.
+    /// Returns the members copied.
     pub fn copy_kept(
         &mut self,
         resume: &Resume,
-        add: impl FnMut(&MemberSummary),
+        add: impl FnMut(&str, &[u8]) -> Result<(), OutputError>,
     ) -> Result<u64, OutputError> {
         let copied = match self.left.take() {
             Some(bytes) => self.recorder.copy_recovered(&bytes, add)?,
@@ -197,10 +193,7 @@ impl RecordSink {
         status: Status,
     ) -> Result<(), OutputError> {
         for map in maps {
-            if let Err(error) = self.recorder.write_map(map) {
-                self.recorder.abandon();
-                return Err(error);
-            }
+            self.recorder.write_map(map)?;
         }
         self.recorder.finish(provenance, identity, part, status)?;
         Ok(())

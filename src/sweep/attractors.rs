@@ -231,64 +231,113 @@ impl PointAttractors {
     }
 }
 
-/// Groups every arriving member into the attractors of its parameter point.
+/// Groups every arriving member into the attractors of its parameter point,
+/// in start order whatever the order of arrival: a start that arrives before
+/// an earlier one of its point (the members kept from a resumed file before
+/// those run now, shards merged in any order) waits until the earlier ones
+/// are placed, or until [`AttractorSink::into_points`]. So a point's groups
+/// are the same for a fresh, resumed, sharded or merged sweep.
 #[derive(Clone, Debug)]
 pub struct AttractorSink {
     starts_per_point: u64,
     points: BTreeMap<u64, PointAttractors>,
+    /// Per point, the next start to place and the later starts waiting.
+    waiting: BTreeMap<u64, Waiting>,
 }
+
+/// A point's next start to place, and the later starts that arrived first
+/// (by start, with their class).
+type Waiting = (u32, BTreeMap<u32, (MemberRecord, ResponseClass)>);
 
 impl AttractorSink {
     pub fn new(grid: &Grid) -> AttractorSink {
         AttractorSink {
             starts_per_point: grid.starts_per_point(),
             points: BTreeMap::new(),
+            waiting: BTreeMap::new(),
         }
     }
 
-    /// The points in grid order.
-    pub fn points(&self) -> impl Iterator<Item = &PointAttractors> {
-        self.points.values()
+    /// Every point in grid order, each start that still waited placed in
+    /// start order.
+    pub fn into_points(mut self) -> Vec<PointAttractors> {
+        let waiting = std::mem::take(&mut self.waiting);
+        for (_, (_, later)) in waiting {
+            for (_, (record, class)) in later {
+                self.place(&record, class);
+            }
+        }
+        self.points.into_values().collect()
     }
 
-    pub fn into_points(self) -> Vec<PointAttractors> {
-        self.points.into_values().collect()
+    /// Places `record` now if every earlier start of its point is placed,
+    /// then the waiting starts that follow it.
+    fn arrive(&mut self, record: &MemberRecord, class: ResponseClass) {
+        let spec = &record.spec;
+        let point = spec.index / self.starts_per_point;
+        let (next, later) = self.waiting.entry(point).or_default();
+        if spec.start != *next {
+            let mut kept = record.clone();
+            kept.series = Vec::new();
+            kept.final_state = None;
+            later.insert(spec.start, (kept, class));
+            return;
+        }
+        *next += 1;
+        let mut ready = Vec::new();
+        while let Some(entry) = later.remove(next) {
+            ready.push(entry);
+            *next += 1;
+        }
+        if later.is_empty() && u64::from(*next) == self.starts_per_point {
+            self.waiting.remove(&point);
+        }
+        self.place(record, class);
+        for (record, class) in ready {
+            self.place(&record, class);
+        }
+    }
+
+    /// Groups `record` into its point's attractors (greedily, against each
+    /// group's first member).
+    fn place(&mut self, record: &MemberRecord, class: ResponseClass) {
+        let spec = &record.spec;
+        let point = spec.index / self.starts_per_point;
+        let starts = self.starts_per_point as usize;
+        let entry = self.points.entry(point).or_insert_with(|| PointAttractors {
+            model: spec.model,
+            point,
+            coords: spec.coords,
+            branch: spec.branch,
+            starts: 0,
+            attractors: Vec::new(),
+            unplaced: 0,
+            basin: vec![u16::MAX; starts],
+        });
+        let found = entry.attractors.iter().position(|a| a.holds(record, class));
+        let which = match found {
+            Some(a) => {
+                entry.attractors[a].starts += 1;
+                a as u16
+            }
+            None if entry.attractors.len() < MAX_ATTRACTORS_PER_POINT => {
+                entry.attractors.push(Attractor::of(record, class));
+                (entry.attractors.len() - 1) as u16
+            }
+            None => {
+                entry.unplaced += 1;
+                UNPLACED
+            }
+        };
+        entry.basin[spec.start as usize] = which;
+        entry.starts += 1;
     }
 }
 
 impl Sink for AttractorSink {
     fn accept(&mut self, members: &[Analysed]) -> Result<(), SweepError> {
         for Analysed { record, analysis } in members {
-            let spec = &record.spec;
-            let point = spec.index / self.starts_per_point;
-            let entry = self.points.entry(point).or_insert_with(|| PointAttractors {
-                model: spec.model,
-                point,
-                coords: spec.coords,
-                branch: spec.branch,
-                starts: 0,
-                attractors: Vec::new(),
-                unplaced: 0,
-                basin: vec![u16::MAX; self.starts_per_point as usize],
-            });
-            let class = analysis.metrics.class;
-            let found = entry.attractors.iter().position(|a| a.holds(record, class));
-            let which = match found {
-                Some(a) => {
-                    entry.attractors[a].starts += 1;
-                    a as u16
-                }
-                None if entry.attractors.len() < MAX_ATTRACTORS_PER_POINT => {
-                    entry.attractors.push(Attractor::of(record, class));
-                    (entry.attractors.len() - 1) as u16
-                }
-                None => {
-                    entry.unplaced += 1;
-                    UNPLACED
-                }
-            };
-            entry.basin[spec.start as usize] = which;
-            entry.starts += 1;
+            self.arrive(record, analysis.metrics.class);
         }
         Ok(())
     }

@@ -366,8 +366,41 @@ impl Grid {
             branches,
             starts,
         };
+        grid.checked_len()?;
         grid.validate(base)?;
         Ok(grid)
+    }
+
+    /// The member count, refused past [`super::pipeline::MAX_MEMBERS`] (and
+    /// where the product of the factors would not fit in 64 bits): so `len`,
+    /// `points` and every index below them are exact for a built grid.
+    fn checked_len(&self) -> Result<u64, InvalidParameter> {
+        let mut factors = vec![
+            self.models.len() as u64,
+            self.branches.len() as u64,
+            self.starts_per_point(),
+        ];
+        factors.extend(self.axes.iter().map(|a| a.len() as u64));
+        let product = factors.iter().try_fold(1u64, |acc, &n| acc.checked_mul(n));
+        match product {
+            Some(n) if n <= super::pipeline::MAX_MEMBERS => Ok(n),
+            _ => {
+                let about: f64 = factors.iter().map(|&n| n as f64).product();
+                let shape: Vec<String> = factors
+                    .iter()
+                    .filter(|&&n| n != 1)
+                    .map(u64::to_string)
+                    .collect();
+                Err(InvalidParameter::new(
+                    "grid size",
+                    format!("{about:.4e} members ({})", shape.join(" × ")),
+                    format!(
+                        "at most {} members: fewer values per axis, or split it with --shard",
+                        super::pipeline::MAX_MEMBERS
+                    ),
+                ))
+            }
+        }
     }
 
     /// Each value alone on `base`, then every combination when there are few.

@@ -6,22 +6,26 @@ use std::path::Path;
 
 use anyhow::{Context, Result};
 
+use gearsweep::job::{JobEvent, SweepJob, SweepSpec};
 use gearsweep::model::Config;
 use gearsweep::output::figure::FigureStyle;
-use gearsweep::output::run_file::now_utc;
-use gearsweep::output::sweep_file::{Part, Status, SweepIdentity};
+use gearsweep::output::sweep_file::Part;
 use gearsweep::output::sweep_plot::{sweep_conditions, sweep_plots, SweepContext, SweepPoint};
-use gearsweep::output::sweep_run::{PlotPoints, RecordSink};
 use gearsweep::paper::observe::SweepRows;
 use gearsweep::paper::statements::FIG4_FIRST_SPEED_RPM;
 use gearsweep::paper::{claims, Claim, Evidence, Fig4Sweep, SweepRow};
-use gearsweep::sweep::{parse_axis, Backend, Grid, Outcome, Sweep, SweepAxis, SweepOptions};
+use gearsweep::sweep::{parse_axis, Backend, Grid, Outcome, SweepAxis, SweepOptions};
 
 use super::MODELS;
 use crate::cli::{Interrupted, UsageError};
-use crate::commands::out::outln;
+use crate::commands::out::{errln, outln};
 use crate::commands::stop::Saving;
-use crate::commands::{progress_bar, provenance};
+use crate::commands::sweep::job_error;
+use crate::commands::{command_line, progress_bar};
+
+/// Members of the Fig. 4 sweep re-run on the CPU f64 reference after a GPU
+/// run (as `sweep --check`'s default).
+const FIG4_CHECKED_MEMBERS: usize = 8;
 
 /// What `--speed-step` and `--speed-max` make of Fig. 4.
 pub(super) struct Fig4Settings<'a> {
@@ -54,7 +58,19 @@ pub(super) fn fig4(settings: &Fig4Settings<'_>, backend: &mut dyn Backend) -> Re
         spectrum: true,
         chunk_limit: None,
     };
-    let sweep = Sweep::new(grid, base, &options).map_err(UsageError::from)?;
+    let job = SweepJob::prepare(SweepSpec {
+        base,
+        grid,
+        options,
+        part: Part::All,
+        out: Some(dir.join("fig4.mcap")),
+        resume: None,
+        check: FIG4_CHECKED_MEMBERS,
+        figures: true,
+        command_line: command_line(),
+    })
+    .map_err(job_error)?;
+    let sweep = job.sweep.clone();
     let info = backend.info();
     outln!(
         "  Fig. 4: {} members (3 models × {} speeds) on {} ({})",
@@ -63,7 +79,7 @@ pub(super) fn fig4(settings: &Fig4Settings<'_>, backend: &mut dyn Backend) -> Re
         info.backend,
         info.adapter
     );
-    let (rows, points) = fig4_records(&sweep, backend, &dir.join("fig4.mcap"))?;
+    let (rows, points) = fig4_records(job, backend)?;
     let context = SweepContext {
         axis_label: SweepAxis::SPEED.label().to_string(),
         conditions: sweep_conditions(&sweep.grid, &sweep.base),
@@ -79,46 +95,51 @@ pub(super) fn fig4(settings: &Fig4Settings<'_>, backend: &mut dyn Backend) -> Re
     Ok(claims(&Evidence::Fig4(sweep))?)
 }
 
-/// The Fig. 4 sweep itself: every member of `sweep` on `backend` into the
-/// MCAP at `path` and, in memory, the rows the claims read and the points the
-/// plots draw.
+/// The Fig. 4 sweep itself: every member of `job` on `backend` into its
+/// MCAP (with the CPU reference check of a GPU run) and, in memory, the rows
+/// the claims read and the points the plots draw.
 fn fig4_records(
-    sweep: &Sweep,
+    job: SweepJob,
     backend: &mut dyn Backend,
-    path: &Path,
 ) -> Result<(Vec<SweepRow>, Vec<SweepPoint>)> {
-    let info = backend.info();
-    let start_time = now_utc();
-    let _saving = Saving::begin("removing the unfinished Fig. 4 record");
-    let mut record = RecordSink::create(path, sweep, Part::All)?;
+    let _saving = Saving::begin("saving the completed Fig. 4 members");
     let mut rows = SweepRows::default();
-    let mut points = PlotPoints::new(SweepAxis::SPEED, sweep.plan);
-    let bar = progress_bar(sweep.total_steps());
-    let outcome = sweep.run(backend, &mut [&mut record, &mut rows, &mut points], &|n| {
-        bar.inc(n)
-    });
+    let bar = progress_bar(job.sweep.total_steps());
+    let grid_len = job.sweep.grid.len();
+    let ran = job.run(
+        backend,
+        None,
+        &mut [&mut rows],
+        &mut |event| {
+            if let JobEvent::Notice(text) = event {
+                errln!("notice: {text}");
+            }
+        },
+        &|n| bar.inc(n),
+    );
     bar.finish_and_clear();
-    match outcome {
-        Ok(Outcome::Complete) => {}
-        Ok(Outcome::Interrupted) => {
-            record.recorder.abandon();
-            return Err(Interrupted(format!(
-                "interrupted: the Fig. 4 sweep stopped; its unfinished {} was removed",
-                path.display()
-            ))
-            .into());
-        }
-        Err(error) => {
-            record.recorder.abandon();
-            return Err(error.into());
-        }
+    let report = ran.map_err(job_error)?;
+    if report.outcome == Outcome::Interrupted {
+        return Err(Interrupted(match &report.written {
+            Some(w) => format!(
+                "interrupted: the Fig. 4 sweep stopped; {} of {grid_len} members kept in {}",
+                w.members,
+                w.path.display()
+            ),
+            None => "interrupted: the Fig. 4 sweep stopped".to_string(),
+        })
+        .into());
     }
-    record.finish(
-        &[],
-        &provenance(&info, start_time),
-        &SweepIdentity::new(&sweep.grid, &sweep.base, &sweep.plan),
-        Part::All,
-        Status::Complete,
-    )?;
-    Ok((rows.0, points.points))
+    let failed = report.checks.iter().filter(|c| !c.check.passed).count();
+    if !report.checks.is_empty() {
+        outln!(
+            "  Fig. 4 check: {} of {} members within tolerance of the CPU f64 reference",
+            report.checks.len() - failed,
+            report.checks.len()
+        );
+    }
+    if failed > 0 {
+        anyhow::bail!("the CPU reference check of the Fig. 4 sweep failed for {failed} member(s)");
+    }
+    Ok((rows.0, report.plot_points.unwrap_or_default()))
 }

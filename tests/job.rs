@@ -1,0 +1,265 @@
+//! The sweep job (`gearsweep::job`) that every front door runs: the records
+//! derived from members (attractors and basins, maps, counts) come from the
+//! file's complete member set whether the run was whole, stopped and resumed,
+//! or sharded and merged; an unfinished record is removed by its drop; a
+//! stopped job finishes its file as interrupted and resumable.
+
+mod common;
+
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+use gearsweep::backend::cpu::CpuBackend;
+use gearsweep::job::{JobError, SweepJob, SweepReport, SweepSpec};
+use gearsweep::model::{Config, Variant};
+use gearsweep::output::sweep_file::Part;
+use gearsweep::output::sweep_run::RecordSink;
+use gearsweep::sweep::study::GridRequest;
+use gearsweep::sweep::{
+    keys, Axis, Backend, BackendError, BackendInfo, MemberJob, MemberRecord, Outcome, RunPlan,
+    SweepOptions,
+};
+
+use common::{gearsweep, member_messages, scratch, text};
+
+/// 2 speeds × 12 starts of the traditional model, short runs, chunks of 5
+/// members (so chunks cut across parameter points).
+fn ensemble_spec(out: &Path, resume: Option<PathBuf>) -> SweepSpec {
+    let mut base = Config::default();
+    base.run.transient_cycles = 10;
+    base.run.recorded_cycles = 10;
+    let request = GridRequest {
+        models: vec![Variant::Traditional],
+        axes: vec![Axis::numbers(keys::SPEED, vec![2000.0, 2200.0])],
+        initial: Some(12),
+        initial_seed: None,
+        initial_grid: None,
+        continuation: None,
+        continuation_axis: None,
+    };
+    let grid = request.build(&base).expect("grid");
+    SweepSpec {
+        base,
+        grid,
+        options: SweepOptions {
+            poincare_k: 10,
+            chunk_limit: Some(5),
+            ..SweepOptions::default()
+        },
+        part: Part::All,
+        out: Some(out.to_path_buf()),
+        resume,
+        check: 0,
+        figures: false,
+        command_line: "test".to_string(),
+    }
+}
+
+/// The CPU reference that stops (as after Ctrl-C) before its chunk number
+/// `stop_at`, or fails with a device error there.
+struct StopAt {
+    chunks: AtomicUsize,
+    stop_at: usize,
+    error: Option<BackendError>,
+}
+
+impl StopAt {
+    fn new(stop_at: usize) -> StopAt {
+        StopAt {
+            chunks: AtomicUsize::new(0),
+            stop_at,
+            error: None,
+        }
+    }
+}
+
+impl Backend for StopAt {
+    fn info(&self) -> BackendInfo {
+        CpuBackend.info()
+    }
+
+    fn max_chunk_members(&self, plan: &RunPlan) -> usize {
+        CpuBackend.max_chunk_members(plan)
+    }
+
+    fn integrate(
+        &mut self,
+        jobs: &[MemberJob],
+        plan: &RunPlan,
+        progress: &(dyn Fn(u64) + Sync),
+    ) -> Result<Vec<MemberRecord>, BackendError> {
+        if self.chunks.fetch_add(1, Ordering::SeqCst) == self.stop_at {
+            return Err(match &self.error {
+                Some(BackendError::Device(text)) => BackendError::Device(text.clone()),
+                _ => BackendError::Stopped,
+            });
+        }
+        CpuBackend.integrate(jobs, plan, progress)
+    }
+}
+
+fn run(spec: SweepSpec, backend: &mut dyn Backend) -> Result<SweepReport, JobError> {
+    SweepJob::prepare(spec)
+        .expect("a valid job")
+        .run(backend, None, &mut [], &mut |_| {}, &|_| {})
+}
+
+/// Every message of `topic` in `path`, in file order.
+fn messages(path: &Path, topic: &str) -> Vec<Vec<u8>> {
+    let bytes = std::fs::read(path).expect("file");
+    mcap::MessageStream::new(&bytes)
+        .expect("an MCAP file")
+        .map(|m| m.expect("readable"))
+        .filter(|m| m.channel.topic == topic)
+        .map(|m| m.data.to_vec())
+        .collect()
+}
+
+#[test]
+fn a_stopped_then_resumed_ensemble_has_the_attractors_of_the_uninterrupted_one() {
+    let dir = scratch("job-resume");
+    let full = dir.join("full.mcap");
+    let whole = run(ensemble_spec(&full, None), &mut CpuBackend).expect("runs");
+    assert_eq!(whole.outcome, Outcome::Complete);
+
+    // Stopped before its third chunk of five members: points cut mid-way.
+    let part = dir.join("part.mcap");
+    let stopped = run(ensemble_spec(&part, None), &mut StopAt::new(2)).expect("stops cleanly");
+    assert_eq!(stopped.outcome, Outcome::Interrupted);
+    assert_eq!(stopped.written.as_ref().map(|w| w.members), Some(10));
+    assert!(part.exists(), "an interrupted job finishes its file");
+
+    let resumed = run(ensemble_spec(&part, Some(part.clone())), &mut CpuBackend).expect("resumes");
+    assert_eq!(resumed.outcome, Outcome::Complete);
+    assert_eq!(member_messages(&part), member_messages(&full));
+    let attractors = messages(&full, "/sweep/attractors");
+    assert_eq!(attractors.len(), 2, "one set per parameter point");
+    assert_eq!(messages(&part, "/sweep/attractors"), attractors);
+    assert_eq!(resumed.attractors, whole.attractors);
+    assert_eq!(resumed.tally, whole.tally, "the counts cover every member");
+    assert_eq!((resumed.members_kept, resumed.members_run), (10, 14));
+
+    // A resume of the complete file runs nothing and keeps its attractors.
+    let again = run(ensemble_spec(&part, Some(part.clone())), &mut CpuBackend).expect("no-op");
+    assert_eq!((again.members_kept, again.members_run), (24, 0));
+    assert_eq!(messages(&part, "/sweep/attractors"), attractors);
+}
+
+#[test]
+fn a_failed_job_removes_its_unfinished_file_and_lock() {
+    let dir = scratch("job-failed");
+    let out = dir.join("failed.mcap");
+    let mut backend = StopAt::new(1);
+    backend.error = Some(BackendError::Device("lost".to_string()));
+    let failed = run(ensemble_spec(&out, None), &mut backend);
+    assert!(matches!(failed, Err(JobError::Sweep(_))), "a device error");
+    let left: Vec<_> = std::fs::read_dir(&dir)
+        .expect("dir")
+        .map(|e| e.expect("entry").file_name())
+        .collect();
+    assert!(left.is_empty(), "nothing left behind: {left:?}");
+}
+
+#[test]
+fn a_record_dropped_unfinished_removes_its_partial() {
+    let dir = scratch("job-drop");
+    let out = dir.join("dropped.mcap");
+    let job = SweepJob::prepare(ensemble_spec(&out, None)).expect("job");
+    let record = RecordSink::create(&out, &job.sweep, Part::All).expect("created");
+    assert!(dir.join("dropped.mcap.partial").exists());
+    drop(record);
+    let left: Vec<_> = std::fs::read_dir(&dir).expect("dir").collect();
+    assert!(left.is_empty(), "no .partial, no .lock after the drop");
+}
+
+#[test]
+fn merged_shards_of_an_ensemble_regroup_the_attractors_over_all_starts() {
+    let dir = scratch("job-merge");
+    let path = |name: &str| dir.join(name).to_str().expect("utf-8").to_string();
+    let common = [
+        "sweep",
+        "--backend",
+        "cpu",
+        "--speed",
+        "2000,2200",
+        "--cycles",
+        "10",
+        "--transient",
+        "10",
+        "--initial",
+        "12",
+        "--poincare",
+        "10",
+    ];
+    let whole = path("whole.mcap");
+    let ran = gearsweep(&[&common[..], &["--out", &whole]].concat());
+    assert!(ran.status.success(), "{}", text(&ran));
+    // Three shards of 8 members: the first point's starts span two of them.
+    let mut shards = Vec::new();
+    for k in 0..3 {
+        let shard = path(&format!("shard{k}.mcap"));
+        let spec = format!("{k}/3");
+        let ran = gearsweep(&[&common[..], &["--shard", &spec, "--out", &shard]].concat());
+        assert!(ran.status.success(), "{}", text(&ran));
+        shards.push(shard);
+    }
+    let merged = path("merged.mcap");
+    // Named in reverse order (merge puts them in shard order).
+    let mut args = vec!["merge", merged.as_str()];
+    args.extend(shards.iter().rev().map(String::as_str));
+    let ran = gearsweep(&args);
+    assert!(ran.status.success(), "{}", text(&ran));
+    let expected = messages(Path::new(&whole), "/sweep/attractors");
+    assert_eq!(expected.len(), 2);
+    assert_eq!(messages(Path::new(&merged), "/sweep/attractors"), expected);
+}
+
+#[test]
+fn a_continuation_job_refuses_a_shard_naming_the_flag() {
+    let dir = scratch("job-continuation");
+    let mut spec = ensemble_spec(&dir.join("c.mcap"), None);
+    let request = GridRequest {
+        models: vec![Variant::Traditional],
+        axes: vec![Axis::numbers(keys::SPEED, vec![2000.0, 2200.0])],
+        initial: None,
+        initial_seed: None,
+        initial_grid: None,
+        continuation: Some("up".to_string()),
+        continuation_axis: None,
+    };
+    spec.grid = request.build(&spec.base).expect("grid");
+    spec.part = Part::Shard(0, 2);
+    let refused = SweepJob::prepare(spec).expect_err("refused");
+    assert!(refused.is_input());
+    assert!(refused.to_string().contains("--shard"), "{refused}");
+}
+
+#[test]
+fn a_grid_whose_size_overflows_64_bits_is_refused_naming_its_size() {
+    // 3 axes of 65,536 values × 65,536 starts = 2^64 members: the product
+    // wrapped to 0 and ran an empty "complete" sweep.
+    let base = Config::default();
+    let values = |first: f64, step: f64| (0..65_536).map(|i| first + i as f64 * step).collect();
+    let request = GridRequest {
+        models: vec![Variant::Traditional],
+        axes: vec![
+            Axis::numbers(keys::SPEED, values(1000.0, 1.0)),
+            Axis::numbers(&keys::RA, values(0.1, 1e-5)),
+            Axis::numbers(&keys::DIM, values(1.1, 1e-6)),
+        ],
+        initial: Some(65_536),
+        initial_seed: None,
+        initial_grid: None,
+        continuation: None,
+        continuation_axis: None,
+    };
+    let refused = request.build(&base).expect_err("refused");
+    let text = refused.to_string();
+    assert!(text.contains("grid size"), "{text}");
+    assert!(text.contains("1.8447e19 members"), "{text}");
+    // One axis fewer is within 64 bits, and still past the member limit.
+    let mut smaller = request.clone();
+    smaller.axes.pop();
+    let text = smaller.build(&base).expect_err("refused").to_string();
+    assert!(text.contains("2.8147e14 members"), "{text}");
+}
