@@ -20,6 +20,7 @@ use gearsweep::output::OutputError;
 fn main() -> ExitCode {
     let cli = Cli::parse();
     commands::stop::install();
+    ignore_file_size_signal();
     match run(cli) {
         Ok(()) => ExitCode::SUCCESS,
         Err(error) => {
@@ -46,6 +47,20 @@ fn main() -> ExitCode {
                 ExitCode::from(1)
             }
         }
+    }
+}
+
+/// A write past the file size limit (`ulimit -f`) raises SIGXFSZ, whose
+/// default action ends the process without a word and leaves the record's
+/// `.partial` unsaid; ignored, the write fails with EFBIG like a full disk
+/// (`No space left on device`), and the sweep keeps its complete chunks and
+/// says where they are.
+fn ignore_file_size_signal() {
+    #[cfg(unix)]
+    // SAFETY: setting a signal's disposition to SIG_IGN before any thread is
+    // started; no handler runs.
+    unsafe {
+        libc::signal(libc::SIGXFSZ, libc::SIG_IGN);
     }
 }
 

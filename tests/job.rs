@@ -263,3 +263,69 @@ fn a_grid_whose_size_overflows_64_bits_is_refused_naming_its_size() {
     let text = smaller.build(&base).expect_err("refused").to_string();
     assert!(text.contains("2.8147e14 members"), "{text}");
 }
+
+/// The small sweep of the file-size-limit test: 29 members in chunks of 2.
+const LIMITED: &[&str] = &[
+    "sweep",
+    "--backend",
+    "cpu",
+    "--speed",
+    "2000:9000:250",
+    "--cycles",
+    "40",
+    "--transient",
+    "100",
+    "--poincare",
+    "20",
+    "--chunk",
+    "2",
+];
+
+#[test]
+fn a_write_past_the_file_size_limit_keeps_the_complete_chunks_for_resume() {
+    let dir = scratch("job-fsize");
+    let full = dir.join("full.mcap");
+    let mut args: Vec<&str> = LIMITED.to_vec();
+    args.extend(["--out", full.to_str().expect("utf-8")]);
+    let ran = gearsweep(&args);
+    assert!(ran.status.success(), "{}", text(&ran));
+    let size = std::fs::metadata(&full).expect("written").len();
+
+    // `ulimit -f` in KiB: half the record. SIGXFSZ used to end the run
+    // without a word and the failed write removed every completed member.
+    let limited = dir.join("limited.mcap");
+    let limit_kib = (size / 2 / 1024).max(1);
+    let mut script = format!(
+        "ulimit -f {limit_kib}; exec '{}'",
+        env!("CARGO_BIN_EXE_gearsweep")
+    );
+    for arg in LIMITED {
+        script.push_str(&format!(" '{arg}'"));
+    }
+    script.push_str(&format!(" --out '{}'", limited.display()));
+    let cut = std::process::Command::new("bash")
+        .args(["-c", &script])
+        .output()
+        .expect("bash runs");
+    let said = text(&cut);
+    assert_eq!(cut.status.code(), Some(1), "{said}");
+    let partial = dir.join("limited.mcap.partial");
+    assert!(
+        said.contains(&partial.display().to_string()),
+        "names the file: {said}"
+    );
+    assert!(said.contains("--resume"), "{said}");
+    let kept = common::recoverable_members(&partial);
+    assert!(kept > 0 && kept < 29, "kept {kept} members");
+
+    let mut resume: Vec<&str> = LIMITED.to_vec();
+    resume.extend(["--resume", limited.to_str().expect("utf-8")]);
+    let resumed = gearsweep(&resume);
+    assert!(resumed.status.success(), "{}", text(&resumed));
+    assert!(
+        text(&resumed).contains(&format!("kept {kept} members")),
+        "{}",
+        text(&resumed)
+    );
+    assert_eq!(member_messages(&limited), member_messages(&full));
+}

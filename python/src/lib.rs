@@ -14,11 +14,9 @@ use pyo3::create_exception;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 
-use gearsweep::analysis::lyapunov::largest_lyapunov;
 use gearsweep::analysis::{Summary, Trajectory};
-use gearsweep::backend::cpu;
+use gearsweep::job::simulation::{SimulationJob, SimulationPrecision, SimulationSpec};
 use gearsweep::model::{Config, InvalidParameter, Variant};
-use gearsweep::output::run_file::{now_utc, write_simulation, Provenance};
 use gearsweep::output::schema::{CheckResult, GearState, RunSummary};
 use gearsweep::sweep::{Grid, SweepOptions};
 
@@ -212,30 +210,33 @@ fn simulate<'py>(
     }
     .apply(&mut config)
     .map_err(raise)?;
-    let single = match precision {
-        "f64" => false,
-        "f32" => true,
+    let precision = match precision {
+        "f64" => SimulationPrecision::F64,
+        "f32" => SimulationPrecision::F32,
         _ => {
             return Err(raise(
                 InvalidParameter::new("--precision", precision, "f64 or f32").into(),
             ))
         }
     };
-    let start_time = now_utc();
-    let (trajectory, lle) = py
-        .detach(|| {
-            let trajectory = if single {
-                cpu::simulate::<f32>(&config)
-            } else {
-                cpu::simulate::<f64>(&config)
-            }?;
-            let lle = lyapunov
-                .then(|| largest_lyapunov(&config, config.run.recorded_cycles as u64))
-                .flatten();
-            Ok::<_, gearsweep::integrate::Diverged>((trajectory, lle))
-        })
+    // As `gearsweep simulate`: the resources checked before any work.
+    let job = SimulationJob::prepare(SimulationSpec {
+        config,
+        precision,
+        lyapunov,
+        out: out.map(std::path::PathBuf::from),
+        command_line,
+    })
+    .map_err(|e| match e.is_input() {
+        true => raise(setup::Failure::Input(e.to_string())),
+        false => GearsweepError::new_err(e.to_string()),
+    })?;
+    let run = py
+        .detach(|| job.integrate())
         .map_err(|e| GearsweepError::new_err(e.to_string()))?;
-    let summary: Summary = trajectory.summary(config.run.poincare_tolerance);
+    let (config, trajectory, lle) = (&run.config, &run.trajectory, run.lyapunov);
+    let precision = run.precision.name();
+    let summary: &Summary = &run.summary;
     let surface = &config.surface;
     let run_summary = RunSummary {
         model: config.run.model.name().to_string(),
@@ -260,27 +261,10 @@ fn simulate<'py>(
         lyapunov_error_per_second: lle.map_or(0.0, |l| l.error_per_second),
         lyapunov_blocks: lle.map_or(0, |l| l.blocks),
     };
-    let mut provenance = None;
-    if let Some(path) = &out {
-        let p = Provenance {
-            command_line,
-            backend: "cpu".to_string(),
-            adapter: "none (CPU reference)".to_string(),
-            precision: precision.to_string(),
-            start_time,
-            end_time: now_utc(),
-        };
-        write_simulation(
-            std::path::Path::new(path),
-            &config,
-            &trajectory,
-            &summary,
-            lle,
-            &p,
-        )
-        .map_err(|e| GearsweepError::new_err(e.to_string()))?;
-        provenance = Some(p.entries());
-    }
+    let provenance = run
+        .write()
+        .map_err(|e| GearsweepError::new_err(e.to_string()))?
+        .map(|(_, p)| p.entries());
     let spectrum = summary.spectrum.iter().copied().unzip();
     simulation_dict(
         py,

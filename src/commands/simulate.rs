@@ -2,94 +2,79 @@
 //! the integration ends the run at once (nothing is on disk yet); during the
 //! writing of `--out` it lets the file finish and then stops (exit 130).
 
-use std::time::Instant;
-
 use anyhow::Result;
 
-use gearsweep::analysis::lyapunov::{largest_lyapunov, Lyapunov};
+use gearsweep::analysis::lyapunov::Lyapunov;
 use gearsweep::analysis::spectrum::strongest_lines;
-use gearsweep::analysis::{Summary, Trajectory};
-use gearsweep::backend::cpu;
+use gearsweep::analysis::Summary;
+use gearsweep::job::simulation::{SimulationJob, SimulationPrecision, SimulationSpec};
 use gearsweep::model::Config;
-use gearsweep::output::run_file::{now_utc, write_simulation, Provenance};
 use gearsweep::output::run_plot::{conditions, simulation_plots};
 use serde_json::json;
 
 use super::stop::{check, Saving};
-use gearsweep::sweep::resources::check_simulation_resources;
 
-use crate::cli::{self, Precision, SimulateArgs, UsageError};
+use crate::cli::{self, Precision, SimulateArgs};
 use crate::commands::out::{json, outln};
 
 pub fn run(args: &SimulateArgs) -> Result<()> {
     let config = cli::resolve_simulate(args)?;
     let style = args.figures.style()?;
-    check_simulation_resources(&config, args.out.as_deref()).map_err(UsageError::from)?;
-    let start_time = now_utc();
-    let clock = Instant::now();
-    let trajectory: Trajectory = match args.precision {
-        Precision::F64 => cpu::simulate::<f64>(&config)?,
-        Precision::F32 => cpu::simulate::<f32>(&config)?,
-    };
-    let elapsed = clock.elapsed();
-    let summary = trajectory.summary(config.run.poincare_tolerance);
-    print_summary(&config, args.precision, &summary, elapsed.as_secs_f64());
-    let lyapunov = if args.lyapunov {
-        let estimate = largest_lyapunov(&config, config.run.recorded_cycles as u64);
-        match estimate {
-                Some(l) => outln!(
+    let job = SimulationJob::prepare(SimulationSpec {
+        config,
+        precision: match args.precision {
+            Precision::F64 => SimulationPrecision::F64,
+            Precision::F32 => SimulationPrecision::F32,
+        },
+        lyapunov: args.lyapunov,
+        out: args.out.clone(),
+        command_line: super::command_line(),
+    })
+    .map_err(super::sweep::job_error)?;
+    let run = job.integrate()?;
+    let (config, summary) = (&run.config, &run.summary);
+    print_summary(config, args.precision, summary, run.seconds);
+    if args.lyapunov {
+        match run.lyapunov {
+            Some(l) => outln!(
                 "  largest Lyapunov exponent {:>+10.4} ± {:.4} per mesh period, {:+.2} ± {:.2} /s (over {} cycles; error from {} block means)",
                 l.per_cycle, l.error_per_cycle, l.per_second, l.error_per_second, l.cycles, l.blocks
             ),
-                None => outln!(
+            None => outln!(
                 "  largest Lyapunov exponent: not estimated (the shadow trajectory left the bound)"
             ),
-            }
-        estimate
-    } else {
-        None
-    };
-
+        }
+    }
     let mut files: Vec<String> = Vec::new();
-    if let Some(path) = &args.out {
-        let provenance = Provenance {
-            command_line: super::command_line(),
-            backend: "cpu".to_string(),
-            adapter: "none (CPU reference)".to_string(),
-            precision: args.precision.name().to_string(),
-            start_time,
-            end_time: now_utc(),
-        };
-        // A stop while the file is written lets it finish (write_simulation
-        // has no safe point; it removes its `.partial` on an error): a whole
-        // file is kept, no part of one.
-        let saving = Saving::begin("finishing the file being written, then stopping");
-        let written =
-            write_simulation(path, &config, &trajectory, &summary, lyapunov, &provenance)?;
-        drop(saving);
+    // A stop while the file is written lets it finish (write_simulation has
+    // no safe point; it removes its `.partial` on an error): a whole file is
+    // kept, no part of one.
+    let saving = Saving::begin("finishing the file being written, then stopping");
+    let written = run.write()?;
+    drop(saving);
+    if let Some((written, _)) = written {
         check(|| format!("{} was written whole; no plots drawn", written.display()))?;
         outln!(
             "  wrote {} ({} /gear/state, {} /gear/poincare, 1 /run/summary, 1 /run/spectrum)",
             written.display(),
-            trajectory.records.len(),
+            run.trajectory.records.len(),
             summary.poincare.len()
         );
         files.push(written.display().to_string());
     }
     if let Some(dir) = &args.plot {
-        let label = conditions(&config);
+        let label = conditions(config);
         let figures = (summary.spectrum.as_slice(), summary.poincare_distinct);
-        for path in simulation_plots(dir, &label, &trajectory, figures, &style)? {
+        for path in simulation_plots(dir, &label, &run.trajectory, figures, &style)? {
             outln!("  wrote {}", path.display());
             files.push(path.display().to_string());
         }
     }
-    let run = (args.precision, elapsed.as_secs_f64());
     json(&document(
-        &config,
-        run,
-        &summary,
-        (args.lyapunov, lyapunov),
+        config,
+        (args.precision, run.seconds),
+        summary,
+        (args.lyapunov, run.lyapunov),
         &files,
     ));
     Ok(())

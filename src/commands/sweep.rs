@@ -100,6 +100,7 @@ pub fn job_error(error: JobError) -> anyhow::Error {
         JobError::Model(e) => UsageError::from(e).into(),
         JobError::Output(e) => e.into(),
         JobError::Sweep(e) => e.into(),
+        kept @ JobError::Kept { .. } => anyhow::Error::msg(kept.to_string()),
     }
 }
 

@@ -1,6 +1,7 @@
 //! A run from start to file, once for every front door (docs/ARCHITECTURE.md,
 //! "One job"): the command line, the Python package and `paper` build a
-//! [`SweepSpec`] from what their user typed and call [`SweepJob::run`], so a
+//! [`SweepSpec`] from what their user typed and call [`SweepJob::run`] (and
+//! `simulate` a [`simulation::SimulationSpec`]), so a
 //! fix made for one door is made for all. The job owns what surrounds
 //! [`crate::sweep::Sweep::run`]: the run's options checked, the resource
 //! estimate, the record's life (created as `.partial`, finished, or removed by
@@ -14,6 +15,7 @@
 //! It prints nothing: what a caller may show arrives as [`JobEvent`]s, and
 //! what the run found comes back as a [`SweepReport`].
 
+pub mod simulation;
 pub mod sweep;
 
 pub use sweep::{JobError, JobEvent, SweepJob, SweepReport, SweepSpec, Written};

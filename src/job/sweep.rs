@@ -11,6 +11,7 @@ use crate::backend::reference_check::{check_kept, members_to_check, tolerances, 
 use crate::model::{Config, InvalidParameter, ModelError};
 use crate::output::foxglove::LogLevel;
 use crate::output::kept::MemberAssembler;
+use crate::output::recorder::partial_path;
 use crate::output::run_file::{now_utc, Provenance};
 use crate::output::sweep_file::{Part, Status, SweepIdentity};
 use crate::output::sweep_plot::SweepPoint;
@@ -68,6 +69,14 @@ pub enum JobError {
     Output(#[from] OutputError),
     #[error(transparent)]
     Sweep(#[from] SweepError),
+    /// The record could not be written on (a full disk, the file size
+    /// limit): its complete chunks are kept in its `.partial` for `--resume`.
+    #[error("{error}; the members of its complete chunks are kept in {}: free space (or raise the file size limit), then continue with --resume {}", partial.display(), target.display())]
+    Kept {
+        error: Box<JobError>,
+        partial: PathBuf,
+        target: PathBuf,
+    },
 }
 
 impl JobError {
@@ -80,8 +89,20 @@ impl JobError {
             JobError::Output(e) | JobError::Sweep(SweepError::Output(e)) => {
                 matches!(e, Locked { .. } | UnsafeOutput { .. })
             }
-            JobError::Sweep(_) => false,
+            JobError::Sweep(_) | JobError::Kept { .. } => false,
         }
+    }
+
+    /// A write of the record failed (rather than a refusal or a backend error).
+    fn is_write_failure(&self) -> bool {
+        let output = match self {
+            JobError::Output(e) | JobError::Sweep(SweepError::Output(e)) => e,
+            _ => return false,
+        };
+        matches!(
+            output,
+            OutputError::McapWrite { .. } | OutputError::Flush { .. }
+        )
     }
 }
 
@@ -265,8 +286,34 @@ impl SweepJob {
     /// caller's own; they receive the kept members too), the check and the
     /// file's end. A stop (the pipeline's [`Outcome::Interrupted`]) finishes
     /// the file as interrupted and resumable. An error removes the
-    /// unfinished file.
+    /// unfinished file, except after a failed write of the record, which
+    /// keeps its complete chunks for `--resume` ([`JobError::Kept`]).
     pub fn run(
+        self,
+        backend: &mut dyn Backend,
+        notice: Option<String>,
+        extra: &mut [&mut dyn Sink],
+        events: &mut dyn FnMut(JobEvent<'_>),
+        progress: &(dyn Fn(u64) + Sync),
+    ) -> Result<SweepReport, JobError> {
+        let target = self.out.clone();
+        match self.run_with(backend, notice, extra, events, progress) {
+            Err(error) if error.is_write_failure() => {
+                let kept = target.map(|t| (partial_path(&t), t));
+                match kept.filter(|(partial, _)| partial.exists()) {
+                    Some((partial, target)) => Err(JobError::Kept {
+                        error: Box::new(error),
+                        partial,
+                        target,
+                    }),
+                    None => Err(error),
+                }
+            }
+            ran => ran,
+        }
+    }
+
+    fn run_with(
         self,
         backend: &mut dyn Backend,
         notice: Option<String>,

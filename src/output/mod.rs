@@ -85,10 +85,12 @@ pub enum OutputError {
         to: PathBuf,
         error: std::io::Error,
     },
-    /// The MCAP writer refused `action` ("write an MCAP message").
-    #[error("cannot {action}: {}", Causes(error))]
+    /// The MCAP writer refused `action` ("write an MCAP message") on the file
+    /// being written.
+    #[error("cannot {action} in {}: {}", path.display(), Causes(error))]
     McapWrite {
         action: &'static str,
+        path: PathBuf,
         error: mcap::McapError,
     },
     /// A file read back is not MCAP, or is damaged, where no more is known.
@@ -186,10 +188,11 @@ mod tests {
         let io = std::io::Error::new(std::io::ErrorKind::NotFound, "gone");
         let error = OutputError::McapWrite {
             action: "write an MCAP message",
+            path: PathBuf::from("run.mcap.partial"),
             error: mcap::McapError::Io(io),
         };
         let expected =
-            "cannot write an MCAP message: I/O error from writing, or reading a compression stream: gone";
+            "cannot write an MCAP message in run.mcap.partial: I/O error from writing, or reading a compression stream: gone";
         assert_eq!(error.to_string(), expected);
         assert_eq!(format!("{:#}", anyhow::Error::from(error)), expected);
     }

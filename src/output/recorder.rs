@@ -33,8 +33,10 @@ pub enum Chunking {
 ///
 /// Dropped unfinished (an error returned through `?`, or [`Recorder::abandon`]),
 /// it removes its `.partial`, then releases the lock: no caller writes the
-/// clean-up by hand. While a panic unwinds, the `.partial` is kept, as after a
-/// kill, so the completed chunks can still be resumed.
+/// clean-up by hand. It keeps the `.partial` instead, as after a kill, so
+/// that its complete chunks can be resumed, while a panic unwinds and, for a
+/// file whose chunks the caller closes ([`Chunking::ByCaller`]: a sweep's
+/// record), after a failed write (a full disk, the file size limit).
 pub struct Recorder {
     /// None once finished.
     writer: Option<mcap::Writer<BufWriter<File>>>,
@@ -43,6 +45,10 @@ pub struct Recorder {
     sequence: u32,
     /// Message bytes written since the last [`Recorder::close_chunk`].
     bytes_in_chunk: usize,
+    /// The `.partial`'s complete chunks are worth keeping after a failed write.
+    resumable: bool,
+    /// A write failed: the drop keeps the `.partial` when it is `resumable`.
+    write_failed: bool,
     /// Dropped last: the file is closed (and renamed or removed) before another
     /// run may take it.
     _lock: OutputLock,
@@ -100,13 +106,19 @@ impl Recorder {
             .compression_threads(0)
             .chunk_size(chunk_size)
             .create(BufWriter::new(file))
-            .map_err(mcap_write("start the MCAP file"))?;
+            .map_err(|error| OutputError::McapWrite {
+                action: "start the MCAP file",
+                path: partial.clone(),
+                error,
+            })?;
         let recorder = Recorder {
             writer: Some(writer),
             partial,
             target: target.to_path_buf(),
             sequence: 0,
             bytes_in_chunk: 0,
+            resumable: chunking == Chunking::ByCaller,
+            write_failed: false,
             _lock: lock,
         };
         Ok((recorder, left))
@@ -116,9 +128,8 @@ impl Recorder {
     /// to the OS, so that they survive a kill of this process.
     pub fn close_chunk(&mut self) -> Result<(), OutputError> {
         self.bytes_in_chunk = 0;
-        self.writer()
-            .flush()
-            .map_err(mcap_write("close an MCAP chunk"))
+        let flushed = self.writer().flush();
+        self.wrote(flushed, "close an MCAP chunk")
     }
 
     /// [`Recorder::close_chunk`] once the open chunk holds `bytes` of messages.
@@ -131,14 +142,14 @@ impl Recorder {
 
     /// Adds the schema of `M` and a protobuf channel on `topic`.
     pub fn channel<M: Schema>(&mut self, topic: &str) -> Result<Channel, OutputError> {
-        let schema = self
+        let added =
+            self.writer()
+                .add_schema(&M::full_name(), "protobuf", &M::file_descriptor_set());
+        let schema = self.wrote(added, "add an MCAP schema")?;
+        let added = self
             .writer()
-            .add_schema(&M::full_name(), "protobuf", &M::file_descriptor_set())
-            .map_err(mcap_write("add an MCAP schema"))?;
-        let id = self
-            .writer()
-            .add_channel(schema, topic, "protobuf", &BTreeMap::new())
-            .map_err(mcap_write("add an MCAP channel"))?;
+            .add_channel(schema, topic, "protobuf", &BTreeMap::new());
+        let id = self.wrote(added, "add an MCAP channel")?;
         Ok(Channel(id))
     }
 
@@ -167,9 +178,8 @@ impl Recorder {
             log_time: time_ns,
             publish_time: time_ns,
         };
-        self.writer()
-            .write_to_known_channel(&header, data)
-            .map_err(mcap_write("write an MCAP message"))
+        let written = self.writer().write_to_known_channel(&header, data);
+        self.wrote(written, "write an MCAP message")
     }
 
     pub fn attach(
@@ -186,9 +196,8 @@ impl Recorder {
             media_type: media_type.to_string(),
             data: std::borrow::Cow::Borrowed(data),
         };
-        self.writer()
-            .attach(&attachment)
-            .map_err(mcap_write("write an MCAP attachment"))
+        let written = self.writer().attach(&attachment);
+        self.wrote(written, "write an MCAP attachment")
     }
 
     pub fn metadata(
@@ -200,9 +209,25 @@ impl Recorder {
             name: name.to_string(),
             metadata: entries,
         };
-        self.writer()
-            .write_metadata(&metadata)
-            .map_err(mcap_write("write MCAP metadata"))
+        let written = self.writer().write_metadata(&metadata);
+        self.wrote(written, "write MCAP metadata")
+    }
+
+    /// `result` of the writer's `action`, its error naming the file; a
+    /// failed write is remembered for the drop.
+    fn wrote<T>(
+        &mut self,
+        result: Result<T, mcap::McapError>,
+        action: &'static str,
+    ) -> Result<T, OutputError> {
+        result.map_err(|error| {
+            self.write_failed = true;
+            OutputError::McapWrite {
+                action,
+                path: self.partial.clone(),
+                error,
+            }
+        })
     }
 
     /// The open writer (invariant: present until `finish` or the drop).
@@ -220,9 +245,12 @@ impl Recorder {
             .writer
             .take()
             .expect("invariant: the writer lives until finish or drop");
-        writer
-            .finish()
-            .map_err(mcap_write("finish the MCAP file"))?;
+        let partial = self.partial.clone();
+        writer.finish().map_err(|error| OutputError::McapWrite {
+            action: "finish the MCAP file",
+            path: partial,
+            error,
+        })?;
         let mut inner = writer.into_inner();
         std::io::Write::flush(&mut inner).map_err(|error| OutputError::Flush { error })?;
         drop(inner);
@@ -246,7 +274,8 @@ impl Drop for Recorder {
     fn drop(&mut self) {
         if let Some(writer) = self.writer.take() {
             drop(writer);
-            if !std::thread::panicking() {
+            let keep = std::thread::panicking() || (self.resumable && self.write_failed);
+            if !keep {
                 let _ = std::fs::remove_file(&self.partial);
             }
         }
@@ -350,9 +379,4 @@ pub fn command_line() -> String {
         .map(|arg| arg.to_string_lossy().into_owned())
         .collect::<Vec<_>>()
         .join(" ")
-}
-
-/// The error of a failed MCAP writer call: `cannot {action}: {error}`.
-fn mcap_write(action: &'static str) -> impl FnOnce(mcap::McapError) -> OutputError {
-    move |error| OutputError::McapWrite { action, error }
 }

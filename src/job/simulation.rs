@@ -1,0 +1,145 @@
+//! The simulation job: one configuration integrated on the CPU reference
+//! (in f64, or in f32 to see the GPU's precision), its summary, its largest
+//! Lyapunov exponent when asked, and its record. `gearsweep simulate` and the
+//! Python package's `simulate()` both run through here, so both check the
+//! run's resources before any work and write the same provenance.
+
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+use crate::analysis::lyapunov::{largest_lyapunov, Lyapunov};
+use crate::analysis::trajectory::{Summary, Trajectory};
+use crate::backend::cpu;
+use crate::model::Config;
+use crate::output::run_file::{now_utc, write_simulation, Provenance};
+use crate::output::OutputError;
+use crate::sweep::resources::{check_simulation_resources, Estimate};
+
+use super::JobError;
+
+/// The precision of the CPU integration.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum SimulationPrecision {
+    F64,
+    F32,
+}
+
+impl SimulationPrecision {
+    pub fn name(self) -> &'static str {
+        match self {
+            SimulationPrecision::F64 => "f64",
+            SimulationPrecision::F32 => "f32",
+        }
+    }
+}
+
+/// What a front door asks of a simulation.
+#[derive(Clone, Debug)]
+pub struct SimulationSpec {
+    /// The resolved configuration (file, then flags, validated).
+    pub config: Config,
+    pub precision: SimulationPrecision,
+    /// Estimate the largest Lyapunov exponent over the recorded cycles.
+    pub lyapunov: bool,
+    /// The record (written by [`Simulated::write`]).
+    pub out: Option<PathBuf>,
+    /// The command as its user typed it, for provenance.
+    pub command_line: String,
+}
+
+/// A simulation ready to run: its resources checked.
+#[derive(Clone, Debug)]
+pub struct SimulationJob {
+    spec: SimulationSpec,
+    pub estimate: Estimate,
+}
+
+/// A simulation integrated, before its record is written.
+pub struct Simulated {
+    pub config: Config,
+    pub precision: SimulationPrecision,
+    pub trajectory: Trajectory,
+    pub summary: Summary,
+    /// With [`SimulationSpec::lyapunov`]: None when the shadow left its bound.
+    pub lyapunov: Option<Lyapunov>,
+    /// Seconds the integration took (without the Lyapunov estimate).
+    pub seconds: f64,
+    pub out: Option<PathBuf>,
+    start_time: String,
+    command_line: String,
+}
+
+impl SimulationJob {
+    /// Checks the memory the run holds and the disk its record takes before
+    /// any work.
+    pub fn prepare(spec: SimulationSpec) -> Result<SimulationJob, JobError> {
+        let estimate = check_simulation_resources(&spec.config, spec.out.as_deref())?;
+        Ok(SimulationJob { spec, estimate })
+    }
+
+    /// Integrates the configuration, summarises it and (if asked) estimates
+    /// the largest Lyapunov exponent.
+    pub fn integrate(self) -> Result<Simulated, crate::integrate::Diverged> {
+        let spec = self.spec;
+        let config = &spec.config;
+        let start_time = now_utc();
+        let clock = Instant::now();
+        let trajectory = match spec.precision {
+            SimulationPrecision::F64 => cpu::simulate::<f64>(config)?,
+            SimulationPrecision::F32 => cpu::simulate::<f32>(config)?,
+        };
+        let seconds = clock.elapsed().as_secs_f64();
+        let summary = trajectory.summary(config.run.poincare_tolerance);
+        let lyapunov = spec
+            .lyapunov
+            .then(|| largest_lyapunov(config, config.run.recorded_cycles as u64))
+            .flatten();
+        Ok(Simulated {
+            config: spec.config,
+            precision: spec.precision,
+            trajectory,
+            summary,
+            lyapunov,
+            seconds,
+            out: spec.out,
+            start_time,
+            command_line: spec.command_line,
+        })
+    }
+}
+
+impl Simulated {
+    /// The run's provenance, ending now.
+    pub fn provenance(&self) -> Provenance {
+        Provenance {
+            command_line: self.command_line.clone(),
+            backend: "cpu".to_string(),
+            adapter: "none (CPU reference)".to_string(),
+            precision: self.precision.name().to_string(),
+            start_time: self.start_time.clone(),
+            end_time: now_utc(),
+        }
+    }
+
+    /// Writes the record to the spec's `out` (nothing without one); returns
+    /// its path and the provenance it carries.
+    pub fn write(&self) -> Result<Option<(PathBuf, Provenance)>, OutputError> {
+        let Some(path) = &self.out else {
+            return Ok(None);
+        };
+        let provenance = self.provenance();
+        let written = self.write_to(path, &provenance)?;
+        Ok(Some((written, provenance)))
+    }
+
+    fn write_to(&self, path: &Path, provenance: &Provenance) -> Result<PathBuf, OutputError> {
+        write_simulation(
+            path,
+            &self.config,
+            &self.trajectory,
+            &self.summary,
+            self.lyapunov,
+            provenance,
+        )
+    }
+}
