@@ -268,7 +268,7 @@ fn simulate<'py>(
     let spectrum = summary.spectrum.iter().copied().unzip();
     simulation_dict(
         py,
-        &gear_states(&trajectory),
+        &gear_states(trajectory),
         &run_summary,
         spectrum,
         Some(config.to_toml()),
