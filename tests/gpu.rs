@@ -9,7 +9,7 @@ use gearsweep::backend::gpu::{GpuContext, Grouping, WmTerms};
 use gearsweep::model::backlash::{surface_heights, wm_cycle_phase, WmArgument};
 use gearsweep::model::{Config, Params, Variant};
 use gearsweep::sweep::{
-    jobs, keys, run_sweep, Axis, BackendError, Grid, MemberJob, MemberRecord, RunPlan,
+    jobs, keys, run_sweep, Axis, BackendError, Grid, MemberJob, MemberRecord, RunPlan, StopToken,
 };
 
 fn plan(
@@ -178,7 +178,7 @@ fn specialised_kernels_give_the_generic_kernels_bits() {
     ));
     let specialised = gpu.integrate(&js, &plan, &|_| {}).expect("the kernel runs");
     let generic = gpu
-        .integrate_grouped(&js, &plan, &|_| {}, Grouping::Generic)
+        .integrate_grouped(&js, &plan, &|_| {}, Grouping::Generic, &StopToken::new())
         .expect("the kernel runs");
     assert_eq!(specialised.len(), js.len());
     for ((job, a), b) in js.iter().zip(&specialised).zip(&generic) {

@@ -17,7 +17,7 @@ use gearsweep::output::sweep_run::RecordSink;
 use gearsweep::sweep::study::GridRequest;
 use gearsweep::sweep::{
     keys, Axis, Backend, BackendError, BackendInfo, MemberJob, MemberRecord, Outcome, RunPlan,
-    SweepOptions,
+    StopToken, SweepOptions,
 };
 
 use common::{gearsweep, member_messages, scratch, text};
@@ -52,6 +52,7 @@ fn ensemble_spec(out: &Path, resume: Option<PathBuf>) -> SweepSpec {
         check: 0,
         figures: false,
         command_line: "test".to_string(),
+        stop: StopToken::new(),
     }
 }
 
@@ -328,4 +329,58 @@ fn a_write_past_the_file_size_limit_keeps_the_complete_chunks_for_resume() {
         text(&resumed)
     );
     assert_eq!(member_messages(&limited), member_messages(&full));
+}
+
+/// The CPU reference that requests `token` as its chunk number `at` starts
+/// (as a signal handler would mid-chunk), then integrates it under the token.
+struct RequestAt {
+    token: StopToken,
+    at: usize,
+    chunks: usize,
+}
+
+impl Backend for RequestAt {
+    fn info(&self) -> BackendInfo {
+        CpuBackend.info()
+    }
+
+    fn max_chunk_members(&self, plan: &RunPlan) -> usize {
+        CpuBackend.max_chunk_members(plan)
+    }
+
+    fn integrate(
+        &mut self,
+        jobs: &[MemberJob],
+        plan: &RunPlan,
+        progress: &(dyn Fn(u64) + Sync),
+    ) -> Result<Vec<MemberRecord>, BackendError> {
+        if self.chunks == self.at {
+            self.token.request();
+        }
+        self.chunks += 1;
+        CpuBackend.integrate_until(jobs, plan, progress, &self.token)
+    }
+}
+
+#[test]
+fn two_jobs_in_one_process_stop_separately() {
+    let dir = scratch("job-two-stops");
+    let (a, b) = (dir.join("a.mcap"), dir.join("b.mcap"));
+    let token = StopToken::new();
+    let mut spec = ensemble_spec(&a, None);
+    spec.stop = token.clone();
+    let mut backend = RequestAt {
+        token: token.clone(),
+        at: 1,
+        chunks: 0,
+    };
+    // Stopped while its second chunk runs: that chunk is dropped.
+    let stopped = run(spec, &mut backend).expect("stops cleanly");
+    assert_eq!(stopped.outcome, Outcome::Interrupted);
+    assert_eq!(stopped.written.map(|w| w.members), Some(5));
+    assert!(token.is_requested());
+    // Another job in the same process, with its own token, runs whole.
+    let whole = run(ensemble_spec(&b, None), &mut CpuBackend).expect("runs");
+    assert_eq!(whole.outcome, Outcome::Complete);
+    assert_eq!(whole.members_run, 24);
 }

@@ -2,16 +2,17 @@
 //! `gearsweep sweep` runs: the options checked, the resource estimate, the
 //! record, the check, provenance, the attractors) with one more sink that
 //! keeps every member's `MemberSummary` row, on a backend opened once per
-//! process and kind. The integration runs without
-//! the GIL; between chunks the backend wrapper ([`Watched`]) takes it back
-//! for a moment to report progress and to look for Ctrl-C, and a Ctrl-C
-//! stops the sweep there (the pipeline's `Outcome::Interrupted`) without
-//! touching the library's global stop flag, which cannot be reset.
+//! process and kind. The integration runs without the GIL; after each chunk
+//! the row sink takes it back for a moment ([`Poll`]) to report progress and
+//! to look for Ctrl-C, and a Ctrl-C requests this call's own stop token: the
+//! sweep ends at that chunk boundary (the pipeline's `Outcome::Interrupted`),
+//! and the next call starts afresh.
 
 use std::cell::RefCell;
 use std::collections::HashMap;
 use std::path::PathBuf;
 use std::sync::atomic::{AtomicU64, Ordering};
+use std::sync::Arc;
 
 use pyo3::prelude::*;
 
@@ -24,8 +25,8 @@ use gearsweep::output::schema::{CheckResult, PointAttractorSet};
 use gearsweep::output::sweep_file::{check_result, member_summary, MemberLayout, Part};
 use gearsweep::sweep::attractors::PointAttractors;
 use gearsweep::sweep::{
-    Analysed, Backend, BackendError, BackendInfo, Grid, MemberJob, MemberRecord, Outcome, RunPlan,
-    Sink, SweepAxis, SweepError, SweepOptions,
+    Analysed, Backend, BackendInfo, Grid, Outcome, RunPlan, Sink, StopToken, SweepAxis, SweepError,
+    SweepOptions,
 };
 
 use crate::columns::MemberRow;
@@ -123,6 +124,9 @@ fn with_backend<T>(
             backends.insert(name.to_string(), opened);
         }
         let (backend, notice) = backends.get_mut(name).expect("invariant: inserted above");
+        // A device fault of an earlier call moved that call to the CPU; this
+        // one tries the device again.
+        backend.retry_primary();
         Ok(f(backend, notice.clone()))
     })
 }
@@ -142,25 +146,27 @@ impl<T> SameThread<T> {
     }
 }
 
-/// The backend with the Python side's poll point: before each chunk it
-/// takes the GIL, reports the steps done to `progress` and looks for a
-/// pending signal; a KeyboardInterrupt (or any error a signal handler
-/// raises) stops the sweep there.
-struct Watched<'a> {
-    inner: &'a mut FallbackBackend,
+/// The Python side's poll point, after each chunk (from the row sink, on
+/// the calling thread): it takes the GIL, reports the steps done to
+/// `progress` and looks for a pending signal; a KeyboardInterrupt (or any
+/// error a signal handler or the callback raises) requests this call's stop
+/// token, so the sweep ends at that chunk boundary, keeping every member
+/// done. No state outlives the call.
+struct Poll {
     progress: Option<Py<PyAny>>,
     total: u64,
-    done: AtomicU64,
+    /// Member-steps done, counted by the job's progress callback.
+    done: Arc<AtomicU64>,
     reported: u64,
     raised: Option<PyErr>,
+    stop: StopToken,
 }
 
-impl Watched<'_> {
-    /// Reports progress and, with `signals`, checks for a pending signal;
-    /// false when a stop is due.
-    fn poll(&mut self, signals: bool) -> bool {
+impl Poll {
+    /// Reports progress and, with `signals`, checks for a pending signal.
+    fn poll(&mut self, signals: bool) {
         if self.raised.is_some() {
-            return false;
+            return;
         }
         Python::attach(|py| {
             let done = self.done.load(Ordering::Relaxed);
@@ -171,44 +177,15 @@ impl Watched<'_> {
                 }
             }
             self.reported = done;
-            if !signals {
-                return;
-            }
-            if let Err(error) = py.check_signals() {
-                self.raised = Some(error);
+            if signals {
+                if let Err(error) = py.check_signals() {
+                    self.raised = Some(error);
+                }
             }
         });
-        self.raised.is_none()
-    }
-}
-
-impl Backend for Watched<'_> {
-    fn info(&self) -> BackendInfo {
-        self.inner.info()
-    }
-
-    fn max_chunk_members(&self, plan: &RunPlan) -> usize {
-        self.inner.max_chunk_members(plan)
-    }
-
-    fn integrate(
-        &mut self,
-        jobs: &[MemberJob],
-        plan: &RunPlan,
-        progress: &(dyn Fn(u64) + Sync),
-    ) -> Result<Vec<MemberRecord>, BackendError> {
-        if !self.poll(true) {
-            return Err(BackendError::Stopped);
+        if self.raised.is_some() {
+            self.stop.request();
         }
-        let done = &self.done;
-        self.inner.integrate(jobs, plan, &|n| {
-            done.fetch_add(n, Ordering::Relaxed);
-            progress(n)
-        })
-    }
-
-    fn take_notices(&mut self) -> Vec<String> {
-        self.inner.take_notices()
     }
 }
 
@@ -224,6 +201,7 @@ struct Rows {
     notices: Vec<String>,
     /// The backend of the chunk being accepted.
     computed_on: BackendInfo,
+    poll: Poll,
 }
 
 impl Rows {
@@ -253,6 +231,7 @@ impl Sink for Rows {
     fn accept(&mut self, members: &[Analysed]) -> Result<(), SweepError> {
         let rows: Vec<MemberRow> = members.iter().map(|m| self.row(m)).collect();
         self.rows.extend(rows);
+        self.poll.poll(true);
         Ok(())
     }
 
@@ -302,6 +281,7 @@ pub fn sweep(
         check: request.check,
         figures: false,
         command_line: request.command_line.clone(),
+        stop: StopToken::new(),
     })
     .map_err(job_failure)?;
     let backend_name = request.backend.clone();
@@ -327,6 +307,7 @@ fn run_opened(
 ) -> Result<SweepResult, Stopped> {
     let sweep = job.sweep.clone();
     let info = backend.info();
+    let done = Arc::new(AtomicU64::new(0));
     let mut rows = Rows {
         time_axis: sweep.time_axis(),
         axes: sweep.grid.axes.len(),
@@ -335,32 +316,35 @@ fn run_opened(
         rows: Vec::with_capacity(sweep.selection.len() as usize),
         notices: notice.iter().cloned().collect(),
         computed_on: info,
-    };
-    let mut watched = Watched {
-        inner: backend,
-        progress,
-        total: sweep.total_steps(),
-        done: AtomicU64::new(0),
-        reported: 0,
-        raised: None,
+        poll: Poll {
+            progress,
+            total: sweep.total_steps(),
+            done: done.clone(),
+            reported: 0,
+            raised: None,
+            stop: sweep.stop.clone(),
+        },
     };
     let ran = {
-        let work = SameThread((job, &mut watched, &mut rows, notice));
+        let work = SameThread((job, backend, &mut rows, notice));
         py.detach(move || {
-            let (job, watched, rows, notice) = work.into_inner();
+            let (job, backend, rows, notice) = work.into_inner();
+            let progress = |n: u64| {
+                done.fetch_add(n, Ordering::Relaxed);
+            };
             SameThread(job.run(
-                watched,
+                backend,
                 notice,
                 &mut [rows as &mut dyn Sink],
                 &mut |_| {},
-                &|_| {},
+                &progress,
             ))
         })
         .0
     };
     // The last chunk's steps; a signal from here on is Python's to raise.
-    watched.poll(false);
-    let raised = watched.raised.take();
+    rows.poll.poll(false);
+    let raised = rows.poll.raised.take();
     let report = ran.map_err(job_failure)?;
     if report.outcome == Outcome::Interrupted || raised.is_some() {
         let error =

@@ -95,6 +95,42 @@ def test_sweep_out_writes_the_file_the_cli_writes(tmp_path):
     assert channels(inspect_cli) == channels(inspect_py)
 
 
+def record_messages(path):
+    """Every /sweep/* and /map/* message of a file (topic, log time, bytes) in
+    file order, and its provenance metadata."""
+    from mcap.reader import make_reader
+
+    with open(path, "rb") as stream:
+        reader = make_reader(stream)
+        messages = [(c.topic, m.log_time, bytes(m.data))
+                    for _, c, m in reader.iter_messages(log_time_order=False)
+                    if c.topic.startswith(("/sweep/", "/map/"))]
+    with open(path, "rb") as stream:
+        provenance = [dict(m.metadata) for m in make_reader(stream).iter_metadata()
+                      if m.name == "provenance"]
+    return messages, provenance[-1]
+
+
+@pytest.mark.parametrize("flags, keywords", [
+    (["--speed", "2000,2200"], dict(axes={"speed": [2000, 2200]})),
+    (["--speed", "2000,2200", "--initial", "4"], dict(axes={"speed": [2000, 2200]}, initial=4)),
+    (["--speed", "2000:2500:250", "--ra", "0.6,0.8"],
+     dict(axes={"speed": (2000, 2500, 250), "ra": [0.6, 0.8]})),
+])
+def test_the_cli_and_python_write_one_record_but_for_the_command_line(tmp_path, flags, keywords):
+    pytest.importorskip("mcap")
+    cli_path, py_path = tmp_path / "cli.mcap", tmp_path / "py.mcap"
+    run_cli("sweep", *flags, "--backend", "cpu", *SHORT_FLAGS, "--out", str(cli_path))
+    g.sweep(**keywords, backend="cpu", out=py_path, progress=False, **SHORT)
+    cli_messages, cli_provenance = record_messages(cli_path)
+    py_messages, py_provenance = record_messages(py_path)
+    assert cli_messages and py_messages == cli_messages
+    times = ("command_line", "start_time", "end_time")
+    strip = lambda p: {k: v for k, v in p.items() if k not in times}
+    assert strip(py_provenance) == strip(cli_provenance)
+    assert cli_provenance["command_line"] != py_provenance["command_line"]
+
+
 def test_arrays_are_shaped_by_the_grid():
     r = g.sweep(axes={"speed": [2000, 2500, 3000], "mesh.ste_amplitude_um": (10, 20, 10)},
                 model=["traditional", "improved"], backend="cpu", poincare=7, **SHORT)
@@ -186,7 +222,7 @@ def test_ctrl_c_stops_the_sweep_and_the_next_one_runs(tmp_path):
     kept = g.read(path)
     assert kept.status == "interrupted"
     assert 0 < len(kept) < 800 and not kept.complete
-    # The global stop flag was not used: the next sweep runs whole.
+    # The stop was this call's own token: the next sweep runs whole.
     again = g.sweep(axes={"speed": [2000, 2100]}, backend="cpu", **SHORT)
     assert len(again) == 2 and again.complete
     assert seconds < 30

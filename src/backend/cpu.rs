@@ -13,8 +13,7 @@ use crate::analysis::{Record, Trajectory};
 use crate::integrate::{initial_state, member_start, run, run_with, Diverged, StageTable, Stages};
 use crate::model::{Config, Params, Real};
 use crate::sweep::{
-    stop_requested, Backend, BackendError, BackendInfo, MemberJob, MemberRecord, RawAccumulator,
-    RunPlan,
+    Backend, BackendError, BackendInfo, MemberJob, MemberRecord, RawAccumulator, RunPlan, StopToken,
 };
 
 /// Integrates the configured transient and records the configured cycles.
@@ -193,11 +192,21 @@ impl Backend for CpuBackend {
         plan: &RunPlan,
         progress: &(dyn Fn(u64) + Sync),
     ) -> Result<Vec<MemberRecord>, BackendError> {
+        self.integrate_until(jobs, plan, progress, &StopToken::new())
+    }
+
+    fn integrate_until(
+        &mut self,
+        jobs: &[MemberJob],
+        plan: &RunPlan,
+        progress: &(dyn Fn(u64) + Sync),
+        stop: &StopToken,
+    ) -> Result<Vec<MemberRecord>, BackendError> {
         // A stop request skips the units not yet started and drops the chunk.
         let done: Option<Vec<(Vec<usize>, Vec<MemberRecord>)>> = work_units(jobs, plan)
             .into_par_iter()
             .map(|(in_lanes, members)| {
-                if stop_requested() {
+                if stop.is_requested() {
                     return None;
                 }
                 let records = if in_lanes {
@@ -211,7 +220,7 @@ impl Backend for CpuBackend {
             })
             .collect();
         let done = match done {
-            Some(done) if !stop_requested() => done,
+            Some(done) if !stop.is_requested() => done,
             _ => return Err(BackendError::Stopped),
         };
         let mut records: Vec<Option<MemberRecord>> = vec![None; jobs.len()];

@@ -7,7 +7,9 @@
 
 use super::cpu::CpuBackend;
 use super::gpu::{GpuBackend, GpuContext};
-use crate::sweep::{Backend, BackendError, BackendInfo, MemberJob, MemberRecord, RunPlan};
+use crate::sweep::{
+    Backend, BackendError, BackendInfo, MemberJob, MemberRecord, RunPlan, StopToken,
+};
 
 /// Which backend a caller asks for.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -75,6 +77,14 @@ impl FallbackBackend {
         }
     }
 
+    /// Back on the primary backend: a later job (another call of a Python
+    /// session that keeps its backend) tries the device again rather than
+    /// staying on the CPU after an earlier job's device fault.
+    pub fn retry_primary(&mut self) {
+        self.cpu = None;
+        self.notices.clear();
+    }
+
     /// Whether a device fault moved the sweep to the CPU.
     pub fn fell_back(&self) -> bool {
         self.cpu.is_some()
@@ -104,17 +114,27 @@ impl Backend for FallbackBackend {
         plan: &RunPlan,
         progress: &(dyn Fn(u64) + Sync),
     ) -> Result<Vec<MemberRecord>, BackendError> {
+        self.integrate_until(jobs, plan, progress, &StopToken::new())
+    }
+
+    fn integrate_until(
+        &mut self,
+        jobs: &[MemberJob],
+        plan: &RunPlan,
+        progress: &(dyn Fn(u64) + Sync),
+        stop: &StopToken,
+    ) -> Result<Vec<MemberRecord>, BackendError> {
         if let Some(cpu) = self.cpu.as_mut() {
-            return cpu.integrate(jobs, plan, progress);
+            return cpu.integrate_until(jobs, plan, progress, stop);
         }
-        match self.primary.integrate(jobs, plan, progress) {
+        match self.primary.integrate_until(jobs, plan, progress, stop) {
             Err(BackendError::Device(error)) => {
                 self.notices.push(format!(
                     "device fault ({error}); members from {} on run on the CPU backend (f64)",
                     jobs.first().map(|j| j.spec.index).unwrap_or(0)
                 ));
                 let cpu = self.cpu.insert(CpuBackend);
-                cpu.integrate(jobs, plan, progress)
+                cpu.integrate_until(jobs, plan, progress, stop)
             }
             other => other,
         }

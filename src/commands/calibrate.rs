@@ -96,7 +96,9 @@ impl Search<'_> {
         if let Some(done) = self.done.get(&key) {
             return Ok(done.clone());
         }
-        let sweep = fig4_sweep(&config, self.plan).map_err(UsageError::from)?;
+        let sweep = fig4_sweep(&config, self.plan)
+            .map_err(UsageError::from)?
+            .with_stop(super::stop::token());
         let clock = Instant::now();
         let mut rows = RowsByStart::default();
         let bar = progress_bar(sweep.total_steps());

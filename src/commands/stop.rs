@@ -1,15 +1,18 @@
 //! Ctrl-C and SIGTERM for every command. While a command holds a [`Saving`]
 //! guard (it has a `.partial` file open, or a sweep whose completed chunks it
-//! keeps), a signal only requests a stop ([`request_stop`]): the sweep
+//! keeps), a signal only requests a stop of the process's [`token`] (the
+//! library's `StopToken`, which the command hands to its sweeps): the sweep
 //! pipeline drops the chunk in flight, and the command, at its next safe
-//! point ([`stop_requested`]), keeps or abandons its file and ends with
+//! point ([`check`]), keeps or abandons its file and ends with
 //! [`Interrupted`] (exit 130). Outside such a guard there is nothing to save
 //! or clean up, so the process ends at once with 130, as an integration that
 //! has no poll point cannot be stopped otherwise.
 
 use std::sync::Mutex;
 
-use gearsweep::sweep::{request_stop, stop_requested};
+use std::sync::LazyLock;
+
+use gearsweep::sweep::StopToken;
 
 use super::out::errln;
 use crate::cli::Interrupted;
@@ -25,6 +28,14 @@ fn saving() -> std::sync::MutexGuard<'static, Vec<&'static str>> {
         .unwrap_or_else(|poisoned| poisoned.into_inner())
 }
 
+/// The stop token of this process's command: the signal handler requests it.
+static TOKEN: LazyLock<StopToken> = LazyLock::new(StopToken::new);
+
+/// The token a command gives its sweeps (`Sweep::with_stop`, `SweepSpec`).
+pub fn token() -> StopToken {
+    TOKEN.clone()
+}
+
 /// Installs the handler (once per process, before the command runs).
 pub fn install() {
     let _ = ctrlc::set_handler(|| {
@@ -36,7 +47,7 @@ pub fn install() {
             }
             Some(what) => {
                 errln!("\nstopping: {what}…");
-                request_stop();
+                TOKEN.request();
             }
         }
     });
@@ -64,7 +75,7 @@ impl Drop for Saving {
 /// An [`Interrupted`] error saying `what` when a stop was requested: the
 /// check of a command's safe points.
 pub fn check(what: impl FnOnce() -> String) -> Result<(), Interrupted> {
-    if stop_requested() {
+    if TOKEN.is_requested() {
         Err(Interrupted(format!("interrupted: {}", what())))
     } else {
         Ok(())

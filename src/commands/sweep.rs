@@ -89,6 +89,7 @@ fn prepare(args: &SweepArgs) -> Result<SweepJob> {
         check: args.check,
         figures: args.plot.is_some(),
         command_line: command_line(),
+        stop: super::stop::token(),
     };
     SweepJob::prepare(spec).map_err(job_error)
 }

@@ -25,8 +25,8 @@ use crate::sweep::check::{Kept, Tolerances};
 use crate::sweep::maps::{MapCollector, MetricMap};
 use crate::sweep::resources::{check_resources, Estimate};
 use crate::sweep::{
-    shard_range, Analysed, Backend, BackendInfo, Grid, Outcome, Selection, Sink, Sweep, SweepError,
-    SweepOptions, Tally,
+    shard_range, Analysed, Backend, BackendInfo, Grid, Outcome, Selection, Sink, StopToken, Sweep,
+    SweepError, SweepOptions, Tally,
 };
 
 /// Poincaré points kept per member at most (`--poincare`).
@@ -54,6 +54,9 @@ pub struct SweepSpec {
     pub figures: bool,
     /// The command as its user typed it, for provenance.
     pub command_line: String,
+    /// The caller asks the run to stop through it (its signal handler, a
+    /// Python poll); each job may have its own.
+    pub stop: StopToken,
 }
 
 /// Why a job did not run or did not finish.
@@ -245,7 +248,7 @@ impl SweepJob {
         };
         let out = resume.as_ref().map(|r| r.target.clone()).or(out);
         Ok(SweepJob {
-            sweep: sweep.with_selection(selection),
+            sweep: sweep.with_selection(selection).with_stop(spec.stop),
             part: spec.part,
             out,
             resume,

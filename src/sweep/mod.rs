@@ -130,22 +130,35 @@ pub enum BackendError {
     OutOfMemory(String),
     #[error("{0}")]
     Unsupported(String),
-    /// [`request_stop`] was called (Ctrl-C, SIGTERM): the chunk was dropped.
+    /// The run's [`StopToken`] was requested (Ctrl-C, SIGTERM): the chunk was
+    /// dropped.
     #[error("interrupted")]
     Stopped,
 }
 
-static STOP: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(false);
+/// A request to stop one run, shared between whoever may ask (a signal
+/// handler, a Python poll) and the run that looks at it: the pipeline between
+/// chunks, the backends between lane units and dispatches. Each job has its
+/// own, so two runs in one process stop separately; the library holds no
+/// process-wide flag.
+#[derive(Clone, Debug, Default)]
+pub struct StopToken(std::sync::Arc<std::sync::atomic::AtomicBool>);
 
-/// Asks every backend to drop the chunk in flight and return
-/// [`BackendError::Stopped`] (called from the signal handler).
-pub fn request_stop() {
-    STOP.store(true, std::sync::atomic::Ordering::SeqCst);
-}
+impl StopToken {
+    /// A token no one has asked to stop yet.
+    pub fn new() -> StopToken {
+        StopToken::default()
+    }
 
-/// Whether a stop was requested; backends poll it between members or dispatches.
-pub fn stop_requested() -> bool {
-    STOP.load(std::sync::atomic::Ordering::SeqCst)
+    /// Asks the run to drop the chunk in flight and end
+    /// ([`Outcome::Interrupted`]).
+    pub fn request(&self) {
+        self.0.store(true, std::sync::atomic::Ordering::SeqCst);
+    }
+
+    pub fn is_requested(&self) -> bool {
+        self.0.load(std::sync::atomic::Ordering::SeqCst)
+    }
 }
 
 /// Integrates chunks of members. Records come back in the order of `jobs`.
@@ -160,6 +173,21 @@ pub trait Backend {
         plan: &RunPlan,
         progress: &(dyn Fn(u64) + Sync),
     ) -> Result<Vec<MemberRecord>, BackendError>;
+    /// [`Backend::integrate`], ending with [`BackendError::Stopped`] once
+    /// `stop` is requested (a backend that can look at it between its units
+    /// of work overrides this; the default looks only before it starts).
+    fn integrate_until(
+        &mut self,
+        jobs: &[MemberJob],
+        plan: &RunPlan,
+        progress: &(dyn Fn(u64) + Sync),
+        stop: &StopToken,
+    ) -> Result<Vec<MemberRecord>, BackendError> {
+        if stop.is_requested() {
+            return Err(BackendError::Stopped);
+        }
+        self.integrate(jobs, plan, progress)
+    }
     /// Notices since the last call (e.g. a device fault and the fall-back to
     /// the CPU), for the run's log.
     fn take_notices(&mut self) -> Vec<String> {
@@ -200,9 +228,6 @@ pub fn run_sweep<E: From<BackendError>>(
     let all = Selection::Range(0..grid.len());
     let chunks = Chunks::new(grid, base, plan, &all, backend, chunk_limit);
     for jobs in chunks {
-        if stop_requested() {
-            return Err(BackendError::Stopped.into());
-        }
         for record in backend.integrate(&jobs, plan, progress)? {
             sink(record)?;
         }

@@ -21,10 +21,7 @@ use rayon::prelude::*;
 use super::grid::{Grid, MemberSpec, SweepAxis};
 use super::records::{MemberAnalysis, MemberRecord};
 use super::starts::{carried, STATE_LEN};
-use super::{
-    jobs_for, stop_requested, Backend, BackendError, BackendInfo, Chunks, MemberJob, RunPlan,
-    Selection,
-};
+use super::{jobs_for, Backend, BackendError, BackendInfo, Chunks, MemberJob, RunPlan, Selection};
 use crate::analysis::classify::ResponseClass;
 use crate::model::{Config, InvalidParameter, Variant};
 
@@ -83,7 +80,7 @@ impl From<BackendError> for SweepError {
 pub enum Outcome {
     /// Every selected member was integrated and handed to the sinks.
     Complete,
-    /// A stop was requested ([`super::request_stop`]): the chunk in flight was
+    /// A stop was requested (the sweep's [`super::StopToken`]): the chunk in flight was
     /// dropped; the sinks hold every completed chunk.
     Interrupted,
 }
@@ -121,6 +118,10 @@ pub struct Sweep {
     /// resumed file lacks).
     pub selection: Selection,
     pub chunk_limit: Option<usize>,
+    /// Looked at before each chunk and by the backend within it: a request
+    /// ends the run with [`Outcome::Interrupted`] (a fresh token by default:
+    /// give the run its caller's with [`Sweep::with_stop`]).
+    pub stop: super::StopToken,
 }
 
 impl Sweep {
@@ -148,6 +149,7 @@ impl Sweep {
             base,
             plan,
             chunk_limit: options.chunk_limit,
+            stop: super::StopToken::new(),
         })
     }
 
@@ -162,6 +164,12 @@ impl Sweep {
     /// This sweep for the members of `selection` only.
     pub fn with_selection(mut self, selection: Selection) -> Sweep {
         self.selection = selection;
+        self
+    }
+
+    /// The run stops when `stop` is requested.
+    pub fn with_stop(mut self, stop: super::StopToken) -> Sweep {
+        self.stop = stop;
         self
     }
 
@@ -271,10 +279,10 @@ impl Sweep {
         sinks: &mut [&mut dyn Sink],
         progress: &(dyn Fn(u64) + Sync),
     ) -> Result<Option<Vec<MemberRecord>>, SweepError> {
-        if stop_requested() {
+        if self.stop.is_requested() {
             return Ok(None);
         }
-        let integrated = backend.integrate(jobs, &self.plan, progress);
+        let integrated = backend.integrate_until(jobs, &self.plan, progress, &self.stop);
         for text in backend.take_notices() {
             for sink in sinks.iter_mut() {
                 sink.notice(&text)?;

@@ -595,19 +595,22 @@ impl GpuContext {
         plan: &RunPlan,
         progress: &(dyn Fn(u64) + Sync),
     ) -> Result<Vec<MemberRecord>, BackendError> {
-        self.integrate_grouped(jobs, plan, progress, Grouping::PerModel)
+        let stop = crate::sweep::StopToken::new();
+        self.integrate_grouped(jobs, plan, progress, Grouping::PerModel, &stop)
     }
 
     /// As [`GpuContext::integrate`], with the members grouped as `grouping`
     /// says. The groups of a chunk have buffers of their own and are
     /// dispatched together, one pass per group, so they may overlap on the
-    /// device; the records come back in the order of `jobs`.
+    /// device; the records come back in the order of `jobs`. `stop` is looked
+    /// at before each dispatch.
     pub fn integrate_grouped(
         &self,
         jobs: &[MemberJob],
         plan: &RunPlan,
         progress: &(dyn Fn(u64) + Sync),
         grouping: Grouping,
+        stop: &crate::sweep::StopToken,
     ) -> Result<Vec<MemberRecord>, BackendError> {
         if jobs.is_empty() {
             return Ok(Vec::new());
@@ -632,7 +635,7 @@ impl GpuContext {
             let buffers = self.allocate(&upload, plan)?;
             chunk.push((*kernel, upload, buffers));
         }
-        self.dispatch_all(&chunk, plan, progress)?;
+        self.dispatch_all(&chunk, plan, progress, stop)?;
         let mut records: Vec<Option<MemberRecord>> = vec![None; jobs.len()];
         for ((_, members), (_, _, buffers)) in groups.iter().zip(&chunk) {
             let group_jobs: Vec<&MemberJob> = members.iter().map(|&i| &jobs[i]).collect();
@@ -737,6 +740,7 @@ impl GpuContext {
         chunk: &[(ModelKernel, Upload, ChunkBuffers)],
         plan: &RunPlan,
         progress: &(dyn Fn(u64) + Sync),
+        stop: &crate::sweep::StopToken,
     ) -> Result<(), BackendError> {
         let members: usize = chunk.iter().map(|(_, _, b)| b.members).sum();
         let total = plan.total_cycles() as u32;
@@ -753,7 +757,7 @@ impl GpuContext {
         };
         let mut first = 0u32;
         while first < total {
-            if crate::sweep::stop_requested() {
+            if stop.is_requested() {
                 return Err(BackendError::Stopped);
             }
             let mut cycles = dispatch_cycles.min(total - first);
@@ -1002,6 +1006,16 @@ impl Backend for GpuBackend {
         plan: &RunPlan,
         progress: &(dyn Fn(u64) + Sync),
     ) -> Result<Vec<MemberRecord>, BackendError> {
+        self.integrate_until(jobs, plan, progress, &crate::sweep::StopToken::new())
+    }
+
+    fn integrate_until(
+        &mut self,
+        jobs: &[MemberJob],
+        plan: &RunPlan,
+        progress: &(dyn Fn(u64) + Sync),
+        stop: &crate::sweep::StopToken,
+    ) -> Result<Vec<MemberRecord>, BackendError> {
         if let Some(fault) = self.fault.as_mut() {
             if *fault == 0 {
                 return Err(BackendError::Device(
@@ -1010,6 +1024,7 @@ impl Backend for GpuBackend {
             }
             *fault -= 1;
         }
-        self.context.integrate(jobs, plan, progress)
+        self.context
+            .integrate_grouped(jobs, plan, progress, Grouping::PerModel, stop)
     }
 }

@@ -68,6 +68,7 @@ pub(super) fn fig4(settings: &Fig4Settings<'_>, backend: &mut dyn Backend) -> Re
         check: FIG4_CHECKED_MEMBERS,
         figures: true,
         command_line: command_line(),
+        stop: crate::commands::stop::token(),
     })
     .map_err(job_error)?;
     let sweep = job.sweep.clone();

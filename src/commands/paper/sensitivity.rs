@@ -43,7 +43,9 @@ fn improved_line(config: &Config, speeds: &[f64], backend: &mut dyn Backend) -> 
         .map_err(UsageError::from)?;
     // No DTE series: the study reads classes and shares, not spectra.
     let plan = RunPlan::new(config, 100, 100).with_lyapunov(config, true);
-    let sweep = Sweep::from_plan(grid, config.clone(), plan).map_err(UsageError::from)?;
+    let sweep = Sweep::from_plan(grid, config.clone(), plan)
+        .map_err(UsageError::from)?
+        .with_stop(crate::commands::stop::token());
     let mut along = AxisPoints::new(SweepAxis::SPEED);
     match sweep.run(backend, &mut [&mut along], &|_| {})? {
         Outcome::Complete => {}
