@@ -6,12 +6,14 @@
 
 mod common;
 
+use std::collections::BTreeSet;
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicUsize, Ordering};
 
 use gearsweep::backend::cpu::CpuBackend;
 use gearsweep::job::{JobError, SweepJob, SweepReport, SweepSpec};
 use gearsweep::model::{Config, Variant};
+use gearsweep::output::recorder::Compression;
 use gearsweep::output::sweep_file::Part;
 use gearsweep::output::sweep_run::RecordSink;
 use gearsweep::sweep::study::GridRequest;
@@ -53,6 +55,7 @@ fn ensemble_spec(out: &Path, resume: Option<PathBuf>) -> SweepSpec {
         figures: false,
         command_line: "test".to_string(),
         stop: StopToken::new(),
+        compression: Compression::Zstd,
     }
 }
 
@@ -166,7 +169,8 @@ fn a_record_dropped_unfinished_removes_its_partial() {
     let dir = scratch("job-drop");
     let out = dir.join("dropped.mcap");
     let job = SweepJob::prepare(ensemble_spec(&out, None)).expect("job");
-    let record = RecordSink::create(&out, &job.sweep, Part::All).expect("created");
+    let record =
+        RecordSink::create(&out, &job.sweep, Part::All, Compression::Zstd).expect("created");
     assert!(dir.join("dropped.mcap.partial").exists());
     drop(record);
     let left: Vec<_> = std::fs::read_dir(&dir).expect("dir").collect();
@@ -383,4 +387,62 @@ fn two_jobs_in_one_process_stop_separately() {
     let whole = run(ensemble_spec(&b, None), &mut CpuBackend).expect("runs");
     assert_eq!(whole.outcome, Outcome::Complete);
     assert_eq!(whole.members_run, 24);
+}
+
+/// The chunk compressions of a file's chunks ("zstd", "" for none).
+fn chunk_compressions(path: &Path) -> BTreeSet<String> {
+    let bytes = std::fs::read(path).expect("file");
+    mcap::read::LinearReader::new(&bytes)
+        .expect("an MCAP file")
+        .filter_map(|record| match record.expect("readable") {
+            mcap::records::Record::Chunk { header, .. } => Some(header.compression),
+            _ => None,
+        })
+        .collect()
+}
+
+#[test]
+fn the_compression_variable_is_an_option_of_the_edge_and_a_bad_value_is_refused() {
+    let dir = scratch("job-compression");
+    let sweep = |name: &str, value: Option<&str>| {
+        let out = dir.join(name);
+        let mut command = common::gearsweep_command();
+        command.args([
+            "sweep",
+            "--backend",
+            "cpu",
+            "--speed",
+            "2000",
+            "--cycles",
+            "5",
+            "--transient",
+            "5",
+            "--out",
+        ]);
+        command.arg(&out);
+        if let Some(value) = value {
+            command.env("GEARSWEEP_MCAP_COMPRESSION", value);
+        }
+        (command.output().expect("runs"), out)
+    };
+    let (ran, plain) = sweep("none.mcap", Some("none"));
+    assert!(ran.status.success(), "{}", text(&ran));
+    assert_eq!(chunk_compressions(&plain), BTreeSet::from([String::new()]));
+    let (ran, packed) = sweep("zstd.mcap", None);
+    assert!(ran.status.success(), "{}", text(&ran));
+    assert_eq!(
+        chunk_compressions(&packed),
+        BTreeSet::from(["zstd".to_string()])
+    );
+    // lz4 (not built in) and a typo used to write zstd without a word.
+    for value in ["lz4", "bogus"] {
+        let (refused, out) = sweep(&format!("{value}.mcap"), Some(value));
+        assert_eq!(refused.status.code(), Some(2), "{}", text(&refused));
+        assert!(
+            text(&refused).contains("GEARSWEEP_MCAP_COMPRESSION"),
+            "{}",
+            text(&refused)
+        );
+        assert!(!out.exists() && !dir.join(format!("{value}.mcap.partial")).exists());
+    }
 }

@@ -113,3 +113,31 @@ fn the_scan_finds_a_forbidden_import() {
         BTreeSet::from(["output".to_string(), "sweep".to_string()])
     );
 }
+
+#[test]
+fn the_library_reads_no_environment_variable() {
+    // The edges (src/main.rs, src/cli.rs, src/commands/, the Python package)
+    // fill option structs from the environment; the library takes them.
+    // The one read of the process's arguments is the lock file's holder
+    // description (not provenance, which is passed in).
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let mut readers = Vec::new();
+    for (layer, _) in ALLOWED {
+        let mut files = Vec::new();
+        rust_files(&root.join("src").join(layer), &mut files);
+        for file in files {
+            let text = std::fs::read_to_string(&file).expect("UTF-8 source");
+            let relative = file
+                .strip_prefix(root)
+                .expect("under the root")
+                .to_path_buf();
+            for needle in ["env::var(", "env::var_os(", "env::vars(", "env::args"] {
+                let allowed = needle == "env::args" && relative.ends_with("output/recorder.rs");
+                if text.contains(needle) && !allowed {
+                    readers.push(format!("{} ({needle})", relative.display()));
+                }
+            }
+        }
+    }
+    assert!(readers.is_empty(), "the library reads: {readers:?}");
+}

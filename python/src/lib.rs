@@ -226,6 +226,7 @@ fn simulate<'py>(
         lyapunov,
         out: out.map(std::path::PathBuf::from),
         command_line,
+        compression: setup::compression().map_err(raise)?,
     })
     .map_err(|e| match e.is_input() {
         true => raise(setup::Failure::Input(e.to_string())),

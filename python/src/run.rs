@@ -17,7 +17,7 @@ use std::sync::Arc;
 use pyo3::prelude::*;
 
 use gearsweep::backend::reference_check::Checked;
-use gearsweep::backend::{open, BackendKind, FallbackBackend};
+use gearsweep::backend::{open_with, BackendKind, FallbackBackend, OpenOptions};
 use gearsweep::job::{JobError, SweepJob, SweepSpec};
 use gearsweep::model::InvalidParameter;
 use gearsweep::output::run_file::Provenance;
@@ -117,7 +117,10 @@ fn with_backend<T>(
     BACKENDS.with(|cell| {
         let mut backends = cell.borrow_mut();
         if !backends.contains_key(name) {
-            let opened = open(kind).map_err(|e| match e {
+            // The package is an edge: it reads the environment the library
+            // does not (`WGPU_ADAPTER_NAME`, `GEARSWEEP_WM_TERMS`, …).
+            let options = OpenOptions::from_vars(|name| std::env::var(name).ok())?;
+            let opened = open_with(kind, &options).map_err(|e| match e {
                 gearsweep::backend::OpenError::NoAdapter => Failure::Input(e.to_string()),
                 _ => Failure::Other(e.to_string()),
             })?;
@@ -282,6 +285,7 @@ pub fn sweep(
         figures: false,
         command_line: request.command_line.clone(),
         stop: StopToken::new(),
+        compression: crate::setup::compression()?,
     })
     .map_err(job_failure)?;
     let backend_name = request.backend.clone();

@@ -30,6 +30,14 @@ impl From<ModelError> for Failure {
     }
 }
 
+/// The records' chunk compression from `GEARSWEEP_MCAP_COMPRESSION` (the
+/// package is an edge that reads the environment; the library is not).
+pub fn compression() -> Result<gearsweep::output::recorder::Compression, Failure> {
+    Ok(gearsweep::output::recorder::Compression::from_vars(
+        |name| std::env::var(name).ok(),
+    )?)
+}
+
 /// Where the configuration comes from.
 pub enum ConfigSource {
     Defaults,

@@ -6,7 +6,7 @@
 //! passes it down.
 
 use super::cpu::CpuBackend;
-use super::gpu::{GpuBackend, GpuContext};
+use super::gpu::{DeviceOptions, GpuBackend, GpuContext};
 use crate::sweep::{
     Backend, BackendError, BackendInfo, MemberJob, MemberRecord, RunPlan, StopToken,
 };
@@ -35,14 +35,62 @@ pub enum OpenError {
 /// Opens the backend `kind` asks for, wrapped in a [`FallbackBackend`]. With
 /// `Auto` and no usable adapter, the CPU backend, and the notice that says so.
 pub fn open(kind: BackendKind) -> Result<(FallbackBackend, Option<String>), OpenError> {
+    open_with(kind, &OpenOptions::default())
+}
+
+/// What opening a backend may be told; the edges (the binary, the Python
+/// package) fill it from the environment ([`OpenOptions::from_vars`]).
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
+pub struct OpenOptions {
+    pub device: DeviceOptions,
+    /// For the tests of the fall-back only: the GPU fails every chunk after
+    /// this many have succeeded, as a lost device would ([`FaultAfter`]).
+    pub inject_device_fault_after: Option<u32>,
+}
+
+impl OpenOptions {
+    /// The device options ([`DeviceOptions::from_vars`]) and
+    /// `GEARSWEEP_INJECT_DEVICE_FAULT=N` from the variables `lookup` finds.
+    pub fn from_vars(
+        lookup: impl Fn(&str) -> Option<String>,
+    ) -> Result<OpenOptions, crate::model::InvalidParameter> {
+        let fault = match lookup("GEARSWEEP_INJECT_DEVICE_FAULT") {
+            None => None,
+            Some(text) => Some(text.parse().map_err(|_| {
+                crate::model::InvalidParameter::new(
+                    "GEARSWEEP_INJECT_DEVICE_FAULT",
+                    &text,
+                    "a number of chunks (0 to 4294967295)",
+                )
+            })?),
+        };
+        Ok(OpenOptions {
+            device: DeviceOptions::from_vars(lookup)?,
+            inject_device_fault_after: fault,
+        })
+    }
+}
+
+/// [`open`] as `options` say.
+pub fn open_with(
+    kind: BackendKind,
+    options: &OpenOptions,
+) -> Result<(FallbackBackend, Option<String>), OpenError> {
+    let gpu = |context: GpuContext| -> Box<dyn Backend> {
+        let backend = GpuBackend::new(context);
+        match options.inject_device_fault_after {
+            Some(after) => Box::new(FaultAfter::new(backend, after)),
+            None => Box::new(backend),
+        }
+    };
     let (primary, notice): (Box<dyn Backend>, Option<String>) = match kind {
         BackendKind::Cpu => (Box::new(CpuBackend), None),
-        BackendKind::Gpu => match GpuContext::new()? {
-            Some(context) => (Box::new(GpuBackend::new(context)), None),
+        BackendKind::Gpu => match GpuContext::with_options(&options.device)? {
+            Some(context) => (gpu(context), None),
             None => return Err(OpenError::NoAdapter),
         },
-        BackendKind::Auto => match GpuContext::new() {
-            Ok(Some(context)) => (Box::new(GpuBackend::new(context)), None),
+        BackendKind::Auto => match GpuContext::with_options(&options.device) {
+            Ok(Some(context)) => (gpu(context), None),
             Ok(None) => (
                 Box::new(CpuBackend),
                 Some("no GPU adapter found; running on the CPU backend (f64)".to_string()),
@@ -144,5 +192,59 @@ impl Backend for FallbackBackend {
         let mut notices = std::mem::take(&mut self.notices);
         notices.extend(self.primary.take_notices());
         notices
+    }
+}
+
+/// A backend that fails every chunk after `after` have succeeded, as a lost
+/// device would: the tests of the fall-back to the CPU inject it through
+/// [`OpenOptions::inject_device_fault_after`]. No production backend has
+/// such a branch.
+pub struct FaultAfter<B> {
+    inner: B,
+    left: u32,
+}
+
+impl<B: Backend> FaultAfter<B> {
+    pub fn new(inner: B, after: u32) -> FaultAfter<B> {
+        FaultAfter { inner, left: after }
+    }
+}
+
+impl<B: Backend> Backend for FaultAfter<B> {
+    fn info(&self) -> BackendInfo {
+        self.inner.info()
+    }
+
+    fn max_chunk_members(&self, plan: &RunPlan) -> usize {
+        self.inner.max_chunk_members(plan)
+    }
+
+    fn integrate(
+        &mut self,
+        jobs: &[MemberJob],
+        plan: &RunPlan,
+        progress: &(dyn Fn(u64) + Sync),
+    ) -> Result<Vec<MemberRecord>, BackendError> {
+        self.integrate_until(jobs, plan, progress, &StopToken::new())
+    }
+
+    fn integrate_until(
+        &mut self,
+        jobs: &[MemberJob],
+        plan: &RunPlan,
+        progress: &(dyn Fn(u64) + Sync),
+        stop: &StopToken,
+    ) -> Result<Vec<MemberRecord>, BackendError> {
+        if self.left == 0 {
+            return Err(BackendError::Device(
+                "injected device fault (GEARSWEEP_INJECT_DEVICE_FAULT)".to_string(),
+            ));
+        }
+        self.left -= 1;
+        self.inner.integrate_until(jobs, plan, progress, stop)
+    }
+
+    fn take_notices(&mut self) -> Vec<String> {
+        self.inner.take_notices()
     }
 }

@@ -8,4 +8,4 @@ pub mod gpu;
 pub mod lanes;
 pub mod reference_check;
 
-pub use fallback::{open, BackendKind, FallbackBackend, OpenError};
+pub use fallback::{open, open_with, BackendKind, FallbackBackend, OpenError, OpenOptions};

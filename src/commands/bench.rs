@@ -318,7 +318,7 @@ pub fn run(args: &BenchArgs) -> Result<()> {
         }
     }
     if matches!(args.backend, BackendChoice::Auto | BackendChoice::Gpu) {
-        match GpuContext::new()? {
+        match GpuContext::with_options(&super::open_options()?.device)? {
             Some(context) => {
                 let mut gpu = GpuBackend::new(context);
                 // Warm-up outside the timing: the driver compiles the kernel on first use.

@@ -4,7 +4,7 @@ use crate::commands::out::outln;
 use gearsweep::backend::gpu::list_adapters;
 
 pub fn run() -> anyhow::Result<()> {
-    let adapters = list_adapters();
+    let adapters = list_adapters(&super::open_options()?.device);
     if adapters.is_empty() {
         outln!("no GPU adapter found: sweeps run on the CPU backend (for lavapipe install mesa-vulkan-drivers libvulkan1)");
         return Ok(());

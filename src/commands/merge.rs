@@ -228,7 +228,8 @@ fn write_merged(
     };
     let start_time = now_utc();
     let _saving = Saving::begin("removing the unfinished merged file");
-    let mut recorder = SweepRecorder::create(out, config, time_axis, grid.axes.len())?;
+    let compression = super::compression()?;
+    let mut recorder = SweepRecorder::create(out, config, time_axis, grid.axes.len(), compression)?;
     // An error drops the recorder, which removes the unfinished file.
     copy_shards(&mut recorder, shards, grid, config, n)?;
     let field = |name: &str| -> String {

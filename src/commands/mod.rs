@@ -33,7 +33,8 @@ pub fn command_line() -> String {
 /// found no usable adapter is printed and returned for the record's log; `gpu`
 /// without an adapter is a usage error.
 pub fn open_backend(choice: BackendChoice) -> anyhow::Result<(FallbackBackend, Option<String>)> {
-    match gearsweep::backend::open(choice.kind()) {
+    let options = open_options()?;
+    match gearsweep::backend::open_with(choice.kind(), &options) {
         Ok((backend, notice)) => {
             if let Some(notice) = &notice {
                 errln!("notice: {notice}");
@@ -48,6 +49,25 @@ pub fn open_backend(choice: BackendChoice) -> anyhow::Result<(FallbackBackend, O
         .into()),
         Err(error) => Err(error.into()),
     }
+}
+
+/// What the environment tells the backend (`WGPU_ADAPTER_NAME`,
+/// `GEARSWEEP_WM_TERMS`, `GEARSWEEP_INJECT_DEVICE_FAULT`): the binary is an
+/// edge that reads it, the library is not.
+pub fn open_options() -> Result<gearsweep::backend::OpenOptions, UsageError> {
+    Ok(gearsweep::backend::OpenOptions::from_vars(env_var)?)
+}
+
+/// The records' chunk compression (`GEARSWEEP_MCAP_COMPRESSION`).
+pub fn compression() -> Result<gearsweep::output::recorder::Compression, UsageError> {
+    Ok(gearsweep::output::recorder::Compression::from_vars(
+        env_var,
+    )?)
+}
+
+/// An environment variable's value (None when unset or not UTF-8).
+pub fn env_var(name: &str) -> Option<String> {
+    std::env::var(name).ok()
 }
 
 /// [`open_backend`], boxed.

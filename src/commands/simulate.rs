@@ -29,6 +29,7 @@ pub fn run(args: &SimulateArgs) -> Result<()> {
         lyapunov: args.lyapunov,
         out: args.out.clone(),
         command_line: super::command_line(),
+        compression: super::compression()?,
     })
     .map_err(super::sweep::job_error)?;
     let run = job.integrate()?;

@@ -90,6 +90,7 @@ fn prepare(args: &SweepArgs) -> Result<SweepJob> {
         figures: args.plot.is_some(),
         command_line: command_line(),
         stop: super::stop::token(),
+        compression: super::compression()?,
     };
     SweepJob::prepare(spec).map_err(job_error)
 }

@@ -11,6 +11,7 @@ use crate::analysis::lyapunov::{largest_lyapunov, Lyapunov};
 use crate::analysis::trajectory::{Summary, Trajectory};
 use crate::backend::cpu;
 use crate::model::Config;
+use crate::output::recorder::Compression;
 use crate::output::run_file::{now_utc, write_simulation, Provenance};
 use crate::output::OutputError;
 use crate::sweep::resources::{check_simulation_resources, Estimate};
@@ -45,6 +46,8 @@ pub struct SimulationSpec {
     pub out: Option<PathBuf>,
     /// The command as its user typed it, for provenance.
     pub command_line: String,
+    /// The record's chunk compression.
+    pub compression: Compression,
 }
 
 /// A simulation ready to run: its resources checked.
@@ -67,6 +70,7 @@ pub struct Simulated {
     pub out: Option<PathBuf>,
     start_time: String,
     command_line: String,
+    compression: Compression,
 }
 
 impl SimulationJob {
@@ -104,6 +108,7 @@ impl SimulationJob {
             out: spec.out,
             start_time,
             command_line: spec.command_line,
+            compression: spec.compression,
         })
     }
 }
@@ -140,6 +145,7 @@ impl Simulated {
             &self.summary,
             self.lyapunov,
             provenance,
+            self.compression,
         )
     }
 }

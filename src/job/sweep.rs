@@ -11,7 +11,7 @@ use crate::backend::reference_check::{check_kept, members_to_check, tolerances, 
 use crate::model::{Config, InvalidParameter, ModelError};
 use crate::output::foxglove::LogLevel;
 use crate::output::kept::MemberAssembler;
-use crate::output::recorder::partial_path;
+use crate::output::recorder::{partial_path, Compression};
 use crate::output::run_file::{now_utc, Provenance};
 use crate::output::sweep_file::{Part, Status, SweepIdentity};
 use crate::output::sweep_plot::SweepPoint;
@@ -57,6 +57,8 @@ pub struct SweepSpec {
     /// The caller asks the run to stop through it (its signal handler, a
     /// Python poll); each job may have its own.
     pub stop: StopToken,
+    /// The record's chunk compression.
+    pub compression: Compression,
 }
 
 /// Why a job did not run or did not finish.
@@ -182,6 +184,7 @@ pub struct SweepJob {
     check: usize,
     figures: bool,
     command_line: String,
+    compression: Compression,
 }
 
 impl SweepJob {
@@ -255,6 +258,7 @@ impl SweepJob {
             check: spec.check,
             figures: spec.figures,
             command_line: spec.command_line,
+            compression: spec.compression,
         })
     }
 
@@ -468,8 +472,8 @@ impl SweepJob {
     ) -> Result<RecordSink, JobError> {
         let sweep = &self.sweep;
         let mut record = match &self.resume {
-            Some(resume) => RecordSink::resume(path, sweep, self.part, resume)?,
-            None => RecordSink::create(path, sweep, self.part)?,
+            Some(resume) => RecordSink::resume(path, sweep, self.part, resume, self.compression)?,
+            None => RecordSink::create(path, sweep, self.part, self.compression)?,
         };
         record.log(
             LogLevel::Info,

@@ -58,12 +58,39 @@ pub struct Recorder {
 #[derive(Clone, Copy, Debug)]
 pub struct Channel(u16);
 
-/// The chunk compression of every file written: zstd, or none under
-/// `GEARSWEEP_MCAP_COMPRESSION=none` (for a reader without zstd).
-fn compression() -> Option<mcap::Compression> {
-    match std::env::var("GEARSWEEP_MCAP_COMPRESSION").as_deref() {
-        Ok("none") => None,
-        _ => Some(mcap::Compression::Zstd),
+/// The chunk compression of a file: zstd, or none (for a reader without
+/// zstd). The binary and the Python package take it from
+/// `GEARSWEEP_MCAP_COMPRESSION` ([`Compression::from_vars`]).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Compression {
+    #[default]
+    Zstd,
+    None,
+}
+
+impl Compression {
+    /// `GEARSWEEP_MCAP_COMPRESSION=zstd|none` from the variables `lookup`
+    /// finds (zstd when unset); another value (lz4 included: this build
+    /// writes none) is refused, naming the variable.
+    pub fn from_vars(
+        lookup: impl Fn(&str) -> Option<String>,
+    ) -> Result<Compression, crate::model::InvalidParameter> {
+        match lookup("GEARSWEEP_MCAP_COMPRESSION").as_deref() {
+            None | Some("zstd") => Ok(Compression::Zstd),
+            Some("none") => Ok(Compression::None),
+            Some(other) => Err(crate::model::InvalidParameter::new(
+                "GEARSWEEP_MCAP_COMPRESSION",
+                other,
+                "zstd or none (this build writes no lz4)",
+            )),
+        }
+    }
+
+    fn mcap(self) -> Option<mcap::Compression> {
+        match self {
+            Compression::Zstd => Some(mcap::Compression::Zstd),
+            Compression::None => None,
+        }
     }
 }
 
@@ -71,8 +98,8 @@ impl Recorder {
     /// Checks `target` ([`check_target`]), locks it for this process (refused
     /// with [`OutputError::Locked`] while another run writes it) and creates
     /// `<target>.partial` afresh.
-    pub fn create(target: &Path) -> Result<Recorder, OutputError> {
-        Ok(Recorder::create_with(target, Chunking::BySize, false)?.0)
+    pub fn create(target: &Path, compression: Compression) -> Result<Recorder, OutputError> {
+        Ok(Recorder::create_with(target, Chunking::BySize, false, compression)?.0)
     }
 
     /// [`Recorder::create`] closing chunks as `chunking` says. With
@@ -83,6 +110,7 @@ impl Recorder {
         target: &Path,
         chunking: Chunking,
         take_partial: bool,
+        compression: Compression,
     ) -> Result<(Recorder, Option<Vec<u8>>), OutputError> {
         check_target(target)?;
         let lock = OutputLock::acquire(target, &command_line())?;
@@ -102,7 +130,7 @@ impl Recorder {
         let writer = mcap::WriteOptions::new()
             .profile("")
             .library(concat!("gearsweep ", env!("CARGO_PKG_VERSION")))
-            .compression(compression())
+            .compression(compression.mcap())
             .compression_threads(0)
             .chunk_size(chunk_size)
             .create(BufWriter::new(file))

@@ -9,7 +9,7 @@ use std::path::{Path, PathBuf};
 
 use super::OutputError;
 
-use super::recorder::Recorder;
+use super::recorder::{Compression, Recorder};
 use super::schema::{DteSpectrum, GearState, PoincarePoint, RunSummary};
 use crate::analysis::lyapunov::Lyapunov;
 use crate::analysis::{Summary, Trajectory};
@@ -83,6 +83,7 @@ pub fn write_simulation(
     summary: &Summary,
     lyapunov: Option<Lyapunov>,
     provenance: &Provenance,
+    compression: Compression,
 ) -> Result<PathBuf, OutputError> {
     let run = SimulationRun {
         label: "",
@@ -91,7 +92,7 @@ pub fn write_simulation(
         summary,
         lyapunov,
     };
-    write_simulations(path, &[run], provenance)
+    write_simulations(path, &[run], provenance, compression)
 }
 
 /// Writes several runs to one file, each under `/<label>/…` with its
@@ -100,9 +101,10 @@ pub fn write_simulations(
     path: &Path,
     runs: &[SimulationRun<'_>],
     provenance: &Provenance,
+    compression: Compression,
 ) -> Result<PathBuf, OutputError> {
     // An error drops the recorder, which removes the unfinished file.
-    let mut recorder = Recorder::create(path)?;
+    let mut recorder = Recorder::create(path, compression)?;
     recorder.metadata("provenance", provenance.entries())?;
     for run in runs {
         fill(&mut recorder, run, &provenance.precision)?;

@@ -20,7 +20,7 @@ use super::foxglove::{
     log_line, Grid, LogLevel, PackedElementField, Pose, Quaternion, RawImage, Timestamp, Vector2,
     Vector3, NUMERIC_FLOAT64,
 };
-use super::recorder::{Channel, Chunking, Recorder};
+use super::recorder::{Channel, Chunking, Compression, Recorder};
 use super::run_file::Provenance;
 use super::schema::{
     BifurcationPoint, CheckResult, MemberPoincare, MemberSpectrum, MemberSummary, PointAttractorSet,
@@ -185,8 +185,9 @@ impl SweepRecorder {
         config: &Config,
         time_axis: Option<SweepAxis>,
         axes: usize,
+        compression: Compression,
     ) -> Result<SweepRecorder, OutputError> {
-        Ok(SweepRecorder::create_with(path, config, time_axis, axes, false)?.0)
+        Ok(SweepRecorder::create_with(path, config, time_axis, axes, false, compression)?.0)
     }
 
     /// [`SweepRecorder::create`]; with `take_partial`, also the bytes of the
@@ -198,8 +199,10 @@ impl SweepRecorder {
         time_axis: Option<SweepAxis>,
         axes: usize,
         take_partial: bool,
+        compression: Compression,
     ) -> Result<(SweepRecorder, Option<Vec<u8>>), OutputError> {
-        let (mut recorder, left) = Recorder::create_with(path, Chunking::ByCaller, take_partial)?;
+        let (mut recorder, left) =
+            Recorder::create_with(path, Chunking::ByCaller, take_partial, compression)?;
         let member = recorder.channel::<MemberSummary>("/sweep/member")?;
         let poincare = recorder.channel::<MemberPoincare>("/sweep/poincare")?;
         let spectrum = recorder.channel::<MemberSpectrum>("/sweep/spectrum")?;

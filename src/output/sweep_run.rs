@@ -8,7 +8,7 @@ use std::path::{Path, PathBuf};
 
 use super::foxglove::LogLevel;
 use super::reader::read_bounded;
-use super::recorder::partial_path;
+use super::recorder::{partial_path, Compression};
 use super::run_file::Provenance;
 use super::schema::MemberSummary;
 use super::sweep_file::{
@@ -43,8 +43,13 @@ pub struct RecordSink {
 impl RecordSink {
     /// Creates the file of `part` of `sweep` at `path` (written as
     /// `path.partial` until it is finished).
-    pub fn create(path: &Path, sweep: &Sweep, part: Part) -> Result<RecordSink, OutputError> {
-        RecordSink::create_with(path, sweep, part, false)
+    pub fn create(
+        path: &Path,
+        sweep: &Sweep,
+        part: Part,
+        compression: Compression,
+    ) -> Result<RecordSink, OutputError> {
+        RecordSink::create_with(path, sweep, part, false, compression)
     }
 
     /// [`RecordSink::create`] for `--resume` from `resume`: a `.partial` left by a
@@ -55,9 +60,10 @@ impl RecordSink {
         sweep: &Sweep,
         part: Part,
         resume: &Resume,
+        compression: Compression,
     ) -> Result<RecordSink, OutputError> {
         let from_partial = resume.source == ResumeSource::Partial;
-        let sink = RecordSink::create_with(path, sweep, part, from_partial)?;
+        let sink = RecordSink::create_with(path, sweep, part, from_partial, compression)?;
         if !from_partial {
             return Ok(sink);
         }
@@ -79,6 +85,7 @@ impl RecordSink {
         sweep: &Sweep,
         part: Part,
         take_partial: bool,
+        compression: Compression,
     ) -> Result<RecordSink, OutputError> {
         let (mut recorder, left) = SweepRecorder::create_with(
             path,
@@ -86,6 +93,7 @@ impl RecordSink {
             sweep.time_axis(),
             sweep.grid.axes.len(),
             take_partial,
+            compression,
         )?;
         let identity = SweepIdentity::new(&sweep.grid, &sweep.base, &sweep.plan);
         recorder.begin(&identity, part)?;

@@ -87,9 +87,46 @@ fn rank(device_type: wgpu::DeviceType) -> u32 {
     }
 }
 
-fn adapters(instance: &wgpu::Instance) -> Vec<wgpu::Adapter> {
+/// What opening a device may be told (the binary and the Python package fill
+/// it from `WGPU_ADAPTER_NAME` and `GEARSWEEP_WM_TERMS`: the library reads
+/// no environment variable).
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
+pub struct DeviceOptions {
+    /// Only adapters whose name contains this (any case).
+    pub adapter_name: Option<String>,
+    /// Where the kernels read the WM terms (default: [`WmTerms::for_adapter`]).
+    pub wm_terms: Option<WmTerms>,
+}
+
+impl DeviceOptions {
+    /// The options the variables `lookup` finds say: `WGPU_ADAPTER_NAME`,
+    /// `GEARSWEEP_WM_TERMS=private|buffer`; an unknown value is refused,
+    /// naming the variable.
+    pub fn from_vars(
+        lookup: impl Fn(&str) -> Option<String>,
+    ) -> Result<DeviceOptions, crate::model::InvalidParameter> {
+        let wm_terms = match lookup("GEARSWEEP_WM_TERMS").as_deref() {
+            None => None,
+            Some("private") => Some(WmTerms::Private),
+            Some("buffer") => Some(WmTerms::Buffer),
+            Some(other) => {
+                return Err(crate::model::InvalidParameter::new(
+                    "GEARSWEEP_WM_TERMS",
+                    other,
+                    "private or buffer",
+                ))
+            }
+        };
+        Ok(DeviceOptions {
+            adapter_name: lookup("WGPU_ADAPTER_NAME"),
+            wm_terms,
+        })
+    }
+}
+
+fn adapters(instance: &wgpu::Instance, options: &DeviceOptions) -> Vec<wgpu::Adapter> {
     let mut all = pollster::block_on(instance.enumerate_adapters(wgpu::Backends::all()));
-    if let Ok(wanted) = std::env::var("WGPU_ADAPTER_NAME") {
+    if let Some(wanted) = &options.adapter_name {
         let wanted = wanted.to_lowercase();
         all.retain(|a| a.get_info().name.to_lowercase().contains(&wanted));
     }
@@ -97,9 +134,9 @@ fn adapters(instance: &wgpu::Instance) -> Vec<wgpu::Adapter> {
     all
 }
 
-/// Every adapter wgpu sees, best first.
-pub fn list_adapters() -> Vec<AdapterSummary> {
-    adapters(&instance())
+/// Every adapter wgpu sees (of `options.adapter_name`), best first.
+pub fn list_adapters(options: &DeviceOptions) -> Vec<AdapterSummary> {
+    adapters(&instance(), options)
         .iter()
         .map(AdapterSummary::new)
         .collect()
@@ -171,17 +208,13 @@ pub enum WmTerms {
 }
 
 impl WmTerms {
-    /// Private on a CPU adapter, the buffer on a GPU; `GEARSWEEP_WM_TERMS=
-    /// private|buffer` chooses (to time both on a new device).
-    pub fn for_adapter(summary: &AdapterSummary) -> Result<WmTerms, BackendError> {
-        match std::env::var("GEARSWEEP_WM_TERMS").as_deref() {
-            Err(_) if summary.is_software() => Ok(WmTerms::Private),
-            Err(_) => Ok(WmTerms::Buffer),
-            Ok("private") => Ok(WmTerms::Private),
-            Ok("buffer") => Ok(WmTerms::Buffer),
-            Ok(other) => Err(BackendError::Device(format!(
-                "GEARSWEEP_WM_TERMS = {other}: allowed private or buffer"
-            ))),
+    /// Private on a CPU adapter, the buffer on a GPU, unless `chosen` (to time
+    /// both on a new device: [`DeviceOptions::wm_terms`]).
+    pub fn for_adapter(summary: &AdapterSummary, chosen: Option<WmTerms>) -> WmTerms {
+        match chosen {
+            Some(terms) => terms,
+            None if summary.is_software() => WmTerms::Private,
+            None => WmTerms::Buffer,
         }
     }
 }
@@ -262,14 +295,23 @@ fn storage_entry(binding: u32, read_only: bool) -> wgpu::BindGroupLayoutEntry {
 impl GpuContext {
     /// The best adapter, or `None` when wgpu finds none.
     pub fn new() -> Result<Option<GpuContext>, BackendError> {
+        GpuContext::with_options(&DeviceOptions::default())
+    }
+
+    /// The best adapter `options` allow, opened as they say.
+    pub fn with_options(options: &DeviceOptions) -> Result<Option<GpuContext>, BackendError> {
         let instance = instance();
-        match adapters(&instance).into_iter().next() {
-            Some(adapter) => GpuContext::from_adapter(adapter).map(Some),
+        match adapters(&instance, options).into_iter().next() {
+            Some(adapter) => GpuContext::open(adapter, options.wm_terms).map(Some),
             None => Ok(None),
         }
     }
 
     pub fn from_adapter(adapter: wgpu::Adapter) -> Result<GpuContext, BackendError> {
+        GpuContext::open(adapter, None)
+    }
+
+    fn open(adapter: wgpu::Adapter, wm_terms: Option<WmTerms>) -> Result<GpuContext, BackendError> {
         let summary = AdapterSummary::new(&adapter);
         let limits = adapter.limits();
         let descriptor = wgpu::DeviceDescriptor {
@@ -327,7 +369,7 @@ impl GpuContext {
             bind_group_layouts: &[Some(&layout)],
             immediate_size: 0,
         });
-        let wm_terms = WmTerms::for_adapter(&summary)?;
+        let wm_terms = WmTerms::for_adapter(&summary, wm_terms);
         let first = Specialisation {
             shadow: false,
             series: false,
@@ -966,20 +1008,11 @@ fn raw_accumulator(
 /// The sweep backend over a [`GpuContext`].
 pub struct GpuBackend {
     pub context: GpuContext,
-    /// Fault injection for the tests of a device fault: fail every chunk after
-    /// this many have succeeded.
-    pub fault: Option<u32>,
 }
 
 impl GpuBackend {
-    /// The backend, with the fault-injection hook read from
-    /// `GEARSWEEP_INJECT_DEVICE_FAULT=N` (N chunks succeed, then every chunk
-    /// fails as a lost device would).
     pub fn new(context: GpuContext) -> GpuBackend {
-        let fault = std::env::var("GEARSWEEP_INJECT_DEVICE_FAULT")
-            .ok()
-            .and_then(|v| v.parse().ok());
-        GpuBackend { context, fault }
+        GpuBackend { context }
     }
 }
 
@@ -1016,14 +1049,6 @@ impl Backend for GpuBackend {
         progress: &(dyn Fn(u64) + Sync),
         stop: &crate::sweep::StopToken,
     ) -> Result<Vec<MemberRecord>, BackendError> {
-        if let Some(fault) = self.fault.as_mut() {
-            if *fault == 0 {
-                return Err(BackendError::Device(
-                    "injected device fault (GEARSWEEP_INJECT_DEVICE_FAULT)".to_string(),
-                ));
-            }
-            *fault -= 1;
-        }
         self.context
             .integrate_grouped(jobs, plan, progress, Grouping::PerModel, stop)
     }

@@ -69,6 +69,7 @@ pub(super) fn fig4(settings: &Fig4Settings<'_>, backend: &mut dyn Backend) -> Re
         figures: true,
         command_line: command_line(),
         stop: crate::commands::stop::token(),
+        compression: crate::commands::compression()?,
     })
     .map_err(job_error)?;
     let sweep = job.sweep.clone();

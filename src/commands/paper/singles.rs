@@ -122,7 +122,12 @@ fn write_singles(
     // write_simulations has no safe point: a stop lets the file finish.
     let saving = Saving::begin("finishing the file being written, then stopping");
     let path = dir.join(format!("{name}.mcap"));
-    write_simulations(&path, &records, &provenance)?;
+    write_simulations(
+        &path,
+        &records,
+        &provenance,
+        crate::commands::compression()?,
+    )?;
     drop(saving);
     check(|| {
         format!(
