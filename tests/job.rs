@@ -16,6 +16,7 @@ use gearsweep::model::{Config, Variant};
 use gearsweep::output::recorder::Compression;
 use gearsweep::output::sweep_file::Part;
 use gearsweep::output::sweep_run::RecordSink;
+use gearsweep::sweep::resources::{check_resources, Machine};
 use gearsweep::sweep::study::GridRequest;
 use gearsweep::sweep::{
     keys, Axis, Backend, BackendError, BackendInfo, MemberJob, MemberRecord, Outcome, RunPlan,
@@ -445,4 +446,67 @@ fn the_compression_variable_is_an_option_of_the_edge_and_a_bad_value_is_refused(
         );
         assert!(!out.exists() && !dir.join(format!("{value}.mcap.partial")).exists());
     }
+}
+
+/// A machine of stated means.
+struct Means {
+    memory: Option<u64>,
+    disk: Option<u64>,
+}
+
+impl Machine for Means {
+    fn available_memory_bytes(&self) -> Option<u64> {
+        self.memory
+    }
+
+    fn free_disk_bytes(&self, _dir: &Path) -> Option<u64> {
+        self.disk
+    }
+}
+
+#[test]
+fn the_estimates_count_the_poincare_points_a_member_keeps_on_the_machine_they_are_given() {
+    let sweep_of = |cycles: u32, poincare_k: u32| {
+        let mut base = Config::default();
+        base.run.recorded_cycles = cycles;
+        let speeds = (0..1000).map(|i| 2000.0 + i as f64).collect();
+        let grid = gearsweep::sweep::Grid::along_speed(vec![Variant::Improved], speeds, &base)
+            .expect("grid");
+        let options = SweepOptions {
+            poincare_k,
+            ..SweepOptions::default()
+        };
+        gearsweep::sweep::Sweep::new(grid, base, &options).expect("sweep")
+    };
+    let out = Path::new("sweep.mcap");
+    let unknown = Means {
+        memory: None,
+        disk: None,
+    };
+    let estimate = |sweep: &gearsweep::sweep::Sweep, machine: &dyn Machine| {
+        check_resources(sweep, false, Some(out), 1000, 8, machine)
+    };
+    // Ten recorded cycles leave ten Poincaré points whatever --poincare keeps
+    // at most (the estimate assumed 100: 1.02 GB for 22.6 MB written).
+    let ten = estimate(&sweep_of(10, 100), &unknown).expect("fits");
+    let kept = estimate(&sweep_of(10, 10), &unknown).expect("fits");
+    assert_eq!(ten.record_bytes, kept.record_bytes);
+    assert!(
+        ten.record_bytes
+            < estimate(&sweep_of(100, 100), &unknown)
+                .expect("fits")
+                .record_bytes
+    );
+    // A disk with less free than the record needs refuses, naming --out.
+    let small = Means {
+        memory: None,
+        disk: Some(ten.record_bytes / 2),
+    };
+    let refused = estimate(&sweep_of(10, 100), &small).expect_err("refused");
+    assert!(refused.to_string().contains("--out"), "{refused}");
+    let low_memory = Means {
+        memory: Some(1000),
+        disk: None,
+    };
+    assert!(estimate(&sweep_of(10, 100), &low_memory).is_err());
 }

@@ -33,13 +33,7 @@ const ALLOWED: &[(&str, &[&str])] = &[
 ];
 
 /// Forbidden imports still in the tree (issue 23, item 3): (file, layer).
-const KNOWN: &[(&str, &str)] = &[
-    // The Lyapunov shadow and the start state live above the run loop.
-    ("src/integrate/mod.rs", "analysis"),
-    ("src/integrate/mod.rs", "sweep"),
-    // `Sink`s return the record's error through `SweepError::Output`.
-    ("src/sweep/pipeline.rs", "output"),
-];
+const KNOWN: &[(&str, &str)] = &[];
 
 /// `crate::LAYER` names in `text`.
 fn layers_named(text: &str) -> BTreeSet<String> {

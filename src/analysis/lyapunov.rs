@@ -214,11 +214,7 @@ impl<T: Real> Shadow<T> {
     /// At the start of mesh cycle `cycle`: the state to advance beside
     /// `reference` through it, or None before the start cycle and after a
     /// failure.
-    pub(crate) fn cycle_start(
-        &mut self,
-        cycle: u64,
-        reference: &State<T>,
-    ) -> Option<&mut State<T>> {
+    fn start_of_cycle(&mut self, cycle: u64, reference: &State<T>) -> Option<&mut State<T>> {
         if cycle == self.start_cycle {
             self.start(reference);
         }
@@ -234,7 +230,7 @@ impl<T: Real> Shadow<T> {
 
     /// At the end of mesh cycle `cycle`, from the start cycle on: renormalises
     /// against `reference`, averaging when `recording`.
-    pub(crate) fn cycle_end(&mut self, cycle: u64, reference: &State<T>, recording: bool) {
+    fn end_of_cycle(&mut self, cycle: u64, reference: &State<T>, recording: bool) {
         if cycle >= self.start_cycle {
             self.renormalise(reference, recording);
         }
@@ -300,6 +296,17 @@ pub fn largest_lyapunov(config: &Config, cycles: u64) -> Option<Lyapunov> {
     )
     .ok()?;
     shadow.estimate(p.period_s)
+}
+
+/// The run loop advances the shadow beside the reference (`integrate::run`).
+impl<T: Real> crate::integrate::Companion<T> for Shadow<T> {
+    fn cycle_start(&mut self, cycle: u64, reference: &State<T>) -> Option<&mut State<T>> {
+        self.start_of_cycle(cycle, reference)
+    }
+
+    fn cycle_end(&mut self, cycle: u64, reference: &State<T>, recording: bool) {
+        self.end_of_cycle(cycle, reference, recording)
+    }
 }
 
 #[cfg(test)]

@@ -92,7 +92,9 @@ fn member_run<T: Real>(
         start,
         transient,
         recorded,
-        shadow.as_mut(),
+        shadow
+            .as_mut()
+            .map(|shadow| shadow as &mut dyn crate::integrate::Companion<T>),
         |sample| acc.record(sample.step, sample.snapshot),
     );
     match outcome {

@@ -8,6 +8,7 @@ use std::path::{Path, PathBuf};
 
 use anyhow::Result;
 
+use gearsweep::job::machine::ThisMachine;
 use gearsweep::model::{Config, InvalidParameter, Requirement};
 use gearsweep::output::foxglove::LogLevel;
 use gearsweep::output::kept::MemberAssembler;
@@ -61,7 +62,7 @@ pub fn run(out: &Path, inputs: &[PathBuf]) -> Result<()> {
         .iter()
         .map(|path| std::fs::metadata(path).map_or(0, |m| m.len()))
         .collect();
-    check_merge_resources(out, &sizes).map_err(UsageError::from)?;
+    check_merge_resources(out, &sizes, &ThisMachine).map_err(UsageError::from)?;
     shards.sort_by_key(|(_, p)| match p.part {
         Part::Shard(k, _) => k,
         Part::All => 0,

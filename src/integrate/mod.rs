@@ -3,8 +3,8 @@
 //! recorded cycles, with the WM phases reduced exactly at each cycle start, and
 //! optionally a Lyapunov shadow trajectory beside it.
 
-use crate::analysis::lyapunov::Shadow;
 use crate::model::backlash::{surface_heights, wm_cycle_phase, WmArgument};
+use crate::model::rhs::STATE_DIM;
 use crate::model::{evaluate, excitation, rhs, Excitation, MeshSnapshot, Params, Real, State};
 
 /// Phase τ_c = (k + offset) / N inside the mesh cycle, computed from the step index.
@@ -117,6 +117,62 @@ pub fn rk4_step<T: Real>(
     (next, snapshot)
 }
 
+/// r = u1 − u2 in the state (`model::rhs` order: [x1, y1, x2, y2, r, m,
+/// x1', y1', x2', y2', r', m']), µm.
+pub const R: usize = 4;
+/// r′, µm per mesh period.
+pub const R_RATE: usize = 10;
+
+/// The initial state of one run (of a sweep's member: `sweep::starts`).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Start {
+    /// The static equilibrium ([`initial_state`]).
+    Equilibrium,
+    /// The equilibrium with r moved by `r_um` (µm) and r′ by `rate` (µm per
+    /// mesh period).
+    Offset { r_um: f64, rate: f64 },
+    /// A whole state (the final state of a continuation neighbour), in the
+    /// member's units.
+    State([f64; STATE_DIM]),
+}
+
+impl Start {
+    /// The state to integrate from, given the equilibrium `equilibrium`.
+    pub fn state(&self, equilibrium: [f64; STATE_DIM]) -> [f64; STATE_DIM] {
+        match *self {
+            Start::Equilibrium => equilibrium,
+            Start::Offset { r_um, rate } => {
+                let mut s = equilibrium;
+                s[R] += r_um;
+                s[R_RATE] += rate;
+                s
+            }
+            Start::State(s) => s,
+        }
+    }
+
+    /// (Δr µm, Δr′ µm per mesh period) from the equilibrium; None for a whole
+    /// state.
+    pub fn offset(&self) -> Option<(f64, f64)> {
+        match *self {
+            Start::Equilibrium => Some((0.0, 0.0)),
+            Start::Offset { r_um, rate } => Some((r_um, rate)),
+            Start::State(_) => None,
+        }
+    }
+}
+
+/// A second trajectory advanced beside a run's state under the same
+/// excitation (the Lyapunov shadow: `analysis::lyapunov::Shadow`), without
+/// changing it. The run loop calls it once per mesh cycle.
+pub trait Companion<T: Real> {
+    /// At the start of `cycle`, with the run's state `reference`: the state to
+    /// advance beside it through the cycle, or None (not started, or failed).
+    fn cycle_start(&mut self, cycle: u64, reference: &State<T>) -> Option<&mut State<T>>;
+    /// At the end of `cycle`; `recording` inside the recorded cycles.
+    fn cycle_end(&mut self, cycle: u64, reference: &State<T>, recording: bool);
+}
+
 /// Initial condition: gears centred, drive-side teeth in contact under the static
 /// load (r = u1 − u2 = b0 + F_s / k_m), at rest relative to the nominal rotation.
 pub fn initial_state<T: Real>(p: &Params<T>) -> State<T> {
@@ -127,9 +183,9 @@ pub fn initial_state<T: Real>(p: &Params<T>) -> State<T> {
 
 /// The state member `start` integrates from: the static equilibrium
 /// ([`initial_state`]), moved or replaced as `start` says (`sweep::starts`).
-pub fn member_start<T: Real>(p: &Params<T>, start: &crate::sweep::Start) -> State<T> {
+pub fn member_start<T: Real>(p: &Params<T>, start: &Start) -> State<T> {
     let equilibrium = initial_state(p);
-    let mut base = [0.0; crate::sweep::starts::STATE_LEN];
+    let mut base = [0.0; STATE_DIM];
     for (b, v) in base.iter_mut().zip(equilibrium.iter()) {
         *b = v.to_f64();
     }
@@ -183,14 +239,14 @@ pub fn bounded<T: Real>(state: &State<T>) -> bool {
 /// Integrates `transient` cycles, then `recorded` cycles, calling `observe` at every
 /// step of the recorded cycles. With a `shadow`, advances it beside the state
 /// from its start cycle on, under the same excitation, and renormalises it at
-/// each cycle end (the largest Lyapunov exponent, [`crate::analysis::lyapunov`]);
+/// each cycle end (the largest Lyapunov exponent, `analysis::lyapunov`);
 /// the state does not depend on it. Returns the final state.
 pub fn run<T: Real>(
     p: &Params<T>,
     start: State<T>,
     transient: u64,
     recorded: u64,
-    shadow: Option<&mut Shadow<T>>,
+    shadow: Option<&mut dyn Companion<T>>,
     observe: impl FnMut(Sample<'_, T>),
 ) -> Result<State<T>, Diverged> {
     run_with(
@@ -211,7 +267,7 @@ pub fn run_with<T: Real>(
     start: State<T>,
     transient: u64,
     recorded: u64,
-    mut shadow: Option<&mut Shadow<T>>,
+    mut shadow: Option<&mut dyn Companion<T>>,
     mut observe: impl FnMut(Sample<'_, T>),
 ) -> Result<State<T>, Diverged> {
     let mut state = start;

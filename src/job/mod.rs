@@ -15,6 +15,7 @@
 //! It prints nothing: what a caller may show arrives as [`JobEvent`]s, and
 //! what the run found comes back as a [`SweepReport`].
 
+pub mod machine;
 pub mod simulation;
 pub mod sweep;
 

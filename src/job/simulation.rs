@@ -77,7 +77,11 @@ impl SimulationJob {
     /// Checks the memory the run holds and the disk its record takes before
     /// any work.
     pub fn prepare(spec: SimulationSpec) -> Result<SimulationJob, JobError> {
-        let estimate = check_simulation_resources(&spec.config, spec.out.as_deref())?;
+        let estimate = check_simulation_resources(
+            &spec.config,
+            spec.out.as_deref(),
+            &super::machine::ThisMachine,
+        )?;
         Ok(SimulationJob { spec, estimate })
     }
 

@@ -91,23 +91,26 @@ impl JobError {
         use OutputError::{Locked, UnsafeOutput};
         match self {
             JobError::Input(_) | JobError::Model(_) => true,
-            JobError::Output(e) | JobError::Sweep(SweepError::Output(e)) => {
-                matches!(e, Locked { .. } | UnsafeOutput { .. })
-            }
-            JobError::Sweep(_) | JobError::Kept { .. } => false,
+            JobError::Kept { .. } => false,
+            _ => self
+                .output()
+                .is_some_and(|e| matches!(e, Locked { .. } | UnsafeOutput { .. })),
+        }
+    }
+
+    /// The file side's error, directly or from a sink of the run.
+    fn output(&self) -> Option<&OutputError> {
+        match self {
+            JobError::Output(e) => Some(e),
+            JobError::Sweep(e) => e.sink_error::<OutputError>(),
+            _ => None,
         }
     }
 
     /// A write of the record failed (rather than a refusal or a backend error).
     fn is_write_failure(&self) -> bool {
-        let output = match self {
-            JobError::Output(e) | JobError::Sweep(SweepError::Output(e)) => e,
-            _ => return false,
-        };
-        matches!(
-            output,
-            OutputError::McapWrite { .. } | OutputError::Flush { .. }
-        )
+        self.output()
+            .is_some_and(|e| matches!(e, OutputError::McapWrite { .. } | OutputError::Flush { .. }))
     }
 }
 
@@ -284,6 +287,7 @@ impl SweepJob {
             self.out.as_deref(),
             sweep.selection.len() + kept,
             chunk_members,
+            &super::machine::ThisMachine,
         )?)
     }
 

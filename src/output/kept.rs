@@ -35,7 +35,7 @@ pub fn recorded_record(
     let m = summary;
     let spec = member_spec(m)?;
     let start = if m.start_r_offset_um.is_nan() {
-        Start::State([f64::NAN; crate::sweep::starts::STATE_LEN])
+        Start::State([f64::NAN; crate::model::rhs::STATE_DIM])
     } else {
         Start::Offset {
             r_um: m.start_r_offset_um,

@@ -179,6 +179,13 @@ impl fmt::Display for Causes<'_> {
     }
 }
 
+/// A sink of the file side failing inside a sweep (the record's write).
+impl From<OutputError> for crate::sweep::SweepError {
+    fn from(error: OutputError) -> crate::sweep::SweepError {
+        crate::sweep::SweepError::sink(error)
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -2,7 +2,7 @@
 //! plan, which members) is run against a [`Backend`] into [`Sink`]s, chunk by
 //! chunk. Every caller — the `sweep` and `paper` commands, a calibration, the
 //! Python package, a test — builds a `Sweep` and chooses its sinks: the MCAP
-//! recorder and the plots (in `crate::output::sweep_run`), the map collector
+//! recorder and the plots (in `output::sweep_run`), the map collector
 //! ([`super::maps::MapCollector`]), the members kept for the reference check
 //! ([`super::check::Kept`]), the class counts ([`Tally`]) or the in-memory
 //! [`SweepTable`]. Knows nothing of wgpu or files.
@@ -20,9 +20,10 @@ use rayon::prelude::*;
 
 use super::grid::{Grid, MemberSpec, SweepAxis};
 use super::records::{MemberAnalysis, MemberRecord};
-use super::starts::{carried, STATE_LEN};
+use super::starts::carried;
 use super::{jobs_for, Backend, BackendError, BackendInfo, Chunks, MemberJob, RunPlan, Selection};
 use crate::analysis::classify::ResponseClass;
+use crate::model::rhs::STATE_DIM;
 use crate::model::{Config, InvalidParameter, Variant};
 
 /// Beyond this many members a sweep is a typing error.
@@ -65,8 +66,26 @@ impl Default for SweepOptions {
 pub enum SweepError {
     #[error(transparent)]
     Backend(BackendError),
+    /// A sink failed (e.g. the record could not be written: the file side's
+    /// error, which this layer does not name; [`SweepError::sink_error`]
+    /// gives it back).
     #[error(transparent)]
-    Output(#[from] crate::output::OutputError),
+    Sink(Box<dyn std::error::Error + Send + Sync>),
+}
+
+impl SweepError {
+    /// A sink's own error.
+    pub fn sink(error: impl std::error::Error + Send + Sync + 'static) -> SweepError {
+        SweepError::Sink(Box::new(error))
+    }
+
+    /// The sink's error, when it is an `E`.
+    pub fn sink_error<E: std::error::Error + 'static>(&self) -> Option<&E> {
+        match self {
+            SweepError::Sink(error) => error.downcast_ref::<E>(),
+            SweepError::Backend(_) => None,
+        }
+    }
 }
 
 impl From<BackendError> for SweepError {
@@ -243,7 +262,7 @@ impl Sweep {
             .min(self.chunk_limit.unwrap_or(usize::MAX))
             .max(1);
         // Final states of the last step's members, with their configurations.
-        let mut previous: HashMap<u64, ([f64; STATE_LEN], Config)> = HashMap::new();
+        let mut previous: HashMap<u64, ([f64; STATE_DIM], Config)> = HashMap::new();
         for step in 0..self.grid.axes[slot].len() {
             let indices = self.grid.continuation_step(slot, step);
             let mut finals = HashMap::with_capacity(indices.len());

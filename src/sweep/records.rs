@@ -4,13 +4,14 @@
 //! The GPU mirror of [`Accumulator::record`] is `accumulate` in shaders/sweep.wgsl.
 
 use super::grid::MemberSpec;
-use super::starts::{Start, STATE_LEN};
+use super::starts::Start;
 use super::{MemberJob, RunPlan};
 use crate::analysis::classify::{classify, ResponseClass};
 use crate::analysis::lyapunov::{Lyapunov, LyapunovSums};
 use crate::analysis::spectrum::amplitude_spectrum;
 use crate::analysis::trajectory::distinct_points;
 use crate::model::params::AnalysisConfig;
+use crate::model::rhs::STATE_DIM;
 use crate::model::{MeshSnapshot, MeshState, Real};
 
 /// Running statistics of one member, in the units of the right-hand side
@@ -44,7 +45,7 @@ pub struct RawAccumulator {
     pub lyapunov_sum: Option<LyapunovSums>,
     /// The state after the last recorded cycle (a continuation neighbour's
     /// start); None when the member diverged or the backend did not say.
-    pub final_state: Option<[f64; STATE_LEN]>,
+    pub final_state: Option<[f64; STATE_DIM]>,
 }
 
 impl RawAccumulator {
@@ -153,7 +154,7 @@ pub struct MemberRecord {
     pub start: Start,
     /// Its state after the last recorded cycle, µm and µm per mesh period
     /// (None when it diverged, or read back from a file).
-    pub final_state: Option<[f64; STATE_LEN]>,
+    pub final_state: Option<[f64; STATE_DIM]>,
 }
 
 /// A member's host-side analyses (MemberRecord::analyse).

@@ -5,11 +5,22 @@
 //! held until the end, and each member in flight's DTE series and Poincaré
 //! ring; for a single run ([`check_simulation_resources`]): every recorded
 //! step; for a merge ([`check_merge_resources`]): its inputs, read whole.
+//! What the machine has comes from a [`Machine`] the caller passes (the job
+//! layer measures this one: `job::machine`); this layer probes nothing.
 
 use std::path::Path;
 
 use super::pipeline::Sweep;
 use crate::model::InvalidParameter;
+
+/// What the machine has, as its caller measures it.
+pub trait Machine {
+    /// Memory available to a new allocation, bytes; None when unknown.
+    fn available_memory_bytes(&self) -> Option<u64>;
+    /// Free bytes for an unprivileged writer on the file system of `dir`;
+    /// None when unknown.
+    fn free_disk_bytes(&self, dir: &Path) -> Option<u64>;
+}
 
 /// The estimate of one run.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -39,7 +50,8 @@ fn working_bytes_per_member(sweep: &Sweep) -> u64 {
 /// one axis, the bifurcation points and the spectrum.
 fn record_bytes_per_member(sweep: &Sweep) -> u64 {
     let plan = &sweep.plan;
-    let k = plan.poincare_k as u64;
+    // One Poincaré point per recorded cycle, the last `poincare_k` kept.
+    let k = plan.poincare_k.min(plan.recorded_cycles) as u64;
     let bins = if plan.series_per_cycle > 0 {
         (sweep.base.analysis.spectrum_max_order * plan.recorded_cycles as f64) as u64 + 1
     } else {
@@ -62,41 +74,10 @@ fn memory_bytes_per_member(sweep: &Sweep, plot: bool) -> u64 {
     if sweep.one_axis().is_some() {
         bytes += 48;
         if plot {
-            bytes += 8 * plan.poincare_k as u64 + 4 * bins + 96;
+            bytes += 8 * plan.poincare_k.min(plan.recorded_cycles) as u64 + 4 * bins + 96;
         }
     }
     bytes
-}
-
-/// Free bytes on the file system of `dir` (`df -Pk`), if it can be told.
-fn free_disk_bytes(dir: &Path) -> Option<u64> {
-    let output = std::process::Command::new("df")
-        .arg("-Pk")
-        .arg(dir)
-        .output()
-        .ok()?;
-    let text = String::from_utf8(output.stdout).ok()?;
-    let kb: u64 = text
-        .lines()
-        .nth(1)?
-        .split_whitespace()
-        .nth(3)?
-        .parse()
-        .ok()?;
-    Some(kb * 1024)
-}
-
-/// Available memory (MemAvailable in /proc/meminfo), if it can be told.
-fn available_memory_bytes() -> Option<u64> {
-    let text = std::fs::read_to_string("/proc/meminfo").ok()?;
-    let kb: u64 = text
-        .lines()
-        .find(|l| l.starts_with("MemAvailable:"))?
-        .split_whitespace()
-        .nth(1)?
-        .parse()
-        .ok()?;
-    Some(kb * 1024)
 }
 
 /// Bytes as MB or GB, for messages.
@@ -120,13 +101,14 @@ pub fn check_resources(
     out: Option<&Path>,
     file_members: u64,
     chunk_members: u64,
+    machine: &dyn Machine,
 ) -> Result<Estimate, InvalidParameter> {
     let members = file_members;
     let working = working_bytes_per_member(sweep);
     let in_flight = chunk_members.saturating_mul(working);
     let held = members.saturating_mul(memory_bytes_per_member(sweep, plot));
     let memory = held.saturating_add(in_flight);
-    if let Some(available) = available_memory_bytes() {
+    if let Some(available) = machine.available_memory_bytes() {
         if in_flight > available {
             let plan = &sweep.plan;
             return Err(InvalidParameter::refused(
@@ -167,7 +149,7 @@ pub fn check_resources(
         });
     };
     let record = members.saturating_mul(record_bytes_per_member(sweep));
-    check_disk("--out", path, record, || {
+    check_disk(machine, "--out", path, record, || {
         format!("the record of {members} members")
     })?;
     Ok(Estimate {
@@ -179,6 +161,7 @@ pub fn check_resources(
 /// Refuses `bytes` of record at `path` (naming `flag`) when its file system
 /// has less free.
 fn check_disk(
+    machine: &dyn Machine,
     flag: &str,
     path: &Path,
     bytes: u64,
@@ -188,7 +171,7 @@ fn check_disk(
         Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
         _ => std::path::PathBuf::from("."),
     };
-    match free_disk_bytes(&dir) {
+    match machine.free_disk_bytes(&dir) {
         Some(free) if bytes > free => Err(InvalidParameter::refused(
             flag,
             path.display(),
@@ -219,13 +202,14 @@ pub const SIMULATION_RECORD_BYTES_PER_STEP: u64 = 260;
 pub fn check_simulation_resources(
     config: &crate::model::Config,
     out: Option<&Path>,
+    machine: &dyn Machine,
 ) -> Result<Estimate, InvalidParameter> {
     let run = &config.run;
     let steps = (run.recorded_cycles as u64).saturating_mul(run.steps_per_cycle as u64);
     let memory = steps.saturating_mul(SIMULATION_MEMORY_BYTES_PER_STEP);
     let cycles_for =
         |bytes: u64, per_step: u64| bytes / per_step / (run.steps_per_cycle as u64).max(1);
-    if let Some(available) = available_memory_bytes() {
+    if let Some(available) = machine.available_memory_bytes() {
         if memory > available {
             return Err(InvalidParameter::refused(
                 "--cycles",
@@ -245,7 +229,7 @@ pub fn check_simulation_resources(
     let record = match out {
         Some(path) => {
             let record = steps.saturating_mul(SIMULATION_RECORD_BYTES_PER_STEP);
-            check_disk("--cycles", path, record, || {
+            check_disk(machine, "--cycles", path, record, || {
                 format!(
                     "the record of {} cycles ({steps} steps)",
                     run.recorded_cycles
@@ -264,10 +248,14 @@ pub fn check_simulation_resources(
 /// The estimate of merging `inputs` (their sizes in bytes) into `out`: each
 /// input is read whole (at most the largest at once) and the output is about
 /// their sum; refused, naming the output, when it would not fit.
-pub fn check_merge_resources(out: &Path, inputs: &[u64]) -> Result<Estimate, InvalidParameter> {
+pub fn check_merge_resources(
+    out: &Path,
+    inputs: &[u64],
+    machine: &dyn Machine,
+) -> Result<Estimate, InvalidParameter> {
     let record = inputs.iter().fold(0u64, |sum, b| sum.saturating_add(*b));
     let memory = inputs.iter().copied().max().unwrap_or(0).saturating_mul(2);
-    if let Some(available) = available_memory_bytes() {
+    if let Some(available) = machine.available_memory_bytes() {
         if memory > available {
             return Err(InvalidParameter::refused(
                 "OUT",
@@ -280,7 +268,7 @@ pub fn check_merge_resources(out: &Path, inputs: &[u64]) -> Result<Estimate, Inv
             ));
         }
     }
-    check_disk("OUT", out, record, || {
+    check_disk(machine, "OUT", out, record, || {
         format!("the merged record of {} files", inputs.len())
     })?;
     Ok(Estimate {

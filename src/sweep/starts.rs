@@ -7,56 +7,12 @@
 use crate::model::params::mesh_period_s;
 use crate::model::{Config, InvalidParameter, ModelError};
 
-/// State components in the right-hand side's order (`model::rhs`):
-/// [x1, y1, x2, y2, r, m, x1', y1', x2', y2', r', m'], µm and µm per mesh period.
-pub const STATE_LEN: usize = 12;
-/// r = u1 − u2, µm.
-pub const R: usize = 4;
-/// r′, µm per mesh period.
-pub const R_RATE: usize = 10;
+pub use crate::integrate::{Start, R, R_RATE};
+use crate::model::rhs::STATE_DIM;
 
 /// Most starts of a sampled ensemble per parameter point (the scrambled Sobol
 /// sequence's length).
 pub const MAX_SAMPLED_STARTS: u32 = 1 << 16;
-
-/// The initial state of one member.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub enum Start {
-    /// The static equilibrium (`integrate::initial_state`).
-    Equilibrium,
-    /// The equilibrium with r moved by `r_um` (µm) and r′ by `rate` (µm per
-    /// mesh period).
-    Offset { r_um: f64, rate: f64 },
-    /// A whole state (the final state of a continuation neighbour), in the
-    /// member's units.
-    State([f64; STATE_LEN]),
-}
-
-impl Start {
-    /// The state to integrate from, given the equilibrium `equilibrium`.
-    pub fn state(&self, equilibrium: [f64; STATE_LEN]) -> [f64; STATE_LEN] {
-        match *self {
-            Start::Equilibrium => equilibrium,
-            Start::Offset { r_um, rate } => {
-                let mut s = equilibrium;
-                s[R] += r_um;
-                s[R_RATE] += rate;
-                s
-            }
-            Start::State(s) => s,
-        }
-    }
-
-    /// (Δr µm, Δr′ µm per mesh period) from the equilibrium; None for a whole
-    /// state.
-    pub fn offset(&self) -> Option<(f64, f64)> {
-        match *self {
-            Start::Equilibrium => Some((0.0, 0.0)),
-            Start::Offset { r_um, rate } => Some((r_um, rate)),
-            Start::State(_) => None,
-        }
-    }
-}
 
 /// The initial states of every parameter point.
 #[derive(Clone, Debug, PartialEq)]
@@ -325,10 +281,10 @@ impl Branches {
 /// axis: the displacements as they are, the rates (µm per mesh period)
 /// rescaled by the ratio of mesh periods so the physical velocities (µm/s)
 /// carry over when the axis changes the speed.
-pub fn carried(final_state: [f64; STATE_LEN], from: &Config, to: &Config) -> Start {
+pub fn carried(final_state: [f64; STATE_DIM], from: &Config, to: &Config) -> Start {
     let ratio = mesh_period_s(to) / mesh_period_s(from);
     let mut s = final_state;
-    for v in &mut s[STATE_LEN / 2..] {
+    for v in &mut s[STATE_DIM / 2..] {
         *v *= ratio;
     }
     Start::State(s)
