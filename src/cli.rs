@@ -520,6 +520,14 @@ impl FigureFlags {
             let format = Format::parse(word).ok_or_else(|| {
                 InvalidParameter::new("--format", word, "png, svg or pdf, comma-separated")
             })?;
+            if format == Format::Pdf && !cfg!(feature = "pdf") {
+                return Err(InvalidParameter::refused(
+                    "--format",
+                    word,
+                    "this build writes no PDF (built without the `pdf` feature): png or svg",
+                )
+                .into());
+            }
             if !formats.contains(&format) {
                 formats.push(format);
             }

@@ -15,9 +15,7 @@ use plotters::prelude::*;
 use plotters::style::text_anchor;
 
 use super::colour::Rgb;
-use super::plot::{
-    create_plot_directory, draw_error, register_font, write_whole, FONT, FONT_BYTES, FONT_FAMILY,
-};
+use super::plot::{create_plot_directory, draw_error, register_font, write_whole, FONT};
 use super::OutputError;
 
 /// A file format of the figures.
@@ -205,7 +203,9 @@ fn svg_bytes(figure: &impl Figure, (width_pt, height_pt): (f64, f64)) -> Drawn<V
 /// stays text in the embedded DejaVu Sans (the font the PNGs are drawn
 /// with; no system font is looked up, so a machine without fonts writes the
 /// same file), the page `width_pt` × `height_pt`.
+#[cfg(feature = "pdf")]
 fn pdf_bytes(figure: &impl Figure, size_pt: (f64, f64)) -> Drawn<Vec<u8>> {
+    use super::plot::{FONT_BYTES, FONT_FAMILY};
     let svg = svg_bytes(figure, size_pt)?;
     let mut options = svg2pdf::usvg::Options {
         font_family: FONT_FAMILY.to_string(),
@@ -218,6 +218,12 @@ fn pdf_bytes(figure: &impl Figure, size_pt: (f64, f64)) -> Drawn<Vec<u8>> {
     // usvg reads the SVG's points at its own dpi; the page keeps them points.
     let page = svg2pdf::PageOptions { dpi: options.dpi };
     svg2pdf::to_pdf(&tree, svg2pdf::ConversionOptions::default(), page).drawn()
+}
+
+/// A build without the `pdf` feature draws no PDF.
+#[cfg(not(feature = "pdf"))]
+fn pdf_bytes(_figure: &impl Figure, _size_pt: (f64, f64)) -> Drawn<Vec<u8>> {
+    Err("this build writes no PDF (it was built without the `pdf` feature); use --format png or svg".to_string())
 }
 
 /// A tick label: `digits` decimals, a true minus sign, never "−0.0".

@@ -22,6 +22,7 @@ use super::OutputError;
 
 pub(super) const FONT: &str = "sans-serif";
 /// The family name inside `FONT_BYTES` (what a PDF's text is set in).
+#[cfg(feature = "pdf")]
 pub(super) const FONT_FAMILY: &str = "DejaVu Sans";
 pub(super) static FONT_BYTES: &[u8] = include_bytes!("../../assets/DejaVuSans.ttf");
 
