@@ -510,3 +510,120 @@ fn the_estimates_count_the_poincare_points_a_member_keeps_on_the_machine_they_ar
     };
     assert!(estimate(&sweep_of(10, 100), &low_memory).is_err());
 }
+
+#[test]
+fn requests_that_would_run_otherwise_than_asked_are_refused_naming_the_flag() {
+    let cases: &[(&[&str], &str)] = &[
+        // A value given twice ran twice, silently.
+        (&["--speed", "2000,2000"], "--speed"),
+        (&["--axis", "friction.law=xu2007,xu2007"], "friction.law"),
+        // A seed without --initial seeded nothing.
+        (
+            &["--speed", "2000", "--initial-seed", "3"],
+            "--initial-seed",
+        ),
+        // Continuation over an unsorted list ran in list order.
+        (
+            &["--speed", "2400,2000", "--continuation", "up"],
+            "--continuation",
+        ),
+        (
+            &["--speed", "2000", "--continuation-axis", "run.speed_rpm"],
+            "--continuation-axis",
+        ),
+    ];
+    for (flags, named) in cases {
+        let mut args = vec![
+            "sweep",
+            "--backend",
+            "cpu",
+            "--cycles",
+            "5",
+            "--transient",
+            "5",
+        ];
+        args.extend_from_slice(flags);
+        let refused = gearsweep(&args);
+        assert_eq!(
+            refused.status.code(),
+            Some(2),
+            "{flags:?}: {}",
+            text(&refused)
+        );
+        assert!(
+            text(&refused).contains(named),
+            "{flags:?}: {}",
+            text(&refused)
+        );
+    }
+}
+
+#[test]
+fn a_stopped_continuation_job_keeps_its_file_and_refuses_a_resume() {
+    let dir = scratch("job-continuation-stop");
+    let out = dir.join("c.mcap");
+    let mut spec = ensemble_spec(&out, None);
+    let request = GridRequest {
+        models: vec![Variant::Traditional],
+        axes: vec![Axis::numbers(keys::SPEED, vec![2000.0, 2100.0, 2200.0])],
+        initial: None,
+        initial_seed: None,
+        initial_grid: None,
+        continuation: Some("up".to_string()),
+        continuation_axis: None,
+    };
+    spec.grid = request.build(&spec.base).expect("grid");
+    let stopped = run(spec.clone(), &mut StopAt::new(1)).expect("stops cleanly");
+    assert_eq!(stopped.outcome, Outcome::Interrupted);
+    // The file is kept, and a resume of it is refused.
+    spec.resume = Some(out.clone());
+    let refused = SweepJob::prepare(spec).expect_err("refused");
+    assert!(refused.to_string().contains("--resume"), "{refused}");
+}
+
+#[test]
+fn an_interrupted_continuation_sweep_says_to_run_it_again_not_to_resume() {
+    let dir = scratch("job-continuation-sigint");
+    let out = dir.join("c.mcap");
+    let args = [
+        "sweep",
+        "--backend",
+        "cpu",
+        "--speed",
+        "2000:9000:250",
+        "--continuation",
+        "up",
+        "--cycles",
+        "40",
+        "--transient",
+        "200",
+        "--out",
+    ];
+    let started = std::time::Instant::now();
+    let whole = common::gearsweep_command()
+        .args(args)
+        .arg(&out)
+        .output()
+        .expect("runs");
+    assert!(whole.status.success(), "{}", text(&whole));
+    let halfway = started.elapsed() / 2;
+    std::fs::remove_file(&out).expect("removed");
+    let child = common::gearsweep_command()
+        .args(args)
+        .arg(&out)
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .expect("starts");
+    std::thread::sleep(halfway);
+    let signal = std::process::Command::new("kill")
+        .args(["-INT", &child.id().to_string()])
+        .status()
+        .expect("kill runs");
+    assert!(signal.success());
+    let stopped = child.wait_with_output().expect("ends");
+    let said = text(&stopped);
+    assert_eq!(stopped.status.code(), Some(130), "{said}");
+    assert!(said.contains("cannot be resumed: run it again"), "{said}");
+    assert!(!said.contains("continue with --resume"), "{said}");
+}

@@ -45,20 +45,7 @@ pub fn read<'py>(py: Python<'py>, path: &str) -> PyResult<Bound<'py, PyAny>> {
         .detach(|| read_verified(file))
         .map_err(|e| raise(Failure::Input(e.to_string())))?;
     let damaged = |e: mcap::McapError| raise(Failure::Input(format!("{path} is damaged: {e}")));
-    let mut attachments: BTreeMap<String, String> = BTreeMap::new();
-    let mut provenance = BTreeMap::new();
-    for record in mcap::read::LinearReader::new(&bytes).map_err(damaged)? {
-        match record.map_err(damaged)? {
-            mcap::records::Record::Attachment { header, data, .. } => {
-                attachments.insert(
-                    header.name.clone(),
-                    String::from_utf8_lossy(&data).to_string(),
-                );
-            }
-            mcap::records::Record::Metadata(m) if m.name == "provenance" => provenance = m.metadata,
-            _ => {}
-        }
-    }
+    let (attachments, provenance) = attachments_and_provenance(&bytes, path)?;
     let mut summaries: BTreeMap<u64, MemberSummary> = BTreeMap::new();
     let mut points: BTreeMap<u64, MemberPoincare> = BTreeMap::new();
     let mut spectra: BTreeMap<u64, MemberSpectrum> = BTreeMap::new();
@@ -113,25 +100,7 @@ pub fn read<'py>(py: Python<'py>, path: &str) -> PyResult<Bound<'py, PyAny>> {
         .identity
         .grid()
         .map_err(|e| raise(Failure::Input(e.to_string())))?;
-    let rows: Vec<MemberRow> = summaries
-        .into_values()
-        .map(|summary| {
-            let (q, rate) = points
-                .remove(&summary.index)
-                .map(|p| (p.dte_um, p.dte_rate_m_per_s))
-                .unwrap_or_default();
-            let spectrum_um = spectra
-                .get(&summary.index)
-                .map(|s| s.amplitude_um.clone())
-                .unwrap_or_default();
-            MemberRow {
-                summary,
-                poincare_q_um: q,
-                poincare_rate_m_per_s: rate,
-                spectrum_um,
-            }
-        })
-        .collect();
+    let rows = member_rows(summaries, points, &spectra);
     let order_step = spectra
         .values()
         .next()
@@ -160,6 +129,57 @@ pub fn read<'py>(py: Python<'py>, path: &str) -> PyResult<Bound<'py, PyAny>> {
     )?;
     d.set_item("out", path)?;
     Ok(d.into_any())
+}
+
+/// The file's attachments (by name, as text) and its provenance metadata.
+#[allow(clippy::type_complexity)]
+fn attachments_and_provenance(
+    bytes: &[u8],
+    path: &str,
+) -> PyResult<(BTreeMap<String, String>, BTreeMap<String, String>)> {
+    let damaged = |e: mcap::McapError| raise(Failure::Input(format!("{path} is damaged: {e}")));
+    let mut attachments: BTreeMap<String, String> = BTreeMap::new();
+    let mut provenance = BTreeMap::new();
+    for record in mcap::read::LinearReader::new(bytes).map_err(damaged)? {
+        match record.map_err(damaged)? {
+            mcap::records::Record::Attachment { header, data, .. } => {
+                attachments.insert(
+                    header.name.clone(),
+                    String::from_utf8_lossy(&data).to_string(),
+                );
+            }
+            mcap::records::Record::Metadata(m) if m.name == "provenance" => provenance = m.metadata,
+            _ => {}
+        }
+    }
+    Ok((attachments, provenance))
+}
+
+/// Each member's row: its summary with its Poincaré points and spectrum.
+fn member_rows(
+    summaries: BTreeMap<u64, MemberSummary>,
+    mut points: BTreeMap<u64, MemberPoincare>,
+    spectra: &BTreeMap<u64, MemberSpectrum>,
+) -> Vec<MemberRow> {
+    summaries
+        .into_values()
+        .map(|summary| {
+            let (q, rate) = points
+                .remove(&summary.index)
+                .map(|p| (p.dte_um, p.dte_rate_m_per_s))
+                .unwrap_or_default();
+            let spectrum_um = spectra
+                .get(&summary.index)
+                .map(|s| s.amplitude_um.clone())
+                .unwrap_or_default();
+            MemberRow {
+                summary,
+                poincare_q_um: q,
+                poincare_rate_m_per_s: rate,
+                spectrum_um,
+            }
+        })
+        .collect()
 }
 
 fn simulate_runs<'py>(

@@ -353,7 +353,14 @@ fn run_opened(
     if report.outcome == Outcome::Interrupted || raised.is_some() {
         let error =
             raised.unwrap_or_else(|| pyo3::exceptions::PyKeyboardInterrupt::new_err("interrupted"));
+        let continuation = sweep.grid.branches.slot().is_some();
         let message = match &report.written {
+            Some(w) if continuation => format!(
+                "interrupted: kept {} of {} members in {} (a continuation sweep cannot be resumed: run it again)",
+                w.members,
+                sweep.grid.len(),
+                w.path.display()
+            ),
             Some(w) => format!(
                 "interrupted: kept {} of {} members in {} (continue with gearsweep sweep --resume {})",
                 w.members,

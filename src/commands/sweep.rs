@@ -215,7 +215,16 @@ pub fn run(args: &SweepArgs) -> Result<()> {
     bar.finish_and_clear();
     let report = ran.map_err(job_error)?;
     if report.outcome == Outcome::Interrupted {
+        let continuation = sweep.grid.branches.slot().is_some();
         return Err(Interrupted(match &report.written {
+            // A continuation branch starts each member from its neighbour's
+            // end: it runs whole or not at all.
+            Some(w) if continuation => format!(
+                "interrupted: kept {} of {} members in {} (a continuation sweep cannot be resumed: run it again)",
+                w.members,
+                sweep.grid.len(),
+                w.path.display()
+            ),
             Some(w) => format!(
                 "interrupted: kept {} of {} members in {} (continue with --resume {})",
                 w.members,

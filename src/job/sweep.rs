@@ -381,76 +381,35 @@ impl SweepJob {
         };
         let seconds = clock.elapsed().as_secs_f64();
         let tolerances = tolerances(sweep);
-        let identity = SweepIdentity::new(&sweep.grid, &sweep.base, &sweep.plan);
-        let by_backend = record
-            .as_ref()
-            .map(|r| r.recorder.members_by_backend.clone())
-            .unwrap_or_default();
-        let kept_provenance = self
-            .resume
-            .as_ref()
-            .map(|r| r.provenance.clone())
-            .unwrap_or_default();
-        let provenance_now = |start_time: String| {
-            joined_provenance(
-                provenance(&info, start_time, &self.command_line),
-                &kept_provenance,
-                &by_backend,
-            )
-        };
         let members_run = derived.tally.classes.values().sum::<u64>() - members_kept;
-        if outcome == Outcome::Interrupted {
-            let mut written = None;
-            let provenance = provenance_now(start_time);
-            if let (Some(mut record), Some(path)) = (record, &self.out) {
-                let members = record.recorder.members_written;
-                record.log(
-                    LogLevel::Warning,
-                    format!(
-                        "interrupted: {members} of {} members completed and kept",
-                        sweep.grid.len()
-                    ),
-                )?;
-                let w = record_counts(&record, path, 0);
-                record.finish(&[], &provenance, &identity, self.part, Status::Interrupted)?;
-                written = Some(w);
+        let (checks, maps, attractors) = match outcome {
+            Outcome::Interrupted => (Vec::new(), Vec::new(), None),
+            Outcome::Complete => {
+                if let Some(record) = record.as_mut() {
+                    record.log_tally(&derived.tally)?;
+                }
+                let checks = if kept.records.is_empty() {
+                    Vec::new()
+                } else {
+                    events(JobEvent::Checking {
+                        members: kept.records.len(),
+                    });
+                    check_kept(sweep, &kept, &tolerances)
+                };
+                let maps = derived.maps.as_ref().map(|m| m.maps()).unwrap_or_default();
+                let attractors = derived.attractors.take().map(AttractorSink::into_points);
+                (checks, maps, attractors)
             }
-            return Ok(derived.report(DerivedEnd {
-                outcome,
-                info,
-                checks: Vec::new(),
-                tolerances,
-                provenance,
-                written,
-                members_run,
-                members_kept,
-                seconds,
-            }));
-        }
-        if let Some(record) = record.as_mut() {
-            record.log_tally(&derived.tally)?;
-        }
-        let checks = if kept.records.is_empty() {
-            Vec::new()
-        } else {
-            events(JobEvent::Checking {
-                members: kept.records.len(),
-            });
-            check_kept(sweep, &kept, &tolerances)
         };
-        let maps = derived.maps.as_ref().map(|m| m.maps()).unwrap_or_default();
-        let attractors = derived.attractors.take().map(AttractorSink::into_points);
-        let mut written = None;
-        let provenance = provenance_now(start_time);
-        if let (Some(mut record), Some(path)) = (record, &self.out) {
-            record.write_checks(&checks, &tolerances)?;
-            if let Some(points) = &attractors {
-                record.write_attractors(&sweep.grid, points)?;
-            }
-            let w = record_counts(&record, path, maps.len() as u64);
-            record.finish(&maps, &provenance, &identity, self.part, Status::Complete)?;
-            written = Some(w);
-        }
+        let provenance = self.file_provenance(&info, start_time, record.as_ref());
+        let ends = Ends {
+            checks: &checks,
+            tolerances: &tolerances,
+            attractors: attractors.as_deref(),
+            maps: &maps,
+            provenance: &provenance,
+        };
+        let written = self.finish_record(record, outcome, &ends)?;
         let mut report = derived.report(DerivedEnd {
             outcome,
             info,
@@ -465,6 +424,67 @@ impl SweepJob {
         report.maps = maps;
         report.attractors = attractors;
         Ok(report)
+    }
+
+    /// This run's provenance, joined with a resumed file's and with the
+    /// backends its members record ("gpu | cpu").
+    fn file_provenance(
+        &self,
+        info: &BackendInfo,
+        start_time: String,
+        record: Option<&RecordSink>,
+    ) -> Provenance {
+        let by_backend = record
+            .map(|r| r.recorder.members_by_backend.clone())
+            .unwrap_or_default();
+        let kept = self
+            .resume
+            .as_ref()
+            .map(|r| r.provenance.clone())
+            .unwrap_or_default();
+        joined_provenance(
+            provenance(info, start_time, &self.command_line),
+            &kept,
+            &by_backend,
+        )
+    }
+
+    /// Finishes `record` (if any): after a stop with the interruption's line
+    /// and status, else with the checks, attractors and maps; its counts.
+    fn finish_record(
+        &self,
+        record: Option<RecordSink>,
+        outcome: Outcome,
+        ends: &Ends<'_>,
+    ) -> Result<Option<Written>, JobError> {
+        let (Some(mut record), Some(path)) = (record, &self.out) else {
+            return Ok(None);
+        };
+        let sweep = &self.sweep;
+        let identity = SweepIdentity::new(&sweep.grid, &sweep.base, &sweep.plan);
+        let status = match outcome {
+            Outcome::Interrupted => {
+                let members = record.recorder.members_written;
+                record.log(
+                    LogLevel::Warning,
+                    format!(
+                        "interrupted: {members} of {} members completed and kept",
+                        sweep.grid.len()
+                    ),
+                )?;
+                Status::Interrupted
+            }
+            Outcome::Complete => {
+                record.write_checks(ends.checks, ends.tolerances)?;
+                if let Some(points) = ends.attractors {
+                    record.write_attractors(&sweep.grid, points)?;
+                }
+                Status::Complete
+            }
+        };
+        let written = record_counts(&record, path, ends.maps.len() as u64);
+        record.finish(ends.maps, ends.provenance, &identity, self.part, status)?;
+        Ok(Some(written))
     }
 
     /// The record at `path` (resumed or new) with its opening log lines.
@@ -568,6 +588,15 @@ struct Derived {
     along: Option<AxisPoints>,
     attractors: Option<AttractorSink>,
     plots: Option<PlotPoints>,
+}
+
+/// What a complete record ends with.
+struct Ends<'a> {
+    checks: &'a [Checked],
+    tolerances: &'a Tolerances,
+    attractors: Option<&'a [PointAttractors]>,
+    maps: &'a [MetricMap],
+    provenance: &'a Provenance,
 }
 
 /// What ends a report besides the derived records.

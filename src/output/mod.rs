@@ -14,7 +14,10 @@ pub mod run_file;
 pub mod run_plot;
 pub mod schema;
 pub mod sweep_file;
+pub mod sweep_identity;
 pub mod sweep_plot;
+pub mod sweep_read;
+pub mod sweep_recovery;
 pub mod sweep_run;
 
 use std::error::Error;

@@ -264,6 +264,18 @@ impl Axis {
     }
 
     /// Value `position` as typed: the number, or the word.
+    /// The first value given a second time, as typed back.
+    fn repeated(&self) -> Option<String> {
+        if !self.words.is_empty() {
+            let mut seen = std::collections::HashSet::with_capacity(self.words.len());
+            return self.words.iter().find(|w| !seen.insert(*w)).cloned();
+        }
+        let mut seen = std::collections::HashSet::with_capacity(self.values.len());
+        (0..self.len())
+            .find(|&i| !seen.insert(self.values[i].to_bits()))
+            .map(|i| self.text(i))
+    }
+
     pub fn text(&self, position: usize) -> String {
         match self.words.get(position) {
             Some(word) => word.clone(),
@@ -358,6 +370,17 @@ impl Grid {
                 return Err(
                     InvalidParameter::new(flag_of(axis.key), "", "at least one value").into(),
                 );
+            }
+            if let Some(twice) = axis.repeated() {
+                return Err(InvalidParameter::refused(
+                    flag_of(axis.key),
+                    twice,
+                    format!(
+                        "this value of {} is given twice: give each value once",
+                        axis.key.name
+                    ),
+                )
+                .into());
             }
         }
         let grid = Grid {

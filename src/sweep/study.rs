@@ -123,6 +123,22 @@ impl GridRequest {
 
     /// The grid, every value validated against `base`.
     pub fn build(&self, base: &Config) -> Result<Grid, ModelError> {
+        if let (Some(seed), None) = (self.initial_seed, self.initial) {
+            return Err(InvalidParameter::refused(
+                "--initial-seed",
+                seed,
+                "it seeds the --initial set: give --initial N too",
+            )
+            .into());
+        }
+        if let (Some(axis), None) = (&self.continuation_axis, &self.continuation) {
+            return Err(InvalidParameter::refused(
+                "--continuation-axis",
+                axis,
+                "it names the axis of --continuation: give --continuation up, down or both too",
+            )
+            .into());
+        }
         let starts = match (&self.initial, &self.initial_grid) {
             (Some(_), Some(_)) => {
                 return Err(InvalidParameter::refused(
@@ -140,6 +156,18 @@ impl GridRequest {
             None => Branches::One,
             Some(direction) => {
                 let slot = self.continuation_slot()?;
+                let values = &self.axes[slot].values;
+                if values.windows(2).any(|w| w[0] >= w[1]) {
+                    return Err(InvalidParameter::refused(
+                        "--continuation",
+                        direction,
+                        format!(
+                            "a branch follows its axis in ascending order (up) or descending (down): give the values of {} in ascending order",
+                            self.axes[slot].key.name
+                        ),
+                    )
+                    .into());
+                }
                 Branches::along(slot, direction)?
             }
         };

@@ -1,0 +1,280 @@
+//! What makes sweep files parts of one sweep ([`SweepIdentity`]: the
+//! configuration, the grid's axes, what the plan keeps per member), the part
+//! of the grid a file holds and how it ended, read from its `sweep` metadata
+//! ([`read_sweep_parts`]).
+
+use std::collections::BTreeMap;
+use std::path::Path;
+
+use super::schema::MemberSummary;
+use super::sweep_file::{damaged, not_mcap};
+use super::OutputError;
+use crate::model::shortened;
+use crate::model::Config;
+use crate::sweep::RunPlan;
+
+/// What makes sweep files parts of one sweep: the resolved configuration, the
+/// grid's axes and what the plan keeps per member. Written as the metadata
+/// record `sweep`, with the file's part of the grid and its status.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SweepIdentity {
+    pub config_toml: String,
+    pub models: Vec<String>,
+    /// The grid's axes, continuation and starts ([`crate::sweep::Grid::describe`]).
+    pub grid: String,
+    pub poincare_k: u32,
+    pub lyapunov: bool,
+    pub series_per_cycle: u32,
+}
+
+/// The grid description of a file written before any key could be an axis
+/// (speeds, Ra and D as three lists).
+fn grid_of_three_lists(get: impl Fn(&str) -> Option<String>) -> Option<String> {
+    let speeds = get("speeds_rpm")?;
+    let ras = get("ras_um")?;
+    let dims = get("dims")?;
+    Some(format!(
+        "run.speed_rpm={speeds}\nsurface.ra_um={ras}\nsurface.dim={dims}"
+    ))
+}
+
+impl SweepIdentity {
+    /// The grid this identity describes.
+    pub fn grid(&self) -> Result<(crate::sweep::Grid, Config), OutputError> {
+        let config = Config::from_toml(&self.config_toml)
+            .map_err(|error| OutputError::UnreadableConfiguration { error })?;
+        let models = self
+            .models
+            .iter()
+            .map(|m| {
+                crate::model::Variant::from_name(m)
+                    .ok_or_else(|| OutputError::UnknownModel { model: m.clone() })
+            })
+            .collect::<Result<Vec<_>, _>>()?;
+        let grid = crate::sweep::Grid::from_description(models, &self.grid, &config)
+            .map_err(OutputError::Grid)?;
+        Ok((grid, config))
+    }
+
+    pub fn new(grid: &crate::sweep::Grid, base: &Config, plan: &RunPlan) -> SweepIdentity {
+        SweepIdentity {
+            config_toml: base.to_toml(),
+            models: grid.models.iter().map(|m| m.name().to_string()).collect(),
+            grid: grid.describe(),
+            poincare_k: plan.poincare_k,
+            lyapunov: plan.lyapunov.is_some(),
+            series_per_cycle: plan.series_per_cycle,
+        }
+    }
+
+    pub(super) fn entries(&self) -> BTreeMap<String, String> {
+        [
+            ("models", self.models.join(",")),
+            // One line (the start attachment holds a `key=value` per line):
+            // no axis, continuation or start text holds a '|'.
+            ("grid", self.grid.replace('\n', "|")),
+            ("axes", self.axis_names().join(",")),
+            ("poincare_k", self.poincare_k.to_string()),
+            ("lyapunov", self.lyapunov.to_string()),
+            ("series_per_cycle", self.series_per_cycle.to_string()),
+        ]
+        .into_iter()
+        .map(|(k, v)| (k.to_string(), v))
+        .collect()
+    }
+
+    pub(super) fn from_entries(
+        entries: &BTreeMap<String, String>,
+        config_toml: String,
+    ) -> Option<SweepIdentity> {
+        let get = |k: &str| entries.get(k).map(String::as_str);
+        Some(SweepIdentity {
+            config_toml,
+            models: get("models")?.split(',').map(str::to_string).collect(),
+            grid: match get("grid") {
+                Some(grid) => grid.replace('|', "\n"),
+                None => grid_of_three_lists(|k| get(k).map(str::to_string))?,
+            },
+            poincare_k: get("poincare_k")?.parse().ok()?,
+            lyapunov: get("lyapunov")?.parse().ok()?,
+            series_per_cycle: get("series_per_cycle")?.parse().ok()?,
+        })
+    }
+
+    /// The swept keys in grid order (the `axes` metadata entry: what each
+    /// member's `axis_values` hold).
+    pub fn axis_names(&self) -> Vec<&str> {
+        self.grid
+            .lines()
+            .filter_map(|l| l.split_once('='))
+            .map(|(k, _)| k)
+            .filter(|k| *k != "continuation" && *k != "starts")
+            .collect()
+    }
+
+    /// What differs from `other`, one phrase per difference (empty: the same sweep).
+    pub fn differences(&self, other: &SweepIdentity) -> Vec<String> {
+        let mut out = Vec::new();
+        if self.config_toml != other.config_toml {
+            let line = self
+                .config_toml
+                .lines()
+                .zip(other.config_toml.lines())
+                .find(|(a, b)| a != b)
+                .map(|(a, b)| format!(" (`{a}` against `{b}`)"))
+                .unwrap_or_default();
+            out.push(format!("the configuration{line}"));
+        }
+        if self.models != other.models {
+            out.push("the models".to_string());
+        }
+        if self.grid != other.grid {
+            let line = self
+                .grid
+                .lines()
+                .zip(other.grid.lines())
+                .find(|(a, b)| a != b)
+                .map(|(a, b)| format!(" ({} against {})", shortened(a), shortened(b)))
+                .unwrap_or_default();
+            out.push(format!("the axes or starts{line}"));
+        }
+        let mut differ = |name: &str, same: bool| {
+            if !same {
+                out.push(name.to_string());
+            }
+        };
+        differ("--poincare", self.poincare_k == other.poincare_k);
+        differ("--lyapunov", self.lyapunov == other.lyapunov);
+        differ(
+            "the DTE series (--spectrum)",
+            self.series_per_cycle == other.series_per_cycle,
+        );
+        out
+    }
+}
+
+/// Which part of the grid a file was asked to hold.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Part {
+    All,
+    /// Shard k of n (0-based).
+    Shard(u64, u64),
+}
+
+impl Part {
+    /// "all" or "shard K/N", as the `sweep` metadata writes it.
+    pub fn text(self) -> String {
+        match self {
+            Part::All => "all".to_string(),
+            Part::Shard(k, n) => format!("shard {k}/{n}"),
+        }
+    }
+
+    fn parse(text: &str) -> Option<Part> {
+        if text == "all" {
+            return Some(Part::All);
+        }
+        let (k, n) = text.strip_prefix("shard ")?.split_once('/')?;
+        Some(Part::Shard(k.parse().ok()?, n.parse().ok()?))
+    }
+}
+
+/// How a sweep file ended.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Status {
+    Complete,
+    /// Stopped (Ctrl-C, SIGTERM) with the completed members kept.
+    Interrupted,
+}
+
+impl Status {
+    pub(super) fn name(self) -> &'static str {
+        match self {
+            Status::Complete => "complete",
+            Status::Interrupted => "interrupted",
+        }
+    }
+}
+
+/// A sweep file's identity, part, status and the members it holds.
+#[derive(Clone, Debug)]
+pub struct SweepParts {
+    pub identity: SweepIdentity,
+    /// The `provenance` metadata.
+    pub provenance: BTreeMap<String, String>,
+    pub part: Part,
+    pub status: Status,
+    pub members: std::collections::BTreeSet<u64>,
+}
+
+/// Reads the `sweep` metadata, the configuration and the member indices of a
+/// sweep file; an error names what is missing or damaged.
+pub fn read_sweep_parts(path: &Path) -> Result<SweepParts, OutputError> {
+    let bytes = super::reader::read_verified(path)?;
+    sweep_parts_of(&bytes, path)
+}
+
+/// [`read_sweep_parts`] of `bytes` already read (and verified) from `path`.
+pub fn sweep_parts_of(bytes: &[u8], path: &Path) -> Result<SweepParts, OutputError> {
+    use prost::Message;
+    let mut config_toml = None;
+    let mut entries = None;
+    let mut provenance = BTreeMap::new();
+    for record in mcap::read::LinearReader::new(bytes).map_err(not_mcap(path))? {
+        match record.map_err(damaged(path))? {
+            mcap::records::Record::Attachment { header, data, .. }
+                if header.name == "config.toml" =>
+            {
+                config_toml = Some(String::from_utf8_lossy(&data).to_string());
+            }
+            mcap::records::Record::Metadata(m) if m.name == "sweep" => entries = Some(m.metadata),
+            mcap::records::Record::Metadata(m) if m.name == "provenance" => provenance = m.metadata,
+            _ => {}
+        }
+    }
+    let path_buf = || path.to_path_buf();
+    let (Some(config_toml), Some(entries)) = (config_toml, entries) else {
+        return Err(OutputError::UnfinishedSweep { path: path_buf() });
+    };
+    let identity = SweepIdentity::from_entries(&entries, config_toml)
+        .ok_or_else(|| OutputError::UnreadableSweepMetadata { path: path_buf() })?;
+    let part = part_of(&entries, path)?;
+    let status = match entries.get("status").map(String::as_str) {
+        Some("complete") => Status::Complete,
+        Some("interrupted") => Status::Interrupted,
+        other => {
+            return Err(OutputError::UnknownStatus {
+                path: path_buf(),
+                status: other.map(str::to_string),
+            })
+        }
+    };
+    let mut members = std::collections::BTreeSet::new();
+    for message in mcap::MessageStream::new(bytes).map_err(not_mcap(path))? {
+        let message = message.map_err(damaged(path))?;
+        if message.channel.topic == "/sweep/member" {
+            members.insert(MemberSummary::decode(&message.data[..])?.index);
+        }
+    }
+    Ok(SweepParts {
+        identity,
+        provenance,
+        part,
+        status,
+        members,
+    })
+}
+
+/// The part of the grid named in a `sweep` metadata record or start attachment.
+pub(super) fn part_of(
+    entries: &BTreeMap<String, String>,
+    path: &Path,
+) -> Result<Part, OutputError> {
+    let text = entries.get("part").ok_or_else(|| OutputError::NoPart {
+        path: path.to_path_buf(),
+    })?;
+    Part::parse(text).ok_or_else(|| OutputError::UnreadablePart {
+        path: path.to_path_buf(),
+        part: text.clone(),
+    })
+}
