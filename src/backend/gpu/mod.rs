@@ -5,6 +5,9 @@
 //! The seam takes `&Device, &Queue` through [`GpuContext`], so tests, benches and
 //! sweeps reuse one context and one compiled pipeline.
 
+pub mod adapter;
+pub mod backend;
+pub mod kernel;
 pub mod layout;
 pub mod shader;
 
@@ -14,208 +17,24 @@ use bytemuck::Zeroable;
 use wgpu::util::DeviceExt;
 
 use crate::analysis::lyapunov::{BlockSpread, LyapunovSums};
-use crate::model::backlash::WmArgument;
 use crate::model::geometry::GearGeometry;
 use crate::model::params::{mesh_period_s, UM_PER_M};
-use crate::model::{Params, Variant};
-use crate::sweep::{
-    Backend, BackendError, BackendInfo, MemberJob, MemberRecord, RawAccumulator, RunPlan,
-};
+use crate::model::Params;
+use crate::sweep::{BackendError, MemberJob, MemberRecord, RawAccumulator, RunPlan};
 use layout::{DispatchInfoGpu, MemberParamsGpu, MemberStateGpu, TooManyWmTerms};
 use shader::WORKGROUP_SIZE;
+
+use adapter::{adapters, instance};
+pub use adapter::{list_adapters, AdapterSummary, DeviceOptions};
+pub use backend::GpuBackend;
+pub use kernel::{kernel_constants, Grouping, ModelKernel, WmTerms};
+use kernel::{storage_entry, sweep_pipeline, Specialisation};
 
 /// A member the kernel cannot hold is unsupported, not a device fault (the
 /// sweep falls back to the CPU only for the latter).
 impl From<TooManyWmTerms> for BackendError {
     fn from(error: TooManyWmTerms) -> Self {
         BackendError::Unsupported(error.to_string())
-    }
-}
-
-/// An adapter as `gearsweep devices` lists it.
-#[derive(Clone, Debug)]
-pub struct AdapterSummary {
-    pub name: String,
-    pub driver: String,
-    pub device_type: wgpu::DeviceType,
-    pub backend: wgpu::Backend,
-    pub shader_f64: bool,
-    pub max_storage_binding_bytes: u64,
-    pub max_buffer_bytes: u64,
-    pub max_workgroups_per_dimension: u32,
-    pub max_invocations_per_workgroup: u32,
-}
-
-impl AdapterSummary {
-    fn new(adapter: &wgpu::Adapter) -> AdapterSummary {
-        let info = adapter.get_info();
-        let limits = adapter.limits();
-        AdapterSummary {
-            name: info.name,
-            driver: format!("{} {}", info.driver, info.driver_info)
-                .trim()
-                .to_string(),
-            device_type: info.device_type,
-            backend: info.backend,
-            shader_f64: adapter.features().contains(wgpu::Features::SHADER_F64),
-            max_storage_binding_bytes: limits.max_storage_buffer_binding_size,
-            max_buffer_bytes: limits.max_buffer_size,
-            max_workgroups_per_dimension: limits.max_compute_workgroups_per_dimension,
-            max_invocations_per_workgroup: limits.max_compute_invocations_per_workgroup,
-        }
-    }
-
-    /// A software rasteriser (lavapipe, SwiftShader, WARP).
-    pub fn is_software(&self) -> bool {
-        self.device_type == wgpu::DeviceType::Cpu
-    }
-}
-
-fn instance() -> wgpu::Instance {
-    wgpu::Instance::new(wgpu::InstanceDescriptor::new_without_display_handle_from_env())
-}
-
-/// Real GPUs before software ones; `WGPU_ADAPTER_NAME` (a substring, any case)
-/// restricts the choice.
-fn rank(device_type: wgpu::DeviceType) -> u32 {
-    match device_type {
-        wgpu::DeviceType::DiscreteGpu => 0,
-        wgpu::DeviceType::IntegratedGpu => 1,
-        wgpu::DeviceType::VirtualGpu => 2,
-        wgpu::DeviceType::Other => 3,
-        wgpu::DeviceType::Cpu => 4,
-    }
-}
-
-/// What opening a device may be told (the binary and the Python package fill
-/// it from `WGPU_ADAPTER_NAME` and `GEARSWEEP_WM_TERMS`: the library reads
-/// no environment variable).
-#[derive(Clone, Debug, Default, PartialEq, Eq)]
-pub struct DeviceOptions {
-    /// Only adapters whose name contains this (any case).
-    pub adapter_name: Option<String>,
-    /// Where the kernels read the WM terms (default: [`WmTerms::for_adapter`]).
-    pub wm_terms: Option<WmTerms>,
-}
-
-impl DeviceOptions {
-    /// The options the variables `lookup` finds say: `WGPU_ADAPTER_NAME`,
-    /// `GEARSWEEP_WM_TERMS=private|buffer`; an unknown value is refused,
-    /// naming the variable.
-    pub fn from_vars(
-        lookup: impl Fn(&str) -> Option<String>,
-    ) -> Result<DeviceOptions, crate::model::InvalidParameter> {
-        let wm_terms = match lookup("GEARSWEEP_WM_TERMS").as_deref() {
-            None => None,
-            Some("private") => Some(WmTerms::Private),
-            Some("buffer") => Some(WmTerms::Buffer),
-            Some(other) => {
-                return Err(crate::model::InvalidParameter::new(
-                    "GEARSWEEP_WM_TERMS",
-                    other,
-                    "private or buffer",
-                ))
-            }
-        };
-        Ok(DeviceOptions {
-            adapter_name: lookup("WGPU_ADAPTER_NAME"),
-            wm_terms,
-        })
-    }
-}
-
-fn adapters(instance: &wgpu::Instance, options: &DeviceOptions) -> Vec<wgpu::Adapter> {
-    let mut all = pollster::block_on(instance.enumerate_adapters(wgpu::Backends::all()));
-    if let Some(wanted) = &options.adapter_name {
-        let wanted = wanted.to_lowercase();
-        all.retain(|a| a.get_info().name.to_lowercase().contains(&wanted));
-    }
-    all.sort_by_key(|a| rank(a.get_info().device_type));
-    all
-}
-
-/// Every adapter wgpu sees (of `options.adapter_name`), best first.
-pub fn list_adapters(options: &DeviceOptions) -> Vec<AdapterSummary> {
-    adapters(&instance(), options)
-        .iter()
-        .map(AdapterSummary::new)
-        .collect()
-}
-
-/// What a member compiles into the kernel (override constants FRICTION,
-/// DYNAMIC_GEOMETRY and WM_IN_KERNEL of shaders/model.wgsl): the traditional
-/// model neither friction nor the dynamic geometry, compared the geometry,
-/// improved both; the in-kernel WM sum only under the time WM argument (the
-/// roll argument's heights are in the stage table). The members of one
-/// dispatch share it.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
-pub struct ModelKernel {
-    pub friction: bool,
-    pub dynamic_geometry: bool,
-    pub wm_in_kernel: bool,
-}
-
-impl ModelKernel {
-    /// Every model's code: what any member may run on.
-    pub const GENERIC: ModelKernel = ModelKernel {
-        friction: true,
-        dynamic_geometry: true,
-        wm_in_kernel: true,
-    };
-
-    /// The code `variant` under `wm_argument` uses, and no more.
-    pub fn of(variant: Variant, wm_argument: WmArgument) -> ModelKernel {
-        ModelKernel {
-            friction: variant.friction_enabled(),
-            dynamic_geometry: variant.dynamic_geometry_enabled(),
-            wm_in_kernel: wm_argument == WmArgument::Time,
-        }
-    }
-}
-
-/// How the members of a chunk are given to the kernel.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Grouping {
-    /// One group per model and WM argument, each on the kernel specialised for
-    /// it ([`ModelKernel::of`]; the default).
-    PerModel,
-    /// Every member on the generic kernel, in one group (tests: the
-    /// specialisation must not change a bit).
-    Generic,
-}
-
-/// One specialisation of the sweep kernel: its override constants.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
-struct Specialisation {
-    shadow: bool,
-    series: bool,
-    model: ModelKernel,
-    wm_terms: WmTerms,
-}
-
-/// Where the kernel reads the WM terms (override WM_FROM_BUFFER,
-/// shaders/model.wgsl); the records are the same either way.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
-pub enum WmTerms {
-    /// From the invocation's private parameter copy and phase array: about
-    /// 2× faster on llvmpipe (time argument; the roll argument's kernels read
-    /// no WM term).
-    Private,
-    /// From the parameter buffer: a GPU compiler keeps the private arrays in
-    /// registers and spills (AMD's ACO: 950 values in the improved kernel,
-    /// none this way; docs/PERFORMANCE.md, "Register pressure").
-    Buffer,
-}
-
-impl WmTerms {
-    /// Private on a CPU adapter, the buffer on a GPU, unless `chosen` (to time
-    /// both on a new device: [`DeviceOptions::wm_terms`]).
-    pub fn for_adapter(summary: &AdapterSummary, chosen: Option<WmTerms>) -> WmTerms {
-        match chosen {
-            Some(terms) => terms,
-            None if summary.is_software() => WmTerms::Private,
-            None => WmTerms::Buffer,
-        }
     }
 }
 
@@ -235,61 +54,6 @@ pub struct GpuContext {
     /// Where the sweep kernels read the WM terms ([`WmTerms::for_adapter`];
     /// the tests set both).
     pub wm_terms: WmTerms,
-}
-
-/// The override constants of one specialisation of the sweep kernel: SHADOW
-/// and SERIES (shaders/sweep.wgsl), FRICTION, DYNAMIC_GEOMETRY, WM_IN_KERNEL
-/// and WM_FROM_BUFFER (shaders/model.wgsl). `sweep_pipeline` passes them to wgpu;
-/// examples/kernel_registers.rs to naga and a Vulkan driver directly.
-pub fn kernel_constants(
-    model: ModelKernel,
-    (shadow, series): (bool, bool),
-    wm_terms: WmTerms,
-) -> [(&'static str, f64); 6] {
-    let flag = |on: bool| if on { 1.0 } else { 0.0 };
-    [
-        ("SHADOW", flag(shadow)),
-        ("SERIES", flag(series)),
-        ("FRICTION", flag(model.friction)),
-        ("DYNAMIC_GEOMETRY", flag(model.dynamic_geometry)),
-        ("WM_IN_KERNEL", flag(model.wm_in_kernel)),
-        ("WM_FROM_BUFFER", flag(wm_terms == WmTerms::Buffer)),
-    ]
-}
-
-/// The sweep kernel specialised by its override constants
-/// ([`kernel_constants`]): the driver compiles the unused paths out, which
-/// matters on llvmpipe, where a branch not taken still costs its body.
-fn sweep_pipeline(
-    device: &wgpu::Device,
-    layout: &wgpu::PipelineLayout,
-    module: &wgpu::ShaderModule,
-    key: Specialisation,
-) -> wgpu::ComputePipeline {
-    device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
-        label: Some("gearsweep sweep pipeline"),
-        layout: Some(layout),
-        module,
-        entry_point: Some("main"),
-        compilation_options: wgpu::PipelineCompilationOptions {
-            constants: &kernel_constants(key.model, (key.shadow, key.series), key.wm_terms),
-            ..Default::default()
-        },
-        cache: None,
-    })
-}
-
-fn storage_entry(binding: u32, read_only: bool) -> wgpu::BindGroupLayoutEntry {
-    wgpu::BindGroupLayoutEntry {
-        binding,
-        visibility: wgpu::ShaderStages::COMPUTE,
-        ty: wgpu::BindingType::Buffer {
-            ty: wgpu::BufferBindingType::Storage { read_only },
-            has_dynamic_offset: false,
-            min_binding_size: None,
-        },
-        count: None,
-    }
 }
 
 impl GpuContext {
@@ -1002,54 +766,5 @@ fn raw_accumulator(
                 },
             }),
         final_state: (state.diverged == 0).then(|| state.s.map(f64::from)),
-    }
-}
-
-/// The sweep backend over a [`GpuContext`].
-pub struct GpuBackend {
-    pub context: GpuContext,
-}
-
-impl GpuBackend {
-    pub fn new(context: GpuContext) -> GpuBackend {
-        GpuBackend { context }
-    }
-}
-
-impl Backend for GpuBackend {
-    fn info(&self) -> BackendInfo {
-        let s = &self.context.summary;
-        BackendInfo {
-            backend: "gpu".to_string(),
-            adapter: format!(
-                "{} ({:?}, {:?}, {})",
-                s.name, s.device_type, s.backend, s.driver
-            ),
-            precision: "f32".to_string(),
-        }
-    }
-
-    fn max_chunk_members(&self, plan: &RunPlan) -> usize {
-        self.context.max_chunk_members(plan)
-    }
-
-    fn integrate(
-        &mut self,
-        jobs: &[MemberJob],
-        plan: &RunPlan,
-        progress: &(dyn Fn(u64) + Sync),
-    ) -> Result<Vec<MemberRecord>, BackendError> {
-        self.integrate_until(jobs, plan, progress, &crate::sweep::StopToken::new())
-    }
-
-    fn integrate_until(
-        &mut self,
-        jobs: &[MemberJob],
-        plan: &RunPlan,
-        progress: &(dyn Fn(u64) + Sync),
-        stop: &crate::sweep::StopToken,
-    ) -> Result<Vec<MemberRecord>, BackendError> {
-        self.context
-            .integrate_grouped(jobs, plan, progress, Grouping::PerModel, stop)
     }
 }
