@@ -627,3 +627,58 @@ fn an_interrupted_continuation_sweep_says_to_run_it_again_not_to_resume() {
     assert!(said.contains("cannot be resumed: run it again"), "{said}");
     assert!(!said.contains("continue with --resume"), "{said}");
 }
+
+#[test]
+fn the_cpu_backend_stops_within_a_mesh_cycle_of_a_long_transient() {
+    // SIGINT used to wait for every unit of the chunk to end its transient
+    // (13 s and more with --transient 4000000000). Now each unit looks at the
+    // stop before every mesh cycle: in lanes, and on the scalar path that
+    // the Lyapunov shadow takes.
+    let dir = scratch("job-cpu-stop");
+    for extra in [&[][..], &["--lyapunov"][..]] {
+        let out = dir.join("long.mcap");
+        let mut command = common::gearsweep_command();
+        command
+            .args([
+                "sweep",
+                "--backend",
+                "cpu",
+                "--speed",
+                "2000,3000",
+                "--cycles",
+                "10",
+                "--transient",
+                "4000000000",
+                "--out",
+            ])
+            .arg(&out)
+            .args(extra)
+            .stdout(std::process::Stdio::piped())
+            .stderr(std::process::Stdio::piped());
+        let child = command.spawn().expect("starts");
+        // Well inside the transient.
+        std::thread::sleep(std::time::Duration::from_millis(1500));
+        let signalled = std::time::Instant::now();
+        let signal = std::process::Command::new("kill")
+            .args(["-INT", &child.id().to_string()])
+            .status()
+            .expect("kill runs");
+        assert!(signal.success());
+        let stopped = child.wait_with_output().expect("ends");
+        let waited = signalled.elapsed();
+        assert_eq!(
+            stopped.status.code(),
+            Some(130),
+            "{extra:?}: {}",
+            text(&stopped)
+        );
+        // A mesh cycle takes well under a millisecond; the bound leaves room
+        // for a loaded machine, against the minutes a transient takes.
+        assert!(
+            waited < std::time::Duration::from_secs(5),
+            "{extra:?}: stopped after {waited:?}"
+        );
+        assert!(out.exists(), "the interrupted file is kept");
+        std::fs::remove_file(&out).expect("removed");
+    }
+}

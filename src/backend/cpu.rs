@@ -7,10 +7,10 @@
 
 use rayon::prelude::*;
 
-use super::lanes::{lanes_apply, sweep_lanes, LaneKey, LANES};
+use super::lanes::{lanes_apply, sweep_lanes_until, LaneKey, LANES};
 use crate::analysis::lyapunov::Shadow;
 use crate::analysis::{Record, Trajectory};
-use crate::integrate::{initial_state, member_start, run, run_with, Diverged, StageTable, Stages};
+use crate::integrate::{initial_state, member_start, run, run_until, Diverged, StageTable, Stages};
 use crate::model::{Config, Params, Real};
 use crate::sweep::{
     Backend, BackendError, BackendInfo, MemberJob, MemberRecord, RawAccumulator, RunPlan, StopToken,
@@ -67,7 +67,18 @@ pub fn sweep_member_from<T: Real>(
 /// each stage phase), without the sines of every step. The CPU backend's path
 /// for members that do not run in lanes.
 pub fn sweep_member_tabled(job: &MemberJob, plan: &RunPlan) -> MemberRecord {
-    member_run::<f64>(job, plan, 0.0, true)
+    sweep_member_tabled_until(job, plan, &StopToken::new())
+        .expect("invariant: a fresh token is never requested")
+}
+
+/// [`sweep_member_tabled`], looking at `stop` before each mesh cycle: None
+/// once it is requested.
+pub fn sweep_member_tabled_until(
+    job: &MemberJob,
+    plan: &RunPlan,
+    stop: &StopToken,
+) -> Option<MemberRecord> {
+    member_run_until::<f64>(job, plan, 0.0, true, stop)
 }
 
 fn member_run<T: Real>(
@@ -76,6 +87,17 @@ fn member_run<T: Real>(
     perturbation_um: f64,
     tabled: bool,
 ) -> MemberRecord {
+    member_run_until::<T>(job, plan, perturbation_um, tabled, &StopToken::new())
+        .expect("invariant: a fresh token is never requested")
+}
+
+fn member_run_until<T: Real>(
+    job: &MemberJob,
+    plan: &RunPlan,
+    perturbation_um: f64,
+    tabled: bool,
+    stop: &StopToken,
+) -> Option<MemberRecord> {
     let params = Params::<T>::new(&job.config);
     let table = tabled.then(|| StageTable::new(&params));
     let stages = table.as_ref().map_or(Stages::Evaluated, Stages::Table);
@@ -86,32 +108,33 @@ fn member_run<T: Real>(
     let mut shadow = plan
         .lyapunov
         .map(|shadow_plan| Shadow::new(shadow_plan, (transient, recorded)));
-    let outcome = run_with(
+    let outcome = run_until(
         &params,
         stages,
         start,
-        transient,
-        recorded,
+        (transient, recorded),
         shadow
             .as_mut()
             .map(|shadow| shadow as &mut dyn crate::integrate::Companion<T>),
         |sample| acc.record(sample.step, sample.snapshot),
+        &|| !stop.is_requested(),
     );
     match outcome {
-        Ok(end) => {
+        Ok(None) => return None,
+        Ok(Some(end)) => {
             acc.final_state = Some(std::array::from_fn(|i| end[i].to_f64()));
             acc.lyapunov_sum = shadow.and_then(|shadow| shadow.sums())
         }
         Err(diverged) => acc.diverged_cycle = Some(diverged.cycle),
     }
-    MemberRecord::new(
+    Some(MemberRecord::new(
         job,
         &acc,
         plan,
         params.static_force_n.to_f64(),
         params.velocity_to_m_per_s(),
         params.period_s,
-    )
+    ))
 }
 
 /// The twins of a member's f64 reference that measure how reproducible it is:
@@ -211,11 +234,13 @@ impl Backend for CpuBackend {
                 if stop.is_requested() {
                     return None;
                 }
+                // A unit looks at the stop before each mesh cycle too, so a
+                // long transient stops within a cycle.
                 let records = if in_lanes {
                     let group: Vec<&MemberJob> = members.iter().map(|&i| &jobs[i]).collect();
-                    sweep_lanes(&group, plan)
+                    sweep_lanes_until(&group, plan, stop)?
                 } else {
-                    vec![sweep_member_tabled(&jobs[members[0]], plan)]
+                    vec![sweep_member_tabled_until(&jobs[members[0]], plan, stop)?]
                 };
                 progress(plan.member_steps() * records.len() as u64);
                 Some((members, records))

@@ -23,7 +23,7 @@ use crate::model::geometry::{
 };
 use crate::model::stiffness::pairs_in_contact;
 use crate::model::{MeshSnapshot, MeshState, Params, State, Variant, STATE_DIM};
-use crate::sweep::{MemberJob, MemberRecord, RawAccumulator, RunPlan};
+use crate::sweep::{MemberJob, MemberRecord, RawAccumulator, RunPlan, StopToken};
 
 /// Members per group: the lanes of one `f64x4`.
 pub const LANES: usize = 4;
@@ -531,6 +531,17 @@ fn lane_snapshot(s: &LaneSnapshot, lane: usize) -> MeshSnapshot<f64> {
 /// Integrates 1..=LANES members of one [`LaneKey`] (each passing
 /// [`lanes_apply`]) through `plan`, as `backend::cpu::sweep_member` does one.
 pub fn sweep_lanes(jobs: &[&MemberJob], plan: &RunPlan) -> Vec<MemberRecord> {
+    sweep_lanes_until(jobs, plan, &StopToken::new())
+        .expect("invariant: a fresh token is never requested")
+}
+
+/// [`sweep_lanes`], looking at `stop` before each mesh cycle: None once it is
+/// requested (the members are dropped).
+pub fn sweep_lanes_until(
+    jobs: &[&MemberJob],
+    plan: &RunPlan,
+    stop: &StopToken,
+) -> Option<Vec<MemberRecord>> {
     let params: Vec<Params<f64>> = jobs.iter().map(|j| Params::new(&j.config)).collect();
     let members: Vec<&Params<f64>> = params.iter().collect();
     let p = LaneParams::new(&members);
@@ -549,8 +560,11 @@ pub fn sweep_lanes(jobs: &[&MemberJob], plan: &RunPlan) -> Vec<MemberRecord> {
         .iter()
         .map(|_| RawAccumulator::for_plan(plan))
         .collect();
-    integrate_lanes(&mut s, &mut accs, &stages, &p, plan);
-    jobs.iter()
+    if !integrate_lanes(&mut s, &mut accs, &stages, &p, (plan, stop)) {
+        return None;
+    }
+    let records = jobs
+        .iter()
         .zip(accs.iter_mut())
         .zip(&members)
         .enumerate()
@@ -567,7 +581,8 @@ pub fn sweep_lanes(jobs: &[&MemberJob], plan: &RunPlan) -> Vec<MemberRecord> {
                 member.period_s,
             )
         })
-        .collect()
+        .collect();
+    Some(records)
 }
 
 /// The cycle loop of [`sweep_lanes`]: the AVX2 build of [`cycles`] where the
@@ -579,14 +594,14 @@ fn integrate_lanes(
     accs: &mut [RawAccumulator],
     stages: &[LaneStage],
     p: &LaneParams,
-    plan: &RunPlan,
-) {
+    (plan, stop): (&RunPlan, &StopToken),
+) -> bool {
     #[cfg(target_arch = "x86_64")]
     if std::is_x86_feature_detected!("avx2") && std::is_x86_feature_detected!("fma") {
         // SAFETY: the CPU has the features `cycles_avx2` is compiled for.
-        return unsafe { cycles_avx2(s, accs, stages, p, plan) };
+        return unsafe { cycles_avx2(s, accs, stages, p, (plan, stop)) };
     }
-    cycles(s, accs, stages, p, plan)
+    cycles(s, accs, stages, p, (plan, stop))
 }
 
 /// [`cycles`] compiled for AVX2 and FMA: wide's f64x4 halves are fused into
@@ -598,23 +613,27 @@ fn cycles_avx2(
     accs: &mut [RawAccumulator],
     stages: &[LaneStage],
     p: &LaneParams,
-    plan: &RunPlan,
-) {
-    cycles(s, accs, stages, p, plan)
+    run: (&RunPlan, &StopToken),
+) -> bool {
+    cycles(s, accs, stages, p, run)
 }
 
 /// Every cycle of the plan for the lanes of `s`, recording into `accs` (one
-/// per member; lanes beyond them are padding) until every member diverged.
+/// per member; lanes beyond them are padding) until every member diverged;
+/// false when `stop` was requested before a cycle.
 #[inline(always)]
 fn cycles(
     s: &mut LaneState,
     accs: &mut [RawAccumulator],
     stages: &[LaneStage],
     p: &LaneParams,
-    plan: &RunPlan,
-) {
+    (plan, stop): (&RunPlan, &StopToken),
+) -> bool {
     let (transient, total) = (plan.transient_cycles as u64, plan.total_cycles());
     for cycle in 0..total {
+        if stop.is_requested() {
+            return false;
+        }
         let recording = cycle >= transient;
         for step in 0..p.key.steps_per_cycle {
             let j = 2 * step as usize;
@@ -637,4 +656,5 @@ fn cycles(
             break;
         }
     }
+    true
 }

@@ -267,12 +267,39 @@ pub fn run_with<T: Real>(
     start: State<T>,
     transient: u64,
     recorded: u64,
+    shadow: Option<&mut dyn Companion<T>>,
+    observe: impl FnMut(Sample<'_, T>),
+) -> Result<State<T>, Diverged> {
+    let never = || true;
+    let ran = run_until(
+        p,
+        stages,
+        start,
+        (transient, recorded),
+        shadow,
+        observe,
+        &never,
+    );
+    ran.map(|end| end.expect("invariant: a run that is never stopped ends"))
+}
+
+/// As [`run_with`], asking `keep_going` before each mesh cycle: None when it
+/// said no (a stop requested; the run is dropped).
+pub fn run_until<T: Real>(
+    p: &Params<T>,
+    stages: Stages<'_, T>,
+    start: State<T>,
+    (transient, recorded): (u64, u64),
     mut shadow: Option<&mut dyn Companion<T>>,
     mut observe: impl FnMut(Sample<'_, T>),
-) -> Result<State<T>, Diverged> {
+    keep_going: &dyn Fn() -> bool,
+) -> Result<Option<State<T>>, Diverged> {
     let mut state = start;
     let mut cycle_phase = Vec::with_capacity(p.wm_wavenumber.len());
     for cycle in 0..transient + recorded {
+        if !keep_going() {
+            return Ok(None);
+        }
         wm_cycle_phase(cycle, p, &mut cycle_phase);
         let recording = cycle >= transient;
         let mut observer = |step, state: &State<T>, snapshot: &MeshSnapshot<T>| {
@@ -308,7 +335,7 @@ pub fn run_with<T: Real>(
             shadow.cycle_end(cycle, &state, recording);
         }
     }
-    Ok(state)
+    Ok(Some(state))
 }
 
 /// Advances every state of `states` through one mesh cycle whose WM start
