@@ -531,6 +531,11 @@ fn requests_that_would_run_otherwise_than_asked_are_refused_naming_the_flag() {
             &["--speed", "2000", "--continuation-axis", "run.speed_rpm"],
             "--continuation-axis",
         ),
+        // --ra sets both gears: the record named one Ra while gear 1 ran another.
+        (
+            &["--ra", "0.4,0.8", "--axis", "surface.ra_1_um=0.6"],
+            "surface.ra_1_um",
+        ),
     ];
     for (flags, named) in cases {
         let mut args = vec![

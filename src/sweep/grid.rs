@@ -358,6 +358,17 @@ impl Grid {
             .into());
         }
         for (i, axis) in axes.iter().enumerate() {
+            if let Some(other) = axes[..i].iter().find(|a| keys::overlaps(a.key, axis.key)) {
+                return Err(InvalidParameter::refused(
+                    flag_of(axis.key),
+                    axis.key.name,
+                    format!(
+                        "{} sets it too (it sets both gears): sweep one of the two",
+                        other.key.name
+                    ),
+                )
+                .into());
+            }
             if axes[..i].iter().any(|a| a.key == axis.key) {
                 return Err(InvalidParameter::refused(
                     flag_of(axis.key),

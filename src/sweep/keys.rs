@@ -159,6 +159,21 @@ pub const DIM: Key = Key {
     }),
 };
 
+/// The keys that set both gears, and the per-gear keys each of them sets.
+const BOTH_GEARS: &[(&str, [&str; 2])] = &[
+    ("surface.ra_um", ["surface.ra_1_um", "surface.ra_2_um"]),
+    ("surface.dim", ["surface.dim_1", "surface.dim_2"]),
+];
+
+/// Whether `a` and `b` set a configuration value in common (a both-gears
+/// key and one of its per-gear keys): two axes of them would leave the
+/// record naming one value while the member runs another.
+pub fn overlaps(a: &Key, b: &Key) -> bool {
+    BOTH_GEARS.iter().any(|(both, each)| {
+        (a.name == *both && each.contains(&b.name)) || (b.name == *both && each.contains(&a.name))
+    })
+}
+
 /// Gear 1 speed (`--speed`).
 pub const SPEED: &Key = &KEYS[KEYS.len() - 1];
 
