@@ -687,3 +687,55 @@ fn the_cpu_backend_stops_within_a_mesh_cycle_of_a_long_transient() {
         std::fs::remove_file(&out).expect("removed");
     }
 }
+
+#[test]
+fn values_that_size_an_allocation_are_bounded_before_any_file_is_made() {
+    // Each aborted on an allocation of tens of gigabytes (exit 134), and the
+    // sweep left its .lock and .partial.
+    let dir = scratch("job-bounds");
+    let config = dir.join("samples.toml");
+    std::fs::write(&config, "[surface]\nwm_ra_samples = 4294967295\n").expect("written");
+    let out = dir.join("b.mcap");
+    let cases: &[(&[&str], &str)] = &[
+        (&["--steps-per-cycle", "1000000000"], "--steps-per-cycle"),
+        (
+            &["--config", config.to_str().expect("utf-8")],
+            "surface.wm_ra_samples",
+        ),
+        (
+            &["--axis", "surface.wm_ra_samples=4294967295"],
+            "surface.wm_ra_samples",
+        ),
+    ];
+    for (flags, named) in cases {
+        for command in ["sweep", "simulate"] {
+            if command == "simulate" && flags[0] == "--axis" {
+                continue;
+            }
+            let mut args = vec![command, "--cycles", "5", "--transient", "5", "--out"];
+            args.push(out.to_str().expect("utf-8"));
+            if command == "sweep" {
+                args.extend(["--backend", "cpu"]);
+            }
+            args.extend_from_slice(flags);
+            let refused = gearsweep(&args);
+            assert_eq!(
+                refused.status.code(),
+                Some(2),
+                "{args:?}: {}",
+                text(&refused)
+            );
+            assert!(
+                text(&refused).contains(named),
+                "{args:?}: {}",
+                text(&refused)
+            );
+            let left: Vec<_> = std::fs::read_dir(&dir)
+                .expect("dir")
+                .map(|e| e.expect("entry").file_name())
+                .filter(|n| n != "samples.toml")
+                .collect();
+            assert!(left.is_empty(), "{args:?} left {left:?}");
+        }
+    }
+}

@@ -11,6 +11,12 @@ use super::geometry::{CentreFrame, DteRate, GearGeometry};
 use super::stiffness::StiffnessWave;
 use super::Real;
 
+/// Most samples of W_D for its Ra correction (`surface.wm_ra_samples`): 128 MB.
+pub const MAX_WM_RA_SAMPLES: u32 = 1 << 24;
+/// Most RK4 steps per mesh period (`run.steps_per_cycle`): 512 times the
+/// default, about 6 MB of stage table per member.
+pub const MAX_STEPS_PER_CYCLE: u32 = 1 << 16;
+
 /// Micrometres per metre.
 pub const UM_PER_M: f64 = 1.0e6;
 
@@ -438,6 +444,16 @@ impl Config {
                 InvalidParameter::new("surface.wm_ra_samples", s.wm_ra_samples, ">= 1024").into(),
             );
         }
+        // The samples are held in memory (8 bytes each): 4294967295 asked
+        // for 34 GB and aborted.
+        if s.wm_ra_samples > MAX_WM_RA_SAMPLES {
+            return Err(InvalidParameter::new(
+                "surface.wm_ra_samples",
+                s.wm_ra_samples,
+                format!("at most {MAX_WM_RA_SAMPLES}"),
+            )
+            .into());
+        }
         Ok(())
     }
 
@@ -477,6 +493,16 @@ impl Config {
                 "run.steps_per_cycle (--steps-per-cycle)",
                 r.steps_per_cycle,
                 ">= 4",
+            )
+            .into());
+        }
+        // The per-step stage tables are held per member (about 96 bytes a
+        // step): 1000000000 asked for 96 GB and aborted.
+        if r.steps_per_cycle > MAX_STEPS_PER_CYCLE {
+            return Err(InvalidParameter::new(
+                "run.steps_per_cycle (--steps-per-cycle)",
+                r.steps_per_cycle,
+                format!("at most {MAX_STEPS_PER_CYCLE}"),
             )
             .into());
         }
