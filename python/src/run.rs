@@ -353,23 +353,7 @@ fn run_opened(
     if report.outcome == Outcome::Interrupted || raised.is_some() {
         let error =
             raised.unwrap_or_else(|| pyo3::exceptions::PyKeyboardInterrupt::new_err("interrupted"));
-        let continuation = sweep.grid.branches.slot().is_some();
-        let message = match &report.written {
-            Some(w) if continuation => format!(
-                "interrupted: kept {} of {} members in {} (a continuation sweep cannot be resumed: run it again)",
-                w.members,
-                sweep.grid.len(),
-                w.path.display()
-            ),
-            Some(w) => format!(
-                "interrupted: kept {} of {} members in {} (continue with gearsweep sweep --resume {})",
-                w.members,
-                sweep.grid.len(),
-                w.path.display(),
-                w.path.display()
-            ),
-            None => "interrupted: nothing saved (no out=)".to_string(),
-        };
+        let message = report.interrupted_message("gearsweep sweep --resume", "out=");
         return Err(Stopped::Interrupted(message, error));
     }
     let tol = format!("{:?}", report.tolerances);

@@ -215,26 +215,7 @@ pub fn run(args: &SweepArgs) -> Result<()> {
     bar.finish_and_clear();
     let report = ran.map_err(job_error)?;
     if report.outcome == Outcome::Interrupted {
-        let continuation = sweep.grid.branches.slot().is_some();
-        return Err(Interrupted(match &report.written {
-            // A continuation branch starts each member from its neighbour's
-            // end: it runs whole or not at all.
-            Some(w) if continuation => format!(
-                "interrupted: kept {} of {} members in {} (a continuation sweep cannot be resumed: run it again)",
-                w.members,
-                sweep.grid.len(),
-                w.path.display()
-            ),
-            Some(w) => format!(
-                "interrupted: kept {} of {} members in {} (continue with --resume {})",
-                w.members,
-                sweep.grid.len(),
-                w.path.display(),
-                w.path.display()
-            ),
-            None => "interrupted: nothing saved (no --out)".to_string(),
-        })
-        .into());
+        return Err(Interrupted(report.interrupted_message("--resume", "--out")).into());
     }
     print_results(&sweep, &report);
     let mut doc = document(&sweep, &report);

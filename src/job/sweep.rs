@@ -173,6 +173,35 @@ pub struct SweepReport {
     pub members_kept: u64,
     /// Seconds the integration took.
     pub seconds: f64,
+    /// Members of the whole grid.
+    pub grid_members: u64,
+    /// The grid runs along continuation branches.
+    pub continuation: bool,
+}
+
+impl SweepReport {
+    /// What a stopped run kept and how to go on, with the caller's words for
+    /// resuming (`--resume`) and for the record (`--out`): a continuation
+    /// sweep runs whole or not at all (each member starts from its
+    /// neighbour's end), so it is run again rather than resumed.
+    pub fn interrupted_message(&self, resume: &str, out: &str) -> String {
+        match &self.written {
+            Some(w) if self.continuation => format!(
+                "interrupted: kept {} of {} members in {} (a continuation sweep cannot be resumed: run it again)",
+                w.members,
+                self.grid_members,
+                w.path.display()
+            ),
+            Some(w) => format!(
+                "interrupted: kept {} of {} members in {} (continue with {resume} {})",
+                w.members,
+                self.grid_members,
+                w.path.display(),
+                w.path.display()
+            ),
+            None => format!("interrupted: nothing saved (no {out})"),
+        }
+    }
 }
 
 /// A sweep ready to run: the library [`Sweep`] with this run's selection,
@@ -420,6 +449,8 @@ impl SweepJob {
             members_run,
             members_kept,
             seconds,
+            grid_members: sweep.grid.len(),
+            continuation: sweep.grid.branches.slot().is_some(),
         });
         report.maps = maps;
         report.attractors = attractors;
@@ -610,6 +641,8 @@ struct DerivedEnd {
     members_run: u64,
     members_kept: u64,
     seconds: f64,
+    grid_members: u64,
+    continuation: bool,
 }
 
 impl Derived {
@@ -682,6 +715,8 @@ impl Derived {
             members_run: end.members_run,
             members_kept: end.members_kept,
             seconds: end.seconds,
+            grid_members: end.grid_members,
+            continuation: end.continuation,
         }
     }
 }

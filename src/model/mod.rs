@@ -13,6 +13,7 @@
 //! α and β (Eqs. 8, 18) are algebraic functions of the state.
 
 pub mod backlash;
+pub mod derived;
 pub mod error;
 pub mod friction;
 pub mod geometry;
