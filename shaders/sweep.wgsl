@@ -22,7 +22,8 @@ override SERIES: bool = false;
 
 // Mirror: sweep::records::RawAccumulator::record.
 // `recorded` is the cycle's index among the recorded cycles.
-fn accumulate(acc: ptr<function, MemberState>, member: u32, recorded: u32, step: u32, snapshot: MeshSnapshot) {
+// `s` is the state the step starts from (its common mode is recorded).
+fn accumulate(acc: ptr<function, MemberState>, member: u32, recorded: u32, step: u32, s: State, snapshot: MeshSnapshot) {
     var slot = 1u;
     if (snapshot.state == MESH_TOOTH_SURFACE) {
         slot = 0u;
@@ -37,6 +38,9 @@ fn accumulate(acc: ptr<function, MemberState>, member: u32, recorded: u32, step:
     (*acc).rate_max = max((*acc).rate_max, snapshot.dte_rate);
     (*acc).alpha_min_rad = min((*acc).alpha_min_rad, snapshot.alpha);
     (*acc).alpha_max_rad = max((*acc).alpha_max_rad, snapshot.alpha);
+    // Mirror: integrate::common_mode: (x1 + x2, y1 + y2).
+    (*acc).common_x_max_um = max((*acc).common_x_max_um, abs(s[0].x + s[0].z));
+    (*acc).common_y_max_um = max((*acc).common_y_max_um, abs(s[0].y + s[0].w));
     if (step == 0u && dispatch.poincare_k > 0u) {
         let slot_k = (*acc).poincare_seen % dispatch.poincare_k;
         poincare[member * dispatch.poincare_k + slot_k] = vec2<f32>(snapshot.dte_um, snapshot.dte_rate);
@@ -107,10 +111,14 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>) {
         let cycle = dispatch.first_cycle + c;
         wm_cycle_phase(cycle);
         let recording = cycle >= dispatch.transient;
-        // The shadow starts r + d0 from the reference (Shadow::start).
+        // The shadow starts d0 from the reference along r and, with the
+        // full direction, the common mode (Shadow::start).
         if (SHADOW && cycle == dispatch.lyapunov_from) {
             acc.shadow = s;
-            acc.shadow[1].x += dispatch.lyapunov_separation;
+            acc.shadow[1].x += dispatch.lyapunov_r_offset;
+            if (dispatch.lyapunov_common_offset != 0.0) {
+                acc.shadow[0] += vec4<f32>(dispatch.lyapunov_common_offset);
+            }
         }
         let shadowing = SHADOW && cycle >= dispatch.lyapunov_from && acc.lyapunov_failed == 0u;
         let row = p.stage_table * (2u * p.steps_per_cycle + 1u);
@@ -124,7 +132,7 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>) {
                 acc.shadow = rk4_step(acc.shadow, ex).next;
             }
             if (recording) {
-                accumulate(&acc, member, cycle - dispatch.transient, k, result.snapshot);
+                accumulate(&acc, member, cycle - dispatch.transient, k, s, result.snapshot);
             }
             s = result.next;
             start = ex.end;

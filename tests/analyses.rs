@@ -150,8 +150,9 @@ fn map_cells_follow_the_axes() {
         collector.add(&r.spec, &r.metrics(1e-3, &config.analysis));
     }
     let maps = collector.maps();
-    // No LLE without the shadow: five metrics per model.
-    assert_eq!(maps.len(), 2 * 5);
+    // No LLE without the shadow; the common mode, which the default start
+    // asymmetry makes non-zero: six metrics per model.
+    assert_eq!(maps.len(), 2 * 6);
     for map in maps.iter().filter(|m| m.metric == MapMetric::Ldmf) {
         assert_eq!(
             (map.xs.clone(), map.ys.clone()),

@@ -7,6 +7,7 @@ mod common;
 use gearsweep::backend::cpu::sweep_member;
 use gearsweep::backend::gpu::{GpuContext, Grouping, WmTerms};
 use gearsweep::model::backlash::{surface_heights, wm_cycle_phase, WmArgument};
+use gearsweep::model::params::ShadowDirection;
 use gearsweep::model::{Config, Params, Variant};
 use gearsweep::sweep::{
     jobs, keys, run_sweep, Axis, BackendError, Grid, MemberJob, MemberRecord, RunPlan, StopToken,
@@ -339,57 +340,67 @@ fn records_do_not_depend_on_chunk_size_dispatch_length_or_order() {
 }
 
 /// The kernel's Lyapunov shadow against the CPU f64 one (same d0, alignment
-/// and averaging): the signs agree on clearly periodic members (2000 and
-/// 3000 rpm, about −100 and −34 /s; 10450 rpm at Ra 1.6 µm, about −51 /s,
-/// the member where a 1e-3 µm separation made the kernel's estimate +2409 /s,
-/// docs/MODEL.md) and a clearly chaotic one (4000 rpm, about +400 /s), and on
-/// the periodic ones the values agree within 10 % (measured: 0.2 %, 0.03 %,
-/// 4 %); the chaotic value is only a statistic (f32 and f64 part ways within
-/// a few hundred cycles). The error estimates (spread of ten block means)
-/// agree within 10 % on the periodic ones too.
+/// and averaging), in both start directions. With the symmetric shadow (r
+/// only, the subspace's exponent) the signs agree on clearly periodic members
+/// (2000 and 3000 rpm, about −100 and −34 /s; 10450 rpm at Ra 1.6 µm, about
+/// −51 /s, the member where a 1e-3 µm separation made the kernel's estimate
+/// +2409 /s, docs/MODEL.md) and a clearly chaotic one (4000 rpm, about +400
+/// /s), and on the periodic ones the values agree within 10 % (measured:
+/// 0.2 %, 0.03 %, 4 %); the chaotic value is only a statistic (f32 and f64
+/// part ways within a few hundred cycles). The error estimates (spread of ten
+/// block means) agree within 10 % on the periodic ones too. With the full
+/// shadow (r and the common mode) the periodic references keep their
+/// agreement within 10 % whatever the sign: at 2000 rpm the period-1 orbit is
+/// unstable in the common mode and both give about +903 /s.
 #[test]
 fn gpu_lyapunov_shadow_matches_the_cpu_reference() {
     let Some(ctx) = common::gpu_context() else {
         return;
     };
-    let base = common::config(Variant::Improved, 2000.0);
     let members = [(2000.0, 0.8), (3000.0, 0.8), (10450.0, 1.6), (4000.0, 0.8)];
-    for (speed, ra) in members {
-        let grid = Grid::new(
-            vec![Variant::Improved],
-            vec![
-                Axis::numbers(keys::SPEED, vec![speed]),
-                Axis::numbers(&keys::RA, vec![ra]),
-                Axis::numbers(&keys::DIM, vec![base.surface.dim_1]),
-            ],
-            &base,
-        )
-        .expect("grid");
-        let plan = RunPlan::new(&base, 100, 100).with_lyapunov(&base, true);
-        let jobs = all_jobs(&grid, &base);
-        let candidate = &ctx.integrate(&jobs, &plan, &|_| {}).expect("integrates")[0];
-        let reference = sweep_member::<f64>(&jobs[0], &plan);
-        let (g, c) = (
-            candidate.lyapunov.expect("GPU estimate"),
-            reference.lyapunov.expect("CPU estimate"),
-        );
-        eprintln!(
-            "{speed} rpm, Ra {ra}: GPU {:.2} ± {:.3} /s, CPU {:.2} ± {:.3} /s over {} cycles",
-            g.per_second, g.error_per_second, c.per_second, c.error_per_second, g.cycles
-        );
-        assert_eq!(g.cycles, c.cycles);
-        // The error estimate: the same ten blocks of ten cycles on both.
-        assert_eq!((g.blocks, c.blocks), (10, 10));
-        assert!(g.error_per_second > 0.0 && c.error_per_second > 0.0);
-        if speed == 4000.0 {
-            let threshold = base.analysis.chaos_lle_per_cycle;
-            assert!(c.per_cycle > threshold && g.per_cycle > threshold);
-        } else {
-            assert!(c.per_second < 0.0 && g.per_second < 0.0);
+    for direction in [ShadowDirection::Symmetric, ShadowDirection::Full] {
+        // On the symmetric start, whose orbits these values describe.
+        let mut base = common::on_subspace(common::config(Variant::Improved, 2000.0));
+        base.analysis.lyapunov_shadow = direction;
+        for (speed, ra) in members {
+            let grid = Grid::new(
+                vec![Variant::Improved],
+                vec![
+                    Axis::numbers(keys::SPEED, vec![speed]),
+                    Axis::numbers(&keys::RA, vec![ra]),
+                    Axis::numbers(&keys::DIM, vec![base.surface.dim_1]),
+                ],
+                &base,
+            )
+            .expect("grid");
+            let plan = RunPlan::new(&base, 100, 100).with_lyapunov(&base, true);
+            let jobs = all_jobs(&grid, &base);
+            let candidate = &ctx.integrate(&jobs, &plan, &|_| {}).expect("integrates")[0];
+            let reference = sweep_member::<f64>(&jobs[0], &plan);
+            let (g, c) = (
+                candidate.lyapunov.expect("GPU estimate"),
+                reference.lyapunov.expect("CPU estimate"),
+            );
+            eprintln!(
+                "{direction:?} shadow, {speed} rpm, Ra {ra}: GPU {:.2} ± {:.3} /s, CPU {:.2} ± {:.3} /s over {} cycles",
+                g.per_second, g.error_per_second, c.per_second, c.error_per_second, g.cycles
+            );
+            assert_eq!(g.cycles, c.cycles);
+            // The error estimate: the same ten blocks of ten cycles on both.
+            assert_eq!((g.blocks, c.blocks), (10, 10));
+            if speed == 4000.0 {
+                let threshold = base.analysis.chaos_lle_per_cycle;
+                assert!(c.per_cycle > threshold && g.per_cycle > threshold);
+                continue;
+            }
             assert!((g.per_second - c.per_second).abs() < 0.10 * c.per_second.abs());
-            // Measured: 0.07 %, 0.05 %, 6 %.
-            let spread = (g.error_per_second - c.error_per_second).abs();
-            assert!(spread < 0.10 * c.error_per_second);
+            if direction == ShadowDirection::Symmetric {
+                assert!(c.per_second < 0.0 && g.per_second < 0.0);
+                assert!(g.error_per_second > 0.0 && c.error_per_second > 0.0);
+                // Measured: 0.07 %, 0.05 %, 6 %.
+                let spread = (g.error_per_second - c.error_per_second).abs();
+                assert!(spread < 0.10 * c.error_per_second);
+            }
         }
     }
 }

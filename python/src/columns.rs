@@ -152,6 +152,9 @@ pub fn member_table(rows: &[MemberRow]) -> Table {
         f(|m| m.lyapunov_error_per_second),
     );
     t.push("lyapunov_blocks", u(|m| m.lyapunov_blocks));
+    t.push("common_x_max_um", f(|m| m.common_x_max_um));
+    t.push("common_y_max_um", f(|m| m.common_y_max_um));
+    t.push("asymmetric", b(|m| m.asymmetric));
     t.push("spectrum_peak_order", f(|m| m.spectrum_peak_order));
     t.push("spectrum_peak_um", f(|m| m.spectrum_peak_um));
     t.push("diverged", b(|m| m.diverged));

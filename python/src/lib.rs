@@ -129,6 +129,8 @@ pub fn summary_dict<'py>(py: Python<'py>, s: &RunSummary) -> PyResult<Bound<'py,
     d.set_item("lyapunov_error_per_cycle", s.lyapunov_error_per_cycle)?;
     d.set_item("lyapunov_error_per_second", s.lyapunov_error_per_second)?;
     d.set_item("lyapunov_blocks", s.lyapunov_blocks)?;
+    d.set_item("common_x_max_um", s.common_x_max_um)?;
+    d.set_item("common_y_max_um", s.common_y_max_um)?;
     Ok(d)
 }
 
@@ -238,30 +240,7 @@ fn simulate<'py>(
     let (config, trajectory, lle) = (&run.config, &run.trajectory, run.lyapunov);
     let precision = run.precision.name();
     let summary: &Summary = &run.summary;
-    let surface = &config.surface;
-    let run_summary = RunSummary {
-        model: config.run.model.name().to_string(),
-        speed_rpm: config.run.speed_rpm,
-        ra_1_um: surface.ra_1_um,
-        ra_2_um: surface.ra_2_um,
-        dim_1: surface.dim_1,
-        dim_2: surface.dim_2,
-        samples: summary.samples as u64,
-        dte_pp_um: summary.dte_pp_um,
-        alpha_pp_deg: summary.alpha_pp_deg,
-        surface_share: summary.surface_share,
-        separation_share: summary.separation_share,
-        back_share: summary.back_share,
-        ldmf: summary.ldmf,
-        poincare_distinct: summary.poincare_distinct as u32,
-        precision: precision.to_string(),
-        lyapunov_computed: lle.is_some(),
-        lyapunov_per_cycle: lle.map(|l| l.per_cycle).unwrap_or(0.0),
-        lyapunov_per_second: lle.map(|l| l.per_second).unwrap_or(0.0),
-        lyapunov_error_per_cycle: lle.map_or(0.0, |l| l.error_per_cycle),
-        lyapunov_error_per_second: lle.map_or(0.0, |l| l.error_per_second),
-        lyapunov_blocks: lle.map_or(0, |l| l.blocks),
-    };
+    let run_summary = gearsweep::output::run_file::run_summary(config, summary, precision, lle);
     let provenance = run
         .write()
         .map_err(|e| GearsweepError::new_err(e.to_string()))?

@@ -254,7 +254,7 @@ pub fn attractor_messages(grid: &Grid, points: &[PointAttractors]) -> Vec<PointA
             axis_values: p.coords[..grid.axes.len()].to_vec(),
             branch: p.branch,
             starts: p.starts,
-            classes: p.attractors.iter().map(|a| a.class.name()).collect(),
+            classes: p.attractors.iter().map(|a| a.label()).collect(),
             start_counts: p.attractors.iter().map(|a| a.starts).collect(),
             first_members: p.attractors.iter().map(|a| a.first_member).collect(),
             basin: p.basin.iter().map(|&b| b as u32).collect(),

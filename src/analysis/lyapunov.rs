@@ -26,6 +26,7 @@
 //! shaders/sweep.wgsl.
 
 use crate::integrate::{bounded, initial_state, run};
+use crate::model::params::ShadowDirection;
 use crate::model::{Config, Params, Real, State};
 
 /// Indices of the free rotation, left out of the separation.
@@ -141,6 +142,8 @@ pub struct ShadowPlan {
     pub align_cycles: u32,
     /// Blocks of the recorded cycles for the error estimate.
     pub blocks: u32,
+    /// The direction the shadow starts in.
+    pub direction: ShadowDirection,
 }
 
 impl ShadowPlan {
@@ -149,7 +152,14 @@ impl ShadowPlan {
             separation_um: config.analysis.lyapunov_separation_um,
             align_cycles: config.analysis.lyapunov_align_cycles,
             blocks: config.analysis.lyapunov_blocks,
+            direction: config.analysis.lyapunov_shadow,
         }
+    }
+
+    /// (Δr, Δx1 = Δy1 = Δx2 = Δy2) of the shadow's start from the
+    /// reference, µm ([`ShadowDirection::offsets`]).
+    pub fn start_offsets(&self) -> (f64, f64) {
+        self.direction.offsets(self.separation_um)
     }
 
     /// Averaged cycles per block, for `recorded` recorded cycles.
@@ -170,6 +180,8 @@ impl ShadowPlan {
 pub struct Shadow<T: Real> {
     pub state: State<T>,
     separation: T,
+    /// The start's offsets (Δr, Δ of each bearing displacement), µm.
+    offsets: (T, T),
     /// The cycle at whose start the shadow is placed d0 from the reference.
     start_cycle: u64,
     /// Σ ln(d/d0) over the averaged renormalisations.
@@ -203,6 +215,10 @@ impl<T: Real> Shadow<T> {
         Shadow {
             state: State::<T>::zeros(),
             separation: T::c(plan.separation_um),
+            offsets: {
+                let (r, common) = plan.start_offsets();
+                (T::c(r), T::c(common))
+            },
             start_cycle: plan.start_cycle(transient),
             log_sum: 0.0,
             cycles: 0,
@@ -221,11 +237,19 @@ impl<T: Real> Shadow<T> {
         (cycle >= self.start_cycle && !self.failed).then_some(&mut self.state)
     }
 
-    /// Places the shadow at `reference` with r moved by d0 (along the DTE
-    /// direction). Mirror: the shadow's start in `main` of shaders/sweep.wgsl.
+    /// Places the shadow at `reference` moved by d0 in the plan's direction:
+    /// along r, and with the full direction along the common mode too (x1,
+    /// y1, x2, y2 each moved alike, so x1 + x2 and y1 + y2 leave zero).
+    /// Mirror: the shadow's start in `main` of shaders/sweep.wgsl.
     fn start(&mut self, reference: &State<T>) {
         self.state = *reference;
-        self.state[4] += self.separation;
+        let (r, common) = self.offsets;
+        self.state[4] += r;
+        if common != T::zero() {
+            for i in 0..4 {
+                self.state[i] += common;
+            }
+        }
     }
 
     /// At the end of mesh cycle `cycle`, from the start cycle on: renormalises

@@ -99,6 +99,9 @@ pub struct Summary {
     pub poincare: Vec<(f64, f64)>,
     /// Distinct Poincaré points under the tolerance.
     pub poincare_distinct: usize,
+    /// Largest |x1 + x2| and |y1 + y2| over the recorded steps, µm: the
+    /// common mode, zero on the symmetric subspace.
+    pub common_max_um: [f64; 2],
     /// DTE amplitude spectrum: (f / f_m, µm) up to SPECTRUM_ORDERS.
     pub spectrum: Vec<(f64, f64)>,
 }
@@ -177,6 +180,10 @@ impl Trajectory {
             ldmf: max_force / self.static_force_n,
             poincare,
             poincare_distinct,
+            common_max_um: [
+                range(self.records.iter().map(|r| (r.state[0] + r.state[2]).abs())).1,
+                range(self.records.iter().map(|r| (r.state[1] + r.state[3]).abs())).1,
+            ],
             spectrum: super::spectrum::amplitude_spectrum(
                 &self.records.iter().map(|r| r.dte_um).collect::<Vec<_>>(),
                 self.steps_per_cycle,

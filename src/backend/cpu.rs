@@ -116,7 +116,10 @@ fn member_run_until<T: Real>(
         shadow
             .as_mut()
             .map(|shadow| shadow as &mut dyn crate::integrate::Companion<T>),
-        |sample| acc.record(sample.step, sample.snapshot),
+        |sample| {
+            let common = crate::integrate::common_mode(sample.state);
+            acc.record(sample.step, common, sample.snapshot)
+        },
         &|| !stop.is_requested(),
     );
     match outcome {

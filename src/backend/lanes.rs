@@ -639,9 +639,12 @@ fn cycles(
             let j = 2 * step as usize;
             let (next, snapshot) = rk4_step(s, &stages[j..j + 3], p);
             if recording {
+                // Mirror: integrate::common_mode.
+                let (cx, cy) = (s[0] + s[2], s[1] + s[3]);
                 for (lane, acc) in accs.iter_mut().enumerate() {
                     if acc.diverged_cycle.is_none() {
-                        acc.record(step, &lane_snapshot(&snapshot, lane));
+                        let common = (cx.as_array_ref()[lane], cy.as_array_ref()[lane]);
+                        acc.record(step, common, &lane_snapshot(&snapshot, lane));
                     }
                 }
             }

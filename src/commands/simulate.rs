@@ -129,6 +129,7 @@ fn document(
         "ldmf": s.ldmf,
         "poincare_distinct": s.poincare_distinct,
         "poincare_points": s.poincare.len(),
+        "common_max_um": s.common_max_um,
         "spectrum_lines": lines,
         "lyapunov": lyapunov,
         "files": files,
@@ -177,6 +178,16 @@ fn print_summary(config: &Config, precision: Precision, s: &Summary, seconds: f6
         s.poincare_distinct,
         s.poincare.len(),
         config.run.poincare_tolerance
+    );
+    outln!(
+        "  common mode max           {:>10.3e} µm |x1 + x2|, {:.3e} µm |y1 + y2|{}",
+        s.common_max_um[0],
+        s.common_max_um[1],
+        if s.common_max_um[0].max(s.common_max_um[1]) > config.analysis.symmetry_tolerance_um {
+            " (off the symmetric subspace)"
+        } else {
+            ""
+        }
     );
     let lines: Vec<String> = strongest_lines(&s.spectrum, 4)
         .iter()

@@ -173,12 +173,28 @@ pub trait Companion<T: Real> {
     fn cycle_end(&mut self, cycle: u64, reference: &State<T>, recording: bool);
 }
 
-/// Initial condition: gears centred, drive-side teeth in contact under the static
-/// load (r = u1 − u2 = b0 + F_s / k_m), at rest relative to the nominal rotation.
+/// Initial condition: the static equilibrium — gears centred, drive-side
+/// teeth in contact under the static load (r = u1 − u2 = b0 + F_s / k_m), at
+/// rest relative to the nominal rotation — moved by `[start]`'s offsets of
+/// the bearing displacements and rates (`p.start_offset`; zero by default,
+/// docs/MODEL.md "Off the symmetric subspace").
 pub fn initial_state<T: Real>(p: &Params<T>) -> State<T> {
     let mut state = State::<T>::zeros();
     state[4] = p.backlash_half_um + p.static_force_n / p.km_n_per_um;
+    for (s, d) in state.iter_mut().zip(p.start_offset) {
+        if d != 0.0 {
+            *s += T::c(d);
+        }
+    }
     state
+}
+
+/// The common mode of a state: (x1 + x2, y1 + y2), µm. Zero, to the last
+/// bit, on the symmetric subspace x2 = −x1, y2 = −y1 that identical gears and
+/// bearings leave invariant (docs/MODEL.md, "Off the symmetric subspace").
+/// Mirror: the common mode in `accumulate` of shaders/sweep.wgsl.
+pub fn common_mode<T: Real>(s: &State<T>) -> (T, T) {
+    (s[0] + s[2], s[1] + s[3])
 }
 
 /// The state member `start` integrates from: the static equilibrium

@@ -101,6 +101,10 @@ pub struct Params<T: Real> {
     /// ω1 r_b1 and ω2 r_b2 in m/s per µm of arm: ω_i in rad/s × 1e-6.
     pub omega_1_m_per_um: T,
     pub omega_2_m_per_um: T,
+
+    /// `[start]`: offsets of the start from the static equilibrium in the
+    /// state's order, µm and µm per mesh period (f64: added once, at t = 0).
+    pub start_offset: [f64; super::rhs::STATE_DIM],
 }
 
 impl<T: Real> Params<T> {
@@ -223,6 +227,7 @@ impl<T: Real> Params<T> {
             xu,
             omega_1_m_per_um: T::c(omega_1 * um),
             omega_2_m_per_um: T::c(omega_2 * um),
+            start_offset: config.start.offsets(),
         }
     }
 

@@ -277,6 +277,106 @@ impl Default for RunConfig {
     }
 }
 
+/// Largest start offset of a bearing displacement in `[start]`, µm: ten
+/// default bearing half-clearances, a tenth of the divergence bound.
+pub const MAX_START_OFFSET_UM: f64 = 100.0;
+/// Largest start offset of a bearing velocity in `[start]`, µm per mesh
+/// period: an oscillation of MAX_START_OFFSET_UM at the mesh frequency.
+pub const MAX_START_RATE: f64 = std::f64::consts::TAU * MAX_START_OFFSET_UM;
+
+/// Where a run starts, relative to the static equilibrium (docs/MODEL.md,
+/// "Off the symmetric subspace"): offsets of the bearing displacements (µm)
+/// and of their rates (µm per mesh period) at t = 0. Not in the paper. The
+/// two gears and bearings of Table 1 are identical, so x2 = −x1, y2 = −y1 is
+/// an invariant subspace: a start with x1 + x2 = y1 + y2 = 0 never leaves it,
+/// and any other start can.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct StartConfig {
+    pub x1_um: f64,
+    pub y1_um: f64,
+    pub x2_um: f64,
+    pub y2_um: f64,
+    /// µm per mesh period.
+    pub x1_rate: f64,
+    pub y1_rate: f64,
+    pub x2_rate: f64,
+    pub y2_rate: f64,
+}
+
+/// The default start asymmetry: gear 1's centre moved by 1 nm in x and in y
+/// (docs/MODEL.md, "Off the symmetric subspace": chosen on the evidence
+/// there; `configs/symmetric.toml` restores the symmetric start).
+pub const DEFAULT_START_ASYMMETRY_UM: f64 = 1.0e-3;
+
+impl Default for StartConfig {
+    fn default() -> Self {
+        StartConfig {
+            x1_um: DEFAULT_START_ASYMMETRY_UM,
+            y1_um: DEFAULT_START_ASYMMETRY_UM,
+            x2_um: 0.0,
+            y2_um: 0.0,
+            x1_rate: 0.0,
+            y1_rate: 0.0,
+            x2_rate: 0.0,
+            y2_rate: 0.0,
+        }
+    }
+}
+
+impl StartConfig {
+    /// The offsets in the state's order (`model::rhs`: [x1, y1, x2, y2, r, m,
+    /// x1', y1', x2', y2', r', m']).
+    pub fn offsets(&self) -> [f64; super::rhs::STATE_DIM] {
+        let mut d = [0.0; super::rhs::STATE_DIM];
+        d[..4].copy_from_slice(&[self.x1_um, self.y1_um, self.x2_um, self.y2_um]);
+        d[6..10].copy_from_slice(&[self.x1_rate, self.y1_rate, self.x2_rate, self.y2_rate]);
+        d
+    }
+
+    /// (name, value, whether a displacement) of every key, for validation.
+    fn named(&self) -> [(&'static str, f64, bool); 8] {
+        [
+            ("start.x1_um", self.x1_um, true),
+            ("start.y1_um", self.y1_um, true),
+            ("start.x2_um", self.x2_um, true),
+            ("start.y2_um", self.y2_um, true),
+            ("start.x1_rate", self.x1_rate, false),
+            ("start.y1_rate", self.y1_rate, false),
+            ("start.x2_rate", self.x2_rate, false),
+            ("start.y2_rate", self.y2_rate, false),
+        ]
+    }
+}
+
+/// The direction the Lyapunov shadow starts in (docs/MODEL.md, "Largest
+/// Lyapunov exponent"). Not in the paper.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ShadowDirection {
+    /// r moved by d0: a shadow of a symmetric reference stays on the
+    /// symmetric subspace, and the exponent is the subspace's.
+    Symmetric,
+    /// Half of d0² along r and half along the common mode (x1, y1, x2, y2
+    /// each moved by d0 / (2√2)): the exponent of the gear pair, which an
+    /// instability only an asymmetric perturbation excites raises.
+    Full,
+}
+
+impl ShadowDirection {
+    /// (Δr, Δx1 = Δy1 = Δx2 = Δy2) of a shadow start at scaled distance
+    /// `d0`, µm.
+    pub fn offsets(self, d0: f64) -> (f64, f64) {
+        match self {
+            ShadowDirection::Symmetric => (d0, 0.0),
+            ShadowDirection::Full => (
+                d0 * std::f64::consts::FRAC_1_SQRT_2,
+                d0 * 0.5 * std::f64::consts::FRAC_1_SQRT_2,
+            ),
+        }
+    }
+}
+
 /// The analyses of a run or a sweep member (docs/MODEL.md,
 /// "Analyses"): none of these is in the paper.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -287,6 +387,8 @@ pub struct AnalysisConfig {
     pub period_limit: u32,
     /// Lyapunov shadow: separation from the reference in the scaled state, µm.
     pub lyapunov_separation_um: f64,
+    /// Lyapunov shadow: the direction it starts in from the reference.
+    pub lyapunov_shadow: ShadowDirection,
     /// Lyapunov shadow: cycles before the recording in which the separation
     /// aligns with the most expanding direction (renormalised, not averaged).
     pub lyapunov_align_cycles: u32,
@@ -295,6 +397,10 @@ pub struct AnalysisConfig {
     pub lyapunov_blocks: u32,
     /// A non-periodic member with an LLE above this (per mesh period) is chaotic.
     pub chaos_lle_per_cycle: f64,
+    /// A member whose common mode (max |x1 + x2|, |y1 + y2| over the record)
+    /// exceeds this, µm, left the symmetric subspace: its class is reported
+    /// as asymmetric (docs/MODEL.md, "Off the symmetric subspace").
+    pub symmetry_tolerance_um: f64,
     /// Decimated DTE series kept for a sweep's spectra: samples per mesh period
     /// (block means of steps_per_cycle / this steps; the largest divisor of
     /// steps_per_cycle not above this is used).
@@ -309,9 +415,11 @@ impl Default for AnalysisConfig {
         AnalysisConfig {
             period_limit: 32,
             lyapunov_separation_um: 0.1,
+            lyapunov_shadow: ShadowDirection::Full,
             lyapunov_align_cycles: 50,
             lyapunov_blocks: 10,
             chaos_lle_per_cycle: 0.01,
+            symmetry_tolerance_um: 0.01,
             spectrum_samples_per_cycle: 16,
             spectrum_max_order: 4.0,
         }
@@ -329,6 +437,7 @@ pub struct Config {
     pub surface: SurfaceConfig,
     pub friction: FrictionConfig,
     pub run: RunConfig,
+    pub start: StartConfig,
     pub analysis: AnalysisConfig,
 }
 
@@ -371,6 +480,7 @@ impl Config {
         self.validate_surface()?;
         self.validate_friction()?;
         self.validate_run()?;
+        self.validate_start()?;
         self.validate_analysis()?;
         self.validate_contact_ratio()
     }
@@ -524,6 +634,24 @@ impl Config {
         Ok(())
     }
 
+    /// The `[start]` values.
+    fn validate_start(&self) -> Result<(), ModelError> {
+        for (name, value, displacement) in self.start.named() {
+            let (bound, unit) = if displacement {
+                (MAX_START_OFFSET_UM, "um")
+            } else {
+                (MAX_START_RATE, "um per mesh period")
+            };
+            check(
+                name,
+                value,
+                value.abs() <= bound,
+                &format!("-{bound:.1} to {bound:.1} {unit}"),
+            )?;
+        }
+        Ok(())
+    }
+
     /// The `[analysis]` values.
     fn validate_analysis(&self) -> Result<(), ModelError> {
         let a = &self.analysis;
@@ -554,6 +682,12 @@ impl Config {
             a.chaos_lle_per_cycle,
             a.chaos_lle_per_cycle >= 0.0,
             ">= 0 (finite)",
+        )?;
+        check(
+            "analysis.symmetry_tolerance_um",
+            a.symmetry_tolerance_um,
+            a.symmetry_tolerance_um > 0.0,
+            "> 0 um (finite)",
         )?;
         let samples = a.spectrum_samples_per_cycle;
         if samples < 2 {

@@ -173,11 +173,7 @@ impl BasinImage {
             .take(own)
             .map(|&a| {
                 let attractor = &point.attractors[a];
-                format!(
-                    "{}, {:.1} %",
-                    attractor.class.name(),
-                    percent(attractor.starts)
-                )
+                format!("{}, {:.1} %", attractor.label(), percent(attractor.starts))
             })
             .collect();
         let small: u32 = by_size

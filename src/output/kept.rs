@@ -76,6 +76,7 @@ pub fn recorded_record(
         dte_rate_max_m_per_s: m.dte_rate_max_m_per_s,
         alpha_min_rad: m.alpha_min_deg.to_radians(),
         alpha_max_rad: m.alpha_max_deg.to_radians(),
+        common_max_um: [m.common_x_max_um, m.common_y_max_um],
         diverged_cycle: m.diverged.then_some(m.diverged_cycle),
         lyapunov,
         lyapunov_requested,
@@ -108,6 +109,8 @@ pub fn recorded_analysed(
         back_share: summary.back_share,
         dte_pp_um: summary.dte_pp_um,
         alpha_pp_deg: summary.alpha_pp_deg,
+        common_mode_um: summary.common_x_max_um.max(summary.common_y_max_um),
+        symmetric: !summary.asymmetric,
     };
     let spectrum = spectrum
         .map(|s| {

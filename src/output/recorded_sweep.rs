@@ -17,11 +17,11 @@ use super::schema::{MemberPoincare, MemberSpectrum, MemberSummary, PointAttracto
 use super::sweep_file::{member_spec, sweep_parts_of, sweep_records_of};
 use super::sweep_plot::SweepPoint;
 use super::OutputError;
-use crate::analysis::classify::ResponseClass;
 use crate::model::{ModelError, Variant};
 use crate::sweep::attractors::{Attractor, PointAttractors, UNPLACED};
 use crate::sweep::grid::MAX_AXES;
 use crate::sweep::maps::{MapMetric, MetricMap};
+use crate::sweep::records::parse_class_label;
 use crate::sweep::{MemberRecord, Sweep, SweepOptions};
 
 /// What the figures of a recorded sweep are drawn from.
@@ -205,7 +205,7 @@ fn point_attractors(
         .zip(&set.start_counts)
         .zip(&set.first_members)
         .map(|((class, &starts), first)| {
-            let class = ResponseClass::from_name(class)?;
+            let class = parse_class_label(class)?;
             Some(Attractor::recorded(records.get(first)?, class, starts))
         })
         .collect::<Option<Vec<Attractor>>>()?;

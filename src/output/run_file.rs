@@ -144,6 +144,42 @@ pub fn gear_state(r: &crate::analysis::Record) -> GearState {
     }
 }
 
+/// The `/run/summary` message of a run (the record's and the Python
+/// package's one builder).
+pub fn run_summary(
+    config: &Config,
+    summary: &Summary,
+    precision: &str,
+    lyapunov: Option<Lyapunov>,
+) -> RunSummary {
+    let surface = &config.surface;
+    RunSummary {
+        model: config.run.model.name().to_string(),
+        speed_rpm: config.run.speed_rpm,
+        ra_1_um: surface.ra_1_um,
+        ra_2_um: surface.ra_2_um,
+        dim_1: surface.dim_1,
+        dim_2: surface.dim_2,
+        samples: summary.samples as u64,
+        dte_pp_um: summary.dte_pp_um,
+        alpha_pp_deg: summary.alpha_pp_deg,
+        surface_share: summary.surface_share,
+        separation_share: summary.separation_share,
+        back_share: summary.back_share,
+        ldmf: summary.ldmf,
+        poincare_distinct: summary.poincare_distinct as u32,
+        precision: precision.to_string(),
+        lyapunov_computed: lyapunov.is_some(),
+        lyapunov_per_cycle: lyapunov.map(|l| l.per_cycle).unwrap_or(0.0),
+        lyapunov_per_second: lyapunov.map(|l| l.per_second).unwrap_or(0.0),
+        lyapunov_error_per_cycle: lyapunov.map_or(0.0, |l| l.error_per_cycle),
+        lyapunov_error_per_second: lyapunov.map_or(0.0, |l| l.error_per_second),
+        lyapunov_blocks: lyapunov.map_or(0, |l| l.blocks),
+        common_x_max_um: summary.common_max_um[0],
+        common_y_max_um: summary.common_max_um[1],
+    }
+}
+
 fn fill(
     recorder: &mut Recorder,
     run: &SimulationRun<'_>,
@@ -198,30 +234,7 @@ fn fill(
         }
     }
 
-    let surface = &config.surface;
-    let message = RunSummary {
-        model: config.run.model.name().to_string(),
-        speed_rpm: config.run.speed_rpm,
-        ra_1_um: surface.ra_1_um,
-        ra_2_um: surface.ra_2_um,
-        dim_1: surface.dim_1,
-        dim_2: surface.dim_2,
-        samples: summary.samples as u64,
-        dte_pp_um: summary.dte_pp_um,
-        alpha_pp_deg: summary.alpha_pp_deg,
-        surface_share: summary.surface_share,
-        separation_share: summary.separation_share,
-        back_share: summary.back_share,
-        ldmf: summary.ldmf,
-        poincare_distinct: summary.poincare_distinct as u32,
-        precision: precision.to_string(),
-        lyapunov_computed: lyapunov.is_some(),
-        lyapunov_per_cycle: lyapunov.map(|l| l.per_cycle).unwrap_or(0.0),
-        lyapunov_per_second: lyapunov.map(|l| l.per_second).unwrap_or(0.0),
-        lyapunov_error_per_cycle: lyapunov.map_or(0.0, |l| l.error_per_cycle),
-        lyapunov_error_per_second: lyapunov.map_or(0.0, |l| l.error_per_second),
-        lyapunov_blocks: lyapunov.map_or(0, |l| l.blocks),
-    };
+    let message = run_summary(config, summary, precision, lyapunov);
     recorder.write(summary_channel, last_ns, &message)?;
     let spectrum = DteSpectrum {
         frequency_order: summary.spectrum.iter().map(|s| s.0).collect(),

@@ -163,6 +163,11 @@ proto_message! {
         lyapunov_error_per_cycle: f64 = "19" as double,
         lyapunov_error_per_second: f64 = "20" as double,
         lyapunov_blocks: u64 = "21" as uint64,
+        /// The common mode: largest |x1 + x2| and |y1 + y2| over the
+        /// recorded steps (µm; 0 on the symmetric subspace, and in files
+        /// written before it was recorded).
+        common_x_max_um: f64 = "22" as double,
+        common_y_max_um: f64 = "23" as double,
     }
 }
 
@@ -241,6 +246,15 @@ proto_message! {
         lyapunov_error_per_cycle: f64 = "42" as double,
         lyapunov_error_per_second: f64 = "43" as double,
         lyapunov_blocks: u64 = "44" as uint64,
+        /// The common mode: largest |x1 + x2| and |y1 + y2| over the
+        /// recorded steps (µm; NaN when diverged; 0 in files written before
+        /// it was recorded, whose members all started on the subspace).
+        common_x_max_um: f64 = "45" as double,
+        common_y_max_um: f64 = "46" as double,
+        /// The member left the symmetric subspace: its common mode exceeds
+        /// `analysis.symmetry_tolerance_um` (its class is reported as
+        /// "… (asymmetric)").
+        asymmetric: bool = "47" as bool,
     }
 }
 

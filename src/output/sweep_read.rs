@@ -132,7 +132,7 @@ pub fn sweep_records_of(
 }
 
 /// The per-member map values of a `/sweep/member` summary, in MapMetric::ALL order.
-pub fn summary_map_row(m: &MemberSummary) -> [f64; 6] {
+pub fn summary_map_row(m: &MemberSummary) -> [f64; crate::sweep::maps::METRICS] {
     [
         m.class_code as f64,
         if m.lyapunov_computed {
@@ -144,5 +144,6 @@ pub fn summary_map_row(m: &MemberSummary) -> [f64; 6] {
         m.back_share,
         m.dte_pp_um,
         m.alpha_pp_deg,
+        m.common_x_max_um.max(m.common_y_max_um),
     ]
 }

@@ -22,6 +22,7 @@ use std::collections::BTreeMap;
 
 use super::check::hausdorff;
 use super::grid::{Grid, MAX_AXES};
+use super::records::class_label;
 use super::{Analysed, MemberRecord, Sink, SweepError};
 use crate::analysis::classify::ResponseClass;
 use crate::model::Variant;
@@ -46,6 +47,9 @@ pub const UNPLACED: u16 = u16::MAX - 1;
 #[derive(Clone, Debug, PartialEq)]
 pub struct Attractor {
     pub class: ResponseClass,
+    /// Whether it lies on the symmetric subspace (`MemberMetrics::symmetric`):
+    /// a symmetric and an asymmetric orbit of one class are two attractors.
+    pub symmetric: bool,
     /// Starts that reached it.
     pub starts: u32,
     /// The grid index of the first member that reached it.
@@ -62,13 +66,14 @@ pub struct Attractor {
 }
 
 impl Attractor {
-    fn of(record: &MemberRecord, class: ResponseClass) -> Attractor {
+    fn of(record: &MemberRecord, (class, symmetric): (ResponseClass, bool)) -> Attractor {
         let scale = (
             record.dte_pp_um().max(1e-12),
             (record.dte_rate_max_m_per_s - record.dte_rate_min_m_per_s).max(1e-12),
         );
         Attractor {
             class,
+            symmetric,
             starts: 1,
             first_member: record.spec.index,
             poincare: record.poincare.clone(),
@@ -81,16 +86,21 @@ impl Attractor {
     /// The attractor a file records as reached by `starts` starts, the first
     /// of them `record` (read back): its points and grouping scale are that
     /// member's, as when the sweep found it.
-    pub fn recorded(record: &MemberRecord, class: ResponseClass, starts: u32) -> Attractor {
+    pub fn recorded(record: &MemberRecord, class: (ResponseClass, bool), starts: u32) -> Attractor {
         Attractor {
             starts,
             ..Attractor::of(record, class)
         }
     }
 
-    /// Whether `record` (of `class`) reaches this attractor.
-    fn holds(&self, record: &MemberRecord, class: ResponseClass) -> bool {
-        if class != self.class {
+    /// Its class as reports name it ([`class_label`]).
+    pub fn label(&self) -> String {
+        class_label(self.class, self.symmetric)
+    }
+
+    /// Whether `record` (of `class`, symmetric or not) reaches this attractor.
+    fn holds(&self, record: &MemberRecord, (class, symmetric): (ResponseClass, bool)) -> bool {
+        if class != self.class || symmetric != self.symmetric {
             return false;
         }
         let distinct = match class {
@@ -103,7 +113,7 @@ impl Attractor {
     /// Whether `other` (e.g. the same point on the other continuation
     /// branch) is this attractor, by the grouping rule with this one's scale.
     pub fn matches(&self, other: &Attractor) -> bool {
-        self.same(other.class, &other.distinct, &other.moments)
+        self.symmetric == other.symmetric && self.same(other.class, &other.distinct, &other.moments)
     }
 
     /// `distinct`: the other set's distinct points (periodic classes).
@@ -202,11 +212,12 @@ impl PointAttractors {
             ResponseClass::Diverged => (4, 0),
             ResponseClass::Unknown => (5, 0),
         };
-        let mut by_class: BTreeMap<(u8, u32), (String, u32, u32)> = BTreeMap::new();
+        // (class order, asymmetric) → (label, starts, groups).
+        let mut by_class: BTreeMap<ClassOrder, (String, u32, u32)> = BTreeMap::new();
         for a in &self.attractors {
             let entry = by_class
-                .entry(order(a.class))
-                .or_insert_with(|| (a.class.name(), 0, 0));
+                .entry((order(a.class), !a.symmetric))
+                .or_insert_with(|| (a.label(), 0, 0));
             entry.1 += a.starts;
             entry.2 += 1;
         }
@@ -247,7 +258,10 @@ pub struct AttractorSink {
 
 /// A point's next start to place, and the later starts that arrived first
 /// (by start, with their class).
-type Waiting = (u32, BTreeMap<u32, (MemberRecord, ResponseClass)>);
+/// Where a class sorts in a summary: its order, then symmetric first.
+type ClassOrder = ((u8, u32), bool);
+
+type Waiting = (u32, BTreeMap<u32, (MemberRecord, (ResponseClass, bool))>);
 
 impl AttractorSink {
     pub fn new(grid: &Grid) -> AttractorSink {
@@ -272,7 +286,7 @@ impl AttractorSink {
 
     /// Places `record` now if every earlier start of its point is placed,
     /// then the waiting starts that follow it.
-    fn arrive(&mut self, record: &MemberRecord, class: ResponseClass) {
+    fn arrive(&mut self, record: &MemberRecord, class: (ResponseClass, bool)) {
         let spec = &record.spec;
         let point = spec.index / self.starts_per_point;
         let (next, later) = self.waiting.entry(point).or_default();
@@ -300,7 +314,7 @@ impl AttractorSink {
 
     /// Groups `record` into its point's attractors (greedily, against each
     /// group's first member).
-    fn place(&mut self, record: &MemberRecord, class: ResponseClass) {
+    fn place(&mut self, record: &MemberRecord, class: (ResponseClass, bool)) {
         let spec = &record.spec;
         let point = spec.index / self.starts_per_point;
         let starts = self.starts_per_point as usize;
@@ -337,7 +351,7 @@ impl AttractorSink {
 impl Sink for AttractorSink {
     fn accept(&mut self, members: &[Analysed]) -> Result<(), SweepError> {
         for Analysed { record, analysis } in members {
-            self.arrive(record, analysis.metrics.class);
+            self.arrive(record, (analysis.metrics.class, analysis.metrics.symmetric));
         }
         Ok(())
     }

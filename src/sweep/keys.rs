@@ -134,6 +134,14 @@ keys! {
     real friction.sign_smoothing, "", "friction sign smoothing";
     real friction.max_coefficient, "", "largest friction coefficient";
     word friction.gate, "", "Eq. 24 friction gate";
+    real start.x1_um, "µm", "start offset of x1 (µm)";
+    real start.y1_um, "µm", "start offset of y1 (µm)";
+    real start.x2_um, "µm", "start offset of x2 (µm)";
+    real start.y2_um, "µm", "start offset of y2 (µm)";
+    real start.x1_rate, "µm/T", "start offset of x1' (µm per mesh period)";
+    real start.y1_rate, "µm/T", "start offset of y1' (µm per mesh period)";
+    real start.x2_rate, "µm/T", "start offset of x2' (µm per mesh period)";
+    real start.y2_rate, "µm/T", "start offset of y2' (µm per mesh period)";
     real run.speed_rpm, "rpm", "gear 1 speed (rpm)";
 }
 

@@ -20,16 +20,23 @@ pub enum MapMetric {
     BackShare,
     DtePp,
     AlphaPp,
+    /// The common mode max(|x1 + x2|, |y1 + y2|), µm: where the symmetry
+    /// broke.
+    CommonMode,
 }
 
+/// Metrics a map row holds.
+pub const METRICS: usize = MapMetric::ALL.len();
+
 impl MapMetric {
-    pub const ALL: [MapMetric; 6] = [
+    pub const ALL: [MapMetric; 7] = [
         MapMetric::Class,
         MapMetric::Lle,
         MapMetric::Ldmf,
         MapMetric::BackShare,
         MapMetric::DtePp,
         MapMetric::AlphaPp,
+        MapMetric::CommonMode,
     ];
 
     /// Name in topics and file names.
@@ -41,6 +48,7 @@ impl MapMetric {
             MapMetric::BackShare => "back_share",
             MapMetric::DtePp => "dte_pp",
             MapMetric::AlphaPp => "alpha_pp",
+            MapMetric::CommonMode => "common_mode",
         }
     }
 
@@ -53,6 +61,7 @@ impl MapMetric {
             MapMetric::BackShare => "back-contact share",
             MapMetric::DtePp => "DTE peak-to-peak (µm)",
             MapMetric::AlphaPp => "pressure angle peak-to-peak (°)",
+            MapMetric::CommonMode => "common mode max |x1 + x2|, |y1 + y2| (µm)",
         }
     }
 
@@ -90,7 +99,7 @@ pub struct MapCollector {
     y_axis: SweepAxis,
     period_limit: u32,
     /// Per model: per cell, the metrics in MapMetric::ALL order.
-    cells: Vec<Vec<[f64; 6]>>,
+    cells: Vec<Vec<[f64; METRICS]>>,
 }
 
 impl MapCollector {
@@ -105,7 +114,7 @@ impl MapCollector {
             x_axis,
             y_axis,
             period_limit,
-            cells: vec![vec![[f64::NAN; 6]; cells]; grid.models.len()],
+            cells: vec![vec![[f64::NAN; METRICS]; cells]; grid.models.len()],
         })
     }
 
@@ -117,12 +126,13 @@ impl MapCollector {
             metrics.back_share,
             metrics.dte_pp_um,
             metrics.alpha_pp_deg,
+            metrics.common_mode_um,
         ];
         self.add_row(spec.index, row);
     }
 
     /// Member `index`'s values in MapMetric::ALL order (as read back from a file).
-    pub fn add_row(&mut self, index: u64, row: [f64; 6]) {
+    pub fn add_row(&mut self, index: u64, row: [f64; METRICS]) {
         let nx = self.grid.values(self.x_axis).len();
         let ix = self.grid.position(index, self.x_axis);
         let iy = self.grid.position(index, self.y_axis);
@@ -130,13 +140,19 @@ impl MapCollector {
         self.cells[model][iy * nx + ix] = row;
     }
 
-    /// Every map with at least one value (the LLE only with `--lyapunov`).
+    /// Every map with at least one value (the LLE only with `--lyapunov`;
+    /// the common mode only where some member left the symmetric subspace,
+    /// by any amount: a map of zeros says nothing).
     pub fn maps(&self) -> Vec<MetricMap> {
         let mut maps = Vec::new();
         for (m, cells) in self.cells.iter().enumerate() {
             for metric in MapMetric::ALL {
                 let values: Vec<f64> = cells.iter().map(|c| c[metric.index()]).collect();
-                if values.iter().all(|v| v.is_nan()) {
+                let empty = match metric {
+                    MapMetric::CommonMode => !values.iter().any(|v| *v > 0.0),
+                    _ => values.iter().all(|v| v.is_nan()),
+                };
+                if empty {
                     continue;
                 }
                 maps.push(MetricMap {

@@ -363,7 +363,7 @@ impl Sink for Tally {
         for Analysed { record, analysis } in members {
             *self
                 .classes
-                .entry(analysis.metrics.class.name())
+                .entry(analysis.metrics.class_label())
                 .or_default() += 1;
             if record.diverged() {
                 self.diverged.push(record.spec);

@@ -28,6 +28,9 @@ pub struct RawAccumulator {
     pub rate_max: f64,
     pub alpha_min_rad: f64,
     pub alpha_max_rad: f64,
+    /// Largest |x1 + x2| and |y1 + y2| over the recorded steps, µm: the
+    /// common mode, zero on the symmetric subspace (`integrate::common_mode`).
+    pub common_max_um: [f64; 2],
     /// Ring of the last K Poincaré points (q µm, q' µm per mesh period).
     pub poincare_ring: Vec<(f64, f64)>,
     /// Poincaré points seen so far (one per recorded cycle).
@@ -67,6 +70,7 @@ impl RawAccumulator {
             rate_max: f64::NEG_INFINITY,
             alpha_min_rad: f64::INFINITY,
             alpha_max_rad: f64::NEG_INFINITY,
+            common_max_um: [0.0; 2],
             poincare_ring: vec![(0.0, 0.0); poincare_k],
             poincare_seen: 0,
             diverged_cycle: None,
@@ -78,8 +82,10 @@ impl RawAccumulator {
         }
     }
 
-    /// Accumulates one recorded step (`step` 0 is the Poincaré section).
-    pub fn record<T: Real>(&mut self, step: u32, snapshot: &MeshSnapshot<T>) {
+    /// Accumulates one recorded step (`step` 0 is the Poincaré section):
+    /// its snapshot and the common mode (x1 + x2, y1 + y2) of the state the
+    /// step starts from.
+    pub fn record<T: Real>(&mut self, step: u32, common: (T, T), snapshot: &MeshSnapshot<T>) {
         let slot = match snapshot.state {
             MeshState::ToothSurface => 0,
             MeshState::Separation => 1,
@@ -96,6 +102,8 @@ impl RawAccumulator {
         self.rate_max = self.rate_max.max(rate);
         self.alpha_min_rad = self.alpha_min_rad.min(alpha);
         self.alpha_max_rad = self.alpha_max_rad.max(alpha);
+        self.common_max_um[0] = self.common_max_um[0].max(common.0.to_f64().abs());
+        self.common_max_um[1] = self.common_max_um[1].max(common.1.to_f64().abs());
         if step == 0 && !self.poincare_ring.is_empty() {
             let k = self.poincare_ring.len() as u64;
             self.poincare_ring[(self.poincare_seen % k) as usize] = (q, rate);
@@ -142,6 +150,9 @@ pub struct MemberRecord {
     pub dte_rate_max_m_per_s: f64,
     pub alpha_min_rad: f64,
     pub alpha_max_rad: f64,
+    /// Largest |x1 + x2| and |y1 + y2| over the recorded steps, µm (the
+    /// common mode; NaN read back from a file that did not record it).
+    pub common_max_um: [f64; 2],
     pub diverged_cycle: Option<u64>,
     /// Largest Lyapunov exponent, when the plan ran the shadow and it held.
     pub lyapunov: Option<Lyapunov>,
@@ -177,6 +188,39 @@ pub struct MemberMetrics {
     pub back_share: f64,
     pub dte_pp_um: f64,
     pub alpha_pp_deg: f64,
+    /// The common mode: the larger of max |x1 + x2| and max |y1 + y2| over
+    /// the recorded steps, µm (NaN when diverged or not recorded).
+    pub common_mode_um: f64,
+    /// Whether the member stayed on the symmetric subspace: its common mode
+    /// at most `analysis.symmetry_tolerance_um` (true when not recorded).
+    pub symmetric: bool,
+}
+
+impl MemberMetrics {
+    /// The class as reports name it: "period-1", or "period-1 (asymmetric)"
+    /// for a member whose common mode grew beyond the tolerance (an orbit
+    /// off the symmetric subspace is another attractor than the symmetric
+    /// one of the same period).
+    pub fn class_label(&self) -> String {
+        class_label(self.class, self.symmetric)
+    }
+}
+
+/// A [`class_label`] text: the class and whether it is symmetric.
+pub fn parse_class_label(text: &str) -> Option<(ResponseClass, bool)> {
+    match text.strip_suffix(" (asymmetric)") {
+        Some(class) => Some((ResponseClass::from_name(class)?, false)),
+        None => Some((ResponseClass::from_name(text)?, true)),
+    }
+}
+
+/// [`MemberMetrics::class_label`] of `class` and `symmetric`.
+pub fn class_label(class: ResponseClass, symmetric: bool) -> String {
+    if symmetric || class == ResponseClass::Diverged {
+        class.name()
+    } else {
+        format!("{} (asymmetric)", class.name())
+    }
 }
 
 impl MemberRecord {
@@ -207,6 +251,7 @@ impl MemberRecord {
             dte_rate_max_m_per_s: raw.rate_max * to_m_per_s,
             alpha_min_rad: raw.alpha_min_rad,
             alpha_max_rad: raw.alpha_max_rad,
+            common_max_um: raw.common_max_um,
             diverged_cycle: raw.diverged_cycle,
             lyapunov: raw
                 .lyapunov_sum
@@ -261,6 +306,8 @@ impl MemberRecord {
             back_share: unless_diverged(self.shares()[2]),
             dte_pp_um: unless_diverged(self.dte_pp_um()),
             alpha_pp_deg: unless_diverged(self.alpha_pp_deg()),
+            common_mode_um: unless_diverged(self.common_mode_um()),
+            symmetric: self.diverged() || self.stayed_symmetric(limits.symmetry_tolerance_um),
         }
     }
 
@@ -295,6 +342,23 @@ impl MemberRecord {
 
     pub fn dte_pp_um(&self) -> f64 {
         self.dte_max_um - self.dte_min_um
+    }
+
+    /// Whether the common mode stayed within `tolerance_um` (or was not
+    /// recorded).
+    fn stayed_symmetric(&self, tolerance_um: f64) -> bool {
+        let common = self.common_mode_um();
+        common.is_nan() || common <= tolerance_um
+    }
+
+    /// The larger of max |x1 + x2| and max |y1 + y2|, µm.
+    pub fn common_mode_um(&self) -> f64 {
+        let [x, y] = self.common_max_um;
+        if x.is_nan() || y.is_nan() {
+            f64::NAN
+        } else {
+            x.max(y)
+        }
     }
 
     pub fn alpha_pp_deg(&self) -> f64 {

@@ -25,6 +25,18 @@ pub fn config(model: Variant, speed_rpm: f64) -> Config {
     config
 }
 
+/// `config` started on the symmetric subspace: the default start asymmetry
+/// (`[start]`) removed (docs/MODEL.md, "Off the symmetric subspace").
+pub fn on_subspace(mut config: Config) -> Config {
+    config.start = gearsweep::model::params::StartConfig {
+        x1_um: 0.0,
+        y1_um: 0.0,
+        ..config.start
+    };
+    config.validate().expect("test configuration is valid");
+    config
+}
+
 /// Backlash, clearance, stiffness variation, roughness and friction removed:
 /// the linear 6-DOF system forced by the static transmission error.
 pub fn linear_config(speed_rpm: f64) -> Config {

@@ -284,9 +284,10 @@ gpu_struct! {
         lyapunov_block_sum: f32,
         lyapunov_block_mean: f32,
         lyapunov_block_m2: f32,
+        /// Largest |x1 + x2| and |y1 + y2| over the recorded steps (µm).
+        common_x_max_um: f32,
+        common_y_max_um: f32,
         pad_0: u32,
-        pad_1: u32,
-        pad_2: u32,
         shadow: [f32; STATE_DIM] as StateGpu,
     }
 }
@@ -309,8 +310,10 @@ gpu_struct! {
         series_len: u32,
         /// Averaged cycles per block of the LLE's error estimate.
         lyapunov_block_cycles: u32,
-        pad_0: u32,
-        pad_1: u32,
+        /// The shadow's start from the reference: Δr and the Δ of each of
+        /// x1, y1, x2, y2 (µm; analysis::lyapunov::ShadowPlan::start_offsets).
+        lyapunov_r_offset: f32,
+        lyapunov_common_offset: f32,
     }
 }
 

@@ -595,7 +595,10 @@ impl GpuContext {
                     lyapunov_block_cycles: plan
                         .lyapunov
                         .map_or(1, |l| l.block_cycles(plan.recorded_cycles as u64) as u32),
-                    ..DispatchInfoGpu::zeroed()
+                    lyapunov_r_offset: plan.lyapunov.map_or(0.0, |l| l.start_offsets().0 as f32),
+                    lyapunov_common_offset: plan
+                        .lyapunov
+                        .map_or(0.0, |l| l.start_offsets().1 as f32),
                 };
                 self.queue
                     .write_buffer(&buffers.dispatch, 0, bytemuck::bytes_of(&info));
@@ -746,6 +749,7 @@ fn raw_accumulator(
         rate_max: state.rate_max as f64,
         alpha_min_rad: state.alpha_min_rad as f64,
         alpha_max_rad: state.alpha_max_rad as f64,
+        common_max_um: [state.common_x_max_um as f64, state.common_y_max_um as f64],
         poincare_ring: ring.iter().map(|p| (p[0] as f64, p[1] as f64)).collect(),
         poincare_seen: state.poincare_seen as u64,
         diverged_cycle: (state.diverged != 0).then_some(state.diverged_cycle as u64),
