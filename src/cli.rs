@@ -284,6 +284,12 @@ pub struct SweepArgs {
     /// draws the basins of attraction.
     #[arg(long, value_name = "R0:R1:N,V0:V1:M", allow_hyphen_values = true)]
     pub initial_grid: Option<String>,
+    /// The state coordinates --initial moves (each within its box: ±b0 for r,
+    /// ±b for a bearing displacement, 2π times that for a rate) or the two
+    /// that --initial-grid spans: among r, r_rate, x1, y1, x2, y2, x1_rate,
+    /// y1_rate, x2_rate, y2_rate [default: r,r_rate].
+    #[arg(long, value_name = "COORDS")]
+    pub initial_over: Option<String>,
     /// Continuation along one axis: each member starts from the final state of
     /// its neighbour before it (up: ascending, down: descending, both).
     #[arg(long, value_name = "up|down|both")]

@@ -37,6 +37,7 @@ fn ensemble_spec(out: &Path, resume: Option<PathBuf>) -> SweepSpec {
         initial: Some(12),
         initial_seed: None,
         initial_grid: None,
+        initial_over: None,
         continuation: None,
         continuation_axis: None,
     };
@@ -230,6 +231,7 @@ fn a_continuation_job_refuses_a_shard_naming_the_flag() {
         initial: None,
         initial_seed: None,
         initial_grid: None,
+        initial_over: None,
         continuation: Some("up".to_string()),
         continuation_axis: None,
     };
@@ -256,6 +258,7 @@ fn a_grid_whose_size_overflows_64_bits_is_refused_naming_its_size() {
         initial: Some(65_536),
         initial_seed: None,
         initial_grid: None,
+        initial_over: None,
         continuation: None,
         continuation_axis: None,
     };
@@ -574,6 +577,7 @@ fn a_stopped_continuation_job_keeps_its_file_and_refuses_a_resume() {
         initial: None,
         initial_seed: None,
         initial_grid: None,
+        initial_over: None,
         continuation: Some("up".to_string()),
         continuation_axis: None,
     };

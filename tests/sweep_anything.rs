@@ -10,7 +10,7 @@ use gearsweep::output::sweep_file::read_sweep_records;
 use gearsweep::sweep::attractors::AttractorSink;
 use gearsweep::sweep::keys::{self, Setter, KEYS};
 use gearsweep::sweep::pipeline::Collected;
-use gearsweep::sweep::starts::{carried, Start, Starts};
+use gearsweep::sweep::starts::{carried, Coordinate, Start, Starts, DEFAULT_OVER};
 use gearsweep::sweep::study::GridRequest;
 use gearsweep::sweep::{Axis, Backend, Branches, Grid, Outcome, Sweep, SweepOptions};
 
@@ -268,6 +268,57 @@ fn sampled_starts_are_seeded_reproducible_and_fill_their_box() {
     assert!(Starts::regular("10:-10:3,0:5:2").is_err());
 }
 
+/// `--initial-over` moves the coordinates it names, each within its box (±b
+/// for a bearing displacement, ±2π b for its rate), and nothing else; the
+/// record's description names them and reads back; the default (r, r′)
+/// keeps the description and the offsets of before.
+#[test]
+fn initial_over_moves_the_named_coordinates_within_their_boxes() {
+    let config = Config::default();
+    let (b, tau) = (config.bearing.clearance_half_um, std::f64::consts::TAU);
+    let over = Coordinate::parse_list("y1,y2,x1_rate").expect("a list");
+    let starts = Starts::sampled_over(128, 3, &over).expect("starts");
+    let mut common = 0.0f64;
+    for i in 0..128 {
+        let start = starts.start(i, &config);
+        let o = start.offsets().expect("offsets");
+        assert!(
+            o[1].abs() <= b && o[3].abs() <= b && o[6].abs() <= tau * b,
+            "{o:?}"
+        );
+        for (j, d) in o.iter().enumerate() {
+            if ![1, 3, 6].contains(&j) {
+                assert_eq!(*d, 0.0, "start {i} moved component {j}");
+            }
+        }
+        assert!(start.moves_more_than_r());
+        common = common.max((o[1] + o[3]).abs());
+    }
+    assert!(
+        common > b,
+        "the starts leave the subspace: largest y1 + y2 offset {common}"
+    );
+    assert_eq!(starts.describe(), "sobol:128:3@y1,y2,x1_rate");
+    assert_eq!(
+        Starts::parse_description(&starts.describe()).expect("parses"),
+        starts
+    );
+    let default = Starts::sampled(4, 1).expect("starts");
+    assert_eq!(default.describe(), "sobol:4:1");
+    assert!(!default.start(0, &config).moves_more_than_r());
+    let grid =
+        Starts::regular_over("-5:5:3,0:1:2", [Coordinate::Y1, Coordinate::Y2]).expect("a grid");
+    let o = grid.start(5, &config).offsets().expect("offsets");
+    assert_eq!((o[1], o[3], o[4]), (5.0, 1.0, 0.0));
+    assert_eq!(
+        Starts::parse_description(&grid.describe()).expect("parses"),
+        grid
+    );
+    for bad in ["y1,y1", "m", "", "r,,x1"] {
+        assert!(Coordinate::parse_list(bad).is_err(), "{bad:?} accepted");
+    }
+}
+
 /// Runs `grid` on the CPU into the attractor sink and the collected records.
 fn run_cpu(grid: Grid, base: Config) -> (Sweep, Collected, AttractorSink) {
     let sweep = Sweep::new(grid, base, &SweepOptions::default()).expect("sweep");
@@ -289,8 +340,9 @@ fn identical_starts_reach_one_attractor_and_fractions_add_up() {
     let base = short(Config::default());
     // Two starts at the equilibrium and one far from it, at two speeds.
     let starts = Starts::Regular {
-        r_um: vec![0.0, 0.0, -20.0],
-        rate: vec![0.0],
+        first: vec![0.0, 0.0, -20.0],
+        second: vec![0.0],
+        over: DEFAULT_OVER,
     };
     let grid = Grid::with_starts(
         vec![Variant::Traditional],

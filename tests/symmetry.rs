@@ -214,3 +214,128 @@ fn the_gpu_full_shadow_sees_the_common_mode_instability() {
     assert!(g.per_cycle > 0.3 && c.per_cycle > 0.3);
     assert!((g.per_cycle - c.per_cycle).abs() < 0.1 * c.per_cycle);
 }
+
+/// The command line takes the start keys as axes and `--initial-over` for
+/// ensembles: a sweep over `start.y1_um` from the symmetric configuration
+/// records a zero common mode at 0 and the offset where it is moved (the
+/// member marked asymmetric, its class named so in the summary); a
+/// `--initial-over` ensemble records each start's offsets; bad uses are
+/// refused with exit 2 and no file.
+#[test]
+fn the_command_line_sweeps_the_start_keys_and_draws_over_named_coordinates() {
+    let dir = common::scratch("symmetry-cli");
+    let root = env!("CARGO_MANIFEST_DIR");
+    let symmetric = format!("{root}/configs/symmetric.toml");
+    let out = dir.join("axis.mcap");
+    let run = common::gearsweep(&[
+        "sweep",
+        "--config",
+        &symmetric,
+        "--model",
+        "traditional",
+        "--speed",
+        "2000",
+        "--axis",
+        "start.y1_um=0,5",
+        "--transient",
+        "20",
+        "--cycles",
+        "20",
+        "--backend",
+        "cpu",
+        "--out",
+        out.to_str().expect("utf-8"),
+    ]);
+    assert!(run.status.success(), "{}", common::text(&run));
+    let members = common::member_summaries(&out);
+    assert_eq!(members.len(), 2);
+    assert_eq!(
+        (members[0].common_x_max_um, members[0].common_y_max_um),
+        (0.0, 0.0)
+    );
+    assert!(!members[0].asymmetric);
+    assert!(members[1].common_y_max_um >= 5.0 && members[1].asymmetric);
+    assert!(
+        common::text(&run).contains("(asymmetric)"),
+        "{}",
+        common::text(&run)
+    );
+
+    let ensemble = dir.join("over.mcap");
+    let run = common::gearsweep(&[
+        "sweep",
+        "--config",
+        &symmetric,
+        "--speed",
+        "2000",
+        "--initial",
+        "4",
+        "--initial-over",
+        "x1,x2,y1_rate",
+        "--transient",
+        "10",
+        "--cycles",
+        "10",
+        "--backend",
+        "cpu",
+        "--out",
+        ensemble.to_str().expect("utf-8"),
+    ]);
+    assert!(run.status.success(), "{}", common::text(&run));
+    let b = gearsweep::model::Config::default()
+        .bearing
+        .clearance_half_um;
+    for m in common::member_summaries(&ensemble) {
+        let o = &m.start_offsets;
+        assert_eq!(o.len(), 12, "member {}: {o:?}", m.index);
+        assert!(
+            o[0].abs() <= b && o[2].abs() <= b && o[4] == 0.0 && o[1] == 0.0,
+            "{o:?}"
+        );
+        assert_eq!((m.start_r_offset_um, m.start_r_rate_offset), (0.0, 0.0));
+    }
+
+    for (args, what) in [
+        (vec!["--initial-over", "x1"], "--initial-over"),
+        (
+            vec!["--initial", "4", "--initial-over", "x1,q"],
+            "--initial-over",
+        ),
+        (
+            vec!["--initial-grid", "0:1:2,0:1:2", "--initial-over", "x1"],
+            "--initial-over",
+        ),
+        (vec!["--axis", "start.x1_um=0,200"], "start.x1_um"),
+    ] {
+        let refused = dir.join("refused.mcap");
+        let mut all = vec![
+            "sweep",
+            "--speed",
+            "2000",
+            "--cycles",
+            "5",
+            "--transient",
+            "5",
+        ];
+        all.extend(args.iter().copied());
+        all.extend([
+            "--backend",
+            "cpu",
+            "--out",
+            refused.to_str().expect("utf-8"),
+        ]);
+        let run = common::gearsweep(&all);
+        assert_eq!(
+            run.status.code(),
+            Some(2),
+            "{args:?}: {}",
+            common::text(&run)
+        );
+        assert!(
+            common::text(&run).contains(what),
+            "{args:?}: {}",
+            common::text(&run)
+        );
+        assert!(!refused.exists(), "{args:?} left a file");
+    }
+}

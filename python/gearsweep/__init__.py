@@ -395,7 +395,8 @@ def simulate(model=None, speed=None, config=None, *, ra=None, dim=None, cycles=N
 
 
 def sweep(axes=None, model="improved", backend="auto", *, initial=None, initial_seed=None,
-          initial_grid=None, continuation=None, continuation_axis=None, check=8, out=None,
+          initial_grid=None, initial_over=None, continuation=None, continuation_axis=None,
+          check=8, out=None,
           config=None, poincare=100, lyapunov=False, spectrum=False, cycles=None,
           transient=None, steps_per_cycle=None, chunk=None, dispatch_cycles=100,
           progress=None):
@@ -406,7 +407,8 @@ def sweep(axes=None, model="improved", backend="auto", *, initial=None, initial_
     values `(start, stop, step)` (inclusive), a list, a number or a word, or
     the CLI's text (`"2000:3000:100"`). `model`: a name, `"all"` or a list.
     `initial=N` (with `initial_seed`) or `initial_grid="R0:R1:N,V0:V1:M"`
-    start each parameter point from several states; `continuation="up" |
+    start each parameter point from several states, moving r and r′ or the
+    coordinates `initial_over="r,r_rate,y1,y2"` names (two for a grid); `continuation="up" |
     "down" | "both"` carries each member's final state to its neighbour.
     `check=N` re-runs N members on the CPU f64 reference (GPU backends);
     `out=` writes the MCAP record as the CLI does; `progress=False` hides
@@ -419,13 +421,14 @@ def sweep(axes=None, model="improved", backend="auto", *, initial=None, initial_
         axis_list.append((SHORTHANDS.get(key, key), _axis_text(values)))
     config_json, config_path = _config_args(config)
     command = _command_line("sweep", dict(axes=axes, model=model, backend=backend, initial=initial,
-                                          initial_grid=initial_grid, continuation=continuation,
+                                          initial_grid=initial_grid, initial_over=initial_over,
+                                          continuation=continuation,
                                           config=config, cycles=cycles, transient=transient))
     report, close = _progress(progress)
     try:
         raw = _call(
             _native.sweep, config_json, config_path, models, axis_list, initial, initial_seed,
-            initial_grid, continuation, continuation_axis, backend, check,
+            initial_grid, initial_over, continuation, continuation_axis, backend, check,
             None if out is None else os.fspath(out), poincare, lyapunov, spectrum, cycles,
             transient, steps_per_cycle, chunk, dispatch_cycles, report, command,
         )

@@ -119,6 +119,15 @@ pub fn member_table(rows: &[MemberRow]) -> Table {
     t.push("branch", u(|m| m.branch as u64));
     t.push("start_r_offset_um", f(|m| m.start_r_offset_um));
     t.push("start_r_rate_offset", f(|m| m.start_r_rate_offset));
+    t.push(
+        "start_offsets",
+        Column::padded(
+            &rows
+                .iter()
+                .map(|r| r.summary.start_offsets.clone())
+                .collect::<Vec<_>>(),
+        ),
+    );
     t.push("samples", u(|m| m.samples));
     t.push("surface_share", f(|m| m.surface_share));
     t.push("separation_share", f(|m| m.separation_share));

@@ -284,9 +284,16 @@ pub fn grid_dict<'py>(py: Python<'py>, grid: &Grid) -> PyResult<Bound<'py, PyDic
     )?;
     d.set_item("starts", grid.starts.len())?;
     d.set_item("starts_description", grid.starts.describe())?;
-    if let gearsweep::sweep::Starts::Regular { r_um, rate } = &grid.starts {
-        d.set_item("start_r_um", r_um.clone())?;
-        d.set_item("start_rate", rate.clone())?;
+    if let gearsweep::sweep::Starts::Regular {
+        first,
+        second,
+        over,
+    } = &grid.starts
+    {
+        // The grid's first and second sides (r and r′ by default).
+        d.set_item("start_r_um", first.clone())?;
+        d.set_item("start_rate", second.clone())?;
+        d.set_item("start_grid_over", over.map(|c| c.name()).to_vec())?;
     }
     d.set_item("members", grid.len())?;
     Ok(d)
@@ -347,7 +354,7 @@ pub fn sweep_dict<'py>(
 /// `gearsweep sweep` with the flags as keywords.
 #[pyfunction]
 #[pyo3(signature = (config_json=None, config_path=None, models=vec!["improved".to_string()],
-    axes=Vec::new(), initial=None, initial_seed=None, initial_grid=None, continuation=None,
+    axes=Vec::new(), initial=None, initial_seed=None, initial_grid=None, initial_over=None, continuation=None,
     continuation_axis=None, backend="auto".to_string(), check=8, out=None, poincare=100,
     lyapunov=false, spectrum=false, cycles=None, transient=None, steps_per_cycle=None, chunk=None,
     dispatch_cycles=100, progress=None, command_line=String::new()))]
@@ -361,6 +368,7 @@ fn sweep<'py>(
     initial: Option<u64>,
     initial_seed: Option<u32>,
     initial_grid: Option<String>,
+    initial_over: Option<String>,
     continuation: Option<String>,
     continuation_axis: Option<String>,
     backend: String,
@@ -385,6 +393,7 @@ fn sweep<'py>(
             initial,
             initial_seed,
             initial_grid,
+            initial_over,
             continuation,
             continuation_axis,
         },

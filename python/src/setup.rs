@@ -142,6 +142,7 @@ pub struct GridOptions {
     pub initial: Option<u64>,
     pub initial_seed: Option<u32>,
     pub initial_grid: Option<String>,
+    pub initial_over: Option<String>,
     pub continuation: Option<String>,
     pub continuation_axis: Option<String>,
 }
@@ -164,6 +165,7 @@ pub fn grid_request(
         initial: options.initial,
         initial_seed: options.initial_seed,
         initial_grid: options.initial_grid.clone(),
+        initial_over: options.initial_over.clone(),
         continuation: options.continuation.clone(),
         continuation_axis: options.continuation_axis.clone(),
     };

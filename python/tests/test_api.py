@@ -158,6 +158,27 @@ def test_ensembles_and_continuation_add_start_and_branch_dims():
     assert image.max() < len(classes)
 
 
+def test_the_start_asymmetry_and_the_common_mode_reach_python():
+    # The default start is 1 nm off the symmetric subspace; [start] zeroed
+    # keeps x1 + x2 = y1 + y2 = 0 exactly (docs/MODEL.md, "Off the symmetric
+    # subspace"), in simulate and in a sweep, whose members record it.
+    on = {"start": {"x1_um": 0.0, "y1_um": 0.0}}
+    sym = g.simulate(model="traditional", speed=2000, config=on, **SHORT)
+    assert sym.summary["common_x_max_um"] == 0.0 and sym.summary["common_y_max_um"] == 0.0
+    off = g.simulate(model="traditional", speed=2000, **SHORT)
+    assert off.summary["common_x_max_um"] > 0.0
+    r = g.sweep(axes={"speed": [2000], "start.y1_um": [0.0, 5.0]}, model="traditional",
+                config=on, backend="cpu", **SHORT)
+    assert r.dims == ("run.speed_rpm", "start.y1_um")
+    np.testing.assert_array_equal(r.common_y_max_um[0, 0], 0.0)
+    assert r.common_y_max_um[0, 1] >= 5.0 and bool(r.asymmetric[0, 1])
+    assert not bool(r.asymmetric[0, 0])
+    e = g.sweep(axes={"speed": [2000]}, initial=4, initial_over="y1,y2", config=on,
+                backend="cpu", **SHORT)
+    assert e.grid["starts_description"] == "sobol:4:1@y1,y2"
+    assert e.start_offsets.shape[-1] == 12 and np.all(e.start_offsets[..., 4] == 0.0)
+
+
 def test_simulate_equals_the_cli_record(tmp_path):
     path = tmp_path / "run.mcap"
     run_cli("simulate", "--model", "compared", "--speed", "3000", *SHORT_FLAGS, "--out", str(path))

@@ -260,12 +260,17 @@ pub fn plots(
             }
         }
     }
-    if let Starts::Regular { r_um, rate } = &grid.starts {
+    if let Starts::Regular {
+        first,
+        second,
+        over,
+    } = &grid.starts
+    {
         for p in points
             .iter()
             .take(gearsweep::output::sweep_file::MAX_BASIN_IMAGES)
         {
-            let image = BasinImage::of(p, r_um, rate);
+            let image = BasinImage::of(p, first, second, *over);
             let title = format!(
                 "Basins of attraction, {} model{}, {}",
                 p.model.name(),

@@ -58,6 +58,7 @@ fn grid_request(args: &SweepArgs, study: &StudyTable) -> Result<GridRequest, Usa
         initial: args.initial,
         initial_seed: args.initial_seed,
         initial_grid: args.initial_grid.clone(),
+        initial_over: args.initial_over.clone(),
         continuation: args.continuation.clone(),
         continuation_axis: args.continuation_axis.clone(),
     };

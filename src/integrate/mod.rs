@@ -128,9 +128,10 @@ pub const R_RATE: usize = 10;
 pub enum Start {
     /// The static equilibrium ([`initial_state`]).
     Equilibrium,
-    /// The equilibrium with r moved by `r_um` (µm) and r′ by `rate` (µm per
-    /// mesh period).
-    Offset { r_um: f64, rate: f64 },
+    /// The equilibrium moved by an offset of each component (µm and µm per
+    /// mesh period; an ensemble moves r and r′, or the coordinates of
+    /// `--initial-over`).
+    Offset([f64; STATE_DIM]),
     /// A whole state (the final state of a continuation neighbour), in the
     /// member's units.
     State([f64; STATE_DIM]),
@@ -141,10 +142,13 @@ impl Start {
     pub fn state(&self, equilibrium: [f64; STATE_DIM]) -> [f64; STATE_DIM] {
         match *self {
             Start::Equilibrium => equilibrium,
-            Start::Offset { r_um, rate } => {
+            Start::Offset(offset) => {
                 let mut s = equilibrium;
-                s[R] += r_um;
-                s[R_RATE] += rate;
+                for (v, d) in s.iter_mut().zip(offset) {
+                    if d != 0.0 {
+                        *v += d;
+                    }
+                }
                 s
             }
             Start::State(s) => s,
@@ -154,11 +158,25 @@ impl Start {
     /// (Δr µm, Δr′ µm per mesh period) from the equilibrium; None for a whole
     /// state.
     pub fn offset(&self) -> Option<(f64, f64)> {
+        self.offsets().map(|o| (o[R], o[R_RATE]))
+    }
+
+    /// Every component's offset from the equilibrium; None for a whole state.
+    pub fn offsets(&self) -> Option<[f64; STATE_DIM]> {
         match *self {
-            Start::Equilibrium => Some((0.0, 0.0)),
-            Start::Offset { r_um, rate } => Some((r_um, rate)),
+            Start::Equilibrium => Some([0.0; STATE_DIM]),
+            Start::Offset(offset) => Some(offset),
             Start::State(_) => None,
         }
+    }
+
+    /// Whether it moves any component but r and r′ from the equilibrium.
+    pub fn moves_more_than_r(&self) -> bool {
+        self.offsets().is_some_and(|o| {
+            o.iter()
+                .enumerate()
+                .any(|(i, d)| i != R && i != R_RATE && *d != 0.0)
+        })
     }
 }
 

@@ -334,8 +334,8 @@ impl StartConfig {
         d
     }
 
-    /// (name, value, whether a displacement) of every key, for validation.
-    fn named(&self) -> [(&'static str, f64, bool); 8] {
+    /// (name, value, whether a displacement) of every key.
+    pub fn named(&self) -> [(&'static str, f64, bool); 8] {
         [
             ("start.x1_um", self.x1_um, true),
             ("start.y1_um", self.y1_um, true),

@@ -130,12 +130,14 @@ pub type Point = (f64, f64);
 /// The attractor reached from each start of a regular grid of starts.
 #[derive(Clone, Debug, PartialEq)]
 pub struct BasinImage {
-    /// Offsets of r from the equilibrium, µm (the x axis).
-    pub r_um: Vec<f64>,
-    /// Offsets of r′, µm per mesh period (the y axis).
-    pub rate: Vec<f64>,
+    /// Offsets of the grid's first coordinate (r by default, µm): the x axis.
+    pub xs: Vec<f64>,
+    /// Offsets of its second (r′ by default, µm per mesh period): the y axis.
+    pub ys: Vec<f64>,
+    /// The axes' labels, from the two coordinates.
+    pub labels: [String; 2],
     /// Colour slot per cell (the rank of its attractor's basin, the last
-    /// slot for the small ones), `cells[iy * r_um.len() + ix]`; None where no
+    /// slot for the small ones), `cells[iy * xs.len() + ix]`; None where no
     /// start arrived.
     pub cells: Vec<Option<u16>>,
     /// Per colour slot: its label ("period-1, 62.0 %").
@@ -144,10 +146,15 @@ pub struct BasinImage {
 
 impl BasinImage {
     /// The basins of `point` over the starts `r_um` × `rate` (rate fastest,
-    /// as `Starts::Regular` orders them). The seven largest basins take a
-    /// colour each, in order of size; the rest share the eighth (black) as
-    /// "others".
-    pub fn of(point: &PointAttractors, r_um: &[f64], rate: &[f64]) -> BasinImage {
+    /// as `Starts::Regular` orders them), the grid spanning the coordinates
+    /// `over`. The seven largest basins take a colour each, in order of
+    /// size; the rest share the eighth (black) as "others".
+    pub fn of(
+        point: &PointAttractors,
+        r_um: &[f64],
+        rate: &[f64],
+        over: [crate::sweep::starts::Coordinate; 2],
+    ) -> BasinImage {
         let (nx, ny) = (r_um.len(), rate.len());
         let mut by_size: Vec<usize> = (0..point.attractors.len()).collect();
         by_size.sort_by_key(|&a| std::cmp::Reverse(point.attractors[a].starts));
@@ -186,8 +193,9 @@ impl BasinImage {
             legend.push(format!("others, {:.1} %", percent(small)));
         }
         BasinImage {
-            r_um: r_um.to_vec(),
-            rate: rate.to_vec(),
+            xs: r_um.to_vec(),
+            ys: rate.to_vec(),
+            labels: over.map(|c| c.label()),
             cells,
             legend,
         }
@@ -202,7 +210,7 @@ impl BasinImage {
 
     /// rgb8 pixels, one per start, row 0 at the top (the largest r′).
     pub fn pixels(&self) -> Vec<u8> {
-        let (nx, ny) = (self.r_um.len(), self.rate.len());
+        let (nx, ny) = (self.xs.len(), self.ys.len());
         let mut data = Vec::with_capacity(nx * ny * 3);
         for row in 0..ny {
             let iy = ny - 1 - row;
@@ -230,10 +238,10 @@ pub fn basin_plot(
         .collect();
     let heat = Heat {
         title: title.to_string(),
-        x_label: "initial Δr from the static equilibrium (µm)".to_string(),
-        y_label: "initial Δr′ (µm per mesh period)".to_string(),
-        xs: image.r_um.clone(),
-        ys: image.rate.clone(),
+        x_label: image.labels[0].clone(),
+        y_label: image.labels[1].clone(),
+        xs: image.xs.clone(),
+        ys: image.ys.clone(),
         cells: image.cells.iter().map(|&c| BasinImage::colour(c)).collect(),
         key: Key::Categories(legend),
         outline: None,

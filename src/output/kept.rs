@@ -36,11 +36,15 @@ pub fn recorded_record(
     let spec = member_spec(m)?;
     let start = if m.start_r_offset_um.is_nan() {
         Start::State([f64::NAN; crate::model::rhs::STATE_DIM])
+    } else if let Ok(offsets) =
+        <[f64; crate::model::rhs::STATE_DIM]>::try_from(&m.start_offsets[..])
+    {
+        Start::Offset(offsets)
     } else {
-        Start::Offset {
-            r_um: m.start_r_offset_um,
-            rate: m.start_r_rate_offset,
-        }
+        let mut offsets = [0.0; crate::model::rhs::STATE_DIM];
+        offsets[crate::sweep::starts::R] = m.start_r_offset_um;
+        offsets[crate::sweep::starts::R_RATE] = m.start_r_rate_offset;
+        Start::Offset(offsets)
     };
     let poincare = poincare
         .map(|p| {

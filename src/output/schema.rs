@@ -255,6 +255,11 @@ proto_message! {
         /// `analysis.symmetry_tolerance_um` (its class is reported as
         /// "… (asymmetric)").
         asymmetric: bool = "47" as bool,
+        /// Its start's offset of every state component from the static
+        /// equilibrium ([x1, y1, x2, y2, r, m, x1', y1', x2', y2', r', m'],
+        /// µm and µm per mesh period), when it moves more than r and r′
+        /// (`--initial-over`); empty otherwise.
+        start_offsets: Vec<f64> = "48" as repeated double,
     }
 }
 

@@ -126,6 +126,10 @@ pub fn member_summary(
         branch: spec.branch,
         start_r_offset_um: record.start.offset().map_or(f64::NAN, |o| o.0),
         start_r_rate_offset: record.start.offset().map_or(f64::NAN, |o| o.1),
+        start_offsets: match record.start.offsets() {
+            Some(o) if record.start.moves_more_than_r() => o.to_vec(),
+            _ => Vec::new(),
+        },
         backend: computed_on.backend.clone(),
         precision: computed_on.precision.clone(),
     }
@@ -453,15 +457,20 @@ impl SweepRecorder {
             };
             self.recorder.write(channel, 0, &message)?;
         }
-        if let crate::sweep::Starts::Regular { r_um, rate } = &grid.starts {
+        if let crate::sweep::Starts::Regular {
+            first,
+            second,
+            over,
+        } = &grid.starts
+        {
             for p in points.iter().take(MAX_BASIN_IMAGES) {
-                let image = BasinImage::of(p, r_um, rate);
+                let image = BasinImage::of(p, first, second, *over);
                 let message = RawImage {
                     timestamp: Some(Timestamp::from_ns(0)),
-                    width: r_um.len() as u32,
-                    height: rate.len() as u32,
+                    width: first.len() as u32,
+                    height: second.len() as u32,
                     encoding: "rgb8".to_string(),
-                    step: 3 * r_um.len() as u32,
+                    step: 3 * first.len() as u32,
                     data: image.pixels(),
                     frame_id: "basins".to_string(),
                 };

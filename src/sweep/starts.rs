@@ -14,18 +14,157 @@ use crate::model::rhs::STATE_DIM;
 /// sequence's length).
 pub const MAX_SAMPLED_STARTS: u32 = 1 << 16;
 
+/// A coordinate of the state that an initial-state ensemble moves
+/// (`--initial-over`), with the half-width of its box (docs/MODEL.md,
+/// "Axes, initial states and continuation").
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Coordinate {
+    R,
+    RRate,
+    X1,
+    Y1,
+    X2,
+    Y2,
+    X1Rate,
+    Y1Rate,
+    X2Rate,
+    Y2Rate,
+}
+
+/// What an ensemble moves without `--initial-over`: r and r′.
+pub const DEFAULT_OVER: [Coordinate; 2] = [Coordinate::R, Coordinate::RRate];
+
+impl Coordinate {
+    pub const ALL: [Coordinate; 10] = [
+        Coordinate::R,
+        Coordinate::RRate,
+        Coordinate::X1,
+        Coordinate::Y1,
+        Coordinate::X2,
+        Coordinate::Y2,
+        Coordinate::X1Rate,
+        Coordinate::Y1Rate,
+        Coordinate::X2Rate,
+        Coordinate::Y2Rate,
+    ];
+
+    /// Its name in `--initial-over` and in the record.
+    pub fn name(self) -> &'static str {
+        match self {
+            Coordinate::R => "r",
+            Coordinate::RRate => "r_rate",
+            Coordinate::X1 => "x1",
+            Coordinate::Y1 => "y1",
+            Coordinate::X2 => "x2",
+            Coordinate::Y2 => "y2",
+            Coordinate::X1Rate => "x1_rate",
+            Coordinate::Y1Rate => "y1_rate",
+            Coordinate::X2Rate => "x2_rate",
+            Coordinate::Y2Rate => "y2_rate",
+        }
+    }
+
+    /// Its index in the state (`model::rhs` order).
+    pub fn index(self) -> usize {
+        match self {
+            Coordinate::R => R,
+            Coordinate::RRate => R_RATE,
+            Coordinate::X1 => 0,
+            Coordinate::Y1 => 1,
+            Coordinate::X2 => 2,
+            Coordinate::Y2 => 3,
+            Coordinate::X1Rate => 6,
+            Coordinate::Y1Rate => 7,
+            Coordinate::X2Rate => 8,
+            Coordinate::Y2Rate => 9,
+        }
+    }
+
+    /// A rate (µm per mesh period), not a displacement (µm).
+    pub fn is_rate(self) -> bool {
+        self.index() >= STATE_DIM / 2
+    }
+
+    /// The axis label of a basin image.
+    pub fn label(self) -> String {
+        let what = match self {
+            Coordinate::R | Coordinate::RRate => "r".to_string(),
+            other => other.name().trim_end_matches("_rate").to_string(),
+        };
+        if self.is_rate() {
+            format!("initial Δ{what}′ (µm per mesh period)")
+        } else {
+            format!("initial Δ{what} from the static equilibrium (µm)")
+        }
+    }
+
+    /// Half-width of its box: b0 for r (the whole backlash), the bearing
+    /// half-clearance b for a bearing displacement (the centre anywhere in
+    /// its clearance), and 2π times that for a rate (an oscillation of that
+    /// amplitude at the mesh frequency).
+    pub fn half_width(self, config: &Config) -> f64 {
+        self.offset(1.0, config)
+    }
+
+    /// The offset at `u` ∈ [−1, 1] of the box: u × 2π × length for a rate
+    /// (in that order: the r′ of `--initial` is the same bits as before the
+    /// other coordinates were added), u × length for a displacement.
+    fn offset(self, u: f64, config: &Config) -> f64 {
+        let length = match self {
+            Coordinate::R | Coordinate::RRate => config.mesh.backlash_half_um,
+            _ => config.bearing.clearance_half_um,
+        };
+        if self.is_rate() {
+            u * std::f64::consts::TAU * length
+        } else {
+            u * length
+        }
+    }
+
+    /// A comma-separated list of distinct coordinates (`--initial-over`).
+    pub fn parse_list(text: &str) -> Result<Vec<Coordinate>, InvalidParameter> {
+        let names: Vec<&str> = Coordinate::ALL.iter().map(|c| c.name()).collect();
+        let allowed = format!(
+            "a comma-separated list of distinct coordinates among {}",
+            names.join(", ")
+        );
+        let mut over = Vec::new();
+        for name in text.split(',').map(str::trim) {
+            let found = Coordinate::ALL.iter().find(|c| c.name() == name);
+            match found {
+                Some(c) if !over.contains(c) => over.push(*c),
+                _ => return Err(InvalidParameter::new("--initial-over", text, &allowed)),
+            }
+        }
+        Ok(over)
+    }
+
+    fn list(over: &[Coordinate]) -> String {
+        over.iter().map(|c| c.name()).collect::<Vec<_>>().join(",")
+    }
+}
+
 /// The initial states of every parameter point.
 #[derive(Clone, Debug, PartialEq)]
 pub enum Starts {
     /// One start: the static equilibrium.
     Equilibrium,
     /// `count` starts from an Owen-scrambled Sobol set (`seed`) over the box
-    /// Δr ∈ [−b0, b0], Δr′ ∈ [−2π b0, 2π b0] per mesh period around the
-    /// static equilibrium.
-    Sampled { count: u32, seed: u32 },
-    /// A regular grid of offsets: every Δr (µm) with every Δr′ (µm per mesh
-    /// period), Δr′ fastest.
-    Regular { r_um: Vec<f64>, rate: Vec<f64> },
+    /// of the coordinates `over` around the static equilibrium, each within
+    /// ±[`Coordinate::half_width`] (r and r′ by default).
+    Sampled {
+        count: u32,
+        seed: u32,
+        over: Vec<Coordinate>,
+    },
+    /// A regular grid of offsets of two coordinates (r and r′ by default):
+    /// every `first` (of `over[0]`) with every `second` (of `over[1]`),
+    /// `second` fastest.
+    Regular {
+        first: Vec<f64>,
+        second: Vec<f64>,
+        over: [Coordinate; 2],
+    },
 }
 
 impl Starts {
@@ -33,7 +172,7 @@ impl Starts {
         match self {
             Starts::Equilibrium => 1,
             Starts::Sampled { count, .. } => *count as usize,
-            Starts::Regular { r_um, rate } => r_um.len() * rate.len(),
+            Starts::Regular { first, second, .. } => first.len() * second.len(),
         }
     }
 
@@ -46,8 +185,17 @@ impl Starts {
         !matches!(self, Starts::Equilibrium)
     }
 
-    /// `--initial N` with `seed`.
+    /// `--initial N` with `seed`, over r and r′.
     pub fn sampled(count: u64, seed: u32) -> Result<Starts, InvalidParameter> {
+        Starts::sampled_over(count, seed, &DEFAULT_OVER)
+    }
+
+    /// `--initial N` with `seed` over the coordinates `over`.
+    pub fn sampled_over(
+        count: u64,
+        seed: u32,
+        over: &[Coordinate],
+    ) -> Result<Starts, InvalidParameter> {
         if count == 0 || count > MAX_SAMPLED_STARTS as u64 {
             return Err(InvalidParameter::new(
                 "--initial",
@@ -55,18 +203,36 @@ impl Starts {
                 format!("1 to {MAX_SAMPLED_STARTS} starts per parameter point"),
             ));
         }
+        if over.is_empty() {
+            return Err(InvalidParameter::new(
+                "--initial-over",
+                "",
+                "at least one coordinate",
+            ));
+        }
         Ok(Starts::Sampled {
             count: count as u32,
             seed,
+            over: over.to_vec(),
         })
     }
 
     /// `--initial-grid R0:R1:N,V0:V1:M`: N offsets of r from R0 to R1 (µm)
     /// and M of r′ from V0 to V1 (µm per mesh period), ends included.
     pub fn regular(text: &str) -> Result<Starts, ModelError> {
-        let syntax = "R0:R1:N,V0:V1:M (offsets of r in µm and of r′ in µm per mesh period from the static equilibrium; N, M >= 1 points, ends included)";
-        let bad = || ModelError::from(InvalidParameter::new("--initial-grid", text, syntax));
-        let (r, v) = text.split_once(',').ok_or_else(bad)?;
+        Starts::regular_over(text, DEFAULT_OVER)
+    }
+
+    /// `--initial-grid A0:A1:N,B0:B1:M` over the coordinates `over`: N
+    /// offsets of the first, M of the second, ends included.
+    pub fn regular_over(text: &str, over: [Coordinate; 2]) -> Result<Starts, ModelError> {
+        let syntax = format!(
+            "A0:A1:N,B0:B1:M (offsets of {} and of {} from the static equilibrium, µm or µm per mesh period; N, M >= 1 points, ends included)",
+            over[0].name(),
+            over[1].name()
+        );
+        let bad = || ModelError::from(InvalidParameter::new("--initial-grid", text, &syntax));
+        let (a, b) = text.split_once(',').ok_or_else(bad)?;
         let side = |part: &str| -> Result<Vec<f64>, ModelError> {
             let fields: Vec<&str> = part.split(':').map(str::trim).collect();
             let [a, b, n] = fields[..] else {
@@ -94,32 +260,47 @@ impl Starts {
                 .collect())
         };
         Ok(Starts::Regular {
-            r_um: side(r)?,
-            rate: side(v)?,
+            first: side(a)?,
+            second: side(b)?,
+            over,
         })
+    }
+
+    /// The coordinates the starts move.
+    pub fn over(&self) -> &[Coordinate] {
+        match self {
+            Starts::Equilibrium => &[],
+            Starts::Sampled { over, .. } => over,
+            Starts::Regular { over, .. } => over,
+        }
     }
 
     /// Start `i` of a parameter point whose configuration is `config`.
     pub fn start(&self, i: u32, config: &Config) -> Start {
+        let mut offset = [0.0; STATE_DIM];
         match self {
-            Starts::Equilibrium => Start::Equilibrium,
-            Starts::Sampled { seed, .. } => {
-                let b0 = config.mesh.backlash_half_um;
-                let u = sobol_burley::sample(i, 0, *seed) as f64;
-                let v = sobol_burley::sample(i, 1, *seed) as f64;
-                Start::Offset {
-                    r_um: (2.0 * u - 1.0) * b0,
-                    rate: (2.0 * v - 1.0) * std::f64::consts::TAU * b0,
+            Starts::Equilibrium => return Start::Equilibrium,
+            Starts::Sampled { seed, over, .. } => {
+                for (dimension, c) in over.iter().enumerate() {
+                    let u = sobol_burley::sample(i, dimension as u32, *seed) as f64;
+                    offset[c.index()] = c.offset(2.0 * u - 1.0, config);
                 }
             }
-            Starts::Regular { r_um, rate } => Start::Offset {
-                r_um: r_um[i as usize / rate.len()],
-                rate: rate[i as usize % rate.len()],
-            },
+            Starts::Regular {
+                first,
+                second,
+                over,
+            } => {
+                offset[over[0].index()] = first[i as usize / second.len()];
+                offset[over[1].index()] = second[i as usize % second.len()];
+            }
         }
+        Start::Offset(offset)
     }
 
-    /// The starts as the file records them.
+    /// The starts as the file records them: `equilibrium`, `sobol:N:SEED`,
+    /// `grid:A…;B…`, with `@c1,c2,…` after the last two when they move other
+    /// coordinates than r and r′.
     pub fn describe(&self) -> String {
         let list = |v: &[f64]| {
             v.iter()
@@ -127,10 +308,17 @@ impl Starts {
                 .collect::<Vec<_>>()
                 .join(",")
         };
+        let over = if self.over() == DEFAULT_OVER {
+            String::new()
+        } else {
+            format!("@{}", Coordinate::list(self.over()))
+        };
         match self {
             Starts::Equilibrium => "equilibrium".to_string(),
-            Starts::Sampled { count, seed } => format!("sobol:{count}:{seed}"),
-            Starts::Regular { r_um, rate } => format!("grid:{};{}", list(r_um), list(rate)),
+            Starts::Sampled { count, seed, .. } => format!("sobol:{count}:{seed}{over}"),
+            Starts::Regular { first, second, .. } => {
+                format!("grid:{};{}{over}", list(first), list(second))
+            }
         }
     }
 
@@ -149,18 +337,27 @@ impl Starts {
         if text == "equilibrium" {
             return Ok(Starts::Equilibrium);
         }
-        if let Some(rest) = text.strip_prefix("sobol:") {
+        let (body, over) = match text.split_once('@') {
+            Some((body, over)) => (body, Coordinate::parse_list(over).map_err(|_| bad())?),
+            None => (text, DEFAULT_OVER.to_vec()),
+        };
+        if let Some(rest) = body.strip_prefix("sobol:") {
             let (count, seed) = rest.split_once(':').ok_or_else(bad)?;
             return Ok(Starts::Sampled {
                 count: count.parse().map_err(|_| bad())?,
                 seed: seed.parse().map_err(|_| bad())?,
+                over,
             });
         }
-        if let Some(rest) = text.strip_prefix("grid:") {
-            let (r, v) = rest.split_once(';').ok_or_else(bad)?;
+        if let Some(rest) = body.strip_prefix("grid:") {
+            let (a, b) = rest.split_once(';').ok_or_else(bad)?;
+            let [c0, c1] = over[..] else {
+                return Err(bad());
+            };
             return Ok(Starts::Regular {
-                r_um: numbers(r)?,
-                rate: numbers(v)?,
+                first: numbers(a)?,
+                second: numbers(b)?,
+                over: [c0, c1],
             });
         }
         Err(bad())

@@ -10,13 +10,14 @@
 //! axes = ["run.speed_rpm=2000:2400:20", "mesh.ste_amplitude_um=10:30:5"]
 //! initial = 16          # or initial_grid = "-25:25:41,-150:150:41"
 //! initial_seed = 1
+//! initial_over = "r,r_rate,y1,y2"   # the coordinates they move (default r, r_rate)
 //! continuation = "up"   # up, down or both; along continuation_axis or the first swept axis
 //! ```
 
 use serde::Deserialize;
 
 use super::grid::{Axis, Grid};
-use super::starts::{Branches, Starts};
+use super::starts::{Branches, Coordinate, Starts, DEFAULT_OVER};
 use crate::model::{Config, InvalidParameter, ModelError, Variant};
 
 /// The `[sweep]` table of a study file; the flags of the same names add to
@@ -30,6 +31,7 @@ pub struct StudyTable {
     pub initial: Option<u64>,
     pub initial_seed: Option<u32>,
     pub initial_grid: Option<String>,
+    pub initial_over: Option<String>,
     pub continuation: Option<String>,
     pub continuation_axis: Option<String>,
 }
@@ -61,6 +63,8 @@ pub struct GridRequest {
     pub initial_seed: Option<u32>,
     /// `--initial-grid R0:R1:N,V0:V1:M`.
     pub initial_grid: Option<String>,
+    /// `--initial-over r,r_rate,x1,…`: the coordinates the ensemble moves.
+    pub initial_over: Option<String>,
     /// `--continuation up|down|both`.
     pub continuation: Option<String>,
     /// `--continuation-axis KEY` (default: the first swept axis).
@@ -83,6 +87,7 @@ impl GridRequest {
             initial: table.initial,
             initial_seed: table.initial_seed,
             initial_grid: table.initial_grid.clone(),
+            initial_over: table.initial_over.clone(),
             continuation: table.continuation.clone(),
             continuation_axis: table.continuation_axis.clone(),
         })
@@ -116,9 +121,18 @@ impl GridRequest {
         self.initial = over.initial.or(self.initial);
         self.initial_seed = over.initial_seed.or(self.initial_seed);
         self.initial_grid = over.initial_grid.or(self.initial_grid);
+        self.initial_over = over.initial_over.or(self.initial_over);
         self.continuation = over.continuation.or(self.continuation);
         self.continuation_axis = over.continuation_axis.or(self.continuation_axis);
         Ok(self)
+    }
+
+    /// The coordinates of `--initial-over`, if given.
+    fn over(&self) -> Result<Option<Vec<Coordinate>>, InvalidParameter> {
+        self.initial_over
+            .as_deref()
+            .map(Coordinate::parse_list)
+            .transpose()
     }
 
     /// The grid, every value validated against `base`.
@@ -148,9 +162,36 @@ impl GridRequest {
                 )
                 .into())
             }
-            (Some(n), None) => Starts::sampled(*n, self.initial_seed.unwrap_or(DEFAULT_SEED))?,
-            (None, Some(text)) => Starts::regular(text)?,
-            (None, None) => Starts::Equilibrium,
+            (Some(n), None) => {
+                let over = self.over()?.unwrap_or(DEFAULT_OVER.to_vec());
+                Starts::sampled_over(*n, self.initial_seed.unwrap_or(DEFAULT_SEED), &over)?
+            }
+            (None, Some(text)) => {
+                let over = match self.over()?.as_deref() {
+                    None => DEFAULT_OVER,
+                    Some(&[a, b]) => [a, b],
+                    Some(_) => {
+                        return Err(InvalidParameter::new(
+                            "--initial-over",
+                            self.initial_over.as_deref().unwrap_or(""),
+                            "two coordinates with --initial-grid (its two sides)",
+                        )
+                        .into())
+                    }
+                };
+                Starts::regular_over(text, over)?
+            }
+            (None, None) => {
+                if let Some(over) = &self.initial_over {
+                    return Err(InvalidParameter::refused(
+                        "--initial-over",
+                        over,
+                        "it names what the ensemble moves: give --initial N or --initial-grid too",
+                    )
+                    .into());
+                }
+                Starts::Equilibrium
+            }
         };
         let branches = match &self.continuation {
             None => Branches::One,

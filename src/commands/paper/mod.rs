@@ -155,16 +155,18 @@ fn edition(args: &PaperArgs) -> Result<report::Edition> {
         config,
         baseline,
         calibration,
+        subspace: String::new(),
     })
 }
 
 pub fn run(args: &PaperArgs) -> Result<()> {
     let figures = figures(args)?;
     // Read before the work: a bad --baseline or --calibration costs nothing.
-    let edition = edition(args)?;
+    let mut edition = edition(args)?;
     let style = args.figures.style()?;
     let base = crate::cli::load_config(args.config.as_deref())?;
     base.validate().map_err(UsageError::from)?;
+    edition.subspace = report::subspace(&base);
     let out: PathBuf = args.out.clone();
     std::fs::create_dir_all(&out).with_context(|| format!("cannot create {}", out.display()))?;
     outln!(

@@ -55,6 +55,39 @@ pub(super) struct Edition {
     pub baseline: Option<Vec<Claim>>,
     /// Markdown of the `--calibration` directory's tables.
     pub calibration: String,
+    /// Where the runs start and how the shadow starts ([`subspace`]).
+    pub subspace: String,
+}
+
+/// The report's sentence on the symmetric subspace: the `[start]` offsets
+/// and the shadow's direction of `config` (docs/MODEL.md, "Off the
+/// symmetric subspace").
+pub(super) fn subspace(config: &gearsweep::model::Config) -> String {
+    let moved: Vec<String> = config
+        .start
+        .named()
+        .iter()
+        .filter(|(_, value, _)| *value != 0.0)
+        .map(|(name, value, _)| format!("`{name}` = {value}"))
+        .collect();
+    let start = if moved.is_empty() {
+        "Every run starts on the symmetric subspace x2 = −x1, y2 = −y1 (no `[start]` offset)"
+            .to_string()
+    } else {
+        format!(
+            "Every run starts off the symmetric subspace x2 = −x1, y2 = −y1 by {}",
+            moved.join(", ")
+        )
+    };
+    let shadow = match config.analysis.lyapunov_shadow {
+        gearsweep::model::params::ShadowDirection::Full => {
+            "the Lyapunov shadow starts along r and the common mode (`analysis.lyapunov_shadow = \"full\"`)"
+        }
+        gearsweep::model::params::ShadowDirection::Symmetric => {
+            "the Lyapunov shadow starts along r alone (`analysis.lyapunov_shadow = \"symmetric\"`)"
+        }
+    };
+    format!("{start}, and {shadow}; docs/MODEL.md, \"Off the symmetric subspace\", says why and what it changes. ")
 }
 
 impl Edition {
@@ -68,9 +101,13 @@ impl Edition {
 
 fn provenance(edition: &Edition) -> String {
     match &edition.config {
-        None => "Every value comes from the defaults of docs/MODEL.md; nothing is tuned per figure. ".to_string(),
+        None => format!(
+            "Every value comes from the defaults of docs/MODEL.md; nothing is tuned per figure. {}",
+            edition.subspace
+        ),
         Some((name, fitted)) => format!(
-            "Every value comes from `{name}` over the defaults of docs/MODEL.md; nothing is tuned per figure. {}{}",
+            "Every value comes from `{name}` over the defaults of docs/MODEL.md; nothing is tuned per figure. {}{}{}",
+            edition.subspace,
             if *fitted {
                 "That configuration is **FITTED**: `gearsweep calibrate` chose it for its score on the fit set of the Fig. 4 statements (its header says how), so a reproduced *fit* statement shows only that the fit worked; the *held-out* statements are the prediction, and *not scored* ones (Figs. 5–7) were never seen by the search. "
             } else {
