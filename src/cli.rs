@@ -579,8 +579,8 @@ pub fn load_study(path: Option<&Path>) -> Result<(Config, StudyTable), UsageErro
     let Some(path) = path else {
         return Ok((Config::default(), StudyTable::default()));
     };
-    let text = std::fs::read_to_string(path)
-        .map_err(|e| UsageError(format!("cannot read --config {}: {e}", path.display())))?;
+    let text = gearsweep::output::reader::read_text(path)
+        .map_err(|e| UsageError(format!("cannot read --config: {e}")))?;
     read_study(&text).map_err(|e| {
         let message = gearsweep::model::shortened(&e.message().replace('\n', " "));
         let location = e

@@ -161,3 +161,178 @@ fn a_screening_scores_each_reading_alone_and_ensembles_count_their_starts() {
         text(&other)
     );
 }
+
+/// `calibrate` and `paper` write their files whole and never through a link
+/// (issue 27, item 7): a `best.toml`, `CALIBRATION.md` or `numbers.json`
+/// that is a symbolic link is replaced by the file, its target left as it
+/// was; no `.partial` is left beside them.
+#[cfg(unix)]
+#[test]
+fn calibrate_and_paper_replace_a_link_instead_of_writing_through_it() {
+    let dir = scratch("calibrate-links");
+    let config = tiny_config(&dir);
+    let out = dir.join("out");
+    std::fs::create_dir_all(&out).expect("out");
+    let victim = dir.join("victim.txt");
+    std::fs::write(&victim, "keep").expect("victim");
+    for name in ["best.toml", "CALIBRATION.md"] {
+        std::os::unix::fs::symlink(&victim, out.join(name)).expect("link");
+    }
+    let search = [
+        "--values",
+        "mesh.ste_amplitude_um=10:30",
+        "--iterations",
+        "1",
+    ];
+    let run = tiny(&config, &out, &search);
+    assert!(run.status.success(), "{}", text(&run));
+    let screen = dir.join("screen");
+    std::fs::create_dir_all(&screen).expect("screen");
+    std::os::unix::fs::symlink(&victim, screen.join("SCREENING.md")).expect("link");
+    let run = tiny(&config, &screen, &["--base-only"]);
+    assert!(run.status.success(), "{}", text(&run));
+    assert_eq!(std::fs::read_to_string(&victim).expect("victim"), "keep");
+    for path in [
+        out.join("best.toml"),
+        out.join("CALIBRATION.md"),
+        screen.join("SCREENING.md"),
+    ] {
+        let meta = std::fs::symlink_metadata(&path).expect("written");
+        assert!(
+            meta.file_type().is_file(),
+            "{} is still a link",
+            path.display()
+        );
+        assert!(!gearsweep::output::recorder::partial_path(&path).exists());
+    }
+
+    let paper = dir.join("paper");
+    std::fs::create_dir_all(&paper).expect("paper");
+    std::os::unix::fs::symlink(&victim, paper.join("numbers.json")).expect("link");
+    let run = gearsweep(&[
+        "paper",
+        "--fig",
+        "5",
+        "--config",
+        config.to_str().expect("utf-8"),
+        "--out",
+        paper.to_str().expect("utf-8"),
+    ]);
+    assert!(run.status.success(), "{}", text(&run));
+    assert_eq!(std::fs::read_to_string(&victim).expect("victim"), "keep");
+    assert!(std::fs::symlink_metadata(paper.join("numbers.json"))
+        .expect("numbers")
+        .file_type()
+        .is_file());
+}
+
+/// The evaluation log is held to the sweep record's standard: a second
+/// `calibrate` on the same `--out` is refused while the first holds its
+/// lock (exit 2, naming the holder); a FIFO or a link as the log is refused
+/// at once instead of blocking or writing elsewhere; a line cut by a kill
+/// stays a line of its own (counted as cut), the next evaluation is not
+/// glued onto it.
+#[cfg(unix)]
+#[test]
+fn the_evaluation_log_is_locked_regular_and_never_glued_onto_a_cut_line() {
+    let dir = scratch("calibrate-log");
+    let config = tiny_config(&dir);
+
+    let locked = dir.join("locked");
+    std::fs::create_dir_all(&locked).expect("out");
+    let held = gearsweep::output::lock::OutputLock::acquire(
+        &locked.join("evaluations.jsonl"),
+        "the test holding the lock",
+    )
+    .expect("lock");
+    let run = tiny(&config, &locked, &["--base-only"]);
+    assert_eq!(run.status.code(), Some(2), "{}", text(&run));
+    assert!(
+        text(&run).contains("the test holding the lock"),
+        "{}",
+        text(&run)
+    );
+    drop(held);
+
+    let fifo = dir.join("fifo");
+    std::fs::create_dir_all(&fifo).expect("out");
+    let path =
+        std::ffi::CString::new(fifo.join("evaluations.jsonl").to_str().expect("utf-8")).expect("c");
+    // SAFETY: a valid NUL-terminated path; mkfifo does not retain it.
+    assert_eq!(unsafe { libc::mkfifo(path.as_ptr(), 0o600) }, 0, "mkfifo");
+    let started = std::time::Instant::now();
+    let run = tiny(&config, &fifo, &["--base-only", "--resume"]);
+    assert!(!run.status.success(), "{}", text(&run));
+    assert!(text(&run).contains("not a regular file"), "{}", text(&run));
+    assert!(started.elapsed().as_secs() < 30, "it waited on the FIFO");
+
+    let linked = dir.join("linked");
+    std::fs::create_dir_all(&linked).expect("out");
+    let victim = dir.join("victim.jsonl");
+    std::fs::write(&victim, "").expect("victim");
+    std::os::unix::fs::symlink(&victim, linked.join("evaluations.jsonl")).expect("link");
+    let run = tiny(&config, &linked, &["--base-only", "--resume"]);
+    assert!(!run.status.success(), "{}", text(&run));
+    assert_eq!(std::fs::read_to_string(&victim).expect("victim"), "");
+
+    let cut = dir.join("cut");
+    std::fs::create_dir_all(&cut).expect("out");
+    std::fs::write(cut.join("evaluations.jsonl"), "{\"candidate\": {\"readi").expect("cut line");
+    let run = tiny(&config, &cut, &["--base-only", "--resume"]);
+    assert!(run.status.success(), "{}", text(&run));
+    assert!(
+        text(&run).contains("(1 cut lines left out)"),
+        "{}",
+        text(&run)
+    );
+    let log = std::fs::read_to_string(cut.join("evaluations.jsonl")).expect("log");
+    let lines: Vec<&str> = log.lines().collect();
+    assert_eq!(lines.len(), 2, "{log}");
+    let (evaluations, cut_lines) = gearsweep_log(&log);
+    assert_eq!((evaluations, cut_lines), (1, 1), "{log}");
+}
+
+/// Lines of an evaluation log that parse as an evaluation, and those that do not.
+fn gearsweep_log(log: &str) -> (usize, usize) {
+    let parsed = log
+        .lines()
+        .filter(|l| serde_json::from_str::<gearsweep::paper::calibrate::Evaluation>(l).is_ok())
+        .count();
+    (parsed, log.lines().count() - parsed)
+}
+
+/// A configuration or a `--baseline` `numbers.json` that is a device is
+/// refused before any work (it would be read until memory ran out).
+#[cfg(unix)]
+#[test]
+fn a_device_as_a_configuration_or_a_baseline_is_refused() {
+    let dir = scratch("calibrate-devices");
+    for args in [
+        vec!["simulate", "--config", "/dev/zero"],
+        vec!["sweep", "--config", "/dev/zero", "--speed", "2000"],
+        vec!["paper", "--fig", "5", "--config", "/dev/zero"],
+    ] {
+        let run = gearsweep(&args);
+        assert_eq!(run.status.code(), Some(2), "{args:?}: {}", text(&run));
+        assert!(
+            text(&run).contains("not a regular file"),
+            "{args:?}: {}",
+            text(&run)
+        );
+    }
+    let baseline = dir.join("baseline");
+    std::fs::create_dir_all(&baseline).expect("dir");
+    std::os::unix::fs::symlink("/dev/zero", baseline.join("numbers.json")).expect("link");
+    let out = dir.join("paper");
+    let run = gearsweep(&[
+        "paper",
+        "--fig",
+        "5",
+        "--baseline",
+        baseline.to_str().expect("utf-8"),
+        "--out",
+        out.to_str().expect("utf-8"),
+    ]);
+    assert_eq!(run.status.code(), Some(2), "{}", text(&run));
+    assert!(text(&run).contains("not a regular file"), "{}", text(&run));
+}

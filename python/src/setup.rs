@@ -52,8 +52,8 @@ pub fn load_study(source: &ConfigSource) -> Result<(Config, StudyTable), Failure
     let (text, name) = match source {
         ConfigSource::Defaults => return Ok((Config::default(), StudyTable::default())),
         ConfigSource::File(path) => {
-            let text = std::fs::read_to_string(Path::new(path))
-                .map_err(|e| Failure::Input(format!("cannot read --config {path}: {e}")))?;
+            let text = gearsweep::output::reader::read_text(Path::new(path))
+                .map_err(|e| Failure::Input(format!("cannot read --config: {e}")))?;
             (text, path.clone())
         }
         ConfigSource::Dict(json) => {

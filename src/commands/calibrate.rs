@@ -6,6 +6,7 @@
 //! `DIR/evaluations.jsonl` as it completes, so an interrupted search resumes
 //! (`--resume`) without repeating one.
 
+use gearsweep::output::plot::write_text;
 use std::cell::RefCell;
 use std::collections::HashMap;
 use std::io::Write;
@@ -19,6 +20,8 @@ use gearsweep::sweep::Backend;
 
 use gearsweep::backend::FallbackBackend;
 use gearsweep::model::{Config, InvalidParameter};
+use gearsweep::output::lock::OutputLock;
+use gearsweep::output::OutputError;
 use gearsweep::paper::calibrate::{
     fig4_claims_per_start, fig4_sweep, split_sizes, statements_table, Candidate, Evaluation,
     Fig4Plan, RowsByStart, Space, FIT_SET,
@@ -37,7 +40,7 @@ struct Search<'a> {
     base: Config,
     plan: Fig4Plan,
     backend: FallbackBackend,
-    log: PathBuf,
+    log: EvaluationLog,
     done: HashMap<String, Evaluation>,
     /// In the order they were first scored in this run or the resumed one.
     order: Vec<String>,
@@ -128,35 +131,90 @@ impl Search<'_> {
             evaluation.seconds,
             label
         );
-        append_line(&self.log, &evaluation)?;
+        self.log.append(&evaluation)?;
         self.order.push(key.clone());
         self.done.insert(key, evaluation.clone());
         Ok(evaluation)
     }
 }
 
-/// Appends `evaluation` as one JSON line.
-fn append_line(path: &Path, evaluation: &Evaluation) -> Result<()> {
-    let mut file = std::fs::OpenOptions::new()
-        .create(true)
-        .append(true)
-        .open(path)
-        .with_context(|| format!("cannot write {}", path.display()))?;
-    let line = serde_json::to_string(evaluation).context("evaluation as JSON")?;
-    writeln!(file, "{line}").with_context(|| format!("cannot write {}", path.display()))?;
-    file.sync_data()
-        .with_context(|| format!("cannot write {}", path.display()))?;
-    Ok(())
+/// DIR/evaluations.jsonl, open for appending for the whole search and
+/// locked against a second `calibrate` on the same `--out`
+/// (docs/RELIABILITY.md).
+struct EvaluationLog {
+    path: PathBuf,
+    file: std::fs::File,
+    _lock: OutputLock,
+}
+
+impl EvaluationLog {
+    /// Takes the lock, then opens `path` for appending: never through a link
+    /// (`O_NOFOLLOW`), refused unless it is a regular file (a FIFO would
+    /// block), so that an unwritable `--out` is refused before the first
+    /// candidate; a last line cut by a kill is ended first, so the next
+    /// evaluation is a line of its own.
+    fn open(path: PathBuf, command_line: &str) -> Result<EvaluationLog> {
+        let lock = OutputLock::acquire(&path, command_line)?;
+        if let Ok(metadata) = std::fs::symlink_metadata(&path) {
+            if !metadata.file_type().is_file() {
+                return Err(OutputError::NotRegularFile { path }.into());
+            }
+        }
+        let mut options = std::fs::OpenOptions::new();
+        options.create(true).read(true).append(true);
+        #[cfg(unix)]
+        {
+            use std::os::unix::fs::OpenOptionsExt;
+            options.custom_flags(libc::O_NOFOLLOW);
+        }
+        let mut file = options
+            .open(&path)
+            .with_context(|| format!("cannot write {}", path.display()))?;
+        let metadata = file
+            .metadata()
+            .with_context(|| format!("cannot write {}", path.display()))?;
+        if !metadata.is_file() {
+            return Err(OutputError::NotRegularFile { path }.into());
+        }
+        if metadata.len() > 0 {
+            use std::io::{Read, Seek, SeekFrom};
+            let mut last = [0u8; 1];
+            file.seek(SeekFrom::End(-1))
+                .and_then(|_| file.read_exact(&mut last))
+                .with_context(|| format!("cannot read {}", path.display()))?;
+            if last[0] != b'\n' {
+                file.write_all(b"\n")
+                    .with_context(|| format!("cannot write {}", path.display()))?;
+            }
+        }
+        Ok(EvaluationLog {
+            path,
+            file,
+            _lock: lock,
+        })
+    }
+
+    /// Appends `evaluation` as one JSON line, synced.
+    fn append(&mut self, evaluation: &Evaluation) -> Result<()> {
+        let line = serde_json::to_string(evaluation).context("evaluation as JSON")?;
+        let path = &self.path;
+        writeln!(self.file, "{line}")
+            .with_context(|| format!("cannot write {}", path.display()))?;
+        self.file
+            .sync_data()
+            .with_context(|| format!("cannot write {}", path.display()))?;
+        Ok(())
+    }
 }
 
 /// The evaluations of an earlier run of the search in `path` (lines that do
 /// not parse — a line cut by a kill — are left out and counted).
 pub(super) fn read_log(path: &Path) -> Result<(Vec<Evaluation>, usize)> {
-    let text = match std::fs::read_to_string(path) {
-        Ok(text) => text,
-        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok((Vec::new(), 0)),
-        Err(e) => return Err(e).with_context(|| format!("cannot read {}", path.display())),
-    };
+    if std::fs::symlink_metadata(path).is_err_and(|e| e.kind() == std::io::ErrorKind::NotFound) {
+        return Ok((Vec::new(), 0));
+    }
+    let text = gearsweep::output::reader::read_text(path)
+        .with_context(|| format!("cannot read {}", path.display()))?;
     let mut out = Vec::new();
     let mut bad = 0;
     for line in text.lines().filter(|l| !l.trim().is_empty()) {
@@ -241,11 +299,12 @@ fn check_args(args: &CalibrateArgs) -> Result<()> {
 
 /// DIR/evaluations.jsonl, refused if it exists without --resume, and the
 /// evaluations of an earlier run (with the number of cut lines) under it.
-fn open_log(args: &CalibrateArgs) -> Result<(PathBuf, Vec<Evaluation>, usize)> {
+fn open_log(args: &CalibrateArgs) -> Result<(EvaluationLog, Vec<Evaluation>, usize)> {
     std::fs::create_dir_all(&args.out)
         .with_context(|| format!("cannot create {}", args.out.display()))?;
-    let log = args.out.join("evaluations.jsonl");
-    if log.exists() && !args.resume {
+    let path = args.out.join("evaluations.jsonl");
+    let existed = std::fs::symlink_metadata(&path).is_ok();
+    if existed && !args.resume {
         return Err(UsageError::from(InvalidParameter::refused(
             "--out",
             args.out.display(),
@@ -253,8 +312,9 @@ fn open_log(args: &CalibrateArgs) -> Result<(PathBuf, Vec<Evaluation>, usize)> {
         ))
         .into());
     }
+    let log = EvaluationLog::open(path.clone(), &super::command_line())?;
     let (earlier, cut) = if args.resume {
-        read_log(&log)?
+        read_log(&path)?
     } else {
         (Vec::new(), 0)
     };
@@ -314,7 +374,7 @@ pub fn run(args: &CalibrateArgs) -> Result<()> {
         outln!(
             "  resumed: {} evaluations from {}{}",
             earlier.len(),
-            log.display(),
+            log.path.display(),
             if cut > 0 {
                 format!(" ({cut} cut lines left out)")
             } else {
@@ -424,7 +484,7 @@ fn screening_report(
     ));
     md.push_str(&statements_table(&columns));
     let path = out.join("SCREENING.md");
-    std::fs::write(&path, md).with_context(|| format!("cannot write {}", path.display()))?;
+    write_text(&path, &md)?;
     outln!("  wrote {}", path.display());
     Ok(())
 }
@@ -469,7 +529,7 @@ fn finish_interrupted(search: &RefCell<Search<'_>>, error: anyhow::Error) -> Res
     Err(Interrupted(format!(
         "interrupted: {} evaluations kept in {} (continue with --resume)",
         search.done.len(),
-        search.log.display()
+        search.log.path.display()
     ))
     .into())
 }
@@ -514,11 +574,10 @@ fn report(search: &Search<'_>, baseline: &Evaluation, out: &Path, seconds: f64) 
         search.plan.speed_step_rpm
     );
     let best_path = out.join("best.toml");
-    std::fs::write(&best_path, format!("{header}{toml}"))
-        .with_context(|| format!("cannot write {}", best_path.display()))?;
+    write_text(&best_path, &format!("{header}{toml}"))?;
     let md = markdown(&ranked, baseline, search, cost);
     let md_path = out.join("CALIBRATION.md");
-    std::fs::write(&md_path, md).with_context(|| format!("cannot write {}", md_path.display()))?;
+    write_text(&md_path, &md)?;
     outln!("  wrote {} and {}", best_path.display(), md_path.display());
     Ok(())
 }

@@ -571,6 +571,14 @@ pub fn write_whole(
     })
 }
 
+/// Writes `text` as the whole of `path` through [`write_whole`]: never
+/// through a link at `path` (the link is replaced, not its target), never
+/// half-written.
+pub fn write_text(path: &Path, text: &str) -> Result<(), OutputError> {
+    use std::io::Write;
+    write_whole(path, |file| file.write_all(text.as_bytes()))
+}
+
 /// plotters' error while drawing `path`.
 pub(super) fn draw_error(path: &Path, error: &dyn std::fmt::Display) -> OutputError {
     OutputError::Draw {

@@ -32,9 +32,30 @@ pub const MAX_FILE_BYTES: u64 = 4 << 30;
 /// accepts, in bytes (256 MiB); gearsweep writes 1 MiB chunks.
 pub const MAX_RECORD_BYTES: usize = 256 << 20;
 
+/// The largest text file (a configuration, a `numbers.json`, an evaluation
+/// log) a command reads, in bytes (64 MiB).
+pub const MAX_TEXT_BYTES: u64 = 64 << 20;
+
 /// The bytes of `path`, refused unless it is a regular file of at most
 /// [`MAX_FILE_BYTES`].
 pub fn read_bounded(path: &Path) -> Result<Vec<u8>, OutputError> {
+    read_at_most(path, MAX_FILE_BYTES)
+}
+
+/// The UTF-8 text of `path`, refused unless it is a regular file of at most
+/// [`MAX_TEXT_BYTES`] (`--config /dev/zero` would be read until memory ran
+/// out; a FIFO would block).
+pub fn read_text(path: &Path) -> Result<String, OutputError> {
+    let bytes = read_at_most(path, MAX_TEXT_BYTES)?;
+    String::from_utf8(bytes).map_err(|_| OutputError::Read {
+        path: path.to_path_buf(),
+        error: std::io::Error::new(std::io::ErrorKind::InvalidData, "not UTF-8 text"),
+    })
+}
+
+/// The bytes of `path`, refused unless it is a regular file of at most
+/// `limit` bytes; at most `limit` + 1 are read even if it grows.
+fn read_at_most(path: &Path, limit: u64) -> Result<Vec<u8>, OutputError> {
     let read_error = |error| OutputError::Read {
         path: path.to_path_buf(),
         error,
@@ -55,16 +76,16 @@ pub fn read_bounded(path: &Path) -> Result<Vec<u8>, OutputError> {
     let too_large = |bytes| OutputError::TooLarge {
         path: path.to_path_buf(),
         bytes,
-        limit: MAX_FILE_BYTES,
+        limit,
     };
-    if metadata.len() > MAX_FILE_BYTES {
+    if metadata.len() > limit {
         return Err(too_large(metadata.len()));
     }
     let mut bytes = Vec::with_capacity(metadata.len() as usize);
-    file.take(MAX_FILE_BYTES + 1)
+    file.take(limit + 1)
         .read_to_end(&mut bytes)
         .map_err(read_error)?;
-    if bytes.len() as u64 > MAX_FILE_BYTES {
+    if bytes.len() as u64 > limit {
         return Err(too_large(bytes.len() as u64));
     }
     Ok(bytes)

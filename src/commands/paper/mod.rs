@@ -13,6 +13,7 @@ mod report;
 mod sensitivity;
 mod singles;
 
+use gearsweep::output::plot::write_text;
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -120,8 +121,9 @@ fn calibration_tables(dir: &Path) -> Result<String> {
 fn edition(args: &PaperArgs) -> Result<report::Edition> {
     let config = match &args.config {
         Some(path) => {
-            let text = std::fs::read_to_string(path)
-                .with_context(|| format!("cannot read {}", path.display()))?;
+            let text = gearsweep::output::reader::read_text(path).map_err(|e| {
+                UsageError::from(InvalidParameter::refused("--config", path.display(), e))
+            })?;
             Some((path.display().to_string(), text.starts_with("# FITTED")))
         }
         None => None,
@@ -129,7 +131,7 @@ fn edition(args: &PaperArgs) -> Result<report::Edition> {
     let baseline = match &args.baseline {
         Some(dir) => {
             let path = dir.join("numbers.json");
-            let text = std::fs::read_to_string(&path).map_err(|e| {
+            let text = gearsweep::output::reader::read_text(&path).map_err(|e| {
                 UsageError::from(InvalidParameter::refused(
                     "--baseline",
                     dir.display(),
@@ -225,17 +227,15 @@ pub fn run(args: &PaperArgs) -> Result<()> {
         String::new()
     };
     seconds.insert("total".to_string(), total.elapsed().as_secs_f64());
-    std::fs::write(
-        out.join("numbers.json"),
-        serde_json::to_string_pretty(&claims)?,
-    )
-    .context("cannot write numbers.json")?;
+    write_text(
+        &out.join("numbers.json"),
+        &serde_json::to_string_pretty(&claims)?,
+    )?;
     let runtimes = report::update_runtimes(&out, &backend_name, &seconds)?;
     if all {
         let text = report::report(&claims, &runtimes, &backend_name, args.speed_step, &edition)
             + &sensitivity_text;
-        std::fs::write(out.join("REPRODUCTION.md"), text)
-            .context("cannot write REPRODUCTION.md")?;
+        write_text(&out.join("REPRODUCTION.md"), &text)?;
     }
     for c in &claims {
         outln!(

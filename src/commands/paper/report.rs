@@ -3,7 +3,7 @@
 use std::collections::BTreeMap;
 use std::path::Path;
 
-use anyhow::{Context, Result};
+use anyhow::Result;
 
 use gearsweep::model::Config;
 use gearsweep::output::run_file::now_utc;
@@ -22,13 +22,12 @@ pub(super) fn update_runtimes(
     seconds: &BTreeMap<String, f64>,
 ) -> Result<Runtimes> {
     let path = out.join("runtimes.json");
-    let mut all: Runtimes = std::fs::read_to_string(&path)
+    let mut all: Runtimes = gearsweep::output::reader::read_text(&path)
         .ok()
         .and_then(|t| serde_json::from_str(&t).ok())
         .unwrap_or_default();
     all.insert(backend.to_string(), seconds.clone());
-    std::fs::write(&path, serde_json::to_string_pretty(&all)?)
-        .with_context(|| format!("cannot write {}", path.display()))?;
+    gearsweep::output::plot::write_text(&path, &serde_json::to_string_pretty(&all)?)?;
     Ok(all)
 }
 
