@@ -477,12 +477,21 @@ impl Branches {
 /// A neighbour's final state carried to the next value of a continuation
 /// axis: the displacements as they are, the rates (µm per mesh period)
 /// rescaled by the ratio of mesh periods so the physical velocities (µm/s)
-/// carry over when the axis changes the speed.
+/// carry over when the axis changes the speed; then moved by `to`'s
+/// `[start]` offsets, as every start is. The asymmetry is renewed at each
+/// step: a neighbour whose common mode decayed to exactly zero would
+/// otherwise put the rest of the branch back on the symmetric subspace for
+/// good (docs/MODEL.md, "Off the symmetric subspace").
 pub fn carried(final_state: [f64; STATE_DIM], from: &Config, to: &Config) -> Start {
     let ratio = mesh_period_s(to) / mesh_period_s(from);
     let mut s = final_state;
     for v in &mut s[STATE_DIM / 2..] {
         *v *= ratio;
+    }
+    for (v, d) in s.iter_mut().zip(to.start.offsets()) {
+        if d != 0.0 {
+            *v += d;
+        }
     }
     Start::State(s)
 }
