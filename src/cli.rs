@@ -570,7 +570,16 @@ impl From<ModelError> for UsageError {
 
 /// Reads `path` (if any) over the defaults.
 pub fn load_config(path: Option<&Path>) -> Result<Config, UsageError> {
-    Ok(load_study(path)?.0)
+    let (config, study) = load_study(path)?;
+    if study != StudyTable::default() {
+        if let Some(path) = path {
+            crate::commands::out::errln!(
+                "note: the [sweep] table of --config {} is for `gearsweep sweep`; this command runs the configuration alone and ignores it",
+                path.display()
+            );
+        }
+    }
+    Ok(config)
 }
 
 /// A configuration file and its `[sweep]` table (empty without a file or a

@@ -84,9 +84,13 @@ fn run(cli: Cli) -> Result<()> {
         Command::Devices => commands::devices::run(),
         Command::Bench(args) => commands::bench::run(&args),
         Command::Config { config } => {
-            let config = cli::load_config(config.as_deref())?;
+            // The configuration in full, and a study file's [sweep] table as given.
+            let (config, study) = cli::load_study(config.as_deref())?;
             config.validate().map_err(UsageError::from)?;
             out!("{}", config.to_toml());
+            if let Some(table) = study.to_toml() {
+                out!("\n{table}");
+            }
             Ok(())
         }
         Command::Completions { shell } => commands::docs::completions(shell),

@@ -261,3 +261,64 @@ fn records_are_deterministic_per_backend() {
         assert_eq!(a, b, "{backend}: two runs differ");
     }
 }
+
+/// A finished file cut short (a copy that stopped, a disk that filled):
+/// `inspect` and `--resume`'s refusal say how to keep its complete chunks,
+/// and the advice is true: moved aside as the `.partial` of a killed run,
+/// `--resume` keeps the members `inspect` counted and completes the file
+/// (issue 27, item 8: the advice named a `--resume` that refused the file).
+#[test]
+fn the_advice_for_a_truncated_finished_file_is_true() {
+    let dir = common::scratch("resume-truncated");
+    let file = dir.join("cut.mcap");
+    let path = file.to_str().expect("utf-8");
+    let flags = [
+        "--speed",
+        "2000:6000:20",
+        "--cycles",
+        "10",
+        "--transient",
+        "10",
+        "--backend",
+        "cpu",
+    ];
+    let mut first = vec!["sweep", "--quiet"];
+    first.extend(flags);
+    first.extend(["--out", path]);
+    let run = common::gearsweep(&first);
+    assert!(run.status.success(), "{}", common::text(&run));
+    let bytes = std::fs::read(&file).expect("file");
+    std::fs::write(&file, &bytes[..bytes.len() * 9 / 10]).expect("cut");
+    let inspect = common::gearsweep(&["inspect", path]);
+    let advice = common::text(&inspect);
+    assert!(
+        advice.contains(&format!("mv {path} {path}.partial")),
+        "{advice}"
+    );
+    let kept: usize = advice
+        .split("keeps the ")
+        .nth(1)
+        .and_then(|rest| rest.split(' ').next())
+        .and_then(|n| n.parse().ok())
+        .expect("a count of members");
+    assert!(kept > 0, "{advice}");
+    let mut resume = vec!["sweep"];
+    resume.extend(flags);
+    resume.extend(["--resume", path]);
+    let refused = common::gearsweep(&resume);
+    assert_eq!(refused.status.code(), Some(2), "{}", common::text(&refused));
+    assert!(
+        common::text(&refused).contains("gearsweep inspect"),
+        "{}",
+        common::text(&refused)
+    );
+    std::fs::rename(&file, dir.join("cut.mcap.partial")).expect("move aside");
+    let resumed = common::gearsweep(&resume);
+    assert!(resumed.status.success(), "{}", common::text(&resumed));
+    assert!(
+        common::text(&resumed).contains(&format!("kept {kept} members")),
+        "{}",
+        common::text(&resumed)
+    );
+    assert_eq!(common::member_summaries(&file).len(), 201);
+}

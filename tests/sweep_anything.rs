@@ -480,3 +480,53 @@ fn the_gpu_check_covers_ensembles_and_continuation_from_the_same_starts() {
         assert!(out.contains("attractor"), "{mode:?}: {out}");
     }
 }
+
+/// A study file's `[sweep]` table is neither dropped nor ignored without a
+/// word (issue 27, item 10): `config --config` prints it after the
+/// configuration, and `simulate`, which runs one trajectory, says it ignores it.
+#[test]
+fn a_sweep_table_is_printed_by_config_and_noted_by_simulate() {
+    let dir = common::scratch("study-table");
+    let study = dir.join("study.toml");
+    std::fs::write(
+        &study,
+        "[mesh]\ndamping_ratio = 0.08\n\n[sweep]\naxes = [\"run.speed_rpm=2000:2400:200\"]\ninitial = 4\n",
+    )
+    .expect("study");
+    let path = study.to_str().expect("utf-8");
+    let config = common::gearsweep(&["config", "--config", path]);
+    assert!(config.status.success(), "{}", common::text(&config));
+    let printed = String::from_utf8_lossy(&config.stdout).to_string();
+    assert!(printed.contains("damping_ratio = 0.08"), "{printed}");
+    let table = printed
+        .split("[sweep]")
+        .nth(1)
+        .expect("the [sweep] table printed");
+    assert!(
+        table.contains("run.speed_rpm=2000:2400:200") && table.contains("initial = 4"),
+        "{printed}"
+    );
+    // What config prints reads back as the same study.
+    let again = dir.join("again.toml");
+    std::fs::write(&again, &printed).expect("again");
+    let (c1, s1) =
+        gearsweep::sweep::study::read_study(&std::fs::read_to_string(&study).expect("study"))
+            .expect("parses");
+    let (c2, s2) = gearsweep::sweep::study::read_study(&printed).expect("parses");
+    assert_eq!((c1, s1), (c2, s2));
+    let simulate = common::gearsweep(&[
+        "simulate",
+        "--config",
+        path,
+        "--cycles",
+        "5",
+        "--transient",
+        "5",
+    ]);
+    assert!(simulate.status.success(), "{}", common::text(&simulate));
+    assert!(
+        String::from_utf8_lossy(&simulate.stderr).contains("[sweep] table"),
+        "{}",
+        common::text(&simulate)
+    );
+}

@@ -90,10 +90,17 @@ fn inspect(path: &Path, doc: &mut serde_json::Map<String, serde_json::Value>) ->
             }
             if let Ok(parts) = recovered_parts_of(&bytes, path) {
                 doc.insert("resumable_members".into(), json!(parts.members.len()));
-                outln!(
-                    "  a sweep cut short (the .partial of a killed run?): `gearsweep sweep … --resume` keeps the {} members of its complete chunks",
-                    parts.members.len()
-                );
+                let name = path.display().to_string();
+                match name.strip_suffix(".partial") {
+                    Some(target) if !target.is_empty() => outln!(
+                        "  a sweep cut short (the .partial of a killed run): `gearsweep sweep … --resume {target}` keeps the {} members of its complete chunks",
+                        parts.members.len()
+                    ),
+                    _ => outln!(
+                        "  a sweep cut short: moved aside as the .partial of a killed run (`mv {name} {name}.partial`), `gearsweep sweep … --resume {name}` keeps the {} members of its complete chunks (`--resume` does not rewrite a finished file that fails its checks)",
+                        parts.members.len()
+                    ),
+                }
             }
             bail!("{} is truncated or corrupt", path.display());
         }

@@ -282,6 +282,11 @@ impl Sink for PlotPoints {
 /// Why a file cannot be resumed.
 #[derive(Debug, thiserror::Error)]
 pub enum ResumeError {
+    /// A finished file cut short: what it can keep is said by `inspect`
+    /// (moved aside as the `.partial` of a killed run, `--resume` keeps its
+    /// complete chunks).
+    #[error("{0:#}; `gearsweep inspect {path}` says how many members of its complete chunks `--resume` keeps once it is moved aside as {partial}", path = .1.display(), partial = partial_path(.1).display())]
+    Cut(OutputError, PathBuf),
     #[error("{0:#}")]
     Unreadable(#[from] OutputError),
     /// The file holds another sweep; the phrases name what differs.
@@ -406,7 +411,10 @@ pub fn resume_selection(path: &Path, sweep: &Sweep, part: Part) -> Result<Resume
     };
     let file = (target.exists() || !partial.exists()).then(|| {
         read_sweep_parts(&target)
-            .map_err(ResumeError::from)
+            .map_err(|e| match e {
+                damaged @ OutputError::Damaged { .. } => ResumeError::Cut(damaged, target.clone()),
+                other => ResumeError::from(other),
+            })
             .and_then(check)
     });
     let left = std::fs::symlink_metadata(&partial)

@@ -14,7 +14,7 @@
 //! continuation = "up"   # up, down or both; along continuation_axis or the first swept axis
 //! ```
 
-use serde::Deserialize;
+use serde::{Deserialize, Serialize};
 
 use super::grid::{Axis, Grid};
 use super::starts::{Branches, Coordinate, Starts, DEFAULT_OVER};
@@ -22,18 +22,39 @@ use crate::model::{Config, InvalidParameter, ModelError, Variant};
 
 /// The `[sweep]` table of a study file; the flags of the same names add to
 /// or override it.
-#[derive(Clone, Debug, Default, PartialEq, Deserialize)]
+#[derive(Clone, Debug, Default, PartialEq, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct StudyTable {
     /// `KEY=VALUES` each, as `--axis` takes them.
-    #[serde(default)]
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub axes: Vec<String>,
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub initial: Option<u64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub initial_seed: Option<u32>,
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub initial_grid: Option<String>,
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub initial_over: Option<String>,
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub continuation: Option<String>,
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub continuation_axis: Option<String>,
+}
+
+impl StudyTable {
+    /// The table as a `[sweep]` section of TOML; None when it is empty.
+    pub fn to_toml(&self) -> Option<String> {
+        if *self == StudyTable::default() {
+            return None;
+        }
+        let mut wrapped = toml::Table::new();
+        wrapped.insert(
+            "sweep".to_string(),
+            toml::Value::try_from(self).expect("invariant: the table is serialisable"),
+        );
+        Some(toml::to_string(&wrapped).expect("invariant: the table is serialisable"))
+    }
 }
 
 /// A configuration file's text as the configuration and its `[sweep]` table
