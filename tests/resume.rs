@@ -322,3 +322,47 @@ fn the_advice_for_a_truncated_finished_file_is_true() {
     );
     assert_eq!(common::member_summaries(&file).len(), 201);
 }
+
+/// `--resume` of a complete file that lacks no member runs nothing and
+/// leaves the file byte for byte as it was (issue 27, item 9: it rewrote the
+/// command line and the start and end times, and once the attractors).
+#[test]
+fn a_no_op_resume_of_a_complete_file_leaves_it_untouched() {
+    let dir = common::scratch("resume-noop");
+    let file = dir.join("done.mcap");
+    let path = file.to_str().expect("utf-8");
+    let flags = [
+        "--speed",
+        "2000:2100:50",
+        "--initial",
+        "3",
+        "--cycles",
+        "10",
+        "--transient",
+        "10",
+        "--backend",
+        "cpu",
+    ];
+    let mut first = vec!["sweep", "--quiet"];
+    first.extend(flags);
+    first.extend(["--out", path]);
+    let run = common::gearsweep(&first);
+    assert!(run.status.success(), "{}", common::text(&run));
+    let before = std::fs::read(&file).expect("file");
+    let mut again = vec!["sweep"];
+    again.extend(flags);
+    again.extend(["--resume", path]);
+    let resumed = common::gearsweep(&again);
+    assert!(resumed.status.success(), "{}", common::text(&resumed));
+    assert!(
+        common::text(&resumed).contains("nothing to run"),
+        "{}",
+        common::text(&resumed)
+    );
+    assert_eq!(
+        std::fs::read(&file).expect("file"),
+        before,
+        "the file was rewritten"
+    );
+    assert!(!dir.join("done.mcap.lock").exists() && !dir.join("done.mcap.partial").exists());
+}

@@ -203,6 +203,13 @@ fn print_event(event: JobEvent<'_>) {
 
 pub fn run(args: &SweepArgs) -> Result<()> {
     let job = prepare(args)?;
+    if let Some((path, members)) = job.complete_already() {
+        outln!(
+            "gearsweep sweep: {} is complete ({members} members): nothing to run, and the file is left as it is (`gearsweep inspect` and `gearsweep plot` read it)",
+            path.display()
+        );
+        return Ok(());
+    }
     let (mut backend, notice) = open_backend(args.backend)?;
     let info = backend.info();
     print_header(&job, &info, args);

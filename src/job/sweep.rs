@@ -301,6 +301,16 @@ impl SweepJob {
         grid.starts.is_ensemble() || grid.branches.slot().is_some()
     }
 
+    /// A `--resume` of a complete file that lacks no member: the file and its
+    /// members, which a run would only rewrite (its command line, its start
+    /// and end times); the caller leaves it as it is and runs nothing.
+    pub fn complete_already(&self) -> Option<(&std::path::Path, usize)> {
+        self.resume
+            .as_ref()
+            .filter(|r| r.complete && self.sweep.selection.is_empty())
+            .map(|r| (r.target.as_path(), r.kept.len()))
+    }
+
     /// The record's and memory's estimate on `backend`, refused where it will
     /// not fit (before any file is created).
     pub fn estimate(&self, backend: &dyn Backend) -> Result<Estimate, JobError> {

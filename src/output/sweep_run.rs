@@ -380,6 +380,8 @@ pub struct Resume {
     /// The file the kept members are read from: `target` or its `.partial`.
     pub path: PathBuf,
     pub source: ResumeSource,
+    /// The kept file is finished and complete (status "complete").
+    pub complete: bool,
     pub kept: BTreeSet<u64>,
     /// The kept file's `provenance` metadata (none in a `.partial`).
     pub provenance: BTreeMap<String, String>,
@@ -446,6 +448,7 @@ pub fn resume_selection(path: &Path, sweep: &Sweep, part: Part) -> Result<Resume
         },
         target,
         source,
+        complete: source == ResumeSource::File && parts.status == Status::Complete,
         kept: parts.members,
         provenance: parts.provenance,
         selection,
