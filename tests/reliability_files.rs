@@ -560,3 +560,57 @@ fn diverged_members_store_nan_in_their_window_statistics() {
         }
     }
 }
+
+/// An MCAP file whose chunks use a compression this build does not read
+/// (another tool's lz4) is named as such by `inspect` and `compare` (`merge`
+/// and `--resume` read through the same verified reader), not called
+/// truncated or corrupt (issue 27, item 10). The
+/// file stands in for one: a gearsweep record whose chunks' compression
+/// field names `lz4x`.
+#[test]
+fn a_chunk_compression_this_build_does_not_read_is_named_not_called_corrupt() {
+    let dir = common::scratch("unsupported-compression");
+    let good = dir.join("good.mcap");
+    let run = common::gearsweep(&[
+        "sweep",
+        "--quiet",
+        "--speed",
+        "2000:2400:100",
+        "--cycles",
+        "10",
+        "--transient",
+        "10",
+        "--backend",
+        "cpu",
+        "--out",
+        good.to_str().expect("utf-8"),
+    ]);
+    assert!(run.status.success(), "{}", common::text(&run));
+    let bytes = std::fs::read(&good).expect("file");
+    let (from, to) = (b"\x04\x00\x00\x00zstd", b"\x04\x00\x00\x00lz4x");
+    let mut patched = Vec::with_capacity(bytes.len());
+    let mut i = 0;
+    while i < bytes.len() {
+        if bytes[i..].starts_with(from) {
+            patched.extend_from_slice(to);
+            i += from.len();
+        } else {
+            patched.push(bytes[i]);
+            i += 1;
+        }
+    }
+    assert_ne!(patched, bytes, "the record has zstd chunks");
+    let other = dir.join("other.mcap");
+    std::fs::write(&other, &patched).expect("patched");
+    let path = other.to_str().expect("utf-8");
+    for args in [
+        vec!["inspect", path],
+        vec!["compare", good.to_str().expect("utf-8"), path],
+    ] {
+        let run = common::gearsweep(&args);
+        assert!(!run.status.success(), "{args:?}");
+        let said = common::text(&run);
+        assert!(said.contains("compressed with lz4x"), "{args:?}: {said}");
+        assert!(!said.contains("truncated or corrupt"), "{args:?}: {said}");
+    }
+}

@@ -19,7 +19,7 @@ use crate::commands::out::{json, outln};
 /// Messages per topic in the chunks whose CRC verified, in file order, and
 /// the check that failed first, if any (the scan stops there): the one
 /// verified reading every command uses ([`reader::for_each_verified_record`]).
-fn scan(bytes: &[u8]) -> (BTreeMap<String, u64>, Option<String>) {
+fn scan(bytes: &[u8]) -> (BTreeMap<String, u64>, Option<mcap::McapError>) {
     let mut topics: BTreeMap<u16, String> = BTreeMap::new();
     let mut counts = BTreeMap::new();
     let outcome = reader::for_each_verified_record(bytes, |record| match record {
@@ -35,7 +35,7 @@ fn scan(bytes: &[u8]) -> (BTreeMap<String, u64>, Option<String>) {
         }
         _ => {}
     });
-    (counts, outcome.err().map(|error| error.to_string()))
+    (counts, outcome.err())
 }
 
 pub fn run(path: &Path) -> Result<()> {
@@ -64,6 +64,15 @@ fn inspect(path: &Path, doc: &mut serde_json::Map<String, serde_json::Value>) ->
     outln!("{}: {} bytes", path.display(), bytes.len());
     doc.insert("bytes".into(), json!(bytes.len()));
     let (counts, scan_error) = scan(&bytes);
+    // Not damaged: compressed in a way this build does not read (lz4).
+    if let Some(mcap::McapError::UnsupportedCompression(compression)) = &scan_error {
+        return Err(gearsweep::output::OutputError::UnsupportedCompression {
+            path: path.to_path_buf(),
+            compression: compression.clone(),
+        }
+        .into());
+    }
+    let scan_error = scan_error.map(|error| error.to_string());
     // The summary is read only from a file that verified whole.
     let summary = match &scan_error {
         None => mcap::Summary::read(&bytes),

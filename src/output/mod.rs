@@ -104,6 +104,10 @@ pub enum OutputError {
         path: PathBuf,
         error: mcap::McapError,
     },
+    /// A valid MCAP file whose chunks this build cannot decompress (another
+    /// tool's lz4): not damaged, and said so.
+    #[error("{} is an MCAP file whose chunks are compressed with {compression}, which this build does not read (it reads zstd and uncompressed chunks); recompress it, e.g. `mcap compress --compression zstd`", path.display())]
+    UnsupportedCompression { path: PathBuf, compression: String },
     /// A record ends early or fails its CRC.
     #[error("{} is truncated or corrupt: {}", path.display(), Causes(error))]
     Damaged {

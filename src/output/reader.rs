@@ -95,6 +95,12 @@ fn read_at_most(path: &Path, limit: u64) -> Result<Vec<u8>, OutputError> {
 pub fn read_verified(path: &Path) -> Result<Vec<u8>, OutputError> {
     let bytes = read_bounded(path)?;
     verify(&bytes).map_err(|error| {
+        if let mcap::McapError::UnsupportedCompression(compression) = &error {
+            return OutputError::UnsupportedCompression {
+                path: path.to_path_buf(),
+                compression: compression.clone(),
+            };
+        }
         if bytes.starts_with(mcap::MAGIC) {
             OutputError::Damaged {
                 path: path.to_path_buf(),
