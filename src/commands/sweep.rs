@@ -204,6 +204,8 @@ fn print_event(event: JobEvent<'_>) {
 pub fn run(args: &SweepArgs) -> Result<()> {
     let job = prepare(args)?;
     if let Some((path, members)) = job.complete_already() {
+        // Refused while another run holds the file (it may be rewriting it).
+        let _held = gearsweep::output::lock::OutputLock::acquire(path, &super::command_line())?;
         outln!(
             "gearsweep sweep: {} is complete ({members} members): nothing to run, and the file is left as it is (`gearsweep inspect` and `gearsweep plot` read it)",
             path.display()
