@@ -283,7 +283,8 @@ class SweepResult:
         backend = self.provenance.get("backend", "?")
         return f"<gearsweep.SweepResult {len(self)} members ({shape}) on {backend}, {self.status}: {tally}>"
 
-    SCALARS_SKIPPED = ("axis_values", "poincare_q_um", "poincare_rate_m_per_s", "spectrum_um")
+    SCALARS_SKIPPED = ("axis_values", "poincare_q_um", "poincare_rate_m_per_s", "spectrum_um",
+                       "start_offsets")
 
     def to_pandas(self):
         """One row per member with its axis values and every scalar field (pandas needed)."""
@@ -307,14 +308,17 @@ class SweepResult:
         if not self.complete:
             raise GearsweepError("to_xarray() needs every member of the grid (this one is incomplete: use to_pandas())")
         data = {}
-        extra = {"poincare_q_um": "poincare", "poincare_rate_m_per_s": "poincare", "spectrum_um": "order"}
+        extra = {"poincare_q_um": "poincare", "poincare_rate_m_per_s": "poincare", "spectrum_um": "order",
+                 "start_offsets": "state_component"}
+        coords = dict(self.coords)
         for name in self.flat:
-            if name in ("axis_values", "index"):
+            # A field that is also a coordinate (`model` with several models,
+            # `start` with several starts) is the coordinate.
+            if name in ("axis_values", "index") or name in coords:
                 continue
             values = self.column(name)
             dims = self.dims + ((extra[name],) if name in extra else ())
             data[name] = (dims, values)
-        coords = dict(self.coords)
         if self.flat["spectrum_um"].shape[1]:
             coords["order"] = np.arange(self.flat["spectrum_um"].shape[1]) * self.order_step
         return xr.Dataset(data, coords=coords, attrs={"status": self.status, **self.provenance})

@@ -158,6 +158,18 @@ def test_ensembles_and_continuation_add_start_and_branch_dims():
     assert image.max() < len(classes)
 
 
+def test_to_xarray_with_several_models_and_starts():
+    # `model` and `start` are both fields and dimensions: the Dataset keeps
+    # them as coordinates (it raised "found in both data_vars and coords").
+    xr = pytest.importorskip("xarray")
+    r = g.sweep(axes={"speed": [2000, 2500]}, model="all", initial=2, backend="cpu", **SHORT)
+    ds = r.to_xarray()
+    assert ds.sizes["model"] == 3 and ds.sizes["start"] == 2
+    assert list(ds["model"].values) == ["traditional", "compared", "improved"]
+    assert ds["ldmf"].dims == r.dims
+    assert isinstance(ds, xr.Dataset)
+
+
 def test_the_start_asymmetry_and_the_common_mode_reach_python():
     # The default start is 1 nm off the symmetric subspace; [start] zeroed
     # keeps x1 + x2 = y1 + y2 = 0 exactly (docs/MODEL.md, "Off the symmetric
