@@ -542,7 +542,11 @@ impl FigureFlags {
             SizeArg::Column => Size::Column,
             SizeArg::TwoColumn => Size::TwoColumn,
         };
-        Ok(FigureStyle { formats, size })
+        Ok(FigureStyle {
+            formats,
+            size,
+            stop: None,
+        })
     }
 }
 

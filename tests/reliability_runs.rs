@@ -390,3 +390,88 @@ fn the_summary_after_a_resume_describes_every_member_of_the_file() {
         .sum();
     assert_eq!(counted, 71, "{classes}");
 }
+
+/// SIGTERM while a sweep draws its figures stops the drawing (issue 27,
+/// item 5: it drew every figure and exited 0). The record was finished
+/// before the figures, so it is complete; the run exits 130; the figures
+/// written are whole and fewer than an undisturbed run writes.
+#[test]
+fn sigterm_while_figures_are_drawn_stops_the_drawing() {
+    let _serial = serial();
+    let dir = scratch("plot-stop");
+    let out = dir.join("sweep.mcap");
+    let plots = dir.join("plots");
+    let child = gearsweep_command()
+        .args([
+            "sweep",
+            "--model",
+            "all",
+            "--speed",
+            "2000:2600:20",
+            "--cycles",
+            "30",
+            "--transient",
+            "10",
+            "--spectrum",
+            "--backend",
+            "cpu",
+            "--format",
+            "png,svg,pdf",
+            "--out",
+            utf8(&out),
+            "--plot",
+            utf8(&plots),
+        ])
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("starts");
+    let started = Instant::now();
+    let figures = |dir: &Path| -> usize {
+        std::fs::read_dir(dir).map_or(0, |entries| {
+            entries
+                .filter_map(Result::ok)
+                .filter(|e| !e.file_name().to_string_lossy().ends_with(".partial"))
+                .count()
+        })
+    };
+    while figures(&plots) == 0 && started.elapsed().as_secs() < 120 {
+        std::thread::sleep(std::time::Duration::from_millis(5));
+    }
+    let signal = Command::new("kill")
+        .args(["-TERM", &child.id().to_string()])
+        .status()
+        .expect("kill runs");
+    assert!(signal.success());
+    let stopped = child.wait_with_output().expect("ends");
+    assert_eq!(stopped.status.code(), Some(130), "{}", text(&stopped));
+    assert!(
+        text(&stopped).contains("while the figures were drawn"),
+        "{}",
+        text(&stopped)
+    );
+    assert!(
+        out.exists() && !partial(&out).exists(),
+        "the record is complete"
+    );
+    let drawn = figures(&plots);
+    // The undisturbed run: the same sweep's figures, drawn from its file.
+    let again = dir.join("again");
+    let all = gearsweep_command()
+        .args([
+            "plot",
+            utf8(&out),
+            "--format",
+            "png,svg,pdf",
+            "--plot",
+            utf8(&again),
+        ])
+        .output()
+        .expect("plot runs");
+    assert!(all.status.success(), "{}", text(&all));
+    assert!(
+        drawn >= 1 && drawn < figures(&again),
+        "{drawn} of {} figures drawn",
+        figures(&again)
+    );
+}

@@ -16,6 +16,7 @@ use gearsweep::output::sweep_plot::{
     map_plots, sweep_conditions, sweep_plots, SweepContext, SweepPoint,
 };
 use gearsweep::output::sweep_run::ResumeSource;
+use gearsweep::output::OutputError;
 use gearsweep::sweep::along::{
     chaos_onset, first_back_contact, full_surface_to, AxisPoint, FullSurface,
 };
@@ -336,7 +337,21 @@ fn finish(
             maps: &report.maps,
             attractors: report.attractors.as_deref(),
         };
-        let written = draw_figures(dir, sweep, &figures, args.figures.style()?)?;
+        // A stop while the figures are drawn ends the drawing (exit 130).
+        let style = FigureStyle {
+            stop: Some(super::stop::token()),
+            ..args.figures.style()?
+        };
+        let written = match draw_figures(dir, sweep, &figures, style) {
+            Err(e) if matches!(e.downcast_ref(), Some(OutputError::Stopped)) => {
+                return Err(Interrupted(format!(
+                    "interrupted while the figures were drawn: {} is complete; the figures written are whole, the rest were not drawn (`gearsweep plot` draws them from the file)",
+                    report.written.as_ref().map_or("the sweep".to_string(), |w| w.path.display().to_string())
+                ))
+                .into())
+            }
+            drawn => drawn?,
+        };
         for path in written {
             outln!("  wrote {}", path.display());
             files.push(path.display().to_string());

@@ -72,6 +72,9 @@ impl Size {
 pub struct FigureStyle {
     pub formats: Vec<Format>,
     pub size: Size,
+    /// Asked before each figure: once it is requested no further figure is
+    /// drawn ([`OutputError::Stopped`]); each figure already written is whole.
+    pub stop: Option<crate::sweep::StopToken>,
 }
 
 impl Default for FigureStyle {
@@ -79,6 +82,7 @@ impl Default for FigureStyle {
         FigureStyle {
             formats: vec![Format::Png],
             size: Size::TwoColumn,
+            stop: None,
         }
     }
 }
@@ -142,6 +146,9 @@ pub fn render(
     style: &FigureStyle,
     figure: &impl Figure,
 ) -> Result<Vec<PathBuf>, OutputError> {
+    if style.stop.as_ref().is_some_and(|s| s.is_requested()) {
+        return Err(OutputError::Stopped);
+    }
     create_plot_directory(dir)?;
     register_font();
     let width_pt = style.size.width_in() * 72.0;

@@ -69,6 +69,9 @@ pub enum OutputError {
         path: PathBuf,
         error: std::io::Error,
     },
+    /// A stop was requested while figures were drawn: the rest are not.
+    #[error("stopped before every figure was drawn (each one written is whole)")]
+    Stopped,
     /// A file to read is a device, a FIFO or a directory, not a regular file.
     #[error("{} is not a regular file", path.display())]
     NotRegularFile { path: PathBuf },

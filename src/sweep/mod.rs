@@ -144,6 +144,15 @@ pub enum BackendError {
 #[derive(Clone, Debug, Default)]
 pub struct StopToken(std::sync::Arc<std::sync::atomic::AtomicBool>);
 
+/// Two tokens are equal when they are one token (clones of it).
+impl PartialEq for StopToken {
+    fn eq(&self, other: &StopToken) -> bool {
+        std::sync::Arc::ptr_eq(&self.0, &other.0)
+    }
+}
+
+impl Eq for StopToken {}
+
 impl StopToken {
     /// A token no one has asked to stop yet.
     pub fn new() -> StopToken {
