@@ -475,3 +475,70 @@ fn sigterm_while_figures_are_drawn_stops_the_drawing() {
         figures(&again)
     );
 }
+
+/// A stop in the middle of a CPU chunk keeps the members that chunk had
+/// finished (issue 27, item 5: the whole chunk was dropped, "kept 0 of 16"
+/// for a sweep of one chunk): here 16 members, one chunk of lane groups run
+/// one after another on each core, stopped at 60 % of the time the whole
+/// sweep takes. The kept members are the uninterrupted run's, and
+/// `--resume` completes the file to the same records.
+#[test]
+fn a_stop_inside_a_cpu_chunk_keeps_the_members_it_finished() {
+    let _serial = serial();
+    let dir = scratch("cpu-chunk-stop");
+    let flags = [
+        "sweep",
+        "--speed",
+        "2000:2150:10",
+        "--transient",
+        "1500",
+        "--cycles",
+        "10",
+        "--backend",
+        "cpu",
+    ];
+    let full = dir.join("full.mcap");
+    let started = Instant::now();
+    let run = gearsweep_command()
+        .args(flags)
+        .args(["--out", utf8(&full)])
+        .output()
+        .expect("runs");
+    assert!(run.status.success(), "{}", text(&run));
+    let whole = started.elapsed();
+    let part = dir.join("part.mcap");
+    let child = gearsweep_command()
+        .args(flags)
+        .args(["--out", utf8(&part)])
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("starts");
+    std::thread::sleep(whole.mul_f64(0.6));
+    interrupt(&child);
+    let stopped = child.wait_with_output().expect("ends");
+    assert_eq!(stopped.status.code(), Some(130), "{}", text(&stopped));
+    let kept = member_messages(&part);
+    let all = member_messages(&full);
+    assert!(
+        !kept.is_empty() && kept.len() < all.len(),
+        "kept {} of {} messages of a one-chunk sweep\n{}",
+        kept.len(),
+        all.len(),
+        text(&stopped)
+    );
+    for (key, bytes) in &kept {
+        assert_eq!(Some(bytes), all.get(key), "{key:?} as uninterrupted");
+    }
+    let resumed = gearsweep_command()
+        .args(flags)
+        .args(["--resume", utf8(&part)])
+        .output()
+        .expect("runs");
+    assert!(resumed.status.success(), "{}", text(&resumed));
+    assert_eq!(
+        member_messages(&part),
+        all,
+        "resumed = uninterrupted records"
+    );
+}

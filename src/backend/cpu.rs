@@ -156,17 +156,16 @@ pub fn reference_twins(
     twins
 }
 
-/// Members per rayon thread in one CPU chunk. A chunk is the unit that an
-/// interruption drops and the pipeline streams to the file, so it should be
-/// small: at most this many members per thread are lost to a Ctrl-C. It must
+/// Members per rayon thread in one CPU chunk. A chunk is the unit the
+/// pipeline streams to the file; a Ctrl-C keeps its finished units and drops
+/// the units in flight (at most one lane group per thread). It must
 /// hold several lane groups per thread: members differ in cost (a diverged
 /// one stops early, a shadowed one costs twice), and at the end of each chunk
 /// the threads wait for their slowest group, so with k groups per thread the
 /// cores idle for about 1/(2k) of a chunk's time. Two groups of [`LANES`]
-/// keep the loss to an interrupt at 8 members per thread, as before the
-/// lanes (docs/RELIABILITY.md); 8 groups made it 32 and lost a whole
-/// 64-member chunk of a 71-member sweep to a Ctrl-C halfway
-/// (`reliability_runs`). The records do not depend on it.
+/// keep chunks small (docs/RELIABILITY.md); 8 groups, when a stop dropped
+/// the whole chunk in flight, lost a 64-member chunk of a 71-member sweep
+/// to a Ctrl-C halfway (`reliability_runs`). The records do not depend on it.
 pub const CPU_MEMBERS_PER_THREAD: usize = 2 * LANES;
 
 /// The units of work of a CPU chunk: groups of at most [`LANES`] members that
@@ -230,8 +229,9 @@ impl Backend for CpuBackend {
         progress: &(dyn Fn(u64) + Sync),
         stop: &StopToken,
     ) -> Result<Vec<MemberRecord>, BackendError> {
-        // A stop request skips the units not yet started and drops the chunk.
-        let done: Option<Vec<(Vec<usize>, Vec<MemberRecord>)>> = work_units(jobs, plan)
+        // A stop request skips the units not yet started and drops the units
+        // in flight; the units finished before it are kept.
+        let done: Vec<Option<(Vec<usize>, Vec<MemberRecord>)>> = work_units(jobs, plan)
             .into_par_iter()
             .map(|(in_lanes, members)| {
                 if stop.is_requested() {
@@ -249,15 +249,16 @@ impl Backend for CpuBackend {
                 Some((members, records))
             })
             .collect();
-        let done = match done {
-            Some(done) if !stop.is_requested() => done,
-            _ => return Err(BackendError::Stopped),
-        };
         let mut records: Vec<Option<MemberRecord>> = vec![None; jobs.len()];
-        for (members, group) in done {
+        for (members, group) in done.into_iter().flatten() {
             for (i, record) in members.into_iter().zip(group) {
                 records[i] = Some(record);
             }
+        }
+        if stop.is_requested() || records.iter().any(Option::is_none) {
+            return Err(BackendError::StoppedAfter(
+                records.into_iter().flatten().collect(),
+            ));
         }
         Ok(records
             .into_iter()

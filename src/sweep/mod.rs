@@ -134,6 +134,10 @@ pub enum BackendError {
     /// dropped.
     #[error("interrupted")]
     Stopped,
+    /// The stop was requested while the chunk ran: these of its members had
+    /// finished (in chunk order), the others were dropped.
+    #[error("interrupted")]
+    StoppedAfter(Vec<MemberRecord>),
 }
 
 /// A request to stop one run, shared between whoever may ask (a signal

@@ -307,9 +307,11 @@ impl Sweep {
                 sink.notice(&text)?;
             }
         }
-        let records = match integrated {
-            Ok(records) => records,
+        let (records, stopped) = match integrated {
+            Ok(records) => (records, false),
             Err(BackendError::Stopped) => return Ok(None),
+            // The members that finished before the stop are kept.
+            Err(BackendError::StoppedAfter(done)) => (done, true),
             Err(error) => return Err(error.into()),
         };
         let tolerance = self.base.run.poincare_tolerance;
@@ -325,6 +327,9 @@ impl Sweep {
         for sink in sinks.iter_mut() {
             sink.computed_on(&info)?;
             sink.accept(&members)?;
+        }
+        if stopped {
+            return Ok(None);
         }
         Ok(Some(members.into_iter().map(|m| m.record).collect()))
     }
