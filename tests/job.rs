@@ -743,3 +743,25 @@ fn values_that_size_an_allocation_are_bounded_before_any_file_is_made() {
         }
     }
 }
+
+/// `simulate --out` on a disk too small for its record is refused naming
+/// `--out` and the path, the reason saying to lower `--cycles` (issue 27,
+/// item 10: it named "--cycles = PATH").
+#[test]
+fn a_simulation_record_too_large_for_the_disk_names_out() {
+    let config = Config::default();
+    let out = Path::new("run.mcap");
+    let small = Means {
+        memory: None,
+        disk: Some(1000),
+    };
+    let refused =
+        gearsweep::sweep::resources::check_simulation_resources(&config, Some(out), &small)
+            .expect_err("refused");
+    let said = refused.to_string();
+    assert!(
+        said.contains("--out = run.mcap") && said.contains("lower --cycles"),
+        "{said}"
+    );
+    assert!(!said.contains("--cycles = "), "{said}");
+}

@@ -279,3 +279,24 @@ fn an_out_name_that_is_not_utf8_is_written() {
         assert_eq!(entries(&dir).len(), 1, "{name}: {:?}", entries(&dir));
     }
 }
+
+/// A `NAME.png.partial` that is a symbolic link (left by anyone) neither
+/// fails the run after its work nor is written through: the link is
+/// removed, its target kept, and the figure written (issue 27, item 10).
+#[cfg(unix)]
+#[test]
+fn a_plot_partial_that_is_a_link_is_removed_not_followed() {
+    let dir = scratch("plot-partial-link");
+    let plots = dir.join("plots");
+    std::fs::create_dir_all(&plots).expect("plots");
+    let victim = dir.join("victim");
+    std::fs::write(&victim, "keep").expect("victim");
+    std::os::unix::fs::symlink(&victim, plots.join("bifurcation.png.partial")).expect("link");
+    let run = run(SHORT_SWEEP, &["--plot", utf8(&plots)]);
+    assert!(run.status.success(), "{}", text(&run));
+    assert_eq!(std::fs::read_to_string(&victim).expect("victim"), "keep");
+    assert!(std::fs::symlink_metadata(plots.join("bifurcation.png"))
+        .expect("figure")
+        .is_file());
+    assert!(std::fs::symlink_metadata(plots.join("bifurcation.png.partial")).is_err());
+}

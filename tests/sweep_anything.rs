@@ -530,3 +530,29 @@ fn a_sweep_table_is_printed_by_config_and_noted_by_simulate() {
         common::text(&simulate)
     );
 }
+
+/// A `[sweep]` table that sweeps one key twice is refused naming the table,
+/// not a flag the user never gave (issue 27, item 10: it said "--speed").
+#[test]
+fn a_key_twice_in_a_sweep_table_names_the_table() {
+    let dir = common::scratch("study-twice");
+    let study = dir.join("study.toml");
+    std::fs::write(
+        &study,
+        "[sweep]\naxes = [\"run.speed_rpm=2000:2100:50\", \"run.speed_rpm=2000,2100\"]\n",
+    )
+    .expect("study");
+    let run = common::gearsweep(&[
+        "sweep",
+        "--config",
+        study.to_str().expect("utf-8"),
+        "--cycles",
+        "5",
+    ]);
+    assert_eq!(run.status.code(), Some(2), "{}", common::text(&run));
+    let said = common::text(&run);
+    assert!(
+        said.contains("[sweep] axes") && !said.contains("--speed"),
+        "{said}"
+    );
+}

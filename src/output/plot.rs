@@ -532,9 +532,10 @@ fn colour_bar<DB: DrawingBackend>(
 }
 
 /// Writes `path` through `<path>.partial` in the same directory (created
-/// exclusively, never through a link; a regular one left by a dead run is
-/// replaced), renamed into place once `write` succeeded and removed when it
-/// failed.
+/// exclusively, never through a link; a regular one left by a dead run, or
+/// a link, is removed first — the link itself, never its target — so that it
+/// cannot fail the run after its work), renamed into place once `write`
+/// succeeded and removed when it failed.
 pub fn write_whole(
     path: &Path,
     write: impl FnOnce(&mut std::fs::File) -> std::io::Result<()>,
@@ -544,7 +545,9 @@ pub fn write_whole(
         path: partial.clone(),
         error,
     };
-    if std::fs::symlink_metadata(&partial).is_ok_and(|m| m.file_type().is_file()) {
+    if std::fs::symlink_metadata(&partial)
+        .is_ok_and(|m| m.file_type().is_file() || m.file_type().is_symlink())
+    {
         std::fs::remove_file(&partial).map_err(create)?;
     }
     let mut file = std::fs::OpenOptions::new()

@@ -229,9 +229,11 @@ pub fn check_simulation_resources(
     let record = match out {
         Some(path) => {
             let record = steps.saturating_mul(SIMULATION_RECORD_BYTES_PER_STEP);
-            check_disk(machine, "--cycles", path, record, || {
+            // Named as `--out = PATH` (it said `--cycles = PATH`); the reason
+            // says which flag makes the record smaller.
+            check_disk(machine, "--out", path, record, || {
                 format!(
-                    "the record of {} cycles ({steps} steps)",
+                    "the record of {} cycles ({steps} steps; lower --cycles)",
                     run.recorded_cycles
                 )
             })?;

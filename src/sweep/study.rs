@@ -98,13 +98,25 @@ pub const DEFAULT_SEED: u32 = 1;
 impl GridRequest {
     /// The request of a `[sweep]` table, for `models`.
     pub fn of_table(models: Vec<Variant>, table: &StudyTable) -> Result<GridRequest, ModelError> {
+        let axes: Vec<Axis> = table
+            .axes
+            .iter()
+            .map(|a| Axis::parse_assignment(a))
+            .collect::<Result<_, _>>()?;
+        // Named as the table has it (the grid's own check names a flag).
+        for (i, axis) in axes.iter().enumerate() {
+            if axes[..i].iter().any(|a| a.key == axis.key) {
+                return Err(InvalidParameter::refused(
+                    "[sweep] axes",
+                    axis.key.name,
+                    "the table sweeps this key twice: give each key one entry",
+                )
+                .into());
+            }
+        }
         Ok(GridRequest {
             models,
-            axes: table
-                .axes
-                .iter()
-                .map(|a| Axis::parse_assignment(a))
-                .collect::<Result<_, _>>()?,
+            axes,
             initial: table.initial,
             initial_seed: table.initial_seed,
             initial_grid: table.initial_grid.clone(),
