@@ -144,11 +144,7 @@ impl Start {
             Start::Equilibrium => equilibrium,
             Start::Offset(offset) => {
                 let mut s = equilibrium;
-                for (v, d) in s.iter_mut().zip(offset) {
-                    if d != 0.0 {
-                        *v += d;
-                    }
-                }
+                moved_by(&mut s, &offset);
                 s
             }
             Start::State(s) => s,
@@ -177,6 +173,17 @@ impl Start {
                 .enumerate()
                 .any(|(i, d)| i != R && i != R_RATE && *d != 0.0)
         })
+    }
+}
+
+/// Adds each non-zero component of `offset` to `state` (a zero offset leaves
+/// the component's bits as they are, a −0.0 included): how every start is
+/// moved from the equilibrium, by `[start]` and by an ensemble's offsets.
+pub fn moved_by(state: &mut [f64; STATE_DIM], offset: &[f64; STATE_DIM]) {
+    for (v, &d) in state.iter_mut().zip(offset) {
+        if d != 0.0 {
+            *v += d;
+        }
     }
 }
 

@@ -107,6 +107,38 @@ pub struct Params<T: Real> {
     pub start_offset: [f64; super::rhs::STATE_DIM],
 }
 
+/// The WM series of Eqs. 2–5 for `config`: the phase advance of each term
+/// per mesh period (rad; roll: λ^i 2π/ε, time: λ^i T) and the Ra
+/// correction factors φ1, φ2 of Eq. 4.
+fn wm_series(config: &Config, geometry: &GearGeometry, period_s: f64) -> (Vec<f64>, [f64; 2]) {
+    let surface = &config.surface;
+    let n_terms = wm_term_count(surface, geometry, config.run.steps_per_cycle, period_s);
+    let wavenumbers = (0..n_terms)
+        .map(|i| {
+            let scale = surface.wm_lambda.powi(i as i32);
+            match surface.wm_argument {
+                WmArgument::Roll => scale * std::f64::consts::TAU / geometry.contact_ratio,
+                WmArgument::Time => scale * period_s,
+            }
+        })
+        .collect();
+    let phi = [
+        (surface.ra_1_um, surface.dim_1),
+        (surface.ra_2_um, surface.dim_2),
+    ]
+    .map(|(ra_um, dim)| {
+        wm_correction(
+            ra_um,
+            dim,
+            surface.wm_lambda,
+            n_terms,
+            surface.wm_ra_samples,
+            surface.wm_scaling,
+        )
+    });
+    (wavenumbers, phi)
+}
+
 impl<T: Real> Params<T> {
     /// Derives every constant; `config` must have passed [`Config::validate`].
     pub fn new(config: &Config) -> Params<T> {
@@ -132,34 +164,8 @@ impl<T: Real> Params<T> {
         let reduced_2 = config.gear.inertia_2_kg_m2 / (geometry.rb2_m * geometry.rb2_m);
 
         let surface = &config.surface;
-        let n_terms = wm_term_count(surface, &geometry, run.steps_per_cycle, period_s);
-        let wavenumbers: Vec<f64> = (0..n_terms)
-            .map(|i| {
-                let scale = surface.wm_lambda.powi(i as i32);
-                match surface.wm_argument {
-                    WmArgument::Roll => scale * std::f64::consts::TAU / geometry.contact_ratio,
-                    WmArgument::Time => scale * period_s,
-                }
-            })
-            .collect();
-        let phi = [
-            wm_correction(
-                surface.ra_1_um,
-                surface.dim_1,
-                surface.wm_lambda,
-                n_terms,
-                surface.wm_ra_samples,
-                surface.wm_scaling,
-            ),
-            wm_correction(
-                surface.ra_2_um,
-                surface.dim_2,
-                surface.wm_lambda,
-                n_terms,
-                surface.wm_ra_samples,
-                surface.wm_scaling,
-            ),
-        ];
+        let (wavenumbers, phi) = wm_series(config, &geometry, period_s);
+        let n_terms = wavenumbers.len();
         let weights = |phi: f64, dim: f64| -> Vec<T> {
             (0..n_terms)
                 .map(|i| T::c(phi * surface.wm_lambda.powf((dim - 2.0) * i as f64)))

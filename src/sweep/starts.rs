@@ -488,10 +488,6 @@ pub fn carried(final_state: [f64; STATE_DIM], from: &Config, to: &Config) -> Sta
     for v in &mut s[STATE_DIM / 2..] {
         *v *= ratio;
     }
-    for (v, d) in s.iter_mut().zip(to.start.offsets()) {
-        if d != 0.0 {
-            *v += d;
-        }
-    }
+    crate::integrate::moved_by(&mut s, &to.start.offsets());
     Start::State(s)
 }
