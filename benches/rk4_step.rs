@@ -37,7 +37,7 @@ fn bench_precision<T: Real>(c: &mut Criterion, name: &str) {
                 end: excitation(at(1.0), &phases, &p),
             };
             start_ex = ex.end;
-            state = rk4_step(black_box(&state), &ex, &p).0;
+            state = rk4_step(black_box(&state), ex.stages(), &p).0;
             step = (step + 1) % p.steps_per_cycle;
             if step == 0 {
                 state = start;

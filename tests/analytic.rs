@@ -280,8 +280,8 @@ fn rk4_step_is_deterministic_and_finite() {
     wm_cycle_phase(0, &p, &mut phases);
     let s0 = initial_state(&p);
     let ex = step_excitation(0, &phases, &p);
-    let (a, _) = rk4_step(&s0, &ex, &p);
-    let (b, _) = rk4_step(&s0, &ex, &p);
+    let (a, _) = rk4_step(&s0, ex.stages(), &p);
+    let (b, _) = rk4_step(&s0, ex.stages(), &p);
     assert_eq!(a, b);
     assert!(a.iter().all(|v| v.is_finite()));
     assert_ne!(a, s0);

@@ -128,6 +128,59 @@ fn every_mirrored_function_exists_in_both() {
     assert!(module.entry_points.iter().any(|e| e.name == "main"));
 }
 
+/// The comment lines directly above `fn NAME` in `text` (Rust `///` doc and
+/// attribute lines, or WGSL `//` lines), joined.
+fn comment_above(text: &str, name: &str) -> Option<String> {
+    let lines: Vec<&str> = text.lines().collect();
+    let at = lines.iter().position(|l| {
+        let l = l.trim_start();
+        let l = l.strip_prefix("pub ").unwrap_or(l);
+        l.starts_with(&format!("fn {name}(")) || l.starts_with(&format!("fn {name}<"))
+    })?;
+    let above = lines[..at]
+        .iter()
+        .rev()
+        .map(|l| l.trim())
+        .take_while(|l| l.starts_with("//") || l.starts_with("#["))
+        .collect::<Vec<_>>();
+    Some(above.into_iter().rev().collect::<Vec<_>>().join(" "))
+}
+
+#[test]
+fn every_mirrored_function_names_its_twin_on_both_sides() {
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+    let shaders: Vec<(&str, String)> = ["model", "integrate", "sweep"]
+        .iter()
+        .map(|m| {
+            let path = root.join(format!("shaders/{m}.wgsl"));
+            (*m, std::fs::read_to_string(path).expect("shader source"))
+        })
+        .collect();
+    let mut missing = Vec::new();
+    for (wgsl_name, rust_file, rust_name) in MIRRORS {
+        let (module, wgsl_comment) = shaders
+            .iter()
+            .find_map(|(m, text)| comment_above(text, wgsl_name).map(|c| (*m, c)))
+            .unwrap_or_else(|| panic!("fn {wgsl_name} in no shader"));
+        // The shader names the Rust function (`model::rhs::evaluate`,
+        // `sweep::records::RawAccumulator::record`, …).
+        if !(wgsl_comment.contains("Mirror:") && wgsl_comment.contains(&format!("::{rust_name}"))) {
+            missing.push(format!(
+                "shaders/{module}.wgsl: fn {wgsl_name} does not name {rust_name}"
+            ));
+        }
+        let text = std::fs::read_to_string(root.join(rust_file)).expect("rust source");
+        let rust_comment = comment_above(&text, rust_name).unwrap_or_default();
+        let twin = format!("Mirror: `{wgsl_name}` in shaders/{module}.wgsl");
+        if !rust_comment.contains(&twin) {
+            missing.push(format!(
+                "{rust_file}: fn {rust_name} does not say \"{twin}\""
+            ));
+        }
+    }
+    assert!(missing.is_empty(), "{}", missing.join("\n"));
+}
+
 fn naga_struct_layout(module: &naga::Module, name: &str) -> (u32, Vec<(String, u32)>) {
     let (_, ty) = module
         .types

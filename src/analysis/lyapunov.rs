@@ -196,6 +196,7 @@ pub struct Shadow<T: Real> {
 }
 
 /// The scaled separation of `a` from `b` (free rotation zeroed).
+/// Mirror: `scaled_difference` in shaders/sweep.wgsl.
 fn scaled_difference<T: Real>(a: &State<T>, b: &State<T>) -> State<T> {
     let mut d = a - b;
     for i in FREE {
@@ -262,6 +263,7 @@ impl<T: Real> Shadow<T> {
 
     /// After a mesh cycle: measures d, adds ln(d/d0) when `averaging`, and
     /// pulls the shadow back to d0 along the same direction.
+    /// Mirror: `renormalise` in shaders/sweep.wgsl.
     pub fn renormalise(&mut self, reference: &State<T>, averaging: bool) {
         if self.failed {
             return;

@@ -65,7 +65,7 @@ impl Record {
             backlash_half_um: snapshot.backlash_half_um.to_f64(),
             mesh_force_n: snapshot.mesh_force_n.to_f64(),
             friction_force_n: snapshot.friction.force_n.to_f64(),
-            mesh_state: snapshot.state,
+            mesh_state: snapshot.state(),
         }
     }
 }

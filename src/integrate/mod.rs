@@ -5,9 +5,12 @@
 
 use crate::model::backlash::{surface_heights, wm_cycle_phase, WmArgument};
 use crate::model::rhs::STATE_DIM;
-use crate::model::{evaluate, excitation, rhs, Excitation, MeshSnapshot, Params, Real, State};
+use crate::model::{
+    evaluate, excitation, rhs, Excitation, MeshSnapshot, Params, Real, State, Value,
+};
 
 /// Phase τ_c = (k + offset) / N inside the mesh cycle, computed from the step index.
+/// Mirror: `phase` in shaders/integrate.wgsl.
 fn phase<T: Real>(step: u32, offset: f64, p: &Params<T>) -> T {
     T::c((step as f64 + offset) / p.steps_per_cycle as f64)
 }
@@ -98,21 +101,30 @@ impl<T: Real> Stages<'_, T> {
     }
 }
 
+impl<T> StepExcitation<T> {
+    /// The three stage excitations, as [`rk4_step`] takes them.
+    pub fn stages(&self) -> [&Excitation<T>; 3] {
+        [&self.start, &self.mid, &self.end]
+    }
+}
+
 /// One classical RK4 step of length h = 1/N mesh periods from phase k/N under
-/// the step's excitation. Returns the new state and the snapshot at the start
-/// of the step (the first stage's evaluation), which is what the recorders use.
-/// Mirror: `rk4_step` in shaders/integrate.wgsl.
-pub fn rk4_step<T: Real>(
+/// the step's excitation at τ_c = k/N, (k + ½)/N and (k + 1)/N. Returns the
+/// new state and the snapshot at the start of the step (the first stage's
+/// evaluation), which is what the recorders use. Over [`Value`]: the CPU's
+/// lanes take the same step. Mirror: `rk4_step` in shaders/integrate.wgsl.
+#[inline(always)]
+pub fn rk4_step<T: Value>(
     state: &State<T>,
-    ex: &StepExcitation<T>,
+    [start, mid, end]: [&Excitation<T>; 3],
     p: &Params<T>,
 ) -> (State<T>, MeshSnapshot<T>) {
     let h = p.step();
     let half = T::c(0.5) * h;
-    let (k1, snapshot) = evaluate(state, &ex.start, p);
-    let k2 = rhs(&(state + k1 * half), &ex.mid, p);
-    let k3 = rhs(&(state + k2 * half), &ex.mid, p);
-    let k4 = rhs(&(state + k3 * h), &ex.end, p);
+    let (k1, snapshot) = evaluate(state, start, p);
+    let k2 = rhs(&(state + k1 * half), mid, p);
+    let k3 = rhs(&(state + k2 * half), mid, p);
+    let k4 = rhs(&(state + k3 * h), end, p);
     let next = state + (k1 + (k2 + k3) * T::c(2.0) + k4) * (h / T::c(6.0));
     (next, snapshot)
 }
@@ -407,7 +419,7 @@ pub fn advance_cycle_with<T: Real>(
             end: stages.at(2 * step + 2, cycle_phase, p),
         };
         for (i, state) in states.iter_mut().enumerate() {
-            let (next, snapshot) = rk4_step(state, &ex, p);
+            let (next, snapshot) = rk4_step(state, ex.stages(), p);
             if i == 0 {
                 observe(step, state, &snapshot);
             }

@@ -7,7 +7,7 @@ use serde::{Deserialize, Serialize};
 
 use super::geometry::GearGeometry;
 use super::params::SurfaceConfig;
-use super::{Params, Real};
+use super::{Params, Real, Value};
 
 /// What the WM series of Eq. 2 is a function of.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
@@ -123,6 +123,7 @@ pub fn wm_correction(
 
 /// Phase of each WM term at the start of mesh cycle `cycle`, reduced exactly in
 /// f64: roll argument restarts every cycle (0); time argument λ^i T n mod 2π.
+/// Mirror: `wm_cycle_phase` in shaders/integrate.wgsl.
 pub fn wm_cycle_phase<T: Real>(cycle: u64, p: &Params<T>, phases: &mut Vec<T>) {
     phases.clear();
     match p.wm_argument {
@@ -137,6 +138,7 @@ pub fn wm_cycle_phase<T: Real>(cycle: u64, p: &Params<T>, phases: &mut Vec<T>) {
 
 /// Eqs. 3 and 5: corrected surface heights z1 = φ1 W_D1, z2 = φ2 W_D2 (µm) at
 /// phase τ_c of the cycle whose start phases are `cycle_phase`.
+/// Mirror: `surface_heights` in shaders/model.wgsl.
 pub fn surface_heights<T: Real>(tau_c: T, cycle_phase: &[T], p: &Params<T>) -> (T, T) {
     let mut z1 = T::zero();
     let mut z2 = T::zero();
@@ -154,24 +156,29 @@ pub fn surface_heights<T: Real>(tau_c: T, cycle_phase: &[T], p: &Params<T>) -> (
 
 /// Eq. 13 halved: b1 = a cos α (inv α − inv α0) + b0 − (z1 + z2)/2, µm, kept ≥ 0.
 /// (Eq. 13 is the full backlash 2 b1; the dead zone of Eq. 20 uses b1.)
-pub fn dynamic_backlash<T: Real>(backlash_geometric_um: T, z1_um: T, z2_um: T, p: &Params<T>) -> T {
+/// Mirror: `dynamic_backlash` in shaders/model.wgsl.
+#[inline(always)]
+pub fn dynamic_backlash<T: Value>(
+    backlash_geometric_um: T,
+    z1_um: T,
+    z2_um: T,
+    p: &Params<T>,
+) -> T {
     let half = backlash_geometric_um + p.backlash_half_um - T::c(0.5) * (z1_um + z2_um);
-    half.max(T::zero())
+    half.max(T::ZERO)
 }
 
 /// Eq. 20: backlash dead zone g(q) for half backlash b1 (odd, continuous, zero inside).
-pub fn dead_zone<T: Real>(q: T, b1: T) -> T {
-    if q > b1 {
-        q - b1
-    } else if q < -b1 {
-        q + b1
-    } else {
-        T::zero()
-    }
+/// Mirror: `dead_zone` in shaders/model.wgsl.
+#[inline(always)]
+pub fn dead_zone<T: Value>(q: T, b1: T) -> T {
+    T::select(q.gt(b1), q - b1, T::select(q.lt(-b1), q + b1, T::ZERO))
 }
 
 /// Eq. 21: bearing clearance f(δ) for half clearance b (same shape as Eq. 20).
-pub fn bearing_clearance<T: Real>(delta: T, b: T) -> T {
+/// Mirror: `bearing_clearance` in shaders/model.wgsl.
+#[inline(always)]
+pub fn bearing_clearance<T: Value>(delta: T, b: T) -> T {
     dead_zone(delta, b)
 }
 
@@ -204,7 +211,9 @@ impl BearingDampingGate {
 /// half clearance (µm); `velocity_gate` the rate that the velocity reading
 /// compares |δ'| with: b (m) taken as a speed (m/s), in µm per mesh period,
 /// b T with T the mesh period in s.
-pub fn bearing_damping_gate<T: Real>(
+/// Mirror: `bearing_damping_gate` in shaders/model.wgsl.
+#[inline(always)]
+pub fn bearing_damping_gate<T: Value>(
     delta: T,
     delta_rate: T,
     b: T,
@@ -212,13 +221,9 @@ pub fn bearing_damping_gate<T: Real>(
     velocity_gate: T,
 ) -> T {
     let on = match gate {
-        BearingDampingGate::Displacement => delta.abs() > b,
-        BearingDampingGate::Velocity => delta_rate.abs() > velocity_gate,
-        BearingDampingGate::Always => true,
+        BearingDampingGate::Displacement => delta.abs().gt(b),
+        BearingDampingGate::Velocity => delta_rate.abs().gt(velocity_gate),
+        BearingDampingGate::Always => return delta_rate,
     };
-    if on {
-        delta_rate
-    } else {
-        T::zero()
-    }
+    T::select(on, delta_rate, T::ZERO)
 }

@@ -8,12 +8,12 @@ use super::friction::{FrictionGate, FrictionLaw, LoadSharing, XuCoefficients};
 use super::geometry::{CentreFrame, DteRate, GearGeometry};
 use super::params::{mesh_period_s, Config, Variant, UM_PER_M};
 use super::stiffness::StiffnessWave;
-use super::Real;
+use super::{Real, Value};
 
 /// Derived constants in the units of the right-hand side: lengths µm, time in mesh
 /// periods, forces N. Built once per trajectory from a validated [`Config`].
 #[derive(Clone, Debug)]
-pub struct Params<T: Real> {
+pub struct Params<T> {
     pub variant: Variant,
     pub steps_per_cycle: u32,
     /// Mesh period T (Eq. 16), s. Kept in f64: it scales outputs only.
@@ -237,13 +237,86 @@ impl<T: Real> Params<T> {
         }
     }
 
-    /// Integration step in mesh periods.
-    pub fn step(&self) -> T {
-        T::c(1.0 / self.steps_per_cycle as f64)
-    }
-
     /// Length unit to velocity: µm per mesh period → m/s.
     pub fn velocity_to_m_per_s(&self) -> f64 {
         1.0 / (UM_PER_M * self.period_s)
+    }
+}
+
+impl<T: Value> Params<T> {
+    /// Integration step in mesh periods.
+    #[inline(always)]
+    pub fn step(&self) -> T {
+        T::c(1.0 / self.steps_per_cycle as f64)
+    }
+}
+
+impl<T: Copy> Params<T> {
+    /// The same constants with every number of the right-hand side passed
+    /// through `f`, in one fixed order (the WM series last, term by term); the
+    /// discrete settings and the f64 fields kept. How the CPU's lanes pack
+    /// the members of a group (`backend::lanes`): the one list of the fields
+    /// beside [`Params::new`], which fails to compile when a field is added
+    /// and not mapped.
+    pub fn map<U>(&self, f: &mut impl FnMut(T) -> U) -> Params<U> {
+        fn series<T: Copy, U>(values: &[T], f: &mut impl FnMut(T) -> U) -> Vec<U> {
+            values.iter().map(|&v| f(v)).collect()
+        }
+        Params {
+            variant: self.variant,
+            steps_per_cycle: self.steps_per_cycle,
+            period_s: self.period_s,
+            omega_1: self.omega_1,
+            rb1_um: f(self.rb1_um),
+            rb2_um: f(self.rb2_um),
+            centre_distance_um: f(self.centre_distance_um),
+            base_sum_um: f(self.base_sum_um),
+            line_of_action_um: f(self.line_of_action_um),
+            alpha0: f(self.alpha0),
+            sin_alpha0: f(self.sin_alpha0),
+            cos_alpha0: f(self.cos_alpha0),
+            tan_alpha0: f(self.tan_alpha0),
+            approach_2_um: f(self.approach_2_um),
+            base_pitch_um: f(self.base_pitch_um),
+            contact_ratio: f(self.contact_ratio),
+            max_pairs: self.max_pairs,
+            stiffness_wave: self.stiffness_wave,
+            stiffness_amplitude: f(self.stiffness_amplitude),
+            km_n_per_um: f(self.km_n_per_um),
+            c1_n_per_um_tau: f(self.c1_n_per_um_tau),
+            damping_in_contact_only: self.damping_in_contact_only,
+            ste_amplitude_um: f(self.ste_amplitude_um),
+            backlash_half_um: f(self.backlash_half_um),
+            dte_rate: self.dte_rate,
+            centre_frame: self.centre_frame,
+            kh_n_per_um: f(self.kh_n_per_um),
+            ch_n_per_um_tau: f(self.ch_n_per_um_tau),
+            clearance_half_um: f(self.clearance_half_um),
+            bearing_gate: self.bearing_gate,
+            bearing_velocity_gate: f(self.bearing_velocity_gate),
+            static_force_n: f(self.static_force_n),
+            acc_x1: f(self.acc_x1),
+            acc_x2: f(self.acc_x2),
+            acc_u1: f(self.acc_u1),
+            acc_u2: f(self.acc_u2),
+            acc_mean: f(self.acc_mean),
+            rotation_weights: self.rotation_weights,
+            wm_argument: self.wm_argument,
+            friction_law: self.friction_law,
+            friction_coefficient: f(self.friction_coefficient),
+            friction_max_coefficient: f(self.friction_max_coefficient),
+            load_sharing: self.load_sharing,
+            friction_gate: self.friction_gate,
+            sign_smoothing: f(self.sign_smoothing),
+            xu: self.xu.map(f),
+            omega_1_m_per_um: f(self.omega_1_m_per_um),
+            omega_2_m_per_um: f(self.omega_2_m_per_um),
+            start_offset: self.start_offset,
+            wm_wavenumber: series(&self.wm_wavenumber, f),
+            wm_wavenumber_f64: self.wm_wavenumber_f64.clone(),
+            wm_weight_1: series(&self.wm_weight_1, f),
+            wm_weight_2: series(&self.wm_weight_2, f),
+            wm_phi: self.wm_phi,
+        }
     }
 }

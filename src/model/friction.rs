@@ -6,8 +6,7 @@
 use serde::{Deserialize, Serialize};
 
 use super::params::FrictionConfig;
-use super::stiffness::pairs_in_contact;
-use super::{Params, Real};
+use super::{Excitation, Params, Value};
 
 /// The friction coefficient μ_i of Eq. 24.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
@@ -97,7 +96,7 @@ pub struct XuCoefficients<T> {
     pub hertz_factor: T,
 }
 
-impl<T: Real> XuCoefficients<T> {
+impl<T: Value> XuCoefficients<T> {
     pub fn new(friction: &FrictionConfig, composite_roughness_um: f64, face_width_mm: f64) -> Self {
         let e_gpa = friction.youngs_modulus_gpa;
         let nu = friction.poisson_ratio;
@@ -122,10 +121,30 @@ impl<T: Real> XuCoefficients<T> {
     }
 }
 
+impl<T: Copy> XuCoefficients<T> {
+    /// Every coefficient through `f`, in the order of the fields
+    /// (`Params::map`).
+    pub fn map<U>(&self, f: &mut impl FnMut(T) -> U) -> XuCoefficients<U> {
+        XuCoefficients {
+            prefactor: f(self.prefactor),
+            log10_viscosity: f(self.log10_viscosity),
+            b2: f(self.b2),
+            b3: f(self.b3),
+            b4: f(self.b4),
+            b5: f(self.b5),
+            b6: f(self.b6),
+            b8: f(self.b8),
+            hertz_factor: f(self.hertz_factor),
+        }
+    }
+}
+
 /// Eqs. 25–26 for pair j (j = 0 entered contact at τ_c = 0, j = 1 one base pitch
 /// earlier): friction arms S1, S2 in µm, with r_b1 ω1 t = p_b (τ_c + j).
 /// `line_of_action_um` is √(a² − (r_b1 + r_b2)²) at the current centre distance.
-pub fn friction_arms<T: Real>(tau_c: T, pair: u32, line_of_action_um: T, p: &Params<T>) -> (T, T) {
+/// Mirror: `friction_arms` in shaders/model.wgsl.
+#[inline(always)]
+pub fn friction_arms<T: Value>(tau_c: T, pair: u32, line_of_action_um: T, p: &Params<T>) -> (T, T) {
     let roll = p.base_pitch_um * (tau_c + T::c(pair as f64));
     (
         line_of_action_um - p.approach_2_um + roll,
@@ -136,29 +155,38 @@ pub fn friction_arms<T: Real>(tau_c: T, pair: u32, line_of_action_um: T, p: &Par
 /// Direction coefficient λ_i: the sign of the nominal sliding velocity
 /// ω1 S1 − ω2 S2, smoothed as tanh(v / (σ r_b1 ω1)) so RK4 does not chatter at
 /// the pitch point (v / (r_b1 ω1) = S1/r_b1 − S2/r_b2 since ω2/ω1 = r_b1/r_b2).
-pub fn direction_coefficient<T: Real>(s1_um: T, s2_um: T, p: &Params<T>) -> T {
+/// Mirror: `direction_coefficient` in shaders/model.wgsl.
+#[inline(always)]
+pub fn direction_coefficient<T: Value>(s1_um: T, s2_um: T, p: &Params<T>) -> T {
     ((s1_um / p.rb1_um - s2_um / p.rb2_um) / p.sign_smoothing).tanh()
 }
 
-/// μ_i for a pair with arms S1, S2 (µm) carrying `load_n` (N).
-pub fn friction_coefficient<T: Real>(s1_um: T, s2_um: T, load_n: T, p: &Params<T>) -> T {
+/// μ_i for a pair with arms S1, S2 (µm) carrying `load_n` (N); zero where
+/// the law is undefined (no entraining speed, an arm or the Hertz pressure
+/// not positive, no sliding).
+/// Mirror: `friction_coefficient` in shaders/model.wgsl.
+#[inline(always)]
+pub fn friction_coefficient<T: Value>(s1_um: T, s2_um: T, load_n: T, p: &Params<T>) -> T {
     match p.friction_law {
         FrictionLaw::Constant => p.friction_coefficient,
         FrictionLaw::Xu2007 => {
             let xu = &p.xu;
+            let zero = T::ZERO;
             let rolling_1 = p.omega_1_m_per_um * s1_um;
             let rolling_2 = p.omega_2_m_per_um * s2_um;
             let entraining = T::c(0.5) * (rolling_1 + rolling_2);
-            if entraining <= T::zero() || s1_um <= T::zero() || s2_um <= T::zero() {
-                return T::zero();
-            }
             let slide_roll = ((rolling_1 - rolling_2) / entraining).abs();
             let radius_m = s1_um * s2_um / (s1_um + s2_um) * T::c(1.0e-6);
             // P_h² = (F/b) E*/(π R) in Pa²; the law is a power law times e^f, so its
             // five powers are summed as logarithms under one exponential.
             let hertz_squared = load_n.abs() / radius_m * xu.hertz_factor;
-            if hertz_squared <= T::zero() || slide_roll <= T::zero() {
-                return T::zero();
+            let outside = entraining.le(zero)
+                | s1_um.le(zero)
+                | s2_um.le(zero)
+                | hertz_squared.le(zero)
+                | slide_roll.le(zero);
+            if T::all(outside) {
+                return zero;
             }
             let hertz_gpa = hertz_squared.sqrt() * T::c(1.0e-9);
             let x = slide_roll * hertz_gpa * xu.log10_viscosity;
@@ -168,8 +196,8 @@ pub fn friction_coefficient<T: Real>(s1_um: T, s2_um: T, load_n: T, p: &Params<T
                 + xu.b3 * slide_roll.ln()
                 + xu.b6 * entraining.ln()
                 + xu.b8 * radius_m.ln();
-            let mu = xu.prefactor * exponent.exp();
-            mu.min(p.friction_max_coefficient)
+            let mu = (xu.prefactor * exponent.exp()).min(p.friction_max_coefficient);
+            T::select(outside, zero, mu)
         }
     }
 }
@@ -185,36 +213,58 @@ pub struct FrictionForces<T> {
     pub moment_2_n: T,
 }
 
-impl<T: Real> FrictionForces<T> {
+impl<T: Value> FrictionForces<T> {
+    #[inline(always)]
     pub fn zero() -> Self {
         FrictionForces {
-            force_n: T::zero(),
-            moment_1_n: T::zero(),
-            moment_2_n: T::zero(),
+            force_n: T::ZERO,
+            moment_1_n: T::ZERO,
+            moment_2_n: T::ZERO,
         }
     }
 }
 
-/// Eq. 24 summed over the pairs in contact at τ_c, with arms from Eqs. 25–26.
-pub fn tooth_friction<T: Real>(
-    tau_c: T,
+/// Eq. 24 summed over the pairs in contact at the excitation's phase τ_c
+/// (`ex.pairs` of them), with arms from Eqs. 25–26. A pair that no lane has
+/// in contact is skipped; pair 0 is always in contact.
+/// Mirror: `tooth_friction` in shaders/model.wgsl.
+#[inline(always)]
+pub fn tooth_friction<T: Value>(
+    ex: &Excitation<T>,
     mesh_force_n: T,
     line_of_action_um: T,
     p: &Params<T>,
 ) -> FrictionForces<T> {
-    let pairs = pairs_in_contact(tau_c, p);
     let load = match p.load_sharing {
-        LoadSharing::Equal => mesh_force_n / T::c(pairs as f64),
+        LoadSharing::Equal => mesh_force_n / ex.pairs,
         LoadSharing::Full => mesh_force_n,
     };
-    (0..pairs).fold(FrictionForces::zero(), |forces, pair| {
-        pair_friction(forces, tau_c, pair, load, line_of_action_um, p)
-    })
+    let mut forces = FrictionForces::zero();
+    for pair in 0..p.max_pairs.max(1) {
+        let in_contact = T::c(pair as f64).lt(ex.pairs);
+        if pair > 0 && !T::any(in_contact) {
+            continue;
+        }
+        forces = pair_friction(
+            forces,
+            in_contact,
+            ex.tau_c,
+            pair,
+            load,
+            line_of_action_um,
+            p,
+        );
+    }
+    forces
 }
 
-/// Adds pair `pair`'s friction force λ μ F and its moments to `forces`.
-pub fn pair_friction<T: Real>(
+/// Adds pair `pair`'s friction force λ μ F and its moments to `forces`
+/// where it is `in_contact`.
+/// Mirror: `pair_friction` in shaders/model.wgsl.
+#[inline(always)]
+pub fn pair_friction<T: Value>(
     forces: FrictionForces<T>,
+    in_contact: T::Mask,
     tau_c: T,
     pair: u32,
     load: T,
@@ -223,9 +273,10 @@ pub fn pair_friction<T: Real>(
 ) -> FrictionForces<T> {
     let (s1, s2) = friction_arms(tau_c, pair, line_of_action_um, p);
     let force = direction_coefficient(s1, s2, p) * friction_coefficient(s1, s2, load, p) * load;
+    let counted = |v: T| T::select(in_contact, v, T::ZERO);
     FrictionForces {
-        force_n: forces.force_n + force,
-        moment_1_n: forces.moment_1_n + force * s1 / p.rb1_um,
-        moment_2_n: forces.moment_2_n + force * s2 / p.rb2_um,
+        force_n: forces.force_n + counted(force),
+        moment_1_n: forces.moment_1_n + counted(force * s1 / p.rb1_um),
+        moment_2_n: forces.moment_2_n + counted(force * s2 / p.rb2_um),
     }
 }

@@ -13,7 +13,7 @@
 use serde::{Deserialize, Serialize};
 
 use super::params::GearConfig;
-use super::Real;
+use super::Value;
 
 /// Static geometry in SI units (f64), derived from Table 1.
 #[derive(Clone, Debug, PartialEq)]
@@ -89,16 +89,18 @@ pub struct MeshGeometry<T> {
 }
 
 /// Traditional model: a = a_s, α = α0, β = 0, no geometric backlash change.
-pub fn nominal_geometry<T: Real>(p: &super::Params<T>) -> MeshGeometry<T> {
+/// Mirror: `nominal_geometry` in shaders/model.wgsl.
+#[inline(always)]
+pub fn nominal_geometry<T: Value>(p: &super::Params<T>) -> MeshGeometry<T> {
     MeshGeometry {
         centre_distance_um: p.centre_distance_um,
         alpha: p.alpha0,
-        beta: T::zero(),
+        beta: T::ZERO,
         gamma: p.alpha0,
         sin_gamma: p.sin_alpha0,
         cos_gamma: p.cos_alpha0,
         line_of_action_um: p.line_of_action_um,
-        backlash_geometric_um: T::zero(),
+        backlash_geometric_um: T::ZERO,
     }
 }
 
@@ -111,43 +113,52 @@ pub const SERIES_LIMIT: f64 = 0.07;
 
 /// atan x as its series to x¹¹ for |x| < SERIES_LIMIT, else atan x. The mesh
 /// angles are ~1e-4 rad: this keeps atan2 out of the inner loop on both
-/// backends. Mirror: `small_atan` in model.wgsl.
-pub fn small_atan<T: Real>(x: T) -> T {
-    if x.abs() < T::c(SERIES_LIMIT) {
-        let x2 = x * x;
-        let inner = T::c(1.0 / 9.0) - x2 * T::c(1.0 / 11.0);
-        let inner = T::c(1.0 / 7.0) - x2 * inner;
-        let inner = T::c(0.2) - x2 * inner;
-        let inner = T::c(1.0 / 3.0) - x2 * inner;
-        x * (T::one() - x2 * inner)
+/// backends. Where lanes differ, both are computed and selected.
+/// Mirror: `small_atan` in shaders/model.wgsl (the series only).
+#[inline(always)]
+pub fn small_atan<T: Value>(x: T) -> T {
+    let inside = x.abs().lt(T::c(SERIES_LIMIT));
+    let x2 = x * x;
+    let inner = T::c(1.0 / 9.0) - x2 * T::c(1.0 / 11.0);
+    let inner = T::c(1.0 / 7.0) - x2 * inner;
+    let inner = T::c(0.2) - x2 * inner;
+    let inner = T::c(1.0 / 3.0) - x2 * inner;
+    let series = x * (T::ONE - x2 * inner);
+    if T::all(inside) {
+        series
     } else {
-        x.atan()
+        T::select(inside, series, x.atan())
     }
 }
 
 /// (sin x, cos x) as their series to x¹¹ and x¹⁰ for |x| < SERIES_LIMIT, else
-/// the library calls. Mirror: `small_sin_cos` in model.wgsl.
-pub fn small_sin_cos<T: Real>(x: T) -> (T, T) {
-    if x.abs() < T::c(SERIES_LIMIT) {
-        let x2 = x * x;
-        let one = T::one();
-        let sin = x
-            * (one
-                - x2 / T::c(6.0)
-                    * (one
-                        - x2 / T::c(20.0)
-                            * (one
-                                - x2 / T::c(42.0)
-                                    * (one - x2 / T::c(72.0) * (one - x2 / T::c(110.0))))));
-        let cos = one
-            - x2 / T::c(2.0)
+/// the library calls. Mirror: `small_sin_cos` in shaders/model.wgsl.
+#[inline(always)]
+pub fn small_sin_cos<T: Value>(x: T) -> (T, T) {
+    let inside = x.abs().lt(T::c(SERIES_LIMIT));
+    let x2 = x * x;
+    let one = T::ONE;
+    let sin = x
+        * (one
+            - x2 / T::c(6.0)
                 * (one
-                    - x2 / T::c(12.0)
+                    - x2 / T::c(20.0)
                         * (one
-                            - x2 / T::c(30.0) * (one - x2 / T::c(56.0) * (one - x2 / T::c(90.0)))));
+                            - x2 / T::c(42.0)
+                                * (one - x2 / T::c(72.0) * (one - x2 / T::c(110.0))))));
+    let cos = one
+        - x2 / T::c(2.0)
+            * (one
+                - x2 / T::c(12.0)
+                    * (one - x2 / T::c(30.0) * (one - x2 / T::c(56.0) * (one - x2 / T::c(90.0)))));
+    if T::all(inside) {
         (sin, cos)
     } else {
-        x.sin_cos()
+        let (lib_sin, lib_cos) = x.sin_cos();
+        (
+            T::select(inside, sin, lib_sin),
+            T::select(inside, cos, lib_cos),
+        )
     }
 }
 
@@ -164,7 +175,9 @@ pub fn small_sin_cos<T: Real>(x: T) -> (T, T) {
 /// a cos α (inv α − inv α0) = C (tan α − tan α0 − (α − α0)) = ΔS − C (α − α0)
 /// sin γ, cos γ from sin α0, cos α0 and the small angle α − α0 − β
 /// ```
-pub fn mesh_geometry<T: Real>(dx_um: T, dy_um: T, p: &super::Params<T>) -> MeshGeometry<T> {
+/// Mirror: `mesh_geometry` in shaders/model.wgsl.
+#[inline(always)]
+pub fn mesh_geometry<T: Value>(dx_um: T, dy_um: T, p: &super::Params<T>) -> MeshGeometry<T> {
     let two = T::c(2.0);
     let a_s = p.centre_distance_um;
     let c = p.base_sum_um;
@@ -235,7 +248,9 @@ impl DteRate {
 
 /// The offsets from which Eq. 7 (a, α, the geometric backlash) is formed
 /// under `frame`, given dx = x2 − x1, dy = y2 − y1.
-pub fn centre_offsets<T: Real>(dx_um: T, dy_um: T, frame: CentreFrame) -> (T, T) {
+/// Mirror: `centre_offsets` in shaders/model.wgsl.
+#[inline(always)]
+pub fn centre_offsets<T: Value>(dx_um: T, dy_um: T, frame: CentreFrame) -> (T, T) {
     match frame {
         CentreFrame::Single => (dx_um, dy_um),
         CentreFrame::Printed => (-dx_um, -dy_um),
@@ -250,7 +265,9 @@ pub fn centre_offsets<T: Real>(dx_um: T, dy_um: T, frame: CentreFrame) -> (T, T)
 /// β' = ((a_s + dx) dy' − dy dx') / ((a_s + dx)² + dy²)            (Eq. 18)
 /// γ' = α' − β'                                                    (Eq. 28)
 /// ```
-pub fn gamma_rate<T: Real>(
+/// Mirror: `gamma_rate` in shaders/model.wgsl.
+#[inline(always)]
+pub fn gamma_rate<T: Value>(
     (dx_um, dy_um): (T, T),
     (dx_rate, dy_rate): (T, T),
     p: &super::Params<T>,

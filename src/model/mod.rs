@@ -25,23 +25,155 @@ pub use error::{shortened, InvalidParameter, ModelError, Requirement, MAX_ECHOED
 pub use params::{Config, Params, Variant};
 pub use rhs::{evaluate, excitation, rhs, Excitation, MeshSnapshot, MeshState, State, STATE_DIM};
 
+use std::ops::{Add, AddAssign, BitAnd, BitOr, Div, Mul, MulAssign, Neg, Sub};
+
 use nalgebra::RealField;
+
+/// A number the model's right-hand side computes with: one f32 (the GPU's
+/// mirror), one f64 (the reference) or several f64 lanes at once
+/// (`backend::lanes`). The model is written once over it: a branch on a
+/// value is a [`Value::select`] between both sides (a branch on a discrete
+/// reading stays an `if`), so the scalar types and the lanes run one
+/// source. For a scalar the mask is a `bool` and `select` an `if`.
+pub trait Value:
+    Copy
+    + std::fmt::Debug
+    + PartialEq
+    + Send
+    + Sync
+    + 'static
+    + Add<Output = Self>
+    + Sub<Output = Self>
+    + Mul<Output = Self>
+    + Div<Output = Self>
+    + Neg<Output = Self>
+    + AddAssign
+    + MulAssign
+{
+    /// The outcome of a comparison, one truth value per lane.
+    type Mask: Copy + BitOr<Output = Self::Mask> + BitAnd<Output = Self::Mask>;
+    const ZERO: Self;
+    const ONE: Self;
+    /// An f64 constant in every lane; rounding to nearest for f32.
+    fn c(value: f64) -> Self;
+    /// `yes` where `mask` holds, else `no`, lane by lane.
+    fn select(mask: Self::Mask, yes: Self, no: Self) -> Self;
+    /// Whether `mask` holds in every lane.
+    fn all(mask: Self::Mask) -> bool;
+    /// Whether `mask` holds in any lane.
+    fn any(mask: Self::Mask) -> bool;
+    fn gt(self, other: Self) -> Self::Mask;
+    fn lt(self, other: Self) -> Self::Mask;
+    fn le(self, other: Self) -> Self::Mask;
+    fn eq(self, other: Self) -> Self::Mask;
+    fn abs(self) -> Self;
+    fn sqrt(self) -> Self;
+    fn exp(self) -> Self;
+    fn ln(self) -> Self;
+    fn tanh(self) -> Self;
+    fn atan(self) -> Self;
+    fn sin_cos(self) -> (Self, Self);
+    fn min(self, other: Self) -> Self;
+    fn max(self, other: Self) -> Self;
+}
 
 /// Floating-point type the reference is generic over (f32 mirrors the GPU, f64 is
 /// the reference).
-pub trait Real: RealField + Copy + std::fmt::Debug + Send + Sync + 'static {
-    /// Converts an f64 constant; rounding to nearest for f32.
-    fn c(value: f64) -> Self;
+pub trait Real: Value<Mask = bool> + RealField {
     /// Widens to f64 for output.
     fn to_f64(self) -> f64;
     /// Machine epsilon of the type.
     fn epsilon() -> f64;
 }
 
+/// [`Value`] for a scalar float: the comparisons as `bool`, the functions
+/// those of the standard library.
+macro_rules! scalar_value {
+    ($t:ty) => {
+        impl Value for $t {
+            type Mask = bool;
+            const ZERO: Self = 0.0;
+            const ONE: Self = 1.0;
+            #[inline(always)]
+            fn c(value: f64) -> Self {
+                value as $t
+            }
+            #[inline(always)]
+            fn select(mask: bool, yes: Self, no: Self) -> Self {
+                if mask {
+                    yes
+                } else {
+                    no
+                }
+            }
+            #[inline(always)]
+            fn all(mask: bool) -> bool {
+                mask
+            }
+            #[inline(always)]
+            fn any(mask: bool) -> bool {
+                mask
+            }
+            #[inline(always)]
+            fn gt(self, other: Self) -> bool {
+                self > other
+            }
+            #[inline(always)]
+            fn lt(self, other: Self) -> bool {
+                self < other
+            }
+            #[inline(always)]
+            fn le(self, other: Self) -> bool {
+                self <= other
+            }
+            #[inline(always)]
+            fn eq(self, other: Self) -> bool {
+                self == other
+            }
+            #[inline(always)]
+            fn abs(self) -> Self {
+                <$t>::abs(self)
+            }
+            #[inline(always)]
+            fn sqrt(self) -> Self {
+                <$t>::sqrt(self)
+            }
+            #[inline(always)]
+            fn exp(self) -> Self {
+                <$t>::exp(self)
+            }
+            #[inline(always)]
+            fn ln(self) -> Self {
+                <$t>::ln(self)
+            }
+            #[inline(always)]
+            fn tanh(self) -> Self {
+                <$t>::tanh(self)
+            }
+            #[inline(always)]
+            fn atan(self) -> Self {
+                <$t>::atan(self)
+            }
+            #[inline(always)]
+            fn sin_cos(self) -> (Self, Self) {
+                <$t>::sin_cos(self)
+            }
+            #[inline(always)]
+            fn min(self, other: Self) -> Self {
+                <$t>::min(self, other)
+            }
+            #[inline(always)]
+            fn max(self, other: Self) -> Self {
+                <$t>::max(self, other)
+            }
+        }
+    };
+}
+
+scalar_value!(f64);
+scalar_value!(f32);
+
 impl Real for f64 {
-    fn c(value: f64) -> Self {
-        value
-    }
     fn to_f64(self) -> f64 {
         self
     }
@@ -51,9 +183,6 @@ impl Real for f64 {
 }
 
 impl Real for f32 {
-    fn c(value: f64) -> Self {
-        value as f32
-    }
     fn to_f64(self) -> f64 {
         self as f64
     }

@@ -26,8 +26,8 @@ use super::backlash::{
 };
 use super::friction::{tooth_friction, FrictionForces, FrictionGate};
 use super::geometry::{gamma_rate, mesh_geometry, nominal_geometry, DteRate, MeshGeometry};
-use super::stiffness::{mesh_stiffness, static_transmission_error};
-use super::{Params, Real};
+use super::stiffness::{mesh_stiffness, pairs_in_contact, static_transmission_error};
+use super::{Params, Real, Value};
 
 /// Number of first-order states.
 pub const STATE_DIM: usize = 12;
@@ -49,6 +49,8 @@ pub enum MeshState {
 }
 
 impl MeshState {
+    /// The state of q against b1.
+    /// Mirror: `classify` in shaders/model.wgsl.
     pub fn classify<T: Real>(q: T, b1: T) -> MeshState {
         if q > b1 {
             MeshState::ToothSurface
@@ -81,7 +83,13 @@ pub struct MeshSnapshot<T> {
     /// F_p, N (Eq. 23).
     pub mesh_force_n: T,
     pub friction: FrictionForces<T>,
-    pub state: MeshState,
+}
+
+impl<T: Real> MeshSnapshot<T> {
+    /// The meshing state: q against b1.
+    pub fn state(&self) -> MeshState {
+        MeshState::classify(self.dte_um, self.backlash_half_um)
+    }
 }
 
 /// What the model needs that depends on time only, at one phase τ_c ∈ [0, 1] of
@@ -96,6 +104,8 @@ pub struct Excitation<T> {
     pub ste: (T, T),
     /// k1(τ) of Eq. 14, N/µm.
     pub stiffness: T,
+    /// Tooth pairs in contact (`stiffness::pairs_in_contact`), as a number.
+    pub pairs: T,
 }
 
 /// The excitation at τ_c of the cycle whose WM start phases are `cycle_phase`.
@@ -106,22 +116,26 @@ pub fn excitation<T: Real>(tau_c: T, cycle_phase: &[T], p: &Params<T>) -> Excita
         heights: surface_heights(tau_c, cycle_phase, p),
         ste: static_transmission_error(tau_c, p),
         stiffness: mesh_stiffness(tau_c, p),
+        pairs: T::c(pairs_in_contact(tau_c, p) as f64),
     }
 }
 
 /// Evaluates the model at `state` under the excitation `ex` (its phase τ_c):
-/// returns ds/dτ and the snapshot.
-pub fn evaluate<T: Real>(
+/// returns ds/dτ and the snapshot. Written over [`Value`]: the scalar
+/// reference, the f32 mirror and the CPU's SIMD lanes run this one source.
+/// Mirror: `evaluate` in shaders/model.wgsl.
+#[inline(always)]
+pub fn evaluate<T: Value>(
     state: &State<T>,
     ex: &Excitation<T>,
     p: &Params<T>,
 ) -> (State<T>, MeshSnapshot<T>) {
-    let tau_c = ex.tau_c;
     let (x1, y1, x2, y2, r) = (state[0], state[1], state[2], state[3], state[4]);
     let (vx1, vy1, vx2, vy2, vr, vm) =
         (state[6], state[7], state[8], state[9], state[10], state[11]);
 
-    let geometry = if p.variant.dynamic_geometry_enabled() {
+    let dynamic = p.variant.dynamic_geometry_enabled();
+    let geometry = if dynamic {
         mesh_geometry(x2 - x1, y2 - y1, p)
     } else {
         nominal_geometry(p)
@@ -136,26 +150,36 @@ pub fn evaluate<T: Real>(
     let (ste, ste_rate) = ex.ste;
     let q = r + (x1 - x2) * sin_g + (y1 - y2) * cos_g - ste;
     let mut q_rate = vr + (vx1 - vx2) * sin_g + (vy1 - vy2) * cos_g - ste_rate;
-    if p.dte_rate == DteRate::WithGammaRate && p.variant.dynamic_geometry_enabled() {
+    if p.dte_rate == DteRate::WithGammaRate && dynamic {
         let turn = gamma_rate((x2 - x1, y2 - y1), (vx2 - vx1, vy2 - vy1), p);
         q_rate += ((x1 - x2) * cos_g - (y1 - y2) * sin_g) * turn;
     }
 
     // Eq. 23.
     let contact = dead_zone(q, b1);
-    let damping = if p.damping_in_contact_only && contact == T::zero() {
-        T::zero()
+    let apart = contact.eq(T::ZERO);
+    let damping = if p.damping_in_contact_only {
+        T::select(apart, T::ZERO, p.c1_n_per_um_tau * q_rate)
     } else {
         p.c1_n_per_um_tau * q_rate
     };
     let mesh_force = ex.stiffness * contact + damping;
 
     // Eq. 24: with `friction.gate = "contact"` only while the teeth touch.
-    let touching = contact != T::zero() || p.friction_gate == FrictionGate::Literal;
-    let friction = if p.variant.friction_enabled() && touching {
-        tooth_friction(tau_c, mesh_force, geometry.line_of_action_um, p)
-    } else {
-        FrictionForces::zero()
+    let friction = match (p.variant.friction_enabled(), p.friction_gate) {
+        (false, _) => FrictionForces::zero(),
+        (true, FrictionGate::Literal) => {
+            tooth_friction(ex, mesh_force, geometry.line_of_action_um, p)
+        }
+        (true, FrictionGate::Contact) if T::all(apart) => FrictionForces::zero(),
+        (true, FrictionGate::Contact) => {
+            let f = tooth_friction(ex, mesh_force, geometry.line_of_action_um, p);
+            FrictionForces {
+                force_n: T::select(apart, T::ZERO, f.force_n),
+                moment_1_n: T::select(apart, T::ZERO, f.moment_1_n),
+                moment_2_n: T::select(apart, T::ZERO, f.moment_2_n),
+            }
+        }
     };
     let ff = friction.force_n;
 
@@ -190,12 +214,13 @@ pub fn evaluate<T: Real>(
         backlash_half_um: b1,
         mesh_force_n: mesh_force,
         friction,
-        state: MeshState::classify(q, b1),
     };
     (derivative, snapshot)
 }
 
 /// ds/dτ only (the RK4 stages).
-pub fn rhs<T: Real>(state: &State<T>, ex: &Excitation<T>, p: &Params<T>) -> State<T> {
+/// Mirror: `rhs` in shaders/model.wgsl.
+#[inline(always)]
+pub fn rhs<T: Value>(state: &State<T>, ex: &Excitation<T>, p: &Params<T>) -> State<T> {
     evaluate(state, ex, p).0
 }

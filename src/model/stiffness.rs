@@ -32,6 +32,7 @@ impl StiffnessWave {
 /// Number of tooth pairs in contact at phase τ_c of the mesh cycle: pair j (j = 0
 /// entered at τ_c = 0, j = 1 one base pitch earlier, …) is in contact while
 /// τ_c + j < ε.
+/// Mirror: `pairs_in_contact` in shaders/model.wgsl.
 pub fn pairs_in_contact<T: Real>(tau_c: T, p: &Params<T>) -> u32 {
     let mut count = 0;
     for j in 0..p.max_pairs {
@@ -57,7 +58,7 @@ pub fn mesh_stiffness<T: Real>(tau_c: T, p: &Params<T>) -> T {
 /// Eq. 15: e(τ) = A_e sin(ω_m t) = A_e sin(2π τ_c), µm, and its rate de/dτ.
 pub fn static_transmission_error<T: Real>(tau_c: T, p: &Params<T>) -> (T, T) {
     let phase = T::two_pi() * tau_c;
-    let (sin, cos) = phase.sin_cos();
+    let (sin, cos) = nalgebra::ComplexField::sin_cos(phase);
     (
         p.ste_amplitude_um * sin,
         p.ste_amplitude_um * T::two_pi() * cos,

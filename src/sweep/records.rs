@@ -85,8 +85,9 @@ impl RawAccumulator {
     /// Accumulates one recorded step (`step` 0 is the Poincaré section):
     /// its snapshot and the common mode (x1 + x2, y1 + y2) of the state the
     /// step starts from.
+    /// Mirror: `accumulate` in shaders/sweep.wgsl.
     pub fn record<T: Real>(&mut self, step: u32, common: (T, T), snapshot: &MeshSnapshot<T>) {
-        let slot = match snapshot.state {
+        let slot = match snapshot.state() {
             MeshState::ToothSurface => 0,
             MeshState::Separation => 1,
             MeshState::BackSide => 2,
