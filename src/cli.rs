@@ -29,6 +29,7 @@ impl Cli {
             Command::Sweep(args) => Some(args.output),
             Command::Bench(args) => Some(args.output),
             Command::Plot(args) => Some(args.output),
+            Command::Modes(args) => Some(args.output),
             Command::Compare { output, .. } | Command::Inspect { output, .. } => Some(*output),
             _ => None,
         }
@@ -44,6 +45,9 @@ pub enum Command {
     Sweep(Box<SweepArgs>),
     /// Regenerate the paper's Figs. 4–7 and the reproduction report
     Paper(PaperArgs),
+    /// Linear modes about the static equilibrium in each contact state, and
+    /// the speeds where an order of the mesh frequency meets one (Campbell)
+    Modes(crate::commands::modes::ModesArgs),
     /// Draw the figures of a sweep file again from its records, in any
     /// --format and --size (nothing is integrated)
     Plot(PlotArgs),

@@ -79,6 +79,7 @@ fn run(cli: Cli) -> Result<()> {
         Command::Inspect { file, .. } => commands::inspect::run(&file),
         Command::Merge { out, inputs } => commands::merge::run(&out, &inputs),
         Command::Paper(args) => commands::paper::run(&args),
+        Command::Modes(args) => commands::modes::run(&args),
         Command::Plot(args) => commands::plot::run(&args),
         Command::Calibrate(args) => commands::calibrate::run(&args),
         Command::Devices => commands::devices::run(),

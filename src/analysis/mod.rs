@@ -6,6 +6,7 @@
 
 pub mod classify;
 pub mod lyapunov;
+pub mod modes;
 pub mod spectrum;
 pub mod trajectory;
 

@@ -8,6 +8,7 @@ pub mod docs;
 pub mod ensemble;
 pub mod inspect;
 pub mod merge;
+pub mod modes;
 pub mod out;
 pub mod paper;
 pub mod plot;
