@@ -10,6 +10,8 @@ use gearsweep::output::figure::{FigureStyle, Format, Size};
 use gearsweep::sweep::study::{read_study, StudyTable};
 use gearsweep::sweep::SweepOptions;
 
+use crate::commands::limits::LimitFlags;
+
 #[derive(Parser, Debug)]
 #[command(
     name = "gearsweep",
@@ -58,6 +60,8 @@ pub enum Command {
         /// The shard files, in any order.
         #[arg(required = true)]
         inputs: Vec<PathBuf>,
+        #[command(flatten)]
+        limits: LimitFlags,
     },
     /// Compare two sweep files member by member with the check's tolerances
     /// (e.g. a GPU sweep against the same sweep on the CPU backend).
@@ -170,6 +174,8 @@ pub struct SimulateArgs {
     /// (a shadow trajectory, renormalised once per mesh period; f64).
     #[arg(long)]
     pub lyapunov: bool,
+    #[command(flatten)]
+    pub limits: LimitFlags,
 }
 
 /// `--model` of `simulate`: a [`Variant`] as typed (the model knows nothing of clap).
@@ -342,6 +348,8 @@ pub struct SweepArgs {
     /// flags): integrate only the members it lacks and complete FILE.
     #[arg(long, value_name = "FILE.mcap")]
     pub resume: Option<PathBuf>,
+    #[command(flatten)]
+    pub limits: LimitFlags,
 }
 
 impl SweepArgs {

@@ -77,7 +77,11 @@ fn run(cli: Cli) -> Result<()> {
             ..
         } => commands::compare::run(&reference, &candidate),
         Command::Inspect { file, .. } => commands::inspect::run(&file),
-        Command::Merge { out, inputs } => commands::merge::run(&out, &inputs),
+        Command::Merge {
+            out,
+            inputs,
+            limits,
+        } => commands::merge::run(&out, &inputs, &limits),
         Command::Paper(args) => commands::paper::run(&args),
         Command::Plot(args) => commands::plot::run(&args),
         Command::Calibrate(args) => commands::calibrate::run(&args),

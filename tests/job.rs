@@ -16,7 +16,7 @@ use gearsweep::model::{Config, Variant};
 use gearsweep::output::recorder::Compression;
 use gearsweep::output::sweep_file::Part;
 use gearsweep::output::sweep_run::RecordSink;
-use gearsweep::sweep::resources::{check_resources, Machine};
+use gearsweep::sweep::resources::{check_resources, InFlight, Machine};
 use gearsweep::sweep::study::GridRequest;
 use gearsweep::sweep::{
     keys, Axis, Backend, BackendError, BackendInfo, MemberJob, MemberRecord, Outcome, RunPlan,
@@ -58,6 +58,7 @@ fn ensemble_spec(out: &Path, resume: Option<PathBuf>) -> SweepSpec {
         command_line: "test".to_string(),
         stop: StopToken::new(),
         compression: Compression::Zstd,
+        limits: Default::default(),
     }
 }
 
@@ -487,7 +488,17 @@ fn the_estimates_count_the_poincare_points_a_member_keeps_on_the_machine_they_ar
         disk: None,
     };
     let estimate = |sweep: &gearsweep::sweep::Sweep, machine: &dyn Machine| {
-        check_resources(sweep, false, Some(out), 1000, 8, machine)
+        check_resources(
+            sweep,
+            false,
+            Some(out),
+            1000,
+            InFlight {
+                members: 8,
+                ..InFlight::default()
+            },
+            machine,
+        )
     };
     // Ten recorded cycles leave ten Poincaré points whatever --poincare keeps
     // at most (the estimate assumed 100: 1.02 GB for 22.6 MB written).

@@ -229,6 +229,7 @@ fn simulate<'py>(
         out: out.map(std::path::PathBuf::from),
         command_line,
         compression: setup::compression().map_err(raise)?,
+        limits: Default::default(),
     })
     .map_err(|e| match e.is_input() {
         true => raise(setup::Failure::Input(e.to_string())),

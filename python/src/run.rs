@@ -286,6 +286,7 @@ pub fn sweep(
         command_line: request.command_line.clone(),
         stop: StopToken::new(),
         compression: crate::setup::compression()?,
+        limits: Default::default(),
     })
     .map_err(job_failure)?;
     let backend_name = request.backend.clone();

@@ -213,6 +213,17 @@ impl Backend for CpuBackend {
         rayon::current_num_threads() * CPU_MEMBERS_PER_THREAD
     }
 
+    /// Each thread's unit holds its tables at once: in lanes, the four
+    /// members' `StageTable<f64>` (48 bytes a stage phase each) and their
+    /// interleaved copy (224), 416 bytes a stage phase (measured: 54.5 MB
+    /// of peak RSS for one unit at 65,536 steps per cycle, 54.5 counted);
+    /// one table on the scalar path (the Lyapunov shadow).
+    fn stage_table_bytes(&self, plan: &RunPlan, members: u64, _tables: u64) -> u64 {
+        let per_phase: u64 = if plan.lyapunov.is_some() { 48 } else { 416 };
+        let units = (rayon::current_num_threads() as u64).min(members);
+        (2 * plan.steps_per_cycle as u64 + 1) * per_phase * units
+    }
+
     fn integrate(
         &mut self,
         jobs: &[MemberJob],

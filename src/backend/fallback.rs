@@ -156,6 +156,13 @@ impl Backend for FallbackBackend {
         }
     }
 
+    fn stage_table_bytes(&self, plan: &RunPlan, members: u64, tables: u64) -> u64 {
+        match &self.cpu {
+            Some(cpu) => cpu.stage_table_bytes(plan, members, tables),
+            None => self.primary.stage_table_bytes(plan, members, tables),
+        }
+    }
+
     fn integrate(
         &mut self,
         jobs: &[MemberJob],
@@ -217,6 +224,10 @@ impl<B: Backend> Backend for FaultAfter<B> {
 
     fn max_chunk_members(&self, plan: &RunPlan) -> usize {
         self.inner.max_chunk_members(plan)
+    }
+
+    fn stage_table_bytes(&self, plan: &RunPlan, members: u64, tables: u64) -> u64 {
+        self.inner.stage_table_bytes(plan, members, tables)
     }
 
     fn integrate(

@@ -8,7 +8,7 @@ use std::path::{Path, PathBuf};
 
 use anyhow::Result;
 
-use gearsweep::job::machine::ThisMachine;
+use gearsweep::job::machine::{Limited, ThisMachine};
 use gearsweep::model::{Config, InvalidParameter, Requirement};
 use gearsweep::output::foxglove::LogLevel;
 use gearsweep::output::kept::MemberAssembler;
@@ -20,6 +20,7 @@ use gearsweep::sweep::resources::check_merge_resources;
 use gearsweep::sweep::{shard_range, Analysed, Grid, Sink, SweepAxis, SweepError};
 
 use super::command_line;
+use super::limits::LimitFlags;
 use super::stop::{check, Saving};
 use crate::cli::UsageError;
 use crate::commands::out::outln;
@@ -51,7 +52,7 @@ fn bad(path: &Path, why: String) -> anyhow::Error {
     UsageError::from(InvalidParameter::refused("IN", path.display(), why)).into()
 }
 
-pub fn run(out: &Path, inputs: &[PathBuf]) -> Result<()> {
+pub fn run(out: &Path, inputs: &[PathBuf], limits: &LimitFlags) -> Result<()> {
     let mut shards: Vec<(PathBuf, SweepParts)> = Vec::new();
     for path in inputs {
         let parts = read_sweep_parts(path).map_err(|e| bad(path, format!("{e:#}")))?;
@@ -62,7 +63,8 @@ pub fn run(out: &Path, inputs: &[PathBuf]) -> Result<()> {
         .iter()
         .map(|path| std::fs::metadata(path).map_or(0, |m| m.len()))
         .collect();
-    check_merge_resources(out, &sizes, &ThisMachine).map_err(UsageError::from)?;
+    let machine = Limited::new(ThisMachine, limits.limits(Some(out)));
+    check_merge_resources(out, &sizes, &machine).map_err(UsageError::from)?;
     shards.sort_by_key(|(_, p)| match p.part {
         Part::Shard(k, _) => k,
         Part::All => 0,

@@ -7,6 +7,7 @@ pub mod devices;
 pub mod docs;
 pub mod ensemble;
 pub mod inspect;
+pub mod limits;
 pub mod merge;
 pub mod out;
 pub mod paper;

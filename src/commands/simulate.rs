@@ -30,6 +30,7 @@ pub fn run(args: &SimulateArgs) -> Result<()> {
         out: args.out.clone(),
         command_line: super::command_line(),
         compression: super::compression()?,
+        limits: args.limits.limits(args.out.as_deref()),
     })
     .map_err(super::sweep::job_error)?;
     let run = job.integrate()?;

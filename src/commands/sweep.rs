@@ -93,6 +93,9 @@ fn prepare(args: &SweepArgs) -> Result<SweepJob> {
         command_line: command_line(),
         stop: super::stop::token(),
         compression: super::compression()?,
+        limits: args
+            .limits
+            .limits(args.out.as_deref().or(args.resume.as_deref())),
     };
     SweepJob::prepare(spec).map_err(job_error)
 }

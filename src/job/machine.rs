@@ -1,7 +1,8 @@
 //! What this machine has, for the resource estimates of `sweep::resources`:
 //! the memory available (`MemAvailable` of `/proc/meminfo`, Linux) and the
 //! free space of a file system (`statvfs`: the blocks available to an
-//! unprivileged writer times the fragment size).
+//! unprivileged writer times the fragment size), or the [`Limits`] a user
+//! states in place of them ([`Limited`]).
 
 use std::path::Path;
 
@@ -46,5 +47,59 @@ impl Machine for ThisMachine {
     #[cfg(not(unix))]
     fn free_disk_bytes(&self, _dir: &Path) -> Option<u64> {
         None
+    }
+}
+
+/// Limits a user states in place of what the machine reports (`--max-memory`,
+/// `--max-disk`): above it at their own risk (a machine that swaps, a file
+/// system whose free space `statvfs` misreports), or below it to leave room
+/// for other work.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Limits {
+    /// Bytes of memory the run may take, in place of `MemAvailable`.
+    pub memory_bytes: Option<u64>,
+    /// Bytes the record may take on its file system, in place of its free
+    /// space.
+    pub disk_bytes: Option<u64>,
+}
+
+/// `machine` with the figures `limits` states in place of its own.
+#[derive(Clone, Copy, Debug)]
+pub struct Limited<M> {
+    pub machine: M,
+    pub limits: Limits,
+}
+
+impl<M: Machine> Limited<M> {
+    pub fn new(machine: M, limits: Limits) -> Limited<M> {
+        Limited { machine, limits }
+    }
+}
+
+impl<M: Machine> Machine for Limited<M> {
+    fn available_memory_bytes(&self) -> Option<u64> {
+        self.limits
+            .memory_bytes
+            .or_else(|| self.machine.available_memory_bytes())
+    }
+
+    fn free_disk_bytes(&self, dir: &Path) -> Option<u64> {
+        self.limits
+            .disk_bytes
+            .or_else(|| self.machine.free_disk_bytes(dir))
+    }
+
+    fn memory_stated_by(&self) -> Option<&str> {
+        match self.limits.memory_bytes {
+            Some(_) => Some("--max-memory"),
+            None => self.machine.memory_stated_by(),
+        }
+    }
+
+    fn disk_stated_by(&self) -> Option<&str> {
+        match self.limits.disk_bytes {
+            Some(_) => Some("--max-disk"),
+            None => self.machine.disk_stated_by(),
+        }
     }
 }

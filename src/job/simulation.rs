@@ -48,6 +48,9 @@ pub struct SimulationSpec {
     pub command_line: String,
     /// The record's chunk compression.
     pub compression: Compression,
+    /// Memory and disk the estimate takes in place of this machine's
+    /// (`--max-memory`, `--max-disk`; none: what the machine reports).
+    pub limits: super::machine::Limits,
 }
 
 /// A simulation ready to run: its resources checked.
@@ -77,11 +80,8 @@ impl SimulationJob {
     /// Checks the memory the run holds and the disk its record takes before
     /// any work.
     pub fn prepare(spec: SimulationSpec) -> Result<SimulationJob, JobError> {
-        let estimate = check_simulation_resources(
-            &spec.config,
-            spec.out.as_deref(),
-            &super::machine::ThisMachine,
-        )?;
+        let machine = super::machine::Limited::new(super::machine::ThisMachine, spec.limits);
+        let estimate = check_simulation_resources(&spec.config, spec.out.as_deref(), &machine)?;
         Ok(SimulationJob { spec, estimate })
     }
 

@@ -23,7 +23,9 @@ use crate::sweep::along::AxisPoints;
 use crate::sweep::attractors::{AttractorSink, PointAttractors};
 use crate::sweep::check::{Kept, Tolerances};
 use crate::sweep::maps::{MapCollector, MetricMap};
-use crate::sweep::resources::{check_resources, Estimate};
+use crate::sweep::resources::{check_resources, stage_tables_at_most, Estimate, InFlight, Machine};
+
+use super::machine::{Limited, Limits, ThisMachine};
 use crate::sweep::{
     shard_range, Analysed, Backend, BackendInfo, Grid, Outcome, Selection, Sink, StopToken, Sweep,
     SweepError, SweepOptions, Tally,
@@ -59,6 +61,9 @@ pub struct SweepSpec {
     pub stop: StopToken,
     /// The record's chunk compression.
     pub compression: Compression,
+    /// Memory and disk the estimate takes in place of this machine's
+    /// (`--max-memory`, `--max-disk`; none: what the machine reports).
+    pub limits: Limits,
 }
 
 /// Why a job did not run or did not finish.
@@ -217,6 +222,7 @@ pub struct SweepJob {
     figures: bool,
     command_line: String,
     compression: Compression,
+    limits: Limits,
 }
 
 impl SweepJob {
@@ -291,6 +297,7 @@ impl SweepJob {
             figures: spec.figures,
             command_line: spec.command_line,
             compression: spec.compression,
+            limits: spec.limits,
         })
     }
 
@@ -312,21 +319,38 @@ impl SweepJob {
     }
 
     /// The record's and memory's estimate on `backend`, refused where it will
-    /// not fit (before any file is created).
+    /// not fit (before any file is created), on this machine with the limits
+    /// the spec states in place of its own.
     pub fn estimate(&self, backend: &dyn Backend) -> Result<Estimate, JobError> {
+        self.estimate_on(backend, &Limited::new(ThisMachine, self.limits))
+    }
+
+    /// [`SweepJob::estimate`] on `machine`: the members' summaries, and the
+    /// chunk in flight with the stage tables the backend holds for it.
+    pub fn estimate_on(
+        &self,
+        backend: &dyn Backend,
+        machine: &dyn Machine,
+    ) -> Result<Estimate, JobError> {
         let sweep = &self.sweep;
         // A resumed file is written whole: the members kept and those to run.
         let kept = self.resume.as_ref().map_or(0, |r| r.kept.len() as u64);
-        let chunk_members = (backend.max_chunk_members(&sweep.plan) as u64)
+        let members = (backend.max_chunk_members(&sweep.plan) as u64)
             .min(sweep.chunk_limit.map_or(u64::MAX, |limit| limit as u64))
             .min(sweep.selection.len());
+        let tables = stage_tables_at_most(&sweep.grid).min(members);
+        let chunk = InFlight {
+            members,
+            tables,
+            table_bytes: backend.stage_table_bytes(&sweep.plan, members, tables),
+        };
         Ok(check_resources(
             sweep,
             self.figures,
             self.out.as_deref(),
             sweep.selection.len() + kept,
-            chunk_members,
-            &super::machine::ThisMachine,
+            chunk,
+            machine,
         )?)
     }
 

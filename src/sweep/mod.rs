@@ -179,6 +179,15 @@ pub trait Backend {
     fn info(&self) -> BackendInfo;
     /// Largest chunk this backend takes for `plan`.
     fn max_chunk_members(&self, plan: &RunPlan) -> usize;
+    /// Host bytes of the stage tables (`integrate::StageTable`: 2N+1 stage
+    /// phases, N steps per cycle) the backend holds at once while it
+    /// integrates a chunk of `members` members with `tables` distinct tables
+    /// among them, for the memory estimate (`resources::InFlight`); none
+    /// unless a backend says.
+    fn stage_table_bytes(&self, plan: &RunPlan, members: u64, tables: u64) -> u64 {
+        let _ = (plan, members, tables);
+        0
+    }
     /// `progress` is called with member-steps done since its last call.
     fn integrate(
         &mut self,

@@ -2,15 +2,32 @@
 //! of host memory, against what the machine has, so that a run too large is
 //! refused before any work (exit 2, naming the parameter, with the estimate
 //! and the way out). For a sweep ([`check_resources`]): the members' summaries
-//! held until the end, and each member in flight's DTE series and Poincaré
-//! ring; for a single run ([`check_simulation_resources`]): every recorded
-//! step; for a merge ([`check_merge_resources`]): its inputs, read whole.
-//! What the machine has comes from a [`Machine`] the caller passes (the job
-//! layer measures this one: `job::machine`); this layer probes nothing.
+//! held until the end, and for the chunk in flight each member's DTE series
+//! and Poincaré ring, the backend's stage tables (2N+1 stage phases each, N
+//! steps per cycle: [`crate::sweep::Backend::stage_table_bytes`]) and the
+//! samples of W_D for its Ra correction (`surface.wm_ra_samples`); for a
+//! single run ([`check_simulation_resources`]): every recorded step and the
+//! W_D samples; for a merge ([`check_merge_resources`]): its inputs, read
+//! whole. What the machine has comes from a [`Machine`] the caller passes
+//! (the job layer measures this one, or takes the limits its user states
+//! instead: `job::machine`); this layer probes nothing.
+//!
+//! Measured (peak RSS, `/usr/bin/time -v`, MB of 10^6 bytes, release
+//! build, 2 threads; above the same run at the defaults, 10.5 MB): `sweep
+//! --backend cpu --speed 2000:9000:1000 --cycles 2 --transient 0 --check 0
+//! --steps-per-cycle 65536` 110.2 MB, 99.7 above (estimated: 109.1 MB of
+//! stage tables, two units of four members in lanes at 416 bytes a stage
+//! phase; on one thread 54.5 above, 54.5 estimated); the same with
+//! `surface.wm_ra_samples = 16777216` at 128 steps 144.1 MB, 133.6 above
+//! (estimated: 134.2 MB, one set of samples of 8 bytes each), `simulate`
+//! 131.9 above. On lavapipe: `docs/RELIABILITY.md`, `GpuContext::stage_table_bytes`.
 
 use std::path::Path;
 
+use super::keys::Key;
 use super::pipeline::Sweep;
+use super::Grid;
+use crate::model::backlash::WmScaling;
 use crate::model::InvalidParameter;
 
 /// What the machine has, as its caller measures it.
@@ -20,6 +37,31 @@ pub trait Machine {
     /// Free bytes for an unprivileged writer on the file system of `dir`;
     /// None when unknown.
     fn free_disk_bytes(&self, dir: &Path) -> Option<u64>;
+    /// The option that stated the memory figure in place of the machine's
+    /// (`--max-memory`), if one did.
+    fn memory_stated_by(&self) -> Option<&str> {
+        None
+    }
+    /// The option that stated the disk figure in place of the machine's
+    /// (`--max-disk`), if one did.
+    fn disk_stated_by(&self) -> Option<&str> {
+        None
+    }
+}
+
+/// The memory figure of a refusal and the way past it: what the machine
+/// has, or what the user's limit allows.
+fn memory_limit_text(machine: &dyn Machine, available: u64) -> (String, String) {
+    match machine.memory_stated_by() {
+        Some(option) => (
+            format!("{option} allows {}", gigabytes(available)),
+            format!("raise {option}"),
+        ),
+        None => (
+            format!("{} is available", gigabytes(available)),
+            "state a larger limit with --max-memory SIZE (at your own risk)".to_string(),
+        ),
+    }
 }
 
 /// The estimate of one run.
@@ -28,8 +70,75 @@ pub struct Estimate {
     /// Bytes of MCAP record (0 without a file).
     pub record_bytes: u64,
     /// Host bytes held at the peak: the per-member summaries held until the
-    /// run ends and the members in flight.
+    /// run ends and the chunk in flight.
     pub memory_bytes: u64,
+}
+
+/// What the backend holds at once for the chunk in flight.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct InFlight {
+    /// Members integrated at once (the backend's chunk).
+    pub members: u64,
+    /// Distinct stage tables among them (at most `members`:
+    /// [`stage_tables_at_most`]).
+    pub tables: u64,
+    /// Host bytes of the stage tables the backend holds at once for them
+    /// ([`crate::sweep::Backend::stage_table_bytes`]).
+    pub table_bytes: u64,
+}
+
+/// Whether members that differ in `key` alone may have different stage
+/// tables (the excitation at each stage phase: the mesh stiffness and STE
+/// over the contact ratio, and the WM heights): the gears' geometry, the
+/// mesh stiffness and STE, the surface. The speed, the loads, the bearings,
+/// the damping, friction and the start leave the table as it is (checked
+/// against the GPU's table key in tests/resources.rs).
+pub fn shapes_stage_table(key: &Key) -> bool {
+    key.name.starts_with("surface.")
+        || matches!(
+            key.name,
+            "gear.teeth_1"
+                | "gear.teeth_2"
+                | "gear.module_mm"
+                | "gear.pressure_angle_deg"
+                | "gear.addendum_coefficient"
+                | "mesh.stiffness_mean_n_per_m"
+                | "mesh.stiffness_wave"
+                | "mesh.stiffness_amplitude"
+                | "mesh.ste_amplitude_um"
+        )
+}
+
+/// The distinct stage tables `grid` can have at most: the product of the
+/// lengths of its axes that shape one (1 when none does; the models, starts
+/// and branches share tables). A chunk of `members` holds at most the
+/// smaller of the two.
+pub fn stage_tables_at_most(grid: &Grid) -> u64 {
+    grid.axes
+        .iter()
+        .filter(|axis| shapes_stage_table(axis.key))
+        .fold(1u64, |product, axis| {
+            product.saturating_mul(axis.len() as u64)
+        })
+}
+
+/// Host bytes of the samples of W_D its Ra correction holds (`wm_ra_samples`
+/// f64s, the largest of an axis of them): one set at a time, since Ra(W_D)
+/// is memoised and the backends derive their members' constants one after
+/// another; none when the heights are not normalised to Ra.
+pub fn wm_sample_bytes(sweep: &Sweep) -> u64 {
+    let surface = &sweep.base.surface;
+    let axis = |name: &str| sweep.grid.axes.iter().find(|a| a.key.name == name);
+    let normalised =
+        surface.wm_scaling != WmScaling::Unnormalised || axis("surface.wm_scaling").is_some();
+    let samples = axis("surface.wm_ra_samples")
+        .and_then(|a| a.values.iter().copied().reduce(f64::max))
+        .map_or(surface.wm_ra_samples as u64, |v| v as u64);
+    if normalised {
+        samples.saturating_mul(8)
+    } else {
+        0
+    }
 }
 
 /// Host bytes a member holds while its chunk is integrated and analysed: its
@@ -80,12 +189,16 @@ fn memory_bytes_per_member(sweep: &Sweep, plot: bool) -> u64 {
     bytes
 }
 
-/// Bytes as MB or GB, for messages.
+/// Bytes as GB, MB, kB or bytes, for messages.
 pub fn gigabytes(bytes: u64) -> String {
     if bytes >= 1_000_000_000 {
         format!("{:.2} GB", bytes as f64 / 1e9)
-    } else {
+    } else if bytes >= 1_000_000 {
         format!("{:.1} MB", bytes as f64 / 1e6)
+    } else if bytes >= 1_000 {
+        format!("{:.1} kB", bytes as f64 / 1e3)
+    } else {
+        format!("{bytes} bytes")
     }
 }
 
@@ -93,51 +206,37 @@ pub fn gigabytes(bytes: u64) -> String {
 /// the refusal when it would not fit in the available memory or on the disk
 /// of `out`. `file_members`: the members the record and the maps hold at the
 /// end (with `--resume`, those kept as well as those run: the new file is
-/// written whole beside the old one); `chunk_members`: the members in flight
-/// at once (the backend's chunk).
+/// written whole beside the old one); `chunk`: what the backend holds at
+/// once for the chunk in flight.
 pub fn check_resources(
     sweep: &Sweep,
     plot: bool,
     out: Option<&Path>,
     file_members: u64,
-    chunk_members: u64,
+    chunk: InFlight,
     machine: &dyn Machine,
 ) -> Result<Estimate, InvalidParameter> {
     let members = file_members;
-    let working = working_bytes_per_member(sweep);
-    let in_flight = chunk_members.saturating_mul(working);
+    let in_flight = chunk_bytes(sweep, chunk);
     let held = members.saturating_mul(memory_bytes_per_member(sweep, plot));
-    let memory = held.saturating_add(in_flight);
+    let memory = held.saturating_add(in_flight.total());
     if let Some(available) = machine.available_memory_bytes() {
-        if in_flight > available {
-            let plan = &sweep.plan;
-            return Err(InvalidParameter::refused(
-                "--cycles",
-                plan.recorded_cycles,
-                format!(
-                    "each member in flight holds about {} (a DTE series of {} samples, {} Poincaré points), {} for the {chunk_members} members of a chunk, and {} is available; lower --cycles{}",
-                    gigabytes(working),
-                    plan.series_len(),
-                    plan.poincare_k,
-                    gigabytes(in_flight),
-                    gigabytes(available),
-                    if chunk_members > 1 { " or --chunk" } else { "" }
-                ),
-            ));
+        if in_flight.total() > available {
+            return Err(refuse_chunk(sweep, chunk, in_flight, machine, available));
         }
         if memory > available {
+            let (have, raise) = memory_limit_text(machine, available);
             return Err(InvalidParameter::refused(
                 "grid size",
                 format!("{members} members"),
                 format!(
-                    "the run would hold about {} in memory{}, and {} is available; split it with --shard K/N",
+                    "the run would hold about {} in memory{}, and {have}; split it with --shard K/N, or {raise}",
                     gigabytes(memory),
                     if plot && sweep.one_axis().is_some() {
                         " (with --plot: drop it, or split the sweep)"
                     } else {
                         ""
                     },
-                    gigabytes(available)
                 ),
             ));
         }
@@ -158,6 +257,80 @@ pub fn check_resources(
     })
 }
 
+/// Host bytes of the chunk in flight, by what holds them.
+#[derive(Clone, Copy, Debug)]
+struct ChunkBytes {
+    /// Each member's DTE series, Poincaré ring and record.
+    member: u64,
+    members: u64,
+    tables: u64,
+    wm_samples: u64,
+}
+
+impl ChunkBytes {
+    fn total(self) -> u64 {
+        self.members
+            .saturating_add(self.tables)
+            .saturating_add(self.wm_samples)
+    }
+}
+
+fn chunk_bytes(sweep: &Sweep, chunk: InFlight) -> ChunkBytes {
+    let member = working_bytes_per_member(sweep);
+    ChunkBytes {
+        member,
+        members: chunk.members.saturating_mul(member),
+        tables: chunk.table_bytes,
+        wm_samples: wm_sample_bytes(sweep),
+    }
+}
+
+/// The refusal of a chunk that does not fit, naming what holds the most of
+/// it: the members' series (`--cycles`), the stage tables
+/// (`--steps-per-cycle`) or the W_D samples (`surface.wm_ra_samples`).
+fn refuse_chunk(
+    sweep: &Sweep,
+    chunk: InFlight,
+    bytes: ChunkBytes,
+    machine: &dyn Machine,
+    available: u64,
+) -> InvalidParameter {
+    let plan = &sweep.plan;
+    let (have, raise) = memory_limit_text(machine, available);
+    let chunk_flag = if chunk.members > 1 { " or --chunk" } else { "" };
+    let held = format!(
+        "the chunk in flight holds about {}: {} members × {} (a DTE series of {} samples, {} Poincaré points), {} of stage tables ({} distinct, of {} stage phases each), {} of W_D samples; and {have}",
+        gigabytes(bytes.total()),
+        chunk.members,
+        gigabytes(bytes.member),
+        plan.series_len(),
+        plan.poincare_k,
+        gigabytes(bytes.tables),
+        chunk.tables,
+        2 * plan.steps_per_cycle as u64 + 1,
+        gigabytes(bytes.wm_samples),
+    );
+    if bytes.tables >= bytes.members && bytes.tables >= bytes.wm_samples {
+        InvalidParameter::refused(
+            "--steps-per-cycle",
+            plan.steps_per_cycle,
+            format!("{held}; lower --steps-per-cycle{chunk_flag}, or {raise}"),
+        )
+    } else if bytes.wm_samples >= bytes.members {
+        InvalidParameter::refused(
+            "surface.wm_ra_samples",
+            sweep.base.surface.wm_ra_samples,
+            format!("{held}; lower surface.wm_ra_samples, or {raise}"),
+        )
+    } else {
+        InvalidParameter::refused(
+            "--cycles",
+            plan.recorded_cycles,
+            format!("{held}; lower --cycles{chunk_flag}, or {raise}"),
+        )
+    }
+}
+
 /// Refuses `bytes` of record at `path` (naming `flag`) when its file system
 /// has less free.
 fn check_disk(
@@ -171,20 +344,31 @@ fn check_disk(
         Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
         _ => std::path::PathBuf::from("."),
     };
-    match machine.free_disk_bytes(&dir) {
-        Some(free) if bytes > free => Err(InvalidParameter::refused(
-            flag,
-            path.display(),
-            format!(
-                "{} needs about {}, and {} has {} free",
-                what(),
-                gigabytes(bytes),
-                dir.display(),
-                gigabytes(free)
-            ),
-        )),
-        _ => Ok(()),
+    let Some(free) = machine.free_disk_bytes(&dir) else {
+        return Ok(());
+    };
+    if bytes <= free {
+        return Ok(());
     }
+    let (have, raise) = match machine.disk_stated_by() {
+        Some(option) => (
+            format!("{option} allows {}", gigabytes(free)),
+            format!("raise {option}"),
+        ),
+        None => (
+            format!("{} has {} free", dir.display(), gigabytes(free)),
+            "state the space with --max-disk SIZE (at your own risk)".to_string(),
+        ),
+    };
+    Err(InvalidParameter::refused(
+        flag,
+        path.display(),
+        format!(
+            "{} needs about {}, and {have}; free space, or {raise}",
+            what(),
+            gigabytes(bytes)
+        ),
+    ))
 }
 
 /// Host bytes of one recorded step of a single run: its `Record` (192 bytes)
@@ -206,24 +390,42 @@ pub fn check_simulation_resources(
 ) -> Result<Estimate, InvalidParameter> {
     let run = &config.run;
     let steps = (run.recorded_cycles as u64).saturating_mul(run.steps_per_cycle as u64);
-    let memory = steps.saturating_mul(SIMULATION_MEMORY_BYTES_PER_STEP);
+    let recorded = steps.saturating_mul(SIMULATION_MEMORY_BYTES_PER_STEP);
+    let wm_samples = if config.surface.wm_scaling == WmScaling::Unnormalised {
+        0
+    } else {
+        8 * config.surface.wm_ra_samples as u64
+    };
+    let memory = recorded.saturating_add(wm_samples);
     let cycles_for =
         |bytes: u64, per_step: u64| bytes / per_step / (run.steps_per_cycle as u64).max(1);
     if let Some(available) = machine.available_memory_bytes() {
         if memory > available {
-            return Err(InvalidParameter::refused(
-                "--cycles",
-                run.recorded_cycles,
-                format!(
-                    "a run keeps every recorded step ({} steps × {} bytes = {}), and {} is available: at most about {} cycles at {} steps per cycle",
-                    steps,
-                    SIMULATION_MEMORY_BYTES_PER_STEP,
-                    gigabytes(memory),
-                    gigabytes(available),
-                    cycles_for(available, SIMULATION_MEMORY_BYTES_PER_STEP),
-                    run.steps_per_cycle
-                ),
-            ));
+            let (have, raise) = memory_limit_text(machine, available);
+            let held = format!(
+                "a run keeps every recorded step ({} steps × {} bytes = {}) and {} of W_D samples, and {have}",
+                steps,
+                SIMULATION_MEMORY_BYTES_PER_STEP,
+                gigabytes(recorded),
+                gigabytes(wm_samples),
+            );
+            return Err(if wm_samples > recorded {
+                InvalidParameter::refused(
+                    "surface.wm_ra_samples",
+                    config.surface.wm_ra_samples,
+                    format!("{held}; lower surface.wm_ra_samples, or {raise}"),
+                )
+            } else {
+                InvalidParameter::refused(
+                    "--cycles",
+                    run.recorded_cycles,
+                    format!(
+                        "{held}: at most about {} cycles at {} steps per cycle; lower --cycles, or {raise}",
+                        cycles_for(available.saturating_sub(wm_samples), SIMULATION_MEMORY_BYTES_PER_STEP),
+                        run.steps_per_cycle
+                    ),
+                )
+            });
         }
     }
     let record = match out {
@@ -259,15 +461,13 @@ pub fn check_merge_resources(
     let memory = inputs.iter().copied().max().unwrap_or(0).saturating_mul(2);
     if let Some(available) = machine.available_memory_bytes() {
         if memory > available {
-            return Err(InvalidParameter::refused(
-                "OUT",
-                out.display(),
+            return Err(InvalidParameter::refused("OUT", out.display(), {
+                let (have, raise) = memory_limit_text(machine, available);
                 format!(
-                    "merging reads each input whole (the largest, with its copy, about {}), and {} is available",
-                    gigabytes(memory),
-                    gigabytes(available)
-                ),
-            ));
+                        "merging reads each input whole (the largest, with its copy, about {}), and {have}; {raise}",
+                        gigabytes(memory)
+                    )
+            }));
         }
     }
     check_disk(machine, "OUT", out, record, || {

@@ -32,6 +32,10 @@ impl Backend for GpuBackend {
         self.context.max_chunk_members(plan)
     }
 
+    fn stage_table_bytes(&self, plan: &RunPlan, _members: u64, tables: u64) -> u64 {
+        self.context.stage_table_bytes(plan, tables)
+    }
+
     fn integrate(
         &mut self,
         jobs: &[MemberJob],

@@ -253,6 +253,22 @@ impl GpuContext {
         by_binding.min(by_workgroups).min(by_budget).max(1) as usize
     }
 
+    /// Host bytes of a chunk's stage tables, `tables` distinct ones (members
+    /// that share a table key share one, `Upload::new`), 32 bytes a stage
+    /// phase each in the upload and as many in the staging copy of the
+    /// buffer's initial contents, and on a software adapter, whose device
+    /// memory is the host's, in the buffer too: 96 bytes. Measured on
+    /// lavapipe (peak RSS above the same sweep at 128 steps, `--cycles 2
+    /// --transient 0 --steps-per-cycle 65536`, MB of 10^6 bytes): one table
+    /// (a speed axis) 12.6 MB (12.6 counted), 8 (`--ra 0.1:0.8:0.1`) 105 MB
+    /// (101), 24 306 MB (302), 60 607 MB (755). Not measured on a GPU with
+    /// memory of its own.
+    pub fn stage_table_bytes(&self, plan: &RunPlan, tables: u64) -> u64 {
+        let phases = 2 * plan.steps_per_cycle as u64 + 1;
+        let per_phase: u64 = if self.summary.is_software() { 96 } else { 64 };
+        phases.saturating_mul(per_phase).saturating_mul(tables)
+    }
+
     /// Cycles per dispatch: the plan's, within llvmpipe's loop cap on software adapters.
     fn dispatch_cycles(&self, plan: &RunPlan, params: &[MemberParamsGpu]) -> u32 {
         if self.summary.is_software() {

@@ -70,6 +70,7 @@ pub(super) fn fig4(settings: &Fig4Settings<'_>, backend: &mut dyn Backend) -> Re
         command_line: command_line(),
         stop: crate::commands::stop::token(),
         compression: crate::commands::compression()?,
+        limits: Default::default(),
     })
     .map_err(job_error)?;
     let sweep = job.sweep.clone();
