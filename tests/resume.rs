@@ -366,3 +366,76 @@ fn a_no_op_resume_of_a_complete_file_leaves_it_untouched() {
     );
     assert!(!dir.join("done.mcap.lock").exists() && !dir.join("done.mcap.partial").exists());
 }
+
+/// Issue 27, item 10: a `--resume` with other arguments than the file's was
+/// refused naming the wrong things (a TOML line without its section for
+/// `--cycles`, "continuation=none against mesh.damping_ratio=0.05" for an
+/// added axis, "--poincare" or "--shard" without values). The refusal names
+/// the option that differs, the file's value and the given one, and leaves
+/// the file as it was.
+#[test]
+fn a_resume_with_other_arguments_names_the_option_and_both_values() {
+    let dir = scratch("resume-mismatch");
+    let path = dir.join("r.mcap");
+    let file = path.to_str().expect("utf-8");
+    let common = [
+        "sweep",
+        "--backend",
+        "cpu",
+        "--check",
+        "0",
+        "--transient",
+        "2",
+        "--speed",
+        "2000,3000",
+    ];
+    let made = gearsweep(&[&common[..], &["--cycles", "4", "--out", file]].concat());
+    assert!(made.status.success(), "{}", text(&made));
+    let before = std::fs::read(&path).expect("file");
+    let cases: &[(&[&str], &str)] = &[
+        (
+            &["--cycles", "5"],
+            "--cycles (run.recorded_cycles): 4 in the file, 5 given",
+        ),
+        (
+            &["--cycles", "4", "--axis", "mesh.damping_ratio=0.05,0.06"],
+            "--axis mesh.damping_ratio: not swept in the file, 0.05,0.06 given",
+        ),
+        (
+            &["--cycles", "4", "--poincare", "7"],
+            "--poincare: 100 in the file, 7 given",
+        ),
+        (
+            &["--cycles", "4", "--model", "traditional"],
+            "--model: improved in the file, traditional given",
+        ),
+        (
+            &["--cycles", "4", "--shard", "1/2"],
+            "--shard: none (the whole grid) in the file, 1/2 given",
+        ),
+    ];
+    for (flags, named) in cases {
+        let refused = gearsweep(&[&common[..], flags, &["--resume", file]].concat());
+        assert_eq!(
+            refused.status.code(),
+            Some(2),
+            "{flags:?}: {}",
+            text(&refused)
+        );
+        assert!(
+            text(&refused).contains(named),
+            "{flags:?}: {}",
+            text(&refused)
+        );
+        assert!(
+            !text(&refused).contains("continuation="),
+            "{}",
+            text(&refused)
+        );
+    }
+    assert_eq!(
+        std::fs::read(&path).expect("file"),
+        before,
+        "left as it was"
+    );
+}

@@ -214,14 +214,16 @@ fn comparable(
         read_sweep_parts(reference_path),
         read_sweep_parts(candidate_path),
     ) {
-        let differences = b.identity.differences(&a.identity);
+        let differences = b
+            .identity
+            .differences(&a.identity, ["in CANDIDATE", "in REFERENCE"]);
         if !differences.is_empty() {
             return Err(refused(
                 "CANDIDATE",
                 candidate_path,
                 against(format!(
-                    "it holds another sweep (it differs in {})",
-                    differences.join(", ")
+                    "it holds another sweep ({})",
+                    differences.join("; ")
                 )),
             ));
         }

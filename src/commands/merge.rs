@@ -80,14 +80,17 @@ fn one_complete_sweep(shards: &[(PathBuf, SweepParts)]) -> Result<(Grid, Config,
     let first_path = &first_path;
     let first = &first;
     for (path, parts) in &shards[1..] {
-        let differences = parts.identity.differences(&first.identity);
+        let there = format!("in {}", first_path.display());
+        let differences = parts
+            .identity
+            .differences(&first.identity, ["here", &there]);
         if !differences.is_empty() {
             return Err(bad(
                 path,
                 format!(
-                    "it belongs to another sweep than {} (it differs in {})",
+                    "it belongs to another sweep than {} ({})",
                     first_path.display(),
-                    differences.join(", ")
+                    differences.join("; ")
                 ),
             ));
         }

@@ -112,45 +112,176 @@ impl SweepIdentity {
             .collect()
     }
 
-    /// What differs from `other`, one phrase per difference (empty: the same sweep).
-    pub fn differences(&self, other: &SweepIdentity) -> Vec<String> {
-        let mut out = Vec::new();
-        if self.config_toml != other.config_toml {
-            let line = self
-                .config_toml
-                .lines()
-                .zip(other.config_toml.lines())
-                .find(|(a, b)| a != b)
-                .map(|(a, b)| format!(" (`{a}` against `{b}`)"))
-                .unwrap_or_default();
-            out.push(format!("the configuration{line}"));
-        }
-        if self.models != other.models {
-            out.push("the models".to_string());
-        }
-        if self.grid != other.grid {
-            let line = self
-                .grid
-                .lines()
-                .zip(other.grid.lines())
-                .find(|(a, b)| a != b)
-                .map(|(a, b)| format!(" ({} against {})", shortened(a), shortened(b)))
-                .unwrap_or_default();
-            out.push(format!("the axes or starts{line}"));
-        }
-        let mut differ = |name: &str, same: bool| {
-            if !same {
-                out.push(name.to_string());
-            }
+    /// What differs from `other`, one phrase per difference (empty: the same
+    /// sweep), each naming the option (or key) and both values: `this` and
+    /// `that` say whose each is ("in the file", "given": "--cycles
+    /// (run.recorded_cycles): 5 in the file, 6 given").
+    pub fn differences(&self, other: &SweepIdentity, [this, that]: [&str; 2]) -> Vec<String> {
+        let phrase = |option: &str, a: &str, b: &str| {
+            format!("{option}: {} {this}, {} {that}", shortened(a), shortened(b))
         };
-        differ("--poincare", self.poincare_k == other.poincare_k);
-        differ("--lyapunov", self.lyapunov == other.lyapunov);
-        differ(
-            "the DTE series (--spectrum)",
-            self.series_per_cycle == other.series_per_cycle,
+        let mut out = config_differences(&self.config_toml, &other.config_toml)
+            .into_iter()
+            .map(|(key, a, b)| phrase(&key, &a, &b))
+            .collect::<Vec<_>>();
+        if self.models != other.models {
+            out.push(phrase(
+                "--model",
+                &self.models.join(", "),
+                &other.models.join(", "),
+            ));
+        }
+        out.extend(
+            grid_differences(&self.grid, &other.grid)
+                .into_iter()
+                .map(|(option, a, b)| phrase(&option, &a, &b)),
         );
+        let on_off = |on: bool| if on { "on" } else { "off" }.to_string();
+        let series = |n: u32| match n {
+            0 => "none".to_string(),
+            n => format!("{n} samples a cycle"),
+        };
+        for (option, a, b) in [
+            (
+                "--poincare",
+                self.poincare_k.to_string(),
+                other.poincare_k.to_string(),
+            ),
+            ("--lyapunov", on_off(self.lyapunov), on_off(other.lyapunov)),
+            (
+                "the DTE series (--spectrum)",
+                series(self.series_per_cycle),
+                series(other.series_per_cycle),
+            ),
+        ] {
+            if a != b {
+                out.push(phrase(option, &a, &b));
+            }
+        }
         out
     }
+}
+
+/// The option that sets configuration key `key` on the command line, if one does.
+fn option_of_key(key: &str) -> Option<&'static str> {
+    Some(match key {
+        "run.recorded_cycles" => "--cycles",
+        "run.transient_cycles" => "--transient",
+        "run.steps_per_cycle" => "--steps-per-cycle",
+        "run.speed_rpm" => "--speed",
+        "run.model" => "--model",
+        "surface.ra_1_um" | "surface.ra_2_um" => "--ra",
+        "surface.dim_1" | "surface.dim_2" => "--dim",
+        _ => return None,
+    })
+}
+
+/// The configuration keys whose values differ between two resolved
+/// configurations (TOML), as ("key (--flag)", this value, that value).
+fn config_differences(this: &str, that: &str) -> Vec<(String, String, String)> {
+    if this == that {
+        return Vec::new();
+    }
+    let flat = |text: &str| -> BTreeMap<String, String> {
+        let table: toml::Table = toml::from_str(text).unwrap_or_default();
+        let mut out = BTreeMap::new();
+        for (section, value) in table {
+            match value {
+                toml::Value::Table(fields) => {
+                    for (field, value) in fields {
+                        out.insert(format!("{section}.{field}"), value.to_string());
+                    }
+                }
+                other => {
+                    out.insert(section, other.to_string());
+                }
+            }
+        }
+        out
+    };
+    let (a, b) = (flat(this), flat(that));
+    let keys: std::collections::BTreeSet<&String> = a.keys().chain(b.keys()).collect();
+    let absent = || "(absent)".to_string();
+    let differing: Vec<(String, String, String)> = keys
+        .into_iter()
+        .filter(|k| a.get(*k) != b.get(*k))
+        .map(|k| {
+            let name = match option_of_key(k) {
+                Some(option) => format!("{option} ({k})"),
+                None => k.clone(),
+            };
+            (
+                name,
+                a.get(k).cloned().unwrap_or_else(absent),
+                b.get(k).cloned().unwrap_or_else(absent),
+            )
+        })
+        .collect();
+    if differing.is_empty() {
+        // Equal values written otherwise (a file of another version).
+        return vec![(
+            "the configuration".to_string(),
+            "one text".to_string(),
+            "another".to_string(),
+        )];
+    }
+    differing
+}
+
+/// The grid lines (axes, continuation, starts) that differ, as (the option
+/// and key, this value, that value).
+fn grid_differences(this: &str, that: &str) -> Vec<(String, String, String)> {
+    if this == that {
+        return Vec::new();
+    }
+    let lines = |text: &str| -> Vec<(String, String)> {
+        text.lines()
+            .filter_map(|l| l.split_once('='))
+            .map(|(k, v)| (k.to_string(), v.to_string()))
+            .collect()
+    };
+    let (a, b) = (lines(this), lines(that));
+    let get = |lines: &[(String, String)], key: &str| {
+        lines.iter().find(|(k, _)| k == key).map(|(_, v)| v.clone())
+    };
+    let option = |key: &str| match key {
+        "continuation" => "--continuation".to_string(),
+        "starts" => "the starts (--initial, --initial-grid)".to_string(),
+        "run.speed_rpm" => "--speed (run.speed_rpm)".to_string(),
+        "surface.ra_um" => "--ra (surface.ra_um)".to_string(),
+        "surface.dim" => "--dim (surface.dim)".to_string(),
+        key => format!("--axis {key}"),
+    };
+    let mut keys: Vec<&str> = a.iter().map(|(k, _)| k.as_str()).collect();
+    keys.extend(
+        b.iter()
+            .map(|(k, _)| k.as_str())
+            .filter(|k| get(&a, k).is_none()),
+    );
+    let not_swept = || "not swept".to_string();
+    let mut out: Vec<(String, String, String)> = keys
+        .into_iter()
+        .filter(|k| get(&a, k) != get(&b, k))
+        .map(|k| {
+            (
+                option(k),
+                get(&a, k).unwrap_or_else(not_swept),
+                get(&b, k).unwrap_or_else(not_swept),
+            )
+        })
+        .collect();
+    if out.is_empty() {
+        let order = |lines: &[(String, String)]| {
+            lines
+                .iter()
+                .map(|(k, _)| k.as_str())
+                .filter(|k| *k != "continuation" && *k != "starts")
+                .collect::<Vec<_>>()
+                .join(", ")
+        };
+        out.push(("the order of the axes".to_string(), order(&a), order(&b)));
+    }
+    out
 }
 
 /// Which part of the grid a file was asked to hold.

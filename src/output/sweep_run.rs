@@ -290,7 +290,7 @@ pub enum ResumeError {
     #[error("{0:#}")]
     Unreadable(#[from] OutputError),
     /// The file holds another sweep; the phrases name what differs.
-    #[error("it holds another sweep (it differs in {}); resume with the configuration, axes and flags it was started with", .0.join(", "))]
+    #[error("it holds another sweep ({}); resume with the configuration, axes and flags it was started with", .0.join("; "))]
     Different(Vec<String>),
 }
 
@@ -402,9 +402,19 @@ pub fn resume_selection(path: &Path, sweep: &Sweep, part: Part) -> Result<Resume
     let partial = partial_path(&target);
     let identity = SweepIdentity::new(&sweep.grid, &sweep.base, &sweep.plan);
     let check = |parts: SweepParts| -> Result<SweepParts, ResumeError> {
-        let mut differences = parts.identity.differences(&identity);
+        let mut differences = parts
+            .identity
+            .differences(&identity, ["in the file", "given"]);
         if parts.part != part {
-            differences.push("--shard".to_string());
+            let shard = |part: Part| match part {
+                Part::All => "none (the whole grid)".to_string(),
+                Part::Shard(k, n) => format!("{k}/{n}"),
+            };
+            differences.push(format!(
+                "--shard: {} in the file, {} given",
+                shard(parts.part),
+                shard(part)
+            ));
         }
         match differences.is_empty() {
             true => Ok(parts),
