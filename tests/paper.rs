@@ -167,3 +167,53 @@ fn a_baseline_or_calibration_without_its_files_is_refused_before_any_work() {
         assert!(!target.exists(), "{flag}: {} was created", target.display());
     }
 }
+
+/// Issue 27, item 10: Ctrl-C during `paper`'s Fig. 4 sweep said "its
+/// unfinished fig4.mcap was removed" while the file was (rightly) kept,
+/// finished as interrupted with its completed members. What it says now is
+/// true: the file it names exists and holds the members it counts.
+#[test]
+fn an_interrupted_fig4_names_the_file_it_kept_and_its_members() {
+    let dir = scratch("paper-interrupted");
+    let out = dir.join("paper");
+    let record = out.join("fig4").join("fig4.mcap");
+    let partial = out.join("fig4").join("fig4.mcap.partial");
+    let child = common::gearsweep_command()
+        .args([
+            "paper",
+            "--fig",
+            "4",
+            "--backend",
+            "cpu",
+            "--speed-step",
+            "100",
+        ])
+        .arg("--out")
+        .arg(&out)
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .expect("starts");
+    let started = std::time::Instant::now();
+    while common::recoverable_members(&partial) == 0 {
+        assert!(
+            started.elapsed() < std::time::Duration::from_secs(300),
+            "no member written"
+        );
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    }
+    let signal = std::process::Command::new("kill")
+        .args(["-INT", &child.id().to_string()])
+        .status()
+        .expect("kill runs");
+    assert!(signal.success());
+    let output = child.wait_with_output().expect("ends");
+    let said = common::text(&output);
+    assert_eq!(output.status.code(), Some(130), "{said}");
+    assert!(!said.contains("removed"), "{said}");
+    let members = common::member_summaries(&record).len();
+    assert!(members > 0, "{said}");
+    let kept = format!("{members} of 393 members kept in {}", record.display());
+    assert!(said.contains(&kept), "{said} (expected: {kept})");
+    assert!(!partial.exists(), "{said}");
+}
