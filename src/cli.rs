@@ -32,6 +32,7 @@ impl Cli {
             Command::Bench(args) => Some(args.output),
             Command::Plot(args) => Some(args.output),
             Command::Modes(args) => Some(args.output),
+            Command::Orbits(args) => Some(args.output),
             Command::Compare { output, .. } | Command::Inspect { output, .. } => Some(*output),
             _ => None,
         }
@@ -50,6 +51,9 @@ pub enum Command {
     /// Linear modes about the static equilibrium in each contact state, and
     /// the speeds where an order of the mesh frequency meets one (Campbell)
     Modes(crate::commands::modes::ModesArgs),
+    /// Periodic orbits by shooting from the attractor at each speed, their
+    /// Floquet multipliers, and the speeds where they change stability
+    Orbits(Box<crate::commands::orbits::OrbitsArgs>),
     /// Draw the figures of a sweep file again from its records, in any
     /// --format and --size (nothing is integrated)
     Plot(PlotArgs),

@@ -84,6 +84,7 @@ fn run(cli: Cli) -> Result<()> {
         } => commands::merge::run(&out, &inputs, &limits),
         Command::Paper(args) => commands::paper::run(&args),
         Command::Modes(args) => commands::modes::run(&args),
+        Command::Orbits(args) => commands::orbits::run(&args),
         Command::Plot(args) => commands::plot::run(&args),
         Command::Calibrate(args) => commands::calibrate::run(&args),
         Command::Devices => commands::devices::run(),

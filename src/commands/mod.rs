@@ -10,6 +10,7 @@ pub mod inspect;
 pub mod limits;
 pub mod merge;
 pub mod modes;
+pub mod orbits;
 pub mod out;
 pub mod paper;
 pub mod plot;

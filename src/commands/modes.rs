@@ -189,7 +189,11 @@ fn campbell(
     found: &[Resonance],
 ) -> Plot {
     let mesh_hz = |n: f64| config.gear.teeth_1 as f64 * n / 60.0;
-    let top = m.modes.iter().map(|mode| mode.frequency_hz).fold(0.0, f64::max);
+    let top = m
+        .modes
+        .iter()
+        .map(|mode| mode.frequency_hz)
+        .fold(0.0, f64::max);
     let ceiling = if top > 0.0 { 1.25 * top } else { mesh_hz(high) };
     let grey = [110, 110, 110];
     // Each order's line, cut where it leaves the axes.
@@ -226,7 +230,10 @@ fn campbell(
     }));
     series.push(Series {
         name: "resonance speeds".to_string(),
-        points: found.iter().map(|r| (r.speed_rpm, r.frequency_hz)).collect(),
+        points: found
+            .iter()
+            .map(|r| (r.speed_rpm, r.frequency_hz))
+            .collect(),
         colour: [0, 0, 0],
         mark: Mark::Dots(2.0),
     });

@@ -8,6 +8,7 @@ pub mod check;
 pub mod grid;
 pub mod keys;
 pub mod maps;
+pub mod orbits;
 pub mod pipeline;
 pub mod records;
 pub mod resources;

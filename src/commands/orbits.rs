@@ -1,0 +1,255 @@
+//! `gearsweep orbits`: periodic orbits by shooting from the brute-force
+//! attractor at each speed, their Floquet multipliers (relative and common
+//! mode apart where the gears are identical), and with `--locate` the speeds
+//! where an orbit loses or gains stability, by bisection.
+
+use std::path::PathBuf;
+
+use anyhow::Result;
+use clap::Args;
+use serde_json::json;
+
+use gearsweep::model::{Config, InvalidParameter};
+use gearsweep::sweep::grid::parse_numbers;
+use gearsweep::sweep::orbits::{
+    attractor_seeds, check_periodic, locate, shoot, Crossing, Orbit, ShootingOptions,
+};
+
+use crate::cli::{load_config, BackendChoice, ModelChoice, OutputFlags, UsageError};
+use crate::commands::out::{json, outln};
+
+#[derive(Args, Debug)]
+pub struct OrbitsArgs {
+    /// Models [default: improved].
+    #[arg(long, value_enum, default_value = "improved")]
+    pub model: ModelChoice,
+    /// Speeds, rpm: A:B:STEP (inclusive) or a comma-separated list [default: the config's speed].
+    #[arg(long, value_name = "A:B:STEP|LIST")]
+    pub speed: Option<String>,
+    /// TOML configuration; every field optional over the defaults (see `gearsweep config`).
+    #[arg(long, value_name = "FILE")]
+    pub config: Option<PathBuf>,
+    /// Periods to try, mesh cycles: N, a list, or A:B (every period from A
+    /// to B); each speed stops at the first that converges.
+    #[arg(long, value_name = "N|LIST|A:B", default_value = "1")]
+    pub period: String,
+    /// Mesh cycles integrated from the start to the seed [default: the config's transient].
+    #[arg(long, value_name = "N")]
+    pub transient: Option<u32>,
+    /// RK4 steps per mesh period [default: 128].
+    #[arg(long, value_name = "N")]
+    pub steps_per_cycle: Option<u32>,
+    /// Newton's tolerance on max |Pⁿ(x) − x|, µm (rates over 2π).
+    #[arg(long, value_name = "UM", default_value_t = 1.0e-8)]
+    pub tolerance: f64,
+    /// The central differences' step, µm (rates 2π times it).
+    #[arg(long, value_name = "UM", default_value_t = 1.0e-5)]
+    pub perturbation: f64,
+    /// Newton iterations per period at most.
+    #[arg(long, value_name = "N", default_value_t = 30)]
+    pub iterations: u32,
+    /// Locate, by bisection on the speed, each change of stability between
+    /// neighbouring speeds whose orbits have one period, to this width, rpm.
+    #[arg(long, value_name = "RPM")]
+    pub locate: Option<f64>,
+    /// Where the batches run: the CPU f64 reference (the default: the
+    /// finite differences need f64) or the GPU (f32: Newton stalls near
+    /// 1e-5 µm).
+    #[arg(long, value_enum, default_value = "cpu")]
+    pub backend: BackendChoice,
+    #[command(flatten)]
+    pub output: OutputFlags,
+}
+
+/// `N`, `A,B,…` or `A:B` (every period from A to B).
+fn periods(text: &str) -> Result<Vec<u32>, InvalidParameter> {
+    let bad = || {
+        InvalidParameter::new(
+            "--period",
+            text,
+            "N, a list N1,N2,… or a range A:B of periods from 1 to 64 mesh cycles",
+        )
+    };
+    let number = |s: &str| s.trim().parse::<u32>().map_err(|_| bad());
+    let values: Vec<u32> = match text.split_once(':') {
+        Some((a, b)) => {
+            let (a, b) = (number(a)?, number(b)?);
+            if a > b {
+                return Err(bad());
+            }
+            (a..=b).collect()
+        }
+        None => text.split(',').map(number).collect::<Result<_, _>>()?,
+    };
+    if values.is_empty() || values.iter().any(|&n| n == 0 || n > 64) {
+        return Err(bad());
+    }
+    Ok(values)
+}
+
+/// The configurations of every model and speed, checked.
+fn configs(args: &OrbitsArgs) -> Result<Vec<Config>, UsageError> {
+    let mut base = load_config(args.config.as_deref())?;
+    if let Some(n) = args.transient {
+        base.run.transient_cycles = n;
+    }
+    if let Some(n) = args.steps_per_cycle {
+        base.run.steps_per_cycle = n;
+    }
+    let speeds = match &args.speed {
+        Some(text) => parse_numbers("--speed", text).map_err(|e| UsageError(e.to_string()))?,
+        None => vec![base.run.speed_rpm],
+    };
+    let mut out = Vec::new();
+    for model in args.model.variants() {
+        for &speed in &speeds {
+            let mut c = base.clone();
+            c.run.model = model;
+            c.run.speed_rpm = speed;
+            c.validate().map_err(UsageError::from)?;
+            check_periodic(&c)?;
+            out.push(c);
+        }
+    }
+    Ok(out)
+}
+
+pub fn run(args: &OrbitsArgs) -> Result<()> {
+    let options = ShootingOptions {
+        periods: periods(&args.period).map_err(UsageError::from)?,
+        tolerance_um: args.tolerance,
+        max_iterations: args.iterations,
+        perturbation_um: args.perturbation,
+    };
+    options.validate().map_err(UsageError::from)?;
+    if let Some(width) = args.locate {
+        if !(width.is_finite() && width > 0.0) {
+            Err(UsageError::from(InvalidParameter::new(
+                "--locate",
+                width,
+                "a width in rpm > 0",
+            )))?;
+        }
+    }
+    let configs = configs(args)?;
+    let (mut backend, _) = super::open_backend(args.backend)?;
+    let started = std::time::Instant::now();
+    let seeds = attractor_seeds(&mut backend, &configs, &|_| {})?;
+    let shootable: Vec<_> = seeds.iter().flatten().cloned().collect();
+    let orbits = shoot(&mut backend, &shootable, &options, &|_| {})?;
+    let mut found = orbits.iter();
+    let rows: Vec<(&Config, Option<&Orbit>)> = configs
+        .iter()
+        .zip(&seeds)
+        .map(|(c, s)| (c, s.as_ref().and_then(|_| found.next())))
+        .collect();
+    print_orbits(&rows);
+    let crossings = match args.locate {
+        Some(width) => {
+            let pairs: Vec<(Config, Orbit)> = rows
+                .iter()
+                .filter_map(|(c, o)| o.map(|o| ((*c).clone(), o.clone())))
+                .collect();
+            let crossings = locate(&mut backend, &pairs, &options, width, &|_| {})?;
+            print_crossings(&crossings, width);
+            crossings
+        }
+        None => Vec::new(),
+    };
+    outln!(
+        "  {:.1} s on {}",
+        started.elapsed().as_secs_f64(),
+        gearsweep::sweep::Backend::info(&backend).backend
+    );
+    json(&json!({
+        "options": options,
+        "orbits": rows.iter().map(|(c, o)| json!({
+            "model": c.run.model.name(),
+            "speed_rpm": c.run.speed_rpm,
+            "orbit": o,
+            "seed": if o.is_some() { "the attractor after the transient" } else { "diverged in the transient" },
+        })).collect::<Vec<_>>(),
+        "crossings": crossings,
+    }));
+    Ok(())
+}
+
+fn print_orbits(rows: &[(&Config, Option<&Orbit>)]) {
+    outln!(
+        "  {:<11} {:>9}  {:>6}  {:>5}  {:>9}  {:>9}  {:<8}  {:>9}  {:>9}  loss",
+        "model",
+        "rpm",
+        "period",
+        "iter",
+        "residual",
+        "|μ| max",
+        "stable",
+        "relative",
+        "common"
+    );
+    for (c, o) in rows {
+        let Some(o) = o else {
+            outln!(
+                "  {:<11} {:>9.1}  the seed diverged in the transient",
+                c.run.model.name(),
+                c.run.speed_rpm
+            );
+            continue;
+        };
+        let f = o.floquet.as_ref();
+        let block = |b: Option<&Vec<gearsweep::sweep::orbits::Multiplier>>| {
+            b.and_then(|v| v.first())
+                .map_or("-".to_string(), |m| format!("{:+.4}", signed(m)))
+        };
+        outln!(
+            "  {:<11} {:>9.1}  {:>6}  {:>5}  {:>9.2e}  {:>9}  {:<8}  {:>9}  {:>9}  {}",
+            c.run.model.name(),
+            c.run.speed_rpm,
+            o.period,
+            o.iterations,
+            o.residual_um,
+            f.map_or("-".to_string(), |f| format!("{:.4}", f.largest)),
+            if !o.converged {
+                "no orbit"
+            } else if f.is_some_and(|f| f.stable) {
+                "yes"
+            } else {
+                "no"
+            },
+            block(f.and_then(|f| f.relative.as_ref())),
+            block(f.and_then(|f| f.common.as_ref())),
+            match (o.converged, f.and_then(|f| f.loss)) {
+                (false, _) => o.failure.clone().unwrap_or_default(),
+                (true, Some(loss)) => format!("{loss:?}"),
+                (true, None) => String::new(),
+            }
+        );
+    }
+}
+
+/// A real multiplier with its sign, a complex one as its modulus.
+fn signed(m: &gearsweep::sweep::orbits::Multiplier) -> f64 {
+    if m.is_complex() {
+        m.modulus
+    } else {
+        m.re
+    }
+}
+
+fn print_crossings(crossings: &[Crossing], width: f64) {
+    if crossings.is_empty() {
+        outln!("  no change of stability between neighbouring speeds of one period");
+        return;
+    }
+    outln!("  changes of stability (to {width} rpm):");
+    for c in crossings {
+        outln!(
+            "    {:<11} {:>11.3} rpm  period {}  {}  ({} bisections)",
+            c.model,
+            c.speed_rpm,
+            c.period,
+            c.describe(),
+            c.bisections
+        );
+    }
+}

@@ -1,0 +1,199 @@
+//! Periodic orbits by shooting (`sweep::orbits`): the linear limit against
+//! the modes' eigenvalues, the subspace orbits an independent shooting code
+//! found, the attractor a stable orbit coincides with, and refusals.
+
+use gearsweep::analysis::modes::{jacobian, ContactState};
+use gearsweep::backend::cpu::CpuBackend;
+use gearsweep::model::backlash::WmArgument;
+use gearsweep::model::{Config, Params, Variant};
+use gearsweep::sweep::orbits::{
+    attractor_seeds, locate, shoot, Loss, Orbit, Seed, ShootingOptions,
+};
+
+fn config(model: Variant, speed_rpm: f64) -> Config {
+    let mut c = Config::default();
+    c.run.model = model;
+    c.run.speed_rpm = speed_rpm;
+    // On the symmetric subspace (configs/symmetric.toml's start).
+    c.start.x1_um = 0.0;
+    c.start.y1_um = 0.0;
+    c.validate().expect("valid");
+    c
+}
+
+fn shoot_one(c: &Config, periods: Vec<u32>) -> (Seed, Orbit) {
+    let mut backend = CpuBackend;
+    let seed = attractor_seeds(&mut backend, std::slice::from_ref(c), &|_| {})
+        .expect("seeds")
+        .remove(0)
+        .expect("a bounded transient");
+    let options = ShootingOptions {
+        periods,
+        ..ShootingOptions::default()
+    };
+    let orbit = shoot(&mut backend, std::slice::from_ref(&seed), &options, &|_| {})
+        .expect("shoot")
+        .remove(0);
+    (seed, orbit)
+}
+
+/// Without a wave in the stiffness, without STE and roughness, the
+/// traditional model is linear inside its loaded contact state, whose fixed
+/// point is the static equilibrium: the monodromy of one mesh period is
+/// the RK4 map of the Jacobian A, and its multipliers are exp(λ) of A's
+/// eigenvalues (per mesh period) to the RK4 error, (h|λ|)⁵/120 per step
+/// with h|λ| ≤ 0.06 here: below 1e-6 relative over 128 steps.
+#[test]
+fn the_linear_limit_has_the_multipliers_of_the_modes() {
+    let mut c = config(Variant::Traditional, 6000.0);
+    c.mesh.stiffness_amplitude = 0.0;
+    c.mesh.ste_amplitude_um = 0.0;
+    c.surface.ra_1_um = 0.0;
+    c.surface.ra_2_um = 0.0;
+    c.validate().expect("valid");
+    let (_, orbit) = shoot_one(&c, vec![1]);
+    assert!(orbit.converged, "{orbit:?}");
+    let f = orbit.floquet.expect("multipliers");
+    let a = jacobian(&Params::new(&c), ContactState::Loaded).expect("jacobian");
+    let mut expected: Vec<f64> = a
+        .complex_eigenvalues()
+        .iter()
+        .map(|l| l.exp().norm())
+        .collect();
+    expected.sort_by(|x, y| y.total_cmp(x));
+    for (m, e) in f.multipliers.iter().zip(&expected) {
+        assert!(
+            (m.modulus - e).abs() <= 1e-5 * e,
+            "{} against {e}",
+            m.modulus
+        );
+    }
+    assert!(f.stable);
+}
+
+/// An independent shooting code (issue 24) found the traditional model's
+/// period-2 orbit at 3000 rpm stable inside the subspace (largest
+/// multiplier 0.971) and unstable in the common mode (+1.33 at 128 steps
+/// per cycle, +1.21 at 256), and the period-1 orbit at 2000 rpm at +1.81 in
+/// the common mode.
+#[test]
+fn the_subspace_orbits_have_the_independent_codes_multipliers() {
+    let c = config(Variant::Traditional, 3000.0);
+    let (_, orbit) = shoot_one(&c, vec![2]);
+    assert!(orbit.converged, "{orbit:?}");
+    let f = orbit.floquet.as_ref().expect("multipliers");
+    let relative = f.relative.as_ref().expect("split")[0];
+    let common = f.common.as_ref().expect("split")[0];
+    assert!((relative.modulus - 0.971).abs() < 1e-3, "{relative:?}");
+    assert!(
+        (common.re - 1.33).abs() < 5e-3 && common.im == 0.0,
+        "{common:?}"
+    );
+    assert_eq!(f.loss, Some(Loss::SymmetryBreaking));
+
+    let mut fine = c.clone();
+    fine.run.steps_per_cycle = 256;
+    let (_, orbit) = shoot_one(&fine, vec![2]);
+    let common = orbit.floquet.expect("multipliers").common.expect("split")[0];
+    assert!((common.re - 1.21).abs() < 5e-3, "{common:?}");
+
+    let (_, orbit) = shoot_one(&config(Variant::Traditional, 2000.0), vec![1]);
+    let common = orbit.floquet.expect("multipliers").common.expect("split")[0];
+    assert!((common.re - 1.81).abs() < 5e-3, "{common:?}");
+}
+
+/// Where the brute-force run settles on a stable period-1 orbit, shooting
+/// from it finds that orbit. Its largest multiplier is 0.9935, so a start
+/// 1 µm away is still ~1e-6 µm away after the default 2000 cycles
+/// (0.9935²⁰⁰⁰ = 2e-6) and ~1e-17 after 6000: with 6000 the attractor is
+/// the fixed point to 1e-8 µm.
+#[test]
+fn a_stable_orbit_coincides_with_the_brute_force_attractor() {
+    let mut c = config(Variant::Traditional, 2500.0);
+    c.run.transient_cycles = 6000;
+    let (seed, orbit) = shoot_one(&c, vec![1]);
+    assert!(orbit.converged);
+    assert!(orbit.floquet.as_ref().expect("multipliers").stable);
+    let distance = seed
+        .state
+        .iter()
+        .zip(&orbit.state)
+        .enumerate()
+        .filter(|(i, _)| *i != 5 && *i != 11)
+        .map(|(_, (a, b))| (a - b).abs())
+        .fold(0.0, f64::max);
+    assert!(distance < 1e-8, "{distance} µm");
+}
+
+/// A change of stability between two speeds is located by bisection to
+/// the width asked for, with its ends differing in stability.
+#[test]
+fn a_change_of_stability_is_located_to_the_width_asked() {
+    let speeds = [2100.0, 2200.0];
+    let mut backend = CpuBackend;
+    let pairs: Vec<(Config, Orbit)> = speeds
+        .iter()
+        .map(|&s| {
+            let c = config(Variant::Traditional, s);
+            let (_, o) = shoot_one(&c, vec![1]);
+            (c, o)
+        })
+        .collect();
+    let crossings = locate(
+        &mut backend,
+        &pairs,
+        &ShootingOptions::default(),
+        0.01,
+        &|_| {},
+    )
+    .expect("locate");
+    assert_eq!(crossings.len(), 1, "{crossings:?}");
+    let c = &crossings[0];
+    assert!(c.stopped.is_none(), "{c:?}");
+    assert!(c.bracket_rpm.1 - c.bracket_rpm.0 <= 0.01);
+    assert!(c.speed_rpm > 2100.0 && c.speed_rpm < 2200.0);
+    assert!(!c.stable_below);
+    assert!(c.leading.expect("a multiplier").modulus > 1.0);
+}
+
+#[test]
+fn a_seed_that_is_no_orbit_is_not_called_one() {
+    let c = config(Variant::Improved, 8000.0);
+    let seed = Seed {
+        config: c,
+        state: [0.0; 12],
+    };
+    let options = ShootingOptions {
+        max_iterations: 1,
+        ..ShootingOptions::default()
+    };
+    let orbit = shoot(&mut CpuBackend, &[seed], &options, &|_| {})
+        .expect("shoot")
+        .remove(0);
+    assert!(!orbit.converged);
+    assert!(orbit.failure.expect("a reason").contains("no convergence"));
+}
+
+#[test]
+fn bad_periods_and_a_time_argument_are_refused_by_name() {
+    let options = ShootingOptions {
+        periods: vec![0],
+        ..ShootingOptions::default()
+    };
+    let err = options.validate().expect_err("period 0");
+    assert!(err.to_string().contains("--period"), "{err}");
+    let mut c = config(Variant::Traditional, 3000.0);
+    c.surface.wm_argument = WmArgument::Time;
+    let seed = Seed {
+        config: c,
+        state: [0.0; 12],
+    };
+    let err = shoot(
+        &mut CpuBackend,
+        &[seed],
+        &ShootingOptions::default(),
+        &|_| {},
+    )
+    .expect_err("time argument");
+    assert!(err.to_string().contains("surface.wm_argument"), "{err}");
+}
