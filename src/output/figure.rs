@@ -168,7 +168,20 @@ pub fn render(
     Ok(written)
 }
 
-fn png_bytes(figure: &impl Figure, (width_pt, height_pt): (f64, f64)) -> Drawn<Vec<u8>> {
+/// The figure drawn as its PNG is, at `size`: (width, height, rgb8
+/// pixels, row by row from the top). Tests count the pixels of a colour
+/// with it (every legend entry visible).
+pub fn raster(figure: &impl Figure, size: Size) -> Drawn<(u32, u32, Vec<u8>)> {
+    register_font();
+    let width_pt = size.width_in() * 72.0;
+    let height_pt = (width_pt * figure.aspect(size)).round();
+    raster_pt(figure, (width_pt, height_pt))
+}
+
+fn raster_pt(
+    figure: &impl Figure,
+    (width_pt, height_pt): (f64, f64),
+) -> Drawn<(u32, u32, Vec<u8>)> {
     let pt = Pt(PNG_DPI / 72.0);
     let (width, height) = (pt.u(width_pt), pt.u(height_pt));
     let mut pixels = vec![0u8; 3 * width as usize * height as usize];
@@ -178,6 +191,11 @@ fn png_bytes(figure: &impl Figure, (width_pt, height_pt): (f64, f64)) -> Drawn<V
         figure.draw(&root, pt)?;
         root.present().drawn()?;
     }
+    Ok((width, height, pixels))
+}
+
+fn png_bytes(figure: &impl Figure, size_pt: (f64, f64)) -> Drawn<Vec<u8>> {
+    let (width, height, pixels) = raster_pt(figure, size_pt)?;
     let mut png = Vec::new();
     image::ImageEncoder::write_image(
         image::codecs::png::PngEncoder::new(&mut png),
@@ -305,7 +323,12 @@ pub fn title<DB: DrawingBackend>(
 pub enum Swatch {
     Line,
     Dot,
-    Fill,
+    /// A filled box at this opacity.
+    Fill(f64),
+    /// A line in its dash pattern with its marker.
+    Stroke(super::series_style::Stroke),
+    /// A marker (shape, radius pt).
+    Marker(super::series_style::Shape, f64),
 }
 
 /// One entry of a legend strip.
@@ -365,10 +388,23 @@ fn swatch<DB: DrawingBackend>(
             colour.stroke_width(pt.u(1.2)),
         )),
         Swatch::Dot => area.draw(&Circle::new((x + pt.i(5.5), y), pt.u(2.2), colour.filled())),
-        Swatch::Fill => area.draw(&Rectangle::new(
+        Swatch::Fill(opacity) => area.draw(&Rectangle::new(
             [(x, y - pt.i(3.5)), (x + pt.i(11.0), y + pt.i(3.5))],
-            colour.filled(),
+            colour.mix(opacity).filled(),
         )),
+        Swatch::Stroke(stroke) => {
+            return super::series_style::stroke_swatch(area, (x, y), &stroke, colour, pt);
+        }
+        Swatch::Marker(shape, radius_pt) => {
+            let marker = (shape, radius_pt.max(1.6));
+            return super::series_style::marker_swatch(
+                area,
+                (x + pt.i(5.5), y),
+                marker,
+                colour,
+                pt,
+            );
+        }
     }
     .drawn()
 }

@@ -13,6 +13,7 @@ pub mod recorder;
 pub mod run_file;
 pub mod run_plot;
 pub mod schema;
+pub mod series_style;
 pub mod sweep_file;
 pub mod sweep_identity;
 pub mod sweep_plot;

@@ -18,6 +18,9 @@ use super::figure::{
     axes, legend, tick_digits, tick_text, tick_width_pt, title, Drawn, DrawnExt, Figure,
     LegendEntry, Pt, Size, Swatch, LABEL_PT, TICK_PT,
 };
+use super::series_style::{
+    draw_markers, draw_stroke, label_with_coincidence, marker_indices, marker_order, Shape, Stroke,
+};
 use super::OutputError;
 
 pub(super) const FONT: &str = "sans-serif";
@@ -43,6 +46,11 @@ pub enum Mark {
     Dots(f64),
     /// A vertical line from the bottom of the axes to each point.
     Stems,
+    /// A polyline in a dash pattern, with markers along it
+    /// ([`series_style`]): one per compared run or model.
+    Stroke(Stroke),
+    /// A marker of this shape and radius (pt) at every point.
+    Markers(Shape, f64),
 }
 
 /// A named set of points.
@@ -63,6 +71,9 @@ pub struct Band {
     pub lower: Vec<f64>,
     pub upper: Vec<f64>,
     pub colour: Rgb,
+    /// 1 for a layer of a stack; about 0.3 for a band about a line, so
+    /// bands that overlap show each other and the lines through them.
+    pub opacity: f64,
 }
 
 /// One set of axes of a [`Plot`].
@@ -110,15 +121,25 @@ impl Plot {
         let bands = panels.clone().flat_map(|p| &p.bands).map(|b| LegendEntry {
             label: b.name.clone(),
             colour: b.colour,
-            swatch: Swatch::Fill,
+            swatch: Swatch::Fill(b.opacity),
         });
-        let series = panels.flat_map(|p| &p.series).map(|s| LegendEntry {
-            label: s.name.clone(),
-            colour: s.colour,
-            swatch: match s.mark {
-                Mark::Dots(_) => Swatch::Dot,
-                Mark::Line | Mark::Stems => Swatch::Line,
-            },
+        let ((x_lo, x_hi), (y_lo, y_hi)) = self.ranges();
+        let spans = (x_hi - x_lo, y_hi - y_lo);
+        let series = panels.flat_map(|p| {
+            p.series.iter().enumerate().map(move |(i, s)| LegendEntry {
+                label: if s.name.is_empty() {
+                    String::new()
+                } else {
+                    label_with_coincidence(&p.series, i, spans)
+                },
+                colour: s.colour,
+                swatch: match s.mark {
+                    Mark::Dots(_) => Swatch::Dot,
+                    Mark::Line | Mark::Stems => Swatch::Line,
+                    Mark::Stroke(stroke) => Swatch::Stroke(stroke),
+                    Mark::Markers(shape, radius) => Swatch::Marker(shape, radius),
+                },
+            })
         });
         for entry in bands.chain(series) {
             if !entry.label.is_empty() && !entries.iter().any(|e| e.label == entry.label) {
@@ -257,6 +278,8 @@ fn colour(rgb: Rgb) -> RGBColor {
     RGBColor(rgb[0], rgb[1], rgb[2])
 }
 
+/// The bands, then the lines, then every marker (the largest first, so a
+/// small marker is never under a large one).
 fn draw_panel<DB: DrawingBackend>(
     chart: &mut super::figure::Chart<'_, DB>,
     panel: &Panel,
@@ -270,29 +293,60 @@ fn draw_panel<DB: DrawingBackend>(
         chart
             .draw_series(std::iter::once(Polygon::new(
                 outline,
-                colour(band.colour).filled(),
+                colour(band.colour).mix(band.opacity).filled(),
             )))
             .drawn()?;
     }
-    for s in &panel.series {
-        let style = colour(s.colour);
-        let points = s
-            .points
+    let finite = |s: &Series| -> Vec<(f64, f64)> {
+        s.points
             .iter()
             .copied()
-            .filter(|p| p.0.is_finite() && p.1.is_finite());
+            .filter(|p| p.0.is_finite() && p.1.is_finite())
+            .collect()
+    };
+    for s in &panel.series {
+        let style = colour(s.colour);
         match s.mark {
             Mark::Line => chart
-                .draw_series(LineSeries::new(points, style.stroke_width(pt.u(0.8))))
-                .map(|_| ()),
-            Mark::Dots(radius_pt) => chart
-                .draw_series(points.map(|p| Circle::new(p, pt.u(radius_pt), style.filled())))
-                .map(|_| ()),
+                .draw_series(LineSeries::new(finite(s), style.stroke_width(pt.u(0.8))))
+                .map(|_| ())
+                .drawn()?,
+            Mark::Stroke(stroke) => draw_stroke(chart, finite(s), &stroke, style, pt)?,
             Mark::Stems => chart
-                .draw_series(points.map(|(x, y)| {
+                .draw_series(finite(s).into_iter().map(|(x, y)| {
                     PathElement::new(vec![(x, y_bottom), (x, y)], style.stroke_width(pt.u(0.8)))
                 }))
+                .map(|_| ())
+                .drawn()?,
+            Mark::Dots(_) | Mark::Markers(..) => {}
+        }
+    }
+    for i in marker_order(&panel.series) {
+        let s = &panel.series[i];
+        let style = colour(s.colour);
+        let points = finite(s);
+        match s.mark {
+            Mark::Dots(radius_pt) => chart
+                .draw_series(
+                    points
+                        .into_iter()
+                        .map(|p| Circle::new(p, pt.u(radius_pt), style.filled())),
+                )
                 .map(|_| ()),
+            Mark::Markers(shape, radius) => {
+                draw_markers(chart, points.into_iter(), (shape, radius), style, pt)?;
+                Ok(())
+            }
+            Mark::Stroke(Stroke {
+                markers: Some(marker),
+                phase,
+                ..
+            }) => {
+                let along = marker_indices(points.len(), phase).map(|k| points[k]);
+                draw_markers(chart, along, marker, style, pt)?;
+                Ok(())
+            }
+            _ => Ok(()),
         }
         .drawn()?;
     }
@@ -361,7 +415,7 @@ impl Heat {
                 .map(|(label, colour)| LegendEntry {
                     label: label.clone(),
                     colour: *colour,
-                    swatch: Swatch::Fill,
+                    swatch: Swatch::Fill(1.0),
                 })
                 .collect(),
             Key::Bar { .. } => Vec::new(),

@@ -9,6 +9,7 @@ use std::path::{Path, PathBuf};
 
 use super::figure::{render, FigureStyle};
 use super::plot::{Extent, Mark, Plot, Series};
+use super::series_style::{overlay_marker, overlay_stroke};
 use super::OutputError;
 use crate::analysis::{Record, Trajectory};
 use crate::model::Config;
@@ -264,14 +265,25 @@ pub fn overlay_plots(
     runs: &[OverlaidRun<'_>],
     style: &FigureStyle,
 ) -> Result<Vec<PathBuf>, OutputError> {
+    render_all(dir, style, overlay_figures(title, runs))
+}
+
+/// The overlays of [`overlay_plots`] by file name. Run i takes colour i
+/// and the dash pattern and marker of overlay index i
+/// ([`overlay_stroke`], [`overlay_marker`]), so runs that coincide stay
+/// visible and the legend says which coincide.
+pub fn overlay_figures(title: &str, runs: &[OverlaidRun<'_>]) -> [(&'static str, Plot); 3] {
     let colour = |i: usize| RUN_COLOURS[i % RUN_COLOURS.len()];
     let history = runs.iter().enumerate().map(|(i, run)| {
         let (shown, tau) = shown(run.trajectory);
-        line(
-            &run.label,
-            shown.iter().map(|r| (tau(r), r.dte_um)).collect(),
-            colour(i),
-        )
+        Series {
+            mark: Mark::Stroke(overlay_stroke(i)),
+            ..line(
+                &run.label,
+                shown.iter().map(|r| (tau(r), r.dte_um)).collect(),
+                colour(i),
+            )
+        }
     });
     let history = Plot::single(
         format!("DTE time history, {title}"),
@@ -281,6 +293,7 @@ pub fn overlay_plots(
     let dots = runs.iter().enumerate().map(|(i, run)| Series {
         colour: colour(i),
         name: run.label.clone(),
+        mark: overlay_marker(i),
         ..poincare_dots(run.trajectory, 1.4)
     });
     let mut poincare = Plot::single(
@@ -299,12 +312,11 @@ pub fn overlay_plots(
     }
     poincare.x_range = Some((q.lo, q.hi));
     poincare.y_range = Some((rate.lo, rate.hi));
-    let figures = [
+    [
         ("overlay_dte_history", history),
         ("overlay_poincare", poincare),
         ("overlay_spectrum", spectrum_overlay(title, runs)),
-    ];
-    render_all(dir, style, figures)
+    ]
 }
 
 fn spectrum_overlay(title: &str, runs: &[OverlaidRun<'_>]) -> Plot {
@@ -313,8 +325,8 @@ fn spectrum_overlay(title: &str, runs: &[OverlaidRun<'_>]) -> Plot {
         .flat_map(|r| r.spectrum.iter().map(|s| s.1))
         .fold(0.0, f64::max);
     let y_range = db_range(peak);
-    // Dots at the lines above the floor, smaller for each later run, so
-    // lines the runs share show every run's colour.
+    // A marker per line above the floor, in each run's shape, so lines
+    // the runs share show every run.
     let dots = runs.iter().enumerate().map(|(i, run)| {
         let points = run
             .spectrum
@@ -326,7 +338,7 @@ fn spectrum_overlay(title: &str, runs: &[OverlaidRun<'_>]) -> Plot {
             name: run.label.clone(),
             points,
             colour: RUN_COLOURS[i % RUN_COLOURS.len()],
-            mark: Mark::Dots(2.4 - 0.6 * i.min(3) as f64),
+            mark: overlay_marker(i),
         }
     });
     let last = runs

@@ -11,6 +11,7 @@ use super::colour::Scale;
 use super::figure::{render, FigureStyle};
 use super::plot::{Band, Heat, Mark, Panel, Plot, Series};
 use super::run_plot::decibels;
+use super::series_style::overlay_stroke;
 use super::OutputError;
 use crate::model::Variant;
 use crate::sweep::maps::{MapMetric, MetricMap};
@@ -132,6 +133,17 @@ pub fn sweep_conditions(grid: &crate::sweep::Grid, base: &crate::model::Config) 
     parts.join(", ")
 }
 
+/// The order of the models in the figures (traditional, compared,
+/// improved): each takes the overlay style of its index
+/// ([`overlay_stroke`]), so a model looks the same in every figure.
+pub fn model_index(model: Variant) -> usize {
+    match model {
+        Variant::Traditional => 0,
+        Variant::Compared => 1,
+        Variant::Improved => 2,
+    }
+}
+
 /// Okabe–Ito colours of the models.
 pub fn model_colour(model: Variant) -> [u8; 3] {
     match model {
@@ -160,7 +172,8 @@ fn model_names(models: &[Variant]) -> String {
 }
 
 /// One line per model of `value` against the swept parameter (members
-/// without a value left out).
+/// without a value left out), each in the model's dash pattern and marker
+/// ([`model_index`]), so coinciding models stay visible.
 fn line_per_model(
     models: &[Variant],
     points: &[SweepPoint],
@@ -176,7 +189,7 @@ fn line_per_model(
                 .filter_map(|p| value(p).map(|v| (p.x, v)))
                 .collect(),
             colour: model_colour(model),
-            mark: Mark::Line,
+            mark: Mark::Stroke(overlay_stroke(model_index(model))),
         })
         .collect()
 }
@@ -236,6 +249,7 @@ fn shares(models: &[Variant], points: &[SweepPoint], context: &SweepContext) -> 
                         lower: std::mem::replace(&mut lower, upper.clone()),
                         upper,
                         colour: SHARE_COLOURS[slot],
+                        opacity: 1.0,
                     }
                 })
                 .collect();
@@ -255,6 +269,9 @@ fn shares(models: &[Variant], points: &[SweepPoint], context: &SweepContext) -> 
         ..Plot::default()
     }
 }
+
+/// The opacity of an error band about a line.
+pub const BAND_OPACITY: f64 = 0.3;
 
 fn lyapunov(models: &[Variant], points: &[SweepPoint], context: &SweepContext) -> Plot {
     let mut series = line_per_model(models, points, |p| p.lle_per_cycle);
@@ -283,7 +300,8 @@ fn lyapunov(models: &[Variant], points: &[SweepPoint], context: &SweepContext) -
 }
 
 /// ± one standard error of the LLE (the spread of its block means) about
-/// each model's line, in a tint of its colour; only where the model's
+/// each model's line, in its colour at [`BAND_OPACITY`] (overlapping bands
+/// show each other) with a legend entry per model; only where the model's
 /// values rise monotonically along the axis (not over a continuation's two
 /// branches) and both are finite.
 fn lle_error_bands(models: &[Variant], points: &[SweepPoint]) -> Vec<Band> {
@@ -298,14 +316,36 @@ fn lle_error_bands(models: &[Variant], points: &[SweepPoint]) -> Vec<Band> {
                 .collect();
             let rising = members.windows(2).all(|w| w[0].0 < w[1].0);
             (members.len() >= 2 && rising).then(|| Band {
-                name: "± standard error (block means)".to_string(),
+                name: format!("{} ± standard error (block means)", model.name()),
                 x: members.iter().map(|m| m.0).collect(),
                 lower: members.iter().map(|m| m.1 - m.2).collect(),
                 upper: members.iter().map(|m| m.1 + m.2).collect(),
-                colour: model_colour(model).map(|c| 255 - (255 - c) / 3),
+                colour: model_colour(model),
+                opacity: BAND_OPACITY,
             })
         })
         .collect()
+}
+
+/// `ldmf`: the LDMF of every model against the swept value, one line per
+/// model.
+pub fn ldmf_plot(points: &[SweepPoint], context: &SweepContext) -> Plot {
+    let models = models_of(points);
+    Plot::single(
+        format!(
+            "Largest dynamic mesh force, {}, {}",
+            model_names(&models),
+            context.conditions
+        ),
+        (&context.axis_label, "LDMF = max Fₚ / Fₛ"),
+        line_per_model(&models, points, |p| Some(p.ldmf)),
+    )
+}
+
+/// `lyapunov`: the LLE per mesh period of every model with its error
+/// band and the chaos threshold.
+pub fn lyapunov_plot(points: &[SweepPoint], context: &SweepContext) -> Plot {
+    lyapunov(&models_of(points), points, context)
 }
 
 /// The figures of a sweep along one axis into `dir`; returns the files.
@@ -328,22 +368,13 @@ pub fn sweep_plots(
         style,
         &shares(&models, points, context),
     )?);
-    let ldmf = Plot::single(
-        format!(
-            "Largest dynamic mesh force, {}, {}",
-            model_names(&models),
-            context.conditions
-        ),
-        (&context.axis_label, "LDMF = max Fₚ / Fₛ"),
-        line_per_model(&models, points, |p| Some(p.ldmf)),
-    );
-    written.extend(render(dir, "ldmf", style, &ldmf)?);
+    written.extend(render(dir, "ldmf", style, &ldmf_plot(points, context))?);
     if points.iter().any(|p| p.lle_per_cycle.is_some()) {
         written.extend(render(
             dir,
             "lyapunov",
             style,
-            &lyapunov(&models, points, context),
+            &lyapunov_plot(points, context),
         )?);
     }
     for &model in &models {
