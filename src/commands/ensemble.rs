@@ -213,7 +213,7 @@ fn ranges(grid: &Grid, axis: SweepAxis, values: &[f64]) -> String {
 /// image per point of a regular grid of starts.
 pub fn plots(
     dir: &Path,
-    grid: &Grid,
+    (grid, period_limit): (&Grid, u32),
     points: &[PointAttractors],
     context: &SweepContext,
 ) -> Result<Vec<PathBuf>> {
@@ -270,7 +270,7 @@ pub fn plots(
             .iter()
             .take(gearsweep::output::sweep_file::MAX_BASIN_IMAGES)
         {
-            let image = BasinImage::of(p, first, second, *over);
+            let image = BasinImage::of(p, (first, second), *over, period_limit);
             let title = format!(
                 "Basins of attraction, {} model{}, {}",
                 p.model.name(),

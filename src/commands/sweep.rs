@@ -402,11 +402,16 @@ pub fn draw_figures(
             dir,
             figures.maps,
             (analysis.period_limit, analysis.chaos_lle_per_cycle),
-            (&context.conditions, &context.style),
+            (&context.conditions, &context.style, &sweep.base),
         )?,
     };
     if let Some(attractors) = figures.attractors {
-        written.extend(ensemble::plots(dir, &sweep.grid, attractors, &context)?);
+        written.extend(ensemble::plots(
+            dir,
+            (&sweep.grid, analysis.period_limit),
+            attractors,
+            &context,
+        )?);
     }
     Ok(written)
 }

@@ -1,9 +1,12 @@
-//! Colour maps shared by the figures and the foxglove.RawImage maps, so the
-//! two show the same picture: viridis (colorous) for magnitudes, red–blue
-//! (colorous, ColorBrewer's RdBu) centred on zero for an LLE that takes both
-//! signs in like measure, and colour-blind-safe colours for the classes:
-//! period-n in viridis by octave of n (1, 2, 3–4, 5–8, 9–16, 17–32, …), the
-//! other classes in Okabe and Ito's qualitative palette.
+//! Colour maps of the figures and the foxglove.RawImage maps: viridis
+//! (colorous) for magnitudes, red–blue (colorous, ColorBrewer's RdBu)
+//! centred on zero for an LLE that takes both signs, and one fixed colour
+//! per class: period-n in viridis by octave of n (1, 2, 3–4, 5–8, 9–16,
+//! 17–32, …), the other classes in colours chosen so that any two legend
+//! colours differ by ΔE2000 ≥ 10 in normal vision and under simulated
+//! protanopia and deuteranopia (tests/colour_vision.rs). The records'
+//! class images keep the colours they were written with
+//! ([`recorded_class_colour`]): a record does not change with a figure.
 
 use crate::sweep::maps::{MapMetric, MetricMap};
 
@@ -26,15 +29,31 @@ pub fn diverging(t: f64) -> Rgb {
     rgb(colorous::RED_BLUE.eval_continuous(1.0 - t.clamp(0.0, 1.0)))
 }
 
-/// Okabe–Ito colours of the classes that are not period-n.
-const QUASI_PERIODIC: Rgb = [230, 159, 0];
+/// The classes that are not period-n: quasi-periodic in Okabe–Ito's sky
+/// blue, chaotic in its vermilion; aperiodic and unresolved in a blue and
+/// a dark green searched for the largest least ΔE2000 of the whole class
+/// legend in normal, protan and deutan vision (10.4; Okabe–Ito's own
+/// colours reach 9.2 at best). Before: quasi-periodic in Okabe–Ito orange,
+/// ΔE 5.2 from period-17…32 under deuteranopia.
+const QUASI_PERIODIC: Rgb = [86, 180, 233];
 const CHAOTIC: Rgb = [213, 94, 0];
-const APERIODIC: Rgb = [204, 121, 167];
+const APERIODIC: Rgb = [0, 51, 238];
 const DIVERGED: Rgb = [0, 0, 0];
-const UNRESOLVED: Rgb = [86, 180, 233];
+const UNRESOLVED: Rgb = [0, 102, 51];
 /// Viridis is used up to here for the periods (its last yellows sit too
-/// close to the Okabe–Ito orange).
-const PERIOD_T_MAX: f64 = 0.85;
+/// close to the vermilion).
+const PERIOD_T_MAX: f64 = 0.92;
+
+/// The colours the records' class images were written with (before issue
+/// 26): kept for the foxglove.RawImage maps so that a record does not
+/// change with the figures.
+mod recorded {
+    use super::Rgb;
+    pub const QUASI_PERIODIC: Rgb = [230, 159, 0];
+    pub const APERIODIC: Rgb = [204, 121, 167];
+    pub const UNRESOLVED: Rgb = [86, 180, 233];
+    pub const PERIOD_T_MAX: f64 = 0.85;
+}
 
 /// The octave of period n: 0 for 1, 1 for 2, 2 for 3–4, 3 for 5–8, …
 fn octave(n: u32) -> u32 {
@@ -49,9 +68,9 @@ fn octave_periods(octave: u32, period_limit: u32) -> (u32, u32) {
     }
 }
 
-fn period_colour(n: u32, period_limit: u32) -> Rgb {
+fn period_colour(n: u32, period_limit: u32, t_max: f64) -> Rgb {
     let last = octave(period_limit).max(1);
-    viridis(PERIOD_T_MAX * octave(n) as f64 / last as f64)
+    viridis(t_max * octave(n) as f64 / last as f64)
 }
 
 /// The colour of class `code` (ResponseClass::code): period-1 … period-limit,
@@ -60,12 +79,37 @@ fn period_colour(n: u32, period_limit: u32) -> Rgb {
 pub fn class_colour(code: u32, period_limit: u32) -> Rgb {
     match code {
         0 => MISSING,
-        n if n <= period_limit => period_colour(n, period_limit),
+        n if n <= period_limit => period_colour(n, period_limit, PERIOD_T_MAX),
         n if n == period_limit + 1 => QUASI_PERIODIC,
         n if n == period_limit + 2 => CHAOTIC,
         n if n == period_limit + 3 => APERIODIC,
         n if n == period_limit + 5 => UNRESOLVED,
         _ => DIVERGED,
+    }
+}
+
+/// The colour a record's class image gives class `code` (the colours before
+/// issue 26; the figures use [`class_colour`]).
+pub fn recorded_class_colour(code: u32, period_limit: u32) -> Rgb {
+    match code {
+        n if n >= 1 && n <= period_limit => period_colour(n, period_limit, recorded::PERIOD_T_MAX),
+        n if n == period_limit + 1 => recorded::QUASI_PERIODIC,
+        n if n == period_limit + 3 => recorded::APERIODIC,
+        n if n == period_limit + 5 => recorded::UNRESOLVED,
+        n => class_colour(n, period_limit),
+    }
+}
+
+/// The `k`-th attractor of one class at a point (k from 0): the class
+/// colour, then lighter, then darker (mixed 45 % with white or black), so
+/// two attractors of a class are told apart and each keeps its class's hue.
+pub fn attractor_shade(class_rgb: Rgb, k: usize) -> Rgb {
+    let mix =
+        |target: u8| class_rgb.map(|c| (0.55 * c as f64 + 0.45 * target as f64).round() as u8);
+    match k % 3 {
+        0 => class_rgb,
+        1 => mix(255),
+        _ => mix(0),
     }
 }
 
@@ -165,14 +209,21 @@ impl Scale {
     }
 }
 
-/// `map` as rgb8 pixels, one per member, row 0 at the top (the largest y).
+/// `map` as rgb8 pixels, one per member, row 0 at the top (the largest y):
+/// the record's image (classes in [`recorded_class_colour`]).
 pub fn map_pixels(map: &MetricMap, scale: &Scale) -> Vec<u8> {
     let (nx, ny) = (map.xs.len(), map.ys.len());
+    let colour = |value: f64| match *scale {
+        Scale::Classes { period_limit } if value.is_finite() => {
+            recorded_class_colour(value as u32, period_limit)
+        }
+        _ => scale.colour(value),
+    };
     let mut data = Vec::with_capacity(nx * ny * 3);
     for row in 0..ny {
         let iy = ny - 1 - row;
         for ix in 0..nx {
-            data.extend_from_slice(&scale.colour(map.at(ix, iy)));
+            data.extend_from_slice(&colour(map.at(ix, iy)));
         }
     }
     data

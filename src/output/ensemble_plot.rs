@@ -5,7 +5,7 @@
 
 use std::path::{Path, PathBuf};
 
-use super::colour::Rgb;
+use super::colour::{attractor_shade, class_colour, Rgb};
 use super::figure::{render, FigureStyle};
 use super::plot::{Heat, Key, Mark, Panel, Plot, Series};
 use super::OutputError;
@@ -140,20 +140,31 @@ pub struct BasinImage {
     /// slot for the small ones), `cells[iy * xs.len() + ix]`; None where no
     /// start arrived.
     pub cells: Vec<Option<u16>>,
-    /// Per colour slot: its label ("period-1, 62.0 %").
+    /// Per colour slot: its label ("period-1, 62.0 %"; "chaotic #2, 5.0 %"
+    /// for the second attractor of a class).
     pub legend: Vec<String>,
+    /// Per colour slot: its colour in the figure, its attractor's class
+    /// colour ([`class_colour`]: a class keeps its colour whatever its
+    /// basin's rank), a second or third attractor of the class in a
+    /// lighter or darker shade ([`attractor_shade`]); "others" grey.
+    pub slot_colours: Vec<Rgb>,
 }
+
+/// The "others" slot of a basin figure (attractors past the seventh, and
+/// the starts placed in none).
+const OTHERS: Rgb = [110, 110, 110];
 
 impl BasinImage {
     /// The basins of `point` over the starts `r_um` × `rate` (rate fastest,
     /// as `Starts::Regular` orders them), the grid spanning the coordinates
     /// `over`. The seven largest basins take a colour each, in order of
-    /// size; the rest share the eighth (black) as "others".
+    /// size; the rest share the eighth (black in the record's image) as
+    /// "others". `period_limit` names the classes' colours in the figure.
     pub fn of(
         point: &PointAttractors,
-        r_um: &[f64],
-        rate: &[f64],
+        (r_um, rate): (&[f64], &[f64]),
         over: [crate::sweep::starts::Coordinate; 2],
+        period_limit: u32,
     ) -> BasinImage {
         let (nx, ny) = (r_um.len(), rate.len());
         let mut by_size: Vec<usize> = (0..point.attractors.len()).collect();
@@ -175,13 +186,19 @@ impl BasinImage {
             }
         }
         let percent = |starts: u32| 100.0 * starts as f64 / point.starts.max(1) as f64;
-        let mut legend: Vec<String> = by_size
+        let ranked: Vec<(String, u32)> = by_size
             .iter()
             .take(own)
             .map(|&a| {
                 let attractor = &point.attractors[a];
-                format!("{}, {:.1} %", attractor.label(), percent(attractor.starts))
+                (attractor.label(), attractor.class.code(period_limit))
             })
+            .collect();
+        let (names, mut slot_colours) = slots(&ranked, period_limit);
+        let mut legend: Vec<String> = names
+            .into_iter()
+            .zip(by_size.iter())
+            .map(|(name, &a)| format!("{name}, {:.1} %", percent(point.attractors[a].starts)))
             .collect();
         let small: u32 = by_size
             .iter()
@@ -192,23 +209,40 @@ impl BasinImage {
         if small > 0 {
             legend.push(format!("others, {:.1} %", percent(small)));
         }
+        while slot_colours.len() < own {
+            slot_colours.push(OTHERS);
+        }
+        slot_colours.push(OTHERS);
         BasinImage {
             xs: r_um.to_vec(),
             ys: rate.to_vec(),
             labels: over.map(|c| c.label()),
             cells,
             legend,
+            slot_colours,
         }
     }
 
-    /// The colour of a cell.
+    /// The colour of a cell in the figure.
+    pub fn figure_colour(&self, cell: Option<u16>) -> Rgb {
+        cell.map_or(NO_START, |slot| {
+            self.slot_colours
+                .get(slot as usize)
+                .copied()
+                .unwrap_or(OTHERS)
+        })
+    }
+
+    /// The colour of a cell in the record's image (by basin rank, as the
+    /// records were written before issue 26).
     pub fn colour(cell: Option<u16>) -> Rgb {
         cell.map_or(NO_START, |a| {
             ATTRACTOR_COLOURS[a as usize % ATTRACTOR_COLOURS.len()]
         })
     }
 
-    /// rgb8 pixels, one per start, row 0 at the top (the largest r′).
+    /// rgb8 pixels, one per start, row 0 at the top (the largest r′): the
+    /// record's image ([`BasinImage::colour`]).
     pub fn pixels(&self) -> Vec<u8> {
         let (nx, ny) = (self.xs.len(), self.ys.len());
         let mut data = Vec::with_capacity(nx * ny * 3);
@@ -220,6 +254,23 @@ impl BasinImage {
         }
         data
     }
+}
+
+/// The names and figure colours of attractors `ranked` by basin size
+/// (label, class code): each its class's colour, the k-th of a class
+/// (k ≥ 1) a shade of it and named "#k+1".
+fn slots(ranked: &[(String, u32)], period_limit: u32) -> (Vec<String>, Vec<Rgb>) {
+    let mut names = Vec::new();
+    let mut colours = Vec::new();
+    for (i, (label, code)) in ranked.iter().enumerate() {
+        let k = ranked[..i].iter().filter(|(l, _)| l == label).count();
+        colours.push(attractor_shade(class_colour(*code, period_limit), k));
+        names.push(match k {
+            0 => label.clone(),
+            k => format!("{label} #{}", k + 1),
+        });
+    }
+    (names, colours)
 }
 
 /// `NAME`: the basin image with its legend.
@@ -234,7 +285,7 @@ pub fn basin_plot(
         .legend
         .iter()
         .enumerate()
-        .map(|(i, label)| (label.clone(), BasinImage::colour(Some(i as u16))))
+        .map(|(i, label)| (label.clone(), image.figure_colour(Some(i as u16))))
         .collect();
     let heat = Heat {
         title: title.to_string(),
@@ -242,9 +293,39 @@ pub fn basin_plot(
         y_label: image.labels[1].clone(),
         xs: image.xs.clone(),
         ys: image.ys.clone(),
-        cells: image.cells.iter().map(|&c| BasinImage::colour(c)).collect(),
+        cells: image
+            .cells
+            .iter()
+            .map(|&c| image.figure_colour(c))
+            .collect(),
         key: Key::Categories(legend),
         outline: None,
     };
     render(dir, name, style, &heat)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_class_keeps_its_basin_colour_whatever_its_rank() {
+        let limit = 32;
+        let chaotic = ("chaotic".to_string(), limit + 2);
+        let period_1 = ("period-1".to_string(), 1);
+        let (_, first) = slots(&[chaotic.clone(), period_1.clone()], limit);
+        let (_, second) = slots(&[period_1, chaotic], limit);
+        assert_eq!(first[0], second[1], "chaotic");
+        assert_eq!(first[1], second[0], "period-1");
+        assert_eq!(first[0], class_colour(limit + 2, limit));
+    }
+
+    #[test]
+    fn two_attractors_of_one_class_are_told_apart() {
+        let limit = 32;
+        let chaotic = ("chaotic".to_string(), limit + 2);
+        let (names, colours) = slots(&[chaotic.clone(), chaotic], limit);
+        assert_eq!(names, ["chaotic", "chaotic #2"]);
+        assert_ne!(colours[0], colours[1]);
+    }
 }

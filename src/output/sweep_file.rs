@@ -464,7 +464,7 @@ impl SweepRecorder {
         } = &grid.starts
         {
             for p in points.iter().take(MAX_BASIN_IMAGES) {
-                let image = BasinImage::of(p, first, second, *over);
+                let image = BasinImage::of(p, (first, second), *over, self.analysis.period_limit);
                 let message = RawImage {
                     timestamp: Some(Timestamp::from_ns(0)),
                     width: first.len() as u32,

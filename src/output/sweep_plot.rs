@@ -13,7 +13,7 @@ use super::plot::{Band, Heat, Mark, Panel, Plot, Series};
 use super::run_plot::decibels;
 use super::series_style::overlay_stroke;
 use super::OutputError;
-use crate::model::Variant;
+use crate::model::{Config, Variant};
 use crate::sweep::maps::{MapMetric, MetricMap};
 
 /// One member of a 1D sweep, as the sweep plots need it.
@@ -450,16 +450,19 @@ pub fn heatmap(
 }
 
 /// Every map as `map_<model>_<metric>`; `conditions` names what the members
-/// share, `chaos_lle_per_cycle` the threshold the LLE map's outline shows.
+/// share, `chaos_lle_per_cycle` the threshold the LLE map's outline shows,
+/// `base` the configuration the members start from (the LLE map is drawn
+/// per mesh period, each cell's period from its speed and teeth).
 pub fn map_plots(
     dir: &Path,
     maps: &[MetricMap],
     (period_limit, chaos_lle_per_cycle): (u32, f64),
-    (conditions, style): (&str, &FigureStyle),
+    (conditions, style, base): (&str, &FigureStyle, &Config),
 ) -> Result<Vec<PathBuf>, OutputError> {
     let mut written = Vec::new();
     for map in maps {
-        let (shown, label) = in_percent(map);
+        let (shown, label) = as_drawn(map, base);
+        let scale = figure_scale(&shown, period_limit);
         let mut heat = Heat::of_values(
             format!(
                 "{}, {} model, {conditions}",
@@ -469,7 +472,7 @@ pub fn map_plots(
             (map.x_axis.label(), map.y_axis.label()),
             (&shown.xs, &shown.ys),
             &shown.values,
-            (Scale::of(&shown, period_limit), label),
+            (scale, label),
         );
         if map.metric == MapMetric::Lle {
             heat.outline = chaotic_outline(maps, map, period_limit, chaos_lle_per_cycle);
@@ -480,9 +483,27 @@ pub fn map_plots(
     Ok(written)
 }
 
+/// The colour scale of a map as drawn: the LLE diverging about 0 whatever
+/// its values (its sign is the point of the map), any other as
+/// [`Scale::of`] (which the record's images keep).
+fn figure_scale(shown: &MetricMap, period_limit: u32) -> Scale {
+    match shown.metric {
+        MapMetric::Lle => Scale::Symmetric {
+            max: shown
+                .values
+                .iter()
+                .filter(|v| v.is_finite())
+                .fold(0.0, |m: f64, v| m.max(v.abs()))
+                .max(1e-12),
+        },
+        _ => Scale::of(shown, period_limit),
+    }
+}
+
 /// The map as drawn: a share in % of the recorded steps (the record keeps
-/// 0–1), any other metric as it is; and its label with the unit.
-fn in_percent(map: &MetricMap) -> (MetricMap, &'static str) {
+/// 0–1), the LLE per mesh period (the record keeps 1/s: × the cell's mesh
+/// period), any other metric as it is; and its label with the unit.
+fn as_drawn(map: &MetricMap, base: &Config) -> (MetricMap, &'static str) {
     match map.metric {
         MapMetric::BackShare => (
             MetricMap {
@@ -491,8 +512,41 @@ fn in_percent(map: &MetricMap) -> (MetricMap, &'static str) {
             },
             "back-contact share (% of recorded steps)",
         ),
+        MapMetric::Lle => {
+            let nx = map.xs.len();
+            let values = map
+                .values
+                .iter()
+                .enumerate()
+                .map(|(i, per_second)| {
+                    let at = [(map.x_axis, map.xs[i % nx]), (map.y_axis, map.ys[i / nx])];
+                    per_second * mesh_period_at(base, at)
+                })
+                .collect();
+            (
+                MetricMap {
+                    values,
+                    ..map.clone()
+                },
+                "LLE (per mesh period)",
+            )
+        }
         _ => (map.clone(), map.metric.label()),
     }
+}
+
+/// The mesh period (s) of `base` with the axes' values set.
+fn mesh_period_at(base: &Config, at: [(crate::sweep::SweepAxis, f64); 2]) -> f64 {
+    use crate::sweep::keys::Setter;
+    let mut config = base.clone();
+    for (axis, value) in at {
+        match axis.key.setter {
+            Setter::Real(set) => set(&mut config, value),
+            Setter::Count(set) => set(&mut config, value.round() as u32),
+            Setter::Word(_) => {}
+        }
+    }
+    crate::model::params::mesh_period_s(&config)
 }
 
 /// `text` with its first letter upper case.
@@ -523,4 +577,38 @@ fn chaotic_outline(
             format!("classed chaotic (LLE > {threshold} per mesh period)"),
         )
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::sweep::SweepAxis;
+
+    /// An LLE map over speed × Ra, in 1/s as the record keeps it.
+    fn lle_map(values: Vec<f64>) -> MetricMap {
+        MetricMap {
+            model: Variant::Improved,
+            metric: MapMetric::Lle,
+            x_axis: SweepAxis::SPEED,
+            y_axis: SweepAxis::RA,
+            xs: vec![3000.0, 6000.0],
+            ys: vec![0.8],
+            values,
+        }
+    }
+
+    #[test]
+    fn the_lle_map_is_drawn_per_mesh_period_on_a_scale_centred_on_zero() {
+        let base = Config::default();
+        let teeth = base.gear.teeth_1 as f64;
+        // 1/s values whose per-mesh-period values are −0.02 and +0.1.
+        let period = |rpm: f64| 60.0 / (rpm * teeth);
+        let map = lle_map(vec![-0.02 / period(3000.0), 0.1 / period(6000.0)]);
+        let (shown, label) = as_drawn(&map, &base);
+        assert!((shown.values[0] + 0.02).abs() < 1e-12, "{:?}", shown.values);
+        assert!((shown.values[1] - 0.1).abs() < 1e-12, "{:?}", shown.values);
+        assert!(label.contains("per mesh period"), "{label}");
+        // Lopsided values (−0.02 against 0.1) still centre the scale on 0.
+        assert_eq!(figure_scale(&shown, 32), Scale::Symmetric { max: 0.1 });
+    }
 }
