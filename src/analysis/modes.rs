@@ -256,9 +256,9 @@ fn oscillating_eigenvalues(gb: &DMatrix<f64>, vb: &DMatrix<f64>) -> Vec<Complex<
             ab[(n + i, n + j)] = vb[(i, j)];
         }
     }
-    ab.complex_eigenvalues()
-        .iter()
-        .copied()
+    eigenvalues(&ab)
+        .unwrap_or_default()
+        .into_iter()
         .filter(|l| l.im > 0.0)
         .collect()
 }
@@ -309,8 +309,8 @@ fn blocks(g: &DMatrix<f64>, damping: &DMatrix<f64>) -> Vec<DMatrix<f64>> {
 fn real_eigenpairs(m: &DMatrix<f64>) -> Vec<(f64, DVector<f64>)> {
     let n = m.nrows();
     let scale = m.amax().max(f64::MIN_POSITIVE);
-    let mut values: Vec<f64> = m
-        .complex_eigenvalues()
+    let mut values: Vec<f64> = eigenvalues(m)
+        .unwrap_or_default()
         .iter()
         .filter(|l| l.im.abs() <= 1e-9 * scale)
         .map(|l| l.re)
@@ -415,4 +415,28 @@ pub fn resonances(
         .collect();
     out.sort_by(|a, b| a.speed_rpm.total_cmp(&b.speed_rpm));
     out
+}
+
+/// The eigenvalues of the square matrix `m`, or None where the QR
+/// iteration does not settle. nalgebra's `complex_eigenvalues` iterates
+/// without a bound and without exceptional shifts, and cycles for ever on
+/// some monodromy matrices (the traditional model's period-1 orbit at
+/// 3100 rpm): here it is bounded, and a matrix on which it cycles is tried
+/// again under a fixed orthogonal similarity (which leaves the eigenvalues
+/// as they are and breaks the cycle).
+pub fn eigenvalues(m: &DMatrix<f64>) -> Option<Vec<Complex<f64>>> {
+    use nalgebra::linalg::Schur;
+    let n = m.nrows();
+    let attempt = |a: DMatrix<f64>| {
+        Schur::try_new(a, f64::EPSILON, 10_000)
+            .map(|s| s.complex_eigenvalues().iter().copied().collect())
+    };
+    attempt(m.clone()).or_else(|| {
+        let q = DMatrix::from_fn(n, n, |i, j| {
+            ((i * 7 + j * 13) % 11) as f64 + if i == j { 5.0 } else { 0.0 }
+        })
+        .qr()
+        .q();
+        attempt(q.transpose() * m * &q)
+    })
 }

@@ -9,13 +9,17 @@ use anyhow::Result;
 use clap::Args;
 use serde_json::json;
 
+use gearsweep::model::Variant;
 use gearsweep::model::{Config, InvalidParameter};
+use gearsweep::output::figure::render;
+use gearsweep::output::plot::{Mark, Panel, Plot, Series};
+use gearsweep::output::sweep_plot::model_colour;
 use gearsweep::sweep::grid::parse_numbers;
 use gearsweep::sweep::orbits::{
     attractor_seeds, check_periodic, locate, shoot, Crossing, Orbit, ShootingOptions,
 };
 
-use crate::cli::{load_config, BackendChoice, ModelChoice, OutputFlags, UsageError};
+use crate::cli::{load_config, BackendChoice, FigureFlags, ModelChoice, OutputFlags, UsageError};
 use crate::commands::out::{json, outln};
 
 #[derive(Args, Debug)]
@@ -57,6 +61,12 @@ pub struct OrbitsArgs {
     /// 1e-5 µm).
     #[arg(long, value_enum, default_value = "cpu")]
     pub backend: BackendChoice,
+    /// Write the stability figure (the largest multiplier of the relative
+    /// and of the common-mode block against the speed, per model) here.
+    #[arg(long, value_name = "DIR")]
+    pub plot: Option<PathBuf>,
+    #[command(flatten)]
+    pub figures: FigureFlags,
     #[command(flatten)]
     pub output: OutputFlags,
 }
@@ -131,12 +141,15 @@ pub fn run(args: &OrbitsArgs) -> Result<()> {
             )))?;
         }
     }
+    let style = args.figures.style()?;
     let configs = configs(args)?;
     let (mut backend, _) = super::open_backend(args.backend)?;
     let started = std::time::Instant::now();
-    let seeds = attractor_seeds(&mut backend, &configs, &|_| {})?;
+    let progress = Progress::new();
+    let progress = |steps: u64| progress.add(steps);
+    let seeds = attractor_seeds(&mut backend, &configs, &progress)?;
     let shootable: Vec<_> = seeds.iter().flatten().cloned().collect();
-    let orbits = shoot(&mut backend, &shootable, &options, &|_| {})?;
+    let orbits = shoot(&mut backend, &shootable, &options, &progress)?;
     let mut found = orbits.iter();
     let rows: Vec<(&Config, Option<&Orbit>)> = configs
         .iter()
@@ -150,12 +163,20 @@ pub fn run(args: &OrbitsArgs) -> Result<()> {
                 .iter()
                 .filter_map(|(c, o)| o.map(|o| ((*c).clone(), o.clone())))
                 .collect();
-            let crossings = locate(&mut backend, &pairs, &options, width, &|_| {})?;
+            let crossings = locate(&mut backend, &pairs, &options, width, &progress)?;
             print_crossings(&crossings, width);
             crossings
         }
         None => Vec::new(),
     };
+    let mut files = Vec::new();
+    if let Some(dir) = &args.plot {
+        let plot = stability_plot(&rows, &crossings, args.model.variants());
+        for path in render(dir, "orbit_stability", &style, &plot)? {
+            outln!("  wrote {}", path.display());
+            files.push(path.display().to_string());
+        }
+    }
     outln!(
         "  {:.1} s on {}",
         started.elapsed().as_secs_f64(),
@@ -170,13 +191,14 @@ pub fn run(args: &OrbitsArgs) -> Result<()> {
             "seed": if o.is_some() { "the attractor after the transient" } else { "diverged in the transient" },
         })).collect::<Vec<_>>(),
         "crossings": crossings,
+        "files": files,
     }));
     Ok(())
 }
 
 fn print_orbits(rows: &[(&Config, Option<&Orbit>)]) {
     outln!(
-        "  {:<11} {:>9}  {:>6}  {:>5}  {:>9}  {:>9}  {:<8}  {:>9}  {:>9}  loss",
+        "  {:<11} {:>9}  {:>6}  {:>5}  {:>9}  {:>9}  {:<8}  {:>9}  {:>9}  {:>8}  loss",
         "model",
         "rpm",
         "period",
@@ -185,7 +207,8 @@ fn print_orbits(rows: &[(&Config, Option<&Orbit>)]) {
         "|μ| max",
         "stable",
         "relative",
-        "common"
+        "common",
+        "Δ|μ|(10h)"
     );
     for (c, o) in rows {
         let Some(o) = o else {
@@ -202,7 +225,7 @@ fn print_orbits(rows: &[(&Config, Option<&Orbit>)]) {
                 .map_or("-".to_string(), |m| format!("{:+.4}", signed(m)))
         };
         outln!(
-            "  {:<11} {:>9.1}  {:>6}  {:>5}  {:>9.2e}  {:>9}  {:<8}  {:>9}  {:>9}  {}",
+            "  {:<11} {:>9.1}  {:>6}  {:>5}  {:>9.2e}  {:>9}  {:<8}  {:>9}  {:>9}  {:>8}  {}",
             c.run.model.name(),
             c.run.speed_rpm,
             o.period,
@@ -211,13 +234,19 @@ fn print_orbits(rows: &[(&Config, Option<&Orbit>)]) {
             f.map_or("-".to_string(), |f| format!("{:.4}", f.largest)),
             if !o.converged {
                 "no orbit"
-            } else if f.is_some_and(|f| f.stable) {
-                "yes"
             } else {
-                "no"
+                let uncertain = o.step_sensitivity.is_some_and(|d| !d.same_verdict);
+                match (f.is_some_and(|f| f.stable), uncertain) {
+                    (true, false) => "yes",
+                    (false, false) => "no",
+                    (true, true) => "yes?",
+                    (false, true) => "no?",
+                }
             },
             block(f.and_then(|f| f.relative.as_ref())),
             block(f.and_then(|f| f.common.as_ref())),
+            o.step_sensitivity
+                .map_or("-".to_string(), |d| format!("{:.1e}", d.largest_change)),
             match (o.converged, f.and_then(|f| f.loss)) {
                 (false, _) => o.failure.clone().unwrap_or_default(),
                 (true, Some(loss)) => format!("{loss:?}"),
@@ -251,5 +280,134 @@ fn print_crossings(crossings: &[Crossing], width: f64) {
             c.describe(),
             c.bisections
         );
+    }
+}
+
+/// The top of the stability figure's axis: a few orbits far from stable
+/// (|μ| up to 15) would flatten the rest against the unit line.
+const CLAMP: f64 = 2.5;
+
+/// Per model, the largest multiplier's modulus of the relative block (or of
+/// the whole monodromy where it does not split) and of the common-mode
+/// block against the speed, the unit circle's modulus 1 and the located
+/// changes of stability.
+fn stability_plot(
+    rows: &[(&Config, Option<&Orbit>)],
+    crossings: &[Crossing],
+    models: Vec<Variant>,
+) -> Plot {
+    let panels = models
+        .iter()
+        .map(|&model| {
+            let points = |pick: &dyn Fn(&Orbit) -> Option<f64>| -> Vec<(f64, f64)> {
+                rows.iter()
+                    .filter(|(c, _)| c.run.model == model)
+                    .filter_map(|(c, o)| {
+                        o.filter(|o| o.converged)
+                            .and_then(pick)
+                            .map(|v| (c.run.speed_rpm, v.min(CLAMP)))
+                    })
+                    .collect()
+            };
+            let relative = points(&|o| {
+                let f = o.floquet.as_ref()?;
+                Some(
+                    f.relative
+                        .as_ref()
+                        .and_then(|r| r.first())
+                        .map_or(f.largest, |m| m.modulus),
+                )
+            });
+            let common = points(&|o| Some(o.floquet.as_ref()?.common.as_ref()?.first()?.modulus));
+            let speeds: Vec<f64> = relative.iter().map(|p| p.0).collect();
+            let (low, high) = (
+                speeds.iter().copied().fold(f64::INFINITY, f64::min),
+                speeds.iter().copied().fold(f64::NEG_INFINITY, f64::max),
+            );
+            let mut series = vec![Series {
+                name: "|μ| = 1".to_string(),
+                points: if low.is_finite() {
+                    vec![(low, 1.0), (high, 1.0)]
+                } else {
+                    Vec::new()
+                },
+                colour: [110, 110, 110],
+                mark: Mark::Line,
+            }];
+            series.push(Series {
+                name: "relative motion (or all)".to_string(),
+                points: relative,
+                colour: model_colour(model),
+                mark: Mark::Dots(1.6),
+            });
+            if !common.is_empty() {
+                series.push(Series {
+                    name: "common mode".to_string(),
+                    points: common,
+                    colour: [0, 0, 0],
+                    mark: Mark::Dots(0.9),
+                });
+            }
+            let located: Vec<(f64, f64)> = crossings
+                .iter()
+                .filter(|c| c.model == model.name())
+                .map(|c| (c.speed_rpm, 1.0))
+                .collect();
+            if !located.is_empty() {
+                series.push(Series {
+                    name: "change of stability".to_string(),
+                    points: located,
+                    colour: [120, 0, 160],
+                    mark: Mark::Dots(2.4),
+                });
+            }
+            Panel {
+                caption: format!("{} model", model.name()),
+                series,
+                ..Panel::default()
+            }
+        })
+        .collect();
+    Plot {
+        title: format!("Periodic orbits (of any period found): the largest Floquet multiplier, drawn at {CLAMP} where larger"),
+        y_range: Some((0.0, CLAMP * 1.04)),
+        x_label: "input speed n, rpm".to_string(),
+        y_label: "largest |μ|".to_string(),
+        panels,
+        ..Plot::default()
+    }
+}
+
+/// Member-steps done, printed to stderr at most every five seconds.
+struct Progress {
+    steps: std::sync::atomic::AtomicU64,
+    last: std::sync::Mutex<std::time::Instant>,
+    started: std::time::Instant,
+}
+
+impl Progress {
+    fn new() -> Progress {
+        let now = std::time::Instant::now();
+        Progress {
+            steps: std::sync::atomic::AtomicU64::new(0),
+            last: std::sync::Mutex::new(now),
+            started: now,
+        }
+    }
+
+    fn add(&self, steps: u64) {
+        let total = self
+            .steps
+            .fetch_add(steps, std::sync::atomic::Ordering::Relaxed)
+            + steps;
+        if let Ok(mut last) = self.last.try_lock() {
+            if last.elapsed().as_secs_f64() >= 5.0 {
+                *last = std::time::Instant::now();
+                crate::commands::out::errln!(
+                    "  … {total:.3e} member-steps in {:.0} s",
+                    self.started.elapsed().as_secs_f64()
+                );
+            }
+        }
     }
 }

@@ -26,7 +26,7 @@ use serde::Serialize;
 
 use super::grid::MAX_AXES;
 use super::{Backend, BackendError, MemberJob, MemberSpec, RunPlan};
-use crate::analysis::modes::FORCED;
+use crate::analysis::modes::{eigenvalues, FORCED};
 use crate::integrate::Start;
 use crate::model::backlash::WmArgument;
 use crate::model::{Config, InvalidParameter, STATE_DIM};
@@ -178,8 +178,22 @@ pub struct Orbit {
     /// The multipliers at the last iterate (of the orbit, where it
     /// converged).
     pub floquet: Option<Floquet>,
+    /// The evidence for the differences' step: the monodromy taken again
+    /// with a step ten times larger at the converged orbit. Near a contact
+    /// switch the map is not smooth and the two disagree.
+    pub step_sensitivity: Option<StepSensitivity>,
     /// Why it stopped, where it did not converge.
     pub failure: Option<String>,
+}
+
+/// How the largest multiplier moves when the monodromy is taken with ten
+/// times the step.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct StepSensitivity {
+    /// |max |μ|(10 h) − max |μ|(h)|.
+    pub largest_change: f64,
+    /// Whether both steps call the orbit stable, or both unstable.
+    pub same_verdict: bool,
 }
 
 /// A run could not be shot.
@@ -344,13 +358,65 @@ pub fn shoot(
             }
         }
     }
-    Ok(members
+    let mut orbits: Vec<Orbit> = members
         .into_iter()
         .map(|m| {
             m.done
                 .expect("invariant: the loop ends when every member is done")
         })
-        .collect())
+        .collect();
+    step_sensitivity(backend, seeds, &mut orbits, options, progress)?;
+    Ok(orbits)
+}
+
+/// Takes the monodromy of every converged orbit again with ten times the
+/// step, one batch per period, and records how far the multipliers moved.
+fn step_sensitivity(
+    backend: &mut dyn Backend,
+    seeds: &[Seed],
+    orbits: &mut [Orbit],
+    options: &ShootingOptions,
+    progress: &(dyn Fn(u64) + Sync),
+) -> Result<(), OrbitError> {
+    let h = 10.0 * options.perturbation_um;
+    let periods: std::collections::BTreeSet<u32> = orbits
+        .iter()
+        .filter(|o| o.converged)
+        .map(|o| o.period)
+        .collect();
+    for period in periods {
+        let chosen: Vec<usize> = (0..orbits.len())
+            .filter(|&i| orbits[i].converged && orbits[i].period == period)
+            .collect();
+        let jobs: Vec<MemberJob> = chosen
+            .iter()
+            .flat_map(|&i| {
+                iteration_jobs(&seeds[i].config, &reduced(&orbits[i].state), h, i as u64)
+            })
+            .collect();
+        let plan = plan_for(&seeds[chosen[0]].config, period);
+        let mut records = Vec::with_capacity(jobs.len());
+        for chunk in jobs.chunks(backend.max_chunk_members(&plan).max(21)) {
+            records.extend(backend.integrate(chunk, &plan, progress)?);
+        }
+        for (k, &i) in chosen.iter().enumerate() {
+            let finals: Vec<_> = records[21 * k..21 * (k + 1)]
+                .iter()
+                .map(|r| r.final_state)
+                .collect();
+            let coarse = map_and_jacobian(&finals, h)
+                .and_then(|(_, j)| floquet(&j, &reduced(&orbits[i].state)));
+            let fine = orbits[i].floquet.as_ref();
+            orbits[i].step_sensitivity = match (coarse, fine) {
+                (Some(c), Some(f)) => Some(StepSensitivity {
+                    largest_change: (c.largest - f.largest).abs(),
+                    same_verdict: c.stable == f.stable,
+                }),
+                _ => None,
+            };
+        }
+    }
+    Ok(())
 }
 
 /// One Newton iteration of member `m` from its batch's final states: done
@@ -368,7 +434,7 @@ fn step(m: &mut Newton, finals: &[Option<[f64; STATE_DIM]>], period: u32, o: &Sh
                     period,
                     r,
                     true,
-                    Some(floquet(&jacobian, &m.x)),
+                    floquet(&jacobian, &m.x),
                     None,
                 )))
             } else if m.iterations >= o.max_iterations {
@@ -381,7 +447,7 @@ fn step(m: &mut Newton, finals: &[Option<[f64; STATE_DIM]>], period: u32, o: &Sh
                     period,
                     r,
                     false,
-                    Some(floquet(&jacobian, &m.x)),
+                    floquet(&jacobian, &m.x),
                     Some(why),
                 )))
             } else {
@@ -432,6 +498,7 @@ fn orbit(
         residual_um,
         state: full(&m.x),
         floquet,
+        step_sensitivity: None,
         failure,
     }
 }
@@ -478,10 +545,10 @@ fn sorted(values: impl IntoIterator<Item = Complex<f64>>) -> Vec<Multiplier> {
 }
 
 /// The Floquet multipliers of monodromy `jacobian` at section state `x`.
-pub fn floquet(jacobian: &Matrix10, x: &Vector10) -> Floquet {
-    let multipliers = sorted(jacobian.complex_eigenvalues().iter().copied());
-    let b = exchange_basis();
+pub fn floquet(jacobian: &Matrix10, x: &Vector10) -> Option<Floquet> {
     let j = DMatrix::from_fn(10, 10, |r, c| jacobian[(r, c)]);
+    let multipliers = sorted(eigenvalues(&j)?);
+    let b = exchange_basis();
     let t = b.transpose() * &j * &b;
     let coupling = t
         .view((0, 6), (6, 4))
@@ -490,20 +557,8 @@ pub fn floquet(jacobian: &Matrix10, x: &Vector10) -> Floquet {
     let on_subspace = (x[0] + x[2]).abs().max((x[1] + x[3]).abs()) <= 1e-9;
     let (relative, common) = if on_subspace && coupling <= 1e-7 * t.amax() {
         (
-            Some(sorted(
-                t.view((0, 0), (6, 6))
-                    .into_owned()
-                    .complex_eigenvalues()
-                    .iter()
-                    .copied(),
-            )),
-            Some(sorted(
-                t.view((6, 6), (4, 4))
-                    .into_owned()
-                    .complex_eigenvalues()
-                    .iter()
-                    .copied(),
-            )),
+            eigenvalues(&t.view((0, 0), (6, 6)).into_owned()).map(sorted),
+            eigenvalues(&t.view((6, 6), (4, 4)).into_owned()).map(sorted),
         )
     } else {
         (None, None)
@@ -524,14 +579,14 @@ pub fn floquet(jacobian: &Matrix10, x: &Vector10) -> Floquet {
             Loss::PeriodDoubling
         }
     });
-    Floquet {
+    Some(Floquet {
         multipliers,
         relative,
         common,
         stable: largest < 1.0,
         largest,
         loss,
-    }
+    })
 }
 
 /// Seeds on the brute-force attractors: each configuration run from its
