@@ -32,6 +32,8 @@ __all__ = [
     "simulate",
     "sweep",
     "read",
+    "modes",
+    "orbits",
     "Simulation",
     "SweepResult",
     "GearsweepError",
@@ -448,6 +450,63 @@ def sweep(axes=None, model="improved", backend="auto", *, initial=None, initial_
             stacklevel=2,
         )
     return result
+
+
+def _models(model):
+    return [model] if isinstance(model, str) else list(model)
+
+
+def modes(model="all", config=None, *, orders=(0.5, 1, 2, 3), speed_range=(2000, 15000)):
+    """The linear modes of each model about its static equilibrium in each
+    contact state, and the resonance speeds, as `gearsweep modes`.
+
+    Returns a list with one dict per model: `model`, `states` (each with
+    `state`, `describe` and `modes` — a dict whose `modes` list holds each
+    mode's `frequency_hz`, `damped_frequency_hz`, `damping_ratio`, `shape`
+    over (x1, y1, x2, y2, r), `dominant` and `subspace` — or `error` where
+    the state has no linearisation) and `resonances` (`speed_rpm`,
+    `order`, `frequency_hz`, `mode`) within `speed_range` (rpm) for the
+    mesh-frequency `orders`. Frequencies in Hz (docs/MODEL.md, "Linear
+    modes")."""
+    config_json, config_path = _config_args(config)
+    return json.loads(_call(
+        _native.modes_json, config_json, config_path, _models(model),
+        [float(k) for k in orders], (float(speed_range[0]), float(speed_range[1])),
+    ))
+
+
+def orbits(speeds, model="improved", config=None, *, periods=(1,), tolerance=1e-8,
+           perturbation=1e-5, iterations=30, locate=None, transient=None,
+           steps_per_cycle=None, backend="cpu"):
+    """Periodic orbits shot from the attractor at each speed (rpm) for each
+    model, as `gearsweep orbits`: Newton on the stroboscopic map, the
+    Floquet multipliers, and with `locate=W` (rpm) each change of stability
+    between neighbouring speeds to W.
+
+    Returns a dict: `rows`, one per model and speed (`model`, `speed_rpm`,
+    `orbit`: None where the transient diverged, else a dict with `period`,
+    `converged`, `iterations`, `residual_um`, `state` (the section state, µm
+    and µm per mesh period), `floquet` (`multipliers`, `relative`, `common`
+    — each a list of {re, im, modulus} —, `stable`, `largest`, `loss`),
+    `step_sensitivity` and `failure`); `crossings` (`speed_rpm`,
+    `bracket_rpm`, `period`, `stable_below`, `loss`, `leading`); and
+    `largest`, a numpy array of the largest |μ| per row (NaN where no orbit
+    converged). An orbit whose Newton iteration did not converge has
+    `converged` False and is never called found (docs/MODEL.md, "Periodic
+    orbits and their stability")."""
+    config_json, config_path = _config_args(config)
+    speeds = [float(speeds)] if np.isscalar(speeds) else [float(v) for v in speeds]
+    report = json.loads(_call(
+        _native.orbits_json, config_json, config_path, _models(model), speeds,
+        [int(n) for n in periods], float(tolerance), float(perturbation), int(iterations),
+        None if locate is None else float(locate), transient, steps_per_cycle, backend,
+    ))
+    report["largest"] = np.array([
+        r["orbit"]["floquet"]["largest"]
+        if r["orbit"] and r["orbit"]["converged"] and r["orbit"]["floquet"] else math.nan
+        for r in report["rows"]
+    ])
+    return report
 
 
 def read(path):

@@ -5,6 +5,7 @@
 //! arrays. Errors carry the CLI's messages: `InvalidParameterError` where
 //! the CLI exits 2, `GearsweepError` where it exits 1.
 
+mod analyses;
 mod columns;
 mod read;
 mod run;
@@ -464,5 +465,7 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(simulate, m)?)?;
     m.add_function(wrap_pyfunction!(sweep, m)?)?;
     m.add_function(wrap_pyfunction!(read_path, m)?)?;
+    m.add_function(wrap_pyfunction!(analyses::modes_json, m)?)?;
+    m.add_function(wrap_pyfunction!(analyses::orbits_json, m)?)?;
     Ok(())
 }

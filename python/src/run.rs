@@ -109,7 +109,7 @@ thread_local! {
 
 /// Runs `f` with the backend of `name`, opening it on first use; the notice
 /// of an `auto` that found no adapter comes with it.
-fn with_backend<T>(
+pub(crate) fn with_backend<T>(
     name: &str,
     f: impl FnOnce(&mut FallbackBackend, Option<String>) -> T,
 ) -> Result<T, Failure> {

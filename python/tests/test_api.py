@@ -8,6 +8,7 @@ $CARGO_TARGET_DIR or the repository. With GEARSWEEP_REQUIRE_CLI=1 (CI) a
 missing binary fails the CLI tests instead of skipping them.
 """
 
+import json
 import os
 import pathlib
 import signal
@@ -363,3 +364,25 @@ def test_progress_reports_every_member_step(capfd):
     assert "member-steps" in capfd.readouterr().err
     g.sweep(axes={"speed": [2000, 2100]}, backend="cpu", progress=False, **SHORT)
     assert "member-steps" not in capfd.readouterr().err
+
+
+def test_modes_and_orbits_equal_the_cli_reports():
+    """`modes()` and `orbits()` return the library's reports, as the CLI's
+    `--json` prints them."""
+    modes = g.modes(model="traditional")
+    cli = json.loads(run_cli("modes", "--model", "traditional", "--json").stdout)
+    assert modes == cli["models"]
+    loaded = modes[0]["states"][0]
+    assert loaded["state"] == "loaded"
+    assert len(loaded["modes"]["modes"]) == 5
+    report = g.orbits([2500, 3000], model="traditional", periods=[1])
+    cli = json.loads(run_cli("orbits", "--model", "traditional", "--speed", "2500,3000",
+                             "--period", "1", "--json").stdout)
+    assert report["rows"] == cli["orbits"]
+    assert report["largest"].shape == (2,)
+    assert report["largest"][0] < 1 < report["largest"][1]
+
+
+def test_orbits_refuse_a_period_of_zero_by_name():
+    with pytest.raises(g.InvalidParameterError, match="--period"):
+        g.orbits(3000, model="traditional", periods=[0])

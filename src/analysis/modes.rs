@@ -440,3 +440,61 @@ pub fn eigenvalues(m: &DMatrix<f64>) -> Option<Vec<Complex<f64>>> {
         attempt(q.transpose() * m * &q)
     })
 }
+
+/// The modes of one model in every contact state, and its resonance speeds
+/// (teeth and bearings in contact): what `gearsweep modes` prints and the
+/// Python package returns.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct ModelModes {
+    pub model: &'static str,
+    pub states: Vec<StateModes>,
+    pub resonances: Vec<Resonance>,
+}
+
+/// One contact state's modes, or why it has none.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct StateModes {
+    pub state: ContactState,
+    pub describe: &'static str,
+    pub modes: Option<Modes>,
+    pub error: Option<String>,
+}
+
+/// [`ModelModes`] of each of `models` over `config` (validated), the
+/// resonances of `orders` within `speeds` (rpm).
+pub fn report(
+    config: &Config,
+    models: &[Variant],
+    orders: &[f64],
+    speeds: (f64, f64),
+) -> Vec<ModelModes> {
+    models
+        .iter()
+        .map(|&model| {
+            let mut c = config.clone();
+            c.run.model = model;
+            let states: Vec<StateModes> = ContactState::ALL
+                .iter()
+                .map(|&state| {
+                    let found = linear_modes(&c, state);
+                    StateModes {
+                        state,
+                        describe: state.describe(),
+                        error: found.as_ref().err().map(|e| e.to_string()),
+                        modes: found.ok(),
+                    }
+                })
+                .collect();
+            let resonances = states
+                .iter()
+                .find(|s| s.state == ContactState::Loaded)
+                .and_then(|s| s.modes.as_ref())
+                .map_or_else(Vec::new, |m| resonances(m, c.gear.teeth_1, orders, speeds));
+            ModelModes {
+                model: model.name(),
+                states,
+                resonances,
+            }
+        })
+        .collect()
+}

@@ -8,7 +8,7 @@ use anyhow::Result;
 use clap::Args;
 use serde_json::json;
 
-use gearsweep::analysis::modes::{linear_modes, resonances, ContactState, Modes, Resonance};
+use gearsweep::analysis::modes::{report, ContactState, Modes, Resonance};
 use gearsweep::model::{Config, InvalidParameter, Variant};
 use gearsweep::output::figure::render;
 use gearsweep::output::plot::{Mark, Plot, Series};
@@ -83,51 +83,40 @@ pub fn run(args: &ModesArgs) -> Result<()> {
     let range = speed_range(&args.speed).map_err(UsageError::from)?;
     let orders = orders(&args.orders).map_err(UsageError::from)?;
     let style = args.figures.style()?;
-    let mut documents = Vec::new();
     let mut files = Vec::new();
-    for model in args.model.variants() {
-        let mut config = base.clone();
-        config.run.model = model;
-        let states: Vec<(ContactState, Result<Modes, String>)> = ContactState::ALL
-            .iter()
-            .map(|&s| (s, linear_modes(&config, s).map_err(|e| e.to_string())))
-            .collect();
-        outln!("{} model", model.name());
-        for (state, modes) in &states {
-            match modes {
-                Ok(m) => print_modes(m),
-                Err(why) => outln!("  {}: no linearisation ({why})", state.describe()),
+    let found = report(&base, &args.model.variants(), &orders, range);
+    for (model, entry) in args.model.variants().into_iter().zip(&found) {
+        outln!("{} model", entry.model);
+        for s in &entry.states {
+            match (&s.modes, &s.error) {
+                (Some(m), _) => print_modes(m),
+                (None, why) => outln!(
+                    "  {}: no linearisation ({})",
+                    s.describe,
+                    why.as_deref().unwrap_or("")
+                ),
             }
         }
-        let loaded = states
+        print_resonances(&entry.resonances, range);
+        let loaded = entry
+            .states
             .iter()
-            .find_map(|(s, m)| (*s == ContactState::Loaded).then_some(m))
-            .and_then(|m| m.as_ref().ok());
-        let found = loaded.map_or_else(Vec::new, |m| {
-            resonances(m, config.gear.teeth_1, &orders, range)
-        });
-        print_resonances(&found, range);
+            .find(|s| s.state == ContactState::Loaded)
+            .and_then(|s| s.modes.as_ref());
         if let (Some(dir), Some(m)) = (&args.plot, loaded) {
-            let plot = campbell(m, &config, &orders, range, &found);
-            for path in render(dir, &format!("campbell_{}", model.name()), &style, &plot)? {
+            let mut config = base.clone();
+            config.run.model = model;
+            let plot = campbell(m, &config, &orders, range, &entry.resonances);
+            for path in render(dir, &format!("campbell_{}", entry.model), &style, &plot)? {
                 outln!("  wrote {}", path.display());
                 files.push(path.display().to_string());
             }
         }
-        documents.push(json!({
-            "model": model.name(),
-            "states": states.iter().map(|(s, m)| match m {
-                Ok(m) => json!({"state": s, "describe": s.describe(), "modes": m.modes,
-                    "stiffness_asymmetry": m.stiffness_asymmetry}),
-                Err(why) => json!({"state": s, "describe": s.describe(), "error": why}),
-            }).collect::<Vec<_>>(),
-            "resonances": found,
-        }));
     }
     json(&json!({
         "speed_range_rpm": [range.0, range.1],
         "orders": orders,
-        "models": documents,
+        "models": found,
         "files": files,
     }));
     Ok(())

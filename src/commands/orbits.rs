@@ -16,7 +16,7 @@ use gearsweep::output::plot::{Mark, Panel, Plot, Series};
 use gearsweep::output::sweep_plot::model_colour;
 use gearsweep::sweep::grid::parse_numbers;
 use gearsweep::sweep::orbits::{
-    attractor_seeds, check_periodic, locate, shoot, Crossing, Orbit, ShootingOptions,
+    self, check_periodic, Crossing, Orbit, OrbitError, OrbitRow, ShootingOptions,
 };
 
 use crate::cli::{load_config, BackendChoice, FigureFlags, ModelChoice, OutputFlags, UsageError};
@@ -132,46 +132,25 @@ pub fn run(args: &OrbitsArgs) -> Result<()> {
         perturbation_um: args.perturbation,
     };
     options.validate().map_err(UsageError::from)?;
-    if let Some(width) = args.locate {
-        if !(width.is_finite() && width > 0.0) {
-            Err(UsageError::from(InvalidParameter::new(
-                "--locate",
-                width,
-                "a width in rpm > 0",
-            )))?;
-        }
-    }
     let style = args.figures.style()?;
     let configs = configs(args)?;
     let (mut backend, _) = super::open_backend(args.backend)?;
     let started = std::time::Instant::now();
     let progress = Progress::new();
     let progress = |steps: u64| progress.add(steps);
-    let seeds = attractor_seeds(&mut backend, &configs, &progress)?;
-    let shootable: Vec<_> = seeds.iter().flatten().cloned().collect();
-    let orbits = shoot(&mut backend, &shootable, &options, &progress)?;
-    let mut found = orbits.iter();
-    let rows: Vec<(&Config, Option<&Orbit>)> = configs
-        .iter()
-        .zip(&seeds)
-        .map(|(c, s)| (c, s.as_ref().and_then(|_| found.next())))
-        .collect();
-    print_orbits(&rows);
-    let crossings = match args.locate {
-        Some(width) => {
-            let pairs: Vec<(Config, Orbit)> = rows
-                .iter()
-                .filter_map(|(c, o)| o.map(|o| ((*c).clone(), o.clone())))
-                .collect();
-            let crossings = locate(&mut backend, &pairs, &options, width, &progress)?;
-            print_crossings(&crossings, width);
-            crossings
-        }
-        None => Vec::new(),
-    };
+    let report = orbits::run(&mut backend, &configs, &options, args.locate, &progress).map_err(
+        |e| match e {
+            OrbitError::Invalid(e) => anyhow::Error::from(UsageError::from(e)),
+            other => anyhow::Error::from(other),
+        },
+    )?;
+    print_orbits(&report.rows);
+    if let Some(width) = args.locate {
+        print_crossings(&report.crossings, width);
+    }
     let mut files = Vec::new();
     if let Some(dir) = &args.plot {
-        let plot = stability_plot(&rows, &crossings, args.model.variants());
+        let plot = stability_plot(&report.rows, &report.crossings, args.model.variants());
         for path in render(dir, "orbit_stability", &style, &plot)? {
             outln!("  wrote {}", path.display());
             files.push(path.display().to_string());
@@ -183,20 +162,15 @@ pub fn run(args: &OrbitsArgs) -> Result<()> {
         gearsweep::sweep::Backend::info(&backend).backend
     );
     json(&json!({
-        "options": options,
-        "orbits": rows.iter().map(|(c, o)| json!({
-            "model": c.run.model.name(),
-            "speed_rpm": c.run.speed_rpm,
-            "orbit": o,
-            "seed": if o.is_some() { "the attractor after the transient" } else { "diverged in the transient" },
-        })).collect::<Vec<_>>(),
-        "crossings": crossings,
+        "options": report.options,
+        "orbits": report.rows,
+        "crossings": report.crossings,
         "files": files,
     }));
     Ok(())
 }
 
-fn print_orbits(rows: &[(&Config, Option<&Orbit>)]) {
+fn print_orbits(rows: &[OrbitRow]) {
     outln!(
         "  {:<11} {:>9}  {:>6}  {:>5}  {:>9}  {:>9}  {:<8}  {:>9}  {:>9}  {:>8}  loss",
         "model",
@@ -210,12 +184,12 @@ fn print_orbits(rows: &[(&Config, Option<&Orbit>)]) {
         "common",
         "Δ|μ|(10h)"
     );
-    for (c, o) in rows {
-        let Some(o) = o else {
+    for row in rows {
+        let Some(o) = &row.orbit else {
             outln!(
                 "  {:<11} {:>9.1}  the seed diverged in the transient",
-                c.run.model.name(),
-                c.run.speed_rpm
+                row.model,
+                row.speed_rpm
             );
             continue;
         };
@@ -226,8 +200,8 @@ fn print_orbits(rows: &[(&Config, Option<&Orbit>)]) {
         };
         outln!(
             "  {:<11} {:>9.1}  {:>6}  {:>5}  {:>9.2e}  {:>9}  {:<8}  {:>9}  {:>9}  {:>8}  {}",
-            c.run.model.name(),
-            c.run.speed_rpm,
+            row.model,
+            row.speed_rpm,
             o.period,
             o.iterations,
             o.residual_um,
@@ -291,21 +265,19 @@ const CLAMP: f64 = 2.5;
 /// the whole monodromy where it does not split) and of the common-mode
 /// block against the speed, the unit circle's modulus 1 and the located
 /// changes of stability.
-fn stability_plot(
-    rows: &[(&Config, Option<&Orbit>)],
-    crossings: &[Crossing],
-    models: Vec<Variant>,
-) -> Plot {
+fn stability_plot(rows: &[OrbitRow], crossings: &[Crossing], models: Vec<Variant>) -> Plot {
     let panels = models
         .iter()
         .map(|&model| {
             let points = |pick: &dyn Fn(&Orbit) -> Option<f64>| -> Vec<(f64, f64)> {
                 rows.iter()
-                    .filter(|(c, _)| c.run.model == model)
-                    .filter_map(|(c, o)| {
-                        o.filter(|o| o.converged)
+                    .filter(|r| r.model == model.name())
+                    .filter_map(|r| {
+                        r.orbit
+                            .as_ref()
+                            .filter(|o| o.converged)
                             .and_then(pick)
-                            .map(|v| (c.run.speed_rpm, v.min(CLAMP)))
+                            .map(|v| (r.speed_rpm, v.min(CLAMP)))
                     })
                     .collect()
             };

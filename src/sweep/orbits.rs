@@ -826,3 +826,71 @@ pub fn locate(
         })
         .collect())
 }
+
+/// One configuration's row of an orbits run: the orbit shot from its
+/// attractor, or None where the transient diverged.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct OrbitRow {
+    pub model: &'static str,
+    pub speed_rpm: f64,
+    pub orbit: Option<Orbit>,
+}
+
+/// What `gearsweep orbits` prints and the Python package returns.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct OrbitReport {
+    pub options: ShootingOptions,
+    pub rows: Vec<OrbitRow>,
+    /// With a width to locate to: the changes of stability.
+    pub crossings: Vec<Crossing>,
+}
+
+/// Seeds every configuration on its attractor, shoots them all, and with
+/// `locate` (a width, rpm) locates the changes of stability between
+/// neighbours (`configs` in their order: one model's speeds after
+/// another's).
+pub fn run(
+    backend: &mut dyn Backend,
+    configs: &[Config],
+    options: &ShootingOptions,
+    locate_to: Option<f64>,
+    progress: &(dyn Fn(u64) + Sync),
+) -> Result<OrbitReport, OrbitError> {
+    options.validate()?;
+    if let Some(width) = locate_to {
+        if !(width.is_finite() && width > 0.0) {
+            return Err(InvalidParameter::new("--locate", width, "a width in rpm > 0").into());
+        }
+    }
+    for c in configs {
+        check_periodic(c)?;
+    }
+    let seeds = attractor_seeds(backend, configs, progress)?;
+    let shootable: Vec<Seed> = seeds.iter().flatten().cloned().collect();
+    let mut found = shoot(backend, &shootable, options, progress)?.into_iter();
+    let rows: Vec<OrbitRow> = configs
+        .iter()
+        .zip(&seeds)
+        .map(|(c, s)| OrbitRow {
+            model: c.run.model.name(),
+            speed_rpm: c.run.speed_rpm,
+            orbit: s.as_ref().and_then(|_| found.next()),
+        })
+        .collect();
+    let crossings = match locate_to {
+        Some(width) => {
+            let pairs: Vec<(Config, Orbit)> = configs
+                .iter()
+                .zip(&rows)
+                .filter_map(|(c, r)| r.orbit.clone().map(|o| (c.clone(), o)))
+                .collect();
+            locate(backend, &pairs, options, width, progress)?
+        }
+        None => Vec::new(),
+    };
+    Ok(OrbitReport {
+        options: options.clone(),
+        rows,
+        crossings,
+    })
+}
