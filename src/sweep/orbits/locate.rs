@@ -1,0 +1,257 @@
+//! Changes of stability located by bisection, and the whole run of
+//! `gearsweep orbits` as a report (`sweep::orbits`).
+
+use serde::Serialize;
+
+use super::{
+    attractor_seeds, check_periodic, shoot, Loss, Multiplier, Orbit, OrbitError, Seed,
+    ShootingOptions,
+};
+use crate::model::{Config, InvalidParameter};
+use crate::sweep::Backend;
+
+/// A change of stability of one period's orbit between two speeds, located
+/// by bisection.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Crossing {
+    pub model: String,
+    pub period: u32,
+    /// The middle of the final bracket, rpm.
+    pub speed_rpm: f64,
+    /// The final bracket, rpm: its ends' orbits differ in stability.
+    pub bracket_rpm: (f64, f64),
+    /// Whether the orbit is stable at the bracket's lower end.
+    pub stable_below: bool,
+    /// How the largest multiplier leaves the circle at the unstable end.
+    pub loss: Option<Loss>,
+    /// That multiplier.
+    pub leading: Option<Multiplier>,
+    pub bisections: u32,
+    /// Why the bisection stopped before the width, where it did (the orbit
+    /// not found at a middle speed: it may end there, in a fold).
+    pub stopped: Option<String>,
+}
+
+impl Crossing {
+    pub fn describe(&self) -> String {
+        let kind = match self.loss {
+            Some(Loss::Fold) => "fold (+1)",
+            Some(Loss::PeriodDoubling) => "period doubling (−1)",
+            Some(Loss::NeimarkSacker) => "Neimark–Sacker (complex pair)",
+            Some(Loss::SymmetryBreaking) => "symmetry breaking (+1 in the common mode)",
+            None => "stability change",
+        };
+        let side = if self.stable_below {
+            "stable below, unstable above"
+        } else {
+            "unstable below, stable above"
+        };
+        match &self.stopped {
+            Some(why) => format!("{kind}, {side}; {why}"),
+            None => format!("{kind}, {side}"),
+        }
+    }
+}
+
+/// One bracket under bisection: its ends (speed, orbit) and its model's
+/// configuration.
+struct Bracket {
+    config: Config,
+    low: (f64, Orbit),
+    high: (f64, Orbit),
+    bisections: u32,
+    stopped: Option<String>,
+}
+
+fn stable(o: &Orbit) -> bool {
+    o.floquet.as_ref().is_some_and(|f| f.stable)
+}
+
+/// Locates, to `width` rpm, every change of stability between neighbours of
+/// `orbits` (in their order: one model's speeds after another's) that
+/// converged with one period: each round shoots the middle speed of every
+/// open bracket, seeded with the orbit at the bracket's lower end, in one
+/// batch, and keeps the half whose ends still differ.
+pub fn locate(
+    backend: &mut dyn Backend,
+    orbits: &[(Config, Orbit)],
+    options: &ShootingOptions,
+    width: f64,
+    progress: &(dyn Fn(u64) + Sync),
+) -> Result<Vec<Crossing>, OrbitError> {
+    let mut brackets: Vec<Bracket> = orbits
+        .windows(2)
+        .filter(|w| {
+            let ((a, oa), (b, ob)) = (&w[0], &w[1]);
+            a.run.model == b.run.model
+                && oa.converged
+                && ob.converged
+                && oa.period == ob.period
+                && stable(oa) != stable(ob)
+        })
+        .map(|w| {
+            let (low, high) = if w[0].0.run.speed_rpm <= w[1].0.run.speed_rpm {
+                (&w[0], &w[1])
+            } else {
+                (&w[1], &w[0])
+            };
+            Bracket {
+                config: low.0.clone(),
+                low: (low.0.run.speed_rpm, low.1.clone()),
+                high: (high.0.run.speed_rpm, high.1.clone()),
+                bisections: 0,
+                stopped: None,
+            }
+        })
+        .collect();
+    loop {
+        let open: Vec<usize> = (0..brackets.len())
+            .filter(|&i| {
+                brackets[i].stopped.is_none() && brackets[i].high.0 - brackets[i].low.0 > width
+            })
+            .collect();
+        if open.is_empty() {
+            break;
+        }
+        // Each middle speed is shot from both ends' orbits; the lower end's
+        // result is kept where it converged, the upper end's otherwise.
+        let seeds: Vec<Seed> = open
+            .iter()
+            .flat_map(|&i| {
+                let b = &brackets[i];
+                let mut config = b.config.clone();
+                config.run.speed_rpm = 0.5 * (b.low.0 + b.high.0);
+                [b.low.1.state, b.high.1.state].map(|state| Seed {
+                    config: config.clone(),
+                    state,
+                })
+            })
+            .collect();
+        let periods: std::collections::BTreeSet<u32> =
+            open.iter().map(|&i| brackets[i].low.1.period).collect();
+        for period in periods {
+            let members: Vec<usize> = (0..open.len())
+                .filter(|&k| brackets[open[k]].low.1.period == period)
+                .collect();
+            let batch: Vec<Seed> = members
+                .iter()
+                .flat_map(|&k| [seeds[2 * k].clone(), seeds[2 * k + 1].clone()])
+                .collect();
+            let options = ShootingOptions {
+                periods: vec![period],
+                ..options.clone()
+            };
+            let found = shoot(backend, &batch, &options, progress)?;
+            for (n, &k) in members.iter().enumerate() {
+                let b = &mut brackets[open[k]];
+                let middle = seeds[2 * k].config.run.speed_rpm;
+                b.bisections += 1;
+                let (from_low, from_high) = (&found[2 * n], &found[2 * n + 1]);
+                let orbit = if from_low.converged {
+                    from_low
+                } else {
+                    from_high
+                };
+                if !orbit.converged {
+                    b.stopped = Some(format!(
+                        "no period-{period} orbit found at {middle:.3} rpm from either end's"
+                    ));
+                } else if stable(orbit) == stable(&b.low.1) {
+                    b.low = (middle, orbit.clone());
+                } else {
+                    b.high = (middle, orbit.clone());
+                }
+            }
+        }
+    }
+    Ok(brackets
+        .into_iter()
+        .map(|b| {
+            let stable_below = stable(&b.low.1);
+            let unstable = if stable_below { &b.high.1 } else { &b.low.1 };
+            let leading = unstable
+                .floquet
+                .as_ref()
+                .and_then(|f| f.multipliers.first().copied());
+            Crossing {
+                model: b.config.run.model.name().to_string(),
+                period: b.low.1.period,
+                speed_rpm: 0.5 * (b.low.0 + b.high.0),
+                bracket_rpm: (b.low.0, b.high.0),
+                stable_below,
+                loss: unstable.floquet.as_ref().and_then(|f| f.loss),
+                leading,
+                bisections: b.bisections,
+                stopped: b.stopped,
+            }
+        })
+        .collect())
+}
+
+/// One configuration's row of an orbits run: the orbit shot from its
+/// attractor, or None where the transient diverged.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct OrbitRow {
+    pub model: &'static str,
+    pub speed_rpm: f64,
+    pub orbit: Option<Orbit>,
+}
+
+/// What `gearsweep orbits` prints and the Python package returns.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct OrbitReport {
+    pub options: ShootingOptions,
+    pub rows: Vec<OrbitRow>,
+    /// With a width to locate to: the changes of stability.
+    pub crossings: Vec<Crossing>,
+}
+
+/// Seeds every configuration on its attractor, shoots them all, and with
+/// `locate` (a width, rpm) locates the changes of stability between
+/// neighbours (`configs` in their order: one model's speeds after
+/// another's).
+pub fn run(
+    backend: &mut dyn Backend,
+    configs: &[Config],
+    options: &ShootingOptions,
+    locate_to: Option<f64>,
+    progress: &(dyn Fn(u64) + Sync),
+) -> Result<OrbitReport, OrbitError> {
+    options.validate()?;
+    if let Some(width) = locate_to {
+        if !(width.is_finite() && width > 0.0) {
+            return Err(InvalidParameter::new("--locate", width, "a width in rpm > 0").into());
+        }
+    }
+    for c in configs {
+        check_periodic(c)?;
+    }
+    let seeds = attractor_seeds(backend, configs, progress)?;
+    let shootable: Vec<Seed> = seeds.iter().flatten().cloned().collect();
+    let mut found = shoot(backend, &shootable, options, progress)?.into_iter();
+    let rows: Vec<OrbitRow> = configs
+        .iter()
+        .zip(&seeds)
+        .map(|(c, s)| OrbitRow {
+            model: c.run.model.name(),
+            speed_rpm: c.run.speed_rpm,
+            orbit: s.as_ref().and_then(|_| found.next()),
+        })
+        .collect();
+    let crossings = match locate_to {
+        Some(width) => {
+            let pairs: Vec<(Config, Orbit)> = configs
+                .iter()
+                .zip(&rows)
+                .filter_map(|(c, r)| r.orbit.clone().map(|o| (c.clone(), o)))
+                .collect();
+            locate(backend, &pairs, options, width, progress)?
+        }
+        None => Vec::new(),
+    };
+    Ok(OrbitReport {
+        options: options.clone(),
+        rows,
+        crossings,
+    })
+}
