@@ -7,7 +7,8 @@ use gearsweep::backend::cpu::CpuBackend;
 use gearsweep::model::backlash::WmArgument;
 use gearsweep::model::{Config, Params, Variant};
 use gearsweep::sweep::orbits::{
-    attractor_seeds, locate, shoot, Loss, Orbit, Seed, ShootingOptions,
+    attractor_seeds, continue_branches, locate, shoot, ContinuationOptions, Loss, Orbit, Seed,
+    ShootingOptions,
 };
 
 fn config(model: Variant, speed_rpm: f64) -> Config {
@@ -196,4 +197,70 @@ fn bad_periods_and_a_time_argument_are_refused_by_name() {
     )
     .expect_err("time argument");
     assert!(err.to_string().contains("surface.wm_argument"), "{err}");
+}
+
+/// Continuation follows the period-1 branch from 2500 rpm upwards through
+/// its period doubling, which it places where bisection placed it (to the
+/// spacing of its points), and the branch's points are orbits: shooting at
+/// a branch point's speed from its state converges at once.
+#[test]
+fn continuation_crosses_the_period_doubling_where_bisection_found_it() {
+    let start = config(Variant::Traditional, 2500.0);
+    let (_, orbit) = shoot_one(&start, vec![1]);
+    let options = ContinuationOptions {
+        range_rpm: (2400.0, 3100.0),
+        step_rpm: 5.0,
+        min_step_rpm: 0.01,
+        max_step_rpm: 25.0,
+        ..ContinuationOptions::default()
+    };
+    let branches = continue_branches(
+        &mut CpuBackend,
+        &[(start.clone(), orbit)],
+        &options,
+        &|_| {},
+    )
+    .expect("continue");
+    let up = branches.iter().find(|b| b.direction > 0).expect("up");
+    let doubling = up
+        .events
+        .iter()
+        .find(|e| e.kind.starts_with("period doubling"))
+        .unwrap_or_else(|| {
+            let last = up.points.last().map(|p| p.speed_rpm);
+            panic!(
+                "no period doubling: {:?}; {} at {last:?}",
+                up.events, up.stopped
+            )
+        });
+    // Bisection from the attractors' orbits (results/orbits): 2924.063 rpm.
+    assert!(doubling.kind.contains("located"), "{doubling:?}");
+    assert!((doubling.speed_rpm - 2924.063).abs() < 0.02, "{doubling:?}");
+    assert!(up.points.last().expect("points").speed_rpm > 3000.0);
+    let middle = &up.points[up.points.len() / 2];
+    let mut at = start.clone();
+    at.run.speed_rpm = middle.speed_rpm;
+    let seed = Seed {
+        config: at,
+        state: middle.state,
+    };
+    let again = shoot(
+        &mut CpuBackend,
+        &[seed],
+        &ShootingOptions::default(),
+        &|_| {},
+    )
+    .expect("shoot")
+    .remove(0);
+    assert!(again.converged && again.iterations <= 2, "{again:?}");
+}
+
+#[test]
+fn a_continuation_range_the_wrong_way_round_is_refused_by_name() {
+    let options = ContinuationOptions {
+        range_rpm: (3000.0, 2000.0),
+        ..ContinuationOptions::default()
+    };
+    let err = options.validate().expect_err("reversed");
+    assert!(err.to_string().contains("--continue"), "{err}");
 }

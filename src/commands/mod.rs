@@ -1,6 +1,7 @@
 //! What each subcommand does, between the parsed arguments and the library.
 
 pub mod bench;
+pub mod branches;
 pub mod calibrate;
 pub mod compare;
 pub mod devices;

@@ -43,9 +43,9 @@ pub struct ModesArgs {
     pub output: OutputFlags,
 }
 
-/// `LOW:HIGH`, 0 < LOW < HIGH.
-fn speed_range(text: &str) -> Result<(f64, f64), InvalidParameter> {
-    let bad = || InvalidParameter::new("--speed", text, "LOW:HIGH in rpm, 0 < LOW < HIGH");
+/// `LOW:HIGH`, 0 < LOW < HIGH, of the option `flag`.
+pub fn speed_range(flag: &str, text: &str) -> Result<(f64, f64), InvalidParameter> {
+    let bad = || InvalidParameter::new(flag, text, "LOW:HIGH in rpm, 0 < LOW < HIGH");
     let (low, high) = text.split_once(':').ok_or_else(bad)?;
     let (low, high): (f64, f64) = (
         low.trim().parse().map_err(|_| bad())?,
@@ -80,7 +80,7 @@ fn orders(text: &str) -> Result<Vec<f64>, InvalidParameter> {
 pub fn run(args: &ModesArgs) -> Result<()> {
     let base = load_config(args.config.as_deref())?;
     base.validate().map_err(UsageError::from)?;
-    let range = speed_range(&args.speed).map_err(UsageError::from)?;
+    let range = speed_range("--speed", &args.speed).map_err(UsageError::from)?;
     let orders = orders(&args.orders).map_err(UsageError::from)?;
     let style = args.figures.style()?;
     let mut files = Vec::new();

@@ -16,7 +16,8 @@ use gearsweep::output::plot::{Mark, Panel, Plot, Series};
 use gearsweep::output::sweep_plot::model_colour;
 use gearsweep::sweep::grid::parse_numbers;
 use gearsweep::sweep::orbits::{
-    self, check_periodic, Crossing, Orbit, OrbitError, OrbitRow, ShootingOptions,
+    self, check_periodic, continue_branches, ContinuationOptions, Crossing, Orbit, OrbitError,
+    OrbitRow, ShootingOptions,
 };
 
 use crate::cli::{load_config, BackendChoice, FigureFlags, ModelChoice, OutputFlags, UsageError};
@@ -61,6 +62,18 @@ pub struct OrbitsArgs {
     /// 1e-5 µm).
     #[arg(long, value_enum, default_value = "cpu")]
     pub backend: BackendChoice,
+    /// Follow every orbit found at the --speed values along the speed, both
+    /// ways, by pseudo-arclength continuation within LOW:HIGH rpm (through
+    /// folds, along unstable parts; `branches` with --plot).
+    #[arg(long = "continue", value_name = "LOW:HIGH")]
+    pub continue_range: Option<String>,
+    /// The continuation's first step, rpm (it grows to 5 times this and
+    /// halves down to 1/2000 of it).
+    #[arg(long, value_name = "RPM", default_value_t = 10.0)]
+    pub step: f64,
+    /// Points per branch and direction at most.
+    #[arg(long, value_name = "N", default_value_t = 400)]
+    pub max_points: u32,
     /// Write the stability figure (the largest multiplier of the relative
     /// and of the common-mode block against the speed, per model) here.
     #[arg(long, value_name = "DIR")]
@@ -148,7 +161,48 @@ pub fn run(args: &OrbitsArgs) -> Result<()> {
     if let Some(width) = args.locate {
         print_crossings(&report.crossings, width);
     }
+    let branches = match &args.continue_range {
+        Some(text) => {
+            let range = super::modes::speed_range("--continue", text).map_err(UsageError::from)?;
+            let options = ContinuationOptions {
+                range_rpm: range,
+                step_rpm: args.step,
+                min_step_rpm: args.step / 2000.0,
+                max_step_rpm: 5.0 * args.step,
+                max_points: args.max_points,
+                tolerance_um: args.tolerance,
+                perturbation_um: args.perturbation,
+                ..ContinuationOptions::default()
+            };
+            let starts: Vec<(Config, Orbit)> = configs
+                .iter()
+                .zip(&report.rows)
+                .filter_map(|(c, r)| {
+                    r.orbit
+                        .clone()
+                        .filter(|o| o.converged)
+                        .map(|o| (c.clone(), o))
+                })
+                .collect();
+            let branches = continue_branches(&mut backend, &starts, &options, &progress).map_err(
+                |e| match e {
+                    OrbitError::Invalid(e) => anyhow::Error::from(UsageError::from(e)),
+                    other => anyhow::Error::from(other),
+                },
+            )?;
+            super::branches::print(&branches);
+            branches
+        }
+        None => Vec::new(),
+    };
     let mut files = Vec::new();
+    if let (Some(dir), false) = (&args.plot, branches.is_empty()) {
+        let plot = super::branches::plot(&branches, &configs, &args.model.variants());
+        for path in render(dir, "branches", &style, &plot)? {
+            outln!("  wrote {}", path.display());
+            files.push(path.display().to_string());
+        }
+    }
     if let Some(dir) = &args.plot {
         let plot = stability_plot(&report.rows, &report.crossings, args.model.variants());
         for path in render(dir, "orbit_stability", &style, &plot)? {
@@ -165,6 +219,7 @@ pub fn run(args: &OrbitsArgs) -> Result<()> {
         "options": report.options,
         "orbits": report.rows,
         "crossings": report.crossings,
+        "branches": branches,
         "files": files,
     }));
     Ok(())

@@ -31,9 +31,13 @@ use crate::integrate::Start;
 use crate::model::backlash::WmArgument;
 use crate::model::{Config, InvalidParameter, STATE_DIM};
 
+mod continuation;
 mod floquet;
 mod locate;
 
+pub use continuation::{
+    continue_branches, section_dte_um, Branch, BranchEvent, BranchPoint, ContinuationOptions,
+};
 pub use floquet::{floquet, Floquet, Loss, Multiplier};
 pub use locate::{locate, run, Crossing, OrbitReport, OrbitRow};
 

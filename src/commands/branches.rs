@@ -1,0 +1,113 @@
+//! What `gearsweep orbits --continue` prints and draws of its branches.
+
+use gearsweep::model::{Config, Variant};
+use gearsweep::output::plot::{Mark, Panel, Plot, Series};
+use gearsweep::output::series_style::{Dash, Stroke};
+use gearsweep::output::sweep_plot::model_colour;
+use gearsweep::sweep::orbits::{section_dte_um, Branch};
+
+use crate::commands::out::outln;
+
+pub fn print(branches: &[Branch]) {
+    outln!("  branches (pseudo-arclength continuation from each orbit found, both ways):");
+    for b in branches {
+        let speeds = b.points.iter().map(|p| p.speed_rpm);
+        let low = speeds.clone().fold(f64::INFINITY, f64::min);
+        let high = speeds.fold(f64::NEG_INFINITY, f64::max);
+        let stable = b.points.iter().filter(|p| p.stable()).count();
+        outln!(
+            "    {:<11} period {} {}  {:>4} points over {:.1}–{:.1} rpm ({} stable); stopped: {}",
+            b.model,
+            b.period,
+            if b.direction > 0 { "up  " } else { "down" },
+            b.points.len(),
+            low,
+            high,
+            stable,
+            b.stopped
+        );
+        for e in &b.events {
+            outln!("      {:>11.3} rpm  {}", e.speed_rpm, e.kind);
+        }
+    }
+}
+
+/// Per model, each branch's DTE on the section against the speed: solid
+/// where stable, dashed where unstable, with its folds and changes of
+/// stability as dots.
+pub fn plot(branches: &[Branch], configs: &[Config], models: &[Variant]) -> Plot {
+    let panels = models
+        .iter()
+        .map(|&model| {
+            let colour = model_colour(model);
+            let config = configs.iter().find(|c| c.run.model == model);
+            let mut series = Vec::new();
+            let mut events = Vec::new();
+            for b in branches.iter().filter(|b| b.model == model.name()) {
+                let Some(config) = config else { continue };
+                let q: Vec<(f64, f64, bool)> = b
+                    .points
+                    .iter()
+                    .map(|p| {
+                        (
+                            p.speed_rpm,
+                            section_dte_um(config, p.speed_rpm, &p.state),
+                            p.stable(),
+                        )
+                    })
+                    .collect();
+                // Contiguous runs of one stability, each sharing its end
+                // point with the next so the line is unbroken.
+                let mut start = 0;
+                for i in 1..=q.len() {
+                    if i == q.len() || q[i].2 != q[start].2 {
+                        let end = i.min(q.len() - 1);
+                        series.push(Series {
+                            name: String::new(),
+                            points: q[start..=end].iter().map(|&(x, y, _)| (x, y)).collect(),
+                            colour,
+                            mark: Mark::Stroke(Stroke {
+                                dash: if q[start].2 {
+                                    Dash::Solid
+                                } else {
+                                    Dash::Dashed
+                                },
+                                width_pt: 0.9,
+                                markers: None,
+                                phase: 0.0,
+                            }),
+                        });
+                        start = i;
+                    }
+                }
+                for e in &b.events {
+                    let at = q[e.between.0].1 + (q[e.between.1].1 - q[e.between.0].1) * 0.5;
+                    events.push((e.speed_rpm, at));
+                }
+            }
+            if let Some(first) = series.first_mut() {
+                first.name = "stable (solid), unstable (dashed)".to_string();
+            }
+            if !events.is_empty() {
+                series.push(Series {
+                    name: "fold or change of stability".to_string(),
+                    points: events,
+                    colour: [0, 0, 0],
+                    mark: Mark::Dots(2.0),
+                });
+            }
+            Panel {
+                caption: format!("{} model", model.name()),
+                series,
+                ..Panel::default()
+            }
+        })
+        .collect();
+    Plot {
+        title: "Branches of periodic orbits: the DTE on the Poincaré section".to_string(),
+        x_label: "input speed n, rpm".to_string(),
+        y_label: "q on the section, µm".to_string(),
+        panels,
+        ..Plot::default()
+    }
+}
