@@ -244,15 +244,12 @@ def test_errors_carry_the_cli_messages(tmp_path):
 
 def test_ctrl_c_stops_the_sweep_and_the_next_one_runs(tmp_path):
     path = tmp_path / "stopped.mcap"
-    # 800 members in many chunks, about 3 s whole on two cores: the stop at
-    # 0.5 s leaves most of it (with 50 + 50 cycles, 1.4 s whole, one CI run
-    # in many saw the sweep end before the stop was seen).
-    axes = {"speed": (2000, 9990, 10)}
+    axes = {"speed": (2000, 9990, 10)}  # 800 members, many chunks
     timer = threading.Timer(0.5, os.kill, (os.getpid(), signal.SIGINT))
     clock = time.monotonic()
     timer.start()
     with pytest.raises(KeyboardInterrupt) as stopped:
-        g.sweep(axes=axes, backend="cpu", out=path, progress=False, cycles=100, transient=100)
+        g.sweep(axes=axes, backend="cpu", out=path, progress=False, cycles=50, transient=50)
     seconds = time.monotonic() - clock
     timer.cancel()
     assert "interrupted: kept" in str(stopped.value)
