@@ -477,7 +477,8 @@ def modes(model="all", config=None, *, orders=(0.5, 1, 2, 3), speed_range=(2000,
 
 def orbits(speeds, model="improved", config=None, *, periods=(1,), tolerance=1e-8,
            perturbation=1e-5, iterations=30, locate=None, transient=None,
-           steps_per_cycle=None, backend="cpu"):
+           steps_per_cycle=None, backend="cpu", continue_range=None, step=10.0,
+           max_points=400):
     """Periodic orbits shot from the attractor at each speed (rpm) for each
     model, as `gearsweep orbits`: Newton on the stroboscopic map, the
     Floquet multipliers, and with `locate=W` (rpm) each change of stability
@@ -489,7 +490,11 @@ def orbits(speeds, model="improved", config=None, *, periods=(1,), tolerance=1e-
     and µm per mesh period), `floquet` (`multipliers`, `relative`, `common`
     — each a list of {re, im, modulus} —, `stable`, `largest`, `loss`),
     `step_sensitivity` and `failure`); `crossings` (`speed_rpm`,
-    `bracket_rpm`, `period`, `stable_below`, `loss`, `leading`); and
+    `bracket_rpm`, `period`, `stable_below`, `loss`, `leading`);
+    `branches` with `continue_range=(low, high)` (rpm): each converged
+    orbit followed both ways by pseudo-arclength continuation, first step
+    `step` rpm (`model`, `period`, `direction`, `points` — each with
+    `speed_rpm`, `state`, `floquet`, `smooth` —, `events`, `stopped`); and
     `largest`, a numpy array of the largest |μ| per row (NaN where no orbit
     converged). An orbit whose Newton iteration did not converge has
     `converged` False and is never called found (docs/MODEL.md, "Periodic
@@ -500,6 +505,8 @@ def orbits(speeds, model="improved", config=None, *, periods=(1,), tolerance=1e-
         _native.orbits_json, config_json, config_path, _models(model), speeds,
         [int(n) for n in periods], float(tolerance), float(perturbation), int(iterations),
         None if locate is None else float(locate), transient, steps_per_cycle, backend,
+        None if continue_range is None else (float(continue_range[0]), float(continue_range[1])),
+        float(step), int(max_points),
     ))
     report["largest"] = np.array([
         r["orbit"]["floquet"]["largest"]

@@ -6,7 +6,9 @@ use pyo3::prelude::*;
 
 use gearsweep::analysis::modes::report;
 use gearsweep::model::InvalidParameter;
-use gearsweep::sweep::orbits::{self, OrbitError, ShootingOptions};
+use gearsweep::sweep::orbits::{
+    self, Afterwards, ContinuationOptions, OrbitError, ShootingOptions,
+};
 
 use crate::run::with_backend;
 use crate::setup::{self, Failure};
@@ -58,7 +60,7 @@ pub fn modes_json(
 #[pyfunction]
 #[pyo3(signature = (config_json=None, config_path=None, models=vec!["improved".to_string()], speeds=Vec::new(),
     periods=vec![1], tolerance=1.0e-8, perturbation=1.0e-5, iterations=30, locate=None, transient=None,
-    steps_per_cycle=None, backend="cpu".to_string()))]
+    steps_per_cycle=None, backend="cpu".to_string(), continue_range=None, step=10.0, max_points=400))]
 #[allow(clippy::too_many_arguments)]
 pub fn orbits_json(
     py: Python<'_>,
@@ -74,6 +76,9 @@ pub fn orbits_json(
     transient: Option<u32>,
     steps_per_cycle: Option<u32>,
     backend: String,
+    continue_range: Option<(f64, f64)>,
+    step: f64,
+    max_points: u32,
 ) -> PyResult<String> {
     let (mut base, _) = setup::load_study(&source(config_json, config_path)).map_err(raise)?;
     if let Some(n) = transient {
@@ -103,9 +108,22 @@ pub fn orbits_json(
         max_iterations: iterations,
         perturbation_um: perturbation,
     };
+    let then = Afterwards {
+        locate_to: locate,
+        continuation: continue_range.map(|range_rpm| ContinuationOptions {
+            range_rpm,
+            step_rpm: step,
+            min_step_rpm: step / 2000.0,
+            max_step_rpm: 5.0 * step,
+            max_points,
+            tolerance_um: tolerance,
+            perturbation_um: perturbation,
+            ..ContinuationOptions::default()
+        }),
+    };
     let ran = py.detach(|| {
         with_backend(&backend, |b, _| {
-            orbits::run(b, &configs, &options, locate, &|_| {}).map_err(|e| match e {
+            orbits::run(b, &configs, &options, &then, &|_| {}).map_err(|e| match e {
                 OrbitError::Invalid(e) => Failure::from(e),
                 other => Failure::Other(other.to_string()),
             })

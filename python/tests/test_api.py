@@ -383,6 +383,15 @@ def test_modes_and_orbits_equal_the_cli_reports():
     assert report["largest"][0] < 1 < report["largest"][1]
 
 
+def test_orbits_continue_a_branch_as_the_cli_does():
+    report = g.orbits(2500, model="traditional", continue_range=(2400, 3000))
+    cli = json.loads(run_cli("orbits", "--model", "traditional", "--speed", "2500",
+                             "--continue", "2400:3000", "--json").stdout)
+    assert report["branches"] == cli["branches"]
+    up = [b for b in report["branches"] if b["direction"] == 1][0]
+    assert any(e["kind"].startswith("period doubling") for e in up["events"])
+
+
 def test_orbits_refuse_a_period_of_zero_by_name():
     with pytest.raises(g.InvalidParameterError, match="--period"):
         g.orbits(3000, model="traditional", periods=[0])

@@ -16,8 +16,8 @@ use gearsweep::output::plot::{Mark, Panel, Plot, Series};
 use gearsweep::output::sweep_plot::model_colour;
 use gearsweep::sweep::grid::parse_numbers;
 use gearsweep::sweep::orbits::{
-    self, check_periodic, continue_branches, ContinuationOptions, Crossing, Orbit, OrbitError,
-    OrbitRow, ShootingOptions,
+    self, check_periodic, Afterwards, ContinuationOptions, Crossing, Orbit, OrbitError, OrbitRow,
+    ShootingOptions,
 };
 
 use crate::cli::{load_config, BackendChoice, FigureFlags, ModelChoice, OutputFlags, UsageError};
@@ -151,53 +151,39 @@ pub fn run(args: &OrbitsArgs) -> Result<()> {
     let started = std::time::Instant::now();
     let progress = Progress::new();
     let progress = |steps: u64| progress.add(steps);
-    let report = orbits::run(&mut backend, &configs, &options, args.locate, &progress).map_err(
-        |e| match e {
+    let continuation = match &args.continue_range {
+        Some(text) => Some(ContinuationOptions {
+            range_rpm: super::modes::speed_range("--continue", text).map_err(UsageError::from)?,
+            step_rpm: args.step,
+            min_step_rpm: args.step / 2000.0,
+            max_step_rpm: 5.0 * args.step,
+            max_points: args.max_points,
+            tolerance_um: args.tolerance,
+            perturbation_um: args.perturbation,
+            ..ContinuationOptions::default()
+        }),
+        None => None,
+    };
+    let then = Afterwards {
+        locate_to: args.locate,
+        continuation,
+    };
+    let report =
+        orbits::run(&mut backend, &configs, &options, &then, &progress).map_err(|e| match e {
             OrbitError::Invalid(e) => anyhow::Error::from(UsageError::from(e)),
             other => anyhow::Error::from(other),
-        },
-    )?;
+        })?;
     print_orbits(&report.rows);
     if let Some(width) = args.locate {
         print_crossings(&report.crossings, width);
     }
-    let branches = match &args.continue_range {
-        Some(text) => {
-            let range = super::modes::speed_range("--continue", text).map_err(UsageError::from)?;
-            let options = ContinuationOptions {
-                range_rpm: range,
-                step_rpm: args.step,
-                min_step_rpm: args.step / 2000.0,
-                max_step_rpm: 5.0 * args.step,
-                max_points: args.max_points,
-                tolerance_um: args.tolerance,
-                perturbation_um: args.perturbation,
-                ..ContinuationOptions::default()
-            };
-            let starts: Vec<(Config, Orbit)> = configs
-                .iter()
-                .zip(&report.rows)
-                .filter_map(|(c, r)| {
-                    r.orbit
-                        .clone()
-                        .filter(|o| o.converged)
-                        .map(|o| (c.clone(), o))
-                })
-                .collect();
-            let branches = continue_branches(&mut backend, &starts, &options, &progress).map_err(
-                |e| match e {
-                    OrbitError::Invalid(e) => anyhow::Error::from(UsageError::from(e)),
-                    other => anyhow::Error::from(other),
-                },
-            )?;
-            super::branches::print(&branches);
-            branches
-        }
-        None => Vec::new(),
-    };
+    if then.continuation.is_some() {
+        super::branches::print(&report.branches);
+    }
+    let branches = &report.branches;
     let mut files = Vec::new();
     if let (Some(dir), false) = (&args.plot, branches.is_empty()) {
-        let plot = super::branches::plot(&branches, &configs, &args.model.variants());
+        let plot = super::branches::plot(branches, &configs, &args.model.variants());
         for path in render(dir, "branches", &style, &plot)? {
             outln!("  wrote {}", path.display());
             files.push(path.display().to_string());
@@ -219,7 +205,7 @@ pub fn run(args: &OrbitsArgs) -> Result<()> {
         "options": report.options,
         "orbits": report.rows,
         "crossings": report.crossings,
-        "branches": branches,
+        "branches": report.branches,
         "files": files,
     }));
     Ok(())

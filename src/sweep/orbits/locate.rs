@@ -3,6 +3,7 @@
 
 use serde::Serialize;
 
+use super::continuation::{continue_branches, Branch, ContinuationOptions};
 use super::{
     attractor_seeds, check_periodic, shoot, Loss, Multiplier, Orbit, OrbitError, Seed,
     ShootingOptions,
@@ -204,20 +205,35 @@ pub struct OrbitReport {
     pub rows: Vec<OrbitRow>,
     /// With a width to locate to: the changes of stability.
     pub crossings: Vec<Crossing>,
+    /// With continuation: every converged orbit's branch, both ways.
+    pub branches: Vec<Branch>,
 }
 
-/// Seeds every configuration on its attractor, shoots them all, and with
-/// `locate` (a width, rpm) locates the changes of stability between
-/// neighbours (`configs` in their order: one model's speeds after
-/// another's).
+/// What an orbits run does after shooting.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Afterwards {
+    /// Locate the changes of stability between neighbours to this width, rpm.
+    pub locate_to: Option<f64>,
+    /// Continue every converged orbit along the speed.
+    pub continuation: Option<ContinuationOptions>,
+}
+
+/// Seeds every configuration on its attractor, shoots them all, and as
+/// `then` says locates the changes of stability between neighbours
+/// (`configs` in their order: one model's speeds after another's) and
+/// continues each converged orbit.
 pub fn run(
     backend: &mut dyn Backend,
     configs: &[Config],
     options: &ShootingOptions,
-    locate_to: Option<f64>,
+    then: &Afterwards,
     progress: &(dyn Fn(u64) + Sync),
 ) -> Result<OrbitReport, OrbitError> {
+    let locate_to = then.locate_to;
     options.validate()?;
+    if let Some(c) = &then.continuation {
+        c.validate()?;
+    }
     if let Some(width) = locate_to {
         if !(width.is_finite() && width > 0.0) {
             return Err(InvalidParameter::new("--locate", width, "a width in rpm > 0").into());
@@ -249,9 +265,26 @@ pub fn run(
         }
         None => Vec::new(),
     };
+    let branches = match &then.continuation {
+        Some(c) => {
+            let starts: Vec<(Config, Orbit)> = configs
+                .iter()
+                .zip(&rows)
+                .filter_map(|(k, r)| {
+                    r.orbit
+                        .clone()
+                        .filter(|o| o.converged)
+                        .map(|o| (k.clone(), o))
+                })
+                .collect();
+            continue_branches(backend, &starts, c, progress)?
+        }
+        None => Vec::new(),
+    };
     Ok(OrbitReport {
         options: options.clone(),
         rows,
         crossings,
+        branches,
     })
 }

@@ -39,7 +39,7 @@ pub use continuation::{
     continue_branches, section_dte_um, Branch, BranchEvent, BranchPoint, ContinuationOptions,
 };
 pub use floquet::{floquet, Floquet, Loss, Multiplier};
-pub use locate::{locate, run, Crossing, OrbitReport, OrbitRow};
+pub use locate::{locate, run, Afterwards, Crossing, OrbitReport, OrbitRow};
 
 type Matrix10 = SMatrix<f64, 10, 10>;
 type Vector10 = SVector<f64, 10>;
