@@ -7,8 +7,8 @@ use gearsweep::backend::cpu::CpuBackend;
 use gearsweep::model::backlash::WmArgument;
 use gearsweep::model::{Config, Params, Variant};
 use gearsweep::sweep::orbits::{
-    attractor_seeds, continue_branches, locate, shoot, ContinuationOptions, Loss, Orbit, Seed,
-    ShootingOptions,
+    attractor_seeds, continue_branches, locate, run, shoot, Afterwards, ContinuationOptions, Loss,
+    Orbit, Seed, ShootingOptions,
 };
 
 fn config(model: Variant, speed_rpm: f64) -> Config {
@@ -263,4 +263,46 @@ fn a_continuation_range_the_wrong_way_round_is_refused_by_name() {
     };
     let err = options.validate().expect_err("reversed");
     assert!(err.to_string().contains("--continue"), "{err}");
+}
+
+/// At a period doubling the switch finds a period-2 orbit and continues
+/// it, saying how far from the period-1 orbit it starts: at the
+/// traditional model's doubling (2924.06 rpm) the transient past it
+/// settles on a period-2 orbit ~10 µm from the period-1 orbit — another
+/// period-2 orbit than the one the doubling gives birth to, and the output
+/// says so by its distance.
+#[test]
+fn switching_at_a_period_doubling_continues_a_period_two_branch() {
+    let start = config(Variant::Traditional, 2500.0);
+    let mut backend = CpuBackend;
+    let then = Afterwards {
+        locate_to: None,
+        continuation: Some(ContinuationOptions {
+            range_rpm: (2400.0, 3100.0),
+            ..ContinuationOptions::default()
+        }),
+        switch_at_doubling: true,
+    };
+    let report = run(
+        &mut backend,
+        &[start],
+        &ShootingOptions::default(),
+        &then,
+        &|_| {},
+    )
+    .expect("run");
+    let doubled: Vec<_> = report.branches.iter().filter(|b| b.period == 2).collect();
+    assert_eq!(
+        doubled.len(),
+        2,
+        "{:?}",
+        report
+            .branches
+            .iter()
+            .map(|b| (b.period, &b.stopped))
+            .collect::<Vec<_>>()
+    );
+    let origin = doubled[0].origin.as_ref().expect("an origin");
+    assert!(origin.contains("doubling at 2924.0"), "{origin}");
+    assert!(doubled.iter().all(|b| b.points.len() > 5));
 }

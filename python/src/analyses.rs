@@ -120,6 +120,7 @@ pub fn orbits_json(
             perturbation_um: perturbation,
             ..ContinuationOptions::default()
         }),
+        switch_at_doubling: false,
     };
     let ran = py.detach(|| {
         with_backend(&backend, |b, _| {

@@ -26,6 +26,9 @@ pub fn print(branches: &[Branch]) {
             stable,
             b.stopped
         );
+        if let Some(origin) = &b.origin {
+            outln!("      {origin}");
+        }
         for e in &b.events {
             outln!("      {:>11.3} rpm  {}", e.speed_rpm, e.kind);
         }

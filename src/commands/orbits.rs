@@ -71,6 +71,10 @@ pub struct OrbitsArgs {
     /// halves down to 1/2000 of it).
     #[arg(long, value_name = "RPM", default_value_t = 10.0)]
     pub step: f64,
+    /// With --continue: at each located period doubling switch to the
+    /// doubled orbit and continue it too.
+    #[arg(long)]
+    pub switch: bool,
     /// Points per branch and direction at most.
     #[arg(long, value_name = "N", default_value_t = 400)]
     pub max_points: u32,
@@ -167,6 +171,7 @@ pub fn run(args: &OrbitsArgs) -> Result<()> {
     let then = Afterwards {
         locate_to: args.locate,
         continuation,
+        switch_at_doubling: args.switch,
     };
     let report =
         orbits::run(&mut backend, &configs, &options, &then, &progress).map_err(|e| match e {

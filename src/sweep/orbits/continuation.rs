@@ -29,7 +29,7 @@ use serde::Serialize;
 use super::floquet::{floquet, Floquet, Loss};
 use super::locate::locate;
 use super::{
-    full, iteration_jobs, plan_for, reduced, residual, scale, Matrix10, Orbit, OrbitError,
+    full, iteration_jobs, plan_for, reduced, residual, scale, Matrix10, Orbit, OrbitError, Seed,
     ShootingOptions, Vector10,
 };
 use crate::model::{Config, InvalidParameter, STATE_DIM};
@@ -158,6 +158,12 @@ pub struct Branch {
     pub events: Vec<BranchEvent>,
     /// Why it ended.
     pub stopped: String,
+    /// For a branch switched to at a period doubling: where, and how far
+    /// its first point lies from the period-n orbit there (µm, the
+    /// section's largest component): near zero for the orbit the doubling
+    /// gives birth to, larger for another period-2n orbit the transient
+    /// found.
+    pub origin: Option<String>,
 }
 
 /// A branch being followed: its config (the speed set per job), its last
@@ -278,6 +284,7 @@ pub fn continue_branches(
                     points: vec![first],
                     events: Vec::new(),
                     stopped: String::new(),
+                    origin: None,
                 },
                 prediction: y,
                 iterate: y,
@@ -609,4 +616,95 @@ pub fn section_dte_um(config: &Config, speed_rpm: f64, state: &[f64; STATE_DIM])
     let ex = crate::model::excitation(0.0, &phases, &p);
     let s = crate::model::State::<f64>::from_column_slice(state);
     crate::model::evaluate(&s, &ex, &p).1.dte_um
+}
+
+/// Where a period doubling was located on `branch` (of `config`'s model):
+/// the doubled orbit at the first unstable point past it, shot for period
+/// 2n from where the transient settles after the period-n orbit is moved
+/// along the eigenvector of its multiplier nearest −1 by 0.1 and by 1 µm;
+/// None where every attempt settled back on the period-n orbit or on no
+/// period-2n orbit (a subcritical doubling, whose doubled orbit is
+/// unstable, is not found this way).
+pub fn doubled_orbit(
+    backend: &mut dyn Backend,
+    config: &Config,
+    branch: &Branch,
+    event: &BranchEvent,
+    options: &ContinuationOptions,
+    progress: &(dyn Fn(u64) + Sync),
+) -> Result<Option<(Config, Orbit, String)>, OrbitError> {
+    let (i, j) = event.between;
+    let Some(point) = [i, j]
+        .into_iter()
+        .map(|k| &branch.points[k])
+        .find(|p| p.smooth && !p.stable())
+    else {
+        return Ok(None);
+    };
+    let mut at = config.clone();
+    at.run.speed_rpm = point.speed_rpm;
+    let x = reduced(&point.state);
+    let h = options.perturbation_um;
+    let jobs = iteration_jobs(&at, &x, h, 0);
+    let plan = plan_for(&at, branch.period);
+    let records = backend.integrate(&jobs, &plan, progress)?;
+    let finals: Vec<_> = records.iter().map(|r| r.final_state).collect();
+    let Some((_, monodromy)) = super::map_and_jacobian(&finals, h) else {
+        return Ok(None);
+    };
+    // The eigenvector of the multiplier −1: the null vector of J + I.
+    let svd = (monodromy + Matrix10::identity()).svd(false, true);
+    let v_t = svd.v_t.expect("invariant: asked for V");
+    let smallest = (0..10)
+        .min_by(|&a, &b| svd.singular_values[a].total_cmp(&svd.singular_values[b]))
+        .unwrap_or(0);
+    let v: Vector10 = v_t.row(smallest).transpose();
+    // Past a supercritical doubling the doubled orbit attracts: the
+    // transient from the period-n orbit moved along v settles on it (and
+    // Newton on P²ⁿ straight from there would as soon find the period-n
+    // orbit, which is a fixed point of P²ⁿ too, its multiplier near +1).
+    let starts: Vec<MemberJob> = [0.1, 1.0]
+        .into_iter()
+        .enumerate()
+        .map(|(k, e)| {
+            let mut job = iteration_jobs(&at, &(x + v * e), h, k as u64).swap_remove(0);
+            job.spec.start = k as u32;
+            job
+        })
+        .collect();
+    let mut settle = at.clone();
+    settle.run.recorded_cycles = 1;
+    let plan = crate::sweep::RunPlan::new(&settle, 1, 100);
+    let settled = backend.integrate(&starts, &plan, progress)?;
+    let seeds: Vec<Seed> = settled
+        .iter()
+        .filter_map(|r| r.final_state)
+        .map(|mut state| {
+            state[5] = 0.0;
+            state[11] = 0.0;
+            Seed {
+                config: at.clone(),
+                state,
+            }
+        })
+        .collect();
+    let shooting = ShootingOptions {
+        periods: vec![2 * branch.period],
+        tolerance_um: options.tolerance_um,
+        max_iterations: 30,
+        perturbation_um: h,
+    };
+    let found = super::shoot(backend, &seeds, &shooting, progress)?;
+    // A fixed point of P²ⁿ that is the period-n orbit is no new orbit.
+    let doubled = found.into_iter().find(|o| {
+        o.converged && residual(&reduced(&o.state), &x) > 1.0e3 * options.tolerance_um.max(1e-9)
+    });
+    Ok(doubled.map(|o| {
+        let distance = residual(&reduced(&o.state), &x);
+        let origin = format!(
+            "switched from the period-{} branch at {:.3} rpm (doubling at {:.3} rpm); its first point lies {distance:.3} µm from the period-{} orbit there",
+            branch.period, point.speed_rpm, event.speed_rpm, branch.period
+        );
+        (at, o, origin)
+    }))
 }

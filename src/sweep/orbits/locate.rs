@@ -3,7 +3,7 @@
 
 use serde::Serialize;
 
-use super::continuation::{continue_branches, Branch, ContinuationOptions};
+use super::continuation::{continue_branches, doubled_orbit, Branch, ContinuationOptions};
 use super::{
     attractor_seeds, check_periodic, shoot, Loss, Multiplier, Orbit, OrbitError, Seed,
     ShootingOptions,
@@ -216,6 +216,9 @@ pub struct Afterwards {
     pub locate_to: Option<f64>,
     /// Continue every converged orbit along the speed.
     pub continuation: Option<ContinuationOptions>,
+    /// At each located period doubling of a continued branch, switch to
+    /// the doubled orbit and continue it too (one level).
+    pub switch_at_doubling: bool,
 }
 
 /// Seeds every configuration on its attractor, shoots them all, and as
@@ -277,7 +280,36 @@ pub fn run(
                         .map(|o| (k.clone(), o))
                 })
                 .collect();
-            continue_branches(backend, &starts, c, progress)?
+            let mut branches = continue_branches(backend, &starts, c, progress)?;
+            if then.switch_at_doubling {
+                let mut doubled = Vec::new();
+                let mut origins = Vec::new();
+                for b in &branches {
+                    let Some(config) = configs.iter().find(|k| k.run.model.name() == b.model)
+                    else {
+                        continue;
+                    };
+                    for e in b
+                        .events
+                        .iter()
+                        .filter(|e| e.kind.starts_with("period doubling"))
+                    {
+                        if let Some((k, o, origin)) =
+                            doubled_orbit(backend, config, b, e, c, progress)?
+                        {
+                            doubled.push((k, o));
+                            origins.push(origin);
+                        }
+                    }
+                }
+                // Both directions of each start, in the order of the starts.
+                let mut switched = continue_branches(backend, &doubled, c, progress)?;
+                for (k, b) in switched.iter_mut().enumerate() {
+                    b.origin = origins.get(k / 2).cloned();
+                }
+                branches.extend(switched);
+            }
+            branches
         }
         None => Vec::new(),
     };

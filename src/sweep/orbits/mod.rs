@@ -36,7 +36,8 @@ mod floquet;
 mod locate;
 
 pub use continuation::{
-    continue_branches, section_dte_um, Branch, BranchEvent, BranchPoint, ContinuationOptions,
+    continue_branches, doubled_orbit, section_dte_um, Branch, BranchEvent, BranchPoint,
+    ContinuationOptions,
 };
 pub use floquet::{floquet, Floquet, Loss, Multiplier};
 pub use locate::{locate, run, Afterwards, Crossing, OrbitReport, OrbitRow};
