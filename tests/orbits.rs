@@ -2,6 +2,8 @@
 //! the modes' eigenvalues, the subspace orbits an independent shooting code
 //! found, the attractor a stable orbit coincides with, and refusals.
 
+mod common;
+
 use gearsweep::analysis::modes::{jacobian, ContactState};
 use gearsweep::backend::cpu::CpuBackend;
 use gearsweep::model::backlash::WmArgument;
@@ -305,4 +307,58 @@ fn switching_at_a_period_doubling_continues_a_period_two_branch() {
     let origin = doubled[0].origin.as_ref().expect("an origin");
     assert!(origin.contains("doubling at 2924.0"), "{origin}");
     assert!(doubled.iter().all(|b| b.points.len() > 5));
+}
+
+/// `orbits --out`: the orbits, the branch points and the events in the
+/// record, one message each, readable by the mcap crate.
+#[test]
+fn the_record_holds_every_orbit_branch_point_and_event() {
+    let start = config(Variant::Traditional, 2500.0);
+    let then = Afterwards {
+        locate_to: None,
+        continuation: Some(ContinuationOptions {
+            range_rpm: (2400.0, 3000.0),
+            ..ContinuationOptions::default()
+        }),
+        switch_at_doubling: false,
+    };
+    let report = run(
+        &mut CpuBackend,
+        std::slice::from_ref(&start),
+        &ShootingOptions::default(),
+        &then,
+        &|_| {},
+    )
+    .expect("run");
+    let path = common::scratch("orbit-record").join("orbits.mcap");
+    let provenance = gearsweep::output::run_file::Provenance {
+        command_line: "test".to_string(),
+        backend: "cpu".to_string(),
+        adapter: "test".to_string(),
+        precision: "f64".to_string(),
+        start_time: String::new(),
+        end_time: String::new(),
+    };
+    gearsweep::output::orbit_file::write_orbits(
+        &path,
+        &report,
+        &[start],
+        &provenance,
+        gearsweep::output::recorder::Compression::Zstd,
+    )
+    .expect("write");
+    let bytes = std::fs::read(&path).expect("read");
+    let mut counts = std::collections::BTreeMap::new();
+    for message in mcap::MessageStream::new(&bytes).expect("mcap") {
+        let message = message.expect("a message");
+        *counts
+            .entry(message.channel.topic.clone())
+            .or_insert(0usize) += 1;
+    }
+    let points: usize = report.branches.iter().map(|b| b.points.len()).sum();
+    let events: usize = report.branches.iter().map(|b| b.events.len()).sum();
+    assert_eq!(counts.get("/orbits/orbit"), Some(&1));
+    assert_eq!(counts.get("/orbits/branch"), Some(&points));
+    assert_eq!(counts.get("/orbits/event").copied().unwrap_or(0), events);
+    assert!(events >= 1);
 }

@@ -78,6 +78,10 @@ pub struct OrbitsArgs {
     /// Points per branch and direction at most.
     #[arg(long, value_name = "N", default_value_t = 400)]
     pub max_points: u32,
+    /// Write the MCAP record (`/orbits/orbit`, `/orbits/branch`,
+    /// `/orbits/event`; docs/OUTPUT.md) here.
+    #[arg(long, value_name = "FILE.mcap")]
+    pub out: Option<PathBuf>,
     /// Write the stability figure (the largest multiplier of the relative
     /// and of the common-mode block against the speed, per model) here.
     #[arg(long, value_name = "DIR")]
@@ -153,6 +157,11 @@ pub fn run(args: &OrbitsArgs) -> Result<()> {
     let configs = configs(args)?;
     let (mut backend, _) = super::open_backend(args.backend)?;
     let started = std::time::Instant::now();
+    let start_time = gearsweep::output::run_file::now_utc();
+    let compression = super::compression()?;
+    if let Some(out) = &args.out {
+        gearsweep::output::recorder::check_target(out).map_err(|e| UsageError(e.to_string()))?;
+    }
     let progress = Progress::new();
     let progress = |steps: u64| progress.add(steps);
     let continuation = match &args.continue_range {
@@ -187,6 +196,33 @@ pub fn run(args: &OrbitsArgs) -> Result<()> {
     }
     let branches = &report.branches;
     let mut files = Vec::new();
+    if let Some(out) = &args.out {
+        let info = gearsweep::sweep::Backend::info(&backend);
+        let provenance = gearsweep::output::run_file::Provenance {
+            command_line: super::command_line(),
+            backend: info.backend,
+            adapter: info.adapter,
+            precision: info.precision,
+            start_time: start_time.clone(),
+            end_time: gearsweep::output::run_file::now_utc(),
+        };
+        let written = gearsweep::output::orbit_file::write_orbits(
+            out,
+            &report,
+            &configs,
+            &provenance,
+            compression,
+        )?;
+        let events: usize = report.branches.iter().map(|b| b.events.len()).sum();
+        let points: usize = report.branches.iter().map(|b| b.points.len()).sum();
+        outln!(
+            "  wrote {} ({} /orbits/orbit, {points} /orbits/branch, {} /orbits/event)",
+            written.display(),
+            report.rows.iter().filter(|r| r.orbit.is_some()).count(),
+            events + report.crossings.len()
+        );
+        files.push(written.display().to_string());
+    }
     if let (Some(dir), false) = (&args.plot, branches.is_empty()) {
         let plot = super::branches::plot(branches, &configs, &args.model.variants());
         for path in render(dir, "branches", &style, &plot)? {

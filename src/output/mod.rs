@@ -6,6 +6,7 @@ pub mod figure;
 pub mod foxglove;
 pub mod kept;
 pub mod lock;
+pub mod orbit_file;
 pub mod plot;
 pub mod reader;
 pub mod recorded_sweep;

@@ -291,6 +291,76 @@ proto_message! {
 }
 
 proto_message! {
+    /// `/orbits/orbit`: the periodic orbit shot from the attractor at one
+    /// speed of one model (`gearsweep orbits --out`), at log time = the speed
+    /// in seconds.
+    PeriodicOrbit {
+        model: String = "1" as string,
+        speed_rpm: f64 = "2" as double,
+        /// Mesh cycles; the last tried where it did not converge.
+        period: u32 = "3" as uint32,
+        converged: bool = "4" as bool,
+        iterations: u32 = "5" as uint32,
+        /// max |Pⁿ(x) − x|, µm (rates over 2π).
+        residual_um: f64 = "6" as double,
+        stable: bool = "7" as bool,
+        /// The largest Floquet multiplier's modulus, and that of the relative
+        /// and the common-mode block (−1 where the monodromy does not split).
+        largest_multiplier: f64 = "8" as double,
+        relative_largest: f64 = "9" as double,
+        common_largest: f64 = "10" as double,
+        /// "fold", "period_doubling", "neimark_sacker", "symmetry_breaking" or "".
+        loss: String = "11" as string,
+        /// Every multiplier, largest modulus first: real and imaginary parts.
+        multiplier_re: Vec<f64> = "12" as repeated double,
+        multiplier_im: Vec<f64> = "13" as repeated double,
+        /// The section state [x1, y1, x2, y2, r, m, and their rates], µm and
+        /// µm per mesh period, m and m′ zero.
+        state: Vec<f64> = "14" as repeated double,
+        /// How far the largest |μ| moves with ten times the differences'
+        /// step (−1 where not measured).
+        step_change: f64 = "15" as double,
+    }
+}
+
+proto_message! {
+    /// `/orbits/branch`: one point of a continued branch of periodic orbits,
+    /// at log time = its speed in seconds.
+    OrbitBranchPoint {
+        /// Which branch of the file (in the order they were continued).
+        branch: u32 = "1" as uint32,
+        model: String = "2" as string,
+        period: u32 = "3" as uint32,
+        /// +1 continued towards higher speeds from its start, −1 lower.
+        direction: i32 = "4" as int32,
+        speed_rpm: f64 = "5" as double,
+        /// The DTE q on the section, µm.
+        dte_um: f64 = "6" as double,
+        stable: bool = "7" as bool,
+        largest_multiplier: f64 = "8" as double,
+        /// False where the multipliers measured a contact switch's jump.
+        smooth: bool = "9" as bool,
+        state: Vec<f64> = "10" as repeated double,
+    }
+}
+
+proto_message! {
+    /// `/orbits/event`: a fold, a change of stability or a discontinuity of
+    /// the map, on a branch or between neighbouring speeds, at log time =
+    /// its speed in seconds.
+    OrbitEvent {
+        /// The branch it lies on; 0 with `source` "bisection".
+        branch: u32 = "1" as uint32,
+        model: String = "2" as string,
+        period: u32 = "3" as uint32,
+        kind: String = "4" as string,
+        speed_rpm: f64 = "5" as double,
+        /// "branch" (continuation) or "bisection" (`--locate`).
+        source: String = "6" as string,
+    }
+}
+
+proto_message! {
     /// `/sweep/poincare`: one member's last K Poincaré points.
     MemberPoincare {
         index: u64 = "1" as uint64,
