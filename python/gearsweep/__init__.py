@@ -57,6 +57,29 @@ def _call(function, *args, **kwargs):
         raise InvalidParameterError(*error.args) from None
 
 
+_U32 = 2**32 - 1
+_U64 = 2**64 - 1
+
+
+def _counts(_bound=_U32, **values):
+    """Each of the keyword arguments that is not None as an int in
+    0…`_bound` (the native layer's u32 or u64), or an InvalidParameterError
+    naming it."""
+    out = {}
+    for name, value in values.items():
+        if value is None:
+            out[name] = None
+            continue
+        if isinstance(value, bool) or not isinstance(value, (int, np.integer)):
+            raise InvalidParameterError(
+                f"invalid parameter {name} = {value!r}: allowed a whole number from 0 to {_bound}")
+        if not 0 <= int(value) <= _bound:
+            raise InvalidParameterError(
+                f"invalid parameter {name} = {value}: allowed a whole number from 0 to {_bound}")
+        out[name] = int(value)
+    return out
+
+
 def _config_args(config):
     """(config_json, config_path) for a dict, a path or None."""
     if config is None:
@@ -390,6 +413,8 @@ def simulate(model=None, speed=None, config=None, *, ra=None, dim=None, cycles=N
     `transient`, `steps_per_cycle` override it as the CLI's flags do;
     `lyapunov=True` adds the largest Lyapunov exponent to the summary;
     `out=` writes the MCAP record. Returns a `Simulation`."""
+    counts = _counts(cycles=cycles, transient=transient, steps_per_cycle=steps_per_cycle)
+    cycles, transient, steps_per_cycle = (counts[k] for k in ("cycles", "transient", "steps_per_cycle"))
     config_json, config_path = _config_args(config)
     command = _command_line("simulate", dict(model=model, speed=speed, config=config, ra=ra, dim=dim,
                                               cycles=cycles, transient=transient, out=out))
@@ -421,6 +446,16 @@ def sweep(axes=None, model="improved", backend="auto", *, initial=None, initial_
     the tqdm bar, a callable `progress(steps, total)` gets the member-steps
     done since its last call before each chunk and at the end. Returns a
     `SweepResult`."""
+    if axes is not None and not isinstance(axes, dict):
+        raise InvalidParameterError(
+            f"invalid parameter axes = {axes!r}: allowed a dict of key → values, in grid order "
+            "(e.g. {\"speed\": (2000, 3000, 100)})")
+    counts = _counts(cycles=cycles, transient=transient, steps_per_cycle=steps_per_cycle,
+                     poincare=poincare, dispatch_cycles=dispatch_cycles, initial_seed=initial_seed)
+    counts.update(_counts(_U64, chunk=chunk, check=check, initial=initial))
+    cycles, transient, steps_per_cycle, chunk, check, poincare, dispatch_cycles, initial, initial_seed = (
+        counts[k] for k in ("cycles", "transient", "steps_per_cycle", "chunk", "check", "poincare",
+                            "dispatch_cycles", "initial", "initial_seed"))
     models = [model] if isinstance(model, str) else list(model)
     axis_list = []
     for key, values in (axes or {}).items():

@@ -395,3 +395,14 @@ def test_orbits_continue_a_branch_as_the_cli_does():
 def test_orbits_refuse_a_period_of_zero_by_name():
     with pytest.raises(g.InvalidParameterError, match="--period"):
         g.orbits(3000, model="traditional", periods=[0])
+
+
+def test_counts_and_axes_of_the_wrong_kind_name_the_argument():
+    """`cycles=-5` raised an OverflowError naming nothing, `axes` as a list an
+    AttributeError; both are InvalidParameterError naming the argument."""
+    with pytest.raises(g.InvalidParameterError, match="cycles = -5"):
+        g.simulate(cycles=-5)
+    with pytest.raises(g.InvalidParameterError, match="transient"):
+        g.sweep(axes={"speed": [2000]}, backend="cpu", transient=1.5)
+    with pytest.raises(g.InvalidParameterError, match="axes"):
+        g.sweep(axes=["speed"], backend="cpu")
