@@ -154,11 +154,12 @@ proto_message! {
         precision: String = "15" as string,
         /// Whether the largest Lyapunov exponent was estimated (`--lyapunov`).
         lyapunov_computed: bool = "16" as bool,
-        /// Largest Lyapunov exponent per mesh period and per second.
+        /// Largest Lyapunov exponent per mesh period and per second (NaN if
+        /// not computed; 0 in files written before that).
         lyapunov_per_cycle: f64 = "17" as double,
         lyapunov_per_second: f64 = "18" as double,
         /// The LLE's standard error from the spread of its block means, per
-        /// mesh period and per second (NaN with fewer than two blocks, 0 if
+        /// mesh period and per second (NaN with fewer than two blocks or if
         /// not computed), and the blocks.
         lyapunov_error_per_cycle: f64 = "19" as double,
         lyapunov_error_per_second: f64 = "20" as double,
@@ -216,7 +217,8 @@ proto_message! {
         /// The class as a number (the class map's value): ResponseClass::code.
         class_code: u32 = "26" as uint32,
         lyapunov_computed: bool = "27" as bool,
-        /// Largest Lyapunov exponent per mesh period and per second (0 if not computed).
+        /// Largest Lyapunov exponent per mesh period and per second (NaN if
+        /// not computed; 0 in files written before that).
         lyapunov_per_cycle: f64 = "28" as double,
         lyapunov_per_second: f64 = "29" as double,
         lyapunov_cycles: u64 = "30" as uint64,
@@ -241,7 +243,7 @@ proto_message! {
         backend: String = "40" as string,
         precision: String = "41" as string,
         /// The LLE's standard error from the spread of its block means, per
-        /// mesh period and per second (NaN with fewer than two blocks, 0 if
+        /// mesh period and per second (NaN with fewer than two blocks or if
         /// not computed), and the blocks.
         lyapunov_error_per_cycle: f64 = "42" as double,
         lyapunov_error_per_second: f64 = "43" as double,
