@@ -201,7 +201,12 @@ def test_simulate_equals_the_cli_record(tmp_path):
     assert live.state.shape == (20 * 128, 12)
     for name in live.data:
         np.testing.assert_array_equal(live.data[name], from_file.data[name], err_msg=name)
-    assert live.summary == from_file.summary
+    # NaN (an LLE not computed) equals NaN here, as assert_array_equal has it.
+    assert live.summary.keys() == from_file.summary.keys()
+    for key, value in live.summary.items():
+        other = from_file.summary[key]
+        both_nan = isinstance(value, float) and np.isnan(value) and np.isnan(other)
+        assert both_nan or value == other, key
     np.testing.assert_array_equal(live.spectrum_um, from_file.spectrum_um)
     assert set(np.unique(live.mesh_state)) <= {-1, 0, 1}
     np.testing.assert_array_equal(live.poincare_q_um, live.q[live.step == 0])
