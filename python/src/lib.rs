@@ -243,10 +243,13 @@ fn simulate<'py>(
     let precision = run.precision.name();
     let summary: &Summary = &run.summary;
     let run_summary = gearsweep::output::run_file::run_summary(config, summary, precision, lle);
+    // The written file's provenance, or without `out=` the run's own (it
+    // was None: `Simulation.provenance` said nothing of how the run was made).
     let provenance = run
         .write()
         .map_err(|e| GearsweepError::new_err(e.to_string()))?
-        .map(|(_, p)| p.entries());
+        .map(|(_, p)| p.entries())
+        .unwrap_or_else(|| run.provenance().entries());
     let spectrum = summary.spectrum.iter().copied().unzip();
     simulation_dict(
         py,
@@ -254,7 +257,7 @@ fn simulate<'py>(
         &run_summary,
         spectrum,
         Some(config.to_toml()),
-        provenance,
+        Some(provenance),
     )
 }
 

@@ -411,3 +411,11 @@ def test_counts_and_axes_of_the_wrong_kind_name_the_argument():
         g.sweep(axes={"speed": [2000]}, backend="cpu", transient=1.5)
     with pytest.raises(g.InvalidParameterError, match="axes"):
         g.sweep(axes=["speed"], backend="cpu")
+
+
+def test_a_simulation_without_a_file_has_its_provenance():
+    """`Simulation.provenance` was None unless `out=` wrote a file."""
+    run = g.simulate(model="traditional", speed=3000, **SHORT)
+    assert run.provenance["backend"] == "cpu"
+    assert run.provenance["precision"] == "f64"
+    assert run.provenance["tool"] == "gearsweep"
