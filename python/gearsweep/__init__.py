@@ -513,7 +513,7 @@ def modes(model="all", config=None, *, orders=(0.5, 1, 2, 3), speed_range=(2000,
 def orbits(speeds, model="improved", config=None, *, periods=(1,), tolerance=1e-8,
            perturbation=1e-5, iterations=30, locate=None, transient=None,
            steps_per_cycle=None, backend="cpu", continue_range=None, step=10.0,
-           max_points=400):
+           max_points=400, switch=False):
     """Periodic orbits shot from the attractor at each speed (rpm) for each
     model, as `gearsweep orbits`: Newton on the stroboscopic map, the
     Floquet multipliers, and with `locate=W` (rpm) each change of stability
@@ -529,7 +529,9 @@ def orbits(speeds, model="improved", config=None, *, periods=(1,), tolerance=1e-
     `branches` with `continue_range=(low, high)` (rpm): each converged
     orbit followed both ways by pseudo-arclength continuation, first step
     `step` rpm (`model`, `period`, `direction`, `points` — each with
-    `speed_rpm`, `state`, `floquet`, `smooth` —, `events`, `stopped`); and
+    `speed_rpm`, `state`, `floquet`, `smooth` —, `events`, `stopped`, and
+    with `switch=True` also the period-2n branches past each located period
+    doubling, each with its `origin`); and
     `largest`, a numpy array of the largest |μ| per row (NaN where no orbit
     converged). An orbit whose Newton iteration did not converge has
     `converged` False and is never called found (docs/MODEL.md, "Periodic
@@ -541,7 +543,7 @@ def orbits(speeds, model="improved", config=None, *, periods=(1,), tolerance=1e-
         [int(n) for n in periods], float(tolerance), float(perturbation), int(iterations),
         None if locate is None else float(locate), transient, steps_per_cycle, backend,
         None if continue_range is None else (float(continue_range[0]), float(continue_range[1])),
-        float(step), int(max_points),
+        float(step), int(max_points), bool(switch),
     ))
     report["largest"] = np.array([
         r["orbit"]["floquet"]["largest"]

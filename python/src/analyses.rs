@@ -60,7 +60,8 @@ pub fn modes_json(
 #[pyfunction]
 #[pyo3(signature = (config_json=None, config_path=None, models=vec!["improved".to_string()], speeds=Vec::new(),
     periods=vec![1], tolerance=1.0e-8, perturbation=1.0e-5, iterations=30, locate=None, transient=None,
-    steps_per_cycle=None, backend="cpu".to_string(), continue_range=None, step=10.0, max_points=400))]
+    steps_per_cycle=None, backend="cpu".to_string(), continue_range=None, step=10.0, max_points=400,
+    switch=false))]
 #[allow(clippy::too_many_arguments)]
 pub fn orbits_json(
     py: Python<'_>,
@@ -79,6 +80,7 @@ pub fn orbits_json(
     continue_range: Option<(f64, f64)>,
     step: f64,
     max_points: u32,
+    switch: bool,
 ) -> PyResult<String> {
     let (mut base, _) = setup::load_study(&source(config_json, config_path)).map_err(raise)?;
     if let Some(n) = transient {
@@ -120,7 +122,7 @@ pub fn orbits_json(
             perturbation_um: perturbation,
             ..ContinuationOptions::default()
         }),
-        switch_at_doubling: false,
+        switch_at_doubling: switch,
     };
     let ran = py.detach(|| {
         with_backend(&backend, |b, _| {

@@ -393,6 +393,8 @@ def test_orbits_continue_a_branch_as_the_cli_does():
     cli = json.loads(run_cli("orbits", "--model", "traditional", "--speed", "2500",
                              "--continue", "2400:3000", "--json").stdout)
     assert report["branches"] == cli["branches"]
+    switched = g.orbits(2500, model="traditional", continue_range=(2400, 3000), switch=True)
+    assert any(b["period"] == 2 and b["origin"] for b in switched["branches"])
     up = [b for b in report["branches"] if b["direction"] == 1][0]
     assert any(e["kind"].startswith("period doubling") for e in up["events"])
 
