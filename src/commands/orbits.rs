@@ -16,8 +16,7 @@ use gearsweep::output::plot::{Mark, Panel, Plot, Series};
 use gearsweep::output::sweep_plot::model_colour;
 use gearsweep::sweep::grid::parse_numbers;
 use gearsweep::sweep::orbits::{
-    self, check_periodic, Afterwards, ContinuationOptions, Crossing, Orbit, OrbitError, OrbitRow,
-    ShootingOptions,
+    self, Afterwards, ContinuationOptions, Crossing, Orbit, OrbitError, OrbitRow, ShootingOptions,
 };
 
 use crate::cli::{load_config, BackendChoice, FigureFlags, ModelChoice, OutputFlags, UsageError};
@@ -138,7 +137,6 @@ fn configs(args: &OrbitsArgs) -> Result<Vec<Config>, UsageError> {
             c.run.model = model;
             c.run.speed_rpm = speed;
             c.validate().map_err(UsageError::from)?;
-            check_periodic(&c)?;
             out.push(c);
         }
     }
@@ -152,7 +150,6 @@ pub fn run(args: &OrbitsArgs) -> Result<()> {
         max_iterations: args.iterations,
         perturbation_um: args.perturbation,
     };
-    options.validate().map_err(UsageError::from)?;
     let style = args.figures.style()?;
     let configs = configs(args)?;
     let (mut backend, _) = super::open_backend(args.backend)?;
@@ -162,8 +159,13 @@ pub fn run(args: &OrbitsArgs) -> Result<()> {
     if let Some(out) = &args.out {
         gearsweep::output::recorder::check_target(out).map_err(|e| UsageError(e.to_string()))?;
     }
-    let progress = Progress::new();
-    let progress = |steps: u64| progress.add(steps);
+    // Newton's work is not known ahead: a spinner over the member-steps.
+    let bar = super::progress_bar(0);
+    bar.set_style(
+        indicatif::ProgressStyle::with_template("{elapsed_precise} {spinner} {pos} member-steps")
+            .expect("invariant: the template is valid"),
+    );
+    let progress = |steps: u64| bar.inc(steps);
     let continuation = match &args.continue_range {
         Some(text) => Some(ContinuationOptions {
             range_rpm: super::modes::speed_range("--continue", text).map_err(UsageError::from)?,
@@ -187,6 +189,7 @@ pub fn run(args: &OrbitsArgs) -> Result<()> {
             OrbitError::Invalid(e) => anyhow::Error::from(UsageError::from(e)),
             other => anyhow::Error::from(other),
         })?;
+    bar.finish_and_clear();
     print_orbits(&report.rows);
     if let Some(width) = args.locate {
         print_crossings(&report.crossings, width);
@@ -429,39 +432,5 @@ fn stability_plot(rows: &[OrbitRow], crossings: &[Crossing], models: Vec<Variant
         y_label: "largest |μ|".to_string(),
         panels,
         ..Plot::default()
-    }
-}
-
-/// Member-steps done, printed to stderr at most every five seconds.
-struct Progress {
-    steps: std::sync::atomic::AtomicU64,
-    last: std::sync::Mutex<std::time::Instant>,
-    started: std::time::Instant,
-}
-
-impl Progress {
-    fn new() -> Progress {
-        let now = std::time::Instant::now();
-        Progress {
-            steps: std::sync::atomic::AtomicU64::new(0),
-            last: std::sync::Mutex::new(now),
-            started: now,
-        }
-    }
-
-    fn add(&self, steps: u64) {
-        let total = self
-            .steps
-            .fetch_add(steps, std::sync::atomic::Ordering::Relaxed)
-            + steps;
-        if let Ok(mut last) = self.last.try_lock() {
-            if last.elapsed().as_secs_f64() >= 5.0 {
-                *last = std::time::Instant::now();
-                crate::commands::out::errln!(
-                    "  … {total:.3e} member-steps in {:.0} s",
-                    self.started.elapsed().as_secs_f64()
-                );
-            }
-        }
     }
 }

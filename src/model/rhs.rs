@@ -111,12 +111,13 @@ pub struct Excitation<T> {
 /// The excitation at τ_c of the cycle whose WM start phases are `cycle_phase`.
 /// Mirror: `excitation` in shaders/model.wgsl.
 pub fn excitation<T: Real>(tau_c: T, cycle_phase: &[T], p: &Params<T>) -> Excitation<T> {
+    let pairs = pairs_in_contact(tau_c, p);
     Excitation {
         tau_c,
         heights: surface_heights(tau_c, cycle_phase, p),
         ste: static_transmission_error(tau_c, p),
-        stiffness: mesh_stiffness(tau_c, p),
-        pairs: T::c(pairs_in_contact(tau_c, p) as f64),
+        stiffness: mesh_stiffness(tau_c, pairs, p),
+        pairs: T::c(pairs as f64),
     }
 }
 

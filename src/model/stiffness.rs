@@ -43,12 +43,13 @@ pub fn pairs_in_contact<T: Real>(tau_c: T, p: &Params<T>) -> u32 {
     count.max(1)
 }
 
-/// Eq. 14: k1(τ) = k_m (1 + k_c(τ)), N/µm.
-pub fn mesh_stiffness<T: Real>(tau_c: T, p: &Params<T>) -> T {
+/// Eq. 14: k1(τ) = k_m (1 + k_c(τ)), N/µm, with `pairs` the pairs in
+/// contact at τ_c ([`pairs_in_contact`], which the excitation has already
+/// counted).
+pub fn mesh_stiffness<T: Real>(tau_c: T, pairs: u32, p: &Params<T>) -> T {
     let variable = match p.stiffness_wave {
         StiffnessWave::Rectangular => {
-            let pairs = T::c(pairs_in_contact(tau_c, p) as f64);
-            T::c(2.0) * p.stiffness_amplitude * (pairs - p.contact_ratio)
+            T::c(2.0) * p.stiffness_amplitude * (T::c(pairs as f64) - p.contact_ratio)
         }
         StiffnessWave::Harmonic => p.stiffness_amplitude * (T::two_pi() * tau_c).cos(),
     };

@@ -29,9 +29,10 @@ use serde::Serialize;
 use super::floquet::{floquet, Floquet, Loss};
 use super::locate::locate;
 use super::{
-    full, iteration_jobs, plan_for, reduced, residual, scale, Matrix10, Orbit, OrbitError, Seed,
-    ShootingOptions, Vector10,
+    full, integrate_all, iteration_jobs, map_and_jacobian, member_job, plan_for, reduced, residual,
+    section, Matrix10, Orbit, OrbitError, Seed, ShootingOptions, Vector10,
 };
+use crate::integrate::Start;
 use crate::model::{Config, InvalidParameter, STATE_DIM};
 use crate::sweep::{Backend, MemberJob};
 
@@ -208,9 +209,8 @@ fn corrector_jobs(w: &Walker, h: f64, index: u64) -> Vec<MemberJob> {
     for sign in [1.0, -1.0] {
         let mut moved = at.clone();
         moved.run.speed_rpm = rpm + sign * SPEED_STEP_RPM;
-        let mut job = iteration_jobs(&moved, &x, h, index).swap_remove(0);
-        job.spec.start = jobs.len() as u32;
-        jobs.push(job);
+        let start = jobs.len() as u32;
+        jobs.push(member_job(&moved, Start::State(full(&x)), index, start));
     }
     jobs
 }
@@ -221,13 +221,8 @@ fn linearisation(
     x: &Vector10,
     h: f64,
 ) -> Option<(Vector10, Matrix10, Vector10)> {
+    let (base, j) = map_and_jacobian(&finals[..21], h)?;
     let at = |k: usize| finals[k].as_ref().map(reduced);
-    let base = at(0)?;
-    let mut j = Matrix10::zeros();
-    for c in 0..10 {
-        let (up, down) = (at(1 + 2 * c)?, at(2 + 2 * c)?);
-        j.set_column(c, &((up - down) / (2.0 * h * scale(c))));
-    }
     let (fast, slow) = (at(21)?, at(22)?);
     let f_speed = (fast - slow) / (2.0 * SPEED_STEP_RPM) * SPEED_SCALE_RPM;
     Some((base - x, j, f_speed))
@@ -400,10 +395,7 @@ fn linearise_all(
             .flat_map(|&i| corrector_jobs(&walkers[i], h, i as u64))
             .collect();
         let plan = plan_for(&walkers[chosen[0]].config, period);
-        let mut records = Vec::with_capacity(jobs.len());
-        for chunk in jobs.chunks(backend.max_chunk_members(&plan).max(23)) {
-            records.extend(backend.integrate(chunk, &plan, progress)?);
-        }
+        let records = integrate_all(backend, &jobs, &plan, progress)?;
         for (k, &i) in chosen.iter().enumerate() {
             let finals: Vec<_> = records[23 * k..23 * (k + 1)]
                 .iter()
@@ -590,13 +582,7 @@ fn stability_event(
         return None;
     }
     let unstable = if fa.stable { fb } else { fa };
-    let kind = match unstable.loss {
-        Some(Loss::Fold) => "fold (+1)",
-        Some(Loss::PeriodDoubling) => "period doubling (−1)",
-        Some(Loss::NeimarkSacker) => "Neimark–Sacker",
-        Some(Loss::SymmetryBreaking) => "symmetry breaking (+1, common mode)",
-        None => "stability change",
-    };
+    let kind = Loss::describe(unstable.loss);
     let w = (1.0 - fa.largest) / (fb.largest - fa.largest);
     Some(BranchEvent {
         kind: kind.to_string(),
@@ -647,9 +633,9 @@ pub fn doubled_orbit(
     let h = options.perturbation_um;
     let jobs = iteration_jobs(&at, &x, h, 0);
     let plan = plan_for(&at, branch.period);
-    let records = backend.integrate(&jobs, &plan, progress)?;
+    let records = integrate_all(backend, &jobs, &plan, progress)?;
     let finals: Vec<_> = records.iter().map(|r| r.final_state).collect();
-    let Some((_, monodromy)) = super::map_and_jacobian(&finals, h) else {
+    let Some((_, monodromy)) = map_and_jacobian(&finals, h) else {
         return Ok(None);
     };
     // The eigenvector of the multiplier −1: the null vector of J + I.
@@ -666,26 +652,18 @@ pub fn doubled_orbit(
     let starts: Vec<MemberJob> = [0.1, 1.0]
         .into_iter()
         .enumerate()
-        .map(|(k, e)| {
-            let mut job = iteration_jobs(&at, &(x + v * e), h, k as u64).swap_remove(0);
-            job.spec.start = k as u32;
-            job
-        })
+        .map(|(k, e)| member_job(&at, Start::State(full(&(x + v * e))), 0, k as u32))
         .collect();
     let mut settle = at.clone();
     settle.run.recorded_cycles = 1;
     let plan = crate::sweep::RunPlan::new(&settle, 1, 100);
-    let settled = backend.integrate(&starts, &plan, progress)?;
+    let settled = integrate_all(backend, &starts, &plan, progress)?;
     let seeds: Vec<Seed> = settled
         .iter()
         .filter_map(|r| r.final_state)
-        .map(|mut state| {
-            state[5] = 0.0;
-            state[11] = 0.0;
-            Seed {
-                config: at.clone(),
-                state,
-            }
+        .map(|state| Seed {
+            config: at.clone(),
+            state: section(state),
         })
         .collect();
     let shooting = ShootingOptions {

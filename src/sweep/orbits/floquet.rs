@@ -23,6 +23,20 @@ pub enum Loss {
     SymmetryBreaking,
 }
 
+impl Loss {
+    /// How a loss of stability is named in the printouts and the record's
+    /// events: "period doubling (−1)", …; "stability change" for none.
+    pub fn describe(loss: Option<Loss>) -> &'static str {
+        match loss {
+            Some(Loss::Fold) => "fold (+1)",
+            Some(Loss::PeriodDoubling) => "period doubling (−1)",
+            Some(Loss::NeimarkSacker) => "Neimark–Sacker (complex pair)",
+            Some(Loss::SymmetryBreaking) => "symmetry breaking (+1 in the common mode)",
+            None => "stability change",
+        }
+    }
+}
+
 /// A Floquet multiplier.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
 pub struct Multiplier {

@@ -35,13 +35,7 @@ pub struct Crossing {
 
 impl Crossing {
     pub fn describe(&self) -> String {
-        let kind = match self.loss {
-            Some(Loss::Fold) => "fold (+1)",
-            Some(Loss::PeriodDoubling) => "period doubling (−1)",
-            Some(Loss::NeimarkSacker) => "Neimark–Sacker (complex pair)",
-            Some(Loss::SymmetryBreaking) => "symmetry breaking (+1 in the common mode)",
-            None => "stability change",
-        };
+        let kind = Loss::describe(self.loss);
         let side = if self.stable_below {
             "stable below, unstable above"
         } else {

@@ -188,24 +188,29 @@ fn full(x: &Vector10) -> [f64; STATE_DIM] {
     s
 }
 
+/// The job of one trajectory of an orbit computation: `config` from
+/// `start`, as member `index` and start `start_index` of its batch.
+fn member_job(config: &Config, start: Start, index: u64, start_index: u32) -> MemberJob {
+    MemberJob {
+        spec: MemberSpec {
+            index,
+            model: config.run.model,
+            speed_rpm: config.run.speed_rpm,
+            ra_um: config.surface.ra_1_um,
+            dim: config.surface.dim_1,
+            coords: [0.0; MAX_AXES],
+            start: start_index,
+            branch: 0,
+        },
+        config: config.clone(),
+        start,
+    }
+}
+
 /// The jobs of one Newton iteration of one member: its base state, then
 /// x ± h e_j for j = 1 … 10.
 fn iteration_jobs(config: &Config, x: &Vector10, h: f64, index: u64) -> Vec<MemberJob> {
-    let spec = |start: u32| MemberSpec {
-        index,
-        model: config.run.model,
-        speed_rpm: config.run.speed_rpm,
-        ra_um: config.surface.ra_1_um,
-        dim: config.surface.dim_1,
-        coords: [0.0; MAX_AXES],
-        start,
-        branch: 0,
-    };
-    let job = |start: u32, state: Vector10| MemberJob {
-        spec: spec(start),
-        config: config.clone(),
-        start: Start::State(full(&state)),
-    };
+    let job = |k: u32, state: Vector10| member_job(config, Start::State(full(&state)), index, k);
     let mut jobs = vec![job(0, *x)];
     for j in 0..10 {
         for sign in [1.0, -1.0] {
@@ -215,6 +220,28 @@ fn iteration_jobs(config: &Config, x: &Vector10, h: f64, index: u64) -> Vec<Memb
         }
     }
     jobs
+}
+
+/// Every job of one batch on `backend`, in chunks it takes; the records in
+/// the order of `jobs`.
+fn integrate_all(
+    backend: &mut dyn Backend,
+    jobs: &[MemberJob],
+    plan: &RunPlan,
+    progress: &(dyn Fn(u64) + Sync),
+) -> Result<Vec<crate::sweep::MemberRecord>, OrbitError> {
+    let mut records = Vec::with_capacity(jobs.len());
+    for chunk in jobs.chunks(backend.max_chunk_members(plan).max(1)) {
+        records.extend(backend.integrate(chunk, plan, progress)?);
+    }
+    Ok(records)
+}
+
+/// A final state as a section state: the free rotation m, m′ set to zero.
+fn section(mut state: [f64; STATE_DIM]) -> [f64; STATE_DIM] {
+    state[5] = 0.0;
+    state[11] = 0.0;
+    state
 }
 
 /// Pⁿ at the base state and the central-difference Jacobian, from the 21
@@ -293,10 +320,7 @@ pub fn shoot(
                 .flat_map(|&i| iteration_jobs(&seeds[i].config, &members[i].x, h, i as u64))
                 .collect();
             let plan = plan_for(&seeds[active[0]].config, period);
-            let mut records = Vec::with_capacity(jobs.len());
-            for chunk in jobs.chunks(backend.max_chunk_members(&plan).max(21)) {
-                records.extend(backend.integrate(chunk, &plan, progress)?);
-            }
+            let records = integrate_all(backend, &jobs, &plan, progress)?;
             for (k, &i) in active.iter().enumerate() {
                 let finals: Vec<_> = records[21 * k..21 * (k + 1)]
                     .iter()
@@ -343,10 +367,7 @@ fn step_sensitivity(
             })
             .collect();
         let plan = plan_for(&seeds[chosen[0]].config, period);
-        let mut records = Vec::with_capacity(jobs.len());
-        for chunk in jobs.chunks(backend.max_chunk_members(&plan).max(21)) {
-            records.extend(backend.integrate(chunk, &plan, progress)?);
-        }
+        let records = integrate_all(backend, &jobs, &plan, progress)?;
         for (k, &i) in chosen.iter().enumerate() {
             let finals: Vec<_> = records[21 * k..21 * (k + 1)]
                 .iter()
@@ -459,7 +480,6 @@ pub fn attractor_seeds(
     configs: &[Config],
     progress: &(dyn Fn(u64) + Sync),
 ) -> Result<Vec<Option<Seed>>, OrbitError> {
-    let mut seeds = Vec::with_capacity(configs.len());
     // One batch per distinct transient (a batch shares its plan).
     let mut order: Vec<usize> = (0..configs.len()).collect();
     order.sort_by_key(|&i| configs[i].run.transient_cycles);
@@ -472,41 +492,15 @@ pub fn attractor_seeds(
         let plan = RunPlan::new(&c, 1, 100);
         let jobs: Vec<MemberJob> = group
             .iter()
-            .map(|&i| {
-                let config = &configs[i];
-                MemberJob {
-                    spec: MemberSpec {
-                        index: i as u64,
-                        model: config.run.model,
-                        speed_rpm: config.run.speed_rpm,
-                        ra_um: config.surface.ra_1_um,
-                        dim: config.surface.dim_1,
-                        coords: [0.0; MAX_AXES],
-                        start: 0,
-                        branch: 0,
-                    },
-                    config: config.clone(),
-                    start: Start::Equilibrium,
-                }
-            })
+            .map(|&i| member_job(&configs[i], Start::Equilibrium, i as u64, 0))
             .collect();
-        let mut records = Vec::with_capacity(jobs.len());
-        for chunk in jobs.chunks(backend.max_chunk_members(&plan).max(1)) {
-            records.extend(backend.integrate(chunk, &plan, progress)?);
-        }
+        let records = integrate_all(backend, &jobs, &plan, progress)?;
         for (&i, record) in group.iter().zip(records) {
-            found[i] = record.final_state.map(|state| {
-                let mut state = state;
-                // The free rotation is left out of the section state.
-                state[5] = 0.0;
-                state[11] = 0.0;
-                Seed {
-                    config: configs[i].clone(),
-                    state,
-                }
+            found[i] = record.final_state.map(|state| Seed {
+                config: configs[i].clone(),
+                state: section(state),
             });
         }
     }
-    seeds.extend(found);
-    Ok(seeds)
+    Ok(found)
 }
