@@ -2,8 +2,8 @@
 // src/integrate (and of model::backlash::wm_cycle_phase).
 
 // Mirror: integrate::phase: τ_c = (k + offset) / N.
-fn phase(step: u32, offset: f32) -> f32 {
-    return (f32(step) + offset) / f32(p.steps_per_cycle);
+fn phase(step: u32, offset: Real) -> Real {
+    return (Real(step) + offset) / Real(p.steps_per_cycle);
 }
 
 // Mirror: integrate::StepExcitation: the excitation at τ_c = k/N, (k + ½)/N, (k + 1)/N.
@@ -21,7 +21,7 @@ struct StepResult {
 // Mirror: integrate::rk4_step: one classical RK4 step from phase k/N; returns
 // the new state and the snapshot at the start of the step.
 fn rk4_step(s: State, ex: StepExcitation) -> StepResult {
-    let h = 1.0 / f32(p.steps_per_cycle);
+    let h = 1.0 / Real(p.steps_per_cycle);
     let half = 0.5 * h;
     let first = evaluate(s, ex.start);
     let k1 = first.derivative;
@@ -38,13 +38,14 @@ fn rk4_step(s: State, ex: StepExcitation) -> StepResult {
 }
 
 // Mirror: model::backlash::wm_cycle_phase: the phase of each WM term at the
-// start of `cycle`, reduced exactly as (cycle × advance) mod 2^32 turns (with
-// WM_FROM_BUFFER, where surface_heights uses it).
+// start of `cycle` (cycle_phase4: in f32 reduced exactly as (cycle × advance)
+// mod 2^32 turns, in f64 as the host reduces it; with WM_FROM_BUFFER, where
+// surface_heights uses it).
 fn wm_cycle_phase(cycle: u32) {
     wm_cycle = cycle;
     if (WM_IN_KERNEL && !WM_FROM_BUFFER) {
         for (var g = 0u; g < p.wm_groups; g++) {
-            cycle_phase[g] = vec4<f32>(cycle * p.wm_cycle_advance[g]) * RADIANS_PER_TURN_FRACTION;
+            cycle_phase[g] = cycle_phase4(cycle, p.wm_cycle_advance[g], p.wm_wavenumber[g]);
         }
     }
 }
@@ -52,8 +53,8 @@ fn wm_cycle_phase(cycle: u32) {
 // Mirror: integrate::bounded: finite; x_i, y_i and r within POSITION_BOUND_UM,
 // their rates within RATE_BOUND_UM; m and m' free. NaN fails every comparison.
 fn bounded(s: State) -> bool {
-    let positions = all(abs(s[0]) < vec4<f32>(POSITION_BOUND_UM)) && abs(s[1].x) < POSITION_BOUND_UM;
-    let rates = all(abs(s[1].zw) < vec2<f32>(RATE_BOUND_UM)) && all(abs(s[2].xyz) < vec3<f32>(RATE_BOUND_UM));
-    let free = abs(s[1].y) <= F32_MAX && abs(s[2].w) <= F32_MAX;
+    let positions = all(abs(s[0]) < vec4<Real>(POSITION_BOUND_UM)) && abs(s[1].x) < POSITION_BOUND_UM;
+    let rates = all(abs(s[1].zw) < vec2<Real>(RATE_BOUND_UM)) && all(abs(s[2].xyz) < vec3<Real>(RATE_BOUND_UM));
+    let free = abs(s[1].y) <= REAL_MAX && abs(s[2].w) <= REAL_MAX;
     return positions && rates && free;
 }

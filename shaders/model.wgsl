@@ -1,6 +1,8 @@
-// The gear-pair model of Yu, Wang and Ren in f32: the WGSL mirror of src/model,
+// The gear-pair model of Yu, Wang and Ren: the WGSL mirror of src/model,
 // function for function and in the same order (stiffness, geometry, backlash,
-// friction, rhs). Units: µm, mesh periods, N. The constants (STATE_DIM,
+// friction, rhs). `Real` is the kernel's scalar (the header's alias: f32, or
+// f64 with SHADER_F64), and exp_real, log_real, tanh_real and sin_real4 its
+// functions (shaders/real_f32.wgsl or shaders/real_f64.wgsl). Units: µm, mesh periods, N. The constants (STATE_DIM,
 // MAX_WM_TERMS, codes, TWO_PI), the State alias and the buffer structs come from
 // the header the Rust side generates (src/backend/gpu/shader.rs, layout.rs); `p` is the invocation's private copy of its
 // member's parameters (`params[p_index]`), `wm_cycle` the current mesh cycle and
@@ -28,7 +30,7 @@ override WM_IN_KERNEL: bool = true;
 // Where the WM terms are read (src/backend/gpu/mod.rs, WmTerms): false, from the
 // private copies `p.wm_*` and the phases of `cycle_phase`; true, from the
 // parameter buffer with each start phase reduced where it is used. The same
-// f32 expressions either way (equal records on lavapipe, tests/gpu.rs). A GPU
+// Real expressions either way (equal records on lavapipe, tests/gpu.rs). A GPU
 // compiler keeps the small private arrays in registers with every index a
 // select chain: AMD's (RADV/ACO) then spills 950 values in the improved kernel
 // and none with the buffer (docs/PERFORMANCE.md, "Register pressure");
@@ -41,12 +43,12 @@ override WM_FROM_BUFFER: bool = false;
 var<private> p: MemberParams;
 var<private> p_index: u32;
 var<private> wm_cycle: u32;
-var<private> cycle_phase: array<vec4<f32>, WM_GROUPS>;
+var<private> cycle_phase: array<vec4<Real>, WM_GROUPS>;
 
 // ---- stiffness (src/model/stiffness.rs) ----
 
 // Mirror: model::stiffness::pairs_in_contact (unrolled: 1 < ε < 2 is validated).
-fn pairs_in_contact(tau_c: f32) -> u32 {
+fn pairs_in_contact(tau_c: Real) -> u32 {
     return select(1u, 2u, tau_c + 1.0 < p.contact_ratio);
 }
 
@@ -57,14 +59,14 @@ fn pairs_in_contact(tau_c: f32) -> u32 {
 // ---- geometry (src/model/geometry.rs) ----
 
 struct MeshGeometry {
-    centre_distance_um: f32,
-    alpha: f32,
-    beta: f32,
-    gamma: f32,
-    sin_gamma: f32,
-    cos_gamma: f32,
-    line_of_action_um: f32,
-    backlash_geometric_um: f32,
+    centre_distance_um: Real,
+    alpha: Real,
+    beta: Real,
+    gamma: Real,
+    sin_gamma: Real,
+    cos_gamma: Real,
+    line_of_action_um: Real,
+    backlash_geometric_um: Real,
 }
 
 // Mirror: model::geometry::nominal_geometry (traditional model).
@@ -75,30 +77,30 @@ fn nominal_geometry() -> MeshGeometry {
 // Mirror: model::geometry::small_atan: the series to x¹¹ only. Inside the
 // divergence bound on the displacements the mesh angles stay below 0.05, where
 // it is exact to rounding; llvmpipe would run a fallback branch on every lane.
-fn small_atan(x: f32) -> f32 {
+fn small_atan(x: Real) -> Real {
     let x2 = x * x;
     return x * (1.0 - x2 * (1.0 / 3.0 - x2 * (0.2 - x2 * (1.0 / 7.0 - x2 * (1.0 / 9.0 - x2 * (1.0 / 11.0))))));
 }
 
 // Mirror: model::geometry::small_sin_cos: (sin x, cos x), the series only.
-fn small_sin_cos(x: f32) -> vec2<f32> {
+fn small_sin_cos(x: Real) -> vec2<Real> {
     let x2 = x * x;
     let s = x * (1.0 - x2 / 6.0 * (1.0 - x2 / 20.0 * (1.0 - x2 / 42.0 * (1.0 - x2 / 72.0 * (1.0 - x2 / 110.0)))));
     let c = 1.0 - x2 / 2.0 * (1.0 - x2 / 12.0 * (1.0 - x2 / 30.0 * (1.0 - x2 / 56.0 * (1.0 - x2 / 90.0))));
-    return vec2<f32>(s, c);
+    return vec2<Real>(s, c);
 }
 
 // Mirror: model::geometry::centre_offsets (Eq. 7's frame).
-fn centre_offsets(d: vec2<f32>) -> vec2<f32> {
+fn centre_offsets(d: vec2<Real>) -> vec2<Real> {
     return select(d, -d, p.centre_frame_printed != 0u);
 }
 
 // Mirror: model::geometry::mesh_geometry (Eqs. 7, 8, 13 geometric part, 18, 28).
-fn mesh_geometry(dx_um: f32, dy_um: f32) -> MeshGeometry {
+fn mesh_geometry(dx_um: Real, dy_um: Real) -> MeshGeometry {
     let a_s = p.centre_distance_um;
     let c = p.base_sum_um;
     let s0 = p.line_of_action_um;
-    let o = centre_offsets(vec2<f32>(dx_um, dy_um));
+    let o = centre_offsets(vec2<Real>(dx_um, dy_um));
     let excess = 2.0 * a_s * o.x + o.x * o.x + o.y * o.y;
     let a = sqrt(a_s * a_s + excess);
     let s = sqrt(s0 * s0 + excess);
@@ -120,7 +122,7 @@ fn mesh_geometry(dx_um: f32, dy_um: f32) -> MeshGeometry {
 }
 
 // Mirror: model::geometry::gamma_rate: dγ/dτ, rad per mesh period.
-fn gamma_rate(d: vec2<f32>, d_rate: vec2<f32>) -> f32 {
+fn gamma_rate(d: vec2<Real>, d_rate: vec2<Real>) -> Real {
     let a_s = p.centre_distance_um;
     let c = p.base_sum_um;
     let o = centre_offsets(d);
@@ -137,46 +139,46 @@ fn gamma_rate(d: vec2<f32>, d_rate: vec2<f32>) -> f32 {
 // ---- backlash (src/model/backlash.rs) ----
 
 // Mirror: model::backlash::surface_heights (Eqs. 3, 5): (z1, z2) in µm.
-fn surface_heights(tau_c: f32) -> vec2<f32> {
-    var z1 = 0.0;
-    var z2 = 0.0;
+fn surface_heights(tau_c: Real) -> vec2<Real> {
+    var z1: Real = 0.0;
+    var z2: Real = 0.0;
     if (WM_FROM_BUFFER) {
         let terms = &params[p_index];
         for (var g = 0u; g < p.wm_groups; g++) {
-            let start = vec4<f32>(wm_cycle * (*terms).wm_cycle_advance[g]) * RADIANS_PER_TURN_FRACTION;
-            let wave = sin(start + (*terms).wm_wavenumber[g] * tau_c);
+            let start = cycle_phase4(wm_cycle, (*terms).wm_cycle_advance[g], (*terms).wm_wavenumber[g]);
+            let wave = sin_real4(start + (*terms).wm_wavenumber[g] * tau_c);
             z1 += dot((*terms).wm_weight_1[g], wave);
             z2 += dot((*terms).wm_weight_2[g], wave);
         }
     } else {
         for (var g = 0u; g < p.wm_groups; g++) {
-            let wave = sin(cycle_phase[g] + p.wm_wavenumber[g] * tau_c);
+            let wave = sin_real4(cycle_phase[g] + p.wm_wavenumber[g] * tau_c);
             z1 += dot(p.wm_weight_1[g], wave);
             z2 += dot(p.wm_weight_2[g], wave);
         }
     }
-    return vec2<f32>(z1, z2);
+    return vec2<Real>(z1, z2);
 }
 
 // Mirror: model::backlash::dynamic_backlash (Eq. 13 halved), µm, ≥ 0.
-fn dynamic_backlash(backlash_geometric_um: f32, z1_um: f32, z2_um: f32) -> f32 {
+fn dynamic_backlash(backlash_geometric_um: Real, z1_um: Real, z2_um: Real) -> Real {
     let half = backlash_geometric_um + p.backlash_half_um - 0.5 * (z1_um + z2_um);
     return max(half, 0.0);
 }
 
 // Mirror: model::backlash::dead_zone (Eq. 20). Branch-free (select) so SIMD
 // lanes on different sides of the clearance do not diverge.
-fn dead_zone(q: f32, b1: f32) -> f32 {
+fn dead_zone(q: Real, b1: Real) -> Real {
     return select(select(0.0, q + b1, q < -b1), q - b1, q > b1);
 }
 
 // Mirror: model::backlash::bearing_clearance (Eq. 21).
-fn bearing_clearance(delta: f32, b: f32) -> f32 {
+fn bearing_clearance(delta: Real, b: Real) -> Real {
     return dead_zone(delta, b);
 }
 
 // Mirror: model::backlash::bearing_damping_gate (Eq. 22 under `p.bearing_gate`).
-fn bearing_damping_gate(delta: f32, delta_rate: f32, b: f32) -> f32 {
+fn bearing_damping_gate(delta: Real, delta_rate: Real, b: Real) -> Real {
     let on = (p.bearing_gate == GATE_DISPLACEMENT && abs(delta) > b)
         || (p.bearing_gate == GATE_VELOCITY && abs(delta_rate) > p.bearing_velocity_gate)
         || p.bearing_gate == GATE_ALWAYS;
@@ -186,18 +188,18 @@ fn bearing_damping_gate(delta: f32, delta_rate: f32, b: f32) -> f32 {
 // ---- friction (src/model/friction.rs) ----
 
 // Mirror: model::friction::friction_arms (Eqs. 25–26): (S1, S2) in µm.
-fn friction_arms(tau_c: f32, pair: u32, line_of_action_um: f32) -> vec2<f32> {
-    let roll = p.base_pitch_um * (tau_c + f32(pair));
-    return vec2<f32>(line_of_action_um - p.approach_2_um + roll, p.approach_2_um - roll);
+fn friction_arms(tau_c: Real, pair: u32, line_of_action_um: Real) -> vec2<Real> {
+    let roll = p.base_pitch_um * (tau_c + Real(pair));
+    return vec2<Real>(line_of_action_um - p.approach_2_um + roll, p.approach_2_um - roll);
 }
 
 // Mirror: model::friction::direction_coefficient.
-fn direction_coefficient(s1_um: f32, s2_um: f32) -> f32 {
-    return tanh((s1_um / p.rb1_um - s2_um / p.rb2_um) / p.sign_smoothing);
+fn direction_coefficient(s1_um: Real, s2_um: Real) -> Real {
+    return tanh_real((s1_um / p.rb1_um - s2_um / p.rb2_um) / p.sign_smoothing);
 }
 
 // Mirror: model::friction::friction_coefficient.
-fn friction_coefficient(s1_um: f32, s2_um: f32, load_n: f32) -> f32 {
+fn friction_coefficient(s1_um: Real, s2_um: Real, load_n: Real) -> Real {
     if (p.friction_law == LAW_CONSTANT) {
         return p.friction_coefficient;
     }
@@ -216,24 +218,24 @@ fn friction_coefficient(s1_um: f32, s2_um: f32, load_n: f32) -> f32 {
     let hertz_gpa = sqrt(hertz_squared) * 1.0e-9;
     let x = slide_roll * hertz_gpa * p.xu_log10_viscosity;
     let exponent = p.xu_b4 * x
-        + p.xu_b5 * exp(-x)
-        + p.xu_b2 * log(hertz_gpa)
-        + p.xu_b3 * log(slide_roll)
-        + p.xu_b6 * log(entraining)
-        + p.xu_b8 * log(radius_m);
-    let mu = p.xu_prefactor * exp(exponent);
+        + p.xu_b5 * exp_real(-x)
+        + p.xu_b2 * log_real(hertz_gpa)
+        + p.xu_b3 * log_real(slide_roll)
+        + p.xu_b6 * log_real(entraining)
+        + p.xu_b8 * log_real(radius_m);
+    let mu = p.xu_prefactor * exp_real(exponent);
     return min(mu, p.friction_max_coefficient);
 }
 
 struct FrictionForces {
-    force_n: f32,
-    moment_1_n: f32,
-    moment_2_n: f32,
+    force_n: Real,
+    moment_1_n: Real,
+    moment_2_n: Real,
 }
 
 // Mirror: model::friction::pair_friction: adds pair `pair`'s friction force
 // and moments to `forces`.
-fn pair_friction(forces: FrictionForces, tau_c: f32, pair: u32, load: f32, line_of_action_um: f32) -> FrictionForces {
+fn pair_friction(forces: FrictionForces, tau_c: Real, pair: u32, load: Real, line_of_action_um: Real) -> FrictionForces {
     let arms = friction_arms(tau_c, pair, line_of_action_um);
     let force = direction_coefficient(arms.x, arms.y) * friction_coefficient(arms.x, arms.y, load) * load;
     return FrictionForces(
@@ -244,11 +246,11 @@ fn pair_friction(forces: FrictionForces, tau_c: f32, pair: u32, load: f32, line_
 }
 
 // Mirror: model::friction::tooth_friction (Eq. 24), the pair loop unrolled.
-fn tooth_friction(tau_c: f32, mesh_force_n: f32, line_of_action_um: f32) -> FrictionForces {
+fn tooth_friction(tau_c: Real, mesh_force_n: Real, line_of_action_um: Real) -> FrictionForces {
     let pairs = pairs_in_contact(tau_c);
     var load = mesh_force_n;
     if (p.load_sharing == SHARING_EQUAL) {
-        load = mesh_force_n / f32(pairs);
+        load = mesh_force_n / Real(pairs);
     }
     var forces = pair_friction(FrictionForces(0.0, 0.0, 0.0), tau_c, 0u, load, line_of_action_um);
     if (pairs > 1u) {
@@ -265,11 +267,11 @@ fn tooth_friction(tau_c: f32, mesh_force_n: f32, line_of_action_um: f32) -> Fric
 // alias State ([x1, y1, x2, y2], [r, m, x1', y1'], [x2', y2', r', m']): generated from layout::StateGpu into the header.
 
 struct MeshSnapshot {
-    alpha: f32,
-    dte_um: f32,
-    dte_rate: f32,
-    backlash_half_um: f32,
-    mesh_force_n: f32,
+    alpha: Real,
+    dte_um: Real,
+    dte_rate: Real,
+    backlash_half_um: Real,
+    mesh_force_n: Real,
     state: i32,
 }
 
@@ -280,17 +282,17 @@ struct Evaluation {
 
 // Mirror: model::rhs::Excitation: the time-only terms at one phase τ_c.
 struct Excitation {
-    tau_c: f32,
-    heights: vec2<f32>,
-    ste: vec2<f32>,
-    stiffness: f32,
+    tau_c: Real,
+    heights: vec2<Real>,
+    ste: vec2<Real>,
+    stiffness: Real,
 }
 
 // struct StageEntry (z1, z2, e, de/dτ; k1): generated from layout::StageEntryGpu into the header.
 
 // Mirror: model::rhs::excitation, read from the stage table. The WM heights of
 // the time argument change every cycle and are summed here instead.
-fn excitation(tau_c: f32, stage: StageEntry) -> Excitation {
+fn excitation(tau_c: Real, stage: StageEntry) -> Excitation {
     var heights = stage.heights_ste.xy;
     if (WM_IN_KERNEL && p.wm_in_kernel != 0u) {
         heights = surface_heights(tau_c);
@@ -299,7 +301,7 @@ fn excitation(tau_c: f32, stage: StageEntry) -> Excitation {
 }
 
 // Mirror: model::rhs::MeshState::classify.
-fn classify(q: f32, b1: f32) -> i32 {
+fn classify(q: Real, b1: Real) -> i32 {
     return select(select(MESH_SEPARATION, MESH_BACK_SIDE, q < -b1), MESH_TOOTH_SURFACE, q > b1);
 }
 
@@ -333,7 +335,7 @@ fn evaluate(s: State, ex: Excitation) -> Evaluation {
     let q = r + (x1 - x2) * sin_g + (y1 - y2) * cos_g - ste.x;
     var q_rate = vr + (vx1 - vx2) * sin_g + (vy1 - vy2) * cos_g - ste.y;
     if (DYNAMIC_GEOMETRY && p.dte_rate_with_gamma != 0u && p.dynamic_geometry != 0u) {
-        let turn = gamma_rate(vec2<f32>(x2 - x1, y2 - y1), vec2<f32>(vx2 - vx1, vy2 - vy1));
+        let turn = gamma_rate(vec2<Real>(x2 - x1, y2 - y1), vec2<Real>(vx2 - vx1, vy2 - vy1));
         q_rate += ((x1 - x2) * cos_g - (y1 - y2) * sin_g) * turn;
     }
 
@@ -362,7 +364,7 @@ fn evaluate(s: State, ex: Excitation) -> Evaluation {
     let ar = au1 - au2;
     let am = p.acc_mean * (friction.moment_2_n - friction.moment_1_n);
 
-    let derivative = State(vec4<f32>(vx1, vy1, vx2, vy2), vec4<f32>(vr, vm, ax1, ay1), vec4<f32>(ax2, ay2, ar, am));
+    let derivative = State(vec4<Real>(vx1, vy1, vx2, vy2), vec4<Real>(vr, vm, ax1, ay1), vec4<Real>(ax2, ay2, ar, am));
     let snapshot = MeshSnapshot(geometry.alpha, q, q_rate, b1, mesh_force, classify(q, b1));
     return Evaluation(derivative, snapshot);
 }

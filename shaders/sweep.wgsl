@@ -13,12 +13,12 @@ override SERIES: bool = false;
 
 // Binding 0, `params`, is declared in model.wgsl, which can read the WM terms from it.
 @group(0) @binding(1) var<storage, read_write> states: array<MemberState>;
-@group(0) @binding(2) var<storage, read_write> poincare: array<vec2<f32>>;
+@group(0) @binding(2) var<storage, read_write> poincare: array<vec2<Real>>;
 @group(0) @binding(3) var<uniform> dispatch: DispatchInfo;
 // Stage tables, 2N + 1 entries each, at τ = j/(2N).
 @group(0) @binding(4) var<storage, read> stage_tables: array<StageEntry>;
 // Decimated DTE series, dispatch.series_len block means per member.
-@group(0) @binding(5) var<storage, read_write> series: array<f32>;
+@group(0) @binding(5) var<storage, read_write> series: array<Real>;
 
 // Mirror: sweep::records::RawAccumulator::record.
 // `recorded` is the cycle's index among the recorded cycles.
@@ -43,7 +43,7 @@ fn accumulate(acc: ptr<function, MemberState>, member: u32, recorded: u32, step:
     (*acc).common_y_max_um = max((*acc).common_y_max_um, abs(s[0].y + s[0].w));
     if (step == 0u && dispatch.poincare_k > 0u) {
         let slot_k = (*acc).poincare_seen % dispatch.poincare_k;
-        poincare[member * dispatch.poincare_k + slot_k] = vec2<f32>(snapshot.dte_um, snapshot.dte_rate);
+        poincare[member * dispatch.poincare_k + slot_k] = vec2<Real>(snapshot.dte_um, snapshot.dte_rate);
         (*acc).poincare_seen += 1u;
     }
     let d = dispatch.series_decimation;
@@ -51,7 +51,7 @@ fn accumulate(acc: ptr<function, MemberState>, member: u32, recorded: u32, step:
         (*acc).block_sum += snapshot.dte_um;
         if ((step + 1u) % d == 0u) {
             let per_cycle = p.steps_per_cycle / d;
-            series[member * dispatch.series_len + recorded * per_cycle + step / d] = (*acc).block_sum / f32(d);
+            series[member * dispatch.series_len + recorded * per_cycle + step / d] = (*acc).block_sum / Real(d);
             (*acc).block_sum = 0.0;
         }
     }
@@ -61,7 +61,7 @@ fn accumulate(acc: ptr<function, MemberState>, member: u32, recorded: u32, step:
 // (m, m') zeroed and the rates divided by 2π.
 fn scaled_difference(a: State, b: State) -> State {
     let r = 1.0 / TWO_PI;
-    return State(a[0] - b[0], (a[1] - b[1]) * vec4<f32>(1.0, 0.0, r, r), (a[2] - b[2]) * vec4<f32>(r, r, r, 0.0));
+    return State(a[0] - b[0], (a[1] - b[1]) * vec4<Real>(1.0, 0.0, r, r), (a[2] - b[2]) * vec4<Real>(r, r, r, 0.0));
 }
 
 // Mirror: analysis::lyapunov::Shadow::renormalise: measures the separation,
@@ -69,20 +69,20 @@ fn scaled_difference(a: State, b: State) -> State {
 fn renormalise(acc: ptr<function, MemberState>, reference: State, averaging: bool) {
     let d = scaled_difference((*acc).shadow, reference);
     let distance = sqrt(dot(d[0], d[0]) + dot(d[1], d[1]) + dot(d[2], d[2]));
-    if (!bounded((*acc).shadow) || !(distance > 0.0 && distance <= F32_MAX)) {
+    if (!bounded((*acc).shadow) || !(distance > 0.0 && distance <= REAL_MAX)) {
         (*acc).lyapunov_failed = 1u;
         return;
     }
     if (averaging) {
-        let growth = log(distance / dispatch.lyapunov_separation);
+        let growth = log_real(distance / dispatch.lyapunov_separation);
         (*acc).lyapunov_sum += growth;
         (*acc).lyapunov_cycles += 1u;
         // Mirror: analysis::lyapunov::BlockSpread::add.
         (*acc).lyapunov_block_sum += growth;
         let block = dispatch.lyapunov_block_cycles;
         if ((*acc).lyapunov_cycles % block == 0u) {
-            let k = f32((*acc).lyapunov_cycles / block);
-            let x = (*acc).lyapunov_block_sum / f32(block);
+            let k = Real((*acc).lyapunov_cycles / block);
+            let x = (*acc).lyapunov_block_sum / Real(block);
             let delta = x - (*acc).lyapunov_block_mean;
             (*acc).lyapunov_block_mean += delta / k;
             (*acc).lyapunov_block_m2 += delta * (x - (*acc).lyapunov_block_mean);
@@ -90,7 +90,7 @@ fn renormalise(acc: ptr<function, MemberState>, reference: State, averaging: boo
         }
     }
     let k = dispatch.lyapunov_separation / distance;
-    let pull = State(d[0] * k, d[1] * k * vec4<f32>(1.0, 0.0, TWO_PI, TWO_PI), d[2] * k * vec4<f32>(TWO_PI, TWO_PI, TWO_PI, 0.0));
+    let pull = State(d[0] * k, d[1] * k * vec4<Real>(1.0, 0.0, TWO_PI, TWO_PI), d[2] * k * vec4<Real>(TWO_PI, TWO_PI, TWO_PI, 0.0));
     (*acc).shadow = State(reference[0] + pull[0], reference[1] + pull[1], reference[2] + pull[2]);
 }
 
@@ -117,7 +117,7 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>) {
             acc.shadow = s;
             acc.shadow[1].x += dispatch.lyapunov_r_offset;
             if (dispatch.lyapunov_common_offset != 0.0) {
-                acc.shadow[0] += vec4<f32>(dispatch.lyapunov_common_offset);
+                acc.shadow[0] += vec4<Real>(dispatch.lyapunov_common_offset);
             }
         }
         let shadowing = SHADOW && cycle >= dispatch.lyapunov_from && acc.lyapunov_failed == 0u;
@@ -166,4 +166,18 @@ fn probe_surface(@builtin(global_invocation_id) gid: vec3<u32>) {
     for (var k = 0u; k < dispatch.cycles; k++) {
         poincare[k] = excitation(phase(k, 0.0), stage_tables[2u * k]).heights;
     }
+}
+
+// Test hook (tests/gpu_f64.rs): the kernel's scalar functions of each input in
+// `series` (dispatch.member_count of them), written to `poincare` as (exp,
+// log) and (tanh, sin) pairs.
+@compute @workgroup_size(WORKGROUP_SIZE)
+fn probe_real(@builtin(global_invocation_id) gid: vec3<u32>) {
+    let i = gid.x;
+    if (i >= dispatch.member_count) {
+        return;
+    }
+    let x = series[i];
+    poincare[2u * i] = vec2<Real>(exp_real(x), log_real(x));
+    poincare[2u * i + 1u] = vec2<Real>(tanh_real(x), sin_real4(vec4<Real>(x)).x);
 }

@@ -263,6 +263,31 @@ impl BackendChoice {
     }
 }
 
+/// The GPU kernel's scalar.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum PrecisionChoice {
+    /// f64 on the data-centre GPUs whose f64 rate is half of f32's (A100,
+    /// H100, MI250, …), f32 on every other adapter (`gearsweep devices`).
+    Auto,
+    /// The f32 kernel (the GPU only; the CPU backend is f64).
+    F32,
+    /// The f64 kernel: an adapter with SHADER_F64, or the CPU backend.
+    F64,
+}
+
+impl PrecisionChoice {
+    /// The precision asked for (None: the adapter's [`auto_precision`]).
+    ///
+    /// [`auto_precision`]: gearsweep::backend::gpu::auto_precision
+    pub fn asked(self) -> Option<gearsweep::backend::gpu::Precision> {
+        match self {
+            PrecisionChoice::Auto => None,
+            PrecisionChoice::F32 => Some(gearsweep::backend::gpu::Precision::F32),
+            PrecisionChoice::F64 => Some(gearsweep::backend::gpu::Precision::F64),
+        }
+    }
+}
+
 #[derive(Args, Debug)]
 pub struct SweepArgs {
     /// TOML configuration; every field optional over the defaults.
@@ -314,6 +339,11 @@ pub struct SweepArgs {
     /// Backend.
     #[arg(long, value_enum, default_value = "auto")]
     pub backend: BackendChoice,
+    /// The GPU kernel's scalar: f64 (an adapter with SHADER_F64; with
+    /// --backend auto and none, the CPU), f32, or auto (f64 only on the
+    /// data-centre GPUs whose f64 rate is half of f32's).
+    #[arg(long, value_enum, default_value = "auto")]
+    pub precision: PrecisionChoice,
     /// Members re-run on the CPU f64 reference and compared (0 skips).
     #[arg(long, value_name = "N", default_value_t = 8)]
     pub check: usize,

@@ -273,7 +273,7 @@ fn fractal_term_late_in_a_run_matches_f64() {
             let error = gpu_heights
                 .iter()
                 .zip(&reference)
-                .map(|(g, r)| (g.0 as f64 - r.0).abs().max((g.1 as f64 - r.1).abs()))
+                .map(|(g, r)| (g.0 - r.0).abs().max((g.1 - r.1).abs()))
                 .fold(0.0, f64::max);
             eprintln!("{argument:?} D {dim}: |z_gpu − z_f64| ≤ {error:.2e} µm, amplitude {amplitude:.3} µm");
             assert!(amplitude > 0.1, "the probe must see a profile");

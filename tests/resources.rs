@@ -212,7 +212,7 @@ fn the_estimate_asks_for_one_table_per_distinct_surface_not_per_member() {
 }
 
 /// The GPU's table key (and the CPU's f64 table) of `config`.
-fn table_of(config: &Config) -> (Vec<u32>, Vec<u64>) {
+fn table_of(config: &Config) -> (Vec<u64>, Vec<u64>) {
     let member = MemberParamsGpu::new(&Params::<f32>::new(config)).expect("fits the kernel");
     let entries = StageTable::new(&Params::<f64>::new(config))
         .entries

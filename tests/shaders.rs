@@ -3,29 +3,78 @@
 //! buffer structs are generated from the host structs only (never also written
 //! by hand), and naga's layout of the generated WGSL matches the Rust offsets.
 
-use gearsweep::backend::gpu::layout::{generated_structs, GeneratedStruct, StateGpu};
+use gearsweep::backend::gpu::layout::{
+    double, single, state_alias, GeneratedStruct, GpuReal, Precision,
+};
 use gearsweep::backend::gpu::shader::{
-    code_constants, header, kernel_source, mesh_state_constants, modules, INTEGRATE_WGSL,
-    MODEL_WGSL, SWEEP_WGSL,
+    code_constants, header_for, kernel_source_for, mesh_state_constants, modules_for,
+    INTEGRATE_WGSL, MODEL_WGSL, REAL_F32_WGSL, REAL_F64_WGSL, SWEEP_WGSL,
 };
 
+const PRECISIONS: [Precision; 2] = [Precision::F32, Precision::F64];
+
+/// The buffer structs of `precision`, as the tests see them.
+fn generated_structs(precision: Precision) -> Vec<GeneratedStruct> {
+    match precision {
+        Precision::F32 => single::generated_structs(),
+        Precision::F64 => double::generated_structs(),
+    }
+}
+
+fn state_alias_of(precision: Precision) -> String {
+    match precision {
+        Precision::F32 => state_alias::<f32>(),
+        Precision::F64 => state_alias::<f64>(),
+    }
+}
+
+/// Parses and validates with naga; f64 needs the FLOAT64 capability (what
+/// wgpu grants a device opened with SHADER_F64), f32 needs none.
 fn parse_and_validate(name: &str, source: &str) -> (naga::Module, naga::valid::ModuleInfo) {
     let module = naga::front::wgsl::parse_str(source)
         .unwrap_or_else(|e| panic!("{name}: {}", e.emit_to_string(source)));
-    let info = naga::valid::Validator::new(
-        naga::valid::ValidationFlags::all(),
-        naga::valid::Capabilities::empty(),
-    )
-    .validate(&module)
-    .unwrap_or_else(|e| panic!("{name}: {}", e.emit_to_string(source)));
+    let capabilities = if source.contains("alias Real = f64;") {
+        naga::valid::Capabilities::FLOAT64
+    } else {
+        naga::valid::Capabilities::empty()
+    };
+    let info = naga::valid::Validator::new(naga::valid::ValidationFlags::all(), capabilities)
+        .validate(&module)
+        .unwrap_or_else(|e| panic!("{name}: {}", e.emit_to_string(source)));
     (module, info)
 }
 
 #[test]
 fn every_wgsl_module_parses_and_validates() {
-    for (name, source) in modules() {
-        parse_and_validate(name, &source);
+    for precision in PRECISIONS {
+        for (name, source) in modules_for(precision) {
+            parse_and_validate(&format!("{name} ({})", precision.name()), &source);
+        }
     }
+}
+
+#[test]
+fn the_f32_kernel_needs_no_float64_capability() {
+    // The default kernel must run on any adapter: it may not use f64 at all.
+    let source = kernel_source_for(Precision::F32);
+    let module = naga::front::wgsl::parse_str(&source).expect("parses");
+    naga::valid::Validator::new(
+        naga::valid::ValidationFlags::all(),
+        naga::valid::Capabilities::empty(),
+    )
+    .validate(&module)
+    .expect("the f32 kernel validates without FLOAT64");
+    let code: String = source
+        .lines()
+        .map(|line| line.split("//").next().unwrap_or(""))
+        .collect::<Vec<_>>()
+        .join("\n");
+    assert!(
+        !code
+            .split(|c: char| !(c.is_alphanumeric() || c == '_'))
+            .any(|t| t == "f64"),
+        "the f32 kernel names f64"
+    );
 }
 
 /// WGSL function → the Rust file that holds its mirror (and the Rust name when it differs).
@@ -98,15 +147,27 @@ const MIRRORS: &[(&str, &str, &str)] = &[
     ("renormalise", "src/analysis/lyapunov.rs", "renormalise"),
 ];
 
+/// The f64 kernel's own scalar functions (shaders/real_f64.wgsl) and their
+/// Rust twins.
+const REAL_MIRRORS: &[(&str, &str, &str)] = &[
+    ("exp_real", "src/backend/gpu/real64.rs", "exp_real"),
+    ("log_real", "src/backend/gpu/real64.rs", "log_real"),
+    ("tanh_real", "src/backend/gpu/real64.rs", "tanh_real"),
+    ("sin_real", "src/backend/gpu/real64.rs", "sin_real"),
+    ("sin_real4", "src/backend/gpu/real64.rs", "sin_real4"),
+    ("log_scale", "src/backend/gpu/real64.rs", "log_scale"),
+    ("cycle_phase4", "src/model/backlash.rs", "wm_cycle_phase"),
+];
+
 #[test]
 fn every_mirrored_function_exists_in_both() {
-    let (module, _) = parse_and_validate("kernel", &kernel_source());
+    let (module, _) = parse_and_validate("kernel", &kernel_source_for(Precision::F64));
     let wgsl: Vec<String> = module
         .functions
         .iter()
         .filter_map(|(_, f)| f.name.clone())
         .collect();
-    for (wgsl_name, rust_file, rust_name) in MIRRORS {
+    for (wgsl_name, rust_file, rust_name) in MIRRORS.iter().chain(REAL_MIRRORS) {
         assert!(
             wgsl.iter().any(|n| n == wgsl_name),
             "{wgsl_name} missing from the shader"
@@ -121,7 +182,10 @@ fn every_mirrored_function_exists_in_both() {
     // And every shader function (but the entry point) is listed as a mirror.
     for name in &wgsl {
         assert!(
-            MIRRORS.iter().any(|(w, _, _)| w == name),
+            MIRRORS
+                .iter()
+                .chain(REAL_MIRRORS)
+                .any(|(w, _, _)| w == name),
             "shader function {name} has no listed Rust mirror"
         );
     }
@@ -149,7 +213,7 @@ fn comment_above(text: &str, name: &str) -> Option<String> {
 #[test]
 fn every_mirrored_function_names_its_twin_on_both_sides() {
     let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
-    let shaders: Vec<(&str, String)> = ["model", "integrate", "sweep"]
+    let shaders: Vec<(&str, String)> = ["model", "integrate", "sweep", "real_f64"]
         .iter()
         .map(|m| {
             let path = root.join(format!("shaders/{m}.wgsl"));
@@ -157,7 +221,7 @@ fn every_mirrored_function_names_its_twin_on_both_sides() {
         })
         .collect();
     let mut missing = Vec::new();
-    for (wgsl_name, rust_file, rust_name) in MIRRORS {
+    for (wgsl_name, rust_file, rust_name) in MIRRORS.iter().chain(REAL_MIRRORS) {
         let (module, wgsl_comment) = shaders
             .iter()
             .find_map(|(m, text)| comment_above(text, wgsl_name).map(|c| (*m, c)))
@@ -228,28 +292,51 @@ fn assert_layout_matches(module: &naga::Module, generated: &GeneratedStruct, sou
 #[test]
 fn generated_structs_have_the_host_layout() {
     // The header alone is a module: the generated text's layout, struct by struct.
-    let header = header();
-    let (module, _) = parse_and_validate("header", &header);
-    let expected = ["MemberParams", "StageEntry", "MemberState", "DispatchInfo"];
-    let generated = generated_structs();
-    let names: Vec<&str> = generated.iter().map(|g| g.wgsl_name).collect();
-    assert_eq!(names, expected, "the structs the shaders use");
-    for generated in &generated {
-        let (declaration, _) = parse_and_validate(
-            generated.wgsl_name,
-            &format!("{}{}", StateGpu::wgsl_alias(), generated.declaration),
-        );
-        assert_layout_matches(&declaration, generated, "declaration");
-        assert_layout_matches(&module, generated, "header");
+    for precision in PRECISIONS {
+        let header = header_for(precision);
+        let (module, _) = parse_and_validate("header", &header);
+        let expected = ["MemberParams", "StageEntry", "MemberState", "DispatchInfo"];
+        let generated = generated_structs(precision);
+        let names: Vec<&str> = generated.iter().map(|g| g.wgsl_name).collect();
+        assert_eq!(names, expected, "the structs the shaders use");
+        for generated in &generated {
+            let (declaration, _) = parse_and_validate(
+                generated.wgsl_name,
+                &format!(
+                    "alias Real = {};\n{}{}",
+                    precision.name(),
+                    state_alias_of(precision),
+                    generated.declaration
+                ),
+            );
+            assert_layout_matches(&declaration, generated, "declaration");
+            assert_layout_matches(&module, generated, "header");
+        }
     }
 }
 
 #[test]
 fn host_structs_match_naga_layout_in_the_kernel() {
-    let (module, _) = parse_and_validate("kernel", &kernel_source());
-    for generated in generated_structs() {
-        assert_layout_matches(&module, &generated, "kernel");
+    for precision in PRECISIONS {
+        let (module, _) = parse_and_validate("kernel", &kernel_source_for(precision));
+        for generated in generated_structs(precision) {
+            assert_layout_matches(&module, &generated, precision.name());
+        }
     }
+}
+
+#[test]
+fn f64_structs_hold_every_real_in_f64() {
+    // The f64 kernel's buffers: no f32 left in any generated declaration.
+    for generated in generated_structs(Precision::F64) {
+        assert!(
+            !generated.declaration.contains("f32"),
+            "{} keeps an f32 field:\n{}",
+            generated.wgsl_name,
+            generated.declaration
+        );
+    }
+    assert_eq!(<f64 as GpuReal>::PRECISION, Precision::F64);
 }
 
 /// Whether `source` declares `struct name` or `alias name` (whitespace-separated
@@ -268,6 +355,8 @@ fn no_generated_struct_is_also_written_by_hand() {
         ("model.wgsl", MODEL_WGSL),
         ("integrate.wgsl", INTEGRATE_WGSL),
         ("sweep.wgsl", SWEEP_WGSL),
+        ("real_f32.wgsl", REAL_F32_WGSL),
+        ("real_f64.wgsl", REAL_F64_WGSL),
     ];
     for (file, text) in sources {
         // Comments may name the generated struct; only code counts.
@@ -276,7 +365,7 @@ fn no_generated_struct_is_also_written_by_hand() {
             .map(|line| line.split("//").next().unwrap_or(""))
             .collect::<Vec<_>>()
             .join("\n");
-        for generated in generated_structs() {
+        for generated in generated_structs(Precision::F32) {
             assert!(
                 !declares(&code, "struct", generated.wgsl_name),
                 "shaders/{file} declares struct {} by hand: it is generated from the Rust struct",
@@ -303,6 +392,31 @@ fn no_generated_struct_is_also_written_by_hand() {
 }
 
 #[test]
+fn the_model_source_names_no_scalar_type() {
+    // One source for both precisions: the model, the integrator and the kernel
+    // write `Real`, never f32 or f64 (comments aside).
+    for (file, text) in [
+        ("model.wgsl", MODEL_WGSL),
+        ("integrate.wgsl", INTEGRATE_WGSL),
+        ("sweep.wgsl", SWEEP_WGSL),
+    ] {
+        let code: String = text
+            .lines()
+            .map(|line| line.split("//").next().unwrap_or(""))
+            .collect::<Vec<_>>()
+            .join("\n");
+        for scalar in ["f32", "f64"] {
+            assert!(
+                !code
+                    .split(|c: char| !(c.is_alphanumeric() || c == '_'))
+                    .any(|t| t == scalar),
+                "shaders/{file} names {scalar}: write Real"
+            );
+        }
+    }
+}
+
+#[test]
 fn code_constants_are_distinct_within_each_family() {
     let codes = code_constants();
     for (name, code) in &codes {
@@ -315,7 +429,7 @@ fn code_constants_are_distinct_within_each_family() {
             .count();
         assert_eq!(clashes, 1, "{name}: code {code} reused in {family}_*");
     }
-    let header = header();
+    let header = header_for(Precision::F32);
     for (name, code) in codes {
         assert!(
             header.contains(&format!("const {name}: u32 = {code}u;")),

@@ -17,14 +17,21 @@ pub struct Checked {
     pub check: MemberCheck,
 }
 
-/// The tolerances of the check of `sweep`.
-pub fn tolerances(sweep: &Sweep) -> Tolerances {
-    Tolerances::new(
+/// The tolerances of the check of `sweep` run in `precision` (the backend's
+/// [`BackendInfo::precision`](crate::sweep::BackendInfo)): f64 tolerances only
+/// where every member ran in f64, f32's otherwise.
+pub fn tolerances(sweep: &Sweep, precision: &str) -> Tolerances {
+    let tolerances = Tolerances::new(
         sweep.plan.steps_per_cycle,
         sweep.plan.recorded_cycles,
         sweep.plan.poincare_k,
         sweep.base.run.poincare_tolerance,
-    )
+    );
+    if precision == "f64" {
+        tolerances.for_f64()
+    } else {
+        tolerances
+    }
 }
 
 /// `n` members spread evenly over the members this run of `sweep` integrates

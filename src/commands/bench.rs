@@ -353,7 +353,7 @@ pub fn run(args: &BenchArgs) -> Result<()> {
                 results.push(measured("gpu", &gpu.info().adapter, &m));
                 outln!(
                     "       device bytes per member, Poincaré storage excluded: {} (parameters, state and its read-back copy; stage tables shared per surface)",
-                    GpuContext::device_bytes_per_member()
+                    gpu.context.device_bytes_per_member()
                 );
                 if let Some(cpu) = cpu_rate {
                     outln!("  gpu / cpu: {:.2}×", rate / cpu);

@@ -23,7 +23,7 @@ use gearsweep::backend::{FallbackBackend, OpenError};
 use gearsweep::model::InvalidParameter;
 use gearsweep::sweep::Backend;
 
-use crate::cli::{BackendChoice, UsageError};
+use crate::cli::{BackendChoice, PrecisionChoice, UsageError};
 use crate::commands::out::errln;
 
 /// The command line as typed, for provenance (lossy where an argument is not
@@ -37,7 +37,27 @@ pub fn command_line() -> String {
 /// found no usable adapter is printed and returned for the record's log; `gpu`
 /// without an adapter is a usage error.
 pub fn open_backend(choice: BackendChoice) -> anyhow::Result<(FallbackBackend, Option<String>)> {
-    let options = open_options()?;
+    open_backend_in(choice, PrecisionChoice::Auto)
+}
+
+/// [`open_backend`] with the GPU kernel in `precision`: f32 on the CPU
+/// backend (an f64 reference) is a usage error, and so is f64 on an adapter
+/// without SHADER_F64 under `--backend gpu`; under `auto` that adapter gives
+/// way to the CPU with a notice.
+pub fn open_backend_in(
+    choice: BackendChoice,
+    precision: PrecisionChoice,
+) -> anyhow::Result<(FallbackBackend, Option<String>)> {
+    if choice == BackendChoice::Cpu && precision == PrecisionChoice::F32 {
+        return Err(UsageError::from(InvalidParameter::new(
+            "--precision",
+            "f32",
+            "f64 or auto with --backend cpu (the CPU backend integrates in f64; f32 is the GPU kernel's)",
+        ))
+        .into());
+    }
+    let mut options = open_options()?;
+    options.device.precision = precision.asked();
     match gearsweep::backend::open_with(choice.kind(), &options) {
         Ok((backend, notice)) => {
             if let Some(notice) = &notice {
@@ -51,6 +71,9 @@ pub fn open_backend(choice: BackendChoice) -> anyhow::Result<(FallbackBackend, O
             "only where wgpu finds a GPU adapter, and it finds none (see `gearsweep devices`; for lavapipe install mesa-vulkan-drivers libvulkan1)",
         ))
         .into()),
+        Err(OpenError::Backend(gearsweep::sweep::BackendError::Unsupported(why))) => {
+            Err(UsageError(format!("invalid --backend gpu: {why}")).into())
+        }
         Err(error) => Err(error.into()),
     }
 }

@@ -30,7 +30,7 @@ use gearsweep::sweep::{Axis, Backend, BackendInfo, Grid, MemberRecord, Outcome, 
 
 use super::ensemble;
 use super::stop::Saving;
-use super::{command_line, open_backend, progress_bar};
+use super::{command_line, open_backend_in, progress_bar};
 use crate::cli::{self, Interrupted, SweepArgs, UsageError};
 use serde_json::json;
 
@@ -216,7 +216,7 @@ pub fn run(args: &SweepArgs) -> Result<()> {
         );
         return Ok(());
     }
-    let (mut backend, notice) = open_backend(args.backend)?;
+    let (mut backend, notice) = open_backend_in(args.backend, args.precision)?;
     let info = backend.info();
     print_header(&job, &info, args);
     let sweep = job.sweep.clone();

@@ -443,7 +443,7 @@ impl SweepJob {
             sweep.run(backend, &mut sinks, progress)?
         };
         let seconds = clock.elapsed().as_secs_f64();
-        let tolerances = tolerances(sweep);
+        let tolerances = tolerances(sweep, &backend.info().precision);
         let members_run = derived.tally.classes.values().sum::<u64>() - members_kept;
         let (checks, maps, attractors) = match outcome {
             Outcome::Interrupted => (Vec::new(), Vec::new(), None),

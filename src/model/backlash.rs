@@ -123,7 +123,8 @@ pub fn wm_correction(
 
 /// Phase of each WM term at the start of mesh cycle `cycle`, reduced exactly in
 /// f64: roll argument restarts every cycle (0); time argument λ^i T n mod 2π.
-/// Mirror: `wm_cycle_phase` in shaders/integrate.wgsl.
+/// Mirror: `wm_cycle_phase` in shaders/integrate.wgsl; the f64 kernel's
+/// reduction: Mirror: `cycle_phase4` in shaders/real_f64.wgsl.
 pub fn wm_cycle_phase<T: Real>(cycle: u64, p: &Params<T>, phases: &mut Vec<T>) {
     phases.clear();
     match p.wm_argument {

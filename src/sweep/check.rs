@@ -118,6 +118,23 @@ impl Tolerances {
     }
 }
 
+impl Tolerances {
+    /// The tolerances of an f64 candidate (the f64 GPU kernel against the f64
+    /// reference): the same rounding argument as f32's with ε64 = 1.1e-16 for
+    /// ε32 = 6.0e-8, about 1e-11 µm after the orbit's contraction time, 2e-12
+    /// of a 5 µm range; the scalar functions' ≤ 2 ulp are of that order.
+    /// Periodic members: Poincaré sets and LDMF within 1e-10 relative. The
+    /// statistics of the other members are sampling bounds, the same in any
+    /// precision.
+    pub fn for_f64(self) -> Tolerances {
+        Tolerances {
+            poincare_periodic: 1e-10,
+            ldmf_periodic: 1e-10,
+            ..self
+        }
+    }
+}
+
 /// `n` member indices spread evenly over `members` (first and last included).
 pub fn check_indices(members: u64, n: usize) -> Vec<u64> {
     if members == 0 || n == 0 {

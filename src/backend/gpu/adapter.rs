@@ -2,6 +2,7 @@
 //! virtual, other, CPU), those whose name a [`DeviceOptions`] allows, and
 //! what `gearsweep devices` lists of each.
 
+use super::layout::Precision;
 use super::WmTerms;
 
 /// An adapter as `gearsweep devices` lists it.
@@ -43,6 +44,33 @@ impl AdapterSummary {
     }
 }
 
+/// Adapters whose f64 rate is half (or all) of their f32 rate: NVIDIA's
+/// data-centre parts (P100, V100, A100, A800, H100, H800, H200, B200, GB200)
+/// and AMD's Instinct MI100…MI300. Every other GPU runs f64 at 1/16 to 1/64
+/// of f32 (consumer NVIDIA and AMD cards) or not at all, and a software
+/// adapter at about half (measured on lavapipe: docs/PERFORMANCE.md). Names
+/// as the drivers report them, matched as substrings.
+pub const FAST_F64_ADAPTERS: &[&str] = &[
+    "P100", "V100", "A100", "A800", "H100", "H800", "H200", "B200", "MI100", "MI210", "MI250",
+    "MI300",
+];
+
+/// The kernel's precision when none is asked for: f64 only where the adapter
+/// has `SHADER_F64` and is one of [`FAST_F64_ADAPTERS`], where it costs at most
+/// 2× (wgpu reports no f64 rate, so the rule goes by name); f32 elsewhere,
+/// software adapters included, so a default run stays comparable across
+/// machines and the f32 kernel's records stay what they were.
+pub fn auto_precision(summary: &AdapterSummary) -> Precision {
+    let fast = FAST_F64_ADAPTERS
+        .iter()
+        .any(|name| summary.name.to_uppercase().contains(name));
+    if summary.shader_f64 && fast && !summary.is_software() {
+        Precision::F64
+    } else {
+        Precision::F32
+    }
+}
+
 pub(super) fn instance() -> wgpu::Instance {
     wgpu::Instance::new(wgpu::InstanceDescriptor::new_without_display_handle_from_env())
 }
@@ -68,6 +96,9 @@ pub struct DeviceOptions {
     pub adapter_name: Option<String>,
     /// Where the kernels read the WM terms (default: [`WmTerms::for_adapter`]).
     pub wm_terms: Option<WmTerms>,
+    /// The kernel's scalar (f64 needs an adapter with `SHADER_F64`); `None`
+    /// picks [`auto_precision`].
+    pub precision: Option<Precision>,
 }
 
 impl DeviceOptions {
@@ -92,6 +123,7 @@ impl DeviceOptions {
         Ok(DeviceOptions {
             adapter_name: lookup("WGPU_ADAPTER_NAME"),
             wm_terms,
+            precision: None,
         })
     }
 }

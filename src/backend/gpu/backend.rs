@@ -24,7 +24,7 @@ impl Backend for GpuBackend {
                 "{} ({:?}, {:?}, {})",
                 s.name, s.device_type, s.backend, s.driver
             ),
-            precision: "f32".to_string(),
+            precision: self.context.precision.name().to_string(),
         }
     }
 

@@ -9,26 +9,27 @@ pub mod adapter;
 pub mod backend;
 pub mod kernel;
 pub mod layout;
+mod probe;
+pub mod real64;
 pub mod shader;
 
 use std::sync::{Arc, Mutex};
 
-use bytemuck::Zeroable;
 use wgpu::util::DeviceExt;
 
-use crate::analysis::lyapunov::{BlockSpread, LyapunovSums};
 use crate::model::geometry::GearGeometry;
 use crate::model::params::{mesh_period_s, UM_PER_M};
 use crate::model::Params;
-use crate::sweep::{BackendError, MemberJob, MemberRecord, RawAccumulator, RunPlan};
-use layout::{DispatchInfoGpu, MemberParamsGpu, MemberStateGpu, TooManyWmTerms};
+use crate::sweep::{BackendError, MemberJob, MemberRecord, RunPlan};
+use layout::{DispatchValues, Layout, TooManyWmTerms};
 use shader::WORKGROUP_SIZE;
 
 use adapter::{adapters, instance};
-pub use adapter::{list_adapters, AdapterSummary, DeviceOptions};
+pub use adapter::{auto_precision, list_adapters, AdapterSummary, DeviceOptions};
 pub use backend::GpuBackend;
 pub use kernel::{kernel_constants, Grouping, ModelKernel, WmTerms};
 use kernel::{storage_entry, sweep_pipeline, Specialisation};
+pub use layout::Precision;
 
 /// A member the kernel cannot hold is unsupported, not a device fault (the
 /// sweep falls back to the CPU only for the latter).
@@ -54,6 +55,8 @@ pub struct GpuContext {
     /// Where the sweep kernels read the WM terms ([`WmTerms::for_adapter`];
     /// the tests set both).
     pub wm_terms: WmTerms,
+    /// The kernel's scalar: every buffer and the module are of this precision.
+    pub precision: Precision,
 }
 
 impl GpuContext {
@@ -66,21 +69,37 @@ impl GpuContext {
     pub fn with_options(options: &DeviceOptions) -> Result<Option<GpuContext>, BackendError> {
         let instance = instance();
         match adapters(&instance, options).into_iter().next() {
-            Some(adapter) => GpuContext::open(adapter, options.wm_terms).map(Some),
+            Some(adapter) => {
+                GpuContext::open(adapter, options.wm_terms, options.precision).map(Some)
+            }
             None => Ok(None),
         }
     }
 
     pub fn from_adapter(adapter: wgpu::Adapter) -> Result<GpuContext, BackendError> {
-        GpuContext::open(adapter, None)
+        GpuContext::open(adapter, None, Some(Precision::F32))
     }
 
-    fn open(adapter: wgpu::Adapter, wm_terms: Option<WmTerms>) -> Result<GpuContext, BackendError> {
+    fn open(
+        adapter: wgpu::Adapter,
+        wm_terms: Option<WmTerms>,
+        precision: Option<Precision>,
+    ) -> Result<GpuContext, BackendError> {
         let summary = AdapterSummary::new(&adapter);
+        let precision = precision.unwrap_or_else(|| adapter::auto_precision(&summary));
+        if precision == Precision::F64 && !summary.shader_f64 {
+            return Err(BackendError::Unsupported(format!(
+                "--precision f64 needs an adapter with SHADER_F64, and {} has none (use --precision f32 or --backend cpu)",
+                summary.name
+            )));
+        }
         let limits = adapter.limits();
         let descriptor = wgpu::DeviceDescriptor {
             label: Some("gearsweep"),
-            required_features: wgpu::Features::empty(),
+            required_features: match precision {
+                Precision::F32 => wgpu::Features::empty(),
+                Precision::F64 => wgpu::Features::SHADER_F64,
+            },
             required_limits: limits.clone(),
             ..Default::default()
         };
@@ -97,7 +116,7 @@ impl GpuContext {
         let scope = device.push_error_scope(wgpu::ErrorFilter::Validation);
         let descriptor = wgpu::ShaderModuleDescriptor {
             label: Some("gearsweep sweep kernel"),
-            source: wgpu::ShaderSource::Wgsl(shader::kernel_source().into()),
+            source: wgpu::ShaderSource::Wgsl(shader::kernel_source_for(precision).into()),
         };
         // SAFETY: every index in the kernel is in bounds by construction — WM
         // groups ≤ WM_GROUPS (checked by MemberParamsGpu::new), member < member_count
@@ -159,12 +178,13 @@ impl GpuContext {
             layout,
             fault,
             wm_terms,
+            precision,
         })
     }
 
     /// The kernel's bind group: params, states, Poincaré rings, dispatch info,
     /// stage tables, series (bindings 0–5 of shaders/sweep.wgsl).
-    fn bind_group(&self, label: &str, buffers: [&wgpu::Buffer; 6]) -> wgpu::BindGroup {
+    pub(super) fn bind_group(&self, label: &str, buffers: [&wgpu::Buffer; 6]) -> wgpu::BindGroup {
         let entries: Vec<wgpu::BindGroupEntry> = buffers
             .iter()
             .enumerate()
@@ -208,7 +228,7 @@ impl GpuContext {
         }
     }
 
-    fn wait(&self) -> Result<(), BackendError> {
+    pub(super) fn wait(&self) -> Result<(), BackendError> {
         self.device
             .poll(wgpu::PollType::wait_indefinitely())
             .map_err(|e| BackendError::Device(format!("device poll failed: {e}")))?;
@@ -218,11 +238,13 @@ impl GpuContext {
     /// Members per chunk: the storage-binding and buffer limits, the workgroup
     /// count limit and a 1 GiB budget for the chunk's buffers.
     pub fn max_chunk_members(&self, plan: &RunPlan) -> usize {
+        let (params, state) = self.member_bytes();
+        let real = self.real_bytes();
         let per_member = [
-            std::mem::size_of::<MemberParamsGpu>() as u64,
-            std::mem::size_of::<MemberStateGpu>() as u64,
-            8 * plan.poincare_k.max(1) as u64,
-            (4 * plan.series_len() as u64).max(4),
+            params,
+            state,
+            2 * real * plan.poincare_k.max(1) as u64,
+            (real * plan.series_len() as u64).max(real),
         ];
         let binding = self
             .limits
@@ -270,22 +292,45 @@ impl GpuContext {
     }
 
     /// Cycles per dispatch: the plan's, within llvmpipe's loop cap on software adapters.
-    fn dispatch_cycles(&self, plan: &RunPlan, params: &[MemberParamsGpu]) -> u32 {
+    fn dispatch_cycles(&self, plan: &RunPlan, wm_groups: u32) -> u32 {
         if self.summary.is_software() {
-            let groups = params.iter().map(|p| p.wm_groups).max().unwrap_or(0);
-            shader::software_dispatch_cycles(plan.dispatch_cycles, plan.steps_per_cycle, groups)
+            shader::software_dispatch_cycles(plan.dispatch_cycles, plan.steps_per_cycle, wm_groups)
         } else {
             plan.dispatch_cycles
         }
     }
 
-    /// Device bytes per member, excluding the Poincaré storage: parameters and
-    /// state (the read-back copy of the state counted too).
-    pub fn device_bytes_per_member() -> usize {
-        std::mem::size_of::<MemberParamsGpu>() + 2 * std::mem::size_of::<MemberStateGpu>()
+    /// Bytes of one member's parameters and of its state, in this context's precision.
+    fn member_bytes(&self) -> (u64, u64) {
+        let sizes = match self.precision {
+            Precision::F32 => (
+                std::mem::size_of::<layout::single::MemberParamsGpu>(),
+                std::mem::size_of::<layout::single::MemberStateGpu>(),
+            ),
+            Precision::F64 => (
+                std::mem::size_of::<layout::double::MemberParamsGpu>(),
+                std::mem::size_of::<layout::double::MemberStateGpu>(),
+            ),
+        };
+        (sizes.0 as u64, sizes.1 as u64)
     }
 
-    fn read_back<T: bytemuck::Pod>(
+    /// Bytes of the kernel's scalar.
+    fn real_bytes(&self) -> u64 {
+        match self.precision {
+            Precision::F32 => 4,
+            Precision::F64 => 8,
+        }
+    }
+
+    /// Device bytes per member, excluding the Poincaré storage: parameters and
+    /// state (the read-back copy of the state counted too).
+    pub fn device_bytes_per_member(&self) -> usize {
+        let (params, state) = self.member_bytes();
+        (params + 2 * state) as usize
+    }
+
+    pub(super) fn read_back<T: bytemuck::Pod>(
         &self,
         source: &wgpu::Buffer,
         bytes: u64,
@@ -320,94 +365,6 @@ impl GpuContext {
         Ok(data)
     }
 
-    /// Test hook: the GPU's corrected surface heights (z1, z2) of `job` at
-    /// τ_c = k/N, k < N, in mesh cycle `cycle` (entry point `probe_surface`).
-    pub fn probe_surface_heights(
-        &self,
-        job: &MemberJob,
-        cycle: u32,
-    ) -> Result<Vec<(f32, f32)>, BackendError> {
-        let p = Params::<f32>::new(&job.config);
-        let params = [MemberParamsGpu::new(&p)?];
-        let steps = p.steps_per_cycle;
-        let pipeline = self
-            .device
-            .create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
-                label: Some("gearsweep surface probe"),
-                layout: Some(&self.pipeline_layout),
-                module: &self.module,
-                entry_point: Some("probe_surface"),
-                compilation_options: Default::default(),
-                cache: None,
-            });
-        let storage = |label, contents: &[u8], extra| {
-            self.device
-                .create_buffer_init(&wgpu::util::BufferInitDescriptor {
-                    label: Some(label),
-                    contents,
-                    usage: wgpu::BufferUsages::STORAGE | extra,
-                })
-        };
-        let params_buffer = storage(
-            "probe params",
-            bytemuck::cast_slice(&params),
-            wgpu::BufferUsages::empty(),
-        );
-        let state_buffer = storage(
-            "probe state",
-            bytemuck::bytes_of(&MemberStateGpu::zeroed()),
-            wgpu::BufferUsages::empty(),
-        );
-        let out_bytes = vec![0u8; steps as usize * 8];
-        let out_buffer = storage("probe out", &out_bytes, wgpu::BufferUsages::COPY_SRC);
-        let table_buffer = storage(
-            "probe table",
-            bytemuck::cast_slice(&layout::stage_table(&job.config)),
-            wgpu::BufferUsages::empty(),
-        );
-        let series_buffer = storage("probe series", &[0u8; 4], wgpu::BufferUsages::empty());
-        let info = DispatchInfoGpu {
-            first_cycle: cycle,
-            cycles: steps,
-            lyapunov_from: u32::MAX,
-            ..DispatchInfoGpu::zeroed()
-        };
-        let dispatch_buffer = self
-            .device
-            .create_buffer_init(&wgpu::util::BufferInitDescriptor {
-                label: Some("probe dispatch"),
-                contents: bytemuck::bytes_of(&info),
-                usage: wgpu::BufferUsages::UNIFORM,
-            });
-        let bind_group = self.bind_group(
-            "probe bind group",
-            [
-                &params_buffer,
-                &state_buffer,
-                &out_buffer,
-                &dispatch_buffer,
-                &table_buffer,
-                &series_buffer,
-            ],
-        );
-        let mut encoder = self
-            .device
-            .create_command_encoder(&wgpu::CommandEncoderDescriptor { label: None });
-        {
-            let mut pass = encoder.begin_compute_pass(&wgpu::ComputePassDescriptor {
-                label: None,
-                timestamp_writes: None,
-            });
-            pass.set_pipeline(&pipeline);
-            pass.set_bind_group(0, &bind_group, &[]);
-            pass.dispatch_workgroups(1, 1, 1);
-        }
-        self.queue.submit([encoder.finish()]);
-        self.wait()?;
-        let heights: Vec<[f32; 2]> = self.read_back(&out_buffer, out_bytes.len() as u64)?;
-        Ok(heights.into_iter().map(|h| (h[0], h[1])).collect())
-    }
-
     /// Integrates `jobs` for `plan`: uploads parameters and initial states, runs
     /// dispatches of `plan.dispatch_cycles` cycles, reads the accumulators back.
     /// The members of each model run on the kernel specialised for it.
@@ -434,6 +391,21 @@ impl GpuContext {
         grouping: Grouping,
         stop: &crate::sweep::StopToken,
     ) -> Result<Vec<MemberRecord>, BackendError> {
+        match self.precision {
+            Precision::F32 => self.integrate_in::<f32>(jobs, plan, progress, grouping, stop),
+            Precision::F64 => self.integrate_in::<f64>(jobs, plan, progress, grouping, stop),
+        }
+    }
+
+    /// [`GpuContext::integrate_grouped`] with the buffers of scalar `F`.
+    fn integrate_in<F: Layout>(
+        &self,
+        jobs: &[MemberJob],
+        plan: &RunPlan,
+        progress: &(dyn Fn(u64) + Sync),
+        grouping: Grouping,
+        stop: &crate::sweep::StopToken,
+    ) -> Result<Vec<MemberRecord>, BackendError> {
         if jobs.is_empty() {
             return Ok(Vec::new());
         }
@@ -453,17 +425,18 @@ impl GpuContext {
         let mut chunk = Vec::with_capacity(groups.len());
         for (kernel, members) in &groups {
             let group_jobs: Vec<&MemberJob> = members.iter().map(|&i| &jobs[i]).collect();
-            let upload = Upload::new(&group_jobs)?;
+            let upload = Upload::new::<F>(&group_jobs)?;
             let buffers = self.allocate(&upload, plan)?;
             chunk.push((*kernel, upload, buffers));
         }
-        self.dispatch_all(&chunk, plan, progress, stop)?;
+        self.dispatch_all::<F>(&chunk, plan, progress, stop)?;
         let mut records: Vec<Option<MemberRecord>> = vec![None; jobs.len()];
         for ((_, members), (_, _, buffers)) in groups.iter().zip(&chunk) {
             let group_jobs: Vec<&MemberJob> = members.iter().map(|&i| &jobs[i]).collect();
-            for (&i, record) in members
-                .iter()
-                .zip(self.read_records(buffers, &group_jobs, plan)?)
+            for (&i, record) in
+                members
+                    .iter()
+                    .zip(self.read_records::<F>(buffers, &group_jobs, plan)?)
             {
                 records[i] = Some(record);
             }
@@ -476,9 +449,10 @@ impl GpuContext {
 
     /// The chunk's buffers, inside an out-of-memory error scope.
     fn allocate(&self, upload: &Upload, plan: &RunPlan) -> Result<ChunkBuffers, BackendError> {
-        let n = upload.params.len() as u64;
-        let poincare_bytes = (n * plan.poincare_k as u64 * 8).max(8);
-        let series_bytes = (n * plan.series_len() as u64 * 4).max(4);
+        let n = upload.members as u64;
+        let real = self.real_bytes();
+        let poincare_bytes = (n * plan.poincare_k as u64 * 2 * real).max(2 * real);
+        let series_bytes = (n * plan.series_len() as u64 * real).max(real);
         // A buffer over the device's limits is a validation error (which wgpu
         // would report as uncaptured), not an out-of-memory one: refuse it here.
         let limit = self
@@ -512,24 +486,20 @@ impl GpuContext {
         let read_back = wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_SRC;
         let params = init(
             "gearsweep params",
-            bytemuck::cast_slice(&upload.params),
+            &upload.params,
             wgpu::BufferUsages::STORAGE,
         );
-        let states = init(
-            "gearsweep states",
-            bytemuck::cast_slice(&upload.states),
-            read_back,
-        );
+        let states = init("gearsweep states", &upload.states, read_back);
         let poincare = empty("gearsweep poincare", poincare_bytes, read_back);
         let series = empty("gearsweep series", series_bytes, read_back);
         let tables = init(
             "gearsweep stage tables",
-            bytemuck::cast_slice(&upload.tables),
+            &upload.tables,
             wgpu::BufferUsages::STORAGE,
         );
         let dispatch = empty(
             "gearsweep dispatch",
-            std::mem::size_of::<DispatchInfoGpu>() as u64,
+            upload.dispatch_bytes,
             wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
         );
         if let Some(error) = pollster::block_on(scope.pop()) {
@@ -542,7 +512,7 @@ impl GpuContext {
             [&params, &states, &poincare, &dispatch, &tables, &series],
         );
         Ok(ChunkBuffers {
-            members: upload.params.len(),
+            members: upload.members,
             states,
             poincare,
             poincare_bytes,
@@ -557,7 +527,7 @@ impl GpuContext {
     /// where the recording starts, so each runs the specialisation it needs:
     /// the transient pays for neither the shadow nor the series. Each window
     /// of cycles is one submission with a pass per model group.
-    fn dispatch_all(
+    fn dispatch_all<F: Layout>(
         &self,
         chunk: &[(ModelKernel, Upload, ChunkBuffers)],
         plan: &RunPlan,
@@ -568,7 +538,7 @@ impl GpuContext {
         let total = plan.total_cycles() as u32;
         let dispatch_cycles = chunk
             .iter()
-            .map(|(_, upload, _)| self.dispatch_cycles(plan, &upload.params))
+            .map(|(_, upload, _)| self.dispatch_cycles(plan, upload.wm_groups))
             .min()
             .unwrap_or(plan.dispatch_cycles);
         let shadow_from = lyapunov_from(plan);
@@ -598,24 +568,22 @@ impl GpuContext {
                     model: *model,
                     wm_terms: self.wm_terms,
                 })?;
-                let info = DispatchInfoGpu {
+                let info = F::dispatch(&DispatchValues {
                     first_cycle: first,
                     cycles,
                     transient: plan.transient_cycles,
                     member_count: buffers.members as u32,
                     poincare_k: plan.poincare_k,
                     lyapunov_from: shadow_from,
-                    lyapunov_separation: plan.lyapunov.map_or(0.0, |l| l.separation_um as f32),
+                    lyapunov_separation: plan.lyapunov.map_or(0.0, |l| l.separation_um),
                     series_decimation: plan.series_decimation(),
                     series_len: plan.series_len() as u32,
                     lyapunov_block_cycles: plan
                         .lyapunov
                         .map_or(1, |l| l.block_cycles(plan.recorded_cycles as u64) as u32),
-                    lyapunov_r_offset: plan.lyapunov.map_or(0.0, |l| l.start_offsets().0 as f32),
-                    lyapunov_common_offset: plan
-                        .lyapunov
-                        .map_or(0.0, |l| l.start_offsets().1 as f32),
-                };
+                    lyapunov_r_offset: plan.lyapunov.map_or(0.0, |l| l.start_offsets().0),
+                    lyapunov_common_offset: plan.lyapunov.map_or(0.0, |l| l.start_offsets().1),
+                });
                 self.queue
                     .write_buffer(&buffers.dispatch, 0, bytemuck::bytes_of(&info));
                 let mut pass = encoder.begin_compute_pass(&wgpu::ComputePassDescriptor {
@@ -636,7 +604,7 @@ impl GpuContext {
 
     /// The accumulators read back as records; a member that stopped short of
     /// the plan's cycles without diverging is a device error.
-    fn read_records(
+    fn read_records<F: Layout>(
         &self,
         buffers: &ChunkBuffers,
         jobs: &[&MemberJob],
@@ -644,23 +612,24 @@ impl GpuContext {
     ) -> Result<Vec<MemberRecord>, BackendError> {
         let n = buffers.members;
         let total = plan.total_cycles() as u32;
-        let states: Vec<MemberStateGpu> = self.read_back(
+        let states: Vec<F::State> = self.read_back(
             &buffers.states,
-            (n * std::mem::size_of::<MemberStateGpu>()) as u64,
+            (n * std::mem::size_of::<F::State>()) as u64,
         )?;
-        if let Some((i, state)) = states
+        if let Some((i, (_, done))) = states
             .iter()
+            .map(F::progress)
             .enumerate()
-            .find(|(_, s)| s.diverged == 0 && s.cycles_done != total)
+            .find(|(_, (diverged, done))| !diverged && *done != total)
         {
             return Err(BackendError::Device(format!(
-                "member {} integrated {} of {total} cycles: a dispatch was cut short by the device",
-                jobs[i].spec.index, state.cycles_done
+                "member {} integrated {done} of {total} cycles: a dispatch was cut short by the device",
+                jobs[i].spec.index
             )));
         }
-        let rings: Vec<[f32; 2]> = self.read_back(&buffers.poincare, buffers.poincare_bytes)?;
+        let rings: Vec<[F; 2]> = self.read_back(&buffers.poincare, buffers.poincare_bytes)?;
         let len = plan.series_len();
-        let series: Vec<f32> = if len > 0 {
+        let series: Vec<F> = if len > 0 {
             self.read_back(&buffers.series, buffers.series_bytes)?
         } else {
             Vec::new()
@@ -673,7 +642,7 @@ impl GpuContext {
             .map(|(i, (job, state))| {
                 let ring = &rings[i * k..(i + 1) * k];
                 let samples = series.get(i * len..(i + 1) * len).unwrap_or(&[]);
-                let raw = raw_accumulator(state, ring, samples, plan);
+                let raw = F::raw(state, ring, samples, plan);
                 let geometry = GearGeometry::new(&job.config.gear);
                 let static_force_n = job.config.load.input_torque_n_m / geometry.rb1_m;
                 let period_s = mesh_period_s(&job.config);
@@ -684,49 +653,47 @@ impl GpuContext {
     }
 }
 
-/// What a chunk uploads: each member's derived constants and initial state,
-/// and the stage tables, one per distinct surface and step count.
+/// What a chunk uploads, as the device's bytes: each member's derived
+/// constants and initial state, and the stage tables, one per distinct surface
+/// and step count.
 struct Upload {
-    params: Vec<MemberParamsGpu>,
-    states: Vec<MemberStateGpu>,
-    tables: Vec<layout::StageEntryGpu>,
+    members: usize,
+    params: Vec<u8>,
+    states: Vec<u8>,
+    tables: Vec<u8>,
+    dispatch_bytes: u64,
+    /// The most WM groups of any member (the software dispatch bound).
+    wm_groups: u32,
 }
 
 impl Upload {
-    fn new(jobs: &[&MemberJob]) -> Result<Upload, BackendError> {
+    fn new<F: Layout>(jobs: &[&MemberJob]) -> Result<Upload, BackendError> {
         let mut params = Vec::with_capacity(jobs.len());
         let mut states = Vec::with_capacity(jobs.len());
         // Members with the same surface and step count share one stage table.
-        let mut table_rows: std::collections::HashMap<Vec<u32>, u32> =
+        let mut table_rows: std::collections::HashMap<Vec<u64>, u32> =
             std::collections::HashMap::new();
-        let mut tables: Vec<layout::StageEntryGpu> = Vec::new();
+        let mut tables: Vec<F::Stage> = Vec::new();
         for job in jobs {
-            let p = Params::<f32>::new(&job.config);
-            let mut member = MemberParamsGpu::new(&p)?;
+            let p = Params::<F>::new(&job.config);
+            let mut member = F::member_params(&p)?;
             let next = table_rows.len() as u32;
-            member.stage_table = *table_rows
-                .entry(layout::stage_table_key(&member))
-                .or_insert_with(|| {
-                    tables.extend(layout::stage_table(&job.config));
-                    next
-                });
+            let row = *table_rows.entry(F::table_key(&member)).or_insert_with(|| {
+                tables.extend(F::stage_entries(&job.config));
+                next
+            });
+            F::set_stage_row(&mut member, row);
             params.push(member);
             let start = crate::integrate::member_start(&p, &job.start);
-            let mut state = MemberStateGpu::zeroed();
-            state.s.copy_from_slice(start.as_slice());
-            state.dte_min_um = f32::MAX;
-            state.dte_max_um = -f32::MAX;
-            state.rate_min = f32::MAX;
-            state.rate_max = -f32::MAX;
-            state.alpha_min_rad = f32::MAX;
-            state.alpha_max_rad = -f32::MAX;
-            state.max_force_n = -f32::MAX;
-            states.push(state);
+            states.push(F::initial_state(start.as_slice()));
         }
         Ok(Upload {
-            params,
-            states,
-            tables,
+            members: jobs.len(),
+            wm_groups: params.iter().map(F::wm_groups).max().unwrap_or(0),
+            params: bytemuck::cast_slice(&params).to_vec(),
+            states: bytemuck::cast_slice(&states).to_vec(),
+            tables: bytemuck::cast_slice(&tables).to_vec(),
+            dispatch_bytes: std::mem::size_of::<F::Dispatch>() as u64,
         })
     }
 }
@@ -748,43 +715,4 @@ fn lyapunov_from(plan: &RunPlan) -> u32 {
     plan.lyapunov.map_or(u32::MAX, |l| {
         l.start_cycle(plan.transient_cycles as u64) as u32
     })
-}
-
-fn raw_accumulator(
-    state: &MemberStateGpu,
-    ring: &[[f32; 2]],
-    series: &[f32],
-    plan: &RunPlan,
-) -> RawAccumulator {
-    RawAccumulator {
-        counts: state.counts.map(u64::from),
-        max_force_n: state.max_force_n as f64,
-        dte_min_um: state.dte_min_um as f64,
-        dte_max_um: state.dte_max_um as f64,
-        rate_min: state.rate_min as f64,
-        rate_max: state.rate_max as f64,
-        alpha_min_rad: state.alpha_min_rad as f64,
-        alpha_max_rad: state.alpha_max_rad as f64,
-        common_max_um: [state.common_x_max_um as f64, state.common_y_max_um as f64],
-        poincare_ring: ring.iter().map(|p| (p[0] as f64, p[1] as f64)).collect(),
-        poincare_seen: state.poincare_seen as u64,
-        diverged_cycle: (state.diverged != 0).then_some(state.diverged_cycle as u64),
-        series_decimation: plan.series_decimation(),
-        block_sum: state.block_sum as f64,
-        series: series.iter().map(|&q| q as f64).collect(),
-        lyapunov_sum: plan
-            .lyapunov
-            .filter(|_| state.lyapunov_failed == 0)
-            .map(|shadow| LyapunovSums {
-                log_sum: state.lyapunov_sum as f64,
-                cycles: state.lyapunov_cycles as u64,
-                blocks: BlockSpread {
-                    block_cycles: shadow.block_cycles(plan.recorded_cycles as u64),
-                    block_sum: state.lyapunov_block_sum as f64,
-                    mean: state.lyapunov_block_mean as f64,
-                    m2: state.lyapunov_block_m2 as f64,
-                },
-            }),
-        final_state: (state.diverged == 0).then(|| state.s.map(f64::from)),
-    }
 }
