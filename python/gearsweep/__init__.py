@@ -24,6 +24,7 @@ import numpy as np
 
 from . import _native
 from ._native import GearsweepError
+from ._quantities import QUANTITIES, SHORTHANDS, short_name
 
 __version__ = _native.__version__
 
@@ -39,6 +40,9 @@ __all__ = [
     "GearsweepError",
     "InvalidParameterError",
     "SHORTHANDS",
+    "QUANTITIES",
+    "AXIS_KEYS",
+    "short_name",
 ]
 
 
@@ -46,8 +50,16 @@ class InvalidParameterError(_native.InvalidParameterError, ValueError):
     """A value the model or the command refuses (the CLI's exit 2)."""
 
 
-#: Axis names `sweep(axes=...)` takes besides the configuration keys.
-SHORTHANDS = {"speed": "run.speed_rpm", "ra": "surface.ra_um", "dim": "surface.dim"}
+#: Every key `sweep(axes=...)` takes: `section.key` → (label, unit), as
+#: `gearsweep config` prints them, then `surface.ra_um` and `surface.dim`.
+AXIS_KEYS = {name: (label, unit) for name, label, unit in _native.axis_keys()}
+_BY_SHORT_NAME = {short_name(key): key for key in AXIS_KEYS}
+
+
+def _axis_key(name):
+    """The key an `axes=` name stands for: a key as `gearsweep config`
+    prints it, or its short name (`speed`, `ste_amplitude_um`)."""
+    return _BY_SHORT_NAME.get(name, name) if name not in AXIS_KEYS else name
 
 
 def _call(function, *args, **kwargs):
@@ -198,31 +210,32 @@ class Simulation:
         return pd.DataFrame(self.data).set_index("time_s")
 
     def to_xarray(self):
-        """The steps as an xarray Dataset along `time_s` (xarray needed)."""
-        import xarray as xr
+        """The steps as an xarray Dataset along `time` (s), with `cycle` and
+        `step` as coordinates, CF `units`/`long_name` on every variable and
+        the summary as `summary_*` attributes (xarray needed; round-trips
+        through `to_netcdf`)."""
+        from ._xarray import simulation_dataset
 
-        data = {k: ("time_s", v) for k, v in self.data.items() if k != "time_s"}
-        return xr.Dataset(data, coords={"time_s": self.time}, attrs=_attrs(self.summary))
-
-
-def _attrs(d):
-    return {k: (int(v) if isinstance(v, bool) else v) for k, v in d.items() if v is not None}
+        return simulation_dataset(self)
 
 
 class SweepResult:
     """A sweep's members, as arrays shaped by its grid.
 
-    `dims` names the dimensions: `model` (with more than one model), the
-    axes' keys in grid order, `branch` (with continuation) and `start`
-    (with several initial states); `coords` holds their values (words for a
-    word axis), `axes` the axis values by key. Each `/sweep/member` field
-    (`class_code`, `ldmf`, `back_share`, `dte_pp_um`, `lyapunov_per_second`,
-    …) is an attribute of shape `shape`; `poincare_q_um` and
-    `poincare_rate_m_per_s` add the last K Poincaré points (NaN-padded),
-    `spectrum_um` the spectrum bins (bin k at k × `order_step` f/f_m).
-    `lyapunov_per_cycle`/`_per_second` are NaN where not computed. `flat`
-    holds every column in member (index) order. `attractors`, `checks`,
-    `notices`, `provenance`, `config` come from the run or the file.
+    `dims` names the dimensions: `model` (with more than one model), each
+    axis under its short name (`speed`, `ra`, `dim`; any other key as the
+    part past its section: `mesh.ste_amplitude_um` → `ste_amplitude_um`),
+    `branch` (with continuation) and `start` (with several initial
+    states); `coords` holds their values (words for a word axis), `axes`
+    the axis values and `keys` the full key by short name. Each
+    `/sweep/member` field (`class_code`, `ldmf`, `back_share`, `dte_pp_um`,
+    `lyapunov_per_second`, …) is an attribute of shape `shape`;
+    `poincare_q_um` and `poincare_rate_m_per_s` add the last K Poincaré
+    points (NaN-padded), `spectrum_um` the spectrum bins (bin k at k ×
+    `order_step` f/f_m). `lyapunov_per_cycle`/`_per_second` are NaN where
+    not computed. `flat` holds every column in member (index) order.
+    `attractors`, `checks`, `notices`, `provenance`, `config` come from the
+    run or the file. `to_xarray()` is the labelled form (units, names).
     """
 
     def __init__(self, raw):
@@ -239,17 +252,18 @@ class SweepResult:
         self.status = raw.get("status", "complete")
         self.out = raw.get("out")
         self.models = list(self.grid["models"])
-        self.axes = {a["key"]: np.array(a["values"]) for a in self.grid["axes"]}
-        self.words = {a["key"]: list(a["words"]) for a in self.grid["axes"] if a["words"]}
+        self.keys = {short_name(a["key"]): a["key"] for a in self.grid["axes"]}
+        self.axes = {short_name(a["key"]): np.array(a["values"]) for a in self.grid["axes"]}
+        self.words = {short_name(a["key"]): list(a["words"]) for a in self.grid["axes"] if a["words"]}
         dims, shape, coords = [], [], {}
         if len(self.models) > 1:
             dims.append("model")
             shape.append(len(self.models))
             coords["model"] = np.array(self.models)
         for a in self.grid["axes"]:
-            dims.append(a["key"])
+            dims.append(short_name(a["key"]))
             shape.append(len(a["values"]))
-            coords[a["key"]] = np.array(a["words"] or a["values"])
+            coords[short_name(a["key"])] = np.array(a["words"] or a["values"])
         if self.grid["branches"]:
             dims.append("branch")
             shape.append(len(self.grid["branches"]))
@@ -325,28 +339,23 @@ class SweepResult:
         return pd.DataFrame(frame).set_index("index")
 
     def to_xarray(self):
-        """The members as an xarray Dataset over the grid's dimensions, with
-        `poincare` and `order` dimensions for the points and the spectrum
-        (xarray needed; a complete grid only)."""
-        import xarray as xr
+        """The members as an xarray Dataset (xarray needed; a complete grid
+        only).
 
+        Dimensions: `model` (several models; else a scalar coordinate), each
+        axis under its short name (`speed`, `ra`, `dim`, else the key past
+        its section: `ste_amplitude_um`, `law`), `branch`, `start`, and
+        `poincare`/`order` for the Poincaré points and the spectrum. One
+        variable per quantity, each with CF `units` and `long_name`; the
+        members' own `speed`, `ra`, `dim` are coordinates where no axis
+        gives them, `member` their index; an LLE not computed is NaN. The
+        attributes are netCDF's kinds, so `ds.to_netcdf(path)` and
+        `xarray.open_dataset(path)` give the Dataset back."""
         if not self.complete:
             raise GearsweepError("to_xarray() needs every member of the grid (this one is incomplete: use to_pandas())")
-        data = {}
-        extra = {"poincare_q_um": "poincare", "poincare_rate_m_per_s": "poincare", "spectrum_um": "order",
-                 "start_offsets": "state_component"}
-        coords = dict(self.coords)
-        for name in self.flat:
-            # A field that is also a coordinate (`model` with several models,
-            # `start` with several starts) is the coordinate.
-            if name in ("axis_values", "index") or name in coords:
-                continue
-            values = self.column(name)
-            dims = self.dims + ((extra[name],) if name in extra else ())
-            data[name] = (dims, values)
-        if self.flat["spectrum_um"].shape[1]:
-            coords["order"] = np.arange(self.flat["spectrum_um"].shape[1]) * self.order_step
-        return xr.Dataset(data, coords=coords, attrs={"status": self.status, **self.provenance})
+        from ._xarray import sweep_dataset
+
+        return sweep_dataset(self)
 
 
 def _number_text(value):
@@ -459,7 +468,7 @@ def sweep(axes=None, model="improved", backend="auto", *, initial=None, initial_
     models = [model] if isinstance(model, str) else list(model)
     axis_list = []
     for key, values in (axes or {}).items():
-        axis_list.append((SHORTHANDS.get(key, key), _axis_text(values)))
+        axis_list.append((_axis_key(key), _axis_text(values)))
     config_json, config_path = _config_args(config)
     command = _command_line("sweep", dict(axes=axes, model=model, backend=backend, initial=initial,
                                           initial_grid=initial_grid, initial_over=initial_over,

@@ -48,6 +48,18 @@ fn config_defaults() -> String {
     serde_json::to_string(&Config::default()).expect("invariant: the configuration is serialisable")
 }
 
+/// Every key a sweep can vary (`section.key`, the label with its unit, the
+/// unit alone), as `gearsweep config` prints them, then `surface.ra_um` and
+/// `surface.dim` (both gears).
+#[pyfunction]
+fn axis_keys() -> Vec<(&'static str, &'static str, &'static str)> {
+    use gearsweep::sweep::keys::{DIM, KEYS, RA};
+    KEYS.iter()
+        .chain([&RA, &DIM])
+        .map(|k| (k.name, k.label, k.unit))
+        .collect()
+}
+
 /// The resolved, validated configuration of a dict or file, as JSON.
 #[pyfunction]
 #[pyo3(signature = (config_json=None, config_path=None))]
@@ -465,6 +477,7 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     m.add_function(wrap_pyfunction!(config_defaults, m)?)?;
     m.add_function(wrap_pyfunction!(resolve_config, m)?)?;
+    m.add_function(wrap_pyfunction!(axis_keys, m)?)?;
     m.add_function(wrap_pyfunction!(simulate, m)?)?;
     m.add_function(wrap_pyfunction!(sweep, m)?)?;
     m.add_function(wrap_pyfunction!(read_path, m)?)?;

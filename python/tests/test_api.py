@@ -76,7 +76,7 @@ def test_sweep_equals_the_cli_record(tmp_path):
     live = g.sweep(axes={"speed": (2000, 2400, 100)}, model="improved", backend="cpu", **SHORT)
     assert len(live) == 5 and from_file.status == "complete"
     assert_same_members(live, from_file)
-    np.testing.assert_array_equal(live.axes["run.speed_rpm"], [2000, 2100, 2200, 2300, 2400])
+    np.testing.assert_array_equal(live.axes["speed"], [2000, 2100, 2200, 2300, 2400])
     assert live.config == from_file.config
 
 
@@ -135,7 +135,8 @@ def test_the_cli_and_python_write_one_record_but_for_the_command_line(tmp_path, 
 def test_arrays_are_shaped_by_the_grid():
     r = g.sweep(axes={"speed": [2000, 2500, 3000], "mesh.ste_amplitude_um": (10, 20, 10)},
                 model=["traditional", "improved"], backend="cpu", poincare=7, **SHORT)
-    assert r.dims == ("model", "run.speed_rpm", "mesh.ste_amplitude_um")
+    assert r.dims == ("model", "speed", "ste_amplitude_um")
+    assert r.keys == {"speed": "run.speed_rpm", "ste_amplitude_um": "mesh.ste_amplitude_um"}
     assert r.shape == (2, 3, 2)
     assert r.class_code.shape == (2, 3, 2)
     assert r.poincare_q_um.shape == (2, 3, 2, 7)
@@ -148,10 +149,10 @@ def test_arrays_are_shaped_by_the_grid():
 
 def test_ensembles_and_continuation_add_start_and_branch_dims():
     r = g.sweep(axes={"speed": [2000, 2100]}, initial=3, backend="cpu", **SHORT)
-    assert r.dims == ("run.speed_rpm", "start") and r.shape == (2, 3)
+    assert r.dims == ("speed", "start") and r.shape == (2, 3)
     assert len(r.attractors) == 2 and sum(r.attractors[0]["start_counts"]) == 3
     c = g.sweep(axes={"speed": [2000, 2100, 2200]}, continuation="both", backend="cpu", **SHORT)
-    assert c.dims == ("run.speed_rpm", "branch") and c.shape == (3, 2)
+    assert c.dims == ("speed", "branch") and c.shape == (3, 2)
     assert list(c.coords["branch"]) == ["up", "down"]
     b = g.sweep(axes={"speed": [2000]}, initial_grid="-20:20:3,-100:100:2", backend="cpu", **SHORT)
     image, classes, fractions = b.basins(0)
@@ -182,7 +183,7 @@ def test_the_start_asymmetry_and_the_common_mode_reach_python():
     assert off.summary["common_x_max_um"] > 0.0
     r = g.sweep(axes={"speed": [2000], "start.y1_um": [0.0, 5.0]}, model="traditional",
                 config=on, backend="cpu", **SHORT)
-    assert r.dims == ("run.speed_rpm", "start.y1_um")
+    assert r.dims == ("speed", "y1_um")
     np.testing.assert_array_equal(r.common_y_max_um[0, 0], 0.0)
     assert r.common_y_max_um[0, 1] >= 5.0 and bool(r.asymmetric[0, 1])
     assert not bool(r.asymmetric[0, 0])
@@ -296,12 +297,12 @@ def test_to_pandas_and_to_xarray():
     pd = pytest.importorskip("pandas")
     frame = r.to_pandas()
     assert isinstance(frame, pd.DataFrame) and len(frame) == 4
-    assert list(frame["friction.law"]) == ["xu2007", "constant", "xu2007", "constant"]
+    assert list(frame["law"]) == ["xu2007", "constant", "xu2007", "constant"]
     xr = pytest.importorskip("xarray")
     ds = r.to_xarray()
     assert isinstance(ds, xr.Dataset)
-    assert ds["ldmf"].dims == ("run.speed_rpm", "friction.law")
-    assert list(ds.coords["friction.law"].values) == ["xu2007", "constant"]
+    assert ds["ldmf"].dims == ("speed", "law")
+    assert list(ds.coords["law"].values) == ["xu2007", "constant"]
 
 
 def test_the_reader_in_output_md_agrees_with_read(tmp_path, monkeypatch):
@@ -318,7 +319,7 @@ def test_the_reader_in_output_md_agrees_with_read(tmp_path, monkeypatch):
     np.testing.assert_array_equal(scope["ldmf"], r.ldmf)
     np.testing.assert_array_equal(scope["index"], r.index)
     np.testing.assert_array_equal(np.sort(scope["q"]), np.sort(r.poincare_q_um.ravel()))
-    np.testing.assert_array_equal(np.unique(scope["x"]), r.axes["run.speed_rpm"])
+    np.testing.assert_array_equal(np.unique(scope["x"]), r.axes["speed"])
 
 
 def test_the_proto_files_compile_and_decode_the_cli_record(tmp_path):
