@@ -158,6 +158,10 @@ class Simulation:
         self.spectrum_um = spectrum["amplitude_um"]
         self.config = json.loads(raw["config_json"]) if raw.get("config_json") else None
         self.provenance = raw.get("provenance")
+        start = raw.get("start_state")
+        #: The state the run integrated from, in the integrator's coordinates
+        #: (`initial_state=`'s order; None for a file read back).
+        self.start_state = None if start is None else np.array(start)
 
     def __getattr__(self, name):
         data = self.__dict__.get("data", {})
@@ -260,7 +264,18 @@ class SweepResult:
             dims.append("model")
             shape.append(len(self.models))
             coords["model"] = np.array(self.models)
-        for a in self.grid["axes"]:
+        points = self.grid.get("points")
+        #: Whether the parameter points were listed (`points=`): then `point`
+        #: is their dimension and each axis a coordinate along it.
+        self.listed = points is not None
+        if self.listed:
+            dims.append("point")
+            shape.append(len(points))
+            coords["point"] = np.arange(len(points))
+            where = np.array(points, dtype=np.int64).reshape(len(points), len(self.grid["axes"]))
+            for slot, a in enumerate(self.grid["axes"]):
+                self.axes[short_name(a["key"])] = np.array(a["words"] or a["values"])[where[:, slot]]
+        for a in self.grid["axes"] if not self.listed else ():
             dims.append(short_name(a["key"]))
             shape.append(len(a["values"]))
             coords[short_name(a["key"])] = np.array(a["words"] or a["values"])
@@ -302,6 +317,31 @@ class SweepResult:
     def check_passed(self):
         """Whether every checked member agreed with the CPU f64 reference (True with no check)."""
         return all(c["passed"] for c in self.checks)
+
+    def simulate(self, i, *, cycles=None, transient=None, lyapunov=False, precision="f64", out=None):
+        """Member `i`'s whole time history: the CPU f64 reference run on the
+        member's configuration (the base with its model and axis values)
+        from the member's recorded start, for the member's transient and
+        recorded cycles, as a `Simulation`.
+
+        Its summary and its last Poincaré points are the member's: exactly
+        for the CPU backend's traditional and compared members and for every
+        scalar member (the CPU lanes evaluate the improved model's exp and
+        ln with their own polynomials: 1e-14 relative over a short run, and
+        a chaotic member drifts apart as between any two implementations);
+        a GPU member ran in f32 (see the README's "Agreement"). `cycles`,
+        `transient` override the member's (`transient=0` and `cycles=` the
+        sum records from the start itself). A continuation member past its
+        branch's first step is refused: it started from its neighbour's
+        final state, which the record does not keep."""
+        (i,) = _counts(_U64, i=i).values()
+        if self.config is None:
+            raise GearsweepError("simulate(i) needs the sweep's configuration (this result has none)")
+        config_json, offsets = _call(_native.member_job, json.dumps(self.config, allow_nan=False),
+                                     self.models, self.grid["description"], i)
+        return _simulate(config=json.loads(config_json), cycles=cycles, transient=transient,
+                         lyapunov=lyapunov, precision=precision, out=out, _start_offsets=offsets,
+                         _command=f"SweepResult.simulate({i})")
 
     def basins(self, point=0):
         """The attractor each start of parameter point `point` reached, as an
@@ -384,6 +424,41 @@ def _axis_text(values):
     return _number_text(values)
 
 
+def _points(points):
+    """`points=` as axes (each key's values, first seen first, as text) and
+    each point's position on every axis."""
+    bad = lambda why: InvalidParameterError(f"invalid parameter points = {_short(points)}: {why}")
+    if isinstance(points, dict) or not hasattr(points, "__iter__"):
+        raise bad("allowed a list of dicts of key → value, e.g. [{\"speed\": 2000, \"ra\": 0.6}, …]")
+    points = list(points)
+    if not points or not all(isinstance(p, dict) for p in points):
+        raise bad("allowed a non-empty list of dicts of key → value")
+    keys = list(points[0])
+    for i, p in enumerate(points):
+        if set(p) != set(keys):
+            raise bad(f"point {i} gives {sorted(p)}, point 0 {sorted(keys)}: every point gives the same keys")
+    values = {key: [] for key in keys}
+    positions = []
+    for p in points:
+        row = []
+        for key in keys:
+            value = p[key]
+            if isinstance(value, (list, tuple, dict, np.ndarray)):
+                raise bad(f"{key} = {value!r}: a point gives one value of each key")
+            text = _number_text(value)
+            if text not in values[key]:
+                values[key].append(text)
+            row.append(values[key].index(text))
+        positions.append(row)
+    axes = [(_axis_key(key), ",".join(values[key])) for key in keys]
+    return axes, positions
+
+
+def _short(value, limit=80):
+    text = repr(value)
+    return text if len(text) <= limit else text[:limit] + "…"
+
+
 def _progress(enabled, total_hint=None):
     """A progress callback over tqdm, when installed and enabled, or the
     caller's own `callback(steps_since_last_call, total_steps)`."""
@@ -413,23 +488,58 @@ def _progress(enabled, total_hint=None):
     return report, close
 
 
+def _state(name, values):
+    """Twelve finite numbers as a list, or an InvalidParameterError naming `name`."""
+    try:
+        array = np.asarray(values, dtype=float)
+    except (TypeError, ValueError):
+        raise InvalidParameterError(
+            f"invalid parameter {name} = {values!r}: allowed 12 numbers "
+            "[x1, y1, x2, y2, r, m, x1', y1', x2', y2', r', m'] (µm, then µm per mesh period)") from None
+    if array.ndim != 1:
+        raise InvalidParameterError(
+            f"invalid parameter {name}: allowed a flat sequence of 12 numbers, got shape {array.shape}")
+    return array.tolist()
+
+
 def simulate(model=None, speed=None, config=None, *, ra=None, dim=None, cycles=None,
-             transient=None, steps_per_cycle=None, precision="f64", lyapunov=False, out=None):
+             transient=None, steps_per_cycle=None, precision="f64", lyapunov=False, out=None,
+             initial_state=None):
     """One trajectory on the CPU reference, as `gearsweep simulate`.
 
     `config`: a dict of overrides (e.g. `{"mesh": {"damping_ratio": 0.08}}`)
     or a TOML path; `model`, `speed` (rpm), `ra` (µm), `dim`, `cycles`,
     `transient`, `steps_per_cycle` override it as the CLI's flags do;
     `lyapunov=True` adds the largest Lyapunov exponent to the summary;
-    `out=` writes the MCAP record. Returns a `Simulation`."""
+    `out=` writes the MCAP record. `initial_state=` starts the run (its
+    transient included) from a whole state in the integrator's coordinates
+    [x1, y1, x2, y2, r, m, x1', y1', x2', y2', r', m'] (µm, then µm per mesh
+    period; r = u1 − u2, m the inertia-weighted mean rotation), 12 finite
+    numbers, instead of the static equilibrium; `Simulation.start_state`
+    is the state a run started from, in the same order. Returns a
+    `Simulation`."""
+    return _simulate(model, speed, config, ra=ra, dim=dim, cycles=cycles, transient=transient,
+                     steps_per_cycle=steps_per_cycle, precision=precision, lyapunov=lyapunov,
+                     out=out, initial_state=initial_state)
+
+
+def _simulate(model=None, speed=None, config=None, *, ra=None, dim=None, cycles=None,
+              transient=None, steps_per_cycle=None, precision="f64", lyapunov=False, out=None,
+              initial_state=None, _start_offsets=None, _command=None):
+    if initial_state is not None:
+        initial_state = _state("initial_state", initial_state)
     counts = _counts(cycles=cycles, transient=transient, steps_per_cycle=steps_per_cycle)
     cycles, transient, steps_per_cycle = (counts[k] for k in ("cycles", "transient", "steps_per_cycle"))
     config_json, config_path = _config_args(config)
     command = _command_line("simulate", dict(model=model, speed=speed, config=config, ra=ra, dim=dim,
-                                              cycles=cycles, transient=transient, out=out))
+                                              cycles=cycles, transient=transient, out=out,
+                                              initial_state=initial_state))
+    if _command:
+        command = f"python gearsweep {__version__}: {_command}"
     raw = _call(
         _native.simulate, config_json, config_path, model, speed, ra, dim, cycles, transient,
         steps_per_cycle, precision, lyapunov, None if out is None else os.fspath(out), command,
+        initial_state, _start_offsets,
     )
     return Simulation(raw)
 
@@ -439,7 +549,7 @@ def sweep(axes=None, model="improved", backend="auto", *, initial=None, initial_
           check=8, out=None,
           config=None, poincare=100, lyapunov=False, spectrum=False, cycles=None,
           transient=None, steps_per_cycle=None, chunk=None, dispatch_cycles=100,
-          progress=None):
+          progress=None, points=None):
     """A parameter sweep, as `gearsweep sweep`.
 
     `axes`: a dict of key → values, in grid order; keys are `speed`, `ra`,
@@ -451,6 +561,10 @@ def sweep(axes=None, model="improved", backend="auto", *, initial=None, initial_
     coordinates `initial_over="r,r_rate,y1,y2"` names (two for a grid); `continuation="up" |
     "down" | "both"` carries each member's final state to its neighbour.
     `check=N` re-runs N members on the CPU f64 reference (GPU backends);
+    `points=[{"speed": 2000, "ra": 0.6}, {"speed": 3500, "ra": 1.2}, …]`
+    runs listed parameter points instead of a product (every point gives
+    the same keys; the result's dimension is `point`, each key a
+    coordinate along it; not with `axes` or `continuation`).
     `out=` writes the MCAP record as the CLI does; `progress=False` hides
     the tqdm bar, a callable `progress(steps, total)` gets the member-steps
     done since its last call before each chunk and at the end. Returns a
@@ -466,13 +580,17 @@ def sweep(axes=None, model="improved", backend="auto", *, initial=None, initial_
         counts[k] for k in ("cycles", "transient", "steps_per_cycle", "chunk", "check", "poincare",
                             "dispatch_cycles", "initial", "initial_seed"))
     models = [model] if isinstance(model, str) else list(model)
-    axis_list = []
+    axis_list, positions = [], None
+    if points is not None:
+        if axes:
+            raise InvalidParameterError("invalid parameter points: give points= or axes=, not both")
+        axis_list, positions = _points(points)
     for key, values in (axes or {}).items():
         axis_list.append((_axis_key(key), _axis_text(values)))
     config_json, config_path = _config_args(config)
     command = _command_line("sweep", dict(axes=axes, model=model, backend=backend, initial=initial,
                                           initial_grid=initial_grid, initial_over=initial_over,
-                                          continuation=continuation,
+                                          continuation=continuation, points=points,
                                           config=config, cycles=cycles, transient=transient))
     report, close = _progress(progress)
     try:
@@ -480,7 +598,7 @@ def sweep(axes=None, model="improved", backend="auto", *, initial=None, initial_
             _native.sweep, config_json, config_path, models, axis_list, initial, initial_seed,
             initial_grid, initial_over, continuation, continuation_axis, backend, check,
             None if out is None else os.fspath(out), poincare, lyapunov, spectrum, cycles,
-            transient, steps_per_cycle, chunk, dispatch_cycles, report, command,
+            transient, steps_per_cycle, chunk, dispatch_cycles, report, command, positions,
         )
     finally:
         if close:

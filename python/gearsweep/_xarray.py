@@ -84,19 +84,24 @@ def _grid_coords(r) -> Dict[str, Any]:
             coords[dim] = (dim, r.coords[dim], key_attrs(a["key"], a["label"], a["unit"], bool(a["words"])))
         else:
             coords[dim] = (dim, _plain(r.coords[dim]), attrs(dim))
+    if r.listed:
+        # Listed points: each key a coordinate along `point`.
+        for name, key in r.keys.items():
+            a = axes[key]
+            coords[name] = ("point", r.axes[name], key_attrs(key, a["label"], a["unit"], bool(a["words"])))
     if "model" not in r.dims:
         coords["model"] = ((), r.models[0], attrs("model"))
     coords["member"] = (r.dims, _plain(r.column("index")), attrs("member"))
     return coords
 
 
-def _along(r, dim, shape):
-    """The coordinate of axis `dim` broadcast over the grid (None for words)."""
-    values = np.asarray(r.coords[dim])
+def _along(r, name, shape):
+    """The values of axis `name` broadcast over the grid (None for words)."""
+    values = np.asarray(r.axes[name] if not r.words.get(name) else r.words[name])
     if values.dtype.kind in "OUS":
         return None
     where = [1] * len(shape)
-    where[r.dims.index(dim)] = len(values)
+    where[r.dims.index("point" if r.listed else name)] = len(values)
     return np.broadcast_to(values.reshape(where), shape)
 
 

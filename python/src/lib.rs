@@ -7,6 +7,7 @@
 
 mod analyses;
 mod columns;
+mod member;
 mod read;
 mod run;
 mod setup;
@@ -180,7 +181,7 @@ fn toml_to_json(text: &str) -> Option<String> {
 #[pyfunction]
 #[pyo3(signature = (config_json=None, config_path=None, model=None, speed=None, ra=None, dim=None,
     cycles=None, transient=None, steps_per_cycle=None, precision="f64", lyapunov=false, out=None,
-    command_line=String::new()))]
+    command_line=String::new(), initial_state=None, start_offsets=None))]
 #[allow(clippy::too_many_arguments)]
 fn simulate<'py>(
     py: Python<'py>,
@@ -197,7 +198,10 @@ fn simulate<'py>(
     lyapunov: bool,
     out: Option<String>,
     command_line: String,
+    initial_state: Option<Vec<f64>>,
+    start_offsets: Option<Vec<f64>>,
 ) -> PyResult<Bound<'py, PyDict>> {
+    let start = member::start_of(initial_state, start_offsets).map_err(raise)?;
     let (mut config, _) = setup::load_study(&source(config_json, config_path)).map_err(raise)?;
     if let Some(model) = model {
         config.run.model = Variant::from_name(&model).ok_or_else(|| {
@@ -235,9 +239,11 @@ fn simulate<'py>(
         }
     };
     // As `gearsweep simulate`: the resources checked before any work.
+    let start_state = member::start_state(&config, &start);
     let job = SimulationJob::prepare(SimulationSpec {
         config,
         precision,
+        start,
         lyapunov,
         out: out.map(std::path::PathBuf::from),
         command_line,
@@ -263,14 +269,16 @@ fn simulate<'py>(
         .map(|(_, p)| p.entries())
         .unwrap_or_else(|| run.provenance().entries());
     let spectrum = summary.spectrum.iter().copied().unzip();
-    simulation_dict(
+    let d = simulation_dict(
         py,
         &gear_states(trajectory),
         &run_summary,
         spectrum,
         Some(config.to_toml()),
         Some(provenance),
-    )
+    )?;
+    d.set_item("start_state", start_state)?;
+    Ok(d)
 }
 
 /// The grid's models, axes, branches and starts, for shaping the arrays.
@@ -313,6 +321,9 @@ pub fn grid_dict<'py>(py: Python<'py>, grid: &Grid) -> PyResult<Bound<'py, PyDic
         d.set_item("start_grid_over", over.map(|c| c.name()).to_vec())?;
     }
     d.set_item("members", grid.len())?;
+    // What `SweepResult.simulate(i)` rebuilds the member from.
+    d.set_item("description", grid.describe())?;
+    d.set_item("points", grid.listed.clone())?;
     Ok(d)
 }
 
@@ -374,7 +385,7 @@ pub fn sweep_dict<'py>(
     axes=Vec::new(), initial=None, initial_seed=None, initial_grid=None, initial_over=None, continuation=None,
     continuation_axis=None, backend="auto".to_string(), check=8, out=None, poincare=100,
     lyapunov=false, spectrum=false, cycles=None, transient=None, steps_per_cycle=None, chunk=None,
-    dispatch_cycles=100, progress=None, command_line=String::new()))]
+    dispatch_cycles=100, progress=None, command_line=String::new(), points=None))]
 #[allow(clippy::too_many_arguments)]
 fn sweep<'py>(
     py: Python<'py>,
@@ -401,6 +412,7 @@ fn sweep<'py>(
     dispatch_cycles: u32,
     progress: Option<Py<PyAny>>,
     command_line: String,
+    points: Option<Vec<Vec<usize>>>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let request = run::SweepRequest {
         config: source(config_json, config_path),
@@ -413,6 +425,7 @@ fn sweep<'py>(
             initial_over,
             continuation,
             continuation_axis,
+            points,
         },
         backend,
         check,
@@ -478,6 +491,7 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(config_defaults, m)?)?;
     m.add_function(wrap_pyfunction!(resolve_config, m)?)?;
     m.add_function(wrap_pyfunction!(axis_keys, m)?)?;
+    m.add_function(wrap_pyfunction!(member::member_job, m)?)?;
     m.add_function(wrap_pyfunction!(simulate, m)?)?;
     m.add_function(wrap_pyfunction!(sweep, m)?)?;
     m.add_function(wrap_pyfunction!(read_path, m)?)?;

@@ -271,9 +271,12 @@ pub fn sweep(
 ) -> Result<SweepResult, Stopped> {
     let (mut base, study) = load_study(&request.config)?;
     request.run.apply(&mut base)?;
-    let grid = grid_request(models(&request.models)?, &study, &request.grid)?
-        .build(&base)
-        .map_err(Failure::from)?;
+    let grid_request = grid_request(models(&request.models)?, &study, &request.grid)?;
+    let grid = match &request.grid.points {
+        Some(points) => grid_request.build_points(&base, points.clone()),
+        None => grid_request.build(&base),
+    }
+    .map_err(Failure::from)?;
     let job = SweepJob::prepare(SweepSpec {
         base,
         grid,

@@ -145,6 +145,9 @@ pub struct GridOptions {
     pub initial_over: Option<String>,
     pub continuation: Option<String>,
     pub continuation_axis: Option<String>,
+    /// `points=`: each listed point's position on every axis (the axes
+    /// then hold each key's values), or None for the product of the axes.
+    pub points: Option<Vec<Vec<usize>>>,
 }
 
 /// The grid request of the `[sweep]` table with the options over it

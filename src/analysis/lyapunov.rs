@@ -25,7 +25,7 @@
 //! [`Shadow`], the GPU kernel through its mirror `renormalise` in
 //! shaders/sweep.wgsl.
 
-use crate::integrate::{bounded, initial_state, run};
+use crate::integrate::{bounded, member_start, run, Start};
 use crate::model::params::ShadowDirection;
 use crate::model::{Config, Params, Real, State};
 
@@ -309,12 +309,17 @@ impl<T: Real> Shadow<T> {
 /// mesh cycles after its transient, in f64. None if the reference diverges or
 /// the shadow fails.
 pub fn largest_lyapunov(config: &Config, cycles: u64) -> Option<Lyapunov> {
+    largest_lyapunov_from(config, cycles, &Start::Equilibrium)
+}
+
+/// [`largest_lyapunov`] of the trajectory from `start`.
+pub fn largest_lyapunov_from(config: &Config, cycles: u64, start: &Start) -> Option<Lyapunov> {
     let p = Params::<f64>::new(config);
     let transient = config.run.transient_cycles as u64;
     let mut shadow = Shadow::new(ShadowPlan::new(config), (transient, cycles));
     run(
         &p,
-        initial_state(&p),
+        member_start(&p, start),
         transient,
         cycles,
         Some(&mut shadow),

@@ -10,7 +10,7 @@ use rayon::prelude::*;
 use super::lanes::{lanes_apply, sweep_lanes_until, LaneKey, LANES};
 use crate::analysis::lyapunov::Shadow;
 use crate::analysis::{Record, Trajectory};
-use crate::integrate::{initial_state, member_start, run, run_until, Diverged, StageTable, Stages};
+use crate::integrate::{member_start, run, run_until, Diverged, StageTable, Stages, Start};
 use crate::model::{Config, Params, Real};
 use crate::sweep::{
     Backend, BackendError, BackendInfo, MemberJob, MemberRecord, RawAccumulator, RunPlan, StopToken,
@@ -19,12 +19,18 @@ use crate::sweep::{
 /// Integrates the configured transient and records the configured cycles.
 /// `config` must have passed [`Config::validate`].
 pub fn simulate<T: Real>(config: &Config) -> Result<Trajectory, Diverged> {
+    simulate_from::<T>(config, &Start::Equilibrium)
+}
+
+/// [`simulate`] from `start` (a sweep member's start, or a whole state):
+/// the state [`member_start`] makes of it, as the member integrates from.
+pub fn simulate_from<T: Real>(config: &Config, start: &Start) -> Result<Trajectory, Diverged> {
     let params = Params::<T>::new(config);
     let recorded = config.run.recorded_cycles as u64;
     let mut records = Vec::with_capacity(recorded as usize * params.steps_per_cycle as usize);
     run(
         &params,
-        initial_state(&params),
+        member_start(&params, start),
         config.run.transient_cycles as u64,
         recorded,
         None,

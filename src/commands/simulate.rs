@@ -26,6 +26,7 @@ pub fn run(args: &SimulateArgs) -> Result<()> {
             Precision::F64 => SimulationPrecision::F64,
             Precision::F32 => SimulationPrecision::F32,
         },
+        start: gearsweep::integrate::Start::Equilibrium,
         lyapunov: args.lyapunov,
         out: args.out.clone(),
         command_line: super::command_line(),

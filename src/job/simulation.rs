@@ -7,9 +7,10 @@
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
-use crate::analysis::lyapunov::{largest_lyapunov, Lyapunov};
+use crate::analysis::lyapunov::{largest_lyapunov_from, Lyapunov};
 use crate::analysis::trajectory::{Summary, Trajectory};
 use crate::backend::cpu;
+use crate::integrate::Start;
 use crate::model::Config;
 use crate::output::recorder::Compression;
 use crate::output::run_file::{now_utc, write_simulation, Provenance};
@@ -40,6 +41,11 @@ pub struct SimulationSpec {
     /// The resolved configuration (file, then flags, validated).
     pub config: Config,
     pub precision: SimulationPrecision,
+    /// The state to integrate from: the static equilibrium (what
+    /// `gearsweep simulate` runs), a sweep member's offset from it, or a
+    /// whole state ([x1, y1, x2, y2, r, m, x1', y1', x2', y2', r', m'], µm
+    /// and µm per mesh period).
+    pub start: Start,
     /// Estimate the largest Lyapunov exponent over the recorded cycles.
     pub lyapunov: bool,
     /// The record (written by [`Simulated::write`]).
@@ -93,14 +99,14 @@ impl SimulationJob {
         let start_time = now_utc();
         let clock = Instant::now();
         let trajectory = match spec.precision {
-            SimulationPrecision::F64 => cpu::simulate::<f64>(config)?,
-            SimulationPrecision::F32 => cpu::simulate::<f32>(config)?,
+            SimulationPrecision::F64 => cpu::simulate_from::<f64>(config, &spec.start)?,
+            SimulationPrecision::F32 => cpu::simulate_from::<f32>(config, &spec.start)?,
         };
         let seconds = clock.elapsed().as_secs_f64();
         let summary = trajectory.summary(config.run.poincare_tolerance);
         let lyapunov = spec
             .lyapunov
-            .then(|| largest_lyapunov(config, config.run.recorded_cycles as u64))
+            .then(|| largest_lyapunov_from(config, config.run.recorded_cycles as u64, &spec.start))
             .flatten();
         Ok(Simulated {
             config: spec.config,

@@ -156,7 +156,7 @@ pub fn parse_numbers(flag: &str, text: &str) -> Result<Vec<f64>, ModelError> {
 }
 
 /// `p` with `context` (the axis values that made it) after its requirement.
-fn with_context(p: InvalidParameter, context: &str) -> ModelError {
+pub(super) fn with_context(p: InvalidParameter, context: &str) -> ModelError {
     InvalidParameter {
         requirement: Requirement::Refused(format!("{} (with {context})", p.requirement)),
         ..p
@@ -321,6 +321,9 @@ pub struct Grid {
     pub axes: Vec<Axis>,
     pub branches: Branches,
     pub starts: Starts,
+    /// The parameter points when they are listed rather than the product of
+    /// the axes: each its position on every axis ([`super::points`]).
+    pub listed: Option<Vec<Vec<usize>>>,
 }
 
 impl Grid {
@@ -347,6 +350,18 @@ impl Grid {
         axes: Vec<Axis>,
         branches: Branches,
         starts: Starts,
+        base: &Config,
+    ) -> Result<Grid, ModelError> {
+        Grid::assemble(models, axes, branches, starts, None, base)
+    }
+
+    /// A grid of the product of `axes`, or of the points `listed`.
+    pub(super) fn assemble(
+        models: Vec<Variant>,
+        axes: Vec<Axis>,
+        branches: Branches,
+        starts: Starts,
+        listed: Option<Vec<Vec<usize>>>,
         base: &Config,
     ) -> Result<Grid, ModelError> {
         if axes.len() > MAX_AXES {
@@ -399,9 +414,13 @@ impl Grid {
             axes,
             branches,
             starts,
+            listed,
         };
         grid.checked_len()?;
-        grid.validate(base)?;
+        match grid.listed.is_some() {
+            true => grid.validate_listed(base)?,
+            false => grid.validate(base)?,
+        }
         Ok(grid)
     }
 
@@ -414,7 +433,10 @@ impl Grid {
             self.branches.len() as u64,
             self.starts_per_point(),
         ];
-        factors.extend(self.axes.iter().map(|a| a.len() as u64));
+        match &self.listed {
+            Some(points) => factors.push(points.len() as u64),
+            None => factors.extend(self.axes.iter().map(|a| a.len() as u64)),
+        }
         let product = factors.iter().try_fold(1u64, |acc, &n| acc.checked_mul(n));
         match product {
             Some(n) if n <= super::pipeline::MAX_MEMBERS => Ok(n),
@@ -485,6 +507,9 @@ impl Grid {
 
     /// Combinations of axis values (parameter points of one model and branch).
     pub fn points(&self) -> u64 {
+        if let Some(points) = &self.listed {
+            return points.len() as u64;
+        }
         self.axes.iter().map(|a| a.len() as u64).product()
     }
 
@@ -506,7 +531,10 @@ impl Grid {
 
     /// The position on each axis of parameter point `point` (the last axis
     /// varies fastest).
-    fn point_positions(&self, mut point: u64) -> Vec<usize> {
+    pub(super) fn point_positions(&self, mut point: u64) -> Vec<usize> {
+        if let Some(points) = &self.listed {
+            return points[point as usize].clone();
+        }
         let mut positions = vec![0; self.axes.len()];
         for (slot, axis) in self.axes.iter().enumerate().rev() {
             let n = axis.len() as u64;
@@ -687,6 +715,9 @@ impl Grid {
         let mut lines: Vec<String> = self.axes.iter().map(Axis::describe).collect();
         lines.push(format!("continuation={}", self.branches.describe()));
         lines.push(format!("starts={}", self.starts.describe()));
+        if let Some(points) = &self.listed {
+            lines.push(format!("points={}", super::points::describe(points)));
+        }
         lines.join("\n")
     }
 
@@ -699,8 +730,11 @@ impl Grid {
         let mut axes = Vec::new();
         let mut branches = Branches::One;
         let mut starts = Starts::Equilibrium;
+        let mut listed = None;
         for line in text.lines().filter(|l| !l.trim().is_empty()) {
-            if let Some(rest) = line.strip_prefix("continuation=") {
+            if let Some(rest) = line.strip_prefix("points=") {
+                listed = Some(super::points::parse(rest)?);
+            } else if let Some(rest) = line.strip_prefix("continuation=") {
                 branches = Branches::parse_description(rest)?;
             } else if let Some(rest) = line.strip_prefix("starts=") {
                 starts = Starts::parse_description(rest)?;
@@ -708,7 +742,10 @@ impl Grid {
                 axes.push(Axis::parse_assignment(line)?);
             }
         }
-        Grid::with_starts(models, axes, branches, starts, base)
+        match listed {
+            Some(points) => Grid::with_points(models, axes, points, starts, base),
+            None => Grid::with_starts(models, axes, branches, starts, base),
+        }
     }
 }
 

@@ -10,6 +10,7 @@ pub mod keys;
 pub mod maps;
 pub mod orbits;
 pub mod pipeline;
+pub mod points;
 pub mod records;
 pub mod resources;
 pub mod starts;

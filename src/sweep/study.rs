@@ -170,6 +170,29 @@ impl GridRequest {
 
     /// The grid, every value validated against `base`.
     pub fn build(&self, base: &Config) -> Result<Grid, ModelError> {
+        self.build_with(base, None)
+    }
+
+    /// The grid of the parameter points `points` (each its position on
+    /// every axis, [`Grid::with_points`]) with the request's models and
+    /// starts; continuation, which follows one axis, is refused.
+    pub fn build_points(&self, base: &Config, points: Vec<Vec<usize>>) -> Result<Grid, ModelError> {
+        if let Some(direction) = &self.continuation {
+            return Err(InvalidParameter::refused(
+                "--continuation",
+                direction,
+                "continuation follows one axis: a list of points has none",
+            )
+            .into());
+        }
+        self.build_with(base, Some(points))
+    }
+
+    fn build_with(
+        &self,
+        base: &Config,
+        points: Option<Vec<Vec<usize>>>,
+    ) -> Result<Grid, ModelError> {
         if let (Some(seed), None) = (self.initial_seed, self.initial) {
             return Err(InvalidParameter::refused(
                 "--initial-seed",
@@ -245,13 +268,18 @@ impl GridRequest {
                 Branches::along(slot, direction)?
             }
         };
-        Grid::with_starts(
-            self.models.clone(),
-            self.axes.clone(),
-            branches,
-            starts,
-            base,
-        )
+        match points {
+            Some(points) => {
+                Grid::with_points(self.models.clone(), self.axes.clone(), points, starts, base)
+            }
+            None => Grid::with_starts(
+                self.models.clone(),
+                self.axes.clone(),
+                branches,
+                starts,
+                base,
+            ),
+        }
     }
 
     /// The slot of the continuation axis.
