@@ -34,3 +34,34 @@ fn the_layouts_use_keys_current_foxglove_reads() {
         assert!(titled >= 3, "{name}: {titled} titled panels");
     }
 }
+
+/// A panel that plots an LLE field says it needs `--lyapunov`: without it
+/// the record holds NaN (no points), which an untitled panel would leave
+/// unexplained.
+#[test]
+fn a_panel_plotting_the_lle_says_it_needs_lyapunov() {
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("layouts");
+    let mut found = 0;
+    for name in ["sweep.json", "simulate.json"] {
+        let text = std::fs::read_to_string(root.join(name)).expect("layout");
+        let layout: Value = serde_json::from_str(&text).expect("JSON");
+        for (id, config) in layout["configById"].as_object().expect("configById") {
+            let plots_lle = config["paths"].as_array().is_some_and(|paths| {
+                paths.iter().any(|p| {
+                    p["value"]
+                        .as_str()
+                        .is_some_and(|v| v.contains(".lyapunov_"))
+                })
+            });
+            if plots_lle {
+                found += 1;
+                let title = config["foxglovePanelTitle"].as_str().unwrap_or("");
+                assert!(
+                    title.contains("--lyapunov"),
+                    "{name}: {id} is titled {title:?}"
+                );
+            }
+        }
+    }
+    assert!(found >= 1, "no layout plots the LLE");
+}

@@ -39,6 +39,7 @@ __all__ = [
     "SweepResult",
     "GearsweepError",
     "InvalidParameterError",
+    "SoftwareAdapterWarning",
     "SHORTHANDS",
     "QUANTITIES",
     "AXIS_KEYS",
@@ -48,6 +49,11 @@ __all__ = [
 
 class InvalidParameterError(_native.InvalidParameterError, ValueError):
     """A value the model or the command refuses (the CLI's exit 2)."""
+
+
+class SoftwareAdapterWarning(UserWarning):
+    """`backend="auto"` took a software Vulkan adapter (lavapipe, …): f32 on
+    the CPU through a driver, where `backend="cpu"` is the f64 reference."""
 
 
 #: Every key `sweep(axes=...)` takes: `section.key` → (label, unit), as
@@ -360,6 +366,10 @@ class SweepResult:
         tally = ", ".join(f"{c} {n}" for c, n in zip(classes, counts))
         shape = " × ".join(f"{n} {d}" for d, n in zip(self.dims, self.shape)) or "1 member"
         backend = self.provenance.get("backend", "?")
+        if self.provenance.get("precision"):
+            backend += f" in {self.provenance['precision']}"
+        if any(n.startswith(_native.SOFTWARE_NOTICE) for n in self.notices):
+            backend += " (a software adapter)"
         return f"<gearsweep.SweepResult {len(self)} members ({shape}) on {backend}, {self.status}: {tally}>"
 
     SCALARS_SKIPPED = ("axis_values", "poincare_q_um", "poincare_rate_m_per_s", "spectrum_um",
@@ -604,6 +614,9 @@ def sweep(axes=None, model="improved", backend="auto", *, initial=None, initial_
         if close:
             close()
     result = SweepResult(raw)
+    for notice in result.notices:
+        if notice.startswith(_native.SOFTWARE_NOTICE):
+            warnings.warn(notice, SoftwareAdapterWarning, stacklevel=2)
     failed = [c["index"] for c in result.checks if not c["passed"]]
     if failed:
         warnings.warn(

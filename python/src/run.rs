@@ -120,10 +120,13 @@ pub(crate) fn with_backend<T>(
             // The package is an edge: it reads the environment the library
             // does not (`WGPU_ADAPTER_NAME`, `GEARSWEEP_WM_TERMS`, …).
             let options = OpenOptions::from_vars(|name| std::env::var(name).ok())?;
-            let opened = open_with(kind, &options).map_err(|e| match e {
+            let mut opened = open_with(kind, &options).map_err(|e| match e {
                 gearsweep::backend::OpenError::NoAdapter => Failure::Input(e.to_string()),
                 _ => Failure::Other(e.to_string()),
             })?;
+            if kind == BackendKind::Auto && opened.1.is_none() {
+                opened.1 = software_notice(&opened.0.info(), &options);
+            }
             backends.insert(name.to_string(), opened);
         }
         let (backend, notice) = backends.get_mut(name).expect("invariant: inserted above");
@@ -131,6 +134,27 @@ pub(crate) fn with_backend<T>(
         // one tries the device again.
         backend.retry_primary();
         Ok(f(backend, notice.clone()))
+    })
+}
+
+/// What `auto` says when the adapter it took is a software rasteriser
+/// (lavapipe, SwiftShader, WARP): the sweep runs in f32 on the CPU through
+/// the driver, where `backend="cpu"` runs the f64 reference.
+pub const SOFTWARE_NOTICE: &str = "backend=\"auto\" took a software adapter";
+
+fn software_notice(info: &BackendInfo, options: &OpenOptions) -> Option<String> {
+    if info.backend != "gpu" {
+        return None;
+    }
+    let adapters = gearsweep::backend::gpu::list_adapters(&options.device);
+    let taken = adapters
+        .iter()
+        .find(|a| info.adapter.starts_with(&a.name))?;
+    taken.is_software().then(|| {
+        format!(
+            "{SOFTWARE_NOTICE}, {}: the members run in f32 on the CPU through its driver; backend=\"cpu\" runs the f64 reference (python/README.md, \"Agreement\")",
+            taken.name
+        )
     })
 }
 
