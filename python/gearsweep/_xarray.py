@@ -53,7 +53,7 @@ def _plain(values):
 def netcdf_attrs(d: Dict[str, Any]) -> Dict[str, Any]:
     """Attributes netCDF can hold: numbers, strings and 1-D arrays; a bool
     as 0/1, None left out, anything else as JSON text."""
-    out = {}
+    out: Dict[str, Any] = {}
     for k, v in d.items():
         if v is None:
             continue
