@@ -24,6 +24,7 @@ import numpy as np
 
 from . import _native
 from ._native import GearsweepError
+from ._quantities import QUANTITIES, SHORTHANDS, short_name
 
 __version__ = _native.__version__
 
@@ -38,7 +39,11 @@ __all__ = [
     "SweepResult",
     "GearsweepError",
     "InvalidParameterError",
+    "SoftwareAdapterWarning",
     "SHORTHANDS",
+    "QUANTITIES",
+    "AXIS_KEYS",
+    "short_name",
 ]
 
 
@@ -46,8 +51,21 @@ class InvalidParameterError(_native.InvalidParameterError, ValueError):
     """A value the model or the command refuses (the CLI's exit 2)."""
 
 
-#: Axis names `sweep(axes=...)` takes besides the configuration keys.
-SHORTHANDS = {"speed": "run.speed_rpm", "ra": "surface.ra_um", "dim": "surface.dim"}
+class SoftwareAdapterWarning(UserWarning):
+    """`backend="auto"` took a software Vulkan adapter (lavapipe, …): f32 on
+    the CPU through a driver, where `backend="cpu"` is the f64 reference."""
+
+
+#: Every key `sweep(axes=...)` takes: `section.key` → (label, unit), as
+#: `gearsweep config` prints them, then `surface.ra_um` and `surface.dim`.
+AXIS_KEYS = {name: (label, unit) for name, label, unit in _native.axis_keys()}
+_BY_SHORT_NAME = {short_name(key): key for key in AXIS_KEYS}
+
+
+def _axis_key(name):
+    """The key an `axes=` name stands for: a key as `gearsweep config`
+    prints it, or its short name (`speed`, `ste_amplitude_um`)."""
+    return _BY_SHORT_NAME.get(name, name) if name not in AXIS_KEYS else name
 
 
 def _call(function, *args, **kwargs):
@@ -146,6 +164,10 @@ class Simulation:
         self.spectrum_um = spectrum["amplitude_um"]
         self.config = json.loads(raw["config_json"]) if raw.get("config_json") else None
         self.provenance = raw.get("provenance")
+        start = raw.get("start_state")
+        #: The state the run integrated from, in the integrator's coordinates
+        #: (`initial_state=`'s order; None for a file read back).
+        self.start_state = None if start is None else np.array(start)
 
     def __getattr__(self, name):
         data = self.__dict__.get("data", {})
@@ -198,31 +220,32 @@ class Simulation:
         return pd.DataFrame(self.data).set_index("time_s")
 
     def to_xarray(self):
-        """The steps as an xarray Dataset along `time_s` (xarray needed)."""
-        import xarray as xr
+        """The steps as an xarray Dataset along `time` (s), with `cycle` and
+        `step` as coordinates, CF `units`/`long_name` on every variable and
+        the summary as `summary_*` attributes (xarray needed; round-trips
+        through `to_netcdf`)."""
+        from ._xarray import simulation_dataset
 
-        data = {k: ("time_s", v) for k, v in self.data.items() if k != "time_s"}
-        return xr.Dataset(data, coords={"time_s": self.time}, attrs=_attrs(self.summary))
-
-
-def _attrs(d):
-    return {k: (int(v) if isinstance(v, bool) else v) for k, v in d.items() if v is not None}
+        return simulation_dataset(self)
 
 
 class SweepResult:
     """A sweep's members, as arrays shaped by its grid.
 
-    `dims` names the dimensions: `model` (with more than one model), the
-    axes' keys in grid order, `branch` (with continuation) and `start`
-    (with several initial states); `coords` holds their values (words for a
-    word axis), `axes` the axis values by key. Each `/sweep/member` field
-    (`class_code`, `ldmf`, `back_share`, `dte_pp_um`, `lyapunov_per_second`,
-    …) is an attribute of shape `shape`; `poincare_q_um` and
-    `poincare_rate_m_per_s` add the last K Poincaré points (NaN-padded),
-    `spectrum_um` the spectrum bins (bin k at k × `order_step` f/f_m).
-    `lyapunov_per_cycle`/`_per_second` are NaN where not computed. `flat`
-    holds every column in member (index) order. `attractors`, `checks`,
-    `notices`, `provenance`, `config` come from the run or the file.
+    `dims` names the dimensions: `model` (with more than one model), each
+    axis under its short name (`speed`, `ra`, `dim`; any other key as the
+    part past its section: `mesh.ste_amplitude_um` → `ste_amplitude_um`),
+    `branch` (with continuation) and `start` (with several initial
+    states); `coords` holds their values (words for a word axis), `axes`
+    the axis values and `keys` the full key by short name. Each
+    `/sweep/member` field (`class_code`, `ldmf`, `back_share`, `dte_pp_um`,
+    `lyapunov_per_second`, …) is an attribute of shape `shape`;
+    `poincare_q_um` and `poincare_rate_m_per_s` add the last K Poincaré
+    points (NaN-padded), `spectrum_um` the spectrum bins (bin k at k ×
+    `order_step` f/f_m). `lyapunov_per_cycle`/`_per_second` are NaN where
+    not computed. `flat` holds every column in member (index) order.
+    `attractors`, `checks`, `notices`, `provenance`, `config` come from the
+    run or the file. `to_xarray()` is the labelled form (units, names).
     """
 
     def __init__(self, raw):
@@ -239,17 +262,29 @@ class SweepResult:
         self.status = raw.get("status", "complete")
         self.out = raw.get("out")
         self.models = list(self.grid["models"])
-        self.axes = {a["key"]: np.array(a["values"]) for a in self.grid["axes"]}
-        self.words = {a["key"]: list(a["words"]) for a in self.grid["axes"] if a["words"]}
+        self.keys = {short_name(a["key"]): a["key"] for a in self.grid["axes"]}
+        self.axes = {short_name(a["key"]): np.array(a["values"]) for a in self.grid["axes"]}
+        self.words = {short_name(a["key"]): list(a["words"]) for a in self.grid["axes"] if a["words"]}
         dims, shape, coords = [], [], {}
         if len(self.models) > 1:
             dims.append("model")
             shape.append(len(self.models))
             coords["model"] = np.array(self.models)
-        for a in self.grid["axes"]:
-            dims.append(a["key"])
+        points = self.grid.get("points")
+        #: Whether the parameter points were listed (`points=`): then `point`
+        #: is their dimension and each axis a coordinate along it.
+        self.listed = points is not None
+        if self.listed:
+            dims.append("point")
+            shape.append(len(points))
+            coords["point"] = np.arange(len(points))
+            where = np.array(points, dtype=np.int64).reshape(len(points), len(self.grid["axes"]))
+            for slot, a in enumerate(self.grid["axes"]):
+                self.axes[short_name(a["key"])] = np.array(a["words"] or a["values"])[where[:, slot]]
+        for a in self.grid["axes"] if not self.listed else ():
+            dims.append(short_name(a["key"]))
             shape.append(len(a["values"]))
-            coords[a["key"]] = np.array(a["words"] or a["values"])
+            coords[short_name(a["key"])] = np.array(a["words"] or a["values"])
         if self.grid["branches"]:
             dims.append("branch")
             shape.append(len(self.grid["branches"]))
@@ -289,6 +324,31 @@ class SweepResult:
         """Whether every checked member agreed with the CPU f64 reference (True with no check)."""
         return all(c["passed"] for c in self.checks)
 
+    def simulate(self, i, *, cycles=None, transient=None, lyapunov=False, precision="f64", out=None):
+        """Member `i`'s whole time history: the CPU f64 reference run on the
+        member's configuration (the base with its model and axis values)
+        from the member's recorded start, for the member's transient and
+        recorded cycles, as a `Simulation`.
+
+        Its summary and its last Poincaré points are the member's: exactly
+        for the CPU backend's traditional and compared members and for every
+        scalar member (the CPU lanes evaluate the improved model's exp and
+        ln with their own polynomials: 1e-14 relative over a short run, and
+        a chaotic member drifts apart as between any two implementations);
+        a GPU member ran in f32 (see the README's "Agreement"). `cycles`,
+        `transient` override the member's (`transient=0` and `cycles=` the
+        sum records from the start itself). A continuation member past its
+        branch's first step is refused: it started from its neighbour's
+        final state, which the record does not keep."""
+        (i,) = _counts(_U64, i=i).values()
+        if self.config is None:
+            raise GearsweepError("simulate(i) needs the sweep's configuration (this result has none)")
+        config_json, offsets = _call(_native.member_job, json.dumps(self.config, allow_nan=False),
+                                     self.models, self.grid["description"], i)
+        return _simulate(config=json.loads(config_json), cycles=cycles, transient=transient,
+                         lyapunov=lyapunov, precision=precision, out=out, _start_offsets=offsets,
+                         _command=f"SweepResult.simulate({i})")
+
     def basins(self, point=0):
         """The attractor each start of parameter point `point` reached, as an
         (r′ values × r values) array of an `initial_grid` run (row 0 the
@@ -306,6 +366,10 @@ class SweepResult:
         tally = ", ".join(f"{c} {n}" for c, n in zip(classes, counts))
         shape = " × ".join(f"{n} {d}" for d, n in zip(self.dims, self.shape)) or "1 member"
         backend = self.provenance.get("backend", "?")
+        if self.provenance.get("precision"):
+            backend += f" in {self.provenance['precision']}"
+        if any(n.startswith(_native.SOFTWARE_NOTICE) for n in self.notices):
+            backend += " (a software adapter)"
         return f"<gearsweep.SweepResult {len(self)} members ({shape}) on {backend}, {self.status}: {tally}>"
 
     SCALARS_SKIPPED = ("axis_values", "poincare_q_um", "poincare_rate_m_per_s", "spectrum_um",
@@ -325,28 +389,23 @@ class SweepResult:
         return pd.DataFrame(frame).set_index("index")
 
     def to_xarray(self):
-        """The members as an xarray Dataset over the grid's dimensions, with
-        `poincare` and `order` dimensions for the points and the spectrum
-        (xarray needed; a complete grid only)."""
-        import xarray as xr
+        """The members as an xarray Dataset (xarray needed; a complete grid
+        only).
 
+        Dimensions: `model` (several models; else a scalar coordinate), each
+        axis under its short name (`speed`, `ra`, `dim`, else the key past
+        its section: `ste_amplitude_um`, `law`), `branch`, `start`, and
+        `poincare`/`order` for the Poincaré points and the spectrum. One
+        variable per quantity, each with CF `units` and `long_name`; the
+        members' own `speed`, `ra`, `dim` are coordinates where no axis
+        gives them, `member` their index; an LLE not computed is NaN. The
+        attributes are netCDF's kinds, so `ds.to_netcdf(path)` and
+        `xarray.open_dataset(path)` give the Dataset back."""
         if not self.complete:
             raise GearsweepError("to_xarray() needs every member of the grid (this one is incomplete: use to_pandas())")
-        data = {}
-        extra = {"poincare_q_um": "poincare", "poincare_rate_m_per_s": "poincare", "spectrum_um": "order",
-                 "start_offsets": "state_component"}
-        coords = dict(self.coords)
-        for name in self.flat:
-            # A field that is also a coordinate (`model` with several models,
-            # `start` with several starts) is the coordinate.
-            if name in ("axis_values", "index") or name in coords:
-                continue
-            values = self.column(name)
-            dims = self.dims + ((extra[name],) if name in extra else ())
-            data[name] = (dims, values)
-        if self.flat["spectrum_um"].shape[1]:
-            coords["order"] = np.arange(self.flat["spectrum_um"].shape[1]) * self.order_step
-        return xr.Dataset(data, coords=coords, attrs={"status": self.status, **self.provenance})
+        from ._xarray import sweep_dataset
+
+        return sweep_dataset(self)
 
 
 def _number_text(value):
@@ -373,6 +432,41 @@ def _axis_text(values):
     if isinstance(values, (list, np.ndarray, range)):
         return ",".join(_number_text(v) for v in values)
     return _number_text(values)
+
+
+def _points(points):
+    """`points=` as axes (each key's values, first seen first, as text) and
+    each point's position on every axis."""
+    bad = lambda why: InvalidParameterError(f"invalid parameter points = {_short(points)}: {why}")
+    if isinstance(points, dict) or not hasattr(points, "__iter__"):
+        raise bad("allowed a list of dicts of key → value, e.g. [{\"speed\": 2000, \"ra\": 0.6}, …]")
+    points = list(points)
+    if not points or not all(isinstance(p, dict) for p in points):
+        raise bad("allowed a non-empty list of dicts of key → value")
+    keys = list(points[0])
+    for i, p in enumerate(points):
+        if set(p) != set(keys):
+            raise bad(f"point {i} gives {sorted(p)}, point 0 {sorted(keys)}: every point gives the same keys")
+    values = {key: [] for key in keys}
+    positions = []
+    for p in points:
+        row = []
+        for key in keys:
+            value = p[key]
+            if isinstance(value, (list, tuple, dict, np.ndarray)):
+                raise bad(f"{key} = {value!r}: a point gives one value of each key")
+            text = _number_text(value)
+            if text not in values[key]:
+                values[key].append(text)
+            row.append(values[key].index(text))
+        positions.append(row)
+    axes = [(_axis_key(key), ",".join(values[key])) for key in keys]
+    return axes, positions
+
+
+def _short(value, limit=80):
+    text = repr(value)
+    return text if len(text) <= limit else text[:limit] + "…"
 
 
 def _progress(enabled, total_hint=None):
@@ -404,23 +498,58 @@ def _progress(enabled, total_hint=None):
     return report, close
 
 
+def _state(name, values):
+    """Twelve finite numbers as a list, or an InvalidParameterError naming `name`."""
+    try:
+        array = np.asarray(values, dtype=float)
+    except (TypeError, ValueError):
+        raise InvalidParameterError(
+            f"invalid parameter {name} = {values!r}: allowed 12 numbers "
+            "[x1, y1, x2, y2, r, m, x1', y1', x2', y2', r', m'] (µm, then µm per mesh period)") from None
+    if array.ndim != 1:
+        raise InvalidParameterError(
+            f"invalid parameter {name}: allowed a flat sequence of 12 numbers, got shape {array.shape}")
+    return array.tolist()
+
+
 def simulate(model=None, speed=None, config=None, *, ra=None, dim=None, cycles=None,
-             transient=None, steps_per_cycle=None, precision="f64", lyapunov=False, out=None):
+             transient=None, steps_per_cycle=None, precision="f64", lyapunov=False, out=None,
+             initial_state=None):
     """One trajectory on the CPU reference, as `gearsweep simulate`.
 
     `config`: a dict of overrides (e.g. `{"mesh": {"damping_ratio": 0.08}}`)
     or a TOML path; `model`, `speed` (rpm), `ra` (µm), `dim`, `cycles`,
     `transient`, `steps_per_cycle` override it as the CLI's flags do;
     `lyapunov=True` adds the largest Lyapunov exponent to the summary;
-    `out=` writes the MCAP record. Returns a `Simulation`."""
+    `out=` writes the MCAP record. `initial_state=` starts the run (its
+    transient included) from a whole state in the integrator's coordinates
+    [x1, y1, x2, y2, r, m, x1', y1', x2', y2', r', m'] (µm, then µm per mesh
+    period; r = u1 − u2, m the inertia-weighted mean rotation), 12 finite
+    numbers, instead of the static equilibrium; `Simulation.start_state`
+    is the state a run started from, in the same order. Returns a
+    `Simulation`."""
+    return _simulate(model, speed, config, ra=ra, dim=dim, cycles=cycles, transient=transient,
+                     steps_per_cycle=steps_per_cycle, precision=precision, lyapunov=lyapunov,
+                     out=out, initial_state=initial_state)
+
+
+def _simulate(model=None, speed=None, config=None, *, ra=None, dim=None, cycles=None,
+              transient=None, steps_per_cycle=None, precision="f64", lyapunov=False, out=None,
+              initial_state=None, _start_offsets=None, _command=None):
+    if initial_state is not None:
+        initial_state = _state("initial_state", initial_state)
     counts = _counts(cycles=cycles, transient=transient, steps_per_cycle=steps_per_cycle)
     cycles, transient, steps_per_cycle = (counts[k] for k in ("cycles", "transient", "steps_per_cycle"))
     config_json, config_path = _config_args(config)
     command = _command_line("simulate", dict(model=model, speed=speed, config=config, ra=ra, dim=dim,
-                                              cycles=cycles, transient=transient, out=out))
+                                              cycles=cycles, transient=transient, out=out,
+                                              initial_state=initial_state))
+    if _command:
+        command = f"python gearsweep {__version__}: {_command}"
     raw = _call(
         _native.simulate, config_json, config_path, model, speed, ra, dim, cycles, transient,
         steps_per_cycle, precision, lyapunov, None if out is None else os.fspath(out), command,
+        initial_state, _start_offsets,
     )
     return Simulation(raw)
 
@@ -430,7 +559,7 @@ def sweep(axes=None, model="improved", backend="auto", *, initial=None, initial_
           check=8, out=None,
           config=None, poincare=100, lyapunov=False, spectrum=False, cycles=None,
           transient=None, steps_per_cycle=None, chunk=None, dispatch_cycles=100,
-          progress=None):
+          progress=None, points=None):
     """A parameter sweep, as `gearsweep sweep`.
 
     `axes`: a dict of key → values, in grid order; keys are `speed`, `ra`,
@@ -442,6 +571,10 @@ def sweep(axes=None, model="improved", backend="auto", *, initial=None, initial_
     coordinates `initial_over="r,r_rate,y1,y2"` names (two for a grid); `continuation="up" |
     "down" | "both"` carries each member's final state to its neighbour.
     `check=N` re-runs N members on the CPU f64 reference (GPU backends);
+    `points=[{"speed": 2000, "ra": 0.6}, {"speed": 3500, "ra": 1.2}, …]`
+    runs listed parameter points instead of a product (every point gives
+    the same keys; the result's dimension is `point`, each key a
+    coordinate along it; not with `axes` or `continuation`).
     `out=` writes the MCAP record as the CLI does; `progress=False` hides
     the tqdm bar, a callable `progress(steps, total)` gets the member-steps
     done since its last call before each chunk and at the end. Returns a
@@ -457,13 +590,17 @@ def sweep(axes=None, model="improved", backend="auto", *, initial=None, initial_
         counts[k] for k in ("cycles", "transient", "steps_per_cycle", "chunk", "check", "poincare",
                             "dispatch_cycles", "initial", "initial_seed"))
     models = [model] if isinstance(model, str) else list(model)
-    axis_list = []
+    axis_list, positions = [], None
+    if points is not None:
+        if axes:
+            raise InvalidParameterError("invalid parameter points: give points= or axes=, not both")
+        axis_list, positions = _points(points)
     for key, values in (axes or {}).items():
-        axis_list.append((SHORTHANDS.get(key, key), _axis_text(values)))
+        axis_list.append((_axis_key(key), _axis_text(values)))
     config_json, config_path = _config_args(config)
     command = _command_line("sweep", dict(axes=axes, model=model, backend=backend, initial=initial,
                                           initial_grid=initial_grid, initial_over=initial_over,
-                                          continuation=continuation,
+                                          continuation=continuation, points=points,
                                           config=config, cycles=cycles, transient=transient))
     report, close = _progress(progress)
     try:
@@ -471,12 +608,15 @@ def sweep(axes=None, model="improved", backend="auto", *, initial=None, initial_
             _native.sweep, config_json, config_path, models, axis_list, initial, initial_seed,
             initial_grid, initial_over, continuation, continuation_axis, backend, check,
             None if out is None else os.fspath(out), poincare, lyapunov, spectrum, cycles,
-            transient, steps_per_cycle, chunk, dispatch_cycles, report, command,
+            transient, steps_per_cycle, chunk, dispatch_cycles, report, command, positions,
         )
     finally:
         if close:
             close()
     result = SweepResult(raw)
+    for notice in result.notices:
+        if notice.startswith(_native.SOFTWARE_NOTICE):
+            warnings.warn(notice, SoftwareAdapterWarning, stacklevel=2)
     failed = [c["index"] for c in result.checks if not c["passed"]]
     if failed:
         warnings.warn(
