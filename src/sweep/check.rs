@@ -12,6 +12,12 @@ pub struct Tolerances {
     /// Poincaré points (under `distinct_tolerance`).
     pub periodic_limit: usize,
     pub distinct_tolerance: f64,
+    /// A member is periodic when, besides, its f64 twins ([`perturbations_um`])
+    /// return to the reference's Poincaré set within this fraction of the
+    /// range (the same in either precision: it says the orbit attracts).
+    ///
+    /// [`perturbations_um`]: Tolerances::perturbations_um
+    pub reproducible: f64,
     /// Periodic: symmetric Hausdorff distance between the Poincaré sets, as a
     /// fraction of the recorded range of q and of q'. An attracting orbit damps
     /// f32 rounding (ε32 |q| ≈ 5e-6 µm per step) over its ~1/(ζ ω h) ≈ 10³-step
@@ -55,13 +61,18 @@ impl std::fmt::Display for Tolerances {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         write!(
             f,
-            "periodic members (at most {} distinct Poincaré points within {:e}, reproduced by f64 runs from r + {} µm): Poincaré sets within {:e} of the range, shares within {:.4}, LDMF within {}%; other members: shares within {:.4}, LDMF and Poincaré spread (std of q) within {:.0}%, or {}× the perturbed runs' largest difference",
+            "periodic members (at most {} distinct Poincaré points within {:e}, reproduced within {:e} of the range by f64 runs from r + {} µm): Poincaré sets within {:e} of the range, shares within {:.4}, LDMF within {}; other members: shares within {:.4}, LDMF and Poincaré spread (std of q) within {:.0}%, or {}× the perturbed runs' largest difference",
             self.periodic_limit,
             self.distinct_tolerance,
+            self.reproducible,
             list_um(&self.perturbations_um),
             self.poincare_periodic,
             self.share_periodic,
-            100.0 * self.ldmf_periodic,
+            if self.ldmf_periodic >= 1e-3 {
+                format!("{}%", 100.0 * self.ldmf_periodic)
+            } else {
+                format!("{:e}", self.ldmf_periodic)
+            },
             self.share_chaotic,
             100.0 * self.extreme_chaotic,
             self.reproducibility_factor
@@ -106,6 +117,7 @@ impl Tolerances {
         Tolerances {
             periodic_limit: 32,
             distinct_tolerance,
+            reproducible: 1e-3,
             poincare_periodic: 1e-3,
             share_periodic: 2.0 / steps_per_cycle as f64,
             share_chaotic: 3.0 * std::f64::consts::SQRT_2 * 0.5
@@ -220,13 +232,13 @@ pub fn compare(
     let worst = |f: &dyn Fn(&MemberRecord) -> f64| twins.iter().map(f).fold(0.0, f64::max);
     let twin_error = worst(&|t| hausdorff(&t.poincare, &reference.poincare, scale));
     let looks_periodic = reference_distinct <= tol.periodic_limit;
-    let periodic = looks_periodic && twin_error <= tol.poincare_periodic;
+    let periodic = looks_periodic && twin_error <= tol.reproducible;
     let share_error = share_difference(candidate, reference);
     let ldmf_error = relative(candidate.ldmf(), reference.ldmf());
     let mut check = MemberCheck {
         index: reference.spec.index,
         periodic,
-        sensitive: twin_error > tol.poincare_periodic,
+        sensitive: twin_error > tol.reproducible,
         reference_distinct,
         poincare_error: None,
         share_error,

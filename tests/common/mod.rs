@@ -9,7 +9,7 @@ use std::process::{Command, Output};
 use std::sync::OnceLock;
 
 use gearsweep::backend::cpu::{reference_twins, sweep_member};
-use gearsweep::backend::gpu::GpuContext;
+use gearsweep::backend::gpu::{DeviceOptions, GpuContext, Precision};
 use gearsweep::model::{Config, Variant};
 use gearsweep::sweep::check::{compare, Tolerances};
 use gearsweep::sweep::{
@@ -121,13 +121,44 @@ pub fn gpu_available() -> bool {
     skip_without_gpu(found, "the binary finds no GPU adapter")
 }
 
-/// The process's one GPU context, opened on first use; None without an adapter.
+/// The process's one GPU context with the f32 kernel (whatever `auto` would
+/// pick on the adapter), opened on first use; None without an adapter.
 pub fn gpu_context() -> Option<&'static GpuContext> {
     static CONTEXT: OnceLock<Option<GpuContext>> = OnceLock::new();
     let context = CONTEXT
-        .get_or_init(|| GpuContext::new().expect("an adapter that wgpu finds must open"))
+        .get_or_init(|| {
+            GpuContext::with_options(&DeviceOptions {
+                precision: Some(Precision::F32),
+                ..DeviceOptions::default()
+            })
+            .expect("an adapter that wgpu finds must open")
+        })
         .as_ref();
     skip_without_gpu(context.is_some(), "wgpu finds no GPU adapter");
+    context
+}
+
+/// The process's one GPU context with the f64 kernel, opened on first use;
+/// None without an adapter that has SHADER_F64 (lavapipe has it).
+pub fn gpu_context_f64() -> Option<&'static GpuContext> {
+    static CONTEXT: OnceLock<Option<GpuContext>> = OnceLock::new();
+    let context = CONTEXT
+        .get_or_init(|| {
+            let options = DeviceOptions {
+                precision: Some(Precision::F64),
+                ..DeviceOptions::default()
+            };
+            let f64_adapter = gearsweep::backend::gpu::list_adapters(&options)
+                .first()
+                .is_some_and(|a| a.shader_f64);
+            f64_adapter.then(|| {
+                GpuContext::with_options(&options)
+                    .expect("an adapter with SHADER_F64 must open the f64 kernel")
+                    .expect("the adapter is there")
+            })
+        })
+        .as_ref();
+    skip_without_gpu(context.is_some(), "wgpu finds no adapter with SHADER_F64");
     context
 }
 
