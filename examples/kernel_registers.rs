@@ -26,7 +26,7 @@ use std::ffi::CStr;
 
 use anyhow::{anyhow, Context};
 use ash::vk;
-use gearsweep::backend::gpu::{kernel_constants, shader, ModelKernel, WmTerms};
+use gearsweep::backend::gpu::{kernel_constants, shader, ModelKernel, Precision, WmTerms};
 use gearsweep::model::backlash::WmArgument;
 use gearsweep::model::Variant;
 
@@ -172,21 +172,29 @@ fn c_text(text: Result<&CStr, std::ffi::FromBytesUntilNulError>) -> String {
 }
 
 fn main() -> anyhow::Result<()> {
+    // PRECISION=f64 (scripts/register-count.sh passes it on) builds the f64
+    // kernel, on a device opened with shaderFloat64.
+    let precision = match std::env::var("PRECISION").as_deref() {
+        Ok("f64") => Precision::F64,
+        Ok("f32") | Err(_) => Precision::F32,
+        Ok(other) => return Err(anyhow!("PRECISION={other}: f32 or f64")),
+    };
     // A WGSL file as the one argument replaces the kernel (an edited copy of
     // `cargo run --example kernel_source`'s output, for ablations).
     let source = match std::env::args_os().nth(1) {
         Some(path) => std::fs::read_to_string(&path)
             .with_context(|| format!("reading {}", path.to_string_lossy()))?,
-        None => shader::kernel_source(),
+        None => shader::kernel_source_for(precision),
     };
     let module = naga::front::wgsl::parse_str(&source)
         .map_err(|e| anyhow!("kernel: {}", e.emit_to_string(&source)))?;
-    let info = naga::valid::Validator::new(
-        naga::valid::ValidationFlags::all(),
-        naga::valid::Capabilities::empty(),
-    )
-    .validate(&module)
-    .map_err(|e| anyhow!("kernel: {}", e.emit_to_string(&source)))?;
+    let capabilities = match precision {
+        Precision::F32 => naga::valid::Capabilities::empty(),
+        Precision::F64 => naga::valid::Capabilities::FLOAT64,
+    };
+    let info = naga::valid::Validator::new(naga::valid::ValidationFlags::all(), capabilities)
+        .validate(&module)
+        .map_err(|e| anyhow!("kernel: {}", e.emit_to_string(&source)))?;
 
     // SAFETY: the Vulkan calls below follow the specification's valid usage:
     // every handle is created from the one before it and destroyed in reverse
@@ -220,9 +228,12 @@ fn main() -> anyhow::Result<()> {
         let mut executable_info =
             vk::PhysicalDevicePipelineExecutablePropertiesFeaturesKHR::default()
                 .pipeline_executable_info(true);
+        let features =
+            vk::PhysicalDeviceFeatures::default().shader_float64(precision == Precision::F64);
         let device_info = vk::DeviceCreateInfo::default()
             .queue_create_infos(&queues)
             .enabled_extension_names(&extensions)
+            .enabled_features(&features)
             .push_next(&mut executable_info);
         let device = instance
             .create_device(physical, &device_info, None)
@@ -244,7 +255,10 @@ fn main() -> anyhow::Result<()> {
             None,
         )?;
 
-        println!("Vulkan device: {device_name} ({driver_info})");
+        println!(
+            "Vulkan device: {device_name} ({driver_info}), the {} kernel",
+            precision.name()
+        );
         let mut header: Option<Vec<String>> = None;
         for kernel in kernels() {
             let words = spirv(

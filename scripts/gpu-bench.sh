@@ -1,10 +1,14 @@
 #!/usr/bin/env bash
 # gpu-bench.sh: the measurement for the first real GPU this project runs on.
-# Builds the release binary, runs the GPU tests, `gearsweep bench`, a
+# Builds the release binary, runs the GPU tests (f32 and f64), `gearsweep
+# bench` in f32 and in f64, a
 # time-WM-argument sweep with the WM terms from the buffer (the GPU default)
 # and then private (the only kernels that read them), a
 # 1024 × 1024 speed × Ra map (2000 + 300 cycles, improved model) with the CPU
-# check, and an initial-state ensemble (1,000,000 members); writes the
+# check, the same map on every fourth speed and Ra in f64 (65,536 members,
+# checked with the f64 tolerances), and an initial-state ensemble (1,000,000
+# members); every step names its precision (`auto` would take f64 on an
+# H100: docs/PERFORMANCE.md, "Double precision"); writes the
 # adapter information (nvidia-smi, `gearsweep devices`), every command's
 # output, its /usr/bin/time -v report, the figures and a timings table under
 # $OUT. Sized to fit in 8 minutes on an H100 (docs/PERFORMANCE.md).
@@ -36,6 +40,8 @@ case "$SIZE" in
         BENCH=(bench --backend gpu --analyses --members 262144)
         SPEEDS="$(seq -s, 2000 12 14276)"                                  # 1024 speeds, rpm
         RAS="$(awk 'BEGIN { for (i = 0; i < 1024; i++) printf "%s%.3f", (i ? "," : ""), 0.1 + 0.003 * i }')"
+        SPEEDS_F64="$(seq -s, 2000 48 14240)"                              # 256 speeds, rpm
+        RAS_F64="$(awk 'BEGIN { for (i = 0; i < 256; i++) printf "%s%.3f", (i ? "," : ""), 0.1 + 0.012 * i }')"
         MAP_CYCLES=(--transient 2000 --cycles 300)
         ENSEMBLE=(--speed 2000:11990:10 --initial 1000)
         TIME_WM=(--speed 2000:14999:0.1 --transient 100 --cycles 100)    # 129,991 members
@@ -45,6 +51,8 @@ case "$SIZE" in
         BENCH=(bench --backend gpu --members 64 --cycles 4)
         SPEEDS="$(seq -s, 2000 500 9500)"                                  # 16 speeds, rpm
         RAS="$(awk 'BEGIN { for (i = 0; i < 16; i++) printf "%s%.1f", (i ? "," : ""), 0.1 + 0.2 * i }')"
+        SPEEDS_F64="$(seq -s, 2000 2000 8000)"                             # 4 speeds, rpm
+        RAS_F64="0.1,0.9,1.7,2.5"
         MAP_CYCLES=(--transient 20 --cycles 10)
         ENSEMBLE=(--speed 2000:2090:10 --initial 16)
         TIME_WM=(--speed 2000:2300:100 --transient 4 --cycles 4)
@@ -106,19 +114,22 @@ fi
 "$BIN" devices > "$OUT/devices.txt" 2>&1
 
 if [[ "$TESTS" == 1 ]]; then
-    step tests env GEARSWEEP_REQUIRE_GPU=1 cargo test --release --test gpu
+    step tests env GEARSWEEP_REQUIRE_GPU=1 cargo test --release --test gpu --test gpu_f64
 fi
-step bench "$BIN" "${BENCH[@]}"
+step bench "$BIN" "${BENCH[@]}" --precision f32
+step bench_f64 "$BIN" "${BENCH[@]}" --precision f64
 # Where the time argument's kernels read the WM terms (WmTerms, docs/PERFORMANCE.md
 # "Register pressure"): the buffer is a GPU's default, the private copies
 # lavapipe's. The roll argument (bench, the map) compiles the WM sum out.
-TIME_SWEEP=(sweep --backend gpu --model improved "${TIME_WM[@]}"
+TIME_SWEEP=(sweep --backend gpu --precision f32 --model improved "${TIME_WM[@]}"
     --axis surface.wm_argument=time --poincare 16 --check 0)
 step wm_buffer env GEARSWEEP_WM_TERMS=buffer "$BIN" "${TIME_SWEEP[@]}"
 step wm_private env GEARSWEEP_WM_TERMS=private "$BIN" "${TIME_SWEEP[@]}"
-step map "$BIN" sweep --backend gpu --model improved --speed "$SPEEDS" --ra "$RAS" \
+step map "$BIN" sweep --backend gpu --precision f32 --model improved --speed "$SPEEDS" --ra "$RAS" \
     "${MAP_CYCLES[@]}" --poincare 16 --check 8 --plot "$OUT/map"
-step ensemble "$BIN" sweep --backend gpu --model improved "${ENSEMBLE[@]}" \
+step map_f64 "$BIN" sweep --backend gpu --precision f64 --model improved --speed "$SPEEDS_F64" \
+    --ra "$RAS_F64" "${MAP_CYCLES[@]}" --poincare 16 --check 8 --plot "$OUT/map_f64"
+step ensemble "$BIN" sweep --backend gpu --precision f32 --model improved "${ENSEMBLE[@]}" \
     --transient 20 --cycles 20 --steps-per-cycle 32 --poincare 20 --check 2 --plot "$OUT/ensemble"
 echo "== done: $OUT"
 cat "$TIMINGS"

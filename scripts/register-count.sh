@@ -17,6 +17,7 @@
 #   DRIVER      radv-null (default) or system: the machine's own Vulkan
 #               driver, e.g. on a real GPU whose driver exposes
 #               VK_KHR_pipeline_executable_properties (FAMILIES, WAVES unused)
+#   PRECISION   f32 (default) or f64: which kernel (f64 needs shaderFloat64)
 #   KERNEL_REGISTERS_BIN   an already built example: skips the build
 #   RADV_ICD    the RADV ICD file (default /usr/share/vulkan/icd.d/radeon_icd.x86_64.json)
 set -euo pipefail

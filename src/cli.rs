@@ -534,6 +534,9 @@ pub struct BenchArgs {
     /// Peak f32 rate of the GPU in GFLOP/s, when the tool does not know the adapter.
     #[arg(long, value_name = "GFLOPS")]
     pub peak_gflops: Option<f64>,
+    /// The GPU kernel's scalar (as `sweep --precision`).
+    #[arg(long, value_enum, default_value = "auto")]
+    pub precision: PrecisionChoice,
     /// Also time the analyses: the bare integration (no Poincaré points, no
     /// series, no shadow) against the sweep's analyses (100 Poincaré points,
     /// the decimated DTE series, class and spectrum on the host) and against

@@ -531,7 +531,9 @@ fn gpu_bench_script_runs_end_to_end_in_its_reduced_size() {
         "nvidia-smi.txt",
         "devices.txt",
         "bench.log",
+        "bench_f64.log",
         "map.log",
+        "map_f64.log",
         "ensemble.log",
         "map/map_improved_class.png",
         "ensemble/starts_improved.png",
@@ -543,7 +545,7 @@ fn gpu_bench_script_runs_end_to_end_in_its_reduced_size() {
         );
     }
     let timings = std::fs::read_to_string(out.join("timings.txt")).expect("timings.txt");
-    for name in ["bench", "map", "ensemble"] {
+    for name in ["bench", "bench_f64", "map", "map_f64", "ensemble"] {
         assert!(
             timings.lines().any(|l| l.starts_with(name)),
             "no {name} row in timings.txt:\n{timings}"
@@ -551,6 +553,15 @@ fn gpu_bench_script_runs_end_to_end_in_its_reduced_size() {
     }
     let bench = std::fs::read_to_string(out.join("bench.log")).expect("bench.log");
     assert!(bench.contains("member-steps/s"), "{bench}");
-    let map = std::fs::read_to_string(out.join("map.log")).expect("map.log");
-    assert!(map.contains("check passed"), "{map}");
+    let f64_bench = std::fs::read_to_string(out.join("bench_f64.log")).expect("bench_f64.log");
+    assert!(f64_bench.contains("gpu f64"), "{f64_bench}");
+    for log in ["map.log", "map_f64.log"] {
+        let map = std::fs::read_to_string(out.join(log)).expect("map log");
+        assert!(map.contains("check passed"), "{log}: {map}");
+    }
+    let f64_map = std::fs::read_to_string(out.join("map_f64.log")).expect("map_f64.log");
+    assert!(
+        f64_map.contains("(f64)"),
+        "the f64 map ran in f64: {f64_map}"
+    );
 }

@@ -197,3 +197,54 @@ fn periodic_members_agree_with_the_f64_reference_to_1e_10() {
         "the regime members include periodic ones: {periodic}"
     );
 }
+
+#[test]
+fn an_f64_sweep_says_so_and_is_checked_with_f64_tolerances() {
+    if common::gpu_context_f64().is_none() {
+        return;
+    }
+    let out = common::gearsweep(&[
+        "sweep",
+        "--backend",
+        "gpu",
+        "--precision",
+        "f64",
+        "--speed",
+        "3000,6000",
+        "--transient",
+        "300",
+        "--cycles",
+        "50",
+        "--check",
+        "2",
+    ]);
+    let text = common::text(&out);
+    assert!(out.status.success(), "{text}");
+    assert!(text.contains("(f64)"), "the backend line names f64: {text}");
+    assert!(
+        text.contains("Poincaré sets within 1e-10 of the range"),
+        "f64 tolerances: {text}"
+    );
+    assert!(text.contains("check passed: 2 of 2"), "{text}");
+}
+
+#[test]
+fn f32_on_the_cpu_backend_is_refused_naming_the_flag() {
+    let out = common::gearsweep(&[
+        "sweep",
+        "--backend",
+        "cpu",
+        "--precision",
+        "f32",
+        "--speed",
+        "3000",
+        "--cycles",
+        "2",
+        "--transient",
+        "2",
+    ]);
+    let text = common::text(&out);
+    assert_eq!(out.status.code(), Some(2), "{text}");
+    assert!(text.contains("--precision"), "{text}");
+    assert!(text.contains("f64"), "says what is allowed: {text}");
+}

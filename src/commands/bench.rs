@@ -318,9 +318,16 @@ pub fn run(args: &BenchArgs) -> Result<()> {
         }
     }
     if matches!(args.backend, BackendChoice::Auto | BackendChoice::Gpu) {
-        match GpuContext::with_options(&super::open_options()?.device)? {
+        let mut device = super::open_options()?.device;
+        device.precision = args.precision.asked();
+        match GpuContext::with_options(&device)? {
             Some(context) => {
                 let mut gpu = GpuBackend::new(context);
+                let label = format!("gpu {}", gpu.context.precision.name());
+                let scalar_bits = match gpu.context.precision {
+                    gearsweep::backend::gpu::Precision::F32 => 32,
+                    gearsweep::backend::gpu::Precision::F64 => 64,
+                };
                 // Warm-up outside the timing: the driver compiles the kernel on first use.
                 let warm = jobs(&grid, &base, 0..grid.len().min(64));
                 gpu.integrate(
@@ -340,17 +347,22 @@ pub fn run(args: &BenchArgs) -> Result<()> {
                     .context
                     .summary
                     .is_software()
-                    .then(|| software_vector_bits(&name).and_then(|bits| CpuPeak::here(bits, 32)))
+                    .then(|| {
+                        software_vector_bits(&name)
+                            .and_then(|bits| CpuPeak::here(bits, scalar_bits))
+                    })
                     .flatten();
                 let peak = args
                     .peak_gflops
                     .or_else(|| known_peak_gflops(&name))
                     .or_else(|| software_peak.map(|p| p.gflops()));
-                let rate = report("gpu", &gpu.info().adapter, &m, peak);
+                let rate = report(&label, &gpu.info().adapter, &m, peak);
                 if let (None, Some(software_peak)) = (args.peak_gflops, software_peak) {
                     outln!("       {}", software_peak.describe());
                 }
-                results.push(measured("gpu", &gpu.info().adapter, &m));
+                let mut entry = measured("gpu", &gpu.info().adapter, &m);
+                entry["precision"] = json!(gpu.context.precision.name());
+                results.push(entry);
                 outln!(
                     "       device bytes per member, Poincaré storage excluded: {} (parameters, state and its read-back copy; stage tables shared per surface)",
                     gpu.context.device_bytes_per_member()

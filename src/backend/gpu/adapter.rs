@@ -145,3 +145,47 @@ pub fn list_adapters(options: &DeviceOptions) -> Vec<AdapterSummary> {
         .map(AdapterSummary::new)
         .collect()
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn summary(name: &str, device_type: wgpu::DeviceType, shader_f64: bool) -> AdapterSummary {
+        AdapterSummary {
+            name: name.to_string(),
+            driver: String::new(),
+            device_type,
+            backend: wgpu::Backend::Vulkan,
+            shader_f64,
+            max_storage_binding_bytes: 0,
+            max_buffer_bytes: 0,
+            max_workgroups_per_dimension: 0,
+            max_invocations_per_workgroup: 0,
+        }
+    }
+
+    #[test]
+    fn auto_takes_f64_only_on_fast_f64_adapters_that_have_it() {
+        use wgpu::DeviceType::{Cpu, DiscreteGpu};
+        let cases = [
+            ("NVIDIA H100 80GB HBM3", DiscreteGpu, true, Precision::F64),
+            ("NVIDIA A100-SXM4-40GB", DiscreteGpu, true, Precision::F64),
+            ("AMD Instinct MI250X", DiscreteGpu, true, Precision::F64),
+            ("NVIDIA GeForce RTX 4090", DiscreteGpu, true, Precision::F32),
+            ("NVIDIA H100 80GB HBM3", DiscreteGpu, false, Precision::F32),
+            (
+                "llvmpipe (LLVM 15.0.6, 256 bits)",
+                Cpu,
+                true,
+                Precision::F32,
+            ),
+        ];
+        for (name, kind, f64_feature, expected) in cases {
+            assert_eq!(
+                auto_precision(&summary(name, kind, f64_feature)),
+                expected,
+                "{name}, SHADER_F64 {f64_feature}"
+            );
+        }
+    }
+}
