@@ -1336,3 +1336,82 @@ fn without_lyapunov_the_chaos_onset_is_not_assessed() {
     );
     assert!(!stdout.contains("no member classed chaotic"), "{stdout}");
 }
+
+/// The `/sweep/member…` topics of a file and their message counts
+/// (`inspect --json`).
+fn member_topics(file: &Path) -> Vec<(String, u64)> {
+    let out = gearsweep(&["inspect", "--json", file.to_str().expect("utf-8")]);
+    assert!(out.status.success(), "{}", text(&out));
+    let json: Value = serde_json::from_slice(&out.stdout).expect("json");
+    let mut topics: Vec<(String, u64)> = json["channels"]
+        .as_array()
+        .expect("channels")
+        .iter()
+        .map(|c| {
+            (
+                c["topic"].as_str().expect("topic").to_string(),
+                c["messages"].as_u64().expect("count"),
+            )
+        })
+        .filter(|(t, _)| t.starts_with("/sweep/member"))
+        .collect();
+    topics.sort();
+    topics
+}
+
+#[test]
+fn several_models_also_write_one_member_topic_per_model_and_merge_keeps_them() {
+    // PlotJuggler has no message-path filter: members of three models at the
+    // same log times on one topic would interleave in its series.
+    let dir = scratch("per-model-topics");
+    let run = |name: &str, extra: &[&str]| {
+        let file = dir.join(name);
+        let mut args = vec![
+            "sweep",
+            "--backend",
+            "cpu",
+            "--speed",
+            "3000,6000",
+            "--cycles",
+            "4",
+            "--transient",
+            "4",
+            "--out",
+        ];
+        args.push(file.to_str().expect("utf-8"));
+        args.extend_from_slice(extra);
+        let out = gearsweep(&args);
+        assert!(out.status.success(), "{}", text(&out));
+        file
+    };
+    let all = run("all.mcap", &["--model", "all"]);
+    let topics = |names: &[(&str, u64)]| -> Vec<(String, u64)> {
+        names.iter().map(|(t, n)| (t.to_string(), *n)).collect()
+    };
+    let expected = topics(&[
+        ("/sweep/member", 6),
+        ("/sweep/member/compared", 2),
+        ("/sweep/member/improved", 2),
+        ("/sweep/member/traditional", 2),
+    ]);
+    assert_eq!(member_topics(&all), expected);
+    let one = run("one.mcap", &["--model", "improved"]);
+    assert_eq!(member_topics(&one), topics(&[("/sweep/member", 2)]));
+    let shards: Vec<std::path::PathBuf> = (0..2)
+        .map(|k| {
+            run(
+                &format!("s{k}.mcap"),
+                &["--model", "all", "--shard", &format!("{k}/2")],
+            )
+        })
+        .collect();
+    let merged = dir.join("merged.mcap");
+    let out = gearsweep(&[
+        "merge",
+        merged.to_str().expect("utf-8"),
+        shards[0].to_str().expect("utf-8"),
+        shards[1].to_str().expect("utf-8"),
+    ]);
+    assert!(out.status.success(), "{}", text(&out));
+    assert_eq!(member_topics(&merged), expected);
+}

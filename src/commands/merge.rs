@@ -236,6 +236,7 @@ fn write_merged(
     let _saving = Saving::begin("removing the unfinished merged file");
     let compression = super::compression()?;
     let mut recorder = SweepRecorder::create(out, config, time_axis, grid.axes.len(), compression)?;
+    recorder.split_by_model(grid.models.len());
     // An error drops the recorder, which removes the unfinished file.
     copy_shards(&mut recorder, shards, grid, config, n)?;
     let field = |name: &str| -> String {

@@ -180,6 +180,10 @@ pub struct SweepRecorder {
     log: Channel,
     /// Map channels by topic, added as maps are written.
     maps: BTreeMap<String, Channel>,
+    /// With more than one model ([`SweepRecorder::split_by_model`]), the
+    /// per-model copies of `/sweep/member` by model name, each channel added
+    /// with its model's first member; None with one model.
+    model_members: Option<BTreeMap<String, Channel>>,
     /// The axis of a 1D sweep, whose value is the log time.
     time_axis: Option<SweepAxis>,
     /// Axes of the grid (the length of each member's `axis_values`).
@@ -241,6 +245,7 @@ impl SweepRecorder {
             check,
             log,
             maps: BTreeMap::new(),
+            model_members: None,
             time_axis,
             axes,
             analysis: config.analysis.clone(),
@@ -264,6 +269,41 @@ impl SweepRecorder {
             .collect();
         self.recorder
             .attach(START_ATTACHMENT, "text/plain", text.as_bytes(), 0)
+    }
+
+    /// With `models` > 1, each member's summary is also written on
+    /// `/sweep/member/<model>`: the members of the models share their log
+    /// times (the swept value), and a viewer without message-path filters
+    /// (PlotJuggler) would interleave them on one topic.
+    pub fn split_by_model(&mut self, models: usize) {
+        self.model_members = (models > 1).then(BTreeMap::new);
+    }
+
+    /// The per-model copy of one member summary (its encoded bytes), if the
+    /// file splits by model.
+    fn write_model_copy(
+        &mut self,
+        model: &str,
+        time_ns: u64,
+        data: &[u8],
+    ) -> Result<(), OutputError> {
+        let Some(channels) = self.model_members.as_mut() else {
+            return Ok(());
+        };
+        let channel = match channels.get(model) {
+            Some(channel) => *channel,
+            None => {
+                let channel = self
+                    .recorder
+                    .channel::<MemberSummary>(&format!("/sweep/member/{model}"))?;
+                self.model_members
+                    .as_mut()
+                    .expect("invariant: checked above")
+                    .insert(model.to_string(), channel);
+                channel
+            }
+        };
+        self.recorder.write_raw(channel, time_ns, data)
     }
 
     fn count_backend(&mut self, summary: &MemberSummary) {
@@ -328,6 +368,10 @@ impl SweepRecorder {
         );
         self.count_backend(&summary);
         self.recorder.write(self.member, t, &summary)?;
+        if self.model_members.is_some() {
+            use prost::Message;
+            self.write_model_copy(&summary.model, t, &summary.encode_to_vec())?;
+        }
         let points = MemberPoincare {
             index: spec.index,
             model: spec.model.name().to_string(),
@@ -547,6 +591,7 @@ impl SweepRecorder {
                 let summary = MemberSummary::decode(data)?;
                 self.count_backend(&summary);
                 self.members_written += 1;
+                self.write_model_copy(&summary.model, log_time, data)?;
                 self.member
             }
             "/sweep/poincare" => self.poincare,

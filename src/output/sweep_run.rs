@@ -95,6 +95,7 @@ impl RecordSink {
             take_partial,
             compression,
         )?;
+        recorder.split_by_model(sweep.grid.models.len());
         let identity = SweepIdentity::new(&sweep.grid, &sweep.base, &sweep.plan);
         recorder.begin(&identity, part)?;
         Ok(RecordSink {
