@@ -241,15 +241,22 @@ pub fn run(args: &OrbitsArgs) -> Result<()> {
         }
     }
     outln!(
-        "  {:.1} s on {}",
+        "  {:.1} s on {}; {:.3e} member-steps (shooting {:.2e}, --locate {:.2e}, continuation {:.2e}, grazings {:.2e}, the monodromies' evidence {:.2e})",
         started.elapsed().as_secs_f64(),
-        gearsweep::sweep::Backend::info(&backend).backend
+        gearsweep::sweep::Backend::info(&backend).backend,
+        report.work.total() as f64,
+        report.work.shooting as f64,
+        report.work.location as f64,
+        report.work.continuation as f64,
+        report.work.grazings as f64,
+        report.work.evidence as f64,
     );
     json(&json!({
         "options": report.options,
         "orbits": report.rows,
         "crossings": report.crossings,
         "branches": report.branches,
+        "work": report.work,
         "files": files,
     }));
     Ok(())
@@ -257,7 +264,7 @@ pub fn run(args: &OrbitsArgs) -> Result<()> {
 
 fn print_orbits(rows: &[OrbitRow]) {
     outln!(
-        "  {:<11} {:>9}  {:>6}  {:>5}  {:>9}  {:>9}  {:<8}  {:>9}  {:>9}  {:>8}  loss",
+        "  {:<11} {:>9}  {:>6}  {:>5}  {:>9}  {:>9}  {:<8}  {:>9}  {:>9}  {:>8}  {:>8}  {:>8}  {:>8}  {:>8}  loss",
         "model",
         "rpm",
         "period",
@@ -267,7 +274,11 @@ fn print_orbits(rows: &[OrbitRow]) {
         "stable",
         "relative",
         "common",
-        "Δ|μ|(10h)"
+        "Δ|μ|(10h)",
+        "spread",
+        "surf gap",
+        "back gap",
+        "brg gap"
     );
     for row in rows {
         let Some(o) = &row.orbit else {
@@ -284,7 +295,7 @@ fn print_orbits(rows: &[OrbitRow]) {
                 .map_or("-".to_string(), |m| format!("{:+.4}", signed(m)))
         };
         outln!(
-            "  {:<11} {:>9.1}  {:>6}  {:>5}  {:>9.2e}  {:>9}  {:<8}  {:>9}  {:>9}  {:>8}  {}",
+            "  {:<11} {:>9.1}  {:>6}  {:>5}  {:>9.2e}  {:>9}  {:<8}  {:>9}  {:>9}  {:>8}  {:>8}  {:>8}  {:>8}  {:>8}  {}",
             row.model,
             row.speed_rpm,
             o.period,
@@ -294,7 +305,7 @@ fn print_orbits(rows: &[OrbitRow]) {
             if !o.converged {
                 "no orbit"
             } else {
-                let uncertain = o.step_sensitivity.is_some_and(|d| !d.same_verdict);
+                let uncertain = o.step_sensitivity.is_some_and(|d| !d.same_verdict || !d.agrees);
                 match (f.is_some_and(|f| f.stable), uncertain) {
                     (true, false) => "yes",
                     (false, false) => "no",
@@ -306,6 +317,11 @@ fn print_orbits(rows: &[OrbitRow]) {
             block(f.and_then(|f| f.common.as_ref())),
             o.step_sensitivity
                 .map_or("-".to_string(), |d| format!("{:.1e}", d.largest_change)),
+            o.step_sensitivity
+                .map_or("-".to_string(), |d| format!("{:.1e}", d.monodromy_spread)),
+            gap(o, |c| c.surface_gap_um()),
+            gap(o, |c| c.back_gap_um()),
+            gap(o, |c| c.bearing_gap_um()),
             match (o.converged, f.and_then(|f| f.loss)) {
                 (false, _) => o.failure.clone().unwrap_or_default(),
                 (true, Some(loss)) => format!("{loss:?}"),
@@ -313,6 +329,13 @@ fn print_orbits(rows: &[OrbitRow]) {
             }
         );
     }
+}
+
+/// One of the orbit's smallest gaps, µm ("-" where not found).
+fn gap(o: &Orbit, pick: impl Fn(&gearsweep::sweep::orbits::Contacts) -> f64) -> String {
+    o.contacts
+        .as_ref()
+        .map_or("-".to_string(), |c| format!("{:+.3}", pick(c)))
 }
 
 /// A real multiplier with its sign, a complex one as its modulus.

@@ -12,10 +12,14 @@ use super::run_file::Provenance;
 use super::schema::{OrbitBranchPoint, OrbitEvent, PeriodicOrbit};
 use super::OutputError;
 use crate::model::Config;
-use crate::sweep::orbits::{section_dte_um, Floquet, OrbitReport};
+use crate::sweep::orbits::{section_dte_um, Contacts, Floquet, OrbitReport};
 
 fn time_ns(speed_rpm: f64) -> u64 {
     (speed_rpm * 1e9).round().max(0.0) as u64
+}
+
+fn gap(c: Option<&Contacts>, pick: fn(&Contacts) -> f64) -> f64 {
+    c.map_or(f64::NAN, pick)
 }
 
 fn loss_name(f: Option<&Floquet>) -> String {
@@ -74,6 +78,10 @@ pub fn write_orbits(
                 .map_or_else(Vec::new, |f| f.multipliers.iter().map(|m| m.im).collect()),
             state: o.state.to_vec(),
             step_change: o.step_sensitivity.map_or(-1.0, |s| s.largest_change),
+            surface_gap_um: gap(o.contacts.as_ref(), Contacts::surface_gap_um),
+            back_gap_um: gap(o.contacts.as_ref(), Contacts::back_gap_um),
+            bearing_gap_um: gap(o.contacts.as_ref(), Contacts::bearing_gap_um),
+            monodromy_spread: o.step_sensitivity.map_or(f64::NAN, |s| s.monodromy_spread),
         };
         recorder.write(orbits, time_ns(row.speed_rpm), &message)?;
     }
@@ -102,6 +110,10 @@ pub fn write_orbits(
                 largest_multiplier: p.floquet.as_ref().map_or(-1.0, |f| f.largest),
                 smooth: p.smooth,
                 state: p.state.to_vec(),
+                surface_gap_um: gap(p.contacts.as_ref(), Contacts::surface_gap_um),
+                back_gap_um: gap(p.contacts.as_ref(), Contacts::back_gap_um),
+                bearing_gap_um: gap(p.contacts.as_ref(), Contacts::bearing_gap_um),
+                monodromy_spread: p.step_sensitivity.map_or(f64::NAN, |s| s.monodromy_spread),
             };
             recorder.write(branches, time_ns(p.speed_rpm), &message)?;
         }

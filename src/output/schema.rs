@@ -322,6 +322,16 @@ proto_message! {
         /// How far the largest |μ| moves with ten times the differences'
         /// step (−1 where not measured).
         step_change: f64 = "15" as double,
+        /// The orbit's smallest tooth-surface gap min(q − b1), back gap
+        /// min(q + b1) and bearing gap min(b − |δ|) over the steps of its
+        /// period, µm: negative where that contact is made at some step
+        /// (NaN where not found).
+        surface_gap_um: f64 = "16" as double,
+        back_gap_um: f64 = "17" as double,
+        bearing_gap_um: f64 = "18" as double,
+        /// The spread of the largest |μ| over the monodromies at (h, N),
+        /// (10 h, N) and (h, 2N); NaN where one was not obtained.
+        monodromy_spread: f64 = "19" as double,
     }
 }
 
@@ -343,13 +353,21 @@ proto_message! {
         /// False where the multipliers measured a contact switch's jump.
         smooth: bool = "9" as bool,
         state: Vec<f64> = "10" as repeated double,
+        /// The smallest tooth-surface, back and bearing gaps over the
+        /// period, µm, as in `PeriodicOrbit`.
+        surface_gap_um: f64 = "11" as double,
+        back_gap_um: f64 = "12" as double,
+        bearing_gap_um: f64 = "13" as double,
+        /// As in `PeriodicOrbit`.
+        monodromy_spread: f64 = "14" as double,
     }
 }
 
 proto_message! {
-    /// `/orbits/event`: a fold, a change of stability or a discontinuity of
-    /// the map, on a branch or between neighbouring speeds, at log time =
-    /// its speed in seconds.
+    /// `/orbits/event`: a fold, a change of stability, a discontinuity of
+    /// the map or a grazing (a contact type appears or vanishes: `kind`
+    /// "grazing: …"), on a branch or between neighbouring speeds, at log
+    /// time = its speed in seconds.
     OrbitEvent {
         /// The branch it lies on; 0 with `source` "bisection".
         branch: u32 = "1" as uint32,

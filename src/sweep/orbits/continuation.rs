@@ -26,11 +26,12 @@
 use nalgebra::{SMatrix, SVector};
 use serde::Serialize;
 
+use super::contacts::Contacts;
 use super::floquet::{floquet, Floquet, Loss};
 use super::locate::locate;
 use super::{
     full, integrate_all, iteration_jobs, map_and_jacobian, member_job, plan_for, reduced, residual,
-    section, Matrix10, Orbit, OrbitError, Seed, ShootingOptions, Vector10,
+    section, Matrix10, Orbit, OrbitError, Seed, ShootingOptions, StepSensitivity, Vector10,
 };
 use crate::integrate::Start;
 use crate::model::{Config, InvalidParameter, STATE_DIM};
@@ -127,6 +128,10 @@ pub struct BranchPoint {
     /// and the differences measure the jump, not the derivative. Such a
     /// point makes no event and stops no branch.
     pub smooth: bool,
+    /// The contacts over the period (set after the continuation).
+    pub contacts: Option<Contacts>,
+    /// The monodromy against 10 h and 2N (set after the continuation).
+    pub step_sensitivity: Option<StepSensitivity>,
 }
 
 impl BranchPoint {
@@ -264,6 +269,8 @@ pub fn continue_branches(
                 iterations: orbit.iterations,
                 floquet: orbit.floquet.clone(),
                 smooth: true,
+                contacts: orbit.contacts,
+                step_sensitivity: orbit.step_sensitivity,
             };
             walkers.push(Walker {
                 config: config.clone(),
@@ -351,6 +358,7 @@ fn refined(
                 state: p.state,
                 floquet: p.floquet.clone(),
                 step_sensitivity: None,
+                contacts: None,
                 failure: None,
             };
             (config, orbit)
@@ -498,6 +506,8 @@ fn accept(w: &mut Walker, rest: f64, j: &Matrix10, f_speed: &Vector10, o: &Conti
         iterations: w.iterations,
         smooth: !(largest > 2.0 && largest > 4.0 * reference),
         floquet,
+        contacts: None,
+        step_sensitivity: None,
     };
     let tangent = augmented(j, f_speed, &w.t)
         .lu()

@@ -3,7 +3,9 @@
 
 use serde::Serialize;
 
+use super::contacts::{branch_contacts, locate_grazings};
 use super::continuation::{continue_branches, doubled_orbit, Branch, ContinuationOptions};
+use super::evidence::branch_sensitivity;
 use super::{
     attractor_seeds, check_periodic, shoot, Loss, Multiplier, Orbit, OrbitError, Seed,
     ShootingOptions,
@@ -183,6 +185,9 @@ pub fn locate(
         .collect())
 }
 
+/// The width grazings on a branch are located to without `--locate`, rpm.
+pub const GRAZING_WIDTH_RPM: f64 = 0.01;
+
 /// One configuration's row of an orbits run: the orbit shot from its
 /// attractor, or None where the transient diverged.
 #[derive(Clone, Debug, PartialEq, Serialize)]
@@ -201,6 +206,32 @@ pub struct OrbitReport {
     pub crossings: Vec<Crossing>,
     /// With continuation: every converged orbit's branch, both ways.
     pub branches: Vec<Branch>,
+    /// The member-steps each part of the run integrated.
+    pub work: Work,
+}
+
+/// Member-steps (trajectories × RK4 steps) spent by each part of a run, as
+/// the backend reported them.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
+pub struct Work {
+    /// The transients to the seeds, Newton and the monodromies' checks of
+    /// the orbits at the given speeds.
+    pub shooting: u64,
+    /// `--locate`'s bisections between neighbouring speeds.
+    pub location: u64,
+    /// The branches: predictor–corrector steps, the bisections of their
+    /// changes of stability and the switching at period doublings.
+    pub continuation: u64,
+    /// The bisections of the grazings on the branches.
+    pub grazings: u64,
+    /// The branch points' monodromies at 10 h and their orbits at 2N.
+    pub evidence: u64,
+}
+
+impl Work {
+    pub fn total(&self) -> u64 {
+        self.shooting + self.location + self.continuation + self.grazings + self.evidence
+    }
 }
 
 /// What an orbits run does after shooting.
@@ -239,6 +270,20 @@ pub fn run(
     for c in configs {
         check_periodic(c)?;
     }
+    let counted = std::sync::atomic::AtomicU64::new(0);
+    let counting = |n: u64| {
+        counted.fetch_add(n, std::sync::atomic::Ordering::Relaxed);
+        progress(n);
+    };
+    let progress = &counting;
+    let mut work = Work::default();
+    let mut last = 0;
+    let mut spent = || {
+        let now = counted.load(std::sync::atomic::Ordering::Relaxed);
+        let d = now - last;
+        last = now;
+        d
+    };
     let seeds = attractor_seeds(backend, configs, progress)?;
     let shootable: Vec<Seed> = seeds.iter().flatten().cloned().collect();
     let mut found = shoot(backend, &shootable, options, progress)?.into_iter();
@@ -251,6 +296,7 @@ pub fn run(
             orbit: s.as_ref().and_then(|_| found.next()),
         })
         .collect();
+    work.shooting = spent();
     let crossings = match locate_to {
         Some(width) => {
             let pairs: Vec<(Config, Orbit)> = configs
@@ -262,6 +308,7 @@ pub fn run(
         }
         None => Vec::new(),
     };
+    work.location = spent();
     let branches = match &then.continuation {
         Some(c) => {
             let starts: Vec<(Config, Orbit)> = configs
@@ -303,6 +350,13 @@ pub fn run(
                 }
                 branches.extend(switched);
             }
+            work.continuation = spent();
+            let width = locate_to.unwrap_or(GRAZING_WIDTH_RPM);
+            branch_contacts(&mut branches, configs);
+            locate_grazings(backend, &mut branches, configs, options, width, progress)?;
+            work.grazings = spent();
+            branch_sensitivity(backend, &mut branches, configs, options, progress)?;
+            work.evidence = spent();
             branches
         }
         None => Vec::new(),
@@ -312,5 +366,6 @@ pub fn run(
         rows,
         crossings,
         branches,
+        work,
     })
 }

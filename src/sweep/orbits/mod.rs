@@ -31,16 +31,20 @@ use crate::integrate::Start;
 use crate::model::backlash::WmArgument;
 use crate::model::{Config, InvalidParameter, STATE_DIM};
 
+mod contacts;
 mod continuation;
+mod evidence;
 mod floquet;
 mod locate;
 
+pub use contacts::{orbit_contacts, Contacts, BEARINGS};
 pub use continuation::{
     continue_branches, doubled_orbit, section_dte_um, Branch, BranchEvent, BranchPoint,
     ContinuationOptions,
 };
+pub use evidence::MONODROMY_TOLERANCE;
 pub use floquet::{floquet, Floquet, Loss, Multiplier};
-pub use locate::{locate, run, Afterwards, Crossing, OrbitReport, OrbitRow};
+pub use locate::{locate, run, Afterwards, Crossing, OrbitReport, OrbitRow, Work};
 
 type Matrix10 = SMatrix<f64, 10, 10>;
 type Vector10 = SVector<f64, 10>;
@@ -130,17 +134,29 @@ pub struct Orbit {
     /// with a step ten times larger at the converged orbit. Near a contact
     /// switch the map is not smooth and the two disagree.
     pub step_sensitivity: Option<StepSensitivity>,
+    /// The contacts the converged orbit makes over its period.
+    pub contacts: Option<Contacts>,
     /// Why it stopped, where it did not converge.
     pub failure: Option<String>,
 }
 
 /// How the largest multiplier moves when the monodromy is taken with ten
-/// times the step.
+/// times the differences' step h, and at the orbit shot again with twice
+/// the RK4 steps per cycle N (docs/MODEL.md, "Periodic orbits and their
+/// stability").
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
 pub struct StepSensitivity {
-    /// |max |μ|(10 h) − max |μ|(h)|.
+    /// |max |μ|(10 h, N) − max |μ|(h, N)|.
     pub largest_change: f64,
-    /// Whether both steps call the orbit stable, or both unstable.
+    /// |max |μ|(h, 2N) − max |μ|(h, N)|; NaN where no orbit was found at
+    /// 2N from this one.
+    pub steps_change: f64,
+    /// The monodromy's spread: the larger of the two (NaN as above).
+    pub monodromy_spread: f64,
+    /// Whether the spread is within [`MONODROMY_TOLERANCE`].
+    pub agrees: bool,
+    /// Whether every available monodromy calls the orbit stable, or every
+    /// one unstable.
     pub same_verdict: bool,
 }
 
@@ -284,8 +300,39 @@ struct Newton {
 
 /// Shoots every seed for the periods of `options`, all members of an
 /// iteration in one batch per period on `backend` (members with different
-/// periods run in different batches, since a batch shares its cycle count).
+/// periods run in different batches, since a batch shares its cycle count),
+/// and checks each converged orbit's monodromy against a ten times larger
+/// differences' step and twice the steps per cycle
+/// ([`StepSensitivity`]).
 pub fn shoot(
+    backend: &mut dyn Backend,
+    seeds: &[Seed],
+    options: &ShootingOptions,
+    progress: &(dyn Fn(u64) + Sync),
+) -> Result<Vec<Orbit>, OrbitError> {
+    let mut orbits = shoot_newton(backend, seeds, options, progress)?;
+    let items: Vec<evidence::Item> = orbits
+        .iter()
+        .zip(seeds)
+        .map(|(o, s)| evidence::Item {
+            config: s.config.clone(),
+            period: o.period,
+            state: o.state,
+            floquet: o.floquet.clone().filter(|_| o.converged),
+        })
+        .collect();
+    let checked = evidence::step_sensitivity(backend, &items, options, progress)?;
+    for ((o, c), s) in orbits.iter_mut().zip(checked).zip(seeds) {
+        o.step_sensitivity = c;
+        if o.converged {
+            o.contacts = orbit_contacts(&s.config, o.period, &o.state);
+        }
+    }
+    Ok(orbits)
+}
+
+/// As [`shoot`], without the check of the monodromy.
+pub(crate) fn shoot_newton(
     backend: &mut dyn Backend,
     seeds: &[Seed],
     options: &ShootingOptions,
@@ -330,62 +377,14 @@ pub fn shoot(
             }
         }
     }
-    let mut orbits: Vec<Orbit> = members
+    let orbits: Vec<Orbit> = members
         .into_iter()
         .map(|m| {
             m.done
                 .expect("invariant: the loop ends when every member is done")
         })
         .collect();
-    step_sensitivity(backend, seeds, &mut orbits, options, progress)?;
     Ok(orbits)
-}
-
-/// Takes the monodromy of every converged orbit again with ten times the
-/// step, one batch per period, and records how far the multipliers moved.
-fn step_sensitivity(
-    backend: &mut dyn Backend,
-    seeds: &[Seed],
-    orbits: &mut [Orbit],
-    options: &ShootingOptions,
-    progress: &(dyn Fn(u64) + Sync),
-) -> Result<(), OrbitError> {
-    let h = 10.0 * options.perturbation_um;
-    let periods: std::collections::BTreeSet<u32> = orbits
-        .iter()
-        .filter(|o| o.converged)
-        .map(|o| o.period)
-        .collect();
-    for period in periods {
-        let chosen: Vec<usize> = (0..orbits.len())
-            .filter(|&i| orbits[i].converged && orbits[i].period == period)
-            .collect();
-        let jobs: Vec<MemberJob> = chosen
-            .iter()
-            .flat_map(|&i| {
-                iteration_jobs(&seeds[i].config, &reduced(&orbits[i].state), h, i as u64)
-            })
-            .collect();
-        let plan = plan_for(&seeds[chosen[0]].config, period);
-        let records = integrate_all(backend, &jobs, &plan, progress)?;
-        for (k, &i) in chosen.iter().enumerate() {
-            let finals: Vec<_> = records[21 * k..21 * (k + 1)]
-                .iter()
-                .map(|r| r.final_state)
-                .collect();
-            let coarse = map_and_jacobian(&finals, h)
-                .and_then(|(_, j)| floquet(&j, &reduced(&orbits[i].state)));
-            let fine = orbits[i].floquet.as_ref();
-            orbits[i].step_sensitivity = match (coarse, fine) {
-                (Some(c), Some(f)) => Some(StepSensitivity {
-                    largest_change: (c.largest - f.largest).abs(),
-                    same_verdict: c.stable == f.stable,
-                }),
-                _ => None,
-            };
-        }
-    }
-    Ok(())
 }
 
 /// One Newton iteration of member `m` from its batch's final states: done
@@ -468,6 +467,7 @@ fn orbit(
         state: full(&m.x),
         floquet,
         step_sensitivity: None,
+        contacts: None,
         failure,
     }
 }
