@@ -2,6 +2,8 @@
 //! the monodromy's evidence against 10 h and 2N, and the orbits against the
 //! brute-force attractors they should coincide with.
 
+mod common;
+
 use std::sync::OnceLock;
 
 use gearsweep::backend::cpu::CpuBackend;
@@ -33,7 +35,7 @@ fn traditional_branch() -> &'static OrbitReport {
                 max_step_rpm: 25.0,
                 ..ContinuationOptions::default()
             }),
-            switch_at_doubling: false,
+            ..Afterwards::default()
         };
         run(
             &mut CpuBackend,
@@ -143,4 +145,108 @@ fn a_smooth_orbits_monodromy_agrees_over_two_perturbations_and_two_step_counts()
         .count();
     let points: usize = report.branches.iter().map(|b| b.points.len()).sum();
     assert_eq!(measured, points);
+}
+
+/// A Ctrl-C ends `gearsweep orbits` after the batch in flight with exit
+/// 130, printing the orbits and the branches as far as they got.
+#[test]
+fn an_interrupted_continuation_prints_what_it_found_and_exits_130() {
+    let args = [
+        "orbits",
+        "--model",
+        "compared",
+        "--speed",
+        "2500",
+        "--continue",
+        "2000:15000",
+    ];
+    let started = std::time::Instant::now();
+    let whole = common::gearsweep(&args);
+    assert!(whole.status.success(), "{}", common::text(&whole));
+    let halfway = started.elapsed() / 2;
+    let child = common::gearsweep_command()
+        .args(args)
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .expect("starts");
+    std::thread::sleep(halfway);
+    let signal = std::process::Command::new("kill")
+        .args(["-INT", &child.id().to_string()])
+        .status()
+        .expect("kill runs");
+    assert!(signal.success());
+    let stopped = child.wait_with_output().expect("ends");
+    let out = common::text(&stopped);
+    assert_eq!(stopped.status.code(), Some(130), "{out}");
+    assert!(out.contains("what was found before the stop"), "{out}");
+    assert!(out.contains("compared       2500.0       1"), "{out}");
+}
+
+/// Where the brute-force run from the start is period-1 (its last 32
+/// Poincaré points within 1e-6 µm after 6000 cycles), its attractor is the
+/// stable orbit continuation found at that speed: within Newton's tolerance
+/// amplified by 1/(1 − |μ|), times 10, for branch points with |μ| ≤ 0.995
+/// (|μ|⁶⁰⁰⁰ ≤ 9e-14). Elsewhere along the stable part the run settles on
+/// another attractor (the period-2 orbit beside it: multistability), which
+/// is counted, not failed; at least one speed must be compared.
+#[test]
+fn the_continued_stable_orbits_are_the_brute_force_attractors() {
+    let report = traditional_branch();
+    let stable: Vec<_> = report
+        .branches
+        .iter()
+        .flat_map(|b| &b.points)
+        .filter(|p| p.smooth && p.floquet.as_ref().is_some_and(|f| f.largest <= 0.995))
+        .collect();
+    assert!(stable.len() >= 8, "{} stable points", stable.len());
+    let tolerance = ShootingOptions::default().tolerance_um;
+    let (mut compared, mut elsewhere) = (0, 0);
+    for k in 0..4 {
+        let p = stable[k * (stable.len() - 1) / 3];
+        let mut c = config(Variant::Traditional, p.speed_rpm);
+        c.run.transient_cycles = 6000;
+        let column = gearsweep::sweep::orbits::cloud(
+            &mut CpuBackend,
+            std::slice::from_ref(&c),
+            (p.speed_rpm, p.speed_rpm + 1.0),
+            10.0,
+            &|_| {},
+        )
+        .expect("cloud")
+        .remove(0);
+        let (low, high) = column
+            .dte_um
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| {
+                (a.min(v), b.max(v))
+            });
+        if !(high - low < 1e-6) {
+            elsewhere += 1;
+            continue;
+        }
+        compared += 1;
+        let seed = gearsweep::sweep::orbits::attractor_seeds(&mut CpuBackend, &[c], &|_| {})
+            .expect("seeds")
+            .remove(0)
+            .expect("bounded");
+        let largest = p.floquet.as_ref().expect("multipliers").largest;
+        let bound = 10.0 * tolerance / (1.0 - largest);
+        let distance = (0..12)
+            .filter(|&i| i != 5 && i != 11)
+            .map(|i| {
+                let scale = if i < 6 { 1.0 } else { std::f64::consts::TAU };
+                (seed.state[i] - p.state[i]).abs() / scale
+            })
+            .fold(0.0, f64::max);
+        assert!(
+            distance <= bound,
+            "{} rpm: {distance} µm from the attractor (bound {bound})",
+            p.speed_rpm
+        );
+    }
+    assert!(
+        compared >= 1,
+        "no period-1 brute-force run ({elsewhere} elsewhere)"
+    );
 }

@@ -284,6 +284,7 @@ fn switching_at_a_period_doubling_continues_a_period_two_branch() {
             ..ContinuationOptions::default()
         }),
         switch_at_doubling: true,
+        ..Afterwards::default()
     };
     let report = run(
         &mut backend,
@@ -321,6 +322,7 @@ fn the_record_holds_every_orbit_branch_point_and_event() {
             ..ContinuationOptions::default()
         }),
         switch_at_doubling: false,
+        ..Afterwards::default()
     };
     let report = run(
         &mut CpuBackend,

@@ -123,6 +123,7 @@ pub fn orbits_json(
             ..ContinuationOptions::default()
         }),
         switch_at_doubling: switch,
+        ..Afterwards::default()
     };
     let ran = py.detach(|| {
         with_backend(&backend, |b, _| {

@@ -4,7 +4,7 @@ use gearsweep::model::{Config, Variant};
 use gearsweep::output::plot::{Mark, Panel, Plot, Series};
 use gearsweep::output::series_style::{Dash, Stroke};
 use gearsweep::output::sweep_plot::model_colour;
-use gearsweep::sweep::orbits::{section_dte_um, Branch};
+use gearsweep::sweep::orbits::{section_dte_um, Branch, CloudColumn, CLOUD_POINTS};
 
 use crate::commands::out::outln;
 
@@ -37,14 +37,33 @@ pub fn print(branches: &[Branch]) {
 
 /// Per model, each branch's DTE on the section against the speed: solid
 /// where stable, dashed where unstable, with its folds and changes of
-/// stability as dots.
-pub fn plot(branches: &[Branch], configs: &[Config], models: &[Variant]) -> Plot {
+/// stability as dots, over the brute-force diagram's Poincaré points
+/// (`cloud`, grey) where there is one.
+pub fn plot(
+    branches: &[Branch],
+    cloud: &[CloudColumn],
+    configs: &[Config],
+    models: &[Variant],
+) -> Plot {
     let panels = models
         .iter()
         .map(|&model| {
             let colour = model_colour(model);
             let config = configs.iter().find(|c| c.run.model == model);
             let mut series = Vec::new();
+            let points: Vec<(f64, f64)> = cloud
+                .iter()
+                .filter(|c| c.model == model.name())
+                .flat_map(|c| c.dte_um.iter().map(move |&q| (c.speed_rpm, q)))
+                .collect();
+            if !points.is_empty() {
+                series.push(Series {
+                    name: format!("brute force: the last {CLOUD_POINTS} Poincaré points"),
+                    points,
+                    colour: [170, 170, 170],
+                    mark: Mark::Dots(0.5),
+                });
+            }
             let mut events = Vec::new();
             for b in branches.iter().filter(|b| b.model == model.name()) {
                 let Some(config) = config else { continue };
@@ -83,17 +102,21 @@ pub fn plot(branches: &[Branch], configs: &[Config], models: &[Variant]) -> Plot
                         start = i;
                     }
                 }
-                for e in &b.events {
+                for e in b
+                    .events
+                    .iter()
+                    .filter(|e| !e.kind.starts_with("discontinuity"))
+                {
                     let at = q[e.between.0].1 + (q[e.between.1].1 - q[e.between.0].1) * 0.5;
                     events.push((e.speed_rpm, at));
                 }
             }
-            if let Some(first) = series.first_mut() {
-                first.name = "stable (solid), unstable (dashed)".to_string();
+            if let Some(first) = series.iter_mut().find(|s| s.name.is_empty()) {
+                first.name = "orbit: stable (solid), unstable (dashed)".to_string();
             }
             if !events.is_empty() {
                 series.push(Series {
-                    name: "fold or change of stability".to_string(),
+                    name: "fold, change of stability or grazing".to_string(),
                     points: events,
                     colour: [0, 0, 0],
                     mark: Mark::Dots(2.0),
@@ -110,6 +133,104 @@ pub fn plot(branches: &[Branch], configs: &[Config], models: &[Variant]) -> Plot
         title: "Branches of periodic orbits: the DTE on the Poincaré section".to_string(),
         x_label: "input speed n, rpm".to_string(),
         y_label: "q on the section, µm".to_string(),
+        panels,
+        ..Plot::default()
+    }
+}
+
+/// Where the multipliers figure clamps |μ|: a few points far from stable
+/// (or measuring a switch's jump) would flatten the rest.
+const MULTIPLIER_CLAMP: f64 = 2.5;
+
+/// Per model, the largest |μ| along each branch against the speed (solid
+/// where stable, dashed where unstable; drawn at the clamp where larger),
+/// the unit circle's modulus 1, and the located events at |μ| = 1.
+pub fn multiplier_plot(branches: &[Branch], models: &[Variant]) -> Plot {
+    let panels = models
+        .iter()
+        .map(|&model| {
+            let colour = model_colour(model);
+            let mut series = Vec::new();
+            let mut located = Vec::new();
+            let mut span = (f64::INFINITY, f64::NEG_INFINITY);
+            for b in branches.iter().filter(|b| b.model == model.name()) {
+                let q: Vec<(f64, f64, bool)> = b
+                    .points
+                    .iter()
+                    .filter(|p| p.smooth)
+                    .filter_map(|p| {
+                        let f = p.floquet.as_ref()?;
+                        Some((p.speed_rpm, f.largest.min(MULTIPLIER_CLAMP), f.stable))
+                    })
+                    .collect();
+                for &(x, _, _) in &q {
+                    span = (span.0.min(x), span.1.max(x));
+                }
+                let mut start = 0;
+                for i in 1..=q.len() {
+                    if i == q.len() || q[i].2 != q[start].2 {
+                        let end = i.min(q.len() - 1);
+                        series.push(Series {
+                            name: String::new(),
+                            points: q[start..=end].iter().map(|&(x, y, _)| (x, y)).collect(),
+                            colour,
+                            mark: Mark::Stroke(Stroke {
+                                dash: if q[start].2 {
+                                    Dash::Solid
+                                } else {
+                                    Dash::Dashed
+                                },
+                                width_pt: 0.9,
+                                markers: None,
+                                phase: 0.0,
+                            }),
+                        });
+                        start = i;
+                    }
+                }
+                located.extend(
+                    b.events
+                        .iter()
+                        .filter(|e| e.kind.contains("located") && !e.kind.starts_with("grazing"))
+                        .map(|e| (e.speed_rpm, 1.0)),
+                );
+            }
+            if let Some(first) = series.first_mut() {
+                first.name = "largest |μ|: stable (solid), unstable (dashed)".to_string();
+            }
+            if span.0.is_finite() {
+                series.insert(
+                    0,
+                    Series {
+                        name: "|μ| = 1".to_string(),
+                        points: vec![(span.0, 1.0), (span.1, 1.0)],
+                        colour: [110, 110, 110],
+                        mark: Mark::Line,
+                    },
+                );
+            }
+            if !located.is_empty() {
+                series.push(Series {
+                    name: "located change of stability".to_string(),
+                    points: located,
+                    colour: [0, 0, 0],
+                    mark: Mark::Dots(2.0),
+                });
+            }
+            Panel {
+                caption: format!("{} model", model.name()),
+                series,
+                ..Panel::default()
+            }
+        })
+        .collect();
+    Plot {
+        title: format!(
+            "Branches of periodic orbits: the largest Floquet multiplier (smooth points; drawn at {MULTIPLIER_CLAMP} where larger)"
+        ),
+        y_range: Some((0.0, MULTIPLIER_CLAMP * 1.04)),
+        x_label: "input speed n, rpm".to_string(),
+        y_label: "largest |μ|".to_string(),
         panels,
         ..Plot::default()
     }

@@ -74,6 +74,12 @@ pub struct OrbitsArgs {
     /// doubled orbit and continue it too.
     #[arg(long)]
     pub switch: bool,
+    /// With --continue and --plot: draw the branches over the brute-force
+    /// diagram of the same range, run at this speed step (rpm) from each
+    /// model's start through its transient, the last 32 Poincaré points
+    /// per speed.
+    #[arg(long, value_name = "RPM")]
+    pub cloud: Option<f64>,
     /// Points per branch and direction at most.
     #[arg(long, value_name = "N", default_value_t = 400)]
     pub max_points: u32,
@@ -166,30 +172,26 @@ pub fn run(args: &OrbitsArgs) -> Result<()> {
             .expect("invariant: the template is valid"),
     );
     let progress = |steps: u64| bar.inc(steps);
-    let continuation = match &args.continue_range {
-        Some(text) => Some(ContinuationOptions {
-            range_rpm: super::modes::speed_range("--continue", text).map_err(UsageError::from)?,
-            step_rpm: args.step,
-            min_step_rpm: args.step / 2000.0,
-            max_step_rpm: 5.0 * args.step,
-            max_points: args.max_points,
-            tolerance_um: args.tolerance,
-            perturbation_um: args.perturbation,
-            ..ContinuationOptions::default()
-        }),
-        None => None,
-    };
+    let continuation = continuation_options(args)?;
     let then = Afterwards {
         locate_to: args.locate,
         continuation,
         switch_at_doubling: args.switch,
+        stop: super::stop::token(),
+        cloud_step_rpm: args.cloud,
     };
+    // A Ctrl-C ends the batch in flight; what was found is printed (and
+    // recorded with --out) and the command exits 130.
+    let saving = super::stop::Saving::begin("keeping the orbits found so far");
     let report =
         orbits::run(&mut backend, &configs, &options, &then, &progress).map_err(|e| match e {
             OrbitError::Invalid(e) => anyhow::Error::from(UsageError::from(e)),
             other => anyhow::Error::from(other),
         })?;
     bar.finish_and_clear();
+    if report.interrupted {
+        outln!("  interrupted: what was found before the stop follows");
+    }
     print_orbits(&report.rows);
     if let Some(width) = args.locate {
         print_crossings(&report.crossings, width);
@@ -197,47 +199,40 @@ pub fn run(args: &OrbitsArgs) -> Result<()> {
     if then.continuation.is_some() {
         super::branches::print(&report.branches);
     }
-    let branches = &report.branches;
     let mut files = Vec::new();
     if let Some(out) = &args.out {
         let info = gearsweep::sweep::Backend::info(&backend);
-        let provenance = gearsweep::output::run_file::Provenance {
-            command_line: super::command_line(),
-            backend: info.backend,
-            adapter: info.adapter,
-            precision: info.precision,
-            start_time: start_time.clone(),
-            end_time: gearsweep::output::run_file::now_utc(),
-        };
-        let written = gearsweep::output::orbit_file::write_orbits(
+        files.push(record(
             out,
             &report,
             &configs,
-            &provenance,
+            info,
+            start_time,
             compression,
-        )?;
-        let events: usize = report.branches.iter().map(|b| b.events.len()).sum();
-        let points: usize = report.branches.iter().map(|b| b.points.len()).sum();
-        outln!(
-            "  wrote {} ({} /orbits/orbit, {points} /orbits/branch, {} /orbits/event)",
-            written.display(),
-            report.rows.iter().filter(|r| r.orbit.is_some()).count(),
-            events + report.crossings.len()
-        );
-        files.push(written.display().to_string());
-    }
-    if let (Some(dir), false) = (&args.plot, branches.is_empty()) {
-        let plot = super::branches::plot(branches, &configs, &args.model.variants());
-        for path in render(dir, "branches", &style, &plot)? {
-            outln!("  wrote {}", path.display());
-            files.push(path.display().to_string());
-        }
+        )?);
     }
     if let Some(dir) = &args.plot {
-        let plot = stability_plot(&report.rows, &report.crossings, args.model.variants());
-        for path in render(dir, "orbit_stability", &style, &plot)? {
-            outln!("  wrote {}", path.display());
-            files.push(path.display().to_string());
+        let models = args.model.variants();
+        let mut plots = vec![(
+            "orbit_stability",
+            stability_plot(&report.rows, &report.crossings, models.clone()),
+        )];
+        if !report.branches.is_empty() {
+            let (branches, cloud) = (&report.branches, &report.cloud);
+            plots.push((
+                "branches",
+                super::branches::plot(branches, cloud, &configs, &models),
+            ));
+            plots.push((
+                "branch_multipliers",
+                super::branches::multiplier_plot(branches, &models),
+            ));
+        }
+        for (name, plot) in plots {
+            for path in render(dir, name, &style, &plot)? {
+                outln!("  wrote {}", path.display());
+                files.push(path.display().to_string());
+            }
         }
     }
     outln!(
@@ -251,15 +246,75 @@ pub fn run(args: &OrbitsArgs) -> Result<()> {
         report.work.grazings as f64,
         report.work.evidence as f64,
     );
+    drop(saving);
     json(&json!({
         "options": report.options,
         "orbits": report.rows,
         "crossings": report.crossings,
         "branches": report.branches,
         "work": report.work,
+        "interrupted": report.interrupted,
         "files": files,
     }));
+    if report.interrupted {
+        return Err(crate::cli::Interrupted(
+            "interrupted: the orbits found before the stop were printed".to_string(),
+        )
+        .into());
+    }
     Ok(())
+}
+
+/// What `--continue` and its flags ask for.
+fn continuation_options(args: &OrbitsArgs) -> Result<Option<ContinuationOptions>, UsageError> {
+    Ok(match &args.continue_range {
+        Some(text) => Some(ContinuationOptions {
+            range_rpm: super::modes::speed_range("--continue", text).map_err(UsageError::from)?,
+            step_rpm: args.step,
+            min_step_rpm: args.step / 2000.0,
+            max_step_rpm: 5.0 * args.step,
+            max_points: args.max_points,
+            tolerance_um: args.tolerance,
+            perturbation_um: args.perturbation,
+            ..ContinuationOptions::default()
+        }),
+        None => None,
+    })
+}
+
+/// Writes the MCAP record of `report` to `out`; its path.
+fn record(
+    out: &std::path::Path,
+    report: &gearsweep::sweep::orbits::OrbitReport,
+    configs: &[Config],
+    info: gearsweep::sweep::BackendInfo,
+    start_time: String,
+    compression: gearsweep::output::recorder::Compression,
+) -> Result<String> {
+    let provenance = gearsweep::output::run_file::Provenance {
+        command_line: super::command_line(),
+        backend: info.backend,
+        adapter: info.adapter,
+        precision: info.precision,
+        start_time,
+        end_time: gearsweep::output::run_file::now_utc(),
+    };
+    let written = gearsweep::output::orbit_file::write_orbits(
+        out,
+        report,
+        configs,
+        &provenance,
+        compression,
+    )?;
+    let events: usize = report.branches.iter().map(|b| b.events.len()).sum();
+    let points: usize = report.branches.iter().map(|b| b.points.len()).sum();
+    outln!(
+        "  wrote {} ({} /orbits/orbit, {points} /orbits/branch, {} /orbits/event)",
+        written.display(),
+        report.rows.iter().filter(|r| r.orbit.is_some()).count(),
+        events + report.crossings.len()
+    );
+    Ok(written.display().to_string())
 }
 
 fn print_orbits(rows: &[OrbitRow]) {

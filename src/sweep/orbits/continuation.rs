@@ -314,9 +314,19 @@ pub fn continue_branches(
         }
     })?;
     while walkers.iter().any(|w| !w.done) {
-        linearise_all(backend, &mut walkers, options, progress, |w, r, j, f| {
+        let stepped = linearise_all(backend, &mut walkers, options, progress, |w, r, j, f| {
             corrector_step(w, r, j, f, options)
-        })?;
+        });
+        if let Err(e) = stepped {
+            if !e.is_stop() {
+                return Err(e);
+            }
+            // A stop: every branch as far as it got, unrefined.
+            for w in walkers.iter_mut().filter(|w| !w.done) {
+                stop(w, "interrupted");
+            }
+            return Ok(walkers.into_iter().map(|w| w.branch).collect());
+        }
     }
     let mut branches: Vec<Branch> = Vec::with_capacity(walkers.len());
     for w in walkers {

@@ -7,11 +7,11 @@ use super::contacts::{branch_contacts, locate_grazings};
 use super::continuation::{continue_branches, doubled_orbit, Branch, ContinuationOptions};
 use super::evidence::branch_sensitivity;
 use super::{
-    attractor_seeds, check_periodic, shoot, Loss, Multiplier, Orbit, OrbitError, Seed,
-    ShootingOptions,
+    attractor_seeds, check_periodic, cloud, shoot, CloudColumn, Loss, Multiplier, Orbit,
+    OrbitError, Seed, ShootingOptions, Stopping,
 };
 use crate::model::{Config, InvalidParameter};
-use crate::sweep::Backend;
+use crate::sweep::{Backend, StopToken};
 
 /// A change of stability of one period's orbit between two speeds, located
 /// by bisection.
@@ -206,8 +206,13 @@ pub struct OrbitReport {
     pub crossings: Vec<Crossing>,
     /// With continuation: every converged orbit's branch, both ways.
     pub branches: Vec<Branch>,
+    /// With `cloud_step_rpm`: the brute-force diagram.
+    pub cloud: Vec<CloudColumn>,
     /// The member-steps each part of the run integrated.
     pub work: Work,
+    /// The run's stop was requested: the phase in flight was dropped, and
+    /// what is here is what the phases before it found.
+    pub interrupted: bool,
 }
 
 /// Member-steps (trajectories × RK4 steps) spent by each part of a run, as
@@ -226,11 +231,18 @@ pub struct Work {
     pub grazings: u64,
     /// The branch points' monodromies at 10 h and their orbits at 2N.
     pub evidence: u64,
+    /// The brute-force diagram.
+    pub cloud: u64,
 }
 
 impl Work {
     pub fn total(&self) -> u64 {
-        self.shooting + self.location + self.continuation + self.grazings + self.evidence
+        self.shooting
+            + self.location
+            + self.continuation
+            + self.grazings
+            + self.evidence
+            + self.cloud
     }
 }
 
@@ -244,12 +256,47 @@ pub struct Afterwards {
     /// At each located period doubling of a continued branch, switch to
     /// the doubled orbit and continue it too (one level).
     pub switch_at_doubling: bool,
+    /// Asked before every chunk of every batch (Ctrl-C).
+    pub stop: StopToken,
+    /// With continuation: the brute-force diagram over its range at this
+    /// speed step, rpm, to draw the branches over.
+    pub cloud_step_rpm: Option<f64>,
+}
+
+/// Member-steps counted from a run's progress, and how many since last asked.
+struct Counter {
+    counted: std::sync::atomic::AtomicU64,
+    last: std::sync::atomic::AtomicU64,
+}
+
+impl Counter {
+    fn add(&self, n: u64) {
+        self.counted
+            .fetch_add(n, std::sync::atomic::Ordering::Relaxed);
+    }
+
+    fn spent(&self) -> u64 {
+        let now = self.counted.load(std::sync::atomic::Ordering::Relaxed);
+        now - self.last.swap(now, std::sync::atomic::Ordering::Relaxed)
+    }
+}
+
+/// A phase's result, or None where the run's stop was requested in it (what
+/// it had found is dropped; what the phases before found is kept).
+fn unless_stopped<T>(result: Result<T, OrbitError>) -> Result<Option<T>, OrbitError> {
+    match result {
+        Ok(v) => Ok(Some(v)),
+        Err(e) if e.is_stop() => Ok(None),
+        Err(e) => Err(e),
+    }
 }
 
 /// Seeds every configuration on its attractor, shoots them all, and as
 /// `then` says locates the changes of stability between neighbours
 /// (`configs` in their order: one model's speeds after another's) and
-/// continues each converged orbit.
+/// continues each converged orbit. With `then.stop` requested the run ends
+/// after the batch in flight, with what it found before
+/// (`OrbitReport::interrupted`).
 pub fn run(
     backend: &mut dyn Backend,
     configs: &[Config],
@@ -257,37 +304,140 @@ pub fn run(
     then: &Afterwards,
     progress: &(dyn Fn(u64) + Sync),
 ) -> Result<OrbitReport, OrbitError> {
-    let locate_to = then.locate_to;
+    validate(options, then)?;
+    for c in configs {
+        check_periodic(c)?;
+    }
+    let counter = Counter {
+        counted: 0.into(),
+        last: 0.into(),
+    };
+    let counting = |n: u64| {
+        counter.add(n);
+        progress(n);
+    };
+    let progress = &counting;
+    let mut stopping = Stopping {
+        inner: backend,
+        stop: then.stop.clone(),
+    };
+    let backend: &mut dyn Backend = &mut stopping;
+    let mut report = OrbitReport {
+        options: options.clone(),
+        rows: Vec::new(),
+        crossings: Vec::new(),
+        branches: Vec::new(),
+        cloud: Vec::new(),
+        work: Work::default(),
+        interrupted: true,
+    };
+    let Some(rows) = unless_stopped(shoot_rows(backend, configs, options, progress))? else {
+        return Ok(report);
+    };
+    report.rows = rows;
+    report.work.shooting = counter.spent();
+    if let Some(width) = then.locate_to {
+        let pairs: Vec<(Config, Orbit)> = configs
+            .iter()
+            .zip(&report.rows)
+            .filter_map(|(c, r)| r.orbit.clone().map(|o| (c.clone(), o)))
+            .collect();
+        let found = unless_stopped(locate(backend, &pairs, options, width, progress))?;
+        report.work.location = counter.spent();
+        let Some(found) = found else {
+            return Ok(report);
+        };
+        report.crossings = found;
+    }
+    if let Some(c) = &then.continuation {
+        let starts: Vec<(Config, Orbit)> = configs
+            .iter()
+            .zip(&report.rows)
+            .filter_map(|(k, r)| {
+                r.orbit
+                    .clone()
+                    .filter(|o| o.converged)
+                    .map(|o| (k.clone(), o))
+            })
+            .collect();
+        let branches = unless_stopped(continued(backend, configs, &starts, c, then, progress))?;
+        report.work.continuation = counter.spent();
+        let Some(mut branches) = branches else {
+            return Ok(report);
+        };
+        branch_contacts(&mut branches, configs);
+        if then.stop.is_requested() {
+            // The branches as far as they got (continue_branches keeps them).
+            report.branches = branches;
+            return Ok(report);
+        }
+        let width = then.locate_to.unwrap_or(GRAZING_WIDTH_RPM);
+        let grazed = locate_grazings(backend, &mut branches, configs, options, width, progress);
+        report.work.grazings = counter.spent();
+        report.branches = branches;
+        if unless_stopped(grazed)?.is_none() {
+            return Ok(report);
+        }
+        let checked = branch_sensitivity(backend, &mut report.branches, configs, options, progress);
+        report.work.evidence = counter.spent();
+        if unless_stopped(checked)?.is_none() {
+            return Ok(report);
+        }
+        if let Some(step) = then.cloud_step_rpm {
+            let mut models: Vec<Config> = Vec::new();
+            for k in configs {
+                if !models.iter().any(|m| m.run.model == k.run.model) {
+                    models.push(k.clone());
+                }
+            }
+            let drawn = unless_stopped(cloud(backend, &models, c.range_rpm, step, progress))?;
+            report.work.cloud = counter.spent();
+            let Some(drawn) = drawn else {
+                return Ok(report);
+            };
+            report.cloud = drawn;
+        }
+    }
+    report.interrupted = false;
+    Ok(report)
+}
+
+/// Refuses options that are out of range before anything runs.
+fn validate(options: &ShootingOptions, then: &Afterwards) -> Result<(), OrbitError> {
     options.validate()?;
     if let Some(c) = &then.continuation {
         c.validate()?;
     }
-    if let Some(width) = locate_to {
+    if let Some(width) = then.locate_to {
         if !(width.is_finite() && width > 0.0) {
             return Err(InvalidParameter::new("--locate", width, "a width in rpm > 0").into());
         }
     }
-    for c in configs {
-        check_periodic(c)?;
+    if let Some(step) = then.cloud_step_rpm {
+        if !(step.is_finite() && step > 0.0) || then.continuation.is_none() {
+            return Err(InvalidParameter::new(
+                "--cloud",
+                step,
+                "a speed step in rpm > 0, with --continue",
+            )
+            .into());
+        }
     }
-    let counted = std::sync::atomic::AtomicU64::new(0);
-    let counting = |n: u64| {
-        counted.fetch_add(n, std::sync::atomic::Ordering::Relaxed);
-        progress(n);
-    };
-    let progress = &counting;
-    let mut work = Work::default();
-    let mut last = 0;
-    let mut spent = || {
-        let now = counted.load(std::sync::atomic::Ordering::Relaxed);
-        let d = now - last;
-        last = now;
-        d
-    };
+    Ok(())
+}
+
+/// Seeds every configuration on its attractor and shoots them all: one row
+/// per configuration.
+fn shoot_rows(
+    backend: &mut dyn Backend,
+    configs: &[Config],
+    options: &ShootingOptions,
+    progress: &(dyn Fn(u64) + Sync),
+) -> Result<Vec<OrbitRow>, OrbitError> {
     let seeds = attractor_seeds(backend, configs, progress)?;
     let shootable: Vec<Seed> = seeds.iter().flatten().cloned().collect();
     let mut found = shoot(backend, &shootable, options, progress)?.into_iter();
-    let rows: Vec<OrbitRow> = configs
+    Ok(configs
         .iter()
         .zip(&seeds)
         .map(|(c, s)| OrbitRow {
@@ -295,77 +445,53 @@ pub fn run(
             speed_rpm: c.run.speed_rpm,
             orbit: s.as_ref().and_then(|_| found.next()),
         })
-        .collect();
-    work.shooting = spent();
-    let crossings = match locate_to {
-        Some(width) => {
-            let pairs: Vec<(Config, Orbit)> = configs
-                .iter()
-                .zip(&rows)
-                .filter_map(|(c, r)| r.orbit.clone().map(|o| (c.clone(), o)))
-                .collect();
-            locate(backend, &pairs, options, width, progress)?
-        }
-        None => Vec::new(),
-    };
-    work.location = spent();
-    let branches = match &then.continuation {
-        Some(c) => {
-            let starts: Vec<(Config, Orbit)> = configs
-                .iter()
-                .zip(&rows)
-                .filter_map(|(k, r)| {
-                    r.orbit
-                        .clone()
-                        .filter(|o| o.converged)
-                        .map(|o| (k.clone(), o))
-                })
-                .collect();
-            let mut branches = continue_branches(backend, &starts, c, progress)?;
-            if then.switch_at_doubling {
-                let mut doubled = Vec::new();
-                let mut origins = Vec::new();
-                for b in &branches {
-                    let Some(config) = configs.iter().find(|k| k.run.model.name() == b.model)
-                    else {
-                        continue;
-                    };
-                    for e in b
-                        .events
-                        .iter()
-                        .filter(|e| e.kind.starts_with("period doubling"))
-                    {
-                        if let Some((k, o, origin)) =
-                            doubled_orbit(backend, config, b, e, c, progress)?
-                        {
-                            doubled.push((k, o));
-                            origins.push(origin);
-                        }
-                    }
+        .collect())
+}
+
+/// The branches of `starts`, and with `then.switch_at_doubling` those of
+/// the doubled orbits at each located period doubling.
+fn continued(
+    backend: &mut dyn Backend,
+    configs: &[Config],
+    starts: &[(Config, Orbit)],
+    c: &ContinuationOptions,
+    then: &Afterwards,
+    progress: &(dyn Fn(u64) + Sync),
+) -> Result<Vec<Branch>, OrbitError> {
+    let mut branches = continue_branches(backend, starts, c, progress)?;
+    if !then.switch_at_doubling || then.stop.is_requested() {
+        return Ok(branches);
+    }
+    let mut doubled = Vec::new();
+    let mut origins = Vec::new();
+    for b in &branches {
+        let Some(config) = configs.iter().find(|k| k.run.model.name() == b.model) else {
+            continue;
+        };
+        for e in b
+            .events
+            .iter()
+            .filter(|e| e.kind.starts_with("period doubling"))
+        {
+            match doubled_orbit(backend, config, b, e, c, progress) {
+                Ok(Some((k, o, origin))) => {
+                    doubled.push((k, o));
+                    origins.push(origin);
                 }
-                // Both directions of each start, in the order of the starts.
-                let mut switched = continue_branches(backend, &doubled, c, progress)?;
-                for (k, b) in switched.iter_mut().enumerate() {
-                    b.origin = origins.get(k / 2).cloned();
-                }
-                branches.extend(switched);
+                Ok(None) => {}
+                Err(e) if e.is_stop() => return Ok(branches),
+                Err(e) => return Err(e),
             }
-            work.continuation = spent();
-            let width = locate_to.unwrap_or(GRAZING_WIDTH_RPM);
-            branch_contacts(&mut branches, configs);
-            locate_grazings(backend, &mut branches, configs, options, width, progress)?;
-            work.grazings = spent();
-            branch_sensitivity(backend, &mut branches, configs, options, progress)?;
-            work.evidence = spent();
-            branches
         }
-        None => Vec::new(),
+    }
+    // Both directions of each start, in the order of the starts.
+    let mut switched = match continue_branches(backend, &doubled, c, progress) {
+        Err(e) if e.is_stop() => return Ok(branches),
+        other => other?,
     };
-    Ok(OrbitReport {
-        options: options.clone(),
-        rows,
-        crossings,
-        branches,
-        work,
-    })
+    for (k, b) in switched.iter_mut().enumerate() {
+        b.origin = origins.get(k / 2).cloned();
+    }
+    branches.extend(switched);
+    Ok(branches)
 }

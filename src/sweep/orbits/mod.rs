@@ -31,12 +31,14 @@ use crate::integrate::Start;
 use crate::model::backlash::WmArgument;
 use crate::model::{Config, InvalidParameter, STATE_DIM};
 
+mod cloud;
 mod contacts;
 mod continuation;
 mod evidence;
 mod floquet;
 mod locate;
 
+pub use cloud::{cloud, CloudColumn, CLOUD_POINTS};
 pub use contacts::{orbit_contacts, Contacts, BEARINGS};
 pub use continuation::{
     continue_branches, doubled_orbit, section_dte_um, Branch, BranchEvent, BranchPoint,
@@ -167,6 +169,50 @@ pub enum OrbitError {
     Invalid(#[from] InvalidParameter),
     #[error(transparent)]
     Backend(#[from] BackendError),
+}
+
+impl OrbitError {
+    /// Whether the run's stop was requested (not a failure).
+    pub fn is_stop(&self) -> bool {
+        matches!(
+            self,
+            OrbitError::Backend(BackendError::Stopped | BackendError::StoppedAfter(_))
+        )
+    }
+}
+
+/// A backend that asks `stop` before (and, where the backend can, during)
+/// every chunk: an orbit computation's batches end once it is requested.
+pub struct Stopping<'a> {
+    pub inner: &'a mut dyn Backend,
+    pub stop: crate::sweep::StopToken,
+}
+
+impl Backend for Stopping<'_> {
+    fn info(&self) -> crate::sweep::BackendInfo {
+        self.inner.info()
+    }
+
+    fn max_chunk_members(&self, plan: &RunPlan) -> usize {
+        self.inner.max_chunk_members(plan)
+    }
+
+    fn stage_table_bytes(&self, plan: &RunPlan, members: u64, tables: u64) -> u64 {
+        self.inner.stage_table_bytes(plan, members, tables)
+    }
+
+    fn integrate(
+        &mut self,
+        jobs: &[MemberJob],
+        plan: &RunPlan,
+        progress: &(dyn Fn(u64) + Sync),
+    ) -> Result<Vec<crate::sweep::MemberRecord>, BackendError> {
+        self.inner.integrate_until(jobs, plan, progress, &self.stop)
+    }
+
+    fn take_notices(&mut self) -> Vec<String> {
+        self.inner.take_notices()
+    }
 }
 
 /// Refuses a configuration whose excitation is not periodic in the mesh
