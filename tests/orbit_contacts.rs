@@ -221,7 +221,8 @@ fn the_continued_stable_orbits_are_the_brute_force_attractors() {
             .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| {
                 (a.min(v), b.max(v))
             });
-        if !(high - low < 1e-6) {
+        let periodic = high - low < 1e-6;
+        if !periodic {
             elsewhere += 1;
             continue;
         }
