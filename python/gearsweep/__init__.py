@@ -44,6 +44,7 @@ __all__ = [
     "QUANTITIES",
     "AXIS_KEYS",
     "short_name",
+    "plot",
 ]
 
 
@@ -703,3 +704,6 @@ def read(path):
     if raw["kind"] == "simulations":
         return {label: Simulation(run) for label, run in raw["runs"].items()}
     return SweepResult(raw)
+
+
+from . import plot  # noqa: E402  (matplotlib is imported only when a figure is drawn)

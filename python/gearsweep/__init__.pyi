@@ -7,6 +7,7 @@ from typing import Any, Callable, Dict, List, Literal, Mapping, Optional, Sequen
 import numpy as np
 import numpy.typing as npt
 
+from . import plot as plot
 from ._native import GearsweepError as GearsweepError
 from ._quantities import QUANTITIES as QUANTITIES
 from ._quantities import SHORTHANDS as SHORTHANDS
@@ -15,7 +16,7 @@ from ._quantities import short_name as short_name
 __version__: str
 __all__ = ["config", "simulate", "sweep", "read", "modes", "orbits", "Simulation", "SweepResult",
            "GearsweepError", "InvalidParameterError", "SoftwareAdapterWarning", "SHORTHANDS", "QUANTITIES",
-           "AXIS_KEYS", "short_name"]
+           "AXIS_KEYS", "short_name", "plot"]
 
 _Path = Union[str, "os.PathLike[str]"]
 _ConfigArg = Union[Mapping[str, Any], _Path, None]

@@ -3,7 +3,8 @@
 from typing import Any, Callable, Dict, List, Optional, Tuple
 
 __all__ = ["GearsweepError", "InvalidParameterError", "__version__", "SOFTWARE_NOTICE", "config_defaults",
-           "resolve_config", "axis_keys", "member_job", "simulate", "sweep", "read", "modes_json", "orbits_json"]
+           "resolve_config", "axis_keys", "member_job", "simulate", "sweep", "read", "modes_json", "orbits_json",
+           "class_colours", "class_legend_of", "attractor_colours", "fixed_colours", "branch_colours"]
 __version__: str
 SOFTWARE_NOTICE: str
 
@@ -38,3 +39,9 @@ def orbits_json(config_json: Optional[str] = None, config_path: Optional[str] = 
                 transient: Optional[int] = None, steps_per_cycle: Optional[int] = None, backend: str = ...,
                 continue_range: Optional[Tuple[float, float]] = None, step: float = ...,
                 max_points: int = ..., switch: bool = ...) -> str: ...
+# The CLI's figure colours as "#rrggbb" (python/src/colours.rs).
+def class_colours(period_limit: int) -> List[Tuple[int, str]]: ...
+def class_legend_of(codes: List[float], period_limit: int) -> List[Tuple[str, str]]: ...
+def attractor_colours(classes: List[str], period_limit: int) -> List[Tuple[str, str]]: ...
+def fixed_colours() -> Dict[str, str]: ...
+def branch_colours() -> List[str]: ...

@@ -6,6 +6,7 @@
 //! the CLI exits 2, `GearsweepError` where it exits 1.
 
 mod analyses;
+mod colours;
 mod columns;
 mod member;
 mod read;
@@ -319,6 +320,8 @@ pub fn grid_dict<'py>(py: Python<'py>, grid: &Grid) -> PyResult<Bound<'py, PyDic
         d.set_item("start_r_um", first.clone())?;
         d.set_item("start_rate", second.clone())?;
         d.set_item("start_grid_over", over.map(|c| c.name()).to_vec())?;
+        // The CLI's basin-figure axis labels of the two coordinates.
+        d.set_item("start_grid_labels", over.map(|c| c.label()).to_vec())?;
     }
     d.set_item("members", grid.len())?;
     // What `SweepResult.simulate(i)` rebuilds the member from.
@@ -498,5 +501,10 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(read_path, m)?)?;
     m.add_function(wrap_pyfunction!(analyses::modes_json, m)?)?;
     m.add_function(wrap_pyfunction!(analyses::orbits_json, m)?)?;
+    m.add_function(wrap_pyfunction!(colours::class_colours, m)?)?;
+    m.add_function(wrap_pyfunction!(colours::class_legend_of, m)?)?;
+    m.add_function(wrap_pyfunction!(colours::attractor_colours, m)?)?;
+    m.add_function(wrap_pyfunction!(colours::fixed_colours, m)?)?;
+    m.add_function(wrap_pyfunction!(colours::branch_colours, m)?)?;
     Ok(())
 }

@@ -13,3 +13,7 @@ listed = g.sweep(points=[{"speed": 2000, "ra": 0.6}], progress=False)
 shape: tuple = listed.shape
 read = g.read("sweep.mcap")
 defaults = g.config({"run": {"speed_rpm": 2500}})
+fig = g.plot.map(r, "ldmf", model="improved", cmap="magma")
+fig.savefig("ldmf.png")
+g.plot.bifurcation(g.sweep(axes={"speed": (2000, 3000, 100)}), s=2)
+g.plot.poincare(run, ax=fig.axes[0])
