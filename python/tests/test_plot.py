@@ -47,8 +47,10 @@ def grid():
 
 @pytest.fixture(scope="module")
 def ensemble():
-    return g.sweep(axes={"speed": [2000]}, initial_grid="-20:20:4,-100:100:3", backend="cpu",
-                   progress=False, **SHORT)
+    """20 starts at 5000 rpm: two quasi-periodic attractors and a chaotic one
+    (with 300 + 100 cycles; 20 + 20 leave every start unresolved)."""
+    return g.sweep(axes={"speed": [5000]}, initial_grid="-25:25:5,-150:150:4", backend="cpu",
+                   progress=False, lyapunov=True, cycles=100, transient=300)
 
 
 def scatter_points(ax):
@@ -180,15 +182,19 @@ def test_basins_paint_each_start_in_its_attractor_class_colour(ensemble):
     (ax,) = fig.axes
     (quad,) = ax.collections
     image, classes, fractions = ensemble.basins(0)
-    assert quad.get_array().shape == image.shape == (3, 4)
+    assert quad.get_array().shape == image.shape == (4, 5)
     p = ensemble.attractors[0]
     limit = plot.period_limit(ensemble)
     colours = dict(_native.class_colours(limit))
+    codes = [int(ensemble.flat["class_code"][m]) for m in p["first_members"]]
+    assert len(set(codes)) > 1, "the ensemble should reach attractors of different classes"
     largest = int(np.argmax(p["start_counts"]))
-    code = int(ensemble.flat["class_code"][p["first_members"][largest]])
     shown = quad.to_rgba(quad.get_array())
-    # Every start that reached the largest basin in that attractor's class colour.
-    assert {to_hex(c) for c in shown[image == largest]} == {colours[code]}
+    # Every start in the colour of the class of the attractor it reached (no
+    # two attractors here share a label, so none takes a shade).
+    assert len(set(classes)) == len(classes)
+    for a, code in enumerate(codes):
+        assert {to_hex(c) for c in shown[image == a]} == {colours[code]}, classes[a]
     texts = [t.get_text() for t in ax.get_legend().get_texts()]
     assert texts[0].startswith(classes[largest]) and texts[0].endswith(f"{100 * fractions[largest]:.1f} %")
     assert len(texts) == len(classes)
@@ -223,3 +229,26 @@ def test_a_poincare_section_holds_every_point_scaled_to_their_count(line):
         plot.poincare(line, member=99)
     with pytest.raises(TypeError, match="Simulation or a SweepResult"):
         plot.poincare("sweep.mcap")
+
+
+def test_continuation_branches_are_overlaid_in_the_cli_branch_colours():
+    r = g.sweep(axes={"speed": (2000, 3000, 500)}, continuation="both", backend="cpu", progress=False, **SHORT)
+    fig = plot.bifurcation(r)
+    (ax,) = fig.axes
+    assert [t.get_text() for t in ax.get_legend().get_texts()] == ["up", "down"]
+    palette = _native.branch_colours()
+    for b, dots in enumerate(ax.collections):
+        assert len(dots.get_offsets()) == finite_points(r, r.flat["branch"] == b) > 0
+        assert to_hex(dots.get_facecolors()[0]) == palette[b]
+
+
+def test_at_fixes_the_other_dimensions_of_a_map():
+    r = g.sweep(axes={"speed": [2000, 3000], "ra": [0.4, 1.2]}, initial=2, backend="cpu", progress=False, **SHORT)
+    assert r.dims == ("speed", "ra", "start")
+    with pytest.raises(ValueError, match="parameter at = None"):
+        plot.map(r, "ldmf")
+    with pytest.raises(ValueError, match=r"parameter at = \{'start': 2\}"):
+        plot.map(r, "ldmf", at={"start": 2})
+    fig = plot.map(r, "ldmf", at={"start": 1})
+    (quad,) = fig.axes[0].collections
+    np.testing.assert_array_equal(quad.get_array().ravel(), r.ldmf[..., 1].T.ravel())
