@@ -560,7 +560,7 @@ def sweep(axes=None, model="improved", backend="auto", *, initial=None, initial_
           check=8, out=None,
           config=None, poincare=100, lyapunov=False, spectrum=False, cycles=None,
           transient=None, steps_per_cycle=None, chunk=None, dispatch_cycles=100,
-          progress=None, points=None):
+          progress=None, points=None, precision="auto"):
     """A parameter sweep, as `gearsweep sweep`.
 
     `axes`: a dict of key → values, in grid order; keys are `speed`, `ra`,
@@ -572,6 +572,9 @@ def sweep(axes=None, model="improved", backend="auto", *, initial=None, initial_
     coordinates `initial_over="r,r_rate,y1,y2"` names (two for a grid); `continuation="up" |
     "down" | "both"` carries each member's final state to its neighbour.
     `check=N` re-runs N members on the CPU f64 reference (GPU backends);
+    `precision="f64"` runs the GPU kernel in f64 (an adapter with
+    SHADER_F64; lavapipe has it), `"f32"` in f32, `"auto"` f64 only on the
+    data-centre GPUs whose f64 rate is half of f32's (as `--precision`);
     `points=[{"speed": 2000, "ra": 0.6}, {"speed": 3500, "ra": 1.2}, …]`
     runs listed parameter points instead of a product (every point gives
     the same keys; the result's dimension is `point`, each key a
@@ -599,7 +602,8 @@ def sweep(axes=None, model="improved", backend="auto", *, initial=None, initial_
     for key, values in (axes or {}).items():
         axis_list.append((_axis_key(key), _axis_text(values)))
     config_json, config_path = _config_args(config)
-    command = _command_line("sweep", dict(axes=axes, model=model, backend=backend, initial=initial,
+    command = _command_line("sweep", dict(axes=axes, model=model, backend=backend,
+                                          precision=None if precision == "auto" else precision, initial=initial,
                                           initial_grid=initial_grid, initial_over=initial_over,
                                           continuation=continuation, points=points,
                                           config=config, cycles=cycles, transient=transient))
@@ -610,6 +614,7 @@ def sweep(axes=None, model="improved", backend="auto", *, initial=None, initial_
             initial_grid, initial_over, continuation, continuation_axis, backend, check,
             None if out is None else os.fspath(out), poincare, lyapunov, spectrum, cycles,
             transient, steps_per_cycle, chunk, dispatch_cycles, report, command, positions,
+            precision=precision,
         )
     finally:
         if close:

@@ -106,7 +106,8 @@ def sweep(axes: Optional[Mapping[str, _AxisValues]] = ..., model: _Model = ..., 
           config: _ConfigArg = ..., poincare: int = ..., lyapunov: bool = ..., spectrum: bool = ...,
           cycles: Optional[int] = ..., transient: Optional[int] = ..., steps_per_cycle: Optional[int] = ...,
           chunk: Optional[int] = ..., dispatch_cycles: int = ..., progress: _Progress = ...,
-          points: Optional[Sequence[Mapping[str, Union[float, str]]]] = ...) -> SweepResult: ...
+          points: Optional[Sequence[Mapping[str, Union[float, str]]]] = ...,
+          precision: Literal["auto", "f32", "f64"] = ...) -> SweepResult: ...
 
 def modes(model: _Model = ..., config: _ConfigArg = ..., *, orders: Sequence[float] = ...,
           speed_range: Tuple[float, float] = ...) -> List[Dict[str, Any]]: ...

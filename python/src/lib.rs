@@ -388,7 +388,8 @@ pub fn sweep_dict<'py>(
     axes=Vec::new(), initial=None, initial_seed=None, initial_grid=None, initial_over=None, continuation=None,
     continuation_axis=None, backend="auto".to_string(), check=8, out=None, poincare=100,
     lyapunov=false, spectrum=false, cycles=None, transient=None, steps_per_cycle=None, chunk=None,
-    dispatch_cycles=100, progress=None, command_line=String::new(), points=None))]
+    dispatch_cycles=100, progress=None, command_line=String::new(), points=None,
+    precision="auto".to_string()))]
 #[allow(clippy::too_many_arguments)]
 fn sweep<'py>(
     py: Python<'py>,
@@ -416,6 +417,7 @@ fn sweep<'py>(
     progress: Option<Py<PyAny>>,
     command_line: String,
     points: Option<Vec<Vec<usize>>>,
+    precision: String,
 ) -> PyResult<Bound<'py, PyDict>> {
     let request = run::SweepRequest {
         config: source(config_json, config_path),
@@ -431,6 +433,7 @@ fn sweep<'py>(
             points,
         },
         backend,
+        precision,
         check,
         out,
         options: SweepOptions {

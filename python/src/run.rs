@@ -16,6 +16,7 @@ use std::sync::Arc;
 
 use pyo3::prelude::*;
 
+use gearsweep::backend::gpu::Precision;
 use gearsweep::backend::reference_check::Checked;
 use gearsweep::backend::{open_with, BackendKind, FallbackBackend, OpenOptions};
 use gearsweep::job::{JobError, SweepJob, SweepSpec};
@@ -40,6 +41,8 @@ pub struct SweepRequest {
     pub models: Vec<String>,
     pub grid: GridOptions,
     pub backend: String,
+    /// The GPU kernel's scalar: "auto", "f32" or "f64" (`--precision`).
+    pub precision: String,
     pub check: usize,
     pub out: Option<String>,
     pub options: SweepOptions,
@@ -113,23 +116,56 @@ pub(crate) fn with_backend<T>(
     name: &str,
     f: impl FnOnce(&mut FallbackBackend, Option<String>) -> T,
 ) -> Result<T, Failure> {
+    with_backend_in(name, "auto", f)
+}
+
+/// The GPU kernel's precision `precision` names (None: the adapter's auto
+/// rule), refused naming `precision` otherwise; f32 is the GPU's only.
+fn precision_of(backend: &str, precision: &str) -> Result<Option<Precision>, Failure> {
+    match (backend, precision) {
+        (_, "auto") => Ok(None),
+        ("cpu", "f32") => Err(InvalidParameter::new(
+            "precision",
+            precision,
+            "f64 or auto with backend=\"cpu\" (the CPU backend integrates in f64)",
+        )
+        .into()),
+        (_, "f32") => Ok(Some(Precision::F32)),
+        (_, "f64") => Ok(Some(Precision::F64)),
+        _ => Err(InvalidParameter::new("precision", precision, "auto, f32 or f64").into()),
+    }
+}
+
+/// [`with_backend`] with the GPU kernel in `precision` ("auto", "f32" or
+/// "f64"): one backend per kind and precision.
+pub(crate) fn with_backend_in<T>(
+    name: &str,
+    precision: &str,
+    f: impl FnOnce(&mut FallbackBackend, Option<String>) -> T,
+) -> Result<T, Failure> {
     let kind = backend_kind(name)?;
+    let asked = precision_of(name, precision)?;
+    let key = format!("{name} {precision}");
     BACKENDS.with(|cell| {
         let mut backends = cell.borrow_mut();
-        if !backends.contains_key(name) {
+        if !backends.contains_key(&key) {
             // The package is an edge: it reads the environment the library
             // does not (`WGPU_ADAPTER_NAME`, `GEARSWEEP_WM_TERMS`, …).
-            let options = OpenOptions::from_vars(|name| std::env::var(name).ok())?;
+            let mut options = OpenOptions::from_vars(|name| std::env::var(name).ok())?;
+            options.device.precision = asked;
             let mut opened = open_with(kind, &options).map_err(|e| match e {
                 gearsweep::backend::OpenError::NoAdapter => Failure::Input(e.to_string()),
+                gearsweep::backend::OpenError::Backend(
+                    gearsweep::sweep::BackendError::Unsupported(why),
+                ) => Failure::Input(format!("invalid parameter precision = {precision}: {why}")),
                 _ => Failure::Other(e.to_string()),
             })?;
             if kind == BackendKind::Auto && opened.1.is_none() {
                 opened.1 = software_notice(&opened.0.info(), &options);
             }
-            backends.insert(name.to_string(), opened);
+            backends.insert(key.clone(), opened);
         }
-        let (backend, notice) = backends.get_mut(name).expect("invariant: inserted above");
+        let (backend, notice) = backends.get_mut(&key).expect("invariant: inserted above");
         // A device fault of an earlier call moved that call to the CPU; this
         // one tries the device again.
         backend.retry_primary();
@@ -317,7 +353,7 @@ pub fn sweep(
     })
     .map_err(job_failure)?;
     let backend_name = request.backend.clone();
-    with_backend(&backend_name, |backend, notice| {
+    with_backend_in(&backend_name, &request.precision, |backend, notice| {
         run_opened(py, job, backend, notice, progress)
     })?
 }

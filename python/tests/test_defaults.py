@@ -5,6 +5,7 @@ names the precision it ran in."""
 import os
 import warnings
 
+import numpy as np
 import pytest
 
 import gearsweep as g
@@ -38,3 +39,26 @@ def test_auto_warns_exactly_when_it_takes_a_software_adapter():
         assert message.startswith('backend="auto" took a software adapter') and 'backend="cpu"' in message
         assert "in f32 (a software adapter)" in repr(r)
         assert any(n == message for n in r.notices)
+
+
+def test_precision_f64_runs_the_gpu_kernel_in_f64_and_agrees_with_the_cpu():
+    axes = {"speed": [3000.0, 6000.0]}
+    kw = dict(cycles=50, transient=300, check=2, progress=False)
+    try:
+        gpu = g.sweep(axes, backend="gpu", precision="f64", **kw)
+    except g.GearsweepError as error:
+        if "adapter" in str(error) and not os.environ.get("GEARSWEEP_REQUIRE_GPU"):
+            pytest.skip(f"no GPU adapter with SHADER_F64: {error}")
+        raise
+    assert "f64" in gpu.provenance["precision"]
+    assert all(c["passed"] for c in gpu.checks)
+    cpu = g.sweep(axes, backend="cpu", **kw)
+    # Periodic members at these speeds: the f64 kernel lands on the reference's orbit.
+    assert np.allclose(gpu.dte_pp_um, cpu.dte_pp_um, rtol=1e-9, atol=0)
+
+
+def test_a_bad_precision_is_refused_naming_it():
+    with pytest.raises(g.InvalidParameterError, match="precision"):
+        g.sweep({"speed": 3000.0}, backend="cpu", precision="f32", cycles=2, transient=2, progress=False)
+    with pytest.raises(g.InvalidParameterError, match="precision"):
+        g.sweep({"speed": 3000.0}, backend="cpu", precision="f16", cycles=2, transient=2, progress=False)
