@@ -182,6 +182,12 @@ pub struct SimulateArgs {
     /// (a shadow trajectory, renormalised once per mesh period; f64).
     #[arg(long)]
     pub lyapunov: bool,
+    /// Poincaré points of the section figure (`poincare_map`, with
+    /// `--plot`): with fewer recorded cycles the run is integrated again
+    /// for that many cycles for the figure alone (the record and the
+    /// summary keep `--cycles`).
+    #[arg(long, value_name = "N", default_value_t = gearsweep::job::simulation::SECTION_POINTS)]
+    pub section_points: u32,
     #[command(flatten)]
     pub limits: LimitFlags,
 }
@@ -533,6 +539,10 @@ pub struct FigureFlags {
     /// Printed width of the figures (type stays 7–8 pt).
     #[arg(long, value_enum, default_value = "two-column")]
     pub size: SizeArg,
+    /// No titles above the figures (as a journal sets them): each figure's
+    /// title, with the run's parameters, goes to NAME.caption.txt beside it.
+    #[arg(long)]
+    pub no_title: bool,
 }
 
 impl FigureFlags {
@@ -561,6 +571,7 @@ impl FigureFlags {
         Ok(FigureStyle {
             formats,
             size,
+            titles: !self.no_title,
             stop: None,
         })
     }

@@ -662,7 +662,25 @@ fn maps_and_ensembles_write_png_svg_and_pdf_figures_with_units() {
             &format!("map_improved_{metric}"),
             &["(rpm)", "(µm)"],
         );
+        // The cells one image, not a rectangle each.
+        let svg =
+            std::fs::read_to_string(plots.join(format!("map_improved_{metric}.svg"))).expect("svg");
+        assert!(
+            svg.contains("<image") && svg.matches("<rect").count() < 20,
+            "{metric}"
+        );
+        let pdf = std::fs::read(plots.join(format!("map_improved_{metric}.pdf"))).expect("pdf");
+        assert!(
+            find(&pdf, b"/Subtype /Image").is_some(),
+            "{metric}: an image XObject"
+        );
     }
+    let svg = std::fs::read_to_string(plots.join("map_improved_back_share.svg")).expect("svg");
+    let texts = svg_texts(&svg).join(" ");
+    assert!(
+        texts.contains("log") && texts.contains("resolution 1/1024 ="),
+        "{texts}"
+    );
     let ensemble = scratch("ensemble-plot");
     let plots = sweep_figures(
         &ensemble,
@@ -699,6 +717,72 @@ fn simulate_writes_png_svg_and_pdf_figures_with_units() {
     assert_figure(&plots, "poincare_map", &["(µm)", "(m/s)"]);
     assert_figure(&plots, "pressure_angle", &["(°)"]);
     assert_figure(&plots, "dte_spectrum", &["(mesh orders)", "(dB re 1 µm)"]);
+    // The section figure draws 5000 points (20 recorded, the rest run for
+    // it), the spectrum is windowed and says its resolution.
+    let svg = std::fs::read_to_string(plots.join("poincare_map.svg")).expect("svg");
+    let texts = svg_texts(&svg).join(" ");
+    assert!(texts.contains("5000 points"), "{texts}");
+    assert!(texts.contains("20 recorded + 4980 more cycles"), "{texts}");
+    let svg = std::fs::read_to_string(plots.join("dte_spectrum.svg")).expect("svg");
+    assert!(
+        svg_texts(&svg)
+            .join(" ")
+            .contains("Hann window, Δf = fₘ/20"),
+        "the spectrum's window and resolution"
+    );
+}
+
+#[test]
+fn no_title_leaves_each_title_to_a_caption_file() {
+    let dir = scratch("simulate-no-title");
+    let plots = dir.join("plots");
+    let output = gearsweep(&[
+        "simulate",
+        "--transient",
+        "10",
+        "--cycles",
+        "20",
+        "--section-points",
+        "20",
+        "--format",
+        "svg",
+        "--no-title",
+        "--plot",
+        plots.to_str().expect("utf-8"),
+    ]);
+    assert!(output.status.success(), "{}", text(&output));
+    for name in [
+        "dte_history",
+        "phase_portrait",
+        "poincare_map",
+        "pressure_angle",
+        "dte_spectrum",
+    ] {
+        let caption = std::fs::read_to_string(plots.join(format!("{name}.caption.txt")))
+            .unwrap_or_else(|e| panic!("{name}.caption.txt: {e}"));
+        assert!(
+            caption.contains("improved model, 8000"),
+            "{name}: {caption}"
+        );
+        let svg = std::fs::read_to_string(plots.join(format!("{name}.svg"))).expect("svg");
+        assert!(
+            !svg_texts(&svg).iter().any(|t| t.contains("8000")),
+            "{name}: the run's parameters stay out of the figure"
+        );
+    }
+}
+
+#[test]
+fn a_grid_of_starts_at_one_speed_draws_no_single_point_figures() {
+    let dir = scratch("grid-one-speed");
+    let plots = sweep_figures(
+        &dir,
+        &["--speed", "3000", "--initial-grid", "-5:5:2,-20:20:2"],
+    );
+    assert!(plots.join("basins_improved_0.png").exists());
+    for name in ["bifurcation_overlay_improved", "starts_improved"] {
+        assert!(!plots.join(format!("{name}.png")).exists(), "{name} drawn");
+    }
 }
 
 /// The files of `dir`, by name, with their bytes.

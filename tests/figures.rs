@@ -3,13 +3,15 @@
 //! overlay visible when the series coincide, error bands translucent with
 //! one legend entry each.
 
+use gearsweep::analysis::classify::ResponseClass;
 use gearsweep::analysis::{Record, Trajectory};
 use gearsweep::model::{MeshState, Variant, STATE_DIM};
 use gearsweep::output::figure::{raster, Size};
 use gearsweep::output::plot::{Panel, Plot};
 use gearsweep::output::run_plot::{overlay_figures, OverlaidRun, RUN_COLOURS};
 use gearsweep::output::sweep_plot::{
-    ldmf_plot, lyapunov_plot, model_colour, SweepContext, SweepPoint, BAND_OPACITY,
+    bifurcation_plot, ldmf_plot, lyapunov_plot, model_colour, shares_plot, SweepContext,
+    SweepPoint, BAND_OPACITY,
 };
 
 /// Pixels of exactly `colour` in `plot` drawn at column width.
@@ -95,15 +97,11 @@ fn trajectory() -> Trajectory {
 #[test]
 fn every_run_of_an_overlay_shows_when_the_runs_coincide() {
     let trajectory = trajectory();
-    let spectrum: Vec<(f64, f64)> = (0..=40)
-        .map(|k| (0.125 * k as f64, 1.0 / (1.0 + k as f64)))
-        .collect();
     let runs: Vec<OverlaidRun<'_>> = ["traditional", "compared", "improved"]
         .iter()
         .map(|label| OverlaidRun {
             label: label.to_string(),
             trajectory: &trajectory,
-            spectrum: &spectrum,
         })
         .collect();
     for (name, plot) in overlay_figures("identical runs", &runs) {
@@ -117,6 +115,7 @@ fn context() -> SweepContext {
         conditions: "test".to_string(),
         chaos_lle_per_cycle: 0.01,
         style: Default::default(),
+        paper: None,
     }
 }
 
@@ -141,6 +140,8 @@ fn members(lle_offset: f64) -> Vec<SweepPoint> {
                     lle_error_per_cycle: Some(0.02),
                     spectrum: vec![],
                     order_step: 1.0,
+                    class: ResponseClass::Periodic(1),
+                    samples: 38400,
                 }
             })
         })
@@ -190,4 +191,238 @@ fn lle_bands_are_translucent_with_a_legend_entry_per_model() {
         pixels_near(&plot, overlap) > 500,
         "the overlap of two bands shows both ({overlap:?})"
     );
+}
+
+/// The text of every `<text>` element of an SVG.
+fn svg_texts(svg: &str) -> Vec<String> {
+    svg.split("<text")
+        .skip(1)
+        .filter_map(|element| {
+            let body = element.split_once('>')?.1;
+            Some(body.split_once("</text>")?.0.trim().to_string())
+        })
+        .collect()
+}
+
+/// Members of every model from 2000 to 15000 rpm in 100 rpm steps: model i
+/// chaotic from 3000 + 200 i rpm to 4000, with back contact (k steps of
+/// 38400) from 6000 + 500 i rpm on.
+fn speed_members() -> Vec<SweepPoint> {
+    MODELS
+        .iter()
+        .enumerate()
+        .flat_map(|(i, &model)| {
+            (0..=130).map(move |k| {
+                let x = 2000.0 + 100.0 * k as f64;
+                let chaotic = x >= 3000.0 + 200.0 * i as f64 && x < 4000.0;
+                let back = if x >= 6000.0 + 500.0 * i as f64 {
+                    (1 + (k % 40)) as f64 / 38400.0
+                } else {
+                    0.0
+                };
+                SweepPoint {
+                    model,
+                    x,
+                    poincare_q: vec![30.0 + (x / 1000.0).sin(); if chaotic { 50 } else { 1 }],
+                    shares: [0.6 - back, 0.4, back],
+                    ldmf: 2.0,
+                    lle_per_cycle: Some(if chaotic { 0.1 } else { -0.02 }),
+                    lle_error_per_cycle: Some(0.005),
+                    spectrum: vec![],
+                    order_step: 1.0 / 300.0,
+                    class: match chaotic {
+                        true => ResponseClass::Chaotic,
+                        false => ResponseClass::Periodic(1),
+                    },
+                    samples: 38400,
+                }
+            })
+        })
+        .collect()
+}
+
+#[test]
+fn a_speed_axis_has_ticks_every_1000_rpm_at_either_width() {
+    use gearsweep::output::figure::svg_of;
+    let plot = ldmf_plot(&speed_members(), &context());
+    let thousands = |step: usize| -> Vec<String> {
+        (2..=15)
+            .step_by(step)
+            .map(|k| format!("{}", 1000 * k))
+            .collect()
+    };
+    for (size, labelled) in [
+        (Size::TwoColumn, thousands(1)),
+        (Size::Column, thousands(2)),
+    ] {
+        let (svg, _) = svg_of(&plot, size).expect("draws");
+        let texts = svg_texts(&svg);
+        let ticks: Vec<&String> = texts
+            .iter()
+            .filter(|t| t.len() >= 4 && t.chars().all(|c| c.is_ascii_digit()))
+            .collect();
+        assert_eq!(ticks, labelled.iter().collect::<Vec<_>>(), "{size:?}");
+    }
+}
+
+#[test]
+fn back_contact_has_its_own_log_panel_with_the_resolution_and_every_model_visible() {
+    use gearsweep::output::figure::svg_of;
+    let points = speed_members();
+    let plot = shares_plot(&points, &context());
+    assert_eq!(
+        plot.panels.len(),
+        MODELS.len() + 1,
+        "a panel per model and one of back contact"
+    );
+    let back = plot.panels.last().expect("the back-contact panel");
+    assert_eq!(back.y_scale, gearsweep::output::ticks::AxisScale::Log);
+    assert!(plot.title.contains("1/38400 = 0.0026 %"), "{}", plot.title);
+    let (svg, _) = svg_of(&plot, Size::Column).expect("draws");
+    let texts = svg_texts(&svg);
+    for decade in ["0.001", "0.01", "0.1"] {
+        assert!(
+            texts.iter().any(|t| t == decade),
+            "{decade} on the log axis: {texts:?}"
+        );
+    }
+    // Each model's markers show on the log panel (its colour is the model's
+    // in no other panel of this figure).
+    let log_only = Plot {
+        panels: vec![back.clone()],
+        ..plot.clone()
+    };
+    assert_every_series_visible("back contact", &log_only, &MODELS.map(model_colour));
+}
+
+#[test]
+fn the_onsets_are_marked_ours_and_the_papers() {
+    use gearsweep::output::figure::svg_of;
+    use gearsweep::output::sweep_plot::Landmarks;
+    let points = speed_members();
+    let ours = Landmarks::of(&points);
+    assert_eq!(
+        ours.chaos_onset,
+        [
+            (Variant::Traditional, 3000.0),
+            (Variant::Compared, 3200.0),
+            (Variant::Improved, 3400.0)
+        ]
+    );
+    assert_eq!(ours.first_back[2], (Variant::Improved, 7000.0));
+    let paper = SweepContext {
+        paper: Some(Landmarks {
+            chaos_onset: vec![(Variant::Improved, 3340.0)],
+            ..Landmarks::default()
+        }),
+        ..context()
+    };
+    for plot in [
+        lyapunov_plot(&points, &paper),
+        bifurcation_plot(&points, &paper),
+    ] {
+        let (svg, _) = svg_of(&plot, Size::TwoColumn).expect("draws");
+        let texts = svg_texts(&svg);
+        for label in ["3000", "3200", "3400", "3340 (paper)"] {
+            assert!(
+                texts.iter().any(|t| t == label),
+                "{}: {label} in {texts:?}",
+                plot.title
+            );
+        }
+    }
+}
+
+/// A waterfall of 61 speeds and 1500 bins (5 orders of 300 cycles).
+fn waterfall_members() -> Vec<SweepPoint> {
+    (0..61)
+        .map(|k| SweepPoint {
+            model: Variant::Improved,
+            x: 2000.0 + 100.0 * k as f64,
+            poincare_q: vec![],
+            shares: [1.0, 0.0, 0.0],
+            ldmf: 2.0,
+            lle_per_cycle: None,
+            lle_error_per_cycle: None,
+            spectrum: (0..1500)
+                .map(|b| {
+                    if b % 300 == 0 {
+                        5.0
+                    } else {
+                        1e-3 * (1.0 + (b % 7) as f32)
+                    }
+                })
+                .collect(),
+            order_step: 1.0 / 300.0,
+            class: ResponseClass::Periodic(1),
+            samples: 38400,
+        })
+        .collect()
+}
+
+#[test]
+fn a_waterfall_is_one_image_whose_rows_are_two_pixels_high_at_least() {
+    use gearsweep::output::figure::{svg_of, PNG_DPI};
+    use gearsweep::output::sweep_plot::{waterfall, WATERFALL_ROW_PX};
+    let members = waterfall_members();
+    let refs: Vec<&SweepPoint> = members.iter().collect();
+    for size in [Size::Column, Size::TwoColumn] {
+        let context = SweepContext {
+            style: gearsweep::output::figure::FigureStyle {
+                size,
+                ..Default::default()
+            },
+            ..context()
+        };
+        let heat = waterfall(Variant::Improved, &context, &refs);
+        let (svg, rasters) = svg_of(&heat, size).expect("draws");
+        // The map and its colour bar, each one embedded image; no cells as
+        // rectangles (24,662 <rect>s and 2.1 MB before, issue 26).
+        assert_eq!(svg.matches("<image").count(), 2, "{size:?}");
+        assert!(svg.matches("<rect").count() < 10, "{size:?}");
+        assert!(svg.len() < 120_000, "{size:?}: {} bytes", svg.len());
+        let map = &rasters[0];
+        assert_eq!(map.width, 61);
+        // SVG units per pt: 4; PNG pixels per pt: 200/72.
+        let row_px = (map.rect.3 - map.rect.1) / 4.0 * (PNG_DPI / 72.0) / map.height as f64;
+        assert!(row_px >= WATERFALL_ROW_PX, "{size:?}: rows {row_px:.2} px");
+        assert!(heat.title.contains("Δf = fₘ/300"), "{}", heat.title);
+    }
+}
+
+#[test]
+fn without_titles_the_title_goes_to_a_caption_file() {
+    use gearsweep::output::figure::{render, FigureStyle, Format};
+    let dir = std::env::temp_dir().join(format!("gearsweep-no-title-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    let plot = ldmf_plot(&members(0.0), &context());
+    let style = FigureStyle {
+        formats: vec![Format::Svg],
+        titles: false,
+        ..FigureStyle::default()
+    };
+    let written = render(&dir, "ldmf", &style, &plot).expect("renders");
+    assert_eq!(written.len(), 2, "{written:?}");
+    let caption = std::fs::read_to_string(dir.join("ldmf.caption.txt")).expect("caption file");
+    assert_eq!(caption.trim_end(), plot.title);
+    let svg = std::fs::read_to_string(dir.join("ldmf.svg")).expect("svg");
+    assert!(
+        !svg_texts(&svg)
+            .iter()
+            .any(|t| t.contains("Largest dynamic mesh force")),
+        "no title in the figure"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn a_cloud_of_points_thins_and_fades_with_its_count() {
+    use gearsweep::output::plot::{cloud_mark, Mark};
+    let Mark::Cloud(few_radius, few_opacity) = cloud_mark(1) else {
+        panic!("a cloud")
+    };
+    let Mark::Cloud(many_radius, many_opacity) = cloud_mark(5000) else {
+        panic!("a cloud")
+    };
+    assert!(few_radius > 2.0 * many_radius && few_opacity == 1.0 && many_opacity < 0.5);
 }

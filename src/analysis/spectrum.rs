@@ -52,3 +52,65 @@ pub fn strongest_lines(spectrum: &[(f64, f64)], count: usize) -> Vec<(f64, f64)>
     peaks.truncate(count);
     peaks
 }
+
+/// As [`amplitude_spectrum`], with the series multiplied by a Hann window
+/// first (w = sin²(πn/N)) and the amplitudes divided by its mean (½), so a
+/// line on a bin keeps its amplitude: leakage from a line off the bins
+/// (a quasi-periodic or chaotic response) falls as 1/k³ instead of 1/k,
+/// for a main lobe of ±1 bin (an equivalent noise bandwidth of 1.5 bins).
+/// What the figures draw; the summaries keep the unwindowed spectrum.
+pub fn hann_amplitude_spectrum(
+    samples: &[f64],
+    steps_per_cycle: u32,
+    orders: f64,
+) -> Vec<(f64, f64)> {
+    let n = samples.len();
+    if n == 0 {
+        return Vec::new();
+    }
+    let mean = samples.iter().sum::<f64>() / n as f64;
+    let windowed: Vec<f64> = samples
+        .iter()
+        .enumerate()
+        .map(|(i, &q)| {
+            let w = (std::f64::consts::PI * i as f64 / n as f64).sin().powi(2);
+            2.0 * w * (q - mean)
+        })
+        .collect();
+    amplitude_spectrum(&windowed, steps_per_cycle, orders)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A line on a bin keeps its amplitude under the window; one between
+    /// bins leaks far less a few bins away than without it.
+    #[test]
+    fn the_hann_window_keeps_a_lines_amplitude_and_cuts_its_leakage() {
+        let steps = 16u32;
+        let cycles = 64usize;
+        let on_bin: Vec<f64> = (0..steps as usize * cycles)
+            .map(|i| 3.0 * (std::f64::consts::TAU * i as f64 / steps as f64).cos())
+            .collect();
+        let windowed = hann_amplitude_spectrum(&on_bin, steps, 2.0);
+        let line = windowed[cycles];
+        assert!(
+            (line.0 - 1.0).abs() < 1e-12 && (line.1 - 3.0).abs() < 1e-9,
+            "{line:?}"
+        );
+        // 1.5 cycles of the series between bins (f = 0.5234 fₘ).
+        let off: Vec<f64> = (0..steps as usize * cycles)
+            .map(|i| (std::f64::consts::TAU * 0.5234 * i as f64 / steps as f64).cos())
+            .collect();
+        let plain = amplitude_spectrum(&off, steps, 2.0);
+        let hann = hann_amplitude_spectrum(&off, steps, 2.0);
+        let far = (0.5234 * cycles as f64).round() as usize + 8;
+        assert!(
+            hann[far].1 < 0.05 * plain[far].1,
+            "{} vs {}",
+            hann[far].1,
+            plain[far].1
+        );
+    }
+}

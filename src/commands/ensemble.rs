@@ -220,7 +220,29 @@ pub fn plots(
     let style = &context.style;
     let labels = |axis: gearsweep::sweep::SweepAxis| (axis.label(), context.conditions.as_str());
     let mut written = Vec::new();
-    if let Some(axis) = report_axis(grid) {
+    let single_value = report_axis(grid).filter(|&axis| grid.values(axis).len() < 2);
+    if let Some(axis) = single_value {
+        // One value along the axis: a figure against it would be one column
+        // of points (or one point of a line).
+        let names: Vec<String> = grid
+            .models
+            .iter()
+            .flat_map(|m| {
+                let mut names = vec![format!("bifurcation_overlay_{}", m.name())];
+                if grid.starts.is_ensemble() {
+                    names.push(format!("starts_{}", m.name()));
+                }
+                names
+            })
+            .collect();
+        outln!(
+            "  notice: not drawn: {} (a single {} value, {}: a figure of one point)",
+            names.join(", "),
+            axis.label(),
+            at(grid, axis, grid.values(axis)[0])
+        );
+    }
+    if let Some(axis) = report_axis(grid).filter(|_| single_value.is_none()) {
         for &model in &grid.models {
             let mine: Vec<&PointAttractors> = points.iter().filter(|p| p.model == model).collect();
             let branches: Vec<Branch> = (0..grid.branches.len() as u32)

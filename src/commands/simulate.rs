@@ -7,9 +7,11 @@ use anyhow::Result;
 use gearsweep::analysis::lyapunov::Lyapunov;
 use gearsweep::analysis::spectrum::strongest_lines;
 use gearsweep::analysis::Summary;
-use gearsweep::job::simulation::{SimulationJob, SimulationPrecision, SimulationSpec};
+use gearsweep::job::simulation::{
+    SectionPoints, SimulationJob, SimulationPrecision, SimulationSpec,
+};
 use gearsweep::model::Config;
-use gearsweep::output::run_plot::{conditions, simulation_plots};
+use gearsweep::output::run_plot::{conditions, simulation_plots, Section};
 use serde_json::json;
 
 use super::stop::{check, Saving};
@@ -66,8 +68,17 @@ pub fn run(args: &SimulateArgs) -> Result<()> {
     }
     if let Some(dir) = &args.plot {
         let label = conditions(config);
-        let figures = (summary.spectrum.as_slice(), summary.poincare_distinct);
-        for path in simulation_plots(dir, &label, &run.trajectory, figures, &style)? {
+        let precision = match args.precision {
+            Precision::F64 => SimulationPrecision::F64,
+            Precision::F32 => SimulationPrecision::F32,
+        };
+        let section = SectionPoints::of(config, precision, &run.trajectory, args.section_points)?;
+        let section = Section {
+            points: &section.points,
+            distinct: section.distinct,
+            what: &section.what,
+        };
+        for path in simulation_plots(dir, &label, &run.trajectory, &section, &style)? {
             outln!("  wrote {}", path.display());
             files.push(path.display().to_string());
         }

@@ -395,6 +395,7 @@ pub fn draw_figures(
         conditions: sweep_conditions(&sweep.grid, &sweep.base),
         chaos_lle_per_cycle: analysis.chaos_lle_per_cycle,
         style,
+        paper: None,
     };
     let mut written = match (figures.points, sweep.one_axis()) {
         (Some(points), Some(_)) => sweep_plots(dir, points, &context)?,

@@ -153,3 +153,100 @@ impl Simulated {
         )
     }
 }
+
+/// The Poincaré points a section figure draws at least ("≥ 5000 where a
+/// section figure is asked for"): a chaotic section of a few hundred
+/// points is shapeless.
+pub const SECTION_POINTS: u32 = 5000;
+
+/// The points of a run's section figure: its recorded cycles' Poincaré
+/// points, or where they are fewer than `wanted`, the run integrated again
+/// from its start for its transient and `wanted` cycles (the same points
+/// first, then more) for the figure alone; the record and the summary keep
+/// the recorded cycles.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SectionPoints {
+    pub points: Vec<(f64, f64)>,
+    /// Distinct under the run's tolerance, in the trajectory's ranges.
+    pub distinct: usize,
+    /// "300 recorded cycles" or "300 recorded + 4700 more cycles run for
+    /// this figure".
+    pub what: String,
+}
+
+impl SectionPoints {
+    pub fn of(
+        config: &Config,
+        precision: SimulationPrecision,
+        trajectory: &Trajectory,
+        wanted: u32,
+    ) -> Result<SectionPoints, crate::integrate::Diverged> {
+        let recorded = trajectory.poincare();
+        let (points, what) = if recorded.len() >= wanted as usize {
+            let what = format!("{} recorded cycles", recorded.len());
+            (recorded, what)
+        } else {
+            let points = match precision {
+                SimulationPrecision::F64 => section::<f64>(config, wanted)?,
+                SimulationPrecision::F32 => section::<f32>(config, wanted)?,
+            };
+            let what = format!(
+                "{} recorded + {} more cycles run for this figure",
+                recorded.len(),
+                points.len() - recorded.len().min(points.len())
+            );
+            (points, what)
+        };
+        let range = |values: &mut dyn Iterator<Item = f64>| {
+            let (lo, hi) = values.fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| {
+                (lo.min(v), hi.max(v))
+            });
+            hi - lo
+        };
+        let scale = (
+            range(&mut trajectory.records.iter().map(|r| r.dte_um)),
+            range(&mut trajectory.records.iter().map(|r| r.dte_rate_m_per_s)),
+        );
+        let distinct = crate::analysis::trajectory::distinct_points(
+            &points,
+            scale,
+            config.run.poincare_tolerance,
+        );
+        Ok(SectionPoints {
+            points,
+            distinct,
+            what,
+        })
+    }
+}
+
+/// The Poincaré points of `config` over `cycles` cycles after its
+/// transient, as [`cpu::simulate`] records them (the same start and steps).
+fn section<T: crate::model::Real>(
+    config: &Config,
+    cycles: u32,
+) -> Result<Vec<(f64, f64)>, crate::integrate::Diverged> {
+    use crate::analysis::Record;
+    let params = crate::model::Params::<T>::new(config);
+    let mut points = Vec::with_capacity(cycles as usize);
+    crate::integrate::run(
+        &params,
+        crate::integrate::initial_state(&params),
+        config.run.transient_cycles as u64,
+        cycles as u64,
+        None,
+        |sample| {
+            if sample.step == 0 {
+                let r = Record::new(
+                    sample.cycle,
+                    sample.step,
+                    sample.state,
+                    sample.snapshot,
+                    &params,
+                );
+                points.push((r.dte_um, r.dte_rate_m_per_s));
+            }
+        },
+    )?;
+    Ok(points)
+}

@@ -160,7 +160,13 @@ pub enum Scale {
     Linear { lo: f64, hi: f64 },
     /// Diverging over [−m, m].
     Symmetric { max: f64 },
+    /// Viridis over log₁₀ of [lo, hi] (lo > 0); values at or below 0 in
+    /// [`ZERO`], below `lo` in its lowest colour.
+    Log { lo: f64, hi: f64 },
 }
+
+/// A value of 0 on a log scale (no back contact at all): white.
+pub const ZERO: Rgb = [255, 255, 255];
 
 /// A range whose ends differ by less than this factor in magnitude, across
 /// zero, is shown on the symmetric diverging scale; any other on viridis.
@@ -196,6 +202,8 @@ impl Scale {
             Scale::Classes { period_limit } => class_colour(value as u32, period_limit),
             Scale::Linear { lo, hi } => viridis((value - lo) / (hi - lo)),
             Scale::Symmetric { max } => diverging(0.5 + 0.5 * value / max),
+            Scale::Log { .. } if value <= 0.0 => ZERO,
+            Scale::Log { lo, hi } => viridis((value.log10() - lo.log10()) / (hi / lo).log10()),
         }
     }
 
@@ -205,6 +213,7 @@ impl Scale {
             Scale::Classes { .. } => None,
             Scale::Linear { lo, hi } => Some((lo, hi)),
             Scale::Symmetric { max } => Some((-max, max)),
+            Scale::Log { lo, hi } => Some((lo, hi)),
         }
     }
 }

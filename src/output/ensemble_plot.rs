@@ -300,6 +300,7 @@ pub fn basin_plot(
             .collect(),
         key: Key::Categories(legend),
         outline: None,
+        notes: Vec::new(),
     };
     render(dir, name, style, &heat)
 }

@@ -7,16 +7,15 @@
 //! ([`Figure`]); [`render`] writes it in every format asked for (a PDF is
 //! its SVG converted by svg2pdf, the text kept as text in the embedded font).
 
-use std::path::{Path, PathBuf};
-
 use plotters::coord::types::RangedCoordf64;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::text_anchor;
 
 use super::colour::Rgb;
-use super::plot::{create_plot_directory, draw_error, register_font, write_whole, FONT};
-use super::OutputError;
+pub use super::figure_files::{raster, render, svg_of, Canvas, Raster};
+use super::plot::FONT;
+use super::ticks::{label_width_pt, Along, AxisScale, Ticks};
 
 /// A file format of the figures.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -72,6 +71,10 @@ impl Size {
 pub struct FigureStyle {
     pub formats: Vec<Format>,
     pub size: Size,
+    /// Titles drawn above the figures; without (`--no-title`) each title
+    /// (what the figure shows and the run's parameters) goes to a caption
+    /// file beside it, `NAME.caption.txt`.
+    pub titles: bool,
     /// Asked before each figure: once it is requested no further figure is
     /// drawn ([`OutputError::Stopped`]); each figure already written is whole.
     pub stop: Option<crate::sweep::StopToken>,
@@ -82,6 +85,7 @@ impl Default for FigureStyle {
         FigureStyle {
             formats: vec![Format::Png],
             size: Size::TwoColumn,
+            titles: true,
             stop: None,
         }
     }
@@ -91,7 +95,7 @@ impl Default for FigureStyle {
 pub const PNG_DPI: f64 = 200.0;
 /// SVG user units per point (the file says its size in points; the finer
 /// unit lets strokes and markers be fractions of a point).
-const SVG_UNITS_PER_PT: f64 = 4.0;
+pub const SVG_UNITS_PER_PT: f64 = 4.0;
 /// Type sizes, points.
 pub const TICK_PT: f64 = 7.0;
 pub const LABEL_PT: f64 = 8.0;
@@ -121,7 +125,18 @@ impl Pt {
 pub trait Figure {
     /// Height over width at `size`.
     fn aspect(&self, size: Size) -> f64;
-    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>, pt: Pt) -> Drawn;
+    /// Its title: what it shows and the run's parameters (the caption
+    /// file's text under `--no-title`).
+    fn title(&self) -> &str;
+    /// Draws it; a map's cells go to `canvas` ([`Canvas::place`]) rather
+    /// than onto the backend cell by cell, and its title only where
+    /// [`Canvas::titled`].
+    fn draw<DB: DrawingBackend>(
+        &self,
+        root: &DrawingArea<DB, Shift>,
+        pt: Pt,
+        canvas: &Canvas,
+    ) -> Drawn;
 }
 
 /// A drawing step: plotters' error as text.
@@ -136,119 +151,6 @@ impl<T, E: std::fmt::Display> DrawnExt<T> for Result<T, E> {
     fn drawn(self) -> Drawn<T> {
         self.map_err(|e| e.to_string())
     }
-}
-
-/// Writes `figure` as `dir/name.<ext>` in every format of `style`, each file
-/// whole or not at all ([`write_whole`]). Returns the files written.
-pub fn render(
-    dir: &Path,
-    name: &str,
-    style: &FigureStyle,
-    figure: &impl Figure,
-) -> Result<Vec<PathBuf>, OutputError> {
-    if style.stop.as_ref().is_some_and(|s| s.is_requested()) {
-        return Err(OutputError::Stopped);
-    }
-    create_plot_directory(dir)?;
-    register_font();
-    let width_pt = style.size.width_in() * 72.0;
-    let height_pt = (width_pt * figure.aspect(style.size)).round();
-    let mut written = Vec::new();
-    for &format in &style.formats {
-        let path = dir.join(format!("{name}.{}", format.extension()));
-        let bytes = match format {
-            Format::Png => png_bytes(figure, (width_pt, height_pt)),
-            Format::Svg => svg_bytes(figure, (width_pt, height_pt)),
-            Format::Pdf => pdf_bytes(figure, (width_pt, height_pt)),
-        }
-        .map_err(|message| draw_error(&path, &message))?;
-        write_whole(&path, |file| std::io::Write::write_all(file, &bytes))?;
-        written.push(path);
-    }
-    Ok(written)
-}
-
-/// The figure drawn as its PNG is, at `size`: (width, height, rgb8
-/// pixels, row by row from the top). Tests count the pixels of a colour
-/// with it (every legend entry visible).
-pub fn raster(figure: &impl Figure, size: Size) -> Drawn<(u32, u32, Vec<u8>)> {
-    register_font();
-    let width_pt = size.width_in() * 72.0;
-    let height_pt = (width_pt * figure.aspect(size)).round();
-    raster_pt(figure, (width_pt, height_pt))
-}
-
-fn raster_pt(
-    figure: &impl Figure,
-    (width_pt, height_pt): (f64, f64),
-) -> Drawn<(u32, u32, Vec<u8>)> {
-    let pt = Pt(PNG_DPI / 72.0);
-    let (width, height) = (pt.u(width_pt), pt.u(height_pt));
-    let mut pixels = vec![0u8; 3 * width as usize * height as usize];
-    {
-        let root = BitMapBackend::with_buffer(&mut pixels, (width, height)).into_drawing_area();
-        root.fill(&WHITE).drawn()?;
-        figure.draw(&root, pt)?;
-        root.present().drawn()?;
-    }
-    Ok((width, height, pixels))
-}
-
-fn png_bytes(figure: &impl Figure, size_pt: (f64, f64)) -> Drawn<Vec<u8>> {
-    let (width, height, pixels) = raster_pt(figure, size_pt)?;
-    let mut png = Vec::new();
-    image::ImageEncoder::write_image(
-        image::codecs::png::PngEncoder::new(&mut png),
-        &pixels,
-        width,
-        height,
-        image::ColorType::Rgb8,
-    )
-    .drawn()?;
-    Ok(png)
-}
-
-fn svg_bytes(figure: &impl Figure, (width_pt, height_pt): (f64, f64)) -> Drawn<Vec<u8>> {
-    let pt = Pt(SVG_UNITS_PER_PT);
-    let (width, height) = (pt.u(width_pt), pt.u(height_pt));
-    let mut text = String::new();
-    {
-        let root = SVGBackend::with_string(&mut text, (width, height)).into_drawing_area();
-        root.fill(&WHITE).drawn()?;
-        figure.draw(&root, pt)?;
-        root.present().drawn()?;
-    }
-    // The user units stay those of the viewBox; the printed size is in points.
-    let units = format!("width=\"{width}\" height=\"{height}\"");
-    let printed = format!("width=\"{width_pt}pt\" height=\"{height_pt}pt\"");
-    Ok(text.replacen(&units, &printed, 1).into_bytes())
-}
-
-/// The figure's SVG as a one-page PDF (svg2pdf): paths stay paths, text
-/// stays text in the embedded DejaVu Sans (the font the PNGs are drawn
-/// with; no system font is looked up, so a machine without fonts writes the
-/// same file), the page `width_pt` × `height_pt`.
-#[cfg(feature = "pdf")]
-fn pdf_bytes(figure: &impl Figure, size_pt: (f64, f64)) -> Drawn<Vec<u8>> {
-    use super::plot::{FONT_BYTES, FONT_FAMILY};
-    let svg = svg_bytes(figure, size_pt)?;
-    let mut options = svg2pdf::usvg::Options {
-        font_family: FONT_FAMILY.to_string(),
-        ..svg2pdf::usvg::Options::default()
-    };
-    let fonts = options.fontdb_mut();
-    fonts.load_font_data(FONT_BYTES.to_vec());
-    fonts.set_sans_serif_family(FONT_FAMILY);
-    let tree = svg2pdf::usvg::Tree::from_data(&svg, &options).drawn()?;
-    // usvg reads the SVG's points at its own dpi; the page keeps them points.
-    let page = svg2pdf::PageOptions { dpi: options.dpi };
-    svg2pdf::to_pdf(&tree, svg2pdf::ConversionOptions::default(), page).drawn()
-}
-
-/// A build without the `pdf` feature draws no PDF.
-#[cfg(not(feature = "pdf"))]
-fn pdf_bytes(_figure: &impl Figure, _size_pt: (f64, f64)) -> Drawn<Vec<u8>> {
-    Err("this build writes no PDF (it was built without the `pdf` feature); use --format png or svg".to_string())
 }
 
 /// A tick label: `digits` decimals, a true minus sign, never "−0.0".
@@ -271,17 +173,6 @@ pub fn tick_digits((lo, hi): (f64, f64)) -> usize {
     }
 }
 
-/// Points a tick label of `range` takes across (the widest of its ends).
-pub fn tick_width_pt(range: (f64, f64)) -> f64 {
-    let digits = tick_digits(range);
-    let chars = [range.0, range.1]
-        .iter()
-        .map(|&v| tick_text(v, digits).chars().count())
-        .max()
-        .unwrap_or(1);
-    0.62 * TICK_PT * chars as f64
-}
-
 /// Draws `text` centred at the top of `area`, wrapped at its width; returns
 /// the rest of the area below it.
 pub fn title<DB: DrawingBackend>(
@@ -289,6 +180,9 @@ pub fn title<DB: DrawingBackend>(
     text: &str,
     pt: Pt,
 ) -> Drawn<DrawingArea<DB, Shift>> {
+    if text.is_empty() {
+        return Ok(area.split_vertically(pt.i(3.0)).1);
+    }
     let font = pt.font(TITLE_PT);
     let width = area.dim_in_pixel().0 as i32 - pt.i(8.0);
     let mut lines: Vec<String> = Vec::new();
@@ -388,10 +282,14 @@ fn swatch<DB: DrawingBackend>(
             colour.stroke_width(pt.u(1.2)),
         )),
         Swatch::Dot => area.draw(&Circle::new((x + pt.i(5.5), y), pt.u(2.2), colour.filled())),
-        Swatch::Fill(opacity) => area.draw(&Rectangle::new(
-            [(x, y - pt.i(3.5)), (x + pt.i(11.0), y + pt.i(3.5))],
-            colour.mix(opacity).filled(),
-        )),
+        Swatch::Fill(opacity) => {
+            let corners = [(x, y - pt.i(3.5)), (x + pt.i(11.0), y + pt.i(3.5))];
+            area.draw(&Rectangle::new(corners, colour.mix(opacity).filled()))
+                .drawn()?;
+            // A hairline edge, so that a white swatch shows too.
+            let edge = RGBColor(150, 150, 150).stroke_width(pt.u(0.3));
+            area.draw(&Rectangle::new(corners, edge))
+        }
         Swatch::Stroke(stroke) => {
             return super::series_style::stroke_swatch(area, (x, y), &stroke, colour, pt);
         }
@@ -411,50 +309,205 @@ fn swatch<DB: DrawingBackend>(
 
 pub type Chart<'a, DB> = ChartContext<'a, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
 
-/// Axes over `ranges` in `area` with their descriptions and ticks (the y
-/// label area `y_ticks_pt` wide for the tick labels, at least the widest of
-/// `y_range`'s, so none is clipped and stacked panels align); the x tick
-/// labels and description only where `x_ticks` (the bottom panel of small
-/// multiples).
+/// One axis of a chart: its range (log₁₀ of the values on a log axis), its
+/// description and how it maps the data.
+#[derive(Clone, Copy, Debug)]
+pub struct Axis<'s> {
+    pub range: (f64, f64),
+    pub label: &'s str,
+    pub scale: AxisScale,
+}
+
+impl<'s> Axis<'s> {
+    pub fn linear(range: (f64, f64), label: &'s str) -> Axis<'s> {
+        Axis {
+            range,
+            label,
+            scale: AxisScale::Linear,
+        }
+    }
+
+    /// Whether it is a speed axis (its description in rpm): majors every
+    /// 1000 rpm ([`super::ticks`]).
+    pub fn is_rpm(&self) -> bool {
+        self.label.contains("(rpm)")
+    }
+
+    /// Its ticks on an axis `axis_pt` long, `along` x or y.
+    pub fn ticks(&self, along: Along, axis_pt: f64) -> Ticks {
+        Ticks::of(self.range, self.scale, along, axis_pt, self.is_rpm())
+    }
+}
+
+/// Length of a major tick mark (outward), points; minor ones are half.
+const TICK_MARK_PT: f64 = 2.5;
+/// Points between a tick mark's end and its label.
+const TICK_LABEL_GAP_PT: f64 = 1.5;
+
+/// Points the x axis's ticks and description take below the axes.
+fn x_area_pt(x_ticks: bool) -> f64 {
+    if x_ticks {
+        2.6 * LABEL_PT + 2.0
+    } else {
+        3.0
+    }
+}
+
+/// Points the plotting area of `area` is high, for its y ticks.
+pub fn plot_height_pt<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    x_ticks: bool,
+    pt: Pt,
+) -> f64 {
+    area.dim_in_pixel().1 as f64 / pt.0 - x_area_pt(x_ticks) - 3.0
+}
+
+/// Points the labels of `y` take across on an axis `axis_pt` long.
+pub fn y_ticks_width_pt(y: &Axis<'_>, axis_pt: f64) -> f64 {
+    y.ticks(Along::Y, axis_pt)
+        .widest_label_pt()
+        .max(0.64 * TICK_PT)
+}
+
+/// Axes `x` × `y` in `area` with their descriptions and ticks
+/// ([`super::ticks`]: majors with labels and a light grid line, minors
+/// half as long; the y label area `y_ticks_pt` wide for the tick labels,
+/// at least the widest of `y`'s, so none is clipped and stacked panels
+/// align); the x tick labels and description only where `x_ticks` (the
+/// bottom panel of small multiples).
 pub fn axes<'a, DB: DrawingBackend>(
     area: &'a DrawingArea<DB, Shift>,
-    (x_range, y_range): ((f64, f64), (f64, f64)),
-    (x_label, y_label): (&str, &str),
-    (x_ticks, y_ticks_pt): (bool, f64),
+    xy: (Axis<'_>, Axis<'_>),
+    ticks: (bool, f64),
     pt: Pt,
 ) -> Drawn<Chart<'a, DB>> {
-    let y_area = y_ticks_pt.max(tick_width_pt(y_range)) + 2.0 * LABEL_PT;
-    let x_area = if x_ticks { 2.6 * LABEL_PT + 2.0 } else { 3.0 };
+    axes_with(area, xy, ticks, true, pt)
+}
+
+/// As [`axes`]; the grid lines only where `with_grid` (not under a map).
+pub fn axes_with<'a, DB: DrawingBackend>(
+    area: &'a DrawingArea<DB, Shift>,
+    (x, y): (Axis<'_>, Axis<'_>),
+    (x_ticks, y_ticks_pt): (bool, f64),
+    with_grid: bool,
+    pt: Pt,
+) -> Drawn<Chart<'a, DB>> {
+    let y_axis_pt = plot_height_pt(area, x_ticks, pt);
+    let y_marks = y.ticks(Along::Y, y_axis_pt);
+    let y_area = y_ticks_pt.max(y_marks.widest_label_pt()) + TICK_MARK_PT + 2.0 * LABEL_PT;
+    let right_pt = 0.5 * label_width_pt(&tick_text(x.range.1, tick_digits(x.range))) + 4.0;
     let mut chart = ChartBuilder::on(area)
-        .margin_right(pt.u(tick_width_pt(x_range) / 2.0 + 4.0))
+        .margin_right(pt.u(right_pt))
         .margin_top(pt.u(3.0))
         .margin_left(pt.u(3.0))
-        .x_label_area_size(pt.u(x_area))
+        .x_label_area_size(pt.u(x_area_pt(x_ticks)))
         .y_label_area_size(pt.u(y_area))
-        .build_cartesian_2d(x_range.0..x_range.1, y_range.0..y_range.1)
+        .build_cartesian_2d(x.range.0..x.range.1, y.range.0..y.range.1)
         .drawn()?;
-    let (x_digits, y_digits) = (tick_digits(x_range), tick_digits(y_range));
-    let x_format = move |v: &f64| tick_text(*v, x_digits);
-    let y_format = move |v: &f64| tick_text(*v, y_digits);
-    let no_labels = |_: &f64| String::new();
+    let x_axis_pt = chart.plotting_area().dim_in_pixel().0 as f64 / pt.0;
+    let x_marks = x.ticks(Along::X, x_axis_pt);
     let mut mesh = chart.configure_mesh();
-    mesh.x_labels(6)
-        .y_labels(6)
-        .y_label_formatter(&y_format)
-        .y_desc(y_label)
-        .label_style(pt.font(TICK_PT))
+    mesh.disable_mesh()
+        .x_labels(0)
+        .y_labels(0)
+        .y_desc(y.label)
         .axis_desc_style(pt.font(LABEL_PT))
-        .bold_line_style(RGBColor(225, 225, 225).stroke_width(pt.u(0.4)))
-        .light_line_style(TRANSPARENT)
-        .axis_style(BLACK.stroke_width(pt.u(0.6)))
-        .set_all_tick_mark_size(pt.u(2.5));
+        .axis_style(BLACK.stroke_width(pt.u(0.6)));
     if x_ticks {
-        mesh.x_label_formatter(&x_format).x_desc(x_label);
-    } else {
-        mesh.x_label_formatter(&no_labels);
+        mesh.x_desc(x.label);
     }
     mesh.draw().drawn()?;
+    if with_grid {
+        grid(&chart, (&x_marks, &y_marks), pt)?;
+    }
+    tick_marks(area, &chart, (&x_marks, x_ticks), &y_marks, pt)?;
     Ok(chart)
+}
+
+/// A light line at every major tick, inside the axes.
+fn grid<DB: DrawingBackend>(chart: &Chart<'_, DB>, (x, y): (&Ticks, &Ticks), pt: Pt) -> Drawn {
+    let style = RGBColor(225, 225, 225).stroke_width(pt.u(0.4));
+    let plot = chart.plotting_area();
+    let (xr, yr) = (plot.get_x_range(), plot.get_y_range());
+    for &(at, _) in &x.major {
+        plot.draw(&PathElement::new(vec![(at, yr.start), (at, yr.end)], style))
+            .drawn()?;
+    }
+    for &(at, _) in &y.major {
+        plot.draw(&PathElement::new(vec![(xr.start, at), (xr.end, at)], style))
+            .drawn()?;
+    }
+    Ok(())
+}
+
+/// The tick marks (outward) and labels of both axes, drawn on `area`
+/// around the plotting area of `chart`; x labels only where `x_labels`.
+fn tick_marks<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    chart: &Chart<'_, DB>,
+    (x, x_labels): (&Ticks, bool),
+    y: &Ticks,
+    pt: Pt,
+) -> Drawn {
+    let (base_x, base_y) = area.get_base_pixel();
+    let (px, py) = chart.plotting_area().get_pixel_range();
+    let (left, bottom) = (px.start - base_x, py.end - 1 - base_y);
+    let style = BLACK.stroke_width(pt.u(0.6));
+    let font = pt.font(TICK_PT);
+    let at_x = |v: f64| chart.backend_coord(&(v, 0.0)).0 - base_x;
+    let at_y = |v: f64| chart.backend_coord(&(0.0, v)).1 - base_y;
+    let (major, minor) = (pt.i(TICK_MARK_PT), pt.i(0.5 * TICK_MARK_PT));
+    for (v, length) in x
+        .major
+        .iter()
+        .map(|m| (m.0, major))
+        .chain(x.minor.iter().map(|&m| (m, minor)))
+    {
+        let c = at_x(v);
+        area.draw(&PathElement::new(
+            vec![(c, bottom), (c, bottom + length)],
+            style,
+        ))
+        .drawn()?;
+    }
+    for (v, length) in y
+        .major
+        .iter()
+        .map(|m| (m.0, major))
+        .chain(y.minor.iter().map(|&m| (m, minor)))
+    {
+        let r = at_y(v);
+        area.draw(&PathElement::new(
+            vec![(left - length, r), (left, r)],
+            style,
+        ))
+        .drawn()?;
+    }
+    if x_labels {
+        let below = font.pos(text_anchor::Pos::new(
+            text_anchor::HPos::Center,
+            text_anchor::VPos::Top,
+        ));
+        for (v, label) in &x.major {
+            if let Some(label) = label {
+                let top = bottom + major + pt.i(TICK_LABEL_GAP_PT);
+                area.draw(&Text::new(label.clone(), (at_x(*v), top), below.clone()))
+                    .drawn()?;
+            }
+        }
+    }
+    let beside = font.pos(text_anchor::Pos::new(
+        text_anchor::HPos::Right,
+        text_anchor::VPos::Center,
+    ));
+    for (v, label) in &y.major {
+        if let Some(label) = label {
+            let right = left - major - pt.i(TICK_LABEL_GAP_PT);
+            area.draw(&Text::new(label.clone(), (right, at_y(*v)), beside.clone()))
+                .drawn()?;
+        }
+    }
+    Ok(())
 }
 
 #[cfg(test)]

@@ -3,9 +3,12 @@
 pub mod colour;
 pub mod ensemble_plot;
 pub mod figure;
+pub mod figure_files;
 pub mod foxglove;
+pub mod heat;
 pub mod kept;
 pub mod lock;
+pub mod map_plot;
 pub mod orbit_file;
 pub mod plot;
 pub mod reader;
@@ -21,6 +24,7 @@ pub mod sweep_plot;
 pub mod sweep_read;
 pub mod sweep_recovery;
 pub mod sweep_run;
+pub mod ticks;
 
 use std::error::Error;
 use std::fmt;

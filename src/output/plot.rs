@@ -10,17 +10,18 @@ use std::sync::Once;
 
 use plotters::coord::Shift;
 use plotters::prelude::*;
-use plotters::style::text_anchor;
 use plotters::style::FontStyle;
 
-use super::colour::{Rgb, Scale};
+use super::colour::Rgb;
 use super::figure::{
-    axes, legend, tick_digits, tick_text, tick_width_pt, title, Drawn, DrawnExt, Figure,
+    axes, legend, plot_height_pt, title, y_ticks_width_pt, Axis, Canvas, Drawn, DrawnExt, Figure,
     LegendEntry, Pt, Size, Swatch, LABEL_PT, TICK_PT,
 };
+pub use super::heat::{edges, Heat, Key};
 use super::series_style::{
     draw_markers, draw_stroke, label_with_coincidence, marker_indices, marker_order, Shape, Stroke,
 };
+use super::ticks::AxisScale;
 use super::OutputError;
 
 pub(super) const FONT: &str = "sans-serif";
@@ -51,6 +52,35 @@ pub enum Mark {
     Stroke(Stroke),
     /// A marker of this shape and radius (pt) at every point.
     Markers(Shape, f64),
+    /// Filled dots of this radius (pt) at this opacity: a dense cloud
+    /// ([`cloud_mark`] sizes both to the count), drawn before the markers.
+    Cloud(f64, f64),
+    /// A polyline per run of points between NaN separators, this wide (pt)
+    /// at this opacity, so that strokes that overlap darken where the path
+    /// is dense (a phase portrait of chaos).
+    Strands(f64, f64),
+}
+
+/// Dots for `count` points: radius (pt) and opacity falling as 1/√count,
+/// so that a chaotic section of thousands of points shows its density
+/// and a periodic one of a few points stays a visible dot: 1.2 pt and
+/// opaque up to 40 points, 0.5 pt at 45 % from about 1000 on.
+pub fn cloud_mark(count: usize) -> Mark {
+    let n = count.max(1) as f64;
+    let radius = (7.6 / n.sqrt()).clamp(0.5, 1.2);
+    let opacity = (14.0 / n.sqrt()).clamp(0.45, 1.0);
+    Mark::Cloud(radius, opacity)
+}
+
+/// A vertical line across a panel at `x` (an onset), its `label` written
+/// at its top in row `row` (0 at the top; rows keep close labels apart).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Rule {
+    pub x: f64,
+    pub colour: Rgb,
+    pub dashed: bool,
+    pub label: String,
+    pub row: usize,
 }
 
 /// A named set of points.
@@ -83,8 +113,13 @@ pub struct Panel {
     pub caption: String,
     pub bands: Vec<Band>,
     pub series: Vec<Series>,
-    /// Its own y axis (description, range) instead of the plot's shared one.
+    /// Its own y axis (description, range in data units) instead of the
+    /// plot's shared one.
     pub own_y: Option<(String, (f64, f64))>,
+    /// Log: the y axis is logarithmic; points at or below 0 are not drawn.
+    pub y_scale: AxisScale,
+    /// Vertical lines across it (onsets).
+    pub rules: Vec<Rule>,
 }
 
 /// One panel, or small multiples stacked vertically with shared axes (x
@@ -98,6 +133,9 @@ pub struct Plot {
     /// The axes' ranges; None: the data's, padded.
     pub x_range: Option<(f64, f64)>,
     pub y_range: Option<(f64, f64)>,
+    /// Legend entries beyond those of the series and bands (what the
+    /// rules mean).
+    pub notes: Vec<LegendEntry>,
 }
 
 impl Plot {
@@ -138,15 +176,17 @@ impl Plot {
                     Mark::Line | Mark::Stems => Swatch::Line,
                     Mark::Stroke(stroke) => Swatch::Stroke(stroke),
                     Mark::Markers(shape, radius) => Swatch::Marker(shape, radius),
+                    Mark::Cloud(..) => Swatch::Dot,
+                    Mark::Strands(..) => Swatch::Line,
                 },
             })
         });
-        for entry in bands.chain(series) {
+        for entry in bands.chain(series).chain(self.notes.iter().cloned()) {
             if !entry.label.is_empty() && !entries.iter().any(|e| e.label == entry.label) {
                 entries.push(entry);
             }
         }
-        if entries.len() == 1 && self.panels.len() == 1 {
+        if entries.len() == 1 && self.panels.len() == 1 && self.notes.is_empty() {
             entries.clear();
         }
         entries
@@ -222,6 +262,10 @@ impl Extent {
 }
 
 impl Figure for Plot {
+    fn title(&self) -> &str {
+        &self.title
+    }
+
     fn aspect(&self, size: Size) -> f64 {
         let per_panel = match size {
             Size::Column => 0.45,
@@ -230,29 +274,59 @@ impl Figure for Plot {
         (0.35 + per_panel * self.panels.len() as f64).min(1.6)
     }
 
-    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>, pt: Pt) -> Drawn {
-        let rest = title(root, &self.title, pt)?;
+    fn draw<DB: DrawingBackend>(
+        &self,
+        root: &DrawingArea<DB, Shift>,
+        pt: Pt,
+        canvas: &Canvas,
+    ) -> Drawn {
+        let rest = title(root, canvas.title(&self.title), pt)?;
         let rest = legend(&rest, &self.entries(), pt)?;
         let ranges = self.ranges();
         let last = self.panels.len().saturating_sub(1);
-        let y_ticks_pt = self
-            .panels
-            .iter()
-            .map(|p| tick_width_pt(p.own_y.as_ref().map_or(ranges.1, |y| y.1)))
-            .fold(0.0, f64::max);
+        let letters = self.panels.len() > 1;
         let areas = rest.split_evenly((self.panels.len().max(1), 1));
+        let mut prepared = Vec::new();
         for (i, (area, panel)) in areas.iter().zip(&self.panels).enumerate() {
-            let area = caption(area, &panel.caption, pt)?;
+            let text = match letters {
+                true => panel_caption(i, &panel.caption),
+                false => panel.caption.clone(),
+            };
+            let area = caption(area, &text, pt)?;
             let (y_label, y_range) = match &panel.own_y {
                 Some((label, range)) => (label.as_str(), *range),
                 None => (self.y_label.as_str(), ranges.1),
             };
-            let labels = (self.x_label.as_str(), y_label);
-            let ticks = (i == last, y_ticks_pt);
-            let mut chart = axes(&area, (ranges.0, y_range), labels, ticks, pt)?;
-            draw_panel(&mut chart, panel, y_range.0, pt)?;
+            let y = Axis {
+                range: match panel.y_scale {
+                    AxisScale::Linear => y_range,
+                    AxisScale::Log => (y_range.0.log10(), y_range.1.log10()),
+                },
+                label: y_label,
+                scale: panel.y_scale,
+            };
+            prepared.push((area, y));
+        }
+        let y_ticks_pt = prepared
+            .iter()
+            .enumerate()
+            .map(|(i, (area, y))| y_ticks_width_pt(y, plot_height_pt(area, i == last, pt)))
+            .fold(0.0, f64::max);
+        for (i, ((area, y), panel)) in prepared.iter().zip(&self.panels).enumerate() {
+            let x = Axis::linear(ranges.0, self.x_label.as_str());
+            let mut chart = axes(area, (x, *y), (i == last, y_ticks_pt), pt)?;
+            draw_panel(&mut chart, panel, y.range.0, pt)?;
         }
         Ok(())
+    }
+}
+
+/// "(a) traditional model": panel `i`'s letter before its caption.
+pub fn panel_caption(i: usize, caption: &str) -> String {
+    let letter = char::from(b'a' + (i % 26) as u8);
+    match caption.is_empty() {
+        true => format!("({letter})"),
+        false => format!("({letter}) {caption}"),
     }
 }
 
@@ -278,17 +352,32 @@ fn colour(rgb: Rgb) -> RGBColor {
     RGBColor(rgb[0], rgb[1], rgb[2])
 }
 
-/// The bands, then the lines, then every marker (the largest first, so a
-/// small marker is never under a large one).
+/// The bands, then the lines, then the clouds and every marker (the
+/// largest first, so a small marker is never under a large one), then the
+/// rules with their labels.
 fn draw_panel<DB: DrawingBackend>(
     chart: &mut super::figure::Chart<'_, DB>,
     panel: &Panel,
     y_bottom: f64,
     pt: Pt,
 ) -> Drawn {
+    // The y the axis holds: log₁₀ on a log axis (NaN at or below 0).
+    let fy = |y: f64| match panel.y_scale {
+        AxisScale::Linear => y,
+        AxisScale::Log if y > 0.0 => y.log10(),
+        AxisScale::Log => f64::NAN,
+    };
     for band in &panel.bands {
-        let upper = band.x.iter().copied().zip(band.upper.iter().copied());
-        let lower = band.x.iter().copied().zip(band.lower.iter().copied());
+        let upper = band
+            .x
+            .iter()
+            .copied()
+            .zip(band.upper.iter().map(|&y| fy(y)));
+        let lower = band
+            .x
+            .iter()
+            .copied()
+            .zip(band.lower.iter().map(|&y| fy(y)));
         let outline: Vec<(f64, f64)> = upper.chain(lower.rev()).collect();
         chart
             .draw_series(std::iter::once(Polygon::new(
@@ -300,7 +389,7 @@ fn draw_panel<DB: DrawingBackend>(
     let finite = |s: &Series| -> Vec<(f64, f64)> {
         s.points
             .iter()
-            .copied()
+            .map(|&(x, y)| (x, fy(y)))
             .filter(|p| p.0.is_finite() && p.1.is_finite())
             .collect()
     };
@@ -318,7 +407,33 @@ fn draw_panel<DB: DrawingBackend>(
                 }))
                 .map(|_| ())
                 .drawn()?,
-            Mark::Dots(_) | Mark::Markers(..) => {}
+            Mark::Strands(width_pt, opacity) => {
+                let line = style.mix(opacity).stroke_width(pt.u(width_pt));
+                let points: Vec<(f64, f64)> = s.points.iter().map(|&(x, y)| (x, fy(y))).collect();
+                chart
+                    .draw_series(
+                        points
+                            .split(|p| !(p.0.is_finite() && p.1.is_finite()))
+                            .filter(|strand| strand.len() > 1)
+                            .map(|strand| PathElement::new(strand.to_vec(), line)),
+                    )
+                    .map(|_| ())
+                    .drawn()?
+            }
+            Mark::Dots(_) | Mark::Markers(..) | Mark::Cloud(..) => {}
+        }
+    }
+    for s in &panel.series {
+        if let Mark::Cloud(radius_pt, opacity) = s.mark {
+            let fill = colour(s.colour).mix(opacity).filled();
+            let radius = (radius_pt * pt.0).max(0.5);
+            chart
+                .draw_series(
+                    finite(s)
+                        .into_iter()
+                        .map(|p| Circle::new(p, radius.round().max(1.0) as u32, fill)),
+                )
+                .drawn()?;
         }
     }
     for i in marker_order(&panel.series) {
@@ -350,239 +465,45 @@ fn draw_panel<DB: DrawingBackend>(
         }
         .drawn()?;
     }
-    Ok(())
+    draw_rules(chart, &panel.rules, pt)
 }
 
-/// What explains the colours of a [`Heat`].
-#[derive(Clone, Debug, PartialEq)]
-pub enum Key {
-    /// A colour bar of `scale` on the right, described by `label`.
-    Bar { scale: Scale, label: String },
-    /// A legend of categories above the map.
-    Categories(Vec<(String, Rgb)>),
-}
-
-/// Coloured cells centred on (xs, ys), `cells[iy * xs.len() + ix]`.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Heat {
-    pub title: String,
-    pub x_label: String,
-    pub y_label: String,
-    pub xs: Vec<f64>,
-    pub ys: Vec<f64>,
-    pub cells: Vec<Rgb>,
-    pub key: Key,
-    /// Cells whose border with the others is drawn, and the legend entry
-    /// that says what they are.
-    pub outline: Option<(Vec<bool>, String)>,
-}
-
-impl Heat {
-    /// `values` coloured by `scale`: with a colour bar, or with the legend of
-    /// the classes present for a class scale.
-    pub fn of_values(
-        title: String,
-        (x_label, y_label): (&str, &str),
-        (xs, ys): (&[f64], &[f64]),
-        values: &[f64],
-        (scale, colour_label): (Scale, &str),
-    ) -> Heat {
-        let key = match scale {
-            Scale::Classes { period_limit } => {
-                Key::Categories(super::colour::class_legend(values, period_limit))
-            }
-            _ => Key::Bar {
-                scale,
-                label: colour_label.to_string(),
-            },
-        };
-        Heat {
-            title,
-            x_label: x_label.to_string(),
-            y_label: y_label.to_string(),
-            xs: xs.to_vec(),
-            ys: ys.to_vec(),
-            cells: values.iter().map(|&v| scale.colour(v)).collect(),
-            key,
-            outline: None,
-        }
-    }
-
-    fn entries(&self) -> Vec<LegendEntry> {
-        let mut entries = match &self.key {
-            Key::Categories(items) => items
-                .iter()
-                .map(|(label, colour)| LegendEntry {
-                    label: label.clone(),
-                    colour: *colour,
-                    swatch: Swatch::Fill(1.0),
-                })
-                .collect(),
-            Key::Bar { .. } => Vec::new(),
-        };
-        if let Some((_, label)) = &self.outline {
-            entries.push(LegendEntry {
-                label: label.clone(),
-                colour: [0, 0, 0],
-                swatch: Swatch::Line,
-            });
-        }
-        entries
-    }
-}
-
-/// Cell edges of centres `v` (midpoints; the ends mirror their neighbours).
-pub fn edges(v: &[f64]) -> Vec<f64> {
-    if v.len() == 1 {
-        return vec![v[0] - 0.5, v[0] + 0.5];
-    }
-    let mut e = vec![v[0] - 0.5 * (v[1] - v[0])];
-    e.extend(v.windows(2).map(|w| 0.5 * (w[0] + w[1])));
-    e.push(v[v.len() - 1] + 0.5 * (v[v.len() - 1] - v[v.len() - 2]));
-    e
-}
-
-impl Figure for Heat {
-    fn aspect(&self, size: Size) -> f64 {
-        match size {
-            Size::Column => 0.9,
-            Size::TwoColumn => 0.6,
-        }
-    }
-
-    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>, pt: Pt) -> Drawn {
-        let rest = title(root, &self.title, pt)?;
-        let rest = legend(&rest, &self.entries(), pt)?;
-        let (main, bar) = match &self.key {
-            Key::Bar { scale, label } => {
-                let width = rest.dim_in_pixel().0 as i32;
-                let bar_width = pt.i(16.0 + 2.0 * LABEL_PT) + pt.i(bar_tick_pt(scale));
-                let (main, side) = rest.split_horizontally(width - bar_width);
-                (main, Some((side, scale, label)))
-            }
-            Key::Categories(_) => (rest.clone(), None),
-        };
-        let (xe, ye) = (edges(&self.xs), edges(&self.ys));
-        let ranges = ((xe[0], xe[xe.len() - 1]), (ye[0], ye[ye.len() - 1]));
-        let labels = (self.x_label.as_str(), self.y_label.as_str());
-        let mut chart = axes(&main, ranges, labels, (true, 0.0), pt)?;
-        let nx = self.xs.len();
-        let rect = |ix: usize, iy: usize| [(xe[ix], ye[iy]), (xe[ix + 1], ye[iy + 1])];
-        chart
-            .draw_series(
-                (0..self.cells.len())
-                    .map(|i| Rectangle::new(rect(i % nx, i / nx), colour(self.cells[i]).filled())),
-            )
-            .drawn()?;
-        if let Some((inside, _)) = &self.outline {
-            let segments = outline_segments(inside, (&xe, &ye));
-            let style = BLACK.stroke_width(pt.u(0.9));
-            chart
-                .draw_series(
-                    segments
-                        .into_iter()
-                        .map(|s| PathElement::new(s.to_vec(), style)),
-                )
-                .drawn()?;
-        }
-        match bar {
-            Some((side, scale, label)) => colour_bar(&side, scale, label, pt),
-            None => Ok(()),
-        }
-    }
-}
-
-fn bar_tick_pt(scale: &Scale) -> f64 {
-    tick_width_pt(scale.range().unwrap_or((0.0, 1.0)))
-}
-
-/// The edges between cells inside and outside (or the map's border), in
-/// data coordinates.
-fn outline_segments(inside: &[bool], (xe, ye): (&[f64], &[f64])) -> Vec<[(f64, f64); 2]> {
-    let (nx, ny) = (xe.len() - 1, ye.len() - 1);
-    let at = |ix: isize, iy: isize| {
-        ix >= 0
-            && iy >= 0
-            && (ix as usize) < nx
-            && (iy as usize) < ny
-            && inside[iy as usize * nx + ix as usize]
-    };
-    let mut segments = Vec::new();
-    for iy in 0..ny {
-        for ix in 0..nx {
-            if !inside[iy * nx + ix] {
-                continue;
-            }
-            let (x0, x1, y0, y1) = (xe[ix], xe[ix + 1], ye[iy], ye[iy + 1]);
-            let (i, j) = (ix as isize, iy as isize);
-            if !at(i - 1, j) {
-                segments.push([(x0, y0), (x0, y1)]);
-            }
-            if !at(i + 1, j) {
-                segments.push([(x1, y0), (x1, y1)]);
-            }
-            if !at(i, j - 1) {
-                segments.push([(x0, y0), (x1, y0)]);
-            }
-            if !at(i, j + 1) {
-                segments.push([(x0, y1), (x1, y1)]);
-            }
-        }
-    }
-    segments
-}
-
-fn colour_bar<DB: DrawingBackend>(
-    side: &DrawingArea<DB, Shift>,
-    scale: &Scale,
-    label: &str,
+/// Each rule as a thin vertical line over the whole panel (dashed for
+/// another source's value) with its label at the top, right of the line.
+fn draw_rules<DB: DrawingBackend>(
+    chart: &mut super::figure::Chart<'_, DB>,
+    rules: &[Rule],
     pt: Pt,
 ) -> Drawn {
-    let (lo, hi) = scale.range().unwrap_or((0.0, 1.0));
-    let mut bar = ChartBuilder::on(side)
-        .margin_top(pt.u(3.0))
-        .margin_bottom(pt.u(2.6 * LABEL_PT + 2.0))
-        .margin_left(pt.u(4.0))
-        .margin_right(pt.u(2.0 * LABEL_PT))
-        .y_label_area_size(pt.u(bar_tick_pt(scale) + 4.0))
-        .build_cartesian_2d(0.0..1.0, lo..hi)
-        .drawn()?;
-    let digits = tick_digits((lo, hi));
-    let format = move |v: &f64| tick_text(*v, digits);
-    bar.configure_mesh()
-        .disable_mesh()
-        .disable_x_axis()
-        .y_labels(6)
-        .y_label_formatter(&format)
-        .label_style(pt.font(TICK_PT))
-        .axis_style(BLACK.stroke_width(pt.u(0.6)))
-        .draw()
-        .drawn()?;
-    const STEPS: usize = 200;
-    bar.draw_series((0..STEPS).map(|i| {
-        let v0 = lo + (hi - lo) * i as f64 / STEPS as f64;
-        let v1 = lo + (hi - lo) * (i + 1) as f64 / STEPS as f64;
-        Rectangle::new(
-            [(0.0, v0), (1.0, v1)],
-            colour(scale.colour(0.5 * (v0 + v1))).filled(),
-        )
-    }))
-    .drawn()?;
-    // The description, rotated, to the right of the bar.
-    let (width, height) = side.dim_in_pixel();
-    let style = pt
-        .font(LABEL_PT)
-        .transform(FontTransform::Rotate90)
-        .pos(text_anchor::Pos::new(
-            text_anchor::HPos::Center,
-            text_anchor::VPos::Center,
-        ));
-    side.draw(&Text::new(
-        label.to_string(),
-        (width as i32 - pt.i(LABEL_PT), height as i32 / 2),
-        style,
-    ))
-    .drawn()
+    let plot = chart.plotting_area();
+    let (xr, yr) = (plot.get_x_range(), plot.get_y_range());
+    for rule in rules {
+        if !(rule.x >= xr.start && rule.x <= xr.end) {
+            continue;
+        }
+        let style = colour(rule.colour).stroke_width(pt.u(0.6));
+        let line = vec![(rule.x, yr.start), (rule.x, yr.end)];
+        match rule.dashed {
+            true => plot
+                .draw(&plotters::element::DashedPathElement::new(
+                    line,
+                    pt.u(2.0),
+                    pt.u(1.5),
+                    style,
+                ))
+                .drawn()?,
+            false => plot.draw(&PathElement::new(line, style)).drawn()?,
+        }
+        if !rule.label.is_empty() {
+            let dy = pt.i(1.0 + 1.15 * TICK_PT * rule.row as f64);
+            let ink = colour(rule.colour);
+            let font = pt.font(0.85 * TICK_PT).color(&ink);
+            let text = Text::new(rule.label.clone(), (pt.i(1.2), dy), font);
+            plot.draw(&(EmptyElement::at((rule.x, yr.end)) + text))
+                .drawn()?;
+        }
+    }
+    Ok(())
 }
 
 /// Writes `path` through `<path>.partial` in the same directory (created

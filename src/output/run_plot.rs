@@ -8,9 +8,10 @@
 use std::path::{Path, PathBuf};
 
 use super::figure::{render, FigureStyle};
-use super::plot::{Extent, Mark, Plot, Series};
+use super::plot::{cloud_mark, Extent, Mark, Plot, Series};
 use super::series_style::{overlay_marker, overlay_stroke};
 use super::OutputError;
+use crate::analysis::spectrum::hann_amplitude_spectrum;
 use crate::analysis::{Record, Trajectory};
 use crate::model::Config;
 
@@ -139,41 +140,139 @@ fn poincare_dots(trajectory: &Trajectory, radius_pt: f64) -> Series {
     Series {
         name: "Poincaré points (one per mesh period)".to_string(),
         points: trajectory.poincare(),
-        colour: [213, 94, 0],
+        colour: VERMILION,
         mark: Mark::Dots(radius_pt),
     }
 }
 
-fn phase_portrait(trajectory: &Trajectory, label: &str) -> Plot {
-    let path = trajectory
-        .records
-        .iter()
-        .map(|r| (r.dte_um, r.dte_rate_m_per_s))
-        .collect();
+const VERMILION: [u8; 3] = [213, 94, 0];
+
+/// Points of a section as a cloud sized to the count of distinct ones
+/// ([`cloud_mark`]: a periodic orbit's points, all on one another, stay a
+/// large opaque dot).
+fn section_cloud(name: String, points: Vec<(f64, f64)>, distinct: usize) -> Series {
+    Series {
+        name,
+        mark: cloud_mark(distinct.min(points.len())),
+        points,
+        colour: VERMILION,
+    }
+}
+
+/// Width (pt) of a phase portrait's strokes.
+pub const PORTRAIT_STROKE_PT: f64 = 0.4;
+
+/// The opacity of each cycle's stroke in a phase portrait of `cycles`
+/// cycles: where the path passes k times it darkens as 1 − (1 − a)ᵏ, so
+/// the density of a chaotic portrait shows (0.17 at 300 cycles; opaque
+/// up to 9 cycles).
+pub fn portrait_opacity(cycles: usize) -> f64 {
+    (3.0 / (cycles.max(1) as f64).sqrt()).clamp(0.08, 1.0)
+}
+
+/// The phase portrait: each recorded cycle a thin translucent stroke, so a
+/// chaotic one shows where the path is dense rather than a solid mass, and
+/// the Poincaré points as a cloud over it.
+fn phase_portrait(trajectory: &Trajectory, label: &str, distinct: usize) -> Plot {
+    let mut path = Vec::with_capacity(trajectory.records.len() + trajectory.records.len() / 64);
+    let mut cycles = 0;
+    for pair in trajectory.records.windows(2) {
+        if path.is_empty() || pair[0].step == 0 {
+            cycles += 1;
+            path.push((f64::NAN, f64::NAN));
+        }
+        path.push((pair[0].dte_um, pair[0].dte_rate_m_per_s));
+        if pair[1].step == 0 {
+            // Each cycle's stroke ends where the next begins.
+            path.push((pair[1].dte_um, pair[1].dte_rate_m_per_s));
+        }
+    }
+    let opacity = portrait_opacity(cycles);
+    let poincare = trajectory.poincare();
     Plot::single(
         format!("Phase portrait with Poincaré points, {label}"),
         (Q_LABEL, RATE_LABEL),
         vec![
-            line("trajectory", path, BLUE),
-            poincare_dots(trajectory, 1.6),
+            Series {
+                name: format!(
+                    "trajectory, {cycles} cycles ({PORTRAIT_STROKE_PT} pt, each at {:.0} %)",
+                    100.0 * opacity
+                ),
+                points: path,
+                colour: BLUE,
+                mark: Mark::Strands(PORTRAIT_STROKE_PT, opacity),
+            },
+            section_cloud(
+                format!("Poincaré points ({})", poincare.len()),
+                poincare,
+                distinct,
+            ),
         ],
     )
 }
 
-fn poincare_map(trajectory: &Trajectory, label: &str, distinct: usize) -> Plot {
-    let (x_range, y_range) = phase_window(trajectory);
+/// The least span of a section's window on each axis, as a fraction of the
+/// whole trajectory's: a period-1 point is a dot in a window 5 % of the
+/// trajectory's, not an autoscaled cloud of rounding.
+pub const SECTION_MIN_SPAN: f64 = 0.05;
+
+/// The window of a section: its points' extent padded by 8 %, each axis at
+/// least [`SECTION_MIN_SPAN`] of the trajectory's window, centred on them.
+pub fn section_window(
+    points: &[(f64, f64)],
+    whole: ((f64, f64), (f64, f64)),
+) -> ((f64, f64), (f64, f64)) {
+    let fit = |values: Vec<f64>, (lo, hi): (f64, f64)| {
+        let extent = Extent::of(values);
+        if extent.lo > extent.hi {
+            return (lo, hi);
+        }
+        let (a, b) = extent.padded(0.08);
+        let least = SECTION_MIN_SPAN * (hi - lo);
+        match b - a < least {
+            true => {
+                let centre = 0.5 * (extent.lo + extent.hi);
+                (centre - 0.5 * least, centre + 0.5 * least)
+            }
+            false => (a, b),
+        }
+    };
+    (
+        fit(points.iter().map(|p| p.0).collect(), whole.0),
+        fit(points.iter().map(|p| p.1).collect(), whole.1),
+    )
+}
+
+/// The Poincaré map of `section` (the recorded cycles' points, or more: a
+/// run continued for the figure) in a window fitted to them.
+fn poincare_map(trajectory: &Trajectory, label: &str, section: &Section<'_>) -> Plot {
+    let points = section.points.to_vec();
+    let (x_range, y_range) = section_window(&points, phase_window(trajectory));
+    let distinct = section.distinct;
+    let count = points.len();
     Plot {
         x_range: Some(x_range),
         y_range: Some(y_range),
         ..Plot::single(
             format!(
-                "Poincaré map, {label}: {distinct} distinct point{} (window: the whole trajectory)",
-                if distinct == 1 { "" } else { "s" }
+                "Poincaré map, {label}: {count} points ({}), {distinct} distinct (window fitted to them, at least {:.0} % of the trajectory's)",
+                section.what,
+                100.0 * SECTION_MIN_SPAN
             ),
             (Q_LABEL, RATE_LABEL),
-            vec![poincare_dots(trajectory, 1.2)],
+            vec![section_cloud("Poincaré points".to_string(), points, distinct)],
         )
     }
+}
+
+/// The points a Poincaré map draws, how many are distinct and where they
+/// come from.
+#[derive(Clone, Copy, Debug)]
+pub struct Section<'a> {
+    pub points: &'a [(f64, f64)],
+    pub distinct: usize,
+    /// Where they come from ("300 recorded cycles"), for the title.
+    pub what: &'a str,
 }
 
 fn pressure_angle(trajectory: &Trajectory, label: &str) -> Plot {
@@ -192,7 +291,23 @@ fn pressure_angle(trajectory: &Trajectory, label: &str) -> Plot {
 const ORDER_LABEL: &str = "frequency f / fₘ (mesh orders)";
 const DB_LABEL: &str = "amplitude of q (dB re 1 µm)";
 
-fn spectrum_plot(spectrum: &[(f64, f64)], label: &str) -> Plot {
+/// The spectrum the figures draw: the DTE of the recorded cycles through a
+/// Hann window ([`hann_amplitude_spectrum`]) up to SPECTRUM_ORDERS, and
+/// its resolution "Δf = fₘ/M".
+pub fn figure_spectrum(trajectory: &Trajectory) -> (Vec<(f64, f64)>, String) {
+    let samples: Vec<f64> = trajectory.records.iter().map(|r| r.dte_um).collect();
+    let cycles = samples.len() / trajectory.steps_per_cycle.max(1) as usize;
+    let spectrum = hann_amplitude_spectrum(
+        &samples,
+        trajectory.steps_per_cycle,
+        crate::analysis::trajectory::SPECTRUM_ORDERS,
+    );
+    (spectrum, format!("Hann window, Δf = fₘ/{cycles}"))
+}
+
+fn spectrum_plot(trajectory: &Trajectory, label: &str) -> Plot {
+    let (spectrum, resolution) = figure_spectrum(trajectory);
+    let spectrum = spectrum.as_slice();
     let peak = spectrum.iter().map(|s| s.1).fold(0.0, f64::max);
     let y_range = db_range(peak);
     let points = spectrum
@@ -204,7 +319,7 @@ fn spectrum_plot(spectrum: &[(f64, f64)], label: &str) -> Plot {
         x_range: Some(order_range(last)),
         y_range: Some(y_range),
         ..Plot::single(
-            format!("DTE amplitude spectrum, {label}"),
+            format!("DTE amplitude spectrum ({resolution}), {label}"),
             (ORDER_LABEL, DB_LABEL),
             vec![Series {
                 name: "|Q(f)|".to_string(),
@@ -217,23 +332,34 @@ fn spectrum_plot(spectrum: &[(f64, f64)], label: &str) -> Plot {
 }
 
 /// The five figures of one run into `dir` (titles name `label`, e.g.
-/// [`conditions`]); `distinct` is the run's count of distinct Poincaré
-/// points. Returns the files written.
+/// [`conditions`]); `section` the points of its Poincaré map. Returns the
+/// files written.
 pub fn simulation_plots(
     dir: &Path,
     label: &str,
     trajectory: &Trajectory,
-    (spectrum, distinct): (&[(f64, f64)], usize),
+    section: &Section<'_>,
     style: &FigureStyle,
 ) -> Result<Vec<PathBuf>, OutputError> {
-    let figures = [
+    render_all(dir, style, simulation_figures(label, trajectory, section))
+}
+
+/// The figures of [`simulation_plots`] by file name.
+pub fn simulation_figures(
+    label: &str,
+    trajectory: &Trajectory,
+    section: &Section<'_>,
+) -> [(&'static str, Plot); 5] {
+    [
         ("dte_history", dte_history(trajectory, label)),
-        ("phase_portrait", phase_portrait(trajectory, label)),
-        ("poincare_map", poincare_map(trajectory, label, distinct)),
+        (
+            "phase_portrait",
+            phase_portrait(trajectory, label, section.distinct),
+        ),
+        ("poincare_map", poincare_map(trajectory, label, section)),
         ("pressure_angle", pressure_angle(trajectory, label)),
-        ("dte_spectrum", spectrum_plot(spectrum, label)),
-    ];
-    render_all(dir, style, figures)
+        ("dte_spectrum", spectrum_plot(trajectory, label)),
+    ]
 }
 
 /// Every `(name, plot)` as `dir/name.<ext>`; the files written.
@@ -249,11 +375,10 @@ fn render_all(
     Ok(written)
 }
 
-/// One run of an overlay: its legend label, trajectory and spectrum.
+/// One run of an overlay: its legend label and trajectory.
 pub struct OverlaidRun<'a> {
     pub label: String,
     pub trajectory: &'a Trajectory,
-    pub spectrum: &'a [(f64, f64)],
 }
 
 /// Overlays of runs that differ in one value (`title` says which and the
@@ -297,7 +422,10 @@ pub fn overlay_figures(title: &str, runs: &[OverlaidRun<'_>]) -> [(&'static str,
         ..poincare_dots(run.trajectory, 1.4)
     });
     let mut poincare = Plot::single(
-        format!("Poincaré maps, {title}"),
+        format!(
+            "Poincaré maps (window fitted to the points, at least {:.0} % of the trajectories'), {title}",
+            100.0 * SECTION_MIN_SPAN
+        ),
         (Q_LABEL, RATE_LABEL),
         dots.collect(),
     );
@@ -310,8 +438,10 @@ pub fn overlay_figures(title: &str, runs: &[OverlaidRun<'_>]) -> [(&'static str,
             .into_iter()
             .for_each(|v| rate.add(v));
     }
-    poincare.x_range = Some((q.lo, q.hi));
-    poincare.y_range = Some((rate.lo, rate.hi));
+    let every: Vec<(f64, f64)> = runs.iter().flat_map(|r| r.trajectory.poincare()).collect();
+    let (x_range, y_range) = section_window(&every, ((q.lo, q.hi), (rate.lo, rate.hi)));
+    poincare.x_range = Some(x_range);
+    poincare.y_range = Some(y_range);
     [
         ("overlay_dte_history", history),
         ("overlay_poincare", poincare),
@@ -320,36 +450,43 @@ pub fn overlay_figures(title: &str, runs: &[OverlaidRun<'_>]) -> [(&'static str,
 }
 
 fn spectrum_overlay(title: &str, runs: &[OverlaidRun<'_>]) -> Plot {
-    let peak = runs
+    let spectra: Vec<(Vec<(f64, f64)>, String)> =
+        runs.iter().map(|r| figure_spectrum(r.trajectory)).collect();
+    let resolution = spectra.first().map_or(String::new(), |s| s.1.clone());
+    let peak = spectra
         .iter()
-        .flat_map(|r| r.spectrum.iter().map(|s| s.1))
+        .flat_map(|s| s.0.iter().map(|l| l.1))
         .fold(0.0, f64::max);
     let y_range = db_range(peak);
     // A marker per line above the floor, in each run's shape, so lines
     // the runs share show every run.
-    let dots = runs.iter().enumerate().map(|(i, run)| {
-        let points = run
-            .spectrum
-            .iter()
-            .map(|&(f, a)| (f, decibels(a, y_range.0)))
-            .filter(|&(_, db)| db > y_range.0)
-            .collect();
-        Series {
-            name: run.label.clone(),
-            points,
-            colour: RUN_COLOURS[i % RUN_COLOURS.len()],
-            mark: overlay_marker(i),
-        }
-    });
-    let last = runs
+    let dots = runs
         .iter()
-        .filter_map(|r| r.spectrum.last().map(|s| s.0))
+        .zip(&spectra)
+        .enumerate()
+        .map(|(i, (run, spectrum))| {
+            let points = spectrum
+                .0
+                .iter()
+                .map(|&(f, a)| (f, decibels(a, y_range.0)))
+                .filter(|&(_, db)| db > y_range.0)
+                .collect();
+            Series {
+                name: run.label.clone(),
+                points,
+                colour: RUN_COLOURS[i % RUN_COLOURS.len()],
+                mark: overlay_marker(i),
+            }
+        });
+    let last = spectra
+        .iter()
+        .filter_map(|s| s.0.last().map(|l| l.0))
         .fold(1.0, f64::max);
     Plot {
         x_range: Some(order_range(last)),
         y_range: Some(y_range),
         ..Plot::single(
-            format!("DTE amplitude spectra, {title}"),
+            format!("DTE amplitude spectra ({resolution}), {title}"),
             (ORDER_LABEL, DB_LABEL),
             dots.collect(),
         )

@@ -9,12 +9,15 @@ use std::path::{Path, PathBuf};
 
 use super::colour::Scale;
 use super::figure::{render, FigureStyle};
-use super::plot::{Band, Heat, Mark, Panel, Plot, Series};
+use super::figure::{LegendEntry, Swatch};
+pub use super::map_plot::{heatmap, map_plots};
+use super::plot::{Band, Heat, Mark, Panel, Plot, Rule, Series};
 use super::run_plot::decibels;
 use super::series_style::overlay_stroke;
+use super::ticks::AxisScale;
 use super::OutputError;
-use crate::model::{Config, Variant};
-use crate::sweep::maps::{MapMetric, MetricMap};
+use crate::analysis::classify::ResponseClass;
+use crate::model::Variant;
 
 /// One member of a 1D sweep, as the sweep plots need it.
 #[derive(Clone, Debug)]
@@ -35,6 +38,11 @@ pub struct SweepPoint {
     /// without a series).
     pub spectrum: Vec<f32>,
     pub order_step: f64,
+    /// Its response class.
+    pub class: ResponseClass,
+    /// Steps its shares count (recorded cycles × steps per cycle): a share
+    /// is a multiple of 1/samples.
+    pub samples: u64,
 }
 
 impl SweepPoint {
@@ -55,6 +63,8 @@ impl SweepPoint {
             lle_error_per_cycle: record.lyapunov.map(|l| l.error_per_cycle),
             spectrum: analysed.spectrum.iter().map(|s| s.1 as f32).collect(),
             order_step: 1.0 / plan.recorded_cycles as f64,
+            class: analysed.metrics.class,
+            samples: record.samples(),
         }
     }
 }
@@ -89,6 +99,8 @@ impl SweepPoint {
                 .then_some(summary.lyapunov_error_per_cycle),
             spectrum: spectrum.map_or_else(Vec::new, |s| s.amplitude_um.clone()),
             order_step: spectrum.map_or(1.0 / summary.recorded_cycles as f64, |s| s.order_step),
+            class: ResponseClass::from_name(&summary.class).unwrap_or(ResponseClass::Unknown),
+            samples: summary.samples,
         })
     }
 }
@@ -104,6 +116,124 @@ pub struct SweepContext {
     /// `analysis.chaos_lle_per_cycle`.
     pub chaos_lle_per_cycle: f64,
     pub style: FigureStyle,
+    /// The paper's landmarks, marked beside ours (`paper`'s Fig. 4).
+    pub paper: Option<Landmarks>,
+}
+
+/// Where, along the axis, each model's chaos sets in, its 100 %
+/// tooth-surface contact ends and its back contact begins.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Landmarks {
+    /// The first value classed chaotic.
+    pub chaos_onset: Vec<(Variant, f64)>,
+    /// The last value of the run of 100 % tooth-surface contact from the
+    /// first value.
+    pub full_surface_to: Vec<(Variant, f64)>,
+    /// The first value with any back contact.
+    pub first_back: Vec<(Variant, f64)>,
+}
+
+impl Landmarks {
+    /// Ours, from the members (crate::sweep::along, as `sweep` prints
+    /// them and `paper` scores them).
+    pub fn of(points: &[SweepPoint]) -> Landmarks {
+        use crate::sweep::along::{
+            chaos_onset, first_back_contact, full_surface_to, AxisPoint, FullSurface,
+        };
+        let along: Vec<AxisPoint> = points
+            .iter()
+            .map(|p| AxisPoint {
+                model: p.model,
+                value: p.x,
+                shares: p.shares,
+                class: p.class,
+            })
+            .collect();
+        let models = models_of(points);
+        let each = |f: &dyn Fn(Variant) -> Option<f64>| -> Vec<(Variant, f64)> {
+            models
+                .iter()
+                .filter_map(|&m| f(m).map(|v| (m, v)))
+                .collect()
+        };
+        Landmarks {
+            chaos_onset: each(&|m| chaos_onset(&along, m)),
+            full_surface_to: each(&|m| match full_surface_to(&along, m)? {
+                FullSurface::UpTo(v) => Some(v),
+                FullSurface::NotAtFirst | FullSurface::WholeAxis(_) => None,
+            }),
+            first_back: each(&|m| first_back_contact(&along, m).map(|b| b.value)),
+        }
+    }
+}
+
+/// `model`'s value in `values`.
+fn of_model(values: &[(Variant, f64)], model: Variant) -> Option<f64> {
+    values.iter().find(|v| v.0 == model).map(|v| v.1)
+}
+
+/// Grey of the paper's landmarks.
+const PAPER_GREY: [u8; 3] = [90, 90, 90];
+
+/// The rules of one landmark in a panel of `models`: ours solid in the
+/// model's colour (black where the panel is one model's), the paper's
+/// dashed, each labelled with its value.
+fn landmark_rules(
+    models: &[Variant],
+    ours: &[(Variant, f64)],
+    paper: Option<&[(Variant, f64)]>,
+) -> Vec<Rule> {
+    let single = models.len() == 1;
+    let mut rules = Vec::new();
+    for (k, &model) in models.iter().enumerate() {
+        let ink = if single {
+            [0, 0, 0]
+        } else {
+            model_colour(model)
+        };
+        let row = if single { 0 } else { 2 * k };
+        if let Some(x) = of_model(ours, model) {
+            rules.push(Rule {
+                x,
+                colour: ink,
+                dashed: false,
+                label: format!("{x}"),
+                row,
+            });
+        }
+        if let Some(x) = paper.and_then(|p| of_model(p, model)) {
+            rules.push(Rule {
+                x,
+                colour: if single { PAPER_GREY } else { ink },
+                dashed: true,
+                label: format!("{x} (paper)"),
+                row: row + 1,
+            });
+        }
+    }
+    rules
+}
+
+/// What the rules of a figure mean, for its legend.
+fn landmark_notes(what: &str, with_paper: bool) -> Vec<LegendEntry> {
+    let mut notes = vec![LegendEntry {
+        label: format!("{what} (ours)"),
+        colour: [0, 0, 0],
+        swatch: Swatch::Line,
+    }];
+    if with_paper {
+        notes.push(LegendEntry {
+            label: format!("{what} (paper)"),
+            colour: PAPER_GREY,
+            swatch: Swatch::Stroke(super::series_style::Stroke {
+                dash: super::series_style::Dash::Dashed,
+                width_pt: 0.6,
+                markers: None,
+                phase: 0.0,
+            }),
+        });
+    }
+    notes
 }
 
 /// What every member of `grid` shares of speed, Ra and D (each where it is
@@ -194,8 +324,11 @@ fn line_per_model(
         .collect()
 }
 
-/// The bifurcation diagrams, one panel per model, shared axes.
+/// The bifurcation diagrams, one panel per model, shared axes, each with
+/// its model's chaos onset (and the paper's).
 fn bifurcation(models: &[Variant], points: &[SweepPoint], context: &SweepContext) -> Plot {
+    let ours = Landmarks::of(points);
+    let paper = context.paper.as_ref();
     let panels = models
         .iter()
         .map(|&model| Panel {
@@ -210,9 +343,15 @@ fn bifurcation(models: &[Variant], points: &[SweepPoint], context: &SweepContext
                 colour: model_colour(model),
                 mark: Mark::Dots(0.45),
             }],
+            rules: landmark_rules(
+                &[model],
+                &ours.chaos_onset,
+                paper.map(|p| p.chaos_onset.as_slice()),
+            ),
             ..Panel::default()
         })
         .collect();
+    let any = !ours.chaos_onset.is_empty() || paper.is_some();
     Plot {
         title: format!(
             "Bifurcation diagrams (Poincaré points of q), {}",
@@ -221,6 +360,10 @@ fn bifurcation(models: &[Variant], points: &[SweepPoint], context: &SweepContext
         x_label: context.axis_label.clone(),
         y_label: "Poincaré q (µm)".to_string(),
         panels,
+        notes: match any {
+            true => landmark_notes("chaos onset", paper.is_some()),
+            false => Vec::new(),
+        },
         ..Plot::default()
     }
 }
@@ -228,9 +371,38 @@ fn bifurcation(models: &[Variant], points: &[SweepPoint], context: &SweepContext
 const SHARE_NAMES: [&str; 3] = ["tooth-surface contact", "separation", "back contact"];
 const SHARE_COLOURS: [[u8; 3]; 3] = [[0, 114, 178], [240, 228, 66], [213, 94, 0]];
 
-/// The three meshing-state shares stacked to 100 %, one panel per model.
+/// The smallest share the members can show: one step of those with the
+/// most steps (1/(steps per cycle × recorded cycles)), in %.
+fn share_resolution_percent(points: &[SweepPoint]) -> f64 {
+    100.0 / points.iter().map(|p| p.samples).max().unwrap_or(1).max(1) as f64
+}
+
+/// "1/38400 = 0.0026 %".
+pub fn resolution_text(percent: f64) -> String {
+    let steps = (100.0 / percent).round();
+    format!("1/{steps} = {} %", significant(percent, 2))
+}
+
+/// `value` to `digits` significant digits, as decimals.
+pub fn significant(value: f64, digits: i32) -> String {
+    if value == 0.0 || !value.is_finite() {
+        return format!("{value}");
+    }
+    let decimals = (digits - 1 - value.abs().log10().floor() as i32).max(0) as usize;
+    format!("{value:.decimals$}")
+}
+
+/// The meshing-state shares: one panel per model with the three shares
+/// stacked to 100 %, then one panel of every model's back-contact share on
+/// a log axis (shares of 0.02 % are a fraction of a pixel on the stack),
+/// down to the share resolution (one step: 1/(steps per cycle × recorded
+/// cycles)), drawn as a dashed line; a member without back contact has no
+/// marker there. The stacked panels mark where 100 % tooth-surface contact
+/// ends, the log panel where back contact begins (ours, and the paper's).
 fn shares(models: &[Variant], points: &[SweepPoint], context: &SweepContext) -> Plot {
-    let panels = models
+    let ours = Landmarks::of(points);
+    let paper = context.paper.as_ref();
+    let mut panels: Vec<Panel> = models
         .iter()
         .map(|&model| {
             let mine: Vec<&SweepPoint> = points.iter().filter(|p| p.model == model).collect();
@@ -256,17 +428,100 @@ fn shares(models: &[Variant], points: &[SweepPoint], context: &SweepContext) -> 
             Panel {
                 caption: format!("{} model", model.name()),
                 bands,
+                rules: landmark_rules(
+                    &[model],
+                    &ours.full_surface_to,
+                    paper.map(|p| p.full_surface_to.as_slice()),
+                ),
                 ..Panel::default()
             }
         })
         .collect();
+    let resolution = share_resolution_percent(points);
+    panels.push(back_contact_panel(models, points, resolution, context));
+    let mut notes = Vec::new();
+    if !ours.full_surface_to.is_empty() || paper.is_some() {
+        notes.extend(landmark_notes(
+            "end of 100 % tooth contact",
+            paper.is_some(),
+        ));
+    }
     Plot {
-        title: format!("Meshing-state shares, {}", context.conditions),
+        title: format!(
+            "Meshing-state shares (resolution {}), {}",
+            resolution_text(resolution),
+            context.conditions
+        ),
         x_label: context.axis_label.clone(),
-        y_label: "share of steps (%)".to_string(),
+        y_label: "share (%)".to_string(),
         panels,
         y_range: Some((0.0, 100.0)),
+        notes,
         ..Plot::default()
+    }
+}
+
+/// Every model's back-contact share (%) on a log axis from the share
+/// resolution to the largest share, the resolution as a dashed line.
+fn back_contact_panel(
+    models: &[Variant],
+    points: &[SweepPoint],
+    resolution: f64,
+    context: &SweepContext,
+) -> Panel {
+    let most = points
+        .iter()
+        .map(|p| 100.0 * p.shares[2])
+        .filter(|v| v.is_finite())
+        .fold(resolution, f64::max);
+    let lo = 10f64.powf((0.5 * resolution).log10().floor());
+    let hi = 10f64.powf(most.log10().ceil()).min(100.0).max(10.0 * lo);
+    let mut series: Vec<Series> = models
+        .iter()
+        .map(|&model| Series {
+            name: model.name().to_string(),
+            points: points
+                .iter()
+                .filter(|p| p.model == model && p.shares[2] > 0.0)
+                .map(|p| (p.x, 100.0 * p.shares[2]))
+                .collect(),
+            colour: model_colour(model),
+            mark: super::series_style::overlay_marker(model_index(model)),
+        })
+        .collect();
+    let xs = points.iter().map(|p| p.x);
+    let (x0, x1) = xs.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), x| {
+        (a.min(x), b.max(x))
+    });
+    series.push(Series {
+        name: "one step (the resolution)".to_string(),
+        points: vec![(x0, resolution), (x1, resolution)],
+        colour: [120, 120, 120],
+        mark: Mark::Stroke(super::series_style::Stroke {
+            dash: super::series_style::Dash::Dashed,
+            width_pt: 0.6,
+            markers: None,
+            phase: 0.0,
+        }),
+    });
+    let ours = Landmarks::of(points);
+    let none = points
+        .iter()
+        .all(|p| p.shares[2].is_nan() || p.shares[2] <= 0.0);
+    Panel {
+        caption: match none {
+            true => "back contact, every model (log): none at any member".to_string(),
+            false => "back contact, every model (log; a member without: no marker)".to_string(),
+        },
+        series,
+        own_y: Some(("back (%)".to_string(), (lo, hi))),
+        y_scale: AxisScale::Log,
+        rules: landmark_rules(
+            models,
+            &ours.first_back,
+            context.paper.as_ref().map(|p| p.first_back.as_slice()),
+        ),
+        ..Panel::default()
     }
 }
 
@@ -296,6 +551,16 @@ fn lyapunov(models: &[Variant], points: &[SweepPoint], context: &SweepContext) -
         series,
     );
     plot.panels[0].bands = lle_error_bands(models, points);
+    let ours = Landmarks::of(points);
+    let paper = context.paper.as_ref();
+    plot.panels[0].rules = landmark_rules(
+        models,
+        &ours.chaos_onset,
+        paper.map(|p| p.chaos_onset.as_slice()),
+    );
+    if !plot.panels[0].rules.is_empty() {
+        plot.notes = landmark_notes("chaos onset, in the model's colour", paper.is_some());
+    }
     plot
 }
 
@@ -340,6 +605,17 @@ pub fn ldmf_plot(points: &[SweepPoint], context: &SweepContext) -> Plot {
         (&context.axis_label, "LDMF = max Fₚ / Fₛ"),
         line_per_model(&models, points, |p| Some(p.ldmf)),
     )
+}
+
+/// `bifurcation`: the models' bifurcation diagrams as small multiples.
+pub fn bifurcation_plot(points: &[SweepPoint], context: &SweepContext) -> Plot {
+    bifurcation(&models_of(points), points, context)
+}
+
+/// `shares`: the meshing-state shares per model and every model's back
+/// contact on a log axis.
+pub fn shares_plot(points: &[SweepPoint], context: &SweepContext) -> Plot {
+    shares(&models_of(points), points, context)
 }
 
 /// `lyapunov`: the LLE per mesh period of every model with its error
@@ -395,16 +671,29 @@ pub fn sweep_plots(
     Ok(written)
 }
 
-/// Rows of a waterfall at most (bins are max-pooled into rows beyond it).
-const WATERFALL_ROWS: usize = 600;
 /// Decibels below the strongest line that the waterfall's colours span.
 const WATERFALL_DB_SPAN: f64 = 60.0;
+/// PNG pixels a row of the waterfall takes at least.
+pub const WATERFALL_ROW_PX: f64 = 2.0;
+
+/// Rows of a waterfall at most at `size`: each row of its plotting area
+/// (the figure's height less its title, axis labels and margins, about
+/// 60 pt) at least [`WATERFALL_ROW_PX`] PNG pixels high.
+pub fn waterfall_rows(size: super::figure::Size) -> usize {
+    let height_pt = 72.0 * size.width_in() * Heat::aspect_at(size);
+    let plot_px = (height_pt - 60.0) * super::figure::PNG_DPI / 72.0;
+    (plot_px / WATERFALL_ROW_PX).floor().max(1.0) as usize
+}
 
 /// The DTE spectrum of every member against the swept value (the paper's
 /// "three-dimensional spectrum" seen from above): dB re 1 µm in colour.
-fn waterfall(model: Variant, context: &SweepContext, members: &[&SweepPoint]) -> Heat {
+/// Each row is a bin of Δf = fₘ/M (M recorded cycles; the record's
+/// spectrum is one FFT of the recorded series, not windowed), or where the
+/// bins are more than the rows [`waterfall_rows`] allows, the largest of
+/// k neighbouring bins, so that a line is never thinner than two pixels.
+pub fn waterfall(model: Variant, context: &SweepContext, members: &[&SweepPoint]) -> Heat {
     let bins = members.iter().map(|m| m.spectrum.len()).min().unwrap_or(0);
-    let pool = bins.div_ceil(WATERFALL_ROWS).max(1);
+    let pool = bins.div_ceil(waterfall_rows(context.style.size)).max(1);
     let rows = bins.div_ceil(pool);
     let order_step = members[0].order_step * pool as f64;
     let xs: Vec<f64> = members.iter().map(|m| m.x).collect();
@@ -423,9 +712,14 @@ fn waterfall(model: Variant, context: &SweepContext, members: &[&SweepPoint]) ->
         lo: hi - WATERFALL_DB_SPAN,
         hi,
     };
+    let cycles = (1.0 / members[0].order_step).round();
+    let rows_text = match pool {
+        1 => "a row per bin".to_string(),
+        k => format!("each row the largest of {k} bins"),
+    };
     Heat::of_values(
         format!(
-            "DTE spectrum against the swept value, {} model, {}",
+            "DTE spectrum against the swept value, {} model, {}; Δf = fₘ/{cycles} (one FFT of the recorded cycles, no window), {rows_text}",
             model.name(),
             context.conditions
         ),
@@ -434,181 +728,4 @@ fn waterfall(model: Variant, context: &SweepContext, members: &[&SweepPoint]) ->
         &values,
         (scale, "amplitude of q (dB re 1 µm)"),
     )
-}
-
-/// A map of `values` over (xs, ys) as `dir/name.<ext>`.
-pub fn heatmap(
-    (dir, name, style): (&Path, &str, &FigureStyle),
-    title: String,
-    labels: (&str, &str),
-    axes: (&[f64], &[f64]),
-    values: &[f64],
-    scale: (Scale, &str),
-) -> Result<Vec<PathBuf>, OutputError> {
-    let heat = Heat::of_values(title, labels, axes, values, scale);
-    render(dir, name, style, &heat)
-}
-
-/// Every map as `map_<model>_<metric>`; `conditions` names what the members
-/// share, `chaos_lle_per_cycle` the threshold the LLE map's outline shows,
-/// `base` the configuration the members start from (the LLE map is drawn
-/// per mesh period, each cell's period from its speed and teeth).
-pub fn map_plots(
-    dir: &Path,
-    maps: &[MetricMap],
-    (period_limit, chaos_lle_per_cycle): (u32, f64),
-    (conditions, style, base): (&str, &FigureStyle, &Config),
-) -> Result<Vec<PathBuf>, OutputError> {
-    let mut written = Vec::new();
-    for map in maps {
-        let (shown, label) = as_drawn(map, base);
-        let scale = figure_scale(&shown, period_limit);
-        let mut heat = Heat::of_values(
-            format!(
-                "{}, {} model, {conditions}",
-                capitalised(label),
-                map.model.name()
-            ),
-            (map.x_axis.label(), map.y_axis.label()),
-            (&shown.xs, &shown.ys),
-            &shown.values,
-            (scale, label),
-        );
-        if map.metric == MapMetric::Lle {
-            heat.outline = chaotic_outline(maps, map, period_limit, chaos_lle_per_cycle);
-        }
-        let name = format!("map_{}_{}", map.model.name(), map.metric.name());
-        written.extend(render(dir, &name, style, &heat)?);
-    }
-    Ok(written)
-}
-
-/// The colour scale of a map as drawn: the LLE diverging about 0 whatever
-/// its values (its sign is the point of the map), any other as
-/// [`Scale::of`] (which the record's images keep).
-fn figure_scale(shown: &MetricMap, period_limit: u32) -> Scale {
-    match shown.metric {
-        MapMetric::Lle => Scale::Symmetric {
-            max: shown
-                .values
-                .iter()
-                .filter(|v| v.is_finite())
-                .fold(0.0, |m: f64, v| m.max(v.abs()))
-                .max(1e-12),
-        },
-        _ => Scale::of(shown, period_limit),
-    }
-}
-
-/// The map as drawn: a share in % of the recorded steps (the record keeps
-/// 0–1), the LLE per mesh period (the record keeps 1/s: × the cell's mesh
-/// period), any other metric as it is; and its label with the unit.
-fn as_drawn(map: &MetricMap, base: &Config) -> (MetricMap, &'static str) {
-    match map.metric {
-        MapMetric::BackShare => (
-            MetricMap {
-                values: map.values.iter().map(|v| 100.0 * v).collect(),
-                ..map.clone()
-            },
-            "back-contact share (% of recorded steps)",
-        ),
-        MapMetric::Lle => {
-            let nx = map.xs.len();
-            let values = map
-                .values
-                .iter()
-                .enumerate()
-                .map(|(i, per_second)| {
-                    let at = [(map.x_axis, map.xs[i % nx]), (map.y_axis, map.ys[i / nx])];
-                    per_second * mesh_period_at(base, at)
-                })
-                .collect();
-            (
-                MetricMap {
-                    values,
-                    ..map.clone()
-                },
-                "LLE (per mesh period)",
-            )
-        }
-        _ => (map.clone(), map.metric.label()),
-    }
-}
-
-/// The mesh period (s) of `base` with the axes' values set.
-fn mesh_period_at(base: &Config, at: [(crate::sweep::SweepAxis, f64); 2]) -> f64 {
-    use crate::sweep::keys::Setter;
-    let mut config = base.clone();
-    for (axis, value) in at {
-        match axis.key.setter {
-            Setter::Real(set) => set(&mut config, value),
-            Setter::Count(set) => set(&mut config, value.round() as u32),
-            Setter::Word(_) => {}
-        }
-    }
-    crate::model::params::mesh_period_s(&config)
-}
-
-/// `text` with its first letter upper case.
-fn capitalised(text: &str) -> String {
-    let mut chars = text.chars();
-    chars
-        .next()
-        .map(|c| c.to_uppercase().chain(chars).collect())
-        .unwrap_or_default()
-}
-
-/// The cells of `lle`'s model classed chaotic (LLE above the threshold and
-/// not period-n), from its class map.
-fn chaotic_outline(
-    maps: &[MetricMap],
-    lle: &MetricMap,
-    period_limit: u32,
-    threshold: f64,
-) -> Option<(Vec<bool>, String)> {
-    let class = maps
-        .iter()
-        .find(|m| m.model == lle.model && m.metric == MapMetric::Class)?;
-    let chaotic = crate::analysis::classify::ResponseClass::Chaotic.code(period_limit) as f64;
-    let inside: Vec<bool> = class.values.iter().map(|&c| c == chaotic).collect();
-    inside.iter().any(|&c| c).then(|| {
-        (
-            inside,
-            format!("classed chaotic (LLE > {threshold} per mesh period)"),
-        )
-    })
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use crate::sweep::SweepAxis;
-
-    /// An LLE map over speed × Ra, in 1/s as the record keeps it.
-    fn lle_map(values: Vec<f64>) -> MetricMap {
-        MetricMap {
-            model: Variant::Improved,
-            metric: MapMetric::Lle,
-            x_axis: SweepAxis::SPEED,
-            y_axis: SweepAxis::RA,
-            xs: vec![3000.0, 6000.0],
-            ys: vec![0.8],
-            values,
-        }
-    }
-
-    #[test]
-    fn the_lle_map_is_drawn_per_mesh_period_on_a_scale_centred_on_zero() {
-        let base = Config::default();
-        let teeth = base.gear.teeth_1 as f64;
-        // 1/s values whose per-mesh-period values are −0.02 and +0.1.
-        let period = |rpm: f64| 60.0 / (rpm * teeth);
-        let map = lle_map(vec![-0.02 / period(3000.0), 0.1 / period(6000.0)]);
-        let (shown, label) = as_drawn(&map, &base);
-        assert!((shown.values[0] + 0.02).abs() < 1e-12, "{:?}", shown.values);
-        assert!((shown.values[1] - 0.1).abs() < 1e-12, "{:?}", shown.values);
-        assert!(label.contains("per mesh period"), "{label}");
-        // Lopsided values (−0.02 against 0.1) still centre the scale on 0.
-        assert_eq!(figure_scale(&shown, 32), Scale::Symmetric { max: 0.1 });
-    }
 }

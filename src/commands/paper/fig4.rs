@@ -10,7 +10,9 @@ use gearsweep::job::{JobEvent, SweepJob, SweepSpec};
 use gearsweep::model::Config;
 use gearsweep::output::figure::FigureStyle;
 use gearsweep::output::sweep_file::Part;
-use gearsweep::output::sweep_plot::{sweep_conditions, sweep_plots, SweepContext, SweepPoint};
+use gearsweep::output::sweep_plot::{
+    sweep_conditions, sweep_plots, Landmarks, SweepContext, SweepPoint,
+};
 use gearsweep::paper::observe::SweepRows;
 use gearsweep::paper::statements::FIG4_FIRST_SPEED_RPM;
 use gearsweep::paper::{claims, Claim, Evidence, Fig4Sweep, SweepRow};
@@ -88,6 +90,7 @@ pub(super) fn fig4(settings: &Fig4Settings<'_>, backend: &mut dyn Backend) -> Re
         conditions: sweep_conditions(&sweep.grid, &sweep.base),
         chaos_lle_per_cycle: sweep.base.analysis.chaos_lle_per_cycle,
         style: settings.style.clone(),
+        paper: Some(paper_landmarks()),
     };
     sweep_plots(&dir, &points, &context)?;
     let sweep = Fig4Sweep {
@@ -96,6 +99,26 @@ pub(super) fn fig4(settings: &Fig4Settings<'_>, backend: &mut dyn Backend) -> Re
         chaos_lle_per_cycle: sweep.base.analysis.chaos_lle_per_cycle,
     };
     Ok(claims(&Evidence::Fig4(sweep))?)
+}
+
+/// The paper's Fig. 4 landmarks (its statements' numbers), marked in the
+/// figures beside ours: the chaos onsets, where 100 % tooth-surface
+/// contact ends, where back contact first appears.
+fn paper_landmarks() -> Landmarks {
+    use gearsweep::paper::{Measure, STATEMENTS};
+    let mut landmarks = Landmarks::default();
+    for statement in STATEMENTS {
+        let Some(&value) = statement.numbers().first() else {
+            continue;
+        };
+        match statement.measure {
+            Measure::ChaosOnset(model) => landmarks.chaos_onset.push((model, value)),
+            Measure::FullSurfaceTo(model) => landmarks.full_surface_to.push((model, value)),
+            Measure::FirstBackContact(model) => landmarks.first_back.push((model, value)),
+            _ => {}
+        }
+    }
+    landmarks
 }
 
 /// The Fig. 4 sweep itself: every member of `job` on `backend` into its

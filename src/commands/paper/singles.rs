@@ -10,12 +10,15 @@ use gearsweep::analysis::classify::{classify, ResponseClass};
 use gearsweep::analysis::lyapunov::{largest_lyapunov, Lyapunov};
 use gearsweep::analysis::{Summary, Trajectory};
 use gearsweep::backend::cpu;
+use gearsweep::job::simulation::{SectionPoints, SimulationPrecision, SECTION_POINTS};
 use gearsweep::model::{Config, Variant};
 use gearsweep::output::figure::FigureStyle;
 use gearsweep::output::run_file::{now_utc, write_simulations, Provenance, SimulationRun};
-use gearsweep::output::run_plot::{conditions, overlay_plots, simulation_plots, OverlaidRun};
+use gearsweep::output::run_plot::{
+    conditions, overlay_plots, simulation_plots, OverlaidRun, Section,
+};
 use gearsweep::paper::statements::{FIG5_SPEED_RPM, FIG67};
-use gearsweep::paper::{claims, Claim, Evidence, SingleRun};
+use gearsweep::paper::{claims, statement, Claim, Evidence, SingleRun};
 
 use super::MODELS;
 use crate::cli::UsageError;
@@ -72,23 +75,33 @@ fn single(label: &str, config: Config) -> Result<Single> {
 fn write_singles(
     dir: &Path,
     name: &str,
-    runs: &[Single],
+    (runs, paper): (&[Single], &[&'static str]),
     (overlay, legend): (&str, fn(&Config) -> String),
     style: &FigureStyle,
 ) -> Result<()> {
     std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
     let start_time = now_utc();
-    for run in runs {
-        let figures = (
-            run.summary.spectrum.as_slice(),
-            run.summary.poincare_distinct,
-        );
-        let title = conditions(&run.config);
+    for (run, &id) in runs.iter().zip(paper) {
+        let title = match period1_note(&[run], &[id]) {
+            Some(note) => format!("{}. {note}", conditions(&run.config)),
+            None => conditions(&run.config),
+        };
+        let section = SectionPoints::of(
+            &run.config,
+            SimulationPrecision::F64,
+            &run.trajectory,
+            SECTION_POINTS,
+        )?;
+        let section = Section {
+            points: &section.points,
+            distinct: section.distinct,
+            what: &section.what,
+        };
         simulation_plots(
             &dir.join(&run.label),
             &title,
             &run.trajectory,
-            figures,
+            &section,
             style,
         )?;
     }
@@ -97,10 +110,14 @@ fn write_singles(
         .map(|r| OverlaidRun {
             label: legend(&r.config),
             trajectory: &r.trajectory,
-            spectrum: &r.summary.spectrum,
         })
         .collect();
-    overlay_plots(dir, overlay, &overlaid, style)?;
+    let every: Vec<&Single> = runs.iter().collect();
+    let overlay = match period1_note(&every, paper) {
+        Some(note) => format!("{overlay}. {note}"),
+        None => overlay.to_string(),
+    };
+    overlay_plots(dir, &overlay, &overlaid, style)?;
     let records: Vec<SimulationRun<'_>> = runs
         .iter()
         .map(|r| SimulationRun {
@@ -138,6 +155,41 @@ fn write_singles(
     Ok(())
 }
 
+/// Where `runs` are all period-1 and the paper's statements `paper` (their
+/// ids) describe other motion: a sentence for the titles (and caption
+/// files) of their figures, so that they do not stand as the paper's.
+fn period1_note(runs: &[&Single], paper: &[&'static str]) -> Option<String> {
+    if runs.is_empty() || !runs.iter().all(|r| r.class == ResponseClass::Periodic(1)) {
+        return None;
+    }
+    let mut texts: Vec<&str> = Vec::new();
+    for text in paper.iter().filter_map(|id| statement(id)).map(|s| s.text) {
+        if !texts.contains(&text) {
+            texts.push(text);
+        }
+    }
+    if texts.is_empty() {
+        return None;
+    }
+    let who = match runs.len() {
+        1 => "this run is period-1",
+        _ => "every run is period-1",
+    };
+    Some(format!(
+        "Not the paper's figure: {who}, where the paper finds that {}",
+        texts.join(", and that ")
+    ))
+}
+
+/// The statement of Fig. 5 about `model`'s motion.
+fn fig5_statement(model: Variant) -> &'static str {
+    match model {
+        Variant::Traditional => "fig5.traditional_quasi_periodic",
+        Variant::Compared => "fig5.compared_more_dispersed",
+        Variant::Improved => "fig5.improved_multi_period",
+    }
+}
+
 fn measured(runs: &[Single]) -> Vec<SingleRun> {
     runs.iter().map(Single::measured).collect()
 }
@@ -161,7 +213,14 @@ pub(super) fn fig5(out: &Path, base: &Config, style: &FigureStyle) -> Result<Vec
         runs[0].config.run.recorded_cycles
     );
     let legend = |c: &Config| format!("{} model", c.run.model.name());
-    write_singles(&out.join("fig5"), "fig5", &runs, (&title, legend), style)?;
+    let paper: Vec<&str> = MODELS.iter().map(|&m| fig5_statement(m)).collect();
+    write_singles(
+        &out.join("fig5"),
+        "fig5",
+        (&runs, &paper),
+        (&title, legend),
+        style,
+    )?;
     Ok(claims(&Evidence::Fig5(&measured(&runs)))?)
 }
 
@@ -219,7 +278,14 @@ pub(super) fn fig6(
         &format!("D = {d0}, {d1}, {d2}, Ra {} µm", FIG67.fig6_ra_um),
     );
     let legend = |c: &Config| format!("D {}", c.surface.dim_1);
-    write_singles(&out.join("fig6"), "fig6", &runs, (&title, legend), style)?;
+    let paper = ["fig6.poincare_disperse"; 3];
+    write_singles(
+        &out.join("fig6"),
+        "fig6",
+        (&runs, &paper),
+        (&title, legend),
+        style,
+    )?;
     let runs = measured(&runs);
     let claims = claims(&Evidence::Fig6(&runs))?;
     Ok((runs, claims))
@@ -246,7 +312,14 @@ pub(super) fn fig7(
         &format!("Ra = {r0}, {r1}, {r2} µm, D {}", FIG67.fig7_dim),
     );
     let legend = |c: &Config| format!("Ra {} µm", c.surface.ra_1_um);
-    write_singles(&out.join("fig7"), "fig7", &runs, (&title, legend), style)?;
+    let paper = ["fig7.regular_to_chaotic"; 3];
+    write_singles(
+        &out.join("fig7"),
+        "fig7",
+        (&runs, &paper),
+        (&title, legend),
+        style,
+    )?;
     let runs = measured(&runs);
     let claims = claims(&Evidence::Fig7(&runs))?;
     Ok((runs, claims))
