@@ -5,8 +5,8 @@
 //! 17–32, …), the other classes in colours chosen so that any two legend
 //! colours differ by ΔE2000 ≥ 10 in normal vision and under simulated
 //! protanopia and deuteranopia (tests/colour_vision.rs). The records'
-//! class images keep the colours they were written with
-//! ([`recorded_class_colour`]): a record does not change with a figure.
+//! class images take the same colours (one palette everywhere); records
+//! written before issue 26 hold [`recorded_class_colour`]'s.
 
 use crate::sweep::maps::{MapMetric, MetricMap};
 
@@ -44,9 +44,9 @@ const UNRESOLVED: Rgb = [0, 102, 51];
 /// close to the vermilion).
 const PERIOD_T_MAX: f64 = 0.92;
 
-/// The colours the records' class images were written with (before issue
-/// 26): kept for the foxglove.RawImage maps so that a record does not
-/// change with the figures.
+/// The colours the records' class images were written with before issue
+/// 26, kept to name the colours of those records (and for the test that
+/// shows why they were replaced).
 mod recorded {
     use super::Rgb;
     pub const QUASI_PERIODIC: Rgb = [230, 159, 0];
@@ -88,8 +88,8 @@ pub fn class_colour(code: u32, period_limit: u32) -> Rgb {
     }
 }
 
-/// The colour a record's class image gives class `code` (the colours before
-/// issue 26; the figures use [`class_colour`]).
+/// The colour a record written before issue 26 gives class `code` in its
+/// class image (the figures and new records use [`class_colour`]).
 pub fn recorded_class_colour(code: u32, period_limit: u32) -> Rgb {
     match code {
         n if n >= 1 && n <= period_limit => period_colour(n, period_limit, recorded::PERIOD_T_MAX),
@@ -219,20 +219,16 @@ impl Scale {
 }
 
 /// `map` as rgb8 pixels, one per member, row 0 at the top (the largest y):
-/// the record's image (classes in [`recorded_class_colour`]).
+/// the record's image, in the figures' colours (classes in
+/// [`class_colour`]; records written before issue 26 hold
+/// [`recorded_class_colour`]'s).
 pub fn map_pixels(map: &MetricMap, scale: &Scale) -> Vec<u8> {
     let (nx, ny) = (map.xs.len(), map.ys.len());
-    let colour = |value: f64| match *scale {
-        Scale::Classes { period_limit } if value.is_finite() => {
-            recorded_class_colour(value as u32, period_limit)
-        }
-        _ => scale.colour(value),
-    };
     let mut data = Vec::with_capacity(nx * ny * 3);
     for row in 0..ny {
         let iy = ny - 1 - row;
         for ix in 0..nx {
-            data.extend_from_slice(&colour(map.at(ix, iy)));
+            data.extend_from_slice(&scale.colour(map.at(ix, iy)));
         }
     }
     data

@@ -158,7 +158,7 @@ impl BasinImage {
     /// The basins of `point` over the starts `r_um` × `rate` (rate fastest,
     /// as `Starts::Regular` orders them), the grid spanning the coordinates
     /// `over`. The seven largest basins take a colour each, in order of
-    /// size; the rest share the eighth (black in the record's image) as
+    /// size; the rest share the eighth (grey, in the figure and the record) as
     /// "others". `period_limit` names the classes' colours in the figure.
     pub fn of(
         point: &PointAttractors,
@@ -233,23 +233,17 @@ impl BasinImage {
         })
     }
 
-    /// The colour of a cell in the record's image (by basin rank, as the
-    /// records were written before issue 26).
-    pub fn colour(cell: Option<u16>) -> Rgb {
-        cell.map_or(NO_START, |a| {
-            ATTRACTOR_COLOURS[a as usize % ATTRACTOR_COLOURS.len()]
-        })
-    }
-
     /// rgb8 pixels, one per start, row 0 at the top (the largest r′): the
-    /// record's image ([`BasinImage::colour`]).
+    /// record's image, in the figure's colours ([`BasinImage::figure_colour`];
+    /// records written before issue 26 colour by basin rank, in
+    /// [`ATTRACTOR_COLOURS`]).
     pub fn pixels(&self) -> Vec<u8> {
         let (nx, ny) = (self.xs.len(), self.ys.len());
         let mut data = Vec::with_capacity(nx * ny * 3);
         for row in 0..ny {
             let iy = ny - 1 - row;
             for ix in 0..nx {
-                data.extend_from_slice(&BasinImage::colour(self.cells[iy * nx + ix]));
+                data.extend_from_slice(&self.figure_colour(self.cells[iy * nx + ix]));
             }
         }
         data
