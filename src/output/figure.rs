@@ -1,11 +1,13 @@
 //! What every figure shares: its size in print (one journal column, 3.5 in,
 //! or two, 7 in), its files (PNG at 200 dpi, SVG sized in points), the type
-//! sizes (8 pt ticks, 9 pt labels and titles, legible at column width), the
-//! wrapped title, the legend strip between the title and the axes (so a
-//! legend never covers data) and the axes with tick labels that never read
-//! "-0.0". A figure is a type that draws itself on any plotters backend
-//! ([`Figure`]); [`render`] writes it in every format asked for (a PDF is
-//! its SVG converted by svg2pdf, the text kept as text in the embedded font).
+//! sizes (7 pt ticks, 8 pt labels and titles, legible at column width), the
+//! wrapped title (or none, `--no-title`), the legend strip between the title
+//! and the axes (so a legend never covers data) and the axes with their
+//! ticks ([`super::ticks`]) and tick labels that never read "-0.0". A
+//! figure is a type that draws itself on any plotters backend ([`Figure`]);
+//! [`render`] writes it in every format asked for ([`super::figure_files`]:
+//! a PNG is its SVG rasterised, a PDF its SVG converted by svg2pdf, the
+//! text kept as text in the embedded font).
 
 use plotters::coord::types::RangedCoordf64;
 use plotters::coord::Shift;

@@ -488,6 +488,7 @@ fn back_contact_panel(
             colour: model_colour(model),
             mark: super::series_style::overlay_marker(model_index(model)),
         })
+        .filter(|s| !s.points.is_empty())
         .collect();
     let xs = points.iter().map(|p| p.x);
     let (x0, x1) = xs.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), x| {
