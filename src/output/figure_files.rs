@@ -30,6 +30,7 @@ pub struct Raster {
 impl Raster {
     /// The pixel of the image under device point (x, y), if any (nearest
     /// neighbour: each pixel of the image is a cell of the map).
+    #[cfg(feature = "pdf")]
     fn at(&self, x: f64, y: f64) -> Option<[u8; 3]> {
         let (x0, y0, x1, y1) = self.rect;
         if x < x0 || x >= x1 || y < y0 || y >= y1 {
