@@ -426,3 +426,26 @@ fn a_cloud_of_points_thins_and_fades_with_its_count() {
     };
     assert!(few_radius > 2.0 * many_radius && few_opacity == 1.0 && many_opacity < 0.5);
 }
+
+#[test]
+fn small_multiples_sharing_a_y_axis_share_its_ticks() {
+    use gearsweep::output::figure::svg_of;
+    // 0–2.6 over three panels at two columns: the bottom panel, shorter by
+    // its x labels, took a step of 1 where the others took 0.5.
+    let plot = Plot {
+        y_range: Some((0.0, 2.6)),
+        ..bifurcation_plot(&speed_members(), &context())
+    };
+    let (svg, _) = svg_of(&plot, Size::TwoColumn).expect("draws");
+    let texts = svg_texts(&svg);
+    let y_labels: Vec<&String> = texts
+        .iter()
+        // The y labels (the x labels and the onsets are 4-digit speeds).
+        .filter(|t| t.len() < 4 && t.chars().all(|c| c.is_ascii_digit() || c == '.'))
+        .collect();
+    assert!(!y_labels.is_empty(), "{texts:?}");
+    for label in &y_labels {
+        let n = y_labels.iter().filter(|l| l == &label).count();
+        assert_eq!(n, MODELS.len(), "{label} on every panel: {y_labels:?}");
+    }
+}

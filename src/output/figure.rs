@@ -318,6 +318,9 @@ pub struct Axis<'s> {
     pub range: (f64, f64),
     pub label: &'s str,
     pub scale: AxisScale,
+    /// The length (pt) its ticks are chosen for; None: its own. Panels
+    /// sharing a y axis share it, so that they share their ticks.
+    pub ticks_for_pt: Option<f64>,
 }
 
 impl<'s> Axis<'s> {
@@ -326,6 +329,7 @@ impl<'s> Axis<'s> {
             range,
             label,
             scale: AxisScale::Linear,
+            ticks_for_pt: None,
         }
     }
 
@@ -337,7 +341,8 @@ impl<'s> Axis<'s> {
 
     /// Its ticks on an axis `axis_pt` long, `along` x or y.
     pub fn ticks(&self, along: Along, axis_pt: f64) -> Ticks {
-        Ticks::of(self.range, self.scale, along, axis_pt, self.is_rpm())
+        let length = self.ticks_for_pt.unwrap_or(axis_pt);
+        Ticks::of(self.range, self.scale, along, length, self.is_rpm())
     }
 }
 

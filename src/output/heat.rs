@@ -279,6 +279,7 @@ fn bar_axis<'s>(scale: &Scale, label: &'s str) -> Axis<'s> {
             range: (lo.log10(), hi.log10()),
             label,
             scale: AxisScale::Log,
+            ticks_for_pt: None,
         },
         _ => Axis::linear((lo, hi), label),
     }

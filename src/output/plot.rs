@@ -304,8 +304,22 @@ impl Figure for Plot {
                 },
                 label: y_label,
                 scale: panel.y_scale,
+                ticks_for_pt: None,
             };
             prepared.push((area, y));
+        }
+        // Panels on the plot's shared y axis take the ticks of the shortest.
+        let shared_pt = prepared
+            .iter()
+            .zip(&self.panels)
+            .enumerate()
+            .filter(|(_, (_, panel))| panel.own_y.is_none())
+            .map(|(i, ((area, _), _))| plot_height_pt(area, i == last, pt))
+            .fold(f64::INFINITY, f64::min);
+        for ((_, y), panel) in prepared.iter_mut().zip(&self.panels) {
+            if panel.own_y.is_none() && shared_pt.is_finite() {
+                y.ticks_for_pt = Some(shared_pt);
+            }
         }
         let y_ticks_pt = prepared
             .iter()
