@@ -18,6 +18,14 @@ pub struct Tolerances {
     ///
     /// [`perturbations_um`]: Tolerances::perturbations_um
     pub reproducible: f64,
+    /// Periodic members also pass within [`reproducibility_factor`] times the
+    /// twins' own distance from the reference (f64 candidates: an orbit that
+    /// attracts slowly after a chaotic transient is still ~1e-7 from its
+    /// limit after the run, in the reference and its twins as much as in
+    /// the candidate; f32's 1e-3 covers that already).
+    ///
+    /// [`reproducibility_factor`]: Tolerances::reproducibility_factor
+    pub periodic_within_twins: bool,
     /// Periodic: symmetric Hausdorff distance between the Poincaré sets, as a
     /// fraction of the recorded range of q and of q'. An attracting orbit damps
     /// f32 rounding (ε32 |q| ≈ 5e-6 µm per step) over its ~1/(ζ ω h) ≈ 10³-step
@@ -61,7 +69,7 @@ impl std::fmt::Display for Tolerances {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         write!(
             f,
-            "periodic members (at most {} distinct Poincaré points within {:e}, reproduced within {:e} of the range by f64 runs from r + {} µm): Poincaré sets within {:e} of the range, shares within {:.4}, LDMF within {}; other members: shares within {:.4}, LDMF and Poincaré spread (std of q) within {:.0}%, or {}× the perturbed runs' largest difference",
+            "periodic members (at most {} distinct Poincaré points within {:e}, reproduced within {:e} of the range by f64 runs from r + {} µm): Poincaré sets within {:e} of the range, shares within {:.4}, LDMF within {}{}; other members: shares within {:.4}, LDMF and Poincaré spread (std of q) within {:.0}%, or {}× the perturbed runs' largest difference",
             self.periodic_limit,
             self.distinct_tolerance,
             self.reproducible,
@@ -72,6 +80,14 @@ impl std::fmt::Display for Tolerances {
                 format!("{}%", 100.0 * self.ldmf_periodic)
             } else {
                 format!("{:e}", self.ldmf_periodic)
+            },
+            if self.periodic_within_twins {
+                format!(
+                    " (or {}× the perturbed runs' own distance)",
+                    self.reproducibility_factor
+                )
+            } else {
+                String::new()
             },
             self.share_chaotic,
             100.0 * self.extreme_chaotic,
@@ -118,6 +134,7 @@ impl Tolerances {
             periodic_limit: 32,
             distinct_tolerance,
             reproducible: 1e-3,
+            periodic_within_twins: false,
             poincare_periodic: 1e-3,
             share_periodic: 2.0 / steps_per_cycle as f64,
             share_chaotic: 3.0 * std::f64::consts::SQRT_2 * 0.5
@@ -142,6 +159,7 @@ impl Tolerances {
         Tolerances {
             poincare_periodic: 1e-10,
             ldmf_periodic: 1e-10,
+            periodic_within_twins: true,
             ..self
         }
     }
@@ -254,9 +272,19 @@ pub fn compare(
     if periodic {
         let error = hausdorff(&candidate.poincare, &reference.poincare, scale);
         check.poincare_error = Some(error);
-        check.passed = error <= tol.poincare_periodic
+        let (poincare_bound, ldmf_bound) = if tol.periodic_within_twins {
+            let k = tol.reproducibility_factor;
+            let twin_ldmf = worst(&|t| relative(t.ldmf(), reference.ldmf()));
+            (
+                tol.poincare_periodic.max(k * twin_error),
+                tol.ldmf_periodic.max(k * twin_ldmf),
+            )
+        } else {
+            (tol.poincare_periodic, tol.ldmf_periodic)
+        };
+        check.passed = error <= poincare_bound
             && share_error <= tol.share_periodic
-            && ldmf_error <= tol.ldmf_periodic;
+            && ldmf_error <= ldmf_bound;
     } else {
         // Statistics, each within its stated tolerance or within the factor of
         // the twins' largest difference from the reference.

@@ -100,7 +100,7 @@ pub fn parse(text: &str) -> Result<Vec<Vec<usize>>, ModelError> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::sweep::{keys, RunPlan};
+    use crate::sweep::keys;
 
     fn speed_and_ra() -> Vec<Axis> {
         vec![
