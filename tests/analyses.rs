@@ -3,7 +3,7 @@
 
 mod common;
 
-use gearsweep::analysis::classify::{classify, ResponseClass};
+use gearsweep::analysis::classify::{classify, LleEstimate, ResponseClass};
 use gearsweep::backend::cpu::{simulate, sweep_member};
 use gearsweep::model::params::AnalysisConfig;
 use gearsweep::model::{Config, Variant};
@@ -17,20 +17,56 @@ fn classes_follow_the_stated_rules() {
         classify((3, 300), None, &limits),
         ResponseClass::Periodic(3)
     );
+    // The period rule and the LLE disagree: a period-n set with an LLE
+    // above the chaos threshold beyond its error is neither (issue 25).
     assert_eq!(
-        classify((32, 300), Some(1.0), &limits),
-        ResponseClass::Periodic(32)
+        classify((32, 300), Some(LleEstimate::exact(1.0)), &limits),
+        ResponseClass::Unresolved
+    );
+    let lle = |per_cycle: f64, error_per_cycle: f64| {
+        Some(LleEstimate {
+            per_cycle,
+            error_per_cycle,
+        })
+    };
+    assert_eq!(
+        classify((1, 100), lle(0.5352, 0.0), &limits),
+        ResponseClass::Unresolved,
+        "the compared model at 1273.2 rpm with the default shadow"
+    );
+    // Within its error of the threshold the LLE does not contradict the
+    // period rule: the map's 13150 rpm member on the subspace, +0.0049 ±
+    // 0.0136 per mesh period (a stable orbit, |μ| 0.9945).
+    assert_eq!(
+        classify((1, 100), lle(0.0049, 0.0136), &limits),
+        ResponseClass::Periodic(1)
     );
     assert_eq!(
-        classify((33, 300), Some(0.5), &limits),
+        classify((1, 100), lle(0.03, 0.015), &limits),
+        ResponseClass::Unresolved
+    );
+    assert_eq!(
+        classify((1, 100), lle(0.03, 0.025), &limits),
+        ResponseClass::Periodic(1)
+    );
+    assert_eq!(
+        classify((2, 100), lle(-0.05, 0.001), &limits),
+        ResponseClass::Periodic(2)
+    );
+    assert_eq!(
+        classify((33, 300), Some(LleEstimate::exact(0.5)), &limits),
         ResponseClass::Chaotic
     );
     assert_eq!(
-        classify((33, 300), Some(0.0), &limits),
+        classify((33, 300), Some(LleEstimate::exact(0.0)), &limits),
         ResponseClass::QuasiPeriodic
     );
     assert_eq!(
-        classify((33, 300), Some(limits.chaos_lle_per_cycle), &limits),
+        classify(
+            (33, 300),
+            Some(LleEstimate::exact(limits.chaos_lle_per_cycle)),
+            &limits
+        ),
         ResponseClass::QuasiPeriodic,
         "the threshold itself is not chaotic"
     );
@@ -41,11 +77,11 @@ fn classes_follow_the_stated_rules() {
     // such a member period-31 and period-30).
     assert_eq!(classify((31, 50), None, &limits), ResponseClass::Unresolved);
     assert_eq!(
-        classify((31, 50), Some(0.0), &limits),
+        classify((31, 50), Some(LleEstimate::exact(0.0)), &limits),
         ResponseClass::Unresolved
     );
     assert_eq!(
-        classify((31, 50), Some(0.5), &limits),
+        classify((31, 50), Some(LleEstimate::exact(0.5)), &limits),
         ResponseClass::Chaotic
     );
     assert_eq!(

@@ -868,6 +868,60 @@ fn inspect_summarises_a_file_and_reports_truncation_and_corruption() {
     assert!(String::from_utf8_lossy(&bad.stdout).contains("TRUNCATED OR CORRUPT"));
 }
 
+#[test]
+fn inspect_rederives_a_sweep_files_classes_as_the_sweep_recorded_them() {
+    // The same build's rule on the same records: no member moves, and the
+    // tallies count every member (a file from an older rule would list the
+    // moves; results/maps/README.md).
+    let dir = scratch("inspect-classes");
+    let sweep = dir.join("sweep.mcap");
+    let output = gearsweep(&[
+        "sweep",
+        "--backend",
+        "cpu",
+        "--check",
+        "0",
+        "--transient",
+        "200",
+        "--cycles",
+        "60",
+        "--lyapunov",
+        "--speed",
+        "2100,3000,8000",
+        "--out",
+        sweep.to_str().expect("utf-8"),
+    ]);
+    assert!(output.status.success(), "{}", text(&output));
+    let inspected = gearsweep(&["inspect", "--json", sweep.to_str().expect("utf-8")]);
+    assert!(inspected.status.success(), "{}", text(&inspected));
+    let doc: Value = serde_json::from_slice(&inspected.stdout).expect("json");
+    let classes = &doc["classes"];
+    assert_eq!(classes["moved"], 0, "{classes}");
+    assert_eq!(classes["recorded"], classes["rederived"], "{classes}");
+    let members: u64 = classes["recorded"]
+        .as_object()
+        .expect("tally")
+        .values()
+        .map(|n| n.as_u64().expect("count"))
+        .sum();
+    assert_eq!(members, 3, "{classes}");
+    // A run file has no member classes.
+    let run = dir.join("run.mcap");
+    let simulated = gearsweep(&[
+        "simulate",
+        "--transient",
+        "10",
+        "--cycles",
+        "10",
+        "--out",
+        run.to_str().expect("utf-8"),
+    ]);
+    assert!(simulated.status.success(), "{}", text(&simulated));
+    let inspected = gearsweep(&["inspect", "--json", run.to_str().expect("utf-8")]);
+    let doc: Value = serde_json::from_slice(&inspected.stdout).expect("json");
+    assert!(doc.get("classes").is_none(), "{doc}");
+}
+
 /// Channels and message counts as the JavaScript reader lists them.
 fn javascript_counts(json: &Value) -> std::collections::BTreeMap<String, f64> {
     json["channels"]

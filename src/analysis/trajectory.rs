@@ -97,7 +97,8 @@ pub struct Summary {
     pub ldmf: f64,
     /// Poincaré points (q µm, q' m/s), one per recorded mesh period.
     pub poincare: Vec<(f64, f64)>,
-    /// Distinct Poincaré points under the tolerance.
+    /// Distinct Poincaré points under the tolerance, at the set's own
+    /// extent ([`attractor_distinct_points`]).
     pub poincare_distinct: usize,
     /// Largest |x1 + x2| and |y1 + y2| over the recorded steps, µm: the
     /// common mode, zero on the symmetric subspace.
@@ -118,8 +119,18 @@ fn range(values: impl Iterator<Item = f64>) -> (f64, f64) {
 /// Distinct points: two points are one when both coordinates differ by less than
 /// `tolerance` times that coordinate's `scale`.
 pub fn distinct_points(points: &[(f64, f64)], scale: (f64, f64), tolerance: f64) -> usize {
-    let tol_q = tolerance * scale.0.max(f64::MIN_POSITIVE);
-    let tol_v = tolerance * scale.1.max(f64::MIN_POSITIVE);
+    distinct_within(
+        points,
+        (
+            tolerance * scale.0.max(f64::MIN_POSITIVE),
+            tolerance * scale.1.max(f64::MIN_POSITIVE),
+        ),
+    )
+}
+
+/// Distinct points: two points are one when both coordinates differ by less
+/// than that coordinate's tolerance.
+fn distinct_within(points: &[(f64, f64)], (tol_q, tol_v): (f64, f64)) -> usize {
     let mut representatives: Vec<(f64, f64)> = Vec::new();
     for &(q, v) in points {
         let known = representatives
@@ -131,6 +142,59 @@ pub fn distinct_points(points: &[(f64, f64)], scale: (f64, f64), tolerance: f64)
     }
     representatives.len()
 }
+
+/// The extent of a set of points: the range of each coordinate (0 for an
+/// empty set).
+pub fn extent(points: &[(f64, f64)]) -> (f64, f64) {
+    if points.is_empty() {
+        return (0.0, 0.0);
+    }
+    let (q_lo, q_hi) = range(points.iter().map(|p| p.0));
+    let (v_lo, v_hi) = range(points.iter().map(|p| p.1));
+    (q_hi - q_lo, v_hi - v_lo)
+}
+
+/// Distinct points of an attractor's Poincaré set, measured against the
+/// set's own extent (docs/MODEL.md, "Analyses of a sweep"):
+///
+/// - a set whose extent is below `tolerance` × the trajectory's range
+///   `trajectory` in both coordinates is one point (the trajectory's
+///   resolution: the old rule's answer for one cluster);
+/// - otherwise two points are one when both coordinates differ by less
+///   than `tolerance` × the set's own range of that coordinate, and never
+///   by less than [`POINCARE_RESOLUTION`] × the trajectory's range (so the
+///   rounding of a coordinate the set hardly spreads in does not split it).
+///
+/// A slowly modulated orbit, whose points lie on a small closed curve, is
+/// so no longer counted as the few boxes of `tolerance` × the trajectory's
+/// range the curve crosses ("period-9…16"): at its own scale it is a cloud.
+pub fn attractor_distinct_points(
+    points: &[(f64, f64)],
+    trajectory: (f64, f64),
+    tolerance: f64,
+) -> usize {
+    if points.is_empty() {
+        return 0;
+    }
+    let cloud = extent(points);
+    if cloud.0 < tolerance * trajectory.0 && cloud.1 < tolerance * trajectory.1 {
+        return 1;
+    }
+    let within = |c: f64, t: f64| (tolerance * c).max(POINCARE_RESOLUTION * t);
+    distinct_within(
+        points,
+        (
+            within(cloud.0, trajectory.0).max(f64::MIN_POSITIVE),
+            within(cloud.1, trajectory.1).max(f64::MIN_POSITIVE),
+        ),
+    )
+}
+
+/// The finest difference of two Poincaré points that counts, as a fraction
+/// of the trajectory's range: about 100 roundings of an f32 state (the GPU
+/// kernel's) of the DTE's size (q ≈ 40 µm, range ≈ 30 µm: one rounding is
+/// 4e-6 µm, 1.3e-7 of the range).
+pub const POINCARE_RESOLUTION: f64 = 1.0e-5;
 
 /// The spread of a Poincaré set: the standard deviation of its q (the first
 /// coordinate, µm), over the points as given (1/n); 0 for an empty set.
@@ -167,7 +231,7 @@ impl Trajectory {
         let max_force = range(self.records.iter().map(|r| r.mesh_force_n)).1;
         let poincare = self.poincare();
         let poincare_distinct =
-            distinct_points(&poincare, (q_hi - q_lo, v_hi - v_lo), poincare_tolerance);
+            attractor_distinct_points(&poincare, (q_hi - q_lo, v_hi - v_lo), poincare_tolerance);
         Summary {
             samples: n,
             dte_pp_um: q_hi - q_lo,
@@ -195,7 +259,58 @@ impl Trajectory {
 
 #[cfg(test)]
 mod tests {
-    use super::poincare_spread;
+    use super::{attractor_distinct_points, distinct_points, poincare_spread};
+
+    /// A slowly modulated orbit: 100 points on a small circle of radius
+    /// 0.004 of the trajectory's range, around (10, 1).
+    fn modulated() -> Vec<(f64, f64)> {
+        (0..100)
+            .map(|k| {
+                let phase = k as f64 * 0.618_033_988_749_895 * std::f64::consts::TAU;
+                (10.0 + 0.004 * phase.cos(), 1.0 + 0.004 * phase.sin())
+            })
+            .collect()
+    }
+
+    #[test]
+    fn a_modulated_orbit_is_a_cloud_at_its_own_scale() {
+        let points = modulated();
+        // At 1e-3 of the trajectory's range (1, 1) the circle crosses a few
+        // boxes: the old rule read it as a long period.
+        let old = distinct_points(&points, (1.0, 1.0), 1e-3);
+        assert!((2..=32).contains(&old), "old rule: {old}");
+        // At 1e-3 of the circle's own extent every point is its own.
+        assert_eq!(attractor_distinct_points(&points, (1.0, 1.0), 1e-3), 100);
+    }
+
+    #[test]
+    fn periods_and_jitter_keep_their_count() {
+        // Period-1 with jitter below the trajectory's resolution: one point.
+        let one: Vec<(f64, f64)> = (0..100)
+            .map(|k| (5.0 + 1e-5 * (k % 7) as f64, -2.0 + 1e-5 * (k % 3) as f64))
+            .collect();
+        assert_eq!(attractor_distinct_points(&one, (30.0, 2.0), 1e-3), 1);
+        // Period-3 with the same jitter: three points.
+        let three: Vec<(f64, f64)> = (0..99)
+            .map(|k| {
+                let j = 1e-7 * (k % 5) as f64;
+                [(1.0 + j, 0.5), (4.0, 0.1 + j), (2.0 - j, -0.3)][k % 3]
+            })
+            .collect();
+        assert_eq!(attractor_distinct_points(&three, (30.0, 2.0), 1e-3), 3);
+        // Period-2 spread along q only: the rounding of q' (4e-6 of the
+        // trajectory's q' range, below POINCARE_RESOLUTION) does not split it.
+        let two: Vec<(f64, f64)> = (0..100)
+            .map(|k| {
+                (
+                    if k % 2 == 0 { 1.0 } else { 3.0 },
+                    0.2 + 1e-6 * (k % 9) as f64,
+                )
+            })
+            .collect();
+        assert_eq!(attractor_distinct_points(&two, (30.0, 2.0), 1e-3), 2);
+        assert_eq!(attractor_distinct_points(&[], (30.0, 2.0), 1e-3), 0);
+    }
 
     #[test]
     fn poincare_spread_is_the_population_std_of_q() {

@@ -129,6 +129,7 @@ fn inspect(path: &Path, doc: &mut serde_json::Map<String, serde_json::Value>) ->
     }
     print_channels(&summary, doc);
     print_metadata(&bytes, &summary, doc);
+    super::inspect_classes::print(&bytes, path, doc);
     Ok(())
 }
 

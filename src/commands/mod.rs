@@ -8,6 +8,7 @@ pub mod devices;
 pub mod docs;
 pub mod ensemble;
 pub mod inspect;
+mod inspect_classes;
 pub mod limits;
 pub mod merge;
 pub mod modes;

@@ -176,7 +176,7 @@ fn print_summary(config: &Config, precision: Precision, s: &Summary, seconds: f6
     );
     outln!("  LDMF (max F_p / F_s)      {:>10.4}", s.ldmf);
     outln!(
-        "  distinct Poincaré points  {:>10} of {} (tolerance {} of the range)",
+        "  distinct Poincaré points  {:>10} of {} (tolerance {} of the set's own range)",
         s.poincare_distinct,
         s.poincare.len(),
         config.run.poincare_tolerance

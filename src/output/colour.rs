@@ -143,7 +143,7 @@ pub fn class_legend(codes: &[f64], period_limit: u32) -> Vec<(String, Rgb)> {
             n if n == period_limit + 1 => "quasi-periodic".to_string(),
             n if n == period_limit + 2 => "chaotic".to_string(),
             n if n == period_limit + 3 => "aperiodic (no LLE)".to_string(),
-            n if n == period_limit + 5 => "unresolved (too few cycles)".to_string(),
+            n if n == period_limit + 5 => "unresolved (too few cycles or LLE > 0)".to_string(),
             _ => "diverged".to_string(),
         };
         legend.push((label, class_colour(code, period_limit)));
@@ -273,7 +273,7 @@ mod tests {
                 "period-1",
                 "period-5…8",
                 "chaotic",
-                "unresolved (too few cycles)"
+                "unresolved (too few cycles or LLE > 0)"
             ]
         );
     }

@@ -6,10 +6,10 @@
 use super::grid::MemberSpec;
 use super::starts::Start;
 use super::{MemberJob, RunPlan};
-use crate::analysis::classify::{classify, ResponseClass};
+use crate::analysis::classify::{classify, LleEstimate, ResponseClass};
 use crate::analysis::lyapunov::{Lyapunov, LyapunovSums};
 use crate::analysis::spectrum::amplitude_spectrum;
-use crate::analysis::trajectory::distinct_points;
+use crate::analysis::trajectory::attractor_distinct_points;
 use crate::model::params::AnalysisConfig;
 use crate::model::rhs::STATE_DIM;
 use crate::model::{MeshSnapshot, MeshState, Real};
@@ -293,7 +293,7 @@ impl MemberRecord {
         } else {
             classify(
                 (distinct, self.poincare.len()),
-                self.lyapunov.map(|l| l.per_cycle),
+                self.lyapunov.as_ref().map(LleEstimate::from),
                 limits,
             )
         };
@@ -366,10 +366,11 @@ impl MemberRecord {
         (self.alpha_max_rad - self.alpha_min_rad).to_degrees()
     }
 
-    /// Distinct Poincaré points: closer than `tolerance` × the recorded range of q
-    /// and of q' count as one (the definition of `simulate`'s summary).
+    /// Distinct Poincaré points at the kept set's own extent, with the
+    /// recorded ranges of q and q' as the resolution (the definition of
+    /// `simulate`'s summary, [`attractor_distinct_points`]).
     pub fn poincare_distinct(&self, tolerance: f64) -> usize {
         let rate_range = self.dte_rate_max_m_per_s - self.dte_rate_min_m_per_s;
-        distinct_points(&self.poincare, (self.dte_pp_um(), rate_range), tolerance)
+        attractor_distinct_points(&self.poincare, (self.dte_pp_um(), rate_range), tolerance)
     }
 }

@@ -6,7 +6,7 @@ use std::path::Path;
 
 use anyhow::{Context, Result};
 
-use gearsweep::analysis::classify::{classify, ResponseClass};
+use gearsweep::analysis::classify::{classify, LleEstimate, ResponseClass};
 use gearsweep::analysis::lyapunov::{largest_lyapunov, Lyapunov};
 use gearsweep::analysis::{Summary, Trajectory};
 use gearsweep::backend::cpu;
@@ -53,7 +53,7 @@ fn single(label: &str, config: Config) -> Result<Single> {
     let lyapunov = largest_lyapunov(&config, config.run.recorded_cycles as u64);
     let class = classify(
         (summary.poincare_distinct, summary.poincare.len()),
-        lyapunov.map(|l| l.per_cycle),
+        lyapunov.as_ref().map(LleEstimate::from),
         &config.analysis,
     );
     Ok(Single {
