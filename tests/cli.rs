@@ -922,6 +922,47 @@ fn inspect_rederives_a_sweep_files_classes_as_the_sweep_recorded_them() {
     assert!(doc.get("classes").is_none(), "{doc}");
 }
 
+#[test]
+fn a_value_off_table_1_is_labelled_in_the_provenance_and_the_disc_check_warns() {
+    let dir = scratch("table1");
+    let config = dir.join("heavier.toml");
+    std::fs::write(&config, "[gear]\nmass_1_kg = 1.75\nmass_2_kg = 1.75\n").expect("config");
+    let mut table1 = Vec::new();
+    for (name, extra) in [("printed", None), ("heavier", Some(&config))] {
+        let out = dir.join(format!("{name}.mcap"));
+        let mut args = vec![
+            "simulate",
+            "--transient",
+            "10",
+            "--cycles",
+            "10",
+            "--out",
+            out.to_str().expect("utf-8"),
+        ];
+        if let Some(path) = extra {
+            args.extend(["--config", path.to_str().expect("utf-8")]);
+        }
+        let run = gearsweep(&args);
+        assert!(run.status.success(), "{}", text(&run));
+        let stderr = String::from_utf8_lossy(&run.stderr).to_string();
+        // Table 1's J is 55.6 × ½ m r² at 1 kg, 31.7 × at 1.75 kg.
+        assert!(stderr.contains("not a solid disc: gear 1"), "{stderr}");
+        let inspected = gearsweep(&["inspect", "--json", out.to_str().expect("utf-8")]);
+        let doc: Value = serde_json::from_slice(&inspected.stdout).expect("json");
+        table1.push(doc["metadata"]["provenance"]["table1"].clone());
+        assert_eq!(
+            stderr.contains("notice: contradicts Table 1"),
+            extra.is_some(),
+            "{stderr}"
+        );
+    }
+    assert_eq!(table1[0], "as printed");
+    assert_eq!(
+        table1[1],
+        "contradicts Table 1: gear.mass_1_kg = 1.75 (printed 1 kg), gear.mass_2_kg = 1.75 (printed 1 kg)"
+    );
+}
+
 /// Channels and message counts as the JavaScript reader lists them.
 fn javascript_counts(json: &Value) -> std::collections::BTreeMap<String, f64> {
     json["channels"]

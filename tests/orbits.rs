@@ -338,6 +338,7 @@ fn the_record_holds_every_orbit_branch_point_and_event() {
         precision: "f64".to_string(),
         start_time: String::new(),
         end_time: String::new(),
+        table1: String::new(),
     };
     gearsweep::output::orbit_file::write_orbits(
         &path,

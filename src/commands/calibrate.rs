@@ -573,6 +573,12 @@ fn report(search: &Search<'_>, baseline: &Evaluation, out: &Path, seconds: f64) 
         baseline.held_loss,
         search.plan.speed_step_rpm
     );
+    // Whether the fitted file keeps the printed Table 1, in its header.
+    let table1 = match gearsweep::model::Config::from_toml(&toml) {
+        Ok(config) => gearsweep::paper::table1::provenance_label(&config),
+        Err(_) => "not checked (the file does not parse)".to_string(),
+    };
+    let header = format!("{header}# Table 1: {table1}.\n");
     let best_path = out.join("best.toml");
     write_text(&best_path, &format!("{header}{toml}"))?;
     let md = markdown(&ranked, baseline, search, cost);

@@ -253,6 +253,7 @@ fn write_merged(
         precision: field("precision"),
         start_time,
         end_time: now_utc(),
+        table1: field("table1"),
     };
     let members = recorder.members_written;
     recorder.finish(&provenance, &first.identity, Part::All, Status::Complete)?;

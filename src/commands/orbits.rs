@@ -208,6 +208,7 @@ pub fn run(args: &OrbitsArgs) -> Result<()> {
             precision: info.precision,
             start_time: start_time.clone(),
             end_time: gearsweep::output::run_file::now_utc(),
+            table1: String::new(),
         };
         let written = gearsweep::output::orbit_file::write_orbits(
             out,

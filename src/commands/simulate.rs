@@ -15,7 +15,7 @@ use serde_json::json;
 use super::stop::{check, Saving};
 
 use crate::cli::{self, Precision, SimulateArgs};
-use crate::commands::out::{json, outln};
+use crate::commands::out::{errln, json, outln};
 
 pub fn run(args: &SimulateArgs) -> Result<()> {
     let config = cli::resolve_simulate(args)?;
@@ -34,7 +34,11 @@ pub fn run(args: &SimulateArgs) -> Result<()> {
         limits: args.limits.limits(args.out.as_deref()),
     })
     .map_err(super::sweep::job_error)?;
-    let run = job.integrate()?;
+    let mut run = job.integrate()?;
+    run.table1 = gearsweep::paper::table1::provenance_label(&run.config);
+    for notice in gearsweep::paper::table1::notices(&run.config) {
+        errln!("notice: {notice}");
+    }
     let (config, summary) = (&run.config, &run.summary);
     print_summary(config, args.precision, summary, run.seconds);
     if args.lyapunov {

@@ -206,7 +206,15 @@ fn print_event(event: JobEvent<'_>) {
 }
 
 pub fn run(args: &SweepArgs) -> Result<()> {
-    let job = prepare(args)?;
+    let mut job = prepare(args)?;
+    let swept: Vec<&str> = job
+        .sweep
+        .grid
+        .swept_axes()
+        .iter()
+        .map(|a| a.key.name)
+        .collect();
+    job.table1 = gearsweep::paper::table1::sweep_label(&job.sweep.base, &swept);
     if let Some((path, members)) = job.complete_already() {
         // Refused while another run holds the file (it may be rewriting it).
         let _held = gearsweep::output::lock::OutputLock::acquire(path, &super::command_line())?;
@@ -219,6 +227,14 @@ pub fn run(args: &SweepArgs) -> Result<()> {
     let (mut backend, notice) = open_backend_in(args.backend, args.precision)?;
     let info = backend.info();
     print_header(&job, &info, args);
+    // The Table 1 notices are printed and logged in the record with the
+    // backend's.
+    let mut notices: Vec<String> = notice.into_iter().collect();
+    for text in gearsweep::paper::table1::notices(&job.sweep.base) {
+        errln!("notice: {text}");
+        notices.push(text);
+    }
+    let notice = (!notices.is_empty()).then(|| notices.join("; "));
     let sweep = job.sweep.clone();
     // Ctrl-C and SIGTERM from here on: drop the chunk in flight, keep what is done.
     let _saving = Saving::begin("dropping the chunk in flight, saving the completed members");

@@ -80,6 +80,9 @@ pub struct Simulated {
     start_time: String,
     command_line: String,
     compression: Compression,
+    /// The provenance's Table 1 label (gearsweep::paper::table1), set by
+    /// the caller; empty: not written.
+    pub table1: String,
 }
 
 impl SimulationJob {
@@ -119,6 +122,7 @@ impl SimulationJob {
             start_time,
             command_line: spec.command_line,
             compression: spec.compression,
+            table1: String::new(),
         })
     }
 }
@@ -133,6 +137,7 @@ impl Simulated {
             precision: self.precision.name().to_string(),
             start_time: self.start_time.clone(),
             end_time: now_utc(),
+            table1: self.table1.clone(),
         }
     }
 

@@ -223,6 +223,9 @@ pub struct SweepJob {
     command_line: String,
     compression: Compression,
     limits: Limits,
+    /// The provenance's Table 1 label (gearsweep::paper::table1), set by
+    /// the caller; empty: not written.
+    pub table1: String,
 }
 
 impl SweepJob {
@@ -298,6 +301,7 @@ impl SweepJob {
             command_line: spec.command_line,
             compression: spec.compression,
             limits: spec.limits,
+            table1: String::new(),
         })
     }
 
@@ -507,11 +511,9 @@ impl SweepJob {
             .as_ref()
             .map(|r| r.provenance.clone())
             .unwrap_or_default();
-        joined_provenance(
-            provenance(info, start_time, &self.command_line),
-            &kept,
-            &by_backend,
-        )
+        let mut new = provenance(info, start_time, &self.command_line);
+        new.table1 = self.table1.clone();
+        joined_provenance(new, &kept, &by_backend)
     }
 
     /// Finishes `record` (if any): after a stop with the interruption's line
@@ -628,6 +630,7 @@ pub fn provenance(info: &BackendInfo, start_time: String, command_line: &str) ->
         precision: info.precision.clone(),
         start_time,
         end_time: now_utc(),
+        table1: String::new(),
     }
 }
 

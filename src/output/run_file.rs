@@ -24,11 +24,15 @@ pub struct Provenance {
     pub precision: String,
     pub start_time: String,
     pub end_time: String,
+    /// Whether the configuration keeps the printed Table 1: "as printed" or
+    /// "contradicts Table 1: …" (gearsweep::paper::table1); empty when the
+    /// caller did not say (then not written).
+    pub table1: String,
 }
 
 impl Provenance {
     pub fn entries(&self) -> BTreeMap<String, String> {
-        BTreeMap::from([
+        let mut entries = BTreeMap::from([
             ("tool".to_string(), "gearsweep".to_string()),
             ("version".to_string(), env!("CARGO_PKG_VERSION").to_string()),
             ("command_line".to_string(), self.command_line.clone()),
@@ -37,7 +41,11 @@ impl Provenance {
             ("precision".to_string(), self.precision.clone()),
             ("start_time".to_string(), self.start_time.clone()),
             ("end_time".to_string(), self.end_time.clone()),
-        ])
+        ]);
+        if !self.table1.is_empty() {
+            entries.insert("table1".to_string(), self.table1.clone());
+        }
+        entries
     }
 }
 

@@ -9,6 +9,7 @@ pub mod calibrate;
 pub mod observe;
 pub mod score;
 pub mod statements;
+pub mod table1;
 
 pub use observe::{claims, observe, Evidence, Fig4Sweep, Observation, SingleRun, SweepRow};
 pub use score::{score, Claim, Measured, PaperError, ScoreError, Verdict};

@@ -58,7 +58,7 @@ pub(super) fn fig4(settings: &Fig4Settings<'_>, backend: &mut dyn Backend) -> Re
         spectrum: true,
         chunk_limit: None,
     };
-    let job = SweepJob::prepare(SweepSpec {
+    let mut job = SweepJob::prepare(SweepSpec {
         base,
         grid,
         options,
@@ -73,6 +73,7 @@ pub(super) fn fig4(settings: &Fig4Settings<'_>, backend: &mut dyn Backend) -> Re
         limits: Default::default(),
     })
     .map_err(job_error)?;
+    job.table1 = gearsweep::paper::table1::provenance_label(&job.sweep.base);
     let sweep = job.sweep.clone();
     let info = backend.info();
     outln!(

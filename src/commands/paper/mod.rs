@@ -168,6 +168,9 @@ pub fn run(args: &PaperArgs) -> Result<()> {
     let style = args.figures.style()?;
     let base = crate::cli::load_config(args.config.as_deref())?;
     base.validate().map_err(UsageError::from)?;
+    for notice in gearsweep::paper::table1::notices(&base) {
+        crate::commands::out::errln!("notice: {notice}");
+    }
     edition.subspace = report::subspace(&base);
     let out: PathBuf = args.out.clone();
     std::fs::create_dir_all(&out).with_context(|| format!("cannot create {}", out.display()))?;

@@ -118,6 +118,10 @@ fn write_singles(
         precision: "f64".to_string(),
         start_time,
         end_time: now_utc(),
+        table1: runs
+            .first()
+            .map(|r| gearsweep::paper::table1::provenance_label(&r.config))
+            .unwrap_or_default(),
     };
     // write_simulations has no safe point: a stop lets the file finish.
     let saving = Saving::begin("finishing the file being written, then stopping");
