@@ -60,7 +60,43 @@ fn fig5_on_the_cpu_writes_the_tables_fig5_statements() {
     assert_claims_follow_the_table(&written, &[Source::Fig5]);
     let stdout = String::from_utf8_lossy(&run.stdout);
     assert_eq!(stdout.matches("  [").count(), written.len(), "{stdout}");
+    assert_fingerprints(&stdout);
     let _ = std::fs::remove_dir_all(&out);
+}
+
+/// The fingerprints `paper` prints with Fig. 5 or 6 (issue 25, item 3):
+/// the α/DTE ratio is the quotient of the α and DTE p-p it prints beside
+/// it, the STE's DTE rate is 2 A_e 2π f_m = 2 · 20 µm · 2π · 5333.3 Hz, and
+/// the leverage of a μ up to 1.0 is measured (finite).
+fn assert_fingerprints(stdout: &str) {
+    let line = |prefix: &str| -> String {
+        stdout
+            .lines()
+            .find(|l| l.trim_start().starts_with(prefix))
+            .unwrap_or_else(|| panic!("no `{prefix}` line in {stdout}"))
+            .to_string()
+    };
+    let number = |text: &str, after: &str, unit: &str| -> f64 {
+        let start = text.find(after).expect(after) + after.len();
+        let rest = &text[start..];
+        rest[..rest.find(unit).expect(unit)]
+            .trim()
+            .parse()
+            .expect("a number")
+    };
+    let ratio = line("α/DTE p-p");
+    let ours = number(&ratio, "ours ", "°/µm");
+    let alpha = number(&ratio, "°/µm (", "°");
+    let dte = number(&ratio, "° / ", "µm)");
+    assert!((ours - alpha / dte).abs() < 2e-3 * ours, "{ratio}");
+    assert!(ratio.contains("paper 2.348e-4 °/µm"), "{ratio}");
+    let ste = line("DTE rate of the STE alone");
+    assert!(ste.contains("= 1.3404 m/s"), "{ste}");
+    let leverage = line("friction's leverage");
+    for what in ["DTE p-p ", "dq/dt p-p ", "LDMF "] {
+        let value = number(&leverage, what, "%");
+        assert!(value.is_finite(), "{leverage}");
+    }
 }
 
 #[test]

@@ -9,6 +9,7 @@
 //! and writes the files, on one backend selected once.
 
 mod fig4;
+mod fingerprints;
 mod report;
 mod sensitivity;
 mod singles;
@@ -229,6 +230,16 @@ pub fn run(args: &PaperArgs) -> Result<()> {
     } else {
         String::new()
     };
+    // The fingerprints: their own single runs at Figs. 5 and 6's
+    // conditions, with either figure (REPRODUCTION.md with all).
+    let fingerprints_text = if figures.iter().any(|f| *f == 5 || *f == 6) {
+        let clock = Instant::now();
+        let text = fingerprints::fingerprints(&base)?;
+        seconds.insert("fingerprints".to_string(), clock.elapsed().as_secs_f64());
+        text
+    } else {
+        String::new()
+    };
     seconds.insert("total".to_string(), total.elapsed().as_secs_f64());
     write_text(
         &out.join("numbers.json"),
@@ -237,6 +248,7 @@ pub fn run(args: &PaperArgs) -> Result<()> {
     let runtimes = report::update_runtimes(&out, &backend_name, &seconds)?;
     if all {
         let text = report::report(&claims, &runtimes, &backend_name, args.speed_step, &edition)
+            + &fingerprints_text
             + &sensitivity_text;
         write_text(&out.join("REPRODUCTION.md"), &text)?;
     }
