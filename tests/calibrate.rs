@@ -34,7 +34,16 @@ fn a_tiny_search_writes_its_evaluations_and_resumes_without_rerunning() {
     assert!(printed.contains("tiny.toml): fit loss"), "{printed}");
     assert!(printed.contains("best by fit loss (FITTED)"), "{printed}");
     let log = std::fs::read_to_string(out.join("evaluations.jsonl")).expect("log");
-    let lines = log.lines().count();
+    // The split is declared on the first line, before any candidate.
+    let first_line: serde_json::Value =
+        serde_json::from_str(log.lines().next().expect("a line")).expect("json");
+    assert_eq!(first_line["split"]["figures"], "4-7", "{first_line}");
+    let fit = first_line["split"]["fit"].as_array().expect("fit");
+    assert!(
+        fit.iter().any(|id| id == "fig6.dte_amplitude"),
+        "{first_line}"
+    );
+    let lines = log.lines().count() - 1;
     // The defaults, and the two simplices' other vertex at least (their
     // start is the defaults' configuration: scored once).
     assert!(lines >= 3, "{lines} evaluations");
@@ -49,6 +58,9 @@ fn a_tiny_search_writes_its_evaluations_and_resumes_without_rerunning() {
         report.contains("| fig4.onset.improved | held out |"),
         "{report}"
     );
+    // Figs. 5–7 are scored from each candidate's single trajectories.
+    assert!(report.contains("| fig6.dte_amplitude | fit |"), "{report}");
+    assert!(report.contains("| fig7.lle | held out |"), "{report}");
 
     // An existing search is not overwritten; --resume re-runs nothing.
     let again = tiny(&config, &out, &args(false));
@@ -118,7 +130,11 @@ fn a_screening_scores_each_reading_alone_and_ensembles_count_their_starts() {
     // The base, its two other gates, and A_e = 30 (20 is the base's own value:
     // the same configuration, scored once).
     let log = std::fs::read_to_string(out.join("evaluations.jsonl")).expect("log");
-    assert_eq!(log.lines().count(), 4, "{log}");
+    assert_eq!(
+        log.lines().count(),
+        1 + 4,
+        "the split and 4 evaluations: {log}"
+    );
     let table = std::fs::read_to_string(out.join("SCREENING.md")).expect("table");
     for heading in [
         "tiny.toml) |",
@@ -135,7 +151,8 @@ fn a_screening_scores_each_reading_alone_and_ensembles_count_their_starts() {
     let base = tiny(&config, &robust, &["--base-only", "--initial", "3"]);
     assert!(base.status.success(), "{}", text(&base));
     let log = std::fs::read_to_string(robust.join("evaluations.jsonl")).expect("log");
-    let evaluation: serde_json::Value = serde_json::from_str(log.trim()).expect("json");
+    let evaluation: serde_json::Value =
+        serde_json::from_str(log.lines().last().expect("a line")).expect("json");
     assert_eq!(evaluation["starts"], 3);
     let statements = evaluation["statements"].as_array().expect("statements");
     assert!(!statements.is_empty());
@@ -146,8 +163,20 @@ fn a_screening_scores_each_reading_alone_and_ensembles_count_their_starts() {
             .iter()
             .map(|c| c.as_u64().expect("count"))
             .sum();
-        assert_eq!(counts, 3, "{s}");
-        assert_eq!(s["ours"].as_array().expect("ours").len(), 3, "{s}");
+        // Fig. 4's statements over the three starts; Figs. 5–7's from
+        // their one run each.
+        let id = s["id"].as_str().expect("id");
+        let runs = if id.starts_with("fig4.") || id.starts_with("conclusion2.") {
+            3
+        } else {
+            1
+        };
+        assert_eq!(counts, runs, "{s}");
+        assert_eq!(
+            s["ours"].as_array().expect("ours").len(),
+            runs as usize,
+            "{s}"
+        );
     }
     let table = std::fs::read_to_string(robust.join("SCREENING.md")).expect("table");
     assert!(table.contains("/3 "), "{table}");
@@ -159,6 +188,20 @@ fn a_screening_scores_each_reading_alone_and_ensembles_count_their_starts() {
         text(&other).contains("3 starts per speed"),
         "{}",
         text(&other)
+    );
+
+    // A search of Fig. 4 alone (a log without the split line, as committed
+    // in results/calibration) is not continued: its split was another.
+    let old = dir.join("fig4-only");
+    std::fs::create_dir_all(&old).expect("dir");
+    let evaluations = log.lines().last().expect("an evaluation");
+    std::fs::write(old.join("evaluations.jsonl"), format!("{evaluations}\n")).expect("write");
+    let refused = tiny(&config, &old, &["--base-only", "--resume"]);
+    assert_eq!(refused.status.code(), Some(2), "{}", text(&refused));
+    assert!(
+        text(&refused).contains("another fit / held-out split"),
+        "{}",
+        text(&refused)
     );
 }
 
@@ -277,7 +320,16 @@ fn the_evaluation_log_is_locked_regular_and_never_glued_onto_a_cut_line() {
 
     let cut = dir.join("cut");
     std::fs::create_dir_all(&cut).expect("out");
-    std::fs::write(cut.join("evaluations.jsonl"), "{\"candidate\": {\"readi").expect("cut line");
+    // The split line the search declared, then an evaluation cut by a kill.
+    let split = serde_json::to_string(&gearsweep::paper::calibrate::SplitLine {
+        split: gearsweep::paper::calibrate::split(),
+    })
+    .expect("json");
+    std::fs::write(
+        cut.join("evaluations.jsonl"),
+        format!("{split}\n{{\"candidate\": {{\"readi"),
+    )
+    .expect("cut line");
     let run = tiny(&config, &cut, &["--base-only", "--resume"]);
     assert!(run.status.success(), "{}", text(&run));
     assert!(
@@ -287,9 +339,14 @@ fn the_evaluation_log_is_locked_regular_and_never_glued_onto_a_cut_line() {
     );
     let log = std::fs::read_to_string(cut.join("evaluations.jsonl")).expect("log");
     let lines: Vec<&str> = log.lines().collect();
-    assert_eq!(lines.len(), 2, "{log}");
-    let (evaluations, cut_lines) = gearsweep_log(&log);
-    assert_eq!((evaluations, cut_lines), (1, 1), "{log}");
+    assert_eq!(lines.len(), 3, "{log}");
+    assert_eq!(lines[0], split);
+    let (evaluations, other_lines) = gearsweep_log(&log);
+    assert_eq!(
+        (evaluations, other_lines),
+        (1, 2),
+        "the split and the cut line: {log}"
+    );
 }
 
 /// Lines of an evaluation log that parse as an evaluation, and those that do not.

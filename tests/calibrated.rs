@@ -12,7 +12,7 @@ use std::path::Path;
 
 use common::{gearsweep, scratch, text};
 use gearsweep::model::Config;
-use gearsweep::paper::calibrate::Evaluation;
+use gearsweep::paper::calibrate::{split, Evaluation, SplitLine};
 
 fn root() -> &'static Path {
     Path::new(env!("CARGO_MANIFEST_DIR"))
@@ -87,12 +87,15 @@ fn the_calibrated_configuration_is_the_searchs_best_and_keeps_its_fit_verdicts()
         out.to_str().expect("utf-8"),
     ]);
     assert!(run.status.success(), "{}", text(&run));
-    let again: Evaluation = serde_json::from_str(
-        std::fs::read_to_string(out.join("evaluations.jsonl"))
-            .expect("log")
-            .trim(),
-    )
-    .expect("an evaluation");
+    // The log declares the split on its first line, before the evaluation.
+    let log = std::fs::read_to_string(out.join("evaluations.jsonl")).expect("log");
+    let mut lines = log.lines();
+    let declared: SplitLine =
+        serde_json::from_str(lines.next().expect("a first line")).expect("the split");
+    assert_eq!(declared.split, split());
+    let again: Evaluation =
+        serde_json::from_str(lines.next().expect("an evaluation line")).expect("an evaluation");
+    assert_eq!(again.figures, "4-7");
     let mut compared = 0;
     for (id, verdict, fit) in &best.verdicts {
         if !fit {
@@ -107,5 +110,13 @@ fn the_calibrated_configuration_is_the_searchs_best_and_keeps_its_fit_verdicts()
         compared += 1;
     }
     assert_eq!(compared, gearsweep::paper::calibrate::FIT_SET.len());
-    assert_eq!(again.fit_loss, best.fit_loss);
+    // The shipped search fitted Fig. 4 alone: its fit loss is the Fig. 4
+    // part of this one's (which adds the Figs. 5–7 fit statements).
+    let fig4_fit_loss: f64 = again
+        .statements
+        .iter()
+        .filter(|s| gearsweep::paper::calibrate::is_fit(&s.id))
+        .map(|s| s.penalty())
+        .sum();
+    assert_eq!(fig4_fit_loss, best.fit_loss);
 }

@@ -24,7 +24,7 @@ use gearsweep::output::lock::OutputLock;
 use gearsweep::output::OutputError;
 use gearsweep::paper::calibrate::{
     fig4_claims_per_start, fig4_sweep, split_sizes, statements_table, Candidate, Evaluation,
-    Fig4Plan, RowsByStart, Space, FIT_SET,
+    Fig4Plan, RowsByStart, Space, SplitLine,
 };
 use gearsweep::sweep::{Outcome, Sink};
 
@@ -64,7 +64,9 @@ impl Search<'_> {
     /// The evaluations of an earlier run, refused when scored with another
     /// plan; a configuration scored twice is kept once.
     fn take_earlier(&mut self, earlier: Vec<Evaluation>, out: &Path) -> Result<()> {
-        for evaluation in earlier {
+        // Only evaluations of Figs. 4–7 count: one scored on Fig. 4 alone
+        // (before issue 25) is scored again.
+        for evaluation in earlier.into_iter().filter(|e| e.figures == "4-7") {
             if !evaluation.plan.is_empty() && evaluation.plan != self.plan.label() {
                 return Err(UsageError::from(InvalidParameter::refused(
                     "--resume",
@@ -116,10 +118,12 @@ impl Search<'_> {
             );
         }
         let per_start = fig4_claims_per_start(&rows, self.plan, &config)?;
+        // Figs. 5–7: the single trajectories at 8000 and 7500 rpm (CPU f64).
+        let singles = super::paper::singles::claims_5_to_7(&config)?;
         let evaluation = Evaluation::new(
             candidate,
             self.plan,
-            &per_start,
+            (&per_start, &singles),
             clock.elapsed().as_secs_f64(),
         );
         self.swept += 1;
@@ -187,11 +191,45 @@ impl EvaluationLog {
                     .with_context(|| format!("cannot write {}", path.display()))?;
             }
         }
-        Ok(EvaluationLog {
+        let mut log = EvaluationLog {
             path,
             file,
             _lock: lock,
-        })
+        };
+        log.declare_split(metadata.len() == 0)?;
+        Ok(log)
+    }
+
+    /// The fit / held-out split, declared before the first candidate as the
+    /// log's first line (`fresh`: the log is empty); a log that declares
+    /// another split, or none (a search of Fig. 4 alone), is refused.
+    fn declare_split(&mut self, fresh: bool) -> Result<()> {
+        let split = SplitLine {
+            split: gearsweep::paper::calibrate::split(),
+        };
+        let path = self.path.clone();
+        if fresh {
+            let line = serde_json::to_string(&split).context("split as JSON")?;
+            writeln!(self.file, "{line}")
+                .and_then(|_| self.file.sync_data())
+                .with_context(|| format!("cannot write {}", path.display()))?;
+            return Ok(());
+        }
+        let text = gearsweep::output::reader::read_text(&path)
+            .with_context(|| format!("cannot read {}", path.display()))?;
+        let declared = text
+            .lines()
+            .next()
+            .and_then(|line| serde_json::from_str::<SplitLine>(line).ok());
+        if declared.as_ref() != Some(&split) {
+            return Err(UsageError::from(InvalidParameter::refused(
+                "--resume",
+                path.display(),
+                "its search declared another fit / held-out split (or none: a search of Fig. 4 alone) on its first line; choose another --out",
+            ))
+            .into());
+        }
+        Ok(())
     }
 
     /// Appends `evaluation` as one JSON line, synced.
@@ -220,6 +258,7 @@ pub(super) fn read_log(path: &Path) -> Result<(Vec<Evaluation>, usize)> {
     for line in text.lines().filter(|l| !l.trim().is_empty()) {
         match serde_json::from_str::<Evaluation>(line) {
             Ok(evaluation) => out.push(evaluation),
+            Err(_) if serde_json::from_str::<SplitLine>(line).is_ok() => {}
             Err(_) => bad += 1,
         }
     }
@@ -465,7 +504,7 @@ fn screening_report(
     }
     let mut md = String::from("# Screening\n\n");
     md.push_str(&format!(
-        "Each candidate is the base configuration with one reading or value changed, scored by the statements table from its own Fig. 4 sweep (3 models, 2000–{} rpm in {} rpm steps, with the LLE{}). {} candidates, {cost:.0} s of sweeps. The losses sum each statement's penalty (0 reproduced, 0.5 same trend, 1 not) over the fit set ({} statements) and over the held-out rest. Cells: ✓ reproduced, ~ same trend, ✗ not reproduced, with our value where it is short{}.\n\nBase: {}.\n\n",
+        "Each candidate is the base configuration with one reading or value changed, scored by the statements table from its own Fig. 4 sweep (3 models, 2000–{} rpm in {} rpm steps, with the LLE{}) and its single trajectories of Figs. 5–7 (8000 and 7500 rpm, CPU f64). {} candidates, {cost:.0} s of sweeps. The losses sum each statement's penalty (0 reproduced, 0.5 same trend, 1 not) over the fit set ({} statements, declared on the first line of evaluations.jsonl) and over the held-out rest. Cells: ✓ reproduced, ~ same trend, ✗ not reproduced, with our value where it is short{}.\n\nBase: {}.\n\n",
         search.plan.speed_max_rpm,
         search.plan.speed_step_rpm,
         if search.plan.starts > 1 {
@@ -474,7 +513,7 @@ fn screening_report(
             String::new()
         },
         columns.len(),
-        FIT_SET.len(),
+        split_sizes().0,
         if search.plan.starts > 1 {
             "; with several initial states, the number of starts that reproduce it and the verdict most reach"
         } else {
@@ -563,7 +602,7 @@ fn report(search: &Search<'_>, baseline: &Evaluation, out: &Path, seconds: f64) 
         .toml(&search.base)
         .map_err(UsageError::from)?;
     let header = format!(
-        "# FITTED by `gearsweep calibrate` to the paper's Fig. 4 statements of the fit set\n# (gearsweep::paper::calibrate::FIT_SET): {}\n# fit loss {:.1} ({} {:.1}), held-out loss {:.1} ({} {:.1}); Fig. 4 sweeps at {} rpm steps.\n",
+        "# FITTED by `gearsweep calibrate` to the paper's Figs. 4-7 statements of the fit set\n# (gearsweep::paper::calibrate::FIT_SET, SINGLES_FIT_SET): {}\n# fit loss {:.1} ({} {:.1}), held-out loss {:.1} ({} {:.1}); Fig. 4 sweeps at {} rpm steps.\n",
         search.name(&best.candidate),
         best.fit_loss,
         search.base_name,
@@ -598,10 +637,10 @@ fn markdown(
     let mut s = String::new();
     s.push_str("# Calibration\n\n");
     s.push_str(&format!(
-        "Readings × values searched, each candidate a Fig. 4 sweep (3 models, 2000–{} rpm in {} rpm steps, with the LLE) scored by the statements table. Fit set ({} statements, `gearsweep::paper::calibrate::FIT_SET`): the traditional and compared models' landmarks and the relations between them; held out: the rest of what the Fig. 4 sweep measures. Loss per statement: 0 reproduced, 0.5 same trend, 1 not reproduced. {} candidates, {:.0} s of sweeps.\n\n",
+        "Readings × values searched, each candidate a Fig. 4 sweep (3 models, 2000–{} rpm in {} rpm steps, with the LLE) and the single trajectories of Figs. 5–7 (8000 and 7500 rpm, CPU f64), scored by the statements table. Fit set ({} statements, `gearsweep::paper::calibrate::FIT_SET` and `SINGLES_FIT_SET`, declared on the first line of evaluations.jsonl before the first candidate): the traditional and compared models' landmarks and the relations between them, the traditional and compared models at 8000 rpm and the fractal-dimension study of Fig. 6; held out: the improved model and friction, Fig. 7's roughness study and conclusion 3. Loss per statement: 0 reproduced, 0.5 same trend, 1 not reproduced. {} candidates, {:.0} s of sweeps.\n\n",
         search.plan.speed_max_rpm,
         search.plan.speed_step_rpm,
-        FIT_SET.len(),
+        split_sizes().0,
         ranked.len(),
         cost
     ));

@@ -53,6 +53,56 @@ pub fn is_fit(id: &str) -> bool {
     FIT_SET.contains(&id)
 }
 
+/// The Figs. 5–7 statements a search fits now that every candidate also
+/// runs the single trajectories (issue 25): the traditional and compared
+/// models at 8000 rpm and the fractal-dimension study of Fig. 6, as the
+/// Fig. 4 fit set holds the traditional and compared landmarks. Held out:
+/// friction at 8000 rpm (Fig. 5's improved model), the roughness study of
+/// Fig. 7 and conclusion 3.
+pub const SINGLES_FIT_SET: &[&str] = &[
+    "fig5.traditional_quasi_periodic",
+    "fig5.compared_more_dispersed",
+    "fig5.traditional_alpha_constant",
+    "fig6.dte_amplitude",
+    "fig6.alpha_amplitude",
+    "fig6.poincare_disperse",
+];
+
+/// Whether statement `id` is in the search's fit set, Figs. 4–7.
+pub fn is_fit_any(id: &str) -> bool {
+    is_fit(id) || SINGLES_FIT_SET.contains(&id)
+}
+
+/// The fit / held-out split of a search over Figs. 4–7, declared before its
+/// first candidate as the first line of its evaluations.jsonl.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Split {
+    /// Which figures every candidate runs: "4-7".
+    pub figures: String,
+    pub fit: Vec<String>,
+    pub held_out: Vec<String>,
+}
+
+/// The first line of a search's evaluations.jsonl.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SplitLine {
+    pub split: Split,
+}
+
+/// The split of every statement of the table into fit and held out.
+pub fn split() -> Split {
+    let (fit, held_out): (Vec<&str>, Vec<&str>) = super::statements::STATEMENTS
+        .iter()
+        .map(|s| s.id)
+        .partition(|id| is_fit_any(id));
+    Split {
+        figures: "4-7".to_string(),
+        fit: fit.into_iter().map(String::from).collect(),
+        held_out: held_out.into_iter().map(String::from).collect(),
+    }
+}
+
 /// Where statement `id` stands in the calibration: "fit", "held out" (a
 /// Fig. 4 statement outside the fit set) or "not scored" (the calibration
 /// runs the Fig. 4 sweep only: Figs. 5–7 and what rests on them).
@@ -440,6 +490,10 @@ pub struct Evaluation {
     pub speed_max_rpm: f64,
     /// Wall time of its sweep, s.
     pub seconds: f64,
+    /// The figures it was scored on: "4-7" (Fig. 4's sweep and the single
+    /// trajectories of Figs. 5–7), "4" in logs written before (empty).
+    #[serde(default)]
+    pub figures: String,
 }
 
 fn one() -> u32 {
@@ -472,11 +526,13 @@ pub fn fig4_claims_per_start(
 }
 
 impl Evaluation {
-    /// The evaluation of `candidate` from the claims of each of its starts.
+    /// The evaluation of `candidate` from the claims of each of its starts
+    /// and those of its single trajectories (`singles`, Figs. 5–7: one run
+    /// each; empty: Fig. 4 only).
     pub fn new(
         candidate: Candidate,
         plan: Fig4Plan,
-        per_start: &[Vec<Claim>],
+        (per_start, singles): (&[Vec<Claim>], &[Claim]),
         seconds: f64,
     ) -> Evaluation {
         let mut statements: Vec<StatementScore> = Vec::new();
@@ -499,6 +555,16 @@ impl Evaluation {
                 entry.counts[verdict_slot(claim.verdict)] += 1;
             }
         }
+        for claim in singles {
+            let mut counts = [0; 3];
+            counts[verdict_slot(claim.verdict)] = 1;
+            statements.push(StatementScore {
+                id: claim.id.clone(),
+                fit: is_fit_any(&claim.id),
+                ours: vec![claim.ours.clone()],
+                counts,
+            });
+        }
         let loss = |fit: bool| -> f64 {
             statements
                 .iter()
@@ -520,6 +586,7 @@ impl Evaluation {
             speed_max_rpm: plan.speed_max_rpm,
             statements,
             seconds,
+            figures: if singles.is_empty() { "4" } else { "4-7" }.to_string(),
         }
     }
 
@@ -537,11 +604,11 @@ fn verdict_slot(verdict: Verdict) -> usize {
     }
 }
 
-/// Statements of the Fig. 4 sweep: how many are fitted and held out.
+/// Statements a search scores (Figs. 4–7, [`split`]): how many are fitted
+/// and held out.
 pub fn split_sizes() -> (usize, usize) {
-    let all: Vec<&str> = statements_of(Source::Fig4).map(|s| s.id).collect();
-    let fit = all.iter().filter(|id| is_fit(id)).count();
-    (fit, all.len() - fit)
+    let s = split();
+    (s.fit.len(), s.held_out.len())
 }
 
 /// "✓", "~" or "✗" for reproduced, the same trend, not reproduced.
@@ -619,8 +686,34 @@ mod tests {
             assert!(fig4.contains(id), "{id} is not a Fig. 4 statement");
         }
         let (fit, held) = split_sizes();
-        assert_eq!(fit, FIT_SET.len());
+        assert_eq!(fit, FIT_SET.len() + SINGLES_FIT_SET.len());
         assert!(held >= 5, "{held} held out");
+    }
+
+    #[test]
+    fn the_split_covers_every_statement_once_and_holds_out_friction_and_fig7() {
+        let split = split();
+        let all: Vec<&str> = super::super::statements::STATEMENTS
+            .iter()
+            .map(|s| s.id)
+            .collect();
+        assert_eq!(split.fit.len() + split.held_out.len(), all.len());
+        for id in SINGLES_FIT_SET {
+            assert!(split.fit.iter().any(|f| f == id), "{id}");
+        }
+        for id in [
+            "fig5.improved_multi_period",
+            "fig7.lle",
+            "conclusion3.roughness_matters_more",
+            "fig4.onset.improved",
+        ] {
+            assert!(split.held_out.iter().any(|h| h == id), "{id}");
+        }
+        // Each Figs. 5–7 statement the search fits is a statement of those figures.
+        for id in SINGLES_FIT_SET {
+            let source = super::super::statements::statement(id).map(|s| s.measure.source());
+            assert!(matches!(source, Some(Source::Fig5 | Source::Fig6)), "{id}");
+        }
     }
 
     #[test]

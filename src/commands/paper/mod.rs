@@ -12,7 +12,7 @@ mod fig4;
 mod fingerprints;
 mod report;
 mod sensitivity;
-mod singles;
+pub(crate) mod singles;
 
 use gearsweep::output::plot::write_text;
 use std::collections::BTreeMap;

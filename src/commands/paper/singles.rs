@@ -149,15 +149,7 @@ fn measured(runs: &[Single]) -> Vec<SingleRun> {
 /// Fig. 5: the three models at 8000 rpm.
 pub(super) fn fig5(out: &Path, base: &Config, style: &FigureStyle) -> Result<Vec<Claim>> {
     outln!("  Fig. 5: the three models at {FIG5_SPEED_RPM} rpm (CPU reference)");
-    let runs: Vec<Single> = MODELS
-        .iter()
-        .map(|&m| {
-            let mut c = base.clone();
-            c.run.model = m;
-            c.run.speed_rpm = FIG5_SPEED_RPM;
-            single(m.name(), c)
-        })
-        .collect::<Result<_>>()?;
+    let runs = fig5_runs(base)?;
     let title = format!(
         "the three models at {FIG5_SPEED_RPM} rpm, {}, {} + {} cycles",
         gearsweep::output::run_plot::surface(&runs[0].config),
@@ -167,6 +159,50 @@ pub(super) fn fig5(out: &Path, base: &Config, style: &FigureStyle) -> Result<Vec
     let legend = |c: &Config| format!("{} model", c.run.model.name());
     write_singles(&out.join("fig5"), "fig5", &runs, (&title, legend), style)?;
     Ok(claims(&Evidence::Fig5(&measured(&runs)))?)
+}
+
+/// The runs of Fig. 5: the three models at 8000 rpm.
+fn fig5_runs(base: &Config) -> Result<Vec<Single>> {
+    MODELS
+        .iter()
+        .map(|&m| {
+            let mut c = base.clone();
+            c.run.model = m;
+            c.run.speed_rpm = FIG5_SPEED_RPM;
+            single(m.name(), c)
+        })
+        .collect()
+}
+
+/// The runs of Fig. 6: D = 1.1, 1.5, 1.9 at Ra 0.8 µm.
+fn fig6_runs(base: &Config) -> Result<Vec<Single>> {
+    FIG67
+        .fig6_dims
+        .iter()
+        .map(|&d| single(&label("d", d), fig67_config(base, FIG67.fig6_ra_um, d)))
+        .collect()
+}
+
+/// The runs of Fig. 7: Ra = 0.8, 1.6, 3.2 µm at D 1.1.
+fn fig7_runs(base: &Config) -> Result<Vec<Single>> {
+    FIG67
+        .fig7_ras_um
+        .iter()
+        .map(|&ra| single(&label("ra", ra), fig67_config(base, ra, FIG67.fig7_dim)))
+        .collect()
+}
+
+/// The claims of Figs. 5–7 and conclusion 3 from their single runs over
+/// `base`, nothing written: what `calibrate` scores per candidate beside
+/// its Fig. 4 sweep (the same runs and rule as `paper --fig 5/6/7`).
+pub(crate) fn claims_5_to_7(base: &Config) -> Result<Vec<Claim>> {
+    let mut all = claims(&Evidence::Fig5(&measured(&fig5_runs(base)?)))?;
+    let dims = measured(&fig6_runs(base)?);
+    let ras = measured(&fig7_runs(base)?);
+    all.extend(claims(&Evidence::Fig6(&dims))?);
+    all.extend(claims(&Evidence::Fig7(&ras))?);
+    all.extend(conclusion3(&dims, &ras)?);
+    Ok(all)
 }
 
 /// The configuration of Figs. 6 and 7 over `base`: b0 = 10 µm, T_M = 30 N m,
@@ -213,11 +249,7 @@ pub(super) fn fig6(
         "  Fig. 6: D = {d0}, {d1}, {d2} at {} rpm (CPU reference)",
         FIG67.speed_rpm
     );
-    let runs: Vec<Single> = FIG67
-        .fig6_dims
-        .iter()
-        .map(|&d| single(&label("d", d), fig67_config(base, FIG67.fig6_ra_um, d)))
-        .collect::<Result<_>>()?;
+    let runs = fig6_runs(base)?;
     let title = study_title(
         &runs[0].config,
         &format!("D = {d0}, {d1}, {d2}, Ra {} µm", FIG67.fig6_ra_um),
@@ -240,11 +272,7 @@ pub(super) fn fig7(
         "  Fig. 7: Ra = {r0}, {r1}, {r2} µm at {} rpm (CPU reference)",
         FIG67.speed_rpm
     );
-    let runs: Vec<Single> = FIG67
-        .fig7_ras_um
-        .iter()
-        .map(|&ra| single(&label("ra", ra), fig67_config(base, ra, FIG67.fig7_dim)))
-        .collect::<Result<_>>()?;
+    let runs = fig7_runs(base)?;
     let title = study_title(
         &runs[0].config,
         &format!("Ra = {r0}, {r1}, {r2} µm, D {}", FIG67.fig7_dim),
