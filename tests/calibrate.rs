@@ -49,6 +49,8 @@ fn a_tiny_search_writes_its_evaluations_and_resumes_without_rerunning() {
     assert!(lines >= 3, "{lines} evaluations");
     let best = std::fs::read_to_string(out.join("best.toml")).expect("best.toml");
     assert!(best.starts_with("# FITTED"), "{best}");
+    // A search over A_e leaves Table 1 as printed, and the header says so.
+    assert!(best.contains("# Table 1: as printed."), "{best}");
     let report = std::fs::read_to_string(out.join("CALIBRATION.md")).expect("md");
     assert!(
         report.contains("| fig4.onset.traditional | fit |"),

@@ -159,6 +159,7 @@ fn edition(args: &PaperArgs) -> Result<report::Edition> {
         baseline,
         calibration,
         subspace: String::new(),
+        table1: String::new(),
     })
 }
 
@@ -173,6 +174,7 @@ pub fn run(args: &PaperArgs) -> Result<()> {
         crate::commands::out::errln!("notice: {notice}");
     }
     edition.subspace = report::subspace(&base);
+    edition.table1 = report::table1(&base);
     let out: PathBuf = args.out.clone();
     std::fs::create_dir_all(&out).with_context(|| format!("cannot create {}", out.display()))?;
     outln!(

@@ -56,6 +56,22 @@ pub(super) struct Edition {
     pub calibration: String,
     /// Where the runs start and how the shadow starts ([`subspace`]).
     pub subspace: String,
+    /// Whether the configuration keeps Table 1 ([`table1`]).
+    pub table1: String,
+}
+
+/// The report's sentence on Table 1: none when the configuration keeps its
+/// printed values, else the "contradicts Table 1" label
+/// (gearsweep::paper::table1).
+pub(super) fn table1(config: &gearsweep::model::Config) -> String {
+    if gearsweep::paper::table1::departures(config).is_empty() {
+        String::new()
+    } else {
+        format!(
+            "**Table 1:** {}. ",
+            gearsweep::paper::table1::provenance_label(config)
+        )
+    }
 }
 
 /// The report's sentence on the symmetric subspace: the `[start]` offsets
@@ -105,8 +121,9 @@ fn provenance(edition: &Edition) -> String {
             edition.subspace
         ),
         Some((name, fitted)) => format!(
-            "Every value comes from `{name}` over the defaults of docs/MODEL.md; nothing is tuned per figure. {}{}{}",
+            "Every value comes from `{name}` over the defaults of docs/MODEL.md; nothing is tuned per figure. {}{}{}{}",
             edition.subspace,
+            edition.table1,
             if *fitted {
                 "That configuration is **FITTED**: `gearsweep calibrate` chose it for its score on the fit set of the Fig. 4 statements (its header says how), so a reproduced *fit* statement shows only that the fit worked; the *held-out* statements are the prediction, and *not scored* ones (Figs. 5–7) were never seen by the search. "
             } else {
@@ -318,6 +335,17 @@ fn runtime_table(runtimes: &Runtimes) -> String {
 mod tests {
     use super::*;
     use gearsweep::paper::statements::Kind;
+
+    #[test]
+    fn a_configuration_off_table_1_is_labelled_in_the_report() {
+        let mut config = gearsweep::model::Config::default();
+        assert_eq!(table1(&config), "");
+        config.gear.inertia_2_kg_m2 = 0.002;
+        assert_eq!(
+            table1(&config),
+            "**Table 1:** contradicts Table 1: gear.inertia_2_kg_m2 = 0.002 (printed 0.1 kg m²). "
+        );
+    }
 
     fn claim(id: &str, figure: &str, ours: &str, verdict: Verdict) -> Claim {
         Claim {
