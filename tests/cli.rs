@@ -961,6 +961,46 @@ fn a_value_off_table_1_is_labelled_in_the_provenance_and_the_disc_check_warns() 
         table1[1],
         "contradicts Table 1: gear.mass_1_kg = 1.75 (printed 1 kg), gear.mass_2_kg = 1.75 (printed 1 kg)"
     );
+    // A sweep over a Table 1 value says so, and logs its notices in the
+    // record: two disc warnings and the label.
+    let sweep = dir.join("sweep.mcap");
+    let run = gearsweep(&[
+        "sweep",
+        "--backend",
+        "cpu",
+        "--check",
+        "0",
+        "--transient",
+        "10",
+        "--cycles",
+        "8",
+        "--axis",
+        "gear.mass_1_kg=1,2",
+        "--out",
+        sweep.to_str().expect("utf-8"),
+    ]);
+    assert!(run.status.success(), "{}", text(&run));
+    let bytes = std::fs::read(&sweep).expect("sweep file");
+    let logged: Vec<String> = mcap::MessageStream::new(&bytes)
+        .expect("mcap")
+        .filter_map(|m| m.ok())
+        .filter(|m| m.channel.topic == "/log")
+        .map(|m| String::from_utf8_lossy(&m.data).to_string())
+        .collect();
+    assert_eq!(
+        logged
+            .iter()
+            .filter(|l| l.contains("not a solid disc"))
+            .count(),
+        2,
+        "{logged:?}"
+    );
+    let inspected = gearsweep(&["inspect", "--json", sweep.to_str().expect("utf-8")]);
+    let doc: Value = serde_json::from_slice(&inspected.stdout).expect("json");
+    assert_eq!(
+        doc["metadata"]["provenance"]["table1"],
+        "contradicts Table 1: swept gear.mass_1_kg"
+    );
 }
 
 /// Channels and message counts as the JavaScript reader lists them.

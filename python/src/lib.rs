@@ -254,9 +254,11 @@ fn simulate<'py>(
         true => raise(setup::Failure::Input(e.to_string())),
         false => GearsweepError::new_err(e.to_string()),
     })?;
-    let run = py
+    let mut run = py
         .detach(|| job.integrate())
         .map_err(|e| GearsweepError::new_err(e.to_string()))?;
+    // As `gearsweep simulate`: the Table 1 label in the provenance.
+    run.table1 = gearsweep::paper::table1::provenance_label(&run.config);
     let (config, trajectory, lle) = (&run.config, &run.trajectory, run.lyapunov);
     let precision = run.precision.name();
     let summary: &Summary = &run.summary;

@@ -316,6 +316,18 @@ pub fn sweep(
         limits: Default::default(),
     })
     .map_err(job_failure)?;
+    // As `gearsweep sweep`: the Table 1 label in the provenance, its
+    // notices logged with the backend's.
+    let mut job = job;
+    let swept: Vec<&str> = job
+        .sweep
+        .grid
+        .swept_axes()
+        .iter()
+        .map(|a| a.key.name)
+        .collect();
+    job.table1 = gearsweep::paper::table1::sweep_label(&job.sweep.base, &swept);
+    job.notices = gearsweep::paper::table1::notices(&job.sweep.base);
     let backend_name = request.backend.clone();
     with_backend(&backend_name, |backend, notice| {
         run_opened(py, job, backend, notice, progress)
@@ -346,7 +358,7 @@ fn run_opened(
         plan: sweep.plan,
         period_limit: sweep.base.analysis.period_limit,
         rows: Vec::with_capacity(sweep.selection.len() as usize),
-        notices: notice.iter().cloned().collect(),
+        notices: notice.iter().chain(&job.notices).cloned().collect(),
         computed_on: info,
         poll: Poll {
             progress,

@@ -227,14 +227,12 @@ pub fn run(args: &SweepArgs) -> Result<()> {
     let (mut backend, notice) = open_backend_in(args.backend, args.precision)?;
     let info = backend.info();
     print_header(&job, &info, args);
-    // The Table 1 notices are printed and logged in the record with the
+    // The Table 1 notices, printed and logged in the record after the
     // backend's.
-    let mut notices: Vec<String> = notice.into_iter().collect();
-    for text in gearsweep::paper::table1::notices(&job.sweep.base) {
+    job.notices = gearsweep::paper::table1::notices(&job.sweep.base);
+    for text in &job.notices {
         errln!("notice: {text}");
-        notices.push(text);
     }
-    let notice = (!notices.is_empty()).then(|| notices.join("; "));
     let sweep = job.sweep.clone();
     // Ctrl-C and SIGTERM from here on: drop the chunk in flight, keep what is done.
     let _saving = Saving::begin("dropping the chunk in flight, saving the completed members");

@@ -226,6 +226,9 @@ pub struct SweepJob {
     /// The provenance's Table 1 label (gearsweep::paper::table1), set by
     /// the caller; empty: not written.
     pub table1: String,
+    /// The caller's notices about the configuration (Table 1's), logged in
+    /// the record after the backend's, one line each.
+    pub notices: Vec<String>,
 }
 
 impl SweepJob {
@@ -302,6 +305,7 @@ impl SweepJob {
             compression: spec.compression,
             limits: spec.limits,
             table1: String::new(),
+            notices: Vec::new(),
         })
     }
 
@@ -578,6 +582,9 @@ impl SweepJob {
         )?;
         if let Some(notice) = notice {
             record.log(LogLevel::Warning, notice.to_string())?;
+        }
+        for notice in &self.notices {
+            record.log(LogLevel::Warning, notice.clone())?;
         }
         Ok(record)
     }

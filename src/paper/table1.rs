@@ -242,6 +242,11 @@ mod tests {
         assert!(notices(&config)
             .last()
             .is_some_and(|n| n.starts_with("contradicts Table 1")));
+        assert_eq!(
+            notices(&config).len(),
+            1,
+            "the label alone: the disc check passes"
+        );
         let swept = sweep_label(&Config::default(), &["gear.mass_1_kg", "run.speed_rpm"]);
         assert_eq!(swept, "contradicts Table 1: swept gear.mass_1_kg");
         assert_eq!(

@@ -74,6 +74,7 @@ pub(super) fn fig4(settings: &Fig4Settings<'_>, backend: &mut dyn Backend) -> Re
     })
     .map_err(job_error)?;
     job.table1 = gearsweep::paper::table1::provenance_label(&job.sweep.base);
+    job.notices = gearsweep::paper::table1::notices(&job.sweep.base);
     let sweep = job.sweep.clone();
     let info = backend.info();
     outln!(
