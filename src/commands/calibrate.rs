@@ -376,7 +376,7 @@ fn announce(args: &CalibrateArgs, space: &Space, screened: usize, adapter: &str)
         )
     };
     outln!(
-        "gearsweep calibrate: {what}; each candidate a Fig. 4 sweep at {} rpm steps{} on {adapter}; fit on {fit} statements, {held} held out",
+        "gearsweep calibrate: {what}; each candidate a Fig. 4 sweep at {} rpm steps{} on {adapter} and the single trajectories of Figs. 5–7 (CPU f64); fit on {fit} statements, {held} held out (the split is the first line of evaluations.jsonl)",
         args.speed_step,
         if args.initial > 1 {
             format!(" from {} initial states per speed", args.initial)
