@@ -952,6 +952,141 @@ fn inspect_summarises_a_file_and_reports_truncation_and_corruption() {
     assert!(String::from_utf8_lossy(&bad.stdout).contains("TRUNCATED OR CORRUPT"));
 }
 
+#[test]
+fn inspect_rederives_a_sweep_files_classes_as_the_sweep_recorded_them() {
+    // The same build's rule on the same records: no member moves, and the
+    // tallies count every member (a file from an older rule would list the
+    // moves; results/maps/README.md).
+    let dir = scratch("inspect-classes");
+    let sweep = dir.join("sweep.mcap");
+    let output = gearsweep(&[
+        "sweep",
+        "--backend",
+        "cpu",
+        "--check",
+        "0",
+        "--transient",
+        "200",
+        "--cycles",
+        "60",
+        "--lyapunov",
+        "--speed",
+        "2100,3000,8000",
+        "--out",
+        sweep.to_str().expect("utf-8"),
+    ]);
+    assert!(output.status.success(), "{}", text(&output));
+    let inspected = gearsweep(&["inspect", "--json", sweep.to_str().expect("utf-8")]);
+    assert!(inspected.status.success(), "{}", text(&inspected));
+    let doc: Value = serde_json::from_slice(&inspected.stdout).expect("json");
+    let classes = &doc["classes"];
+    assert_eq!(classes["moved"], 0, "{classes}");
+    assert_eq!(classes["recorded"], classes["rederived"], "{classes}");
+    let members: u64 = classes["recorded"]
+        .as_object()
+        .expect("tally")
+        .values()
+        .map(|n| n.as_u64().expect("count"))
+        .sum();
+    assert_eq!(members, 3, "{classes}");
+    // A run file has no member classes.
+    let run = dir.join("run.mcap");
+    let simulated = gearsweep(&[
+        "simulate",
+        "--transient",
+        "10",
+        "--cycles",
+        "10",
+        "--out",
+        run.to_str().expect("utf-8"),
+    ]);
+    assert!(simulated.status.success(), "{}", text(&simulated));
+    let inspected = gearsweep(&["inspect", "--json", run.to_str().expect("utf-8")]);
+    let doc: Value = serde_json::from_slice(&inspected.stdout).expect("json");
+    assert!(doc.get("classes").is_none(), "{doc}");
+}
+
+#[test]
+fn a_value_off_table_1_is_labelled_in_the_provenance_and_the_disc_check_warns() {
+    let dir = scratch("table1");
+    let config = dir.join("heavier.toml");
+    std::fs::write(&config, "[gear]\nmass_1_kg = 1.75\nmass_2_kg = 1.75\n").expect("config");
+    let mut table1 = Vec::new();
+    for (name, extra) in [("printed", None), ("heavier", Some(&config))] {
+        let out = dir.join(format!("{name}.mcap"));
+        let mut args = vec![
+            "simulate",
+            "--transient",
+            "10",
+            "--cycles",
+            "10",
+            "--out",
+            out.to_str().expect("utf-8"),
+        ];
+        if let Some(path) = extra {
+            args.extend(["--config", path.to_str().expect("utf-8")]);
+        }
+        let run = gearsweep(&args);
+        assert!(run.status.success(), "{}", text(&run));
+        let stderr = String::from_utf8_lossy(&run.stderr).to_string();
+        // Table 1's J is 55.6 × ½ m r² at 1 kg, 31.7 × at 1.75 kg.
+        assert!(stderr.contains("not a solid disc: gear 1"), "{stderr}");
+        let inspected = gearsweep(&["inspect", "--json", out.to_str().expect("utf-8")]);
+        let doc: Value = serde_json::from_slice(&inspected.stdout).expect("json");
+        table1.push(doc["metadata"]["provenance"]["table1"].clone());
+        assert_eq!(
+            stderr.contains("notice: contradicts Table 1"),
+            extra.is_some(),
+            "{stderr}"
+        );
+    }
+    assert_eq!(table1[0], "as printed");
+    assert_eq!(
+        table1[1],
+        "contradicts Table 1: gear.mass_1_kg = 1.75 (printed 1 kg), gear.mass_2_kg = 1.75 (printed 1 kg)"
+    );
+    // A sweep over a Table 1 value says so, and logs its notices in the
+    // record: two disc warnings and the label.
+    let sweep = dir.join("sweep.mcap");
+    let run = gearsweep(&[
+        "sweep",
+        "--backend",
+        "cpu",
+        "--check",
+        "0",
+        "--transient",
+        "10",
+        "--cycles",
+        "8",
+        "--axis",
+        "gear.mass_1_kg=1,2",
+        "--out",
+        sweep.to_str().expect("utf-8"),
+    ]);
+    assert!(run.status.success(), "{}", text(&run));
+    let bytes = std::fs::read(&sweep).expect("sweep file");
+    let logged: Vec<String> = mcap::MessageStream::new(&bytes)
+        .expect("mcap")
+        .filter_map(|m| m.ok())
+        .filter(|m| m.channel.topic == "/log")
+        .map(|m| String::from_utf8_lossy(&m.data).to_string())
+        .collect();
+    assert_eq!(
+        logged
+            .iter()
+            .filter(|l| l.contains("not a solid disc"))
+            .count(),
+        2,
+        "{logged:?}"
+    );
+    let inspected = gearsweep(&["inspect", "--json", sweep.to_str().expect("utf-8")]);
+    let doc: Value = serde_json::from_slice(&inspected.stdout).expect("json");
+    assert_eq!(
+        doc["metadata"]["provenance"]["table1"],
+        "contradicts Table 1: swept gear.mass_1_kg"
+    );
+}
+
 /// Channels and message counts as the JavaScript reader lists them.
 fn javascript_counts(json: &Value) -> std::collections::BTreeMap<String, f64> {
     json["channels"]

@@ -298,6 +298,7 @@ fn record(
         precision: info.precision,
         start_time,
         end_time: gearsweep::output::run_file::now_utc(),
+        table1: String::new(),
     };
     let written = gearsweep::output::orbit_file::write_orbits(
         out,

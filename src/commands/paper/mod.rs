@@ -9,9 +9,10 @@
 //! and writes the files, on one backend selected once.
 
 mod fig4;
+mod fingerprints;
 mod report;
 mod sensitivity;
-mod singles;
+pub(crate) mod singles;
 
 use gearsweep::output::plot::write_text;
 use std::collections::BTreeMap;
@@ -158,6 +159,7 @@ fn edition(args: &PaperArgs) -> Result<report::Edition> {
         baseline,
         calibration,
         subspace: String::new(),
+        table1: String::new(),
     })
 }
 
@@ -168,7 +170,11 @@ pub fn run(args: &PaperArgs) -> Result<()> {
     let style = args.figures.style()?;
     let base = crate::cli::load_config(args.config.as_deref())?;
     base.validate().map_err(UsageError::from)?;
+    for notice in gearsweep::paper::table1::notices(&base) {
+        crate::commands::out::errln!("notice: {notice}");
+    }
     edition.subspace = report::subspace(&base);
+    edition.table1 = report::table1(&base);
     let out: PathBuf = args.out.clone();
     std::fs::create_dir_all(&out).with_context(|| format!("cannot create {}", out.display()))?;
     outln!(
@@ -226,6 +232,16 @@ pub fn run(args: &PaperArgs) -> Result<()> {
     } else {
         String::new()
     };
+    // The fingerprints: their own single runs at Figs. 5 and 6's
+    // conditions, with either figure (REPRODUCTION.md with all).
+    let fingerprints_text = if figures.iter().any(|f| *f == 5 || *f == 6) {
+        let clock = Instant::now();
+        let text = fingerprints::fingerprints(&base)?;
+        seconds.insert("fingerprints".to_string(), clock.elapsed().as_secs_f64());
+        text
+    } else {
+        String::new()
+    };
     seconds.insert("total".to_string(), total.elapsed().as_secs_f64());
     write_text(
         &out.join("numbers.json"),
@@ -234,6 +250,7 @@ pub fn run(args: &PaperArgs) -> Result<()> {
     let runtimes = report::update_runtimes(&out, &backend_name, &seconds)?;
     if all {
         let text = report::report(&claims, &runtimes, &backend_name, args.speed_step, &edition)
+            + &fingerprints_text
             + &sensitivity_text;
         write_text(&out.join("REPRODUCTION.md"), &text)?;
     }
