@@ -10,6 +10,7 @@
 
 mod fig4;
 mod fingerprints;
+mod orbits;
 mod report;
 mod sensitivity;
 pub(crate) mod singles;
@@ -242,6 +243,16 @@ pub fn run(args: &PaperArgs) -> Result<()> {
     } else {
         String::new()
     };
+    // The period-1 orbits' column (REPRODUCTION.md with all, the defaults'
+    // edition): a continuation of each model over Fig. 4's range, CPU.
+    let orbit_column = if all && edition.baseline.is_none() {
+        let clock = Instant::now();
+        let column = orbits::orbit_column(&base, (2000.0, 15000.0))?;
+        seconds.insert("orbits".to_string(), clock.elapsed().as_secs_f64());
+        column
+    } else {
+        Default::default()
+    };
     seconds.insert("total".to_string(), total.elapsed().as_secs_f64());
     write_text(
         &out.join("numbers.json"),
@@ -249,8 +260,14 @@ pub fn run(args: &PaperArgs) -> Result<()> {
     )?;
     let runtimes = report::update_runtimes(&out, &backend_name, &seconds)?;
     if all {
-        let text = report::report(&claims, &runtimes, &backend_name, args.speed_step, &edition)
-            + &fingerprints_text
+        let text = report::report(
+            &claims,
+            &runtimes,
+            &backend_name,
+            args.speed_step,
+            &edition,
+            &orbit_column,
+        ) + &fingerprints_text
             + &sensitivity_text;
         write_text(&out.join("REPRODUCTION.md"), &text)?;
     }

@@ -145,6 +145,7 @@ pub(super) fn report(
     backend: &str,
     speed_step: f64,
     edition: &Edition,
+    orbit_column: &std::collections::BTreeMap<String, String>,
 ) -> String {
     let mut s = String::new();
     s.push_str("# Reproducing Yu, Wang & Ren: what `gearsweep paper` finds\n\n");
@@ -168,7 +169,7 @@ Speeds count as reproduced within two speed steps; chaos means an LLE above {} p
     ));
     let table = |title: &str, filter: &dyn Fn(&Claim) -> bool| match &edition.baseline {
         Some(baseline) => two_columns(title, claims, baseline, &edition.heading(), filter),
-        None => section(title, claims, filter),
+        None => section(title, claims, filter, orbit_column),
     };
     s.push_str(&table(
         "The paper's quantitative statements",
@@ -203,9 +204,25 @@ Speeds count as reproduced within two speed steps; chaos means an LLE above {} p
     s
 }
 
-/// One table of the claims that `filter` keeps, numbered from 1.
-fn section(title: &str, claims: &[Claim], filter: &dyn Fn(&Claim) -> bool) -> String {
-    let mut t = format!("## {title}\n\n| # | statement | paper | ours | verdict | why it differs |\n|---|---|---|---|---|---|\n");
+/// One table of the claims that `filter` keeps, numbered from 1; with
+/// `orbit_column`, a last column of what the period-1 orbits say (issue 24).
+fn section(
+    title: &str,
+    claims: &[Claim],
+    filter: &dyn Fn(&Claim) -> bool,
+    orbit_column: &std::collections::BTreeMap<String, String>,
+) -> String {
+    let with_orbits = claims
+        .iter()
+        .filter(|c| filter(c))
+        .any(|c| orbit_column.contains_key(&c.id));
+    let mut t =
+        format!("## {title}\n\n| # | statement | paper | ours | verdict | why it differs |");
+    t.push_str(if with_orbits {
+        " the period-1 orbit, continued |\n|---|---|---|---|---|---|---|\n"
+    } else {
+        "\n|---|---|---|---|---|---|\n"
+    });
     for (n, c) in claims.iter().filter(|c| filter(c)).enumerate() {
         let place = if is_conclusion(c) {
             c.figure.clone()
@@ -213,7 +230,7 @@ fn section(title: &str, claims: &[Claim], filter: &dyn Fn(&Claim) -> bool) -> St
             format!("Fig. {}", c.figure)
         };
         t.push_str(&format!(
-            "| {} | {} ({place}) | {} | {} | **{}** | {} |\n",
+            "| {} | {} ({place}) | {} | {} | **{}** | {} |",
             n + 1,
             c.statement,
             c.paper,
@@ -221,6 +238,11 @@ fn section(title: &str, claims: &[Claim], filter: &dyn Fn(&Claim) -> bool) -> St
             c.verdict.text(),
             c.reason
         ));
+        if with_orbits {
+            let said = orbit_column.get(&c.id).map_or("", String::as_str);
+            t.push_str(&format!(" {said} |"));
+        }
+        t.push('\n');
     }
     t.push('\n');
     t
