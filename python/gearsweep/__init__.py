@@ -679,7 +679,12 @@ def orbits(speeds, model="improved", config=None, *, periods=(1,), tolerance=1e-
     with `switch=True` also the period-2n branches past each located period
     doubling, each with its `origin`); and
     `largest`, a numpy array of the largest |μ| per row (NaN where no orbit
-    converged). An orbit whose Newton iteration did not converge has
+    converged); with `continue_range`, `branch_arrays`: per branch (in the
+    order of `branches`) its `model`, `period`, `direction` and numpy arrays
+    along its points — `speed_rpm`, `largest` (|μ|, NaN without
+    multipliers), `stable` (bool), `surface_gap_um` and `back_gap_um` (the
+    orbit's smallest tooth-surface and back gaps, NaN where not computed) —
+    ready to plot a bifurcation diagram of the branches. An orbit whose Newton iteration did not converge has
     `converged` False and is never called found (docs/MODEL.md, "Periodic
     orbits and their stability")."""
     config_json, config_path = _config_args(config)
@@ -696,7 +701,36 @@ def orbits(speeds, model="improved", config=None, *, periods=(1,), tolerance=1e-
         if r["orbit"] and r["orbit"]["converged"] and r["orbit"]["floquet"] else math.nan
         for r in report["rows"]
     ])
+    if "branches" in report:
+        report["branch_arrays"] = [_branch_arrays(b) for b in report["branches"]]
     return report
+
+
+def _branch_arrays(branch):
+    points = branch["points"]
+
+    def column(get):
+        return np.array([get(p) for p in points], dtype=float)
+
+    def largest(p):
+        return p["floquet"]["largest"] if p.get("floquet") else math.nan
+
+    # As the library's Contacts::surface_gap_um and back_gap_um: min(q − b1)
+    # and q + b1 at its smallest, µm (negative where that contact is made).
+    def gap(p, key, side, sign):
+        c = p.get("contacts")
+        return sign * c[key][side] if c else math.nan
+
+    return {
+        "model": branch["model"],
+        "period": branch["period"],
+        "direction": branch["direction"],
+        "speed_rpm": column(lambda p: p["speed_rpm"]),
+        "largest": column(largest),
+        "stable": np.array([bool(p["floquet"]["stable"]) if p.get("floquet") else False for p in points]),
+        "surface_gap_um": column(lambda p: gap(p, "surface_um", 0, 1.0)),
+        "back_gap_um": column(lambda p: gap(p, "back_um", 1, -1.0)),
+    }
 
 
 def read(path):

@@ -398,6 +398,16 @@ def test_orbits_continue_a_branch_as_the_cli_does():
     assert any(b["period"] == 2 and b["origin"] for b in switched["branches"])
     up = [b for b in report["branches"] if b["direction"] == 1][0]
     assert any(e["kind"].startswith("period doubling") for e in up["events"])
+    # The branches as numpy arrays, point for point.
+    arrays = report["branch_arrays"]
+    assert len(arrays) == len(report["branches"])
+    for a, b in zip(arrays, report["branches"]):
+        assert a["speed_rpm"].shape == (len(b["points"]),)
+        assert list(a["speed_rpm"]) == [p["speed_rpm"] for p in b["points"]]
+        assert a["stable"].dtype == bool and a["largest"].shape == a["speed_rpm"].shape
+    up_arrays = arrays[report["branches"].index(up)]
+    # Stable below the doubling, unstable past it.
+    assert up_arrays["stable"][0] and not up_arrays["stable"][-1]
 
 
 def test_orbits_refuse_a_period_of_zero_by_name():
