@@ -110,7 +110,7 @@ fn the_scan_finds_a_forbidden_import() {
 
 #[test]
 fn the_library_reads_no_environment_variable() {
-    // The edges (src/main.rs, src/cli.rs, src/commands/, the Python package)
+    // The edges (src/main.rs, src/cli/, src/commands/, the Python package)
     // fill option structs from the environment; the library takes them.
     // The one read of the process's arguments is the lock file's holder
     // description (not provenance, which is passed in).

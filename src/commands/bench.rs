@@ -322,56 +322,10 @@ pub fn run(args: &BenchArgs) -> Result<()> {
         device.precision = args.precision.asked();
         match GpuContext::with_options(&device)? {
             Some(context) => {
-                let mut gpu = GpuBackend::new(context);
-                let label = format!("gpu {}", gpu.context.precision.name());
-                let scalar_bits = match gpu.context.precision {
-                    gearsweep::backend::gpu::Precision::F32 => 32,
-                    gearsweep::backend::gpu::Precision::F64 => 64,
-                };
-                // Warm-up outside the timing: the driver compiles the kernel on first use.
-                let warm = jobs(&grid, &base, 0..grid.len().min(64));
-                gpu.integrate(
-                    &warm,
-                    &RunPlan {
-                        transient_cycles: 1,
-                        recorded_cycles: 1,
-                        ..plan
-                    },
-                    &|_| {},
-                )?;
-                let m = time_backend(&mut gpu, &grid, &base, &plan, false)?;
-                let name = gpu.context.summary.name.clone();
-                // lavapipe: llvmpipe's f32 vectors on the CPU's FMA pipes, the
-                // same model as the CPU backend's peak.
-                let software_peak = gpu
-                    .context
-                    .summary
-                    .is_software()
-                    .then(|| {
-                        software_vector_bits(&name)
-                            .and_then(|bits| CpuPeak::here(bits, scalar_bits))
-                    })
-                    .flatten();
-                let peak = args
-                    .peak_gflops
-                    .or_else(|| known_peak_gflops(&name))
-                    .or_else(|| software_peak.map(|p| p.gflops()));
-                let rate = report(&label, &gpu.info().adapter, &m, peak);
-                if let (None, Some(software_peak)) = (args.peak_gflops, software_peak) {
-                    outln!("       {}", software_peak.describe());
-                }
-                let mut entry = measured("gpu", &gpu.info().adapter, &m);
-                entry["precision"] = json!(gpu.context.precision.name());
+                let (entry, rate) = time_gpu(context, args, (&grid, &base, &plan))?;
                 results.push(entry);
-                outln!(
-                    "       device bytes per member, Poincaré storage excluded: {} (parameters, state and its read-back copy; stage tables shared per surface)",
-                    gpu.context.device_bytes_per_member()
-                );
                 if let Some(cpu) = cpu_rate {
                     outln!("  gpu / cpu: {:.2}×", rate / cpu);
-                }
-                if args.analyses {
-                    analyses_overhead(&mut gpu, &grid, &base, &plan, &m)?;
                 }
             }
             None if args.backend == BackendChoice::Gpu => {
@@ -394,6 +348,62 @@ pub fn run(args: &BenchArgs) -> Result<()> {
         "results": results,
     }));
     Ok(())
+}
+
+/// Times the GPU of `context` on the bench sweep (after a warm-up that
+/// compiles the kernel) and reports it; its `--json` entry and its rate.
+fn time_gpu(
+    context: GpuContext,
+    args: &BenchArgs,
+    (grid, base, plan): (&Grid, &Config, &RunPlan),
+) -> Result<(serde_json::Value, f64)> {
+    let plan = *plan;
+    let mut gpu = GpuBackend::new(context);
+    let label = format!("gpu {}", gpu.context.precision.name());
+    let scalar_bits = match gpu.context.precision {
+        gearsweep::backend::gpu::Precision::F32 => 32,
+        gearsweep::backend::gpu::Precision::F64 => 64,
+    };
+    // Warm-up outside the timing: the driver compiles the kernel on first use.
+    let warm = jobs(grid, base, 0..grid.len().min(64));
+    gpu.integrate(
+        &warm,
+        &RunPlan {
+            transient_cycles: 1,
+            recorded_cycles: 1,
+            ..plan
+        },
+        &|_| {},
+    )?;
+    let m = time_backend(&mut gpu, grid, base, &plan, false)?;
+    let name = gpu.context.summary.name.clone();
+    // lavapipe: llvmpipe's f32 vectors on the CPU's FMA pipes, the
+    // same model as the CPU backend's peak.
+    let software_peak = gpu
+        .context
+        .summary
+        .is_software()
+        .then(|| software_vector_bits(&name).and_then(|bits| CpuPeak::here(bits, scalar_bits)))
+        .flatten();
+    let peak = args
+        .peak_gflops
+        .or_else(|| known_peak_gflops(&name))
+        .or_else(|| software_peak.map(|p| p.gflops()));
+    let rate = report(&label, &gpu.info().adapter, &m, peak);
+    if let (None, Some(software_peak)) = (args.peak_gflops, software_peak) {
+        outln!("       {}", software_peak.describe());
+    }
+    let mut entry = measured("gpu", &gpu.info().adapter, &m);
+    entry["precision"] = json!(gpu.context.precision.name());
+
+    outln!(
+            "       device bytes per member, Poincaré storage excluded: {} (parameters, state and its read-back copy; stage tables shared per surface)",
+            gpu.context.device_bytes_per_member()
+        );
+    if args.analyses {
+        analyses_overhead(&mut gpu, grid, base, &plan, &m)?;
+    }
+    Ok((entry, rate))
 }
 
 /// A backend's timing in the `--json` document.
