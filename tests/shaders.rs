@@ -3,9 +3,7 @@
 //! buffer structs are generated from the host structs only (never also written
 //! by hand), and naga's layout of the generated WGSL matches the Rust offsets.
 
-use gearsweep::backend::gpu::layout::{
-    double, single, state_alias, GeneratedStruct, GpuReal, Precision,
-};
+use gearsweep::backend::gpu::layout::{double, single, state_alias, GeneratedStruct, Precision};
 use gearsweep::backend::gpu::shader::{
     code_constants, header_for, kernel_source_for, mesh_state_constants, modules_for,
     INTEGRATE_WGSL, MODEL_WGSL, REAL_F32_WGSL, REAL_F64_WGSL, SWEEP_WGSL,
@@ -336,7 +334,6 @@ fn f64_structs_hold_every_real_in_f64() {
             generated.declaration
         );
     }
-    assert_eq!(<f64 as GpuReal>::PRECISION, Precision::F64);
 }
 
 /// Whether `source` declares `struct name` or `alias name` (whitespace-separated

@@ -120,18 +120,12 @@ pub(crate) fn with_backend<T>(
 }
 
 /// The GPU kernel's precision `precision` names (None: the adapter's auto
-/// rule), refused naming `precision` otherwise; f32 is the GPU's only.
-fn precision_of(backend: &str, precision: &str) -> Result<Option<Precision>, Failure> {
-    match (backend, precision) {
-        (_, "auto") => Ok(None),
-        ("cpu", "f32") => Err(InvalidParameter::new(
-            "precision",
-            precision,
-            "f64 or auto with backend=\"cpu\" (the CPU backend integrates in f64)",
-        )
-        .into()),
-        (_, "f32") => Ok(Some(Precision::F32)),
-        (_, "f64") => Ok(Some(Precision::F64)),
+/// rule), refused naming `precision` otherwise.
+fn precision_of(precision: &str) -> Result<Option<Precision>, Failure> {
+    match precision {
+        "auto" => Ok(None),
+        "f32" => Ok(Some(Precision::F32)),
+        "f64" => Ok(Some(Precision::F64)),
         _ => Err(InvalidParameter::new("precision", precision, "auto, f32 or f64").into()),
     }
 }
@@ -144,7 +138,7 @@ pub(crate) fn with_backend_in<T>(
     f: impl FnOnce(&mut FallbackBackend, Option<String>) -> T,
 ) -> Result<T, Failure> {
     let kind = backend_kind(name)?;
-    let asked = precision_of(name, precision)?;
+    let asked = precision_of(precision)?;
     let key = format!("{name} {precision}");
     BACKENDS.with(|cell| {
         let mut backends = cell.borrow_mut();
@@ -155,6 +149,9 @@ pub(crate) fn with_backend_in<T>(
             options.device.precision = asked;
             let mut opened = open_with(kind, &options).map_err(|e| match e {
                 gearsweep::backend::OpenError::NoAdapter => Failure::Input(e.to_string()),
+                gearsweep::backend::OpenError::F32OnCpu => Failure::Input(format!(
+                    "invalid parameter precision = f32: allowed f64 or auto with backend=\"cpu\" ({e})"
+                )),
                 gearsweep::backend::OpenError::Backend(
                     gearsweep::sweep::BackendError::Unsupported(why),
                 ) => Failure::Input(format!("invalid parameter precision = {precision}: {why}")),

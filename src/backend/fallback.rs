@@ -28,6 +28,10 @@ pub enum OpenError {
     /// `BackendKind::Gpu` where wgpu finds no adapter.
     #[error("wgpu finds no GPU adapter (see `gearsweep devices`; for lavapipe install mesa-vulkan-drivers libvulkan1)")]
     NoAdapter,
+    /// `BackendKind::Cpu` with the f32 kernel asked for: the CPU backend is
+    /// the f64 reference.
+    #[error("the CPU backend integrates in f64; f32 is the GPU kernel's precision (ask for f64 or auto)")]
+    F32OnCpu,
     #[error(transparent)]
     Backend(#[from] BackendError),
 }
@@ -83,6 +87,9 @@ pub fn open_with(
             None => Box::new(backend),
         }
     };
+    if kind == BackendKind::Cpu && options.device.precision == Some(super::gpu::Precision::F32) {
+        return Err(OpenError::F32OnCpu);
+    }
     let (primary, notice): (Box<dyn Backend>, Option<String>) = match kind {
         BackendKind::Cpu => (Box::new(CpuBackend), None),
         BackendKind::Gpu => match GpuContext::with_options(&options.device)? {

@@ -49,14 +49,6 @@ pub fn open_backend_in(
     choice: BackendChoice,
     precision: PrecisionChoice,
 ) -> anyhow::Result<(FallbackBackend, Option<String>)> {
-    if choice == BackendChoice::Cpu && precision == PrecisionChoice::F32 {
-        return Err(UsageError::from(InvalidParameter::new(
-            "--precision",
-            "f32",
-            "f64 or auto with --backend cpu (the CPU backend integrates in f64; f32 is the GPU kernel's)",
-        ))
-        .into());
-    }
     let mut options = open_options()?;
     options.device.precision = precision.asked();
     match gearsweep::backend::open_with(choice.kind(), &options) {
@@ -70,6 +62,12 @@ pub fn open_backend_in(
             "--backend",
             "gpu",
             "only where wgpu finds a GPU adapter, and it finds none (see `gearsweep devices`; for lavapipe install mesa-vulkan-drivers libvulkan1)",
+        ))
+        .into()),
+        Err(OpenError::F32OnCpu) => Err(UsageError::from(InvalidParameter::new(
+            "--precision",
+            "f32",
+            "f64 or auto with --backend cpu (the CPU backend integrates in f64; f32 is the GPU kernel's)",
         ))
         .into()),
         Err(OpenError::Backend(gearsweep::sweep::BackendError::Unsupported(why))) => {
