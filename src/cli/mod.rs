@@ -463,6 +463,20 @@ pub struct PaperArgs {
     /// tabulates: readings × statements, and each statement over initial states.
     #[arg(long, value_name = "DIR")]
     pub calibration: Option<PathBuf>,
+    /// Initial states per speed, off the symmetric subspace (an
+    /// Owen-scrambled Sobol set over Δr ∈ ±b0, Δr′ ∈ ±2π b0 per mesh period,
+    /// Δx1, Δy1 ∈ ±b), from which --fig all scores every statement again:
+    /// Fig. 4 at the same speed step and the single runs of Figs. 5–7;
+    /// REPRODUCTION.md counts the starts that reproduce each statement
+    /// (0: none)
+    #[arg(long, value_name = "N", default_value_t = 8)]
+    pub starts: u32,
+    /// A FITTED configuration (`gearsweep calibrate`'s best.toml) whose
+    /// statements --fig all scores beside the run's (Fig. 4 at the same
+    /// speed step, Figs. 5–7), for REPRODUCTION.md's causes: "reproduced
+    /// under a labelled fit"
+    #[arg(long, value_name = "FILE")]
+    pub fitted: Option<PathBuf>,
     #[command(flatten)]
     pub figures: FigureFlags,
 }

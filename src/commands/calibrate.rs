@@ -46,6 +46,8 @@ struct Search<'a> {
     order: Vec<String>,
     interrupted: bool,
     swept: usize,
+    /// The backend's adapter, as `announce` names it.
+    adapter: String,
     /// "defaults", or "base (FILE)" under --config: what the empty
     /// candidate is.
     base_name: String,
@@ -105,8 +107,9 @@ impl Search<'_> {
             .map_err(UsageError::from)?
             .with_stop(super::stop::token());
         let clock = Instant::now();
+        let member_steps = sweep.total_steps();
         let mut rows = RowsByStart::default();
-        let bar = progress_bar(sweep.total_steps());
+        let bar = progress_bar(member_steps);
         let outcome = sweep.run(&mut self.backend, &mut [&mut rows as &mut dyn Sink], &|n| {
             bar.inc(n)
         });
@@ -124,7 +127,7 @@ impl Search<'_> {
             candidate,
             self.plan,
             (&per_start, &singles),
-            clock.elapsed().as_secs_f64(),
+            (clock.elapsed().as_secs_f64(), member_steps),
         );
         self.swept += 1;
         outln!(
@@ -401,6 +404,7 @@ pub fn run(args: &CalibrateArgs) -> Result<()> {
         speed_step_rpm: args.speed_step,
         speed_max_rpm: args.speed_max,
         starts: args.initial,
+        over: &gearsweep::sweep::starts::DEFAULT_OVER,
     };
     let combinations = space.reading_combinations();
     let screened = if args.screen {
@@ -408,7 +412,8 @@ pub fn run(args: &CalibrateArgs) -> Result<()> {
     } else {
         Vec::new()
     };
-    announce(args, &space, screened.len(), &backend.info().adapter);
+    let adapter = backend.info().adapter;
+    announce(args, &space, screened.len(), &adapter);
     if args.resume {
         outln!(
             "  resumed: {} evaluations from {}{}",
@@ -435,6 +440,7 @@ pub fn run(args: &CalibrateArgs) -> Result<()> {
         done: HashMap::new(),
         interrupted: false,
         swept: 0,
+        adapter,
         base_name: match &args.config {
             Some(path) => format!("base ({})", path.display()),
             None => "defaults".to_string(),
@@ -489,9 +495,9 @@ fn screening_report(
             (search.name(&e.candidate), e)
         })
         .collect();
-    let cost: f64 = search.done.values().map(|e| e.seconds).sum();
+    let (cost, steps) = search_cost(search);
     outln!(
-        "  {} candidates scored ({} swept in this run, {seconds:.0} s); sweeps {cost:.0} s in all",
+        "  {} candidates scored ({} swept in this run, {seconds:.0} s); {cost:.0} s and {steps:.3e} Fig. 4 member-steps in all",
         search.done.len(),
         search.swept
     );
@@ -504,7 +510,7 @@ fn screening_report(
     }
     let mut md = String::from("# Screening\n\n");
     md.push_str(&format!(
-        "Each candidate is the base configuration with one reading or value changed, scored by the statements table from its own Fig. 4 sweep (3 models, 2000–{} rpm in {} rpm steps, with the LLE{}) and its single trajectories of Figs. 5–7 (8000 and 7500 rpm, CPU f64). {} candidates, {cost:.0} s of sweeps. The losses sum each statement's penalty (0 reproduced, 0.5 same trend, 1 not) over the fit set ({} statements, declared on the first line of evaluations.jsonl) and over the held-out rest. Cells: ✓ reproduced, ~ same trend, ✗ not reproduced, with our value where it is short{}.\n\nBase: {}.\n\n",
+        "Each candidate is the base configuration with one reading or value changed, scored by the statements table from its own Fig. 4 sweep (3 models, 2000–{} rpm in {} rpm steps, with the LLE{}) and its single trajectories of Figs. 5–7 (8000 and 7500 rpm, CPU f64). {} candidates, {cost:.0} s of sweeps and single trajectories, {steps:.3e} member-steps of Fig. 4 sweeps. The losses sum each statement's penalty (0 reproduced, 0.5 same trend, 1 not) over the fit set ({} statements, declared on the first line of evaluations.jsonl) and over the held-out rest. Cells: ✓ reproduced, ~ same trend, ✗ not reproduced, with our value where it is short{}.\n\nBase: {}.\n\n",
         search.plan.speed_max_rpm,
         search.plan.speed_step_rpm,
         if search.plan.starts > 1 {
@@ -526,6 +532,14 @@ fn screening_report(
     write_text(&path, &md)?;
     outln!("  wrote {}", path.display());
     Ok(())
+}
+
+/// Wall seconds and Fig. 4 member-steps of every candidate scored (the
+/// resumed run's included).
+fn search_cost(search: &Search<'_>) -> (f64, f64) {
+    search.done.values().fold((0.0, 0.0), |(s, n), e| {
+        (s + e.seconds, n + e.member_steps as f64)
+    })
 }
 
 /// Nelder–Mead over the ranges for every combination of readings (one
@@ -579,9 +593,9 @@ fn report(search: &Search<'_>, baseline: &Evaluation, out: &Path, seconds: f64) 
     let mut ranked: Vec<&Evaluation> = search.order.iter().map(|l| &search.done[l]).collect();
     ranked.sort_by(|a, b| a.fit_loss.total_cmp(&b.fit_loss));
     let best = ranked[0];
-    let cost: f64 = search.done.values().map(|e| e.seconds).sum();
+    let (cost, steps) = search_cost(search);
     outln!(
-        "  {} candidates scored ({} swept in this run, {seconds:.0} s); sweeps {cost:.0} s in all",
+        "  {} candidates scored ({} swept in this run, {seconds:.0} s); {cost:.0} s and {steps:.3e} Fig. 4 member-steps in all",
         search.done.len(),
         search.swept
     );
@@ -620,7 +634,7 @@ fn report(search: &Search<'_>, baseline: &Evaluation, out: &Path, seconds: f64) 
     let header = format!("{header}# Table 1: {table1}.\n");
     let best_path = out.join("best.toml");
     write_text(&best_path, &format!("{header}{toml}"))?;
-    let md = markdown(&ranked, baseline, search, cost);
+    let md = markdown(&ranked, baseline, search, search_cost(search));
     let md_path = out.join("CALIBRATION.md");
     write_text(&md_path, &md)?;
     outln!("  wrote {} and {}", best_path.display(), md_path.display());
@@ -631,18 +645,20 @@ fn markdown(
     ranked: &[&Evaluation],
     baseline: &Evaluation,
     search: &Search<'_>,
-    cost: f64,
+    (cost, steps): (f64, f64),
 ) -> String {
     let best = ranked[0];
     let mut s = String::new();
     s.push_str("# Calibration\n\n");
     s.push_str(&format!(
-        "Readings × values searched, each candidate a Fig. 4 sweep (3 models, 2000–{} rpm in {} rpm steps, with the LLE) and the single trajectories of Figs. 5–7 (8000 and 7500 rpm, CPU f64), scored by the statements table. Fit set ({} statements, `gearsweep::paper::calibrate::FIT_SET` and `SINGLES_FIT_SET`, declared on the first line of evaluations.jsonl before the first candidate): the traditional and compared models' landmarks and the relations between them, the traditional and compared models at 8000 rpm and the fractal-dimension study of Fig. 6; held out: the improved model and friction, Fig. 7's roughness study and conclusion 3. Loss per statement: 0 reproduced, 0.5 same trend, 1 not reproduced. {} candidates, {:.0} s of sweeps.\n\n",
+        "Readings × values searched, each candidate a Fig. 4 sweep (3 models, 2000–{} rpm in {} rpm steps, with the LLE) and the single trajectories of Figs. 5–7 (8000 and 7500 rpm, CPU f64), scored by the statements table. Fit set ({} statements, `gearsweep::paper::calibrate::FIT_SET` and `SINGLES_FIT_SET`, declared on the first line of evaluations.jsonl before the first candidate): the traditional and compared models' landmarks and the relations between them, the traditional and compared models at 8000 rpm and the fractal-dimension study of Fig. 6; held out: the improved model and friction, Fig. 7's roughness study and conclusion 3. Loss per statement: 0 reproduced, 0.5 same trend, 1 not reproduced. {} candidates, {:.0} s of sweeps and single trajectories on {}, {:.3e} member-steps of Fig. 4 sweeps.\n\n",
         search.plan.speed_max_rpm,
         search.plan.speed_step_rpm,
         split_sizes().0,
         ranked.len(),
-        cost
+        cost,
+        search.adapter,
+        steps
     ));
     s.push_str("| rank | candidate | fit loss | held-out loss |\n|---|---|---|---|\n");
     s.push_str(&format!(

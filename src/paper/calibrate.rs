@@ -26,9 +26,10 @@ use std::collections::BTreeMap;
 
 use super::observe::{claims, Evidence, Fig4Sweep, SweepRow};
 use super::score::{Claim, PaperError, Verdict};
-use super::statements::{statements_of, Source, FIG4_FIRST_SPEED_RPM};
+use super::statements::{Source, FIG4_FIRST_SPEED_RPM};
 use crate::model::{Config, InvalidParameter, ModelError, Variant};
 use crate::sweep::keys::{self, Setter};
+use crate::sweep::starts::{Coordinate, DEFAULT_OVER};
 use crate::sweep::{Analysed, Axis, Branches, Grid, Sink, Starts, SweepError, SweepOptions};
 
 /// The statements the search fits; every other Fig. 4 statement is held out.
@@ -103,16 +104,31 @@ pub fn split() -> Split {
     }
 }
 
-/// Where statement `id` stands in the calibration: "fit", "held out" (a
-/// Fig. 4 statement outside the fit set) or "not scored" (the calibration
-/// runs the Fig. 4 sweep only: Figs. 5–7 and what rests on them).
-pub fn set_of(id: &str) -> &'static str {
+/// Where statement `id` stands in a search that scored `figures` ("4-7":
+/// [`split`]; "4": a search of Fig. 4 alone, before issue 25): "fit",
+/// "held out", or "not scored" (Figs. 5–7 and what rests on them, in a
+/// search of Fig. 4 alone).
+pub fn set_of(id: &str, figures: &str) -> &'static str {
+    if figures == "4-7" {
+        return if is_fit_any(id) { "fit" } else { "held out" };
+    }
     let scored =
         super::statements::statement(id).is_some_and(|s| s.measure.source() == Source::Fig4);
     match (is_fit(id), scored) {
         (true, _) => "fit",
         (false, true) => "held out",
         (false, false) => "not scored",
+    }
+}
+
+/// Which figures the search that wrote a FITTED configuration scored, from
+/// its header (`calibrate`'s best.toml): "4-7", or "4" for a header of
+/// Fig. 4 alone.
+pub fn figures_of_header(header: &str) -> &'static str {
+    if header.contains("Figs. 4-7 statements") {
+        "4-7"
+    } else {
+        "4"
     }
 }
 
@@ -358,6 +374,9 @@ pub struct Fig4Plan {
     /// an Owen-scrambled Sobol set (seed 1) over the box of `--initial`, and
     /// every statement is then scored on each start's sweep.
     pub starts: u32,
+    /// The coordinates the starts move: `DEFAULT_OVER` (r, r′: `calibrate
+    /// --initial`) or `OFF_SUBSPACE_OVER` (`paper --starts`).
+    pub over: &'static [Coordinate],
 }
 
 impl Fig4Plan {
@@ -365,11 +384,23 @@ impl Fig4Plan {
     /// evaluations were scored with.
     pub fn label(&self) -> String {
         format!(
-            "{FIG4_FIRST_SPEED_RPM}–{} rpm in {} rpm steps, {} start{} per speed",
+            "{FIG4_FIRST_SPEED_RPM}–{} rpm in {} rpm steps, {} start{} per speed{}",
             self.speed_max_rpm,
             self.speed_step_rpm,
             self.starts,
-            if self.starts == 1 { "" } else { "s" }
+            if self.starts == 1 { "" } else { "s" },
+            if self.starts > 1 && self.over != DEFAULT_OVER {
+                format!(
+                    " over {}",
+                    self.over
+                        .iter()
+                        .map(|c| c.name())
+                        .collect::<Vec<_>>()
+                        .join(", ")
+                )
+            } else {
+                String::new()
+            }
         )
     }
 }
@@ -385,7 +416,7 @@ pub fn fig4_sweep(config: &Config, plan: Fig4Plan) -> Result<crate::sweep::Sweep
         ),
     )?;
     let starts = if plan.starts > 1 {
-        Starts::sampled(plan.starts as u64, 1)?
+        Starts::sampled_over(plan.starts as u64, 1, plan.over)?
     } else {
         Starts::Equilibrium
     };
@@ -488,8 +519,14 @@ pub struct Evaluation {
     pub speed_step_rpm: f64,
     #[serde(default)]
     pub speed_max_rpm: f64,
-    /// Wall time of its sweep, s.
+    /// Wall time of its sweep and single trajectories, s.
     pub seconds: f64,
+    /// Member-steps of its Fig. 4 sweep (`Sweep::total_steps`: RK4 steps
+    /// of every member, the Lyapunov shadow's included); 0 in logs written
+    /// before it was kept. The single trajectories of Figs. 5–7 add 9 CPU
+    /// runs, not counted here.
+    #[serde(default)]
+    pub member_steps: u64,
     /// The figures it was scored on: "4-7" (Fig. 4's sweep and the single
     /// trajectories of Figs. 5–7), "4" in logs written before (empty).
     #[serde(default)]
@@ -533,7 +570,7 @@ impl Evaluation {
         candidate: Candidate,
         plan: Fig4Plan,
         (per_start, singles): (&[Vec<Claim>], &[Claim]),
-        seconds: f64,
+        (seconds, member_steps): (f64, u64),
     ) -> Evaluation {
         let mut statements: Vec<StatementScore> = Vec::new();
         for claims in per_start {
@@ -586,6 +623,7 @@ impl Evaluation {
             speed_max_rpm: plan.speed_max_rpm,
             statements,
             seconds,
+            member_steps,
             figures: if singles.is_empty() { "4" } else { "4-7" }.to_string(),
         }
     }
@@ -643,7 +681,8 @@ fn cell(score: Option<&StatementScore>) -> String {
     }
 }
 
-/// A Markdown table of the Fig. 4 statements (rows) under each of
+/// A Markdown table of the statements (rows; "–" where an evaluation did
+/// not score one: logs of Fig. 4 alone) under each of
 /// `columns` (a heading and its evaluation): the losses first, then per
 /// statement its set and each candidate's cell ([`cell`]).
 pub fn statements_table(columns: &[(String, &Evaluation)]) -> String {
@@ -657,15 +696,12 @@ pub fn statements_table(columns: &[(String, &Evaluation)]) -> String {
     for (_, e) in columns {
         s.push_str(&format!(" {:.2} / {:.2} |", e.fit_loss, e.held_loss));
     }
-    for statement in statements_of(Source::Fig4) {
+    for statement in super::statements::STATEMENTS {
+        let figures = columns.first().map_or("4-7", |(_, e)| e.figures.as_str());
         s.push_str(&format!(
             "\n| {} | {} |",
             statement.id,
-            if is_fit(statement.id) {
-                "fit"
-            } else {
-                "held out"
-            }
+            set_of(statement.id, if figures == "4-7" { "4-7" } else { "4" })
         ));
         for (_, e) in columns {
             s.push_str(&format!(" {} |", cell(e.statement(statement.id))));
@@ -677,6 +713,7 @@ pub fn statements_table(columns: &[(String, &Evaluation)]) -> String {
 
 #[cfg(test)]
 mod tests {
+    use super::super::statements::statements_of;
     use super::*;
 
     #[test]

@@ -6,6 +6,7 @@
 //! resulting [`Claim`]s; a calibration scores the same table.
 
 pub mod calibrate;
+pub mod causes;
 pub mod observe;
 pub mod score;
 pub mod statements;

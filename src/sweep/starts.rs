@@ -34,6 +34,16 @@ pub enum Coordinate {
 /// What an ensemble moves without `--initial-over`: r and r′.
 pub const DEFAULT_OVER: [Coordinate; 2] = [Coordinate::R, Coordinate::RRate];
 
+/// An ensemble off the symmetric subspace x2 = −x1, y2 = −y1: r, r′ and
+/// gear 1's centre (x1, y1), gear 2's left where the start puts it
+/// (docs/MODEL.md, "Off the symmetric subspace").
+pub const OFF_SUBSPACE_OVER: [Coordinate; 4] = [
+    Coordinate::R,
+    Coordinate::RRate,
+    Coordinate::X1,
+    Coordinate::Y1,
+];
+
 impl Coordinate {
     pub const ALL: [Coordinate; 10] = [
         Coordinate::R,

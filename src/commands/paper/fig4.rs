@@ -39,8 +39,11 @@ pub(super) struct Fig4Settings<'a> {
     pub style: &'a FigureStyle,
 }
 
-/// Runs the sweep into `out/fig4/` and returns its claims.
-pub(super) fn fig4(settings: &Fig4Settings<'_>, backend: &mut dyn Backend) -> Result<Vec<Claim>> {
+/// Runs the sweep into `out/fig4/` and returns its claims and its rows.
+pub(super) fn fig4(
+    settings: &Fig4Settings<'_>,
+    backend: &mut dyn Backend,
+) -> Result<(Vec<Claim>, Vec<SweepRow>)> {
     let dir = settings.out.join("fig4");
     std::fs::create_dir_all(&dir).with_context(|| format!("cannot create {}", dir.display()))?;
     let base = settings.base.clone();
@@ -100,7 +103,8 @@ pub(super) fn fig4(settings: &Fig4Settings<'_>, backend: &mut dyn Backend) -> Re
         speed_step_rpm: settings.speed_step,
         chaos_lle_per_cycle: sweep.base.analysis.chaos_lle_per_cycle,
     };
-    Ok(claims(&Evidence::Fig4(sweep))?)
+    let claims = claims(&Evidence::Fig4(sweep))?;
+    Ok((claims, rows))
 }
 
 /// The paper's Fig. 4 landmarks (its statements' numbers), marked in the

@@ -8,6 +8,7 @@
 //! scoring are the library's (gearsweep::paper); this module runs the figures
 //! and writes the files, on one backend selected once.
 
+mod causes;
 mod fig4;
 mod fingerprints;
 mod orbits;
@@ -48,6 +49,14 @@ fn figures(args: &PaperArgs) -> Result<Vec<u32>> {
             "--speed-step",
             args.speed_step,
             "0 < step <= 1000 rpm",
+        ))
+        .into());
+    }
+    if args.starts > 64 {
+        return Err(UsageError::from(InvalidParameter::new(
+            "--starts",
+            args.starts,
+            "0 to 64 initial states per speed",
         ))
         .into());
     }
@@ -126,7 +135,10 @@ fn edition(args: &PaperArgs) -> Result<report::Edition> {
             let text = gearsweep::output::reader::read_text(path).map_err(|e| {
                 UsageError::from(InvalidParameter::refused("--config", path.display(), e))
             })?;
-            Some((path.display().to_string(), text.starts_with("# FITTED")))
+            let fitted = text
+                .starts_with("# FITTED")
+                .then(|| gearsweep::paper::calibrate::figures_of_header(&text));
+            Some((path.display().to_string(), fitted))
         }
         None => None,
     };
@@ -174,6 +186,9 @@ pub fn run(args: &PaperArgs) -> Result<()> {
     for notice in gearsweep::paper::table1::notices(&base) {
         crate::commands::out::errln!("notice: {notice}");
     }
+    if let Some(path) = &args.fitted {
+        causes::read_fitted(path, &base)?; // refused before any run
+    }
     edition.subspace = report::subspace(&base);
     edition.table1 = report::table1(&base);
     let out: PathBuf = args.out.clone();
@@ -192,19 +207,24 @@ pub fn run(args: &PaperArgs) -> Result<()> {
     let mut seconds = BTreeMap::new();
     let total = Instant::now();
     let (mut dims, mut ras): (Vec<SingleRun>, Vec<SingleRun>) = (Vec::new(), Vec::new());
+    let mut fig4_rows = Vec::new();
     for fig in &figures {
         let clock = Instant::now();
         match fig {
-            4 => claims.extend(fig4::fig4(
-                &fig4::Fig4Settings {
-                    out: &out,
-                    speed_step: args.speed_step,
-                    speed_max: args.speed_max,
-                    base: &base,
-                    style: &style,
-                },
-                backend.as_mut(),
-            )?),
+            4 => {
+                let (fig4, rows) = fig4::fig4(
+                    &fig4::Fig4Settings {
+                        out: &out,
+                        speed_step: args.speed_step,
+                        speed_max: args.speed_max,
+                        base: &base,
+                        style: &style,
+                    },
+                    backend.as_mut(),
+                )?;
+                claims.extend(fig4);
+                fig4_rows = rows;
+            }
             5 => claims.extend(singles::fig5(&out, &base, &style)?),
             6 => {
                 let (runs, fig6) = singles::fig6(&out, &base, &style)?;
@@ -253,6 +273,32 @@ pub fn run(args: &PaperArgs) -> Result<()> {
     } else {
         Default::default()
     };
+    // A cause for every statement (REPRODUCTION.md with all): the
+    // statements over initial states, under --fitted, and friction's
+    // leverage over Fig. 4.
+    let causes_text = if all {
+        let clock = Instant::now();
+        let runs = causes::gather(
+            &causes::CauseSettings {
+                base: &base,
+                speed_step: args.speed_step,
+                speed_max: args.speed_max,
+                starts: args.starts,
+                fitted: args.fitted.as_deref(),
+            },
+            &fig4_rows,
+            backend.as_mut(),
+        )?;
+        seconds.insert("causes".to_string(), clock.elapsed().as_secs_f64());
+        let (text, json) = causes::section(&claims, &runs);
+        write_text(
+            &out.join("causes.json"),
+            &serde_json::to_string_pretty(&json)?,
+        )?;
+        text
+    } else {
+        String::new()
+    };
     seconds.insert("total".to_string(), total.elapsed().as_secs_f64());
     write_text(
         &out.join("numbers.json"),
@@ -267,7 +313,8 @@ pub fn run(args: &PaperArgs) -> Result<()> {
             args.speed_step,
             &edition,
             &orbit_column,
-        ) + &fingerprints_text
+        ) + &causes_text
+            + &fingerprints_text
             + &sensitivity_text;
         write_text(&out.join("REPRODUCTION.md"), &text)?;
     }
@@ -280,7 +327,11 @@ pub fn run(args: &PaperArgs) -> Result<()> {
             c.ours
         );
     }
-    let written = if all { ", REPRODUCTION.md" } else { "" };
+    let written = if all {
+        ", causes.json, REPRODUCTION.md"
+    } else {
+        ""
+    };
     outln!("  wrote {} (numbers.json{written})", out.display());
     Ok(())
 }

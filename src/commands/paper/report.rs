@@ -48,8 +48,10 @@ fn is_conclusion(c: &Claim) -> bool {
 
 /// What a REPRODUCTION.md is of, beyond this run's claims.
 pub(super) struct Edition {
-    /// The `--config` file (its name, and whether its header labels it FITTED).
-    pub config: Option<(String, bool)>,
+    /// The `--config` file: its name, and, when its header labels it
+    /// FITTED, the figures its search scored ("4" or "4-7",
+    /// `gearsweep::paper::calibrate::figures_of_header`).
+    pub config: Option<(String, Option<&'static str>)>,
     /// The claims of the `--baseline` run (the defaults'), set beside.
     pub baseline: Option<Vec<Claim>>,
     /// Markdown of the `--calibration` directory's tables.
@@ -106,6 +108,15 @@ pub(super) fn subspace(config: &gearsweep::model::Config) -> String {
 }
 
 impl Edition {
+    /// The figures the search behind a FITTED `--config` scored ("4" for
+    /// any other file: its statements of Figs. 5–7 were never fitted).
+    fn figures(&self) -> &'static str {
+        match &self.config {
+            Some((_, Some(figures))) => figures,
+            _ => "4",
+        }
+    }
+
     fn heading(&self) -> String {
         match &self.config {
             Some((name, _)) => format!("`{name}`"),
@@ -124,10 +135,10 @@ fn provenance(edition: &Edition) -> String {
             "Every value comes from `{name}` over the defaults of docs/MODEL.md; nothing is tuned per figure. {}{}{}{}",
             edition.subspace,
             edition.table1,
-            if *fitted {
-                "That configuration is **FITTED**: `gearsweep calibrate` chose it for its score on the fit set of the Fig. 4 statements (its header says how), so a reproduced *fit* statement shows only that the fit worked; the *held-out* statements are the prediction, and *not scored* ones (Figs. 5–7) were never seen by the search. "
-            } else {
-                ""
+            match fitted {
+                Some("4-7") => "That configuration is **FITTED**: `gearsweep calibrate` chose it for its score on the fit set of the Figs. 4–7 statements (its header says how), so a reproduced *fit* statement shows only that the fit worked; the *held-out* statements are the prediction. ",
+                Some(_) => "That configuration is **FITTED**: `gearsweep calibrate` chose it for its score on the fit set of the Fig. 4 statements (its header says how), so a reproduced *fit* statement shows only that the fit worked; the *held-out* statements are the prediction, and *not scored* ones (Figs. 5–7) were never seen by the search. ",
+                None => "",
             },
             if edition.baseline.is_some() {
                 "The *defaults* column is the `--baseline` run of the documented defaults (its own REPRODUCTION.md says how it was made). "
@@ -168,7 +179,13 @@ Speeds count as reproduced within two speed steps; chaos means an LLE above {} p
         Config::default().analysis.chaos_lle_per_cycle
     ));
     let table = |title: &str, filter: &dyn Fn(&Claim) -> bool| match &edition.baseline {
-        Some(baseline) => two_columns(title, claims, baseline, &edition.heading(), filter),
+        Some(baseline) => two_columns(
+            title,
+            claims,
+            (baseline, edition.figures()),
+            &edition.heading(),
+            filter,
+        ),
         None => section(title, claims, filter, orbit_column),
     };
     s.push_str(&table(
@@ -196,7 +213,11 @@ Speeds count as reproduced within two speed steps; chaos means an LLE above {} p
         claims.len()
     ));
     if let Some(baseline) = &edition.baseline {
-        s.push_str(&split_counts(claims, baseline, &edition.heading()));
+        s.push_str(&split_counts(
+            claims,
+            (baseline, edition.figures()),
+            &edition.heading(),
+        ));
     }
     s.push_str(&edition.calibration);
     s.push_str(WHY_THE_NUMBERS_DIFFER);
@@ -253,7 +274,7 @@ fn section(
 fn two_columns(
     title: &str,
     claims: &[Claim],
-    baseline: &[Claim],
+    (baseline, figures): (&[Claim], &str),
     heading: &str,
     filter: &dyn Fn(&Claim) -> bool,
 ) -> String {
@@ -272,7 +293,7 @@ fn two_columns(
             "| {} | {} ({place}) | {} | {} | {ours} | {verdict} | {} | **{}** | {} |\n",
             n + 1,
             c.statement,
-            set_of(&c.id),
+            set_of(&c.id, figures),
             c.paper,
             c.ours,
             c.verdict.text(),
@@ -284,10 +305,15 @@ fn two_columns(
 }
 
 /// Reproduced statements per set of the calibration, baseline against this run.
-fn split_counts(claims: &[Claim], baseline: &[Claim], heading: &str) -> String {
+fn split_counts(claims: &[Claim], (baseline, figures): (&[Claim], &str), heading: &str) -> String {
     let mut t = format!("| set | statements | reproduced (defaults) | reproduced ({heading}) |\n|---|---|---|---|\n");
-    for set in ["fit", "held out", "not scored"] {
-        let in_set = |c: &&Claim| set_of(&c.id) == set;
+    let sets: &[&str] = if figures == "4-7" {
+        &["fit", "held out"]
+    } else {
+        &["fit", "held out", "not scored"]
+    };
+    for &set in sets {
+        let in_set = |c: &&Claim| set_of(&c.id, figures) == set;
         let reproduced = |of: &[Claim]| {
             of.iter()
                 .filter(in_set)
@@ -397,7 +423,7 @@ mod tests {
             .iter()
             .map(|(id, f)| claim(id, f, "ours", Verdict::Reproduced))
             .collect();
-        let table = two_columns("T", &ours, &baseline, "`c.toml`", &|_| true);
+        let table = two_columns("T", &ours, (&baseline, "4"), "`c.toml`", &|_| true);
         assert!(
             table.contains("| defaults | verdict | `c.toml` | verdict |"),
             "{table}"
@@ -408,7 +434,7 @@ mod tests {
         );
         assert!(table.contains("(Fig. 4) | held out |"), "{table}");
         assert!(table.contains("(Fig. 5) | not scored |"), "{table}");
-        let counts = split_counts(&ours, &baseline, "`c.toml`");
+        let counts = split_counts(&ours, (&baseline, "4"), "`c.toml`");
         assert!(counts.contains("| fit | 1 | 0 | 1 |"), "{counts}");
         assert!(counts.contains("| held out | 1 | 0 | 1 |"), "{counts}");
         assert!(counts.contains("| not scored | 1 | 0 | 1 |"), "{counts}");

@@ -7,7 +7,7 @@ use std::path::Path;
 use anyhow::{Context, Result};
 
 use gearsweep::analysis::classify::{classify, LleEstimate, ResponseClass};
-use gearsweep::analysis::lyapunov::{largest_lyapunov, Lyapunov};
+use gearsweep::analysis::lyapunov::{largest_lyapunov_from, Lyapunov};
 use gearsweep::analysis::{Summary, Trajectory};
 use gearsweep::backend::cpu;
 use gearsweep::job::simulation::{SectionPoints, SimulationPrecision, SECTION_POINTS};
@@ -19,6 +19,7 @@ use gearsweep::output::run_plot::{
 };
 use gearsweep::paper::statements::{FIG5_SPEED_RPM, FIG67};
 use gearsweep::paper::{claims, statement, Claim, Evidence, SingleRun};
+use gearsweep::sweep::starts::Start;
 
 use super::MODELS;
 use crate::cli::UsageError;
@@ -49,11 +50,22 @@ impl Single {
     }
 }
 
-fn single(label: &str, config: Config) -> Result<Single> {
+/// Where a single run starts, given its configuration: the static
+/// equilibrium (with the configuration's `[start]`), or a start of an
+/// ensemble (`paper --starts`).
+pub(crate) type StartOf<'a> = &'a dyn Fn(&Config) -> Start;
+
+/// The start of every figure run of `paper`.
+fn equilibrium(_: &Config) -> Start {
+    Start::Equilibrium
+}
+
+fn single(label: &str, config: Config, start: StartOf<'_>) -> Result<Single> {
     config.validate().map_err(UsageError::from)?;
-    let trajectory = cpu::simulate::<f64>(&config)?;
+    let from = start(&config);
+    let trajectory = cpu::simulate_from::<f64>(&config, &from)?;
     let summary = trajectory.summary(config.run.poincare_tolerance);
-    let lyapunov = largest_lyapunov(&config, config.run.recorded_cycles as u64);
+    let lyapunov = largest_lyapunov_from(&config, config.run.recorded_cycles as u64, &from);
     let class = classify(
         (summary.poincare_distinct, summary.poincare.len()),
         lyapunov.as_ref().map(LleEstimate::from),
@@ -201,7 +213,7 @@ fn measured(runs: &[Single]) -> Vec<SingleRun> {
 /// Fig. 5: the three models at 8000 rpm.
 pub(super) fn fig5(out: &Path, base: &Config, style: &FigureStyle) -> Result<Vec<Claim>> {
     outln!("  Fig. 5: the three models at {FIG5_SPEED_RPM} rpm (CPU reference)");
-    let runs = fig5_runs(base)?;
+    let runs = fig5_runs(base, &equilibrium)?;
     let title = format!(
         "the three models at {FIG5_SPEED_RPM} rpm, {}, {} + {} cycles",
         gearsweep::output::run_plot::surface(&runs[0].config),
@@ -221,33 +233,45 @@ pub(super) fn fig5(out: &Path, base: &Config, style: &FigureStyle) -> Result<Vec
 }
 
 /// The runs of Fig. 5: the three models at 8000 rpm.
-fn fig5_runs(base: &Config) -> Result<Vec<Single>> {
+fn fig5_runs(base: &Config, start: StartOf<'_>) -> Result<Vec<Single>> {
     MODELS
         .iter()
         .map(|&m| {
             let mut c = base.clone();
             c.run.model = m;
             c.run.speed_rpm = FIG5_SPEED_RPM;
-            single(m.name(), c)
+            single(m.name(), c, start)
         })
         .collect()
 }
 
 /// The runs of Fig. 6: D = 1.1, 1.5, 1.9 at Ra 0.8 µm.
-fn fig6_runs(base: &Config) -> Result<Vec<Single>> {
+fn fig6_runs(base: &Config, start: StartOf<'_>) -> Result<Vec<Single>> {
     FIG67
         .fig6_dims
         .iter()
-        .map(|&d| single(&label("d", d), fig67_config(base, FIG67.fig6_ra_um, d)))
+        .map(|&d| {
+            single(
+                &label("d", d),
+                fig67_config(base, FIG67.fig6_ra_um, d),
+                start,
+            )
+        })
         .collect()
 }
 
 /// The runs of Fig. 7: Ra = 0.8, 1.6, 3.2 µm at D 1.1.
-fn fig7_runs(base: &Config) -> Result<Vec<Single>> {
+fn fig7_runs(base: &Config, start: StartOf<'_>) -> Result<Vec<Single>> {
     FIG67
         .fig7_ras_um
         .iter()
-        .map(|&ra| single(&label("ra", ra), fig67_config(base, ra, FIG67.fig7_dim)))
+        .map(|&ra| {
+            single(
+                &label("ra", ra),
+                fig67_config(base, ra, FIG67.fig7_dim),
+                start,
+            )
+        })
         .collect()
 }
 
@@ -255,9 +279,14 @@ fn fig7_runs(base: &Config) -> Result<Vec<Single>> {
 /// `base`, nothing written: what `calibrate` scores per candidate beside
 /// its Fig. 4 sweep (the same runs and rule as `paper --fig 5/6/7`).
 pub(crate) fn claims_5_to_7(base: &Config) -> Result<Vec<Claim>> {
-    let mut all = claims(&Evidence::Fig5(&measured(&fig5_runs(base)?)))?;
-    let dims = measured(&fig6_runs(base)?);
-    let ras = measured(&fig7_runs(base)?);
+    claims_5_to_7_from(base, &equilibrium)
+}
+
+/// [`claims_5_to_7`] with every run started where `start` says.
+pub(crate) fn claims_5_to_7_from(base: &Config, start: StartOf<'_>) -> Result<Vec<Claim>> {
+    let mut all = claims(&Evidence::Fig5(&measured(&fig5_runs(base, start)?)))?;
+    let dims = measured(&fig6_runs(base, start)?);
+    let ras = measured(&fig7_runs(base, start)?);
     all.extend(claims(&Evidence::Fig6(&dims))?);
     all.extend(claims(&Evidence::Fig7(&ras))?);
     all.extend(conclusion3(&dims, &ras)?);
@@ -308,7 +337,7 @@ pub(super) fn fig6(
         "  Fig. 6: D = {d0}, {d1}, {d2} at {} rpm (CPU reference)",
         FIG67.speed_rpm
     );
-    let runs = fig6_runs(base)?;
+    let runs = fig6_runs(base, &equilibrium)?;
     let title = study_title(
         &runs[0].config,
         &format!("D = {d0}, {d1}, {d2}, Ra {} µm", FIG67.fig6_ra_um),
@@ -338,7 +367,7 @@ pub(super) fn fig7(
         "  Fig. 7: Ra = {r0}, {r1}, {r2} µm at {} rpm (CPU reference)",
         FIG67.speed_rpm
     );
-    let runs = fig7_runs(base)?;
+    let runs = fig7_runs(base, &equilibrium)?;
     let title = study_title(
         &runs[0].config,
         &format!("Ra = {r0}, {r1}, {r2} µm, D {}", FIG67.fig7_dim),
