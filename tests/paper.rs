@@ -204,6 +204,32 @@ fn a_baseline_or_calibration_without_its_files_is_refused_before_any_work() {
     }
 }
 
+/// Issue 25, item 4: `--fitted` takes a FITTED configuration only, and
+/// `--starts` a count the report can run; both are refused before any work.
+#[test]
+fn a_fitted_file_that_is_not_fitted_or_too_many_starts_are_refused_before_any_work() {
+    let out = scratch("paper-fitted");
+    let symmetric = Path::new(env!("CARGO_MANIFEST_DIR")).join("configs/symmetric.toml");
+    let cases: [(&str, &[&str]); 2] = [
+        (
+            "--fitted",
+            &["--fitted", symmetric.to_str().expect("utf-8")],
+        ),
+        ("--starts", &["--starts", "65"]),
+    ];
+    for (flag, extra) in cases {
+        let target = out.join(flag.trim_start_matches('-'));
+        let mut args = vec!["paper", "--backend", "cpu"];
+        args.extend_from_slice(extra);
+        args.extend_from_slice(&["--out", target.to_str().expect("utf-8")]);
+        let output = gearsweep(&args);
+        let stderr = String::from_utf8_lossy(&output.stderr);
+        assert_eq!(output.status.code(), Some(2), "{flag}: {stderr}");
+        assert!(stderr.contains(flag), "{flag}: {stderr}");
+        assert!(!target.exists(), "{flag}: {} was created", target.display());
+    }
+}
+
 /// Issue 27, item 10: Ctrl-C during `paper`'s Fig. 4 sweep said "its
 /// unfinished fig4.mcap was removed" while the file was (rightly) kept,
 /// finished as interrupted with its completed members. What it says now is

@@ -468,13 +468,13 @@ pub struct PaperArgs {
     /// Δx1, Δy1 ∈ ±b), from which --fig all scores every statement again:
     /// Fig. 4 at the same speed step and the single runs of Figs. 5–7;
     /// REPRODUCTION.md counts the starts that reproduce each statement
-    /// (0: none)
+    /// (the defaults' edition: without --config and --baseline; 0: none)
     #[arg(long, value_name = "N", default_value_t = 8)]
     pub starts: u32,
     /// A FITTED configuration (`gearsweep calibrate`'s best.toml) whose
     /// statements --fig all scores beside the run's (Fig. 4 at the same
     /// speed step, Figs. 5–7), for REPRODUCTION.md's causes: "reproduced
-    /// under a labelled fit"
+    /// under a labelled fit" (the defaults' edition)
     #[arg(long, value_name = "FILE")]
     pub fitted: Option<PathBuf>,
     #[command(flatten)]

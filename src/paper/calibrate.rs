@@ -522,7 +522,8 @@ pub struct Evaluation {
     /// Wall time of its sweep and single trajectories, s.
     pub seconds: f64,
     /// Member-steps of its Fig. 4 sweep (`Sweep::total_steps`: RK4 steps
-    /// of every member, the Lyapunov shadow's included); 0 in logs written
+    /// of every member's trajectory; the Lyapunov shadow's steps, on the
+    /// recorded cycles, not counted); 0 in logs written
     /// before it was kept. The single trajectories of Figs. 5–7 add 9 CPU
     /// runs, not counted here.
     #[serde(default)]

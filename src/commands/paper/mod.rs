@@ -273,10 +273,10 @@ pub fn run(args: &PaperArgs) -> Result<()> {
     } else {
         Default::default()
     };
-    // A cause for every statement (REPRODUCTION.md with all): the
-    // statements over initial states, under --fitted, and friction's
-    // leverage over Fig. 4.
-    let causes_text = if all {
+    // A cause for every statement (REPRODUCTION.md with all, the
+    // defaults' edition): the statements over initial states, under
+    // --fitted, and friction's leverage over Fig. 4.
+    let causes_text = if all && edition.baseline.is_none() && args.config.is_none() {
         let clock = Instant::now();
         let runs = causes::gather(
             &causes::CauseSettings {
