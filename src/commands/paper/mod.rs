@@ -173,6 +173,7 @@ fn edition(args: &PaperArgs) -> Result<report::Edition> {
         calibration,
         subspace: String::new(),
         table1: String::new(),
+        causes: false,
     })
 }
 
@@ -276,7 +277,8 @@ pub fn run(args: &PaperArgs) -> Result<()> {
     // A cause for every statement (REPRODUCTION.md with all, the
     // defaults' edition): the statements over initial states, under
     // --fitted, and friction's leverage over Fig. 4.
-    let causes_text = if all && edition.baseline.is_none() && args.config.is_none() {
+    edition.causes = all && edition.baseline.is_none() && args.config.is_none();
+    let causes_text = if edition.causes {
         let clock = Instant::now();
         let runs = causes::gather(
             &causes::CauseSettings {

@@ -60,6 +60,9 @@ pub(super) struct Edition {
     pub subspace: String,
     /// Whether the configuration keeps Table 1 ([`table1`]).
     pub table1: String,
+    /// Whether the report gives every statement a cause (the third
+    /// edition: the defaults' run with `--fig all`).
+    pub causes: bool,
 }
 
 /// The report's sentence on Table 1: none when the configuration keeps its
@@ -160,6 +163,9 @@ pub(super) fn report(
 ) -> String {
     let mut s = String::new();
     s.push_str("# Reproducing Yu, Wang & Ren: what `gearsweep paper` finds\n\n");
+    if edition.causes {
+        s.push_str("*Third edition: every statement with a cause (\"A cause for every statement\" below): reproduced, multistable over initial states off the symmetric subspace, reproduced under a labelled fit, the same trend, or not reproduced for want of a definition, for a structural reason, or unexplained.*\n\n");
+    }
     if edition.baseline.is_some() {
         s.push_str("*Second edition: the defaults and a calibrated configuration side by side, with the calibration's fit/held-out split, the readings × statements screening and each statement's robustness over initial states.*\n\n");
     }
