@@ -4,11 +4,16 @@
 //! one legend entry each.
 
 use gearsweep::analysis::classify::ResponseClass;
+use gearsweep::analysis::spectrum::Window;
 use gearsweep::analysis::{Record, Trajectory};
 use gearsweep::model::{MeshState, Variant, STATE_DIM};
 use gearsweep::output::figure::{raster, Size};
+use gearsweep::output::plot::cloud_mark;
 use gearsweep::output::plot::{Panel, Plot};
-use gearsweep::output::run_plot::{overlay_figures, OverlaidRun, RUN_COLOURS};
+use gearsweep::output::run_plot::{
+    overlay_figures, overlay_section_mark, OverlaidRun, Section, OVERLAY_MARKERS_UP_TO, RUN_COLOURS,
+};
+use gearsweep::output::series_style::{label_with_coincidence, overlay_marker};
 use gearsweep::output::sweep_plot::{
     bifurcation_plot, ldmf_plot, lyapunov_plot, model_colour, shares_plot, SweepContext,
     SweepPoint, BAND_OPACITY,
@@ -94,19 +99,85 @@ fn trajectory() -> Trajectory {
     }
 }
 
-#[test]
-fn every_run_of_an_overlay_shows_when_the_runs_coincide() {
-    let trajectory = trajectory();
-    let runs: Vec<OverlaidRun<'_>> = ["traditional", "compared", "improved"]
+/// Three identical runs whose section is `section`.
+fn identical_runs<'a>(trajectory: &'a Trajectory, section: Section<'a>) -> Vec<OverlaidRun<'a>> {
+    ["traditional", "compared", "improved"]
         .iter()
         .map(|label| OverlaidRun {
             label: label.to_string(),
-            trajectory: &trajectory,
+            trajectory,
+            section,
         })
-        .collect();
+        .collect()
+}
+
+#[test]
+fn every_run_of_an_overlay_shows_when_the_runs_coincide() {
+    let trajectory = trajectory();
+    // A period-3 section of 300 points: drawn in each run's marker.
+    let period3: Vec<(f64, f64)> = trajectory.poincare()[..3].repeat(100);
+    let section = Section {
+        points: &period3,
+        distinct: 3,
+        what: "test",
+    };
+    let runs = identical_runs(&trajectory, section);
     for (name, plot) in overlay_figures("identical runs", &runs) {
         assert_every_series_visible(name, &plot, &RUN_COLOURS[..3]);
     }
+}
+
+/// A section of many distinct points is a cloud, its dots sized to the
+/// count: all it is given is drawn (not the 300 recorded cycles' points),
+/// and runs whose clouds coincide say so in the legend.
+#[test]
+fn an_overlays_chaotic_sections_are_clouds_of_every_point() {
+    let trajectory = trajectory();
+    let cloud: Vec<(f64, f64)> = (0..5000)
+        .map(|k| {
+            let a = 2.399963 * k as f64;
+            (20.0 + 10.0 * a.sin(), 0.3 * (1.7 * a).cos())
+        })
+        .collect();
+    let section = Section {
+        points: &cloud,
+        distinct: 5000,
+        what: "test",
+    };
+    let runs = identical_runs(&trajectory, section);
+    let [_, (name, poincare), _] = overlay_figures("identical runs", &runs);
+    assert_eq!(name, "overlay_poincare");
+    assert!(
+        poincare
+            .title
+            .contains("5000 points each (5000, 5000, 5000 distinct"),
+        "{}",
+        poincare.title
+    );
+    let series = &poincare.panels[0].series;
+    assert_eq!(series.len(), 3);
+    for s in series {
+        assert_eq!(s.points.len(), 5000);
+        assert_eq!(s.mark, cloud_mark(5000), "{}", s.name);
+    }
+    let spans = (
+        poincare.x_range.map_or(1.0, |r| r.1 - r.0),
+        poincare.y_range.map_or(1.0, |r| r.1 - r.0),
+    );
+    assert!(!label_with_coincidence(series, 0, spans).contains("coincides"));
+    for i in 1..3 {
+        let label = label_with_coincidence(series, i, spans);
+        assert!(label.contains("coincides with traditional"), "{label}");
+    }
+    // A few distinct points keep the run's marker.
+    assert_eq!(
+        overlay_section_mark(1, OVERLAY_MARKERS_UP_TO),
+        overlay_marker(1)
+    );
+    assert_ne!(
+        overlay_section_mark(1, OVERLAY_MARKERS_UP_TO + 1),
+        overlay_marker(1)
+    );
 }
 
 fn context() -> SweepContext {
@@ -140,6 +211,7 @@ fn members(lle_offset: f64) -> Vec<SweepPoint> {
                     lle_error_per_cycle: Some(0.02),
                     spectrum: vec![],
                     order_step: 1.0,
+                    spectrum_window: Window::Hann,
                     class: ResponseClass::Periodic(1),
                     samples: 38400,
                 }
@@ -230,6 +302,7 @@ fn speed_members() -> Vec<SweepPoint> {
                     lle_error_per_cycle: Some(0.005),
                     spectrum: vec![],
                     order_step: 1.0 / 300.0,
+                    spectrum_window: Window::Hann,
                     class: match chaotic {
                         true => ResponseClass::Chaotic,
                         false => ResponseClass::Periodic(1),
@@ -354,6 +427,7 @@ fn waterfall_members() -> Vec<SweepPoint> {
                 })
                 .collect(),
             order_step: 1.0 / 300.0,
+            spectrum_window: Window::Hann,
             class: ResponseClass::Periodic(1),
             samples: 38400,
         })
@@ -387,7 +461,23 @@ fn a_waterfall_is_one_image_whose_rows_are_two_pixels_high_at_least() {
         let row_px = (map.rect.3 - map.rect.1) / 4.0 * (PNG_DPI / 72.0) / map.height as f64;
         assert!(row_px >= WATERFALL_ROW_PX, "{size:?}: rows {row_px:.2} px");
         assert!(heat.title.contains("Δf = fₘ/300"), "{}", heat.title);
+        assert!(heat.title.contains("Hann window"), "{}", heat.title);
     }
+    // Members read from a file written before the window say so.
+    let mut old = members.clone();
+    old.iter_mut()
+        .for_each(|m| m.spectrum_window = Window::None);
+    let refs: Vec<&SweepPoint> = old.iter().collect();
+    let heat = waterfall(Variant::Improved, &context(), &refs);
+    assert!(heat.title.contains("no window"), "{}", heat.title);
+    old[0].spectrum_window = Window::Hann;
+    let refs: Vec<&SweepPoint> = old.iter().collect();
+    let heat = waterfall(Variant::Improved, &context(), &refs);
+    assert!(
+        heat.title.contains("Hann window for some members"),
+        "{}",
+        heat.title
+    );
 }
 
 #[test]
@@ -448,4 +538,110 @@ fn small_multiples_sharing_a_y_axis_share_its_ticks() {
         let n = y_labels.iter().filter(|l| l == &label).count();
         assert_eq!(n, MODELS.len(), "{label} on every panel: {y_labels:?}");
     }
+}
+
+/// Every axis and colour-bar description a figure draws, as drawn
+/// ([`typeset`]): the figures' own, every sweep key's (a swept axis), every
+/// map's and every start coordinate's (basins).
+fn drawn_labels() -> Vec<String> {
+    use gearsweep::output::map_plot::drawn_label;
+    use gearsweep::output::symbols::*;
+    use gearsweep::sweep::keys::{DIM, KEYS, RA};
+    use gearsweep::sweep::maps::MapMetric;
+    use gearsweep::sweep::starts::Coordinate;
+    let own = [
+        Q_LABEL,
+        SECTION_Q_LABEL,
+        RATE_LABEL,
+        TAU_LABEL,
+        ALPHA_LABEL,
+        ORDER_LABEL,
+        DB_LABEL,
+        LLE_LABEL,
+        LDMF_LABEL,
+        SHARE_LABEL,
+        BACK_SHARE_LABEL,
+        BACK_SHARE_MAP_LABEL,
+    ];
+    let keys = KEYS.iter().chain([&RA, &DIM]).map(|k| k.label.to_string());
+    let maps = MapMetric::ALL.iter().map(|&m| drawn_label(m).to_string());
+    let starts = Coordinate::ALL.iter().map(|c| c.label());
+    own.iter()
+        .map(|l| l.to_string())
+        .chain(keys)
+        .chain(maps)
+        .chain(starts)
+        .map(|l| typeset(&l))
+        .collect()
+}
+
+/// The labels are typeset: no ASCII stand-in for a symbol is left (dq/dt,
+/// A_e, a letter and a digit as a word, a prime written as an apostrophe),
+/// and one quantity has one unit in every figure: q in µm, q̇ in m/s, speed
+/// in rpm, angles in °, the LLE per mesh period, shares in %.
+#[test]
+fn axis_labels_are_typeset_with_one_unit_per_quantity() {
+    let labels = drawn_labels();
+    assert!(labels.len() > 50, "{}", labels.len());
+    for label in &labels {
+        assert!(!label.contains("dq/dt") && !label.contains('_'), "{label}");
+        for word in label.split(|c: char| !c.is_alphanumeric()) {
+            let b = word.trim_start_matches('Δ').as_bytes();
+            let symbol_with_digit =
+                b.len() == 2 && b[0].is_ascii_alphabetic() && b[1].is_ascii_digit();
+            assert!(!symbol_with_digit, "{label}: {word}");
+        }
+        if let Some(i) = label.find('\'') {
+            // Only in a word (Young's modulus), never after a symbol.
+            assert!(label[i + 1..].starts_with('s'), "{label}");
+        }
+    }
+    let unit = |label: &str| {
+        let open = label.rfind('(').map_or(label.len(), |i| i + 1);
+        label[open..].trim_end_matches(')').to_string()
+    };
+    let units_of = |what: &dyn Fn(&str) -> bool| {
+        let mut units: Vec<String> = labels.iter().filter(|l| what(l)).map(|l| unit(l)).collect();
+        units.sort();
+        units.dedup();
+        units
+    };
+    assert_eq!(units_of(&|l| l.contains("q\u{307}")), ["m/s"]);
+    assert_eq!(units_of(&|l| l.starts_with("DTE q")), ["µm"]);
+    assert_eq!(units_of(&|l| l.contains("speed")), ["rpm"]);
+    assert_eq!(units_of(&|l| l.contains("angle")), ["°"]);
+    assert_eq!(units_of(&|l| l.contains("LLE")), ["per mesh period"]);
+    assert_eq!(
+        units_of(&|l| l.contains("share") || l.contains("back contact")),
+        ["%", "% of recorded steps"]
+    );
+    for symbol in ["q\u{307}", "Aₑ", "b₀", "x₁′", "Fₚ / Fₛ", "α", "n (rpm)"] {
+        assert!(
+            labels.iter().any(|l| l.contains(symbol)),
+            "no label draws {symbol}"
+        );
+    }
+}
+
+/// The figures of a run draw the typeset labels as text in their SVG (the
+/// text the PNG and PDF are set from): q̇ as q and U+0307, no "dq/dt".
+#[test]
+fn a_runs_svg_draws_the_typeset_symbols() {
+    use gearsweep::output::figure_files::svg_of;
+    use gearsweep::output::run_plot::simulation_figures;
+    let trajectory = trajectory();
+    let points = trajectory.poincare();
+    let section = Section {
+        points: &points,
+        distinct: points.len(),
+        what: "test",
+    };
+    let mut text = String::new();
+    for (_, plot) in simulation_figures("test", &trajectory, &section) {
+        text.push_str(&svg_of(&plot, Size::Column).expect("draws").0);
+    }
+    assert!(text.contains("DTE rate q\u{307} (m/s)"));
+    assert!(text.contains("dynamic pressure angle α (°)"));
+    assert!(text.contains("±b₁"));
+    assert!(!text.contains("dq/dt"));
 }

@@ -2,8 +2,10 @@
 //! "Analyses of a sweep"): the amplitude of each Fourier component of
 //! q − mean(q), at frequencies in units of the mesh frequency. With M recorded
 //! cycles of N steps the resolution is f_m / M, and the frequencies k/M
-//! (k = 0 … orders·M) are the bins of one FFT of the series (no windowing: a
-//! periodic response puts its lines on bins).
+//! (k = 0 … orders·M) are the bins of one FFT of the series. A sweep's record
+//! and the figures take it through a Hann window ([`hann_amplitude_spectrum`]);
+//! a `simulate` summary keeps it unwindowed ([`amplitude_spectrum`]: a
+//! periodic response puts its lines on bins either way).
 
 use rustfft::num_complex::Complex;
 use rustfft::FftPlanner;
@@ -58,7 +60,8 @@ pub fn strongest_lines(spectrum: &[(f64, f64)], count: usize) -> Vec<(f64, f64)>
 /// line on a bin keeps its amplitude: leakage from a line off the bins
 /// (a quasi-periodic or chaotic response) falls as 1/k³ instead of 1/k,
 /// for a main lobe of ±1 bin (an equivalent noise bandwidth of 1.5 bins).
-/// What the figures draw; the summaries keep the unwindowed spectrum.
+/// What the figures draw and a sweep's record keeps (`/sweep/spectrum`);
+/// a `simulate` summary keeps the unwindowed spectrum.
 pub fn hann_amplitude_spectrum(
     samples: &[f64],
     steps_per_cycle: u32,
@@ -78,6 +81,45 @@ pub fn hann_amplitude_spectrum(
         })
         .collect();
     amplitude_spectrum(&windowed, steps_per_cycle, orders)
+}
+
+/// The window a spectrum was taken through, as a sweep file records it
+/// (`/sweep/spectrum`'s `window`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum Window {
+    /// None: files written before the record's spectrum was windowed.
+    #[default]
+    None,
+    /// [`hann_amplitude_spectrum`].
+    Hann,
+}
+
+impl Window {
+    /// The record's word: "hann", or "" for none (what older files hold).
+    pub fn name(self) -> &'static str {
+        match self {
+            Window::None => "",
+            Window::Hann => "hann",
+        }
+    }
+
+    /// The window a record's word names; None for a word this build does
+    /// not know.
+    pub fn from_name(name: &str) -> Option<Window> {
+        match name {
+            "" => Some(Window::None),
+            "hann" => Some(Window::Hann),
+            _ => None,
+        }
+    }
+
+    /// How a caption says it: "Hann window" or "no window".
+    pub fn describe(self) -> &'static str {
+        match self {
+            Window::None => "no window",
+            Window::Hann => "Hann window",
+        }
+    }
 }
 
 #[cfg(test)]
@@ -108,6 +150,39 @@ mod tests {
         let far = (0.5234 * cycles as f64).round() as usize + 8;
         assert!(
             hann[far].1 < 0.05 * plain[far].1,
+            "{} vs {}",
+            hann[far].1,
+            plain[far].1
+        );
+    }
+
+    /// A pure tone halfway between two bins (the worst case): the Hann
+    /// spectrum's largest bin recovers its amplitude within the window's
+    /// scalloping loss, 1 − sinc(½)/(1 − ½²) = 15.1 % (1.42 dB; the
+    /// unwindowed FFT's is 1 − sinc(½) = 36.3 %, 3.92 dB), at a nearest bin,
+    /// and twenty bins away it leaks less than 1 % of what the unwindowed
+    /// FFT leaks there (1/(δ² − 1) = 0.24 % at δ = 20.5 bins).
+    #[test]
+    fn a_tone_between_bins_is_recovered_within_the_scalloping_loss() {
+        let (steps, cycles) = (16u32, 300usize);
+        // 2.3 + ½ bin: f = (2.3 · 300 + 0.5) / 300 fₘ, amplitude 1.7.
+        let bin = 690.5;
+        let f = bin / cycles as f64;
+        let tone: Vec<f64> = (0..steps as usize * cycles)
+            .map(|i| 1.7 * (std::f64::consts::TAU * f * i as f64 / steps as f64 + 0.3).sin())
+            .collect();
+        let hann = hann_amplitude_spectrum(&tone, steps, 4.0);
+        let plain = amplitude_spectrum(&tone, steps, 4.0);
+        let peak = |s: &[(f64, f64)]| strongest_lines(s, 1)[0];
+        let (at, amplitude) = peak(&hann);
+        assert!((at * cycles as f64 - bin).abs() <= 0.5 + 1e-9, "{at}");
+        let hann_loss = 1.0 - amplitude / 1.7;
+        assert!((0.0..=0.152).contains(&hann_loss), "Hann loss {hann_loss}");
+        let plain_loss = 1.0 - peak(&plain).1 / 1.7;
+        assert!(plain_loss > 0.35, "unwindowed loss {plain_loss}");
+        let far = (bin + 20.5) as usize;
+        assert!(
+            hann[far].1 < 0.01 * plain[far].1,
             "{} vs {}",
             hann[far].1,
             plain[far].1

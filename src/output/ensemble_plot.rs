@@ -68,7 +68,7 @@ pub fn branch_plot(
             "Bifurcation diagram, {} model, {conditions}: {what}",
             model.name()
         ),
-        (x_label, "DTE q at the Poincaré section (µm)"),
+        (x_label, super::symbols::SECTION_Q_LABEL),
         series,
     );
     render(

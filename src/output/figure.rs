@@ -17,6 +17,7 @@ use plotters::style::text_anchor;
 use super::colour::Rgb;
 pub use super::figure_files::{raster, render, svg_of, Canvas, Raster};
 use super::plot::FONT;
+use super::symbols::typeset;
 use super::ticks::{label_width_pt, Along, AxisScale, Ticks};
 
 /// A file format of the figures.
@@ -235,8 +236,8 @@ pub struct LegendEntry {
     pub swatch: Swatch,
 }
 
-/// Draws the entries in rows across the top of `area` (outside the axes);
-/// returns the rest of the area below them.
+/// Draws the entries in rows across the top of `area` (outside the axes),
+/// their labels [`typeset`]; returns the rest of the area below them.
 pub fn legend<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     entries: &[LegendEntry],
@@ -249,7 +250,8 @@ pub fn legend<DB: DrawingBackend>(
     let (width, row) = (area.dim_in_pixel().0 as i32, pt.i(TICK_PT * 1.5));
     let (mut x, mut y) = (pt.i(10.0), pt.i(2.0));
     for entry in entries {
-        let text_width = area.estimate_text_size(&entry.label, &font).drawn()?.0 as i32;
+        let label = typeset(&entry.label);
+        let text_width = area.estimate_text_size(&label, &font).drawn()?.0 as i32;
         let needed = pt.i(16.0) + text_width;
         if x + needed > width - pt.i(4.0) && x > pt.i(10.0) {
             (x, y) = (pt.i(10.0), y + row);
@@ -259,12 +261,8 @@ pub fn legend<DB: DrawingBackend>(
             text_anchor::HPos::Left,
             text_anchor::VPos::Center,
         ));
-        area.draw(&Text::new(
-            entry.label.clone(),
-            (x + pt.i(14.0), y + row / 2),
-            style,
-        ))
-        .drawn()?;
+        area.draw(&Text::new(label, (x + pt.i(14.0), y + row / 2), style))
+            .drawn()?;
         x += needed + pt.i(8.0);
     }
     Ok(area.split_vertically(y + row + pt.i(2.0)).1)
@@ -417,11 +415,11 @@ pub fn axes_with<'a, DB: DrawingBackend>(
     mesh.disable_mesh()
         .x_labels(0)
         .y_labels(0)
-        .y_desc(y.label)
+        .y_desc(typeset(y.label))
         .axis_desc_style(pt.font(LABEL_PT))
         .axis_style(BLACK.stroke_width(pt.u(0.6)));
     if x_ticks {
-        mesh.x_desc(x.label);
+        mesh.x_desc(typeset(x.label));
     }
     mesh.draw().drawn()?;
     if with_grid {

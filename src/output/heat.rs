@@ -361,7 +361,7 @@ fn colour_bar<DB: DrawingBackend>(
             text_anchor::VPos::Center,
         ));
     side.draw(&Text::new(
-        label.to_string(),
+        super::symbols::typeset(label),
         (width as i32 - pt.i(LABEL_PT), height as i32 / 2),
         style,
     ))

@@ -21,6 +21,7 @@ use super::sweep_file::member_spec;
 use super::OutputError;
 use crate::analysis::classify::ResponseClass;
 use crate::analysis::lyapunov::Lyapunov;
+use crate::analysis::spectrum::Window;
 use crate::sweep::records::MemberMetrics;
 use crate::sweep::{Analysed, MemberAnalysis, MemberRecord, Start};
 
@@ -92,8 +93,8 @@ pub fn recorded_record(
 }
 
 /// The member as the sinks receive it: its record and the analyses the file
-/// stores (class, distinct points, the map metrics, the spectrum). None for
-/// an unknown model or class.
+/// stores (class, distinct points, the map metrics, the spectrum and its
+/// window). None for an unknown model, class or window.
 pub fn recorded_analysed(
     summary: &MemberSummary,
     poincare: Option<&MemberPoincare>,
@@ -116,6 +117,10 @@ pub fn recorded_analysed(
         common_mode_um: summary.common_x_max_um.max(summary.common_y_max_um),
         symmetric: !summary.asymmetric,
     };
+    let spectrum_window = match spectrum {
+        Some(s) => Window::from_name(&s.window)?,
+        None => Window::default(),
+    };
     let spectrum = spectrum
         .map(|s| {
             s.amplitude_um
@@ -131,6 +136,7 @@ pub fn recorded_analysed(
             distinct: summary.poincare_distinct as usize,
             metrics,
             spectrum,
+            spectrum_window,
         },
     })
 }

@@ -107,7 +107,7 @@ fn as_drawn(map: &MetricMap, base: &Config) -> (MetricMap, &'static str) {
                 values: map.values.iter().map(|v| 100.0 * v).collect(),
                 ..map.clone()
             },
-            "back-contact share (% of recorded steps)",
+            drawn_label(map.metric),
         ),
         MapMetric::Lle => {
             let nx = map.xs.len();
@@ -125,10 +125,21 @@ fn as_drawn(map: &MetricMap, base: &Config) -> (MetricMap, &'static str) {
                     values,
                     ..map.clone()
                 },
-                "LLE (per mesh period)",
+                drawn_label(map.metric),
             )
         }
-        _ => (map.clone(), map.metric.label()),
+        _ => (map.clone(), drawn_label(map.metric)),
+    }
+}
+
+/// The colour-bar description of a map of `metric` as drawn (before
+/// [`super::symbols::typeset`]): the back-contact share in %, the LLE per
+/// mesh period, any other metric the record's label.
+pub fn drawn_label(metric: MapMetric) -> &'static str {
+    match metric {
+        MapMetric::BackShare => super::symbols::BACK_SHARE_MAP_LABEL,
+        MapMetric::Lle => super::symbols::LLE_LABEL,
+        other => other.label(),
     }
 }
 

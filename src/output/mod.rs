@@ -24,6 +24,7 @@ pub mod sweep_plot;
 pub mod sweep_read;
 pub mod sweep_recovery;
 pub mod sweep_run;
+pub mod symbols;
 pub mod ticks;
 
 use std::error::Error;

@@ -10,6 +10,7 @@ use std::path::{Path, PathBuf};
 use super::figure::{render, FigureStyle};
 use super::plot::{cloud_mark, Extent, Mark, Plot, Series};
 use super::series_style::{overlay_marker, overlay_stroke};
+use super::symbols::{ALPHA_LABEL, DB_LABEL, ORDER_LABEL, Q_LABEL, RATE_LABEL, TAU_LABEL};
 use super::OutputError;
 use crate::analysis::spectrum::hann_amplitude_spectrum;
 use crate::analysis::{Record, Trajectory};
@@ -85,10 +86,6 @@ fn shown(trajectory: &Trajectory) -> (Vec<&Record>, impl Fn(&Record) -> f64 + '_
     )
 }
 
-const TAU_LABEL: &str = "τ = t / T (mesh periods since recording start)";
-const Q_LABEL: &str = "DTE q (µm)";
-const RATE_LABEL: &str = "dq/dt (m/s)";
-
 fn line(name: &str, points: Vec<(f64, f64)>, colour: [u8; 3]) -> Series {
     Series {
         name: name.to_string(),
@@ -107,7 +104,7 @@ fn dte_history(trajectory: &Trajectory, label: &str) -> Plot {
             BLUE,
         ),
         line(
-            "±b1 (dynamic half backlash)",
+            "±b₁ (dynamic half backlash)",
             shown.iter().map(|r| (tau(r), r.backlash_half_um)).collect(),
             GREY,
         ),
@@ -127,22 +124,13 @@ fn dte_history(trajectory: &Trajectory, label: &str) -> Plot {
     )
 }
 
-/// The window of the whole trajectory in (q, dq/dt), padded by 5 %.
+/// The window of the whole trajectory in (q, q̇), padded by 5 %.
 fn phase_window(trajectory: &Trajectory) -> ((f64, f64), (f64, f64)) {
     let records = &trajectory.records;
     (
         Extent::of(records.iter().map(|r| r.dte_um)).padded(0.05),
         Extent::of(records.iter().map(|r| r.dte_rate_m_per_s)).padded(0.05),
     )
-}
-
-fn poincare_dots(trajectory: &Trajectory, radius_pt: f64) -> Series {
-    Series {
-        name: "Poincaré points (one per mesh period)".to_string(),
-        points: trajectory.poincare(),
-        colour: VERMILION,
-        mark: Mark::Dots(radius_pt),
-    }
 }
 
 const VERMILION: [u8; 3] = [213, 94, 0];
@@ -283,13 +271,10 @@ fn pressure_angle(trajectory: &Trajectory, label: &str) -> Plot {
         .collect();
     Plot::single(
         format!("Dynamic pressure angle, {label}"),
-        (TAU_LABEL, "pressure angle α (°)"),
+        (TAU_LABEL, ALPHA_LABEL),
         vec![line("α", points, [213, 94, 0])],
     )
 }
-
-const ORDER_LABEL: &str = "frequency f / fₘ (mesh orders)";
-const DB_LABEL: &str = "amplitude of q (dB re 1 µm)";
 
 /// The spectrum the figures draw: the DTE of the recorded cycles through a
 /// Hann window ([`hann_amplitude_spectrum`]) up to SPECTRUM_ORDERS, and
@@ -375,10 +360,28 @@ fn render_all(
     Ok(written)
 }
 
-/// One run of an overlay: its legend label and trajectory.
+/// One run of an overlay: its legend label, trajectory and the points of
+/// its Poincaré section (as many as its own Poincaré map draws:
+/// [`crate::job::simulation::SECTION_POINTS`] where the caller ran them).
 pub struct OverlaidRun<'a> {
     pub label: String,
     pub trajectory: &'a Trajectory,
+    pub section: Section<'a>,
+}
+
+/// Distinct section points up to which a run of an overlay draws its
+/// section in its own marker (a few points that may lie on another run's,
+/// [`overlay_marker`]); above, as a cloud sized to the count
+/// ([`cloud_mark`], whose dots are full size and opaque up to this count).
+pub const OVERLAY_MARKERS_UP_TO: usize = 40;
+
+/// How run `index` of an overlay draws a section of `distinct` distinct
+/// points.
+pub fn overlay_section_mark(index: usize, distinct: usize) -> Mark {
+    match distinct <= OVERLAY_MARKERS_UP_TO {
+        true => overlay_marker(index),
+        false => cloud_mark(distinct),
+    }
 }
 
 /// Overlays of runs that differ in one value (`title` says which and the
@@ -415,15 +418,31 @@ pub fn overlay_figures(title: &str, runs: &[OverlaidRun<'_>]) -> [(&'static str,
         (TAU_LABEL, Q_LABEL),
         history.collect(),
     );
+    let distinct = |run: &OverlaidRun<'_>| run.section.distinct.min(run.section.points.len());
     let dots = runs.iter().enumerate().map(|(i, run)| Series {
         colour: colour(i),
         name: run.label.clone(),
-        mark: overlay_marker(i),
-        ..poincare_dots(run.trajectory, 1.4)
+        mark: overlay_section_mark(i, distinct(run)),
+        points: run.section.points.to_vec(),
     });
+    let counts = |count: &dyn Fn(&OverlaidRun<'_>) -> usize| {
+        let counts: Vec<String> = runs.iter().map(|r| count(r).to_string()).collect();
+        counts.join(", ")
+    };
+    let points = match runs
+        .windows(2)
+        .all(|w| w[0].section.points.len() == w[1].section.points.len())
+    {
+        true => format!(
+            "{} points each",
+            runs.first().map_or(0, |r| r.section.points.len())
+        ),
+        false => format!("{} points", counts(&|r| r.section.points.len())),
+    };
     let mut poincare = Plot::single(
         format!(
-            "Poincaré maps (window fitted to the points, at least {:.0} % of the trajectories'), {title}",
+            "Poincaré maps, {points} ({} distinct; up to {OVERLAY_MARKERS_UP_TO} a run's marker, above a cloud; window fitted to the points, at least {:.0} % of the trajectories'), {title}",
+            counts(&distinct),
             100.0 * SECTION_MIN_SPAN
         ),
         (Q_LABEL, RATE_LABEL),
@@ -438,7 +457,10 @@ pub fn overlay_figures(title: &str, runs: &[OverlaidRun<'_>]) -> [(&'static str,
             .into_iter()
             .for_each(|v| rate.add(v));
     }
-    let every: Vec<(f64, f64)> = runs.iter().flat_map(|r| r.trajectory.poincare()).collect();
+    let every: Vec<(f64, f64)> = runs
+        .iter()
+        .flat_map(|r| r.section.points.iter().copied())
+        .collect();
     let (x_range, y_range) = section_window(&every, ((q.lo, q.hi), (rate.lo, rate.hi)));
     poincare.x_range = Some(x_range);
     poincare.y_range = Some(y_range);

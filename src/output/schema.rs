@@ -276,6 +276,10 @@ proto_message! {
         /// Bin k is at f / f_m = k × order_step.
         order_step: f64 = "6" as double,
         amplitude_um: Vec<f32> = "7" as repeated float,
+        /// The window the series went through: "hann" (amplitude-corrected:
+        /// a line on a bin keeps its amplitude); empty in files written
+        /// before the record's spectrum was windowed (no window).
+        window: String = "8" as string,
     }
 }
 

@@ -129,9 +129,10 @@ pub fn marker_indices(len: usize, phase: f64) -> impl Iterator<Item = usize> {
         .take_while(move |&i| i < len)
 }
 
-/// Whether the series is drawn as points (markers or dots) rather than a line.
+/// Whether the series is drawn as points (markers, dots or a cloud) rather
+/// than a line.
 fn is_point_set(mark: &Mark) -> bool {
-    matches!(mark, Mark::Dots(_) | Mark::Markers(..))
+    matches!(mark, Mark::Dots(_) | Mark::Markers(..) | Mark::Cloud(..))
 }
 
 /// Whether `a` and `b` coincide within `within` of the spans `(x, y)`.

@@ -391,6 +391,7 @@ impl SweepRecorder {
                 dim: spec.dim,
                 order_step: 1.0 / plan.recorded_cycles as f64,
                 amplitude_um: spectrum.iter().map(|s| s.1 as f32).collect(),
+                window: analysed.spectrum_window.name().to_string(),
             };
             self.recorder.write(self.spectrum, t, &message)?;
         }

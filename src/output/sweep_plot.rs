@@ -14,9 +14,13 @@ pub use super::map_plot::{heatmap, map_plots};
 use super::plot::{Band, Heat, Mark, Panel, Plot, Rule, Series};
 use super::run_plot::decibels;
 use super::series_style::overlay_stroke;
+use super::symbols::{
+    BACK_SHARE_LABEL, DB_LABEL, LDMF_LABEL, LLE_LABEL, ORDER_LABEL, SECTION_Q_LABEL, SHARE_LABEL,
+};
 use super::ticks::AxisScale;
 use super::OutputError;
 use crate::analysis::classify::ResponseClass;
+use crate::analysis::spectrum::Window;
 use crate::model::Variant;
 
 /// One member of a 1D sweep, as the sweep plots need it.
@@ -38,6 +42,8 @@ pub struct SweepPoint {
     /// without a series).
     pub spectrum: Vec<f32>,
     pub order_step: f64,
+    /// The window the spectrum went through (none in older files).
+    pub spectrum_window: Window,
     /// Its response class.
     pub class: ResponseClass,
     /// Steps its shares count (recorded cycles × steps per cycle): a share
@@ -63,6 +69,7 @@ impl SweepPoint {
             lle_error_per_cycle: record.lyapunov.map(|l| l.error_per_cycle),
             spectrum: analysed.spectrum.iter().map(|s| s.1 as f32).collect(),
             order_step: 1.0 / plan.recorded_cycles as f64,
+            spectrum_window: analysed.spectrum_window,
             class: analysed.metrics.class,
             samples: record.samples(),
         }
@@ -99,6 +106,10 @@ impl SweepPoint {
                 .then_some(summary.lyapunov_error_per_cycle),
             spectrum: spectrum.map_or_else(Vec::new, |s| s.amplitude_um.clone()),
             order_step: spectrum.map_or(1.0 / summary.recorded_cycles as f64, |s| s.order_step),
+            spectrum_window: match spectrum {
+                Some(s) => Window::from_name(&s.window)?,
+                None => Window::default(),
+            },
             class: ResponseClass::from_name(&summary.class).unwrap_or(ResponseClass::Unknown),
             samples: summary.samples,
         })
@@ -358,7 +369,7 @@ fn bifurcation(models: &[Variant], points: &[SweepPoint], context: &SweepContext
             context.conditions
         ),
         x_label: context.axis_label.clone(),
-        y_label: "Poincaré q (µm)".to_string(),
+        y_label: SECTION_Q_LABEL.to_string(),
         panels,
         notes: match any {
             true => landmark_notes("chaos onset", paper.is_some()),
@@ -453,7 +464,7 @@ fn shares(models: &[Variant], points: &[SweepPoint], context: &SweepContext) -> 
             context.conditions
         ),
         x_label: context.axis_label.clone(),
-        y_label: "share (%)".to_string(),
+        y_label: SHARE_LABEL.to_string(),
         panels,
         y_range: Some((0.0, 100.0)),
         notes,
@@ -515,7 +526,7 @@ fn back_contact_panel(
             false => "back contact, every model (log; a member without: no marker)".to_string(),
         },
         series,
-        own_y: Some(("back (%)".to_string(), (lo, hi))),
+        own_y: Some((BACK_SHARE_LABEL.to_string(), (lo, hi))),
         y_scale: AxisScale::Log,
         rules: landmark_rules(
             models,
@@ -548,7 +559,7 @@ fn lyapunov(models: &[Variant], points: &[SweepPoint], context: &SweepContext) -
             model_names(models),
             context.conditions
         ),
-        (&context.axis_label, "LLE (per mesh period)"),
+        (&context.axis_label, LLE_LABEL),
         series,
     );
     plot.panels[0].bands = lle_error_bands(models, points);
@@ -603,7 +614,7 @@ pub fn ldmf_plot(points: &[SweepPoint], context: &SweepContext) -> Plot {
             model_names(&models),
             context.conditions
         ),
-        (&context.axis_label, "LDMF = max Fₚ / Fₛ"),
+        (&context.axis_label, LDMF_LABEL),
         line_per_model(&models, points, |p| Some(p.ldmf)),
     )
 }
@@ -672,6 +683,20 @@ pub fn sweep_plots(
     Ok(written)
 }
 
+/// What a waterfall's caption says of its members' window: "Hann window",
+/// "no window", or both where a file resumed across versions mixes them.
+fn window_text(members: &[&SweepPoint]) -> String {
+    let first = members[0].spectrum_window;
+    match members.iter().all(|m| m.spectrum_window == first) {
+        true => first.describe().to_string(),
+        false => format!(
+            "{} for some members, {} for the others",
+            Window::Hann.describe(),
+            Window::None.describe()
+        ),
+    }
+}
+
 /// Decibels below the strongest line that the waterfall's colours span.
 const WATERFALL_DB_SPAN: f64 = 60.0;
 /// PNG pixels a row of the waterfall takes at least.
@@ -689,8 +714,9 @@ pub fn waterfall_rows(size: super::figure::Size) -> usize {
 /// The DTE spectrum of every member against the swept value (the paper's
 /// "three-dimensional spectrum" seen from above): dB re 1 µm in colour.
 /// Each row is a bin of Δf = fₘ/M (M recorded cycles; the record's
-/// spectrum is one FFT of the recorded series, not windowed), or where the
-/// bins are more than the rows [`waterfall_rows`] allows, the largest of
+/// spectrum is one FFT of the recorded series through a Hann window, or in
+/// files written before that, unwindowed: the caption says which), or where
+/// the bins are more than the rows [`waterfall_rows`] allows, the largest of
 /// k neighbouring bins, so that a line is never thinner than two pixels.
 pub fn waterfall(model: Variant, context: &SweepContext, members: &[&SweepPoint]) -> Heat {
     let bins = members.iter().map(|m| m.spectrum.len()).min().unwrap_or(0);
@@ -720,13 +746,14 @@ pub fn waterfall(model: Variant, context: &SweepContext, members: &[&SweepPoint]
     };
     Heat::of_values(
         format!(
-            "DTE spectrum against the swept value, {} model, {}; Δf = fₘ/{cycles} (one FFT of the recorded cycles, no window), {rows_text}",
+            "DTE spectrum against the swept value, {} model, {}; Δf = fₘ/{cycles} (one FFT of the recorded cycles, {}), {rows_text}",
             model.name(),
-            context.conditions
+            context.conditions,
+            window_text(members)
         ),
-        (&context.axis_label, "frequency f / fₘ (mesh orders)"),
+        (&context.axis_label, ORDER_LABEL),
         (&xs, &ys),
         &values,
-        (scale, "amplitude of q (dB re 1 µm)"),
+        (scale, DB_LABEL),
     )
 }

@@ -8,7 +8,7 @@ use super::starts::Start;
 use super::{MemberJob, RunPlan};
 use crate::analysis::classify::{classify, LleEstimate, ResponseClass};
 use crate::analysis::lyapunov::{Lyapunov, LyapunovSums};
-use crate::analysis::spectrum::amplitude_spectrum;
+use crate::analysis::spectrum::{hann_amplitude_spectrum, Window};
 use crate::analysis::trajectory::attractor_distinct_points;
 use crate::model::params::AnalysisConfig;
 use crate::model::rhs::STATE_DIM;
@@ -177,6 +177,9 @@ pub struct MemberAnalysis {
     pub metrics: MemberMetrics,
     /// DTE amplitude spectrum up to `analysis.spectrum_max_order` (f/f_m, µm).
     pub spectrum: Vec<(f64, f64)>,
+    /// The window it was taken through: Hann for a member analysed here,
+    /// what the file says for one read back (none in older files).
+    pub spectrum_window: Window,
 }
 
 /// The per-member numbers a map can colour, in output units.
@@ -278,6 +281,7 @@ impl MemberRecord {
             distinct,
             metrics: self.metrics_from(distinct, limits),
             spectrum: self.spectrum(limits.spectrum_max_order),
+            spectrum_window: Window::Hann,
         }
     }
 
@@ -313,13 +317,16 @@ impl MemberRecord {
     }
 
     /// The DTE amplitude spectrum of the decimated series up to `orders` × f_m
-    /// (at most its Nyquist limit): (f/f_m, µm). Empty without a series.
+    /// (at most its Nyquist limit) through a Hann window, amplitude-corrected
+    /// (a line on a bin keeps its amplitude; one between bins loses at most
+    /// 1.42 dB and leaks as 1/k³): (f/f_m, µm). Empty without a series.
+    /// Computed on the host from the series for either backend.
     pub fn spectrum(&self, orders: f64) -> Vec<(f64, f64)> {
         if self.series.is_empty() {
             return Vec::new();
         }
         let nyquist = self.series_per_cycle as f64 / 2.0;
-        amplitude_spectrum(&self.series, self.series_per_cycle, orders.min(nyquist))
+        hann_amplitude_spectrum(&self.series, self.series_per_cycle, orders.min(nyquist))
     }
 
     pub fn diverged(&self) -> bool {

@@ -137,10 +137,7 @@ fn amplitude_maps(
         base.run.transient_cycles,
         base.run.recorded_cycles
     );
-    let labels = (
-        SweepAxis::SPEED.label(),
-        "static transmission error amplitude Aₑ (µm)",
-    );
+    let labels = (SweepAxis::SPEED.label(), "STE amplitude Aₑ (µm)");
     heatmap(
         (dir, "map_ste_amplitude_class", style),
         format!("Response class over speed and Aₑ, {conditions}"),

@@ -81,35 +81,46 @@ fn write_singles(
 ) -> Result<()> {
     std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
     let start_time = now_utc();
-    for (run, &id) in runs.iter().zip(paper) {
+    // Each run's section of SECTION_POINTS points, for its own Poincaré map
+    // and the overlay's alike.
+    let sections = runs
+        .iter()
+        .map(|run| {
+            SectionPoints::of(
+                &run.config,
+                SimulationPrecision::F64,
+                &run.trajectory,
+                SECTION_POINTS,
+            )
+        })
+        .collect::<Result<Vec<_>, _>>()?;
+    fn section(s: &SectionPoints) -> Section<'_> {
+        Section {
+            points: &s.points,
+            distinct: s.distinct,
+            what: &s.what,
+        }
+    }
+    for ((run, &id), points) in runs.iter().zip(paper).zip(&sections) {
         let title = match period1_note(&[run], &[id]) {
             Some(note) => format!("{}. {note}", conditions(&run.config)),
             None => conditions(&run.config),
-        };
-        let section = SectionPoints::of(
-            &run.config,
-            SimulationPrecision::F64,
-            &run.trajectory,
-            SECTION_POINTS,
-        )?;
-        let section = Section {
-            points: &section.points,
-            distinct: section.distinct,
-            what: &section.what,
         };
         simulation_plots(
             &dir.join(&run.label),
             &title,
             &run.trajectory,
-            &section,
+            &section(points),
             style,
         )?;
     }
     let overlaid: Vec<OverlaidRun<'_>> = runs
         .iter()
-        .map(|r| OverlaidRun {
+        .zip(&sections)
+        .map(|(r, points)| OverlaidRun {
             label: legend(&r.config),
             trajectory: &r.trajectory,
+            section: section(points),
         })
         .collect();
     let every: Vec<&Single> = runs.iter().collect();
