@@ -37,10 +37,11 @@ pub const DB_LABEL: &str = "amplitude of q (dB re 1 µm)";
 pub const LLE_LABEL: &str = "LLE λ (per mesh period)";
 /// The load dynamic magnification factor (Eq. 30).
 pub const LDMF_LABEL: &str = "LDMF = max Fₚ / Fₛ";
-/// Meshing-state shares, % of the recorded steps.
-pub const SHARE_LABEL: &str = "share (% of recorded steps)";
+/// Meshing-state shares, % of the recorded steps (short: each panel of the
+/// stack draws it, and the title says what a share counts).
+pub const SHARE_LABEL: &str = "share (%)";
 /// The back-contact share on its log panel, %.
-pub const BACK_SHARE_LABEL: &str = "back contact (%)";
+pub const BACK_SHARE_LABEL: &str = "back (%)";
 /// The back-contact share map, %.
 pub const BACK_SHARE_MAP_LABEL: &str = "back-contact share (% of recorded steps)";
 
