@@ -362,7 +362,7 @@ fn render_all(
 
 /// One run of an overlay: its legend label, trajectory and the points of
 /// its Poincaré section (as many as its own Poincaré map draws:
-/// [`crate::job::simulation::SECTION_POINTS`] where the caller ran them).
+/// `SECTION_POINTS`, 5000, where the caller ran them, as `paper` does).
 pub struct OverlaidRun<'a> {
     pub label: String,
     pub trajectory: &'a Trajectory,

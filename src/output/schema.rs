@@ -222,7 +222,8 @@ proto_message! {
         lyapunov_per_cycle: f64 = "28" as double,
         lyapunov_per_second: f64 = "29" as double,
         lyapunov_cycles: u64 = "30" as uint64,
-        /// Strongest line of the DTE spectrum (f/f_m, µm); 0 without a series.
+        /// Strongest line of the DTE spectrum (f/f_m, µm; the Hann-windowed
+        /// `/sweep/spectrum` since issue 26); 0 without a series.
         spectrum_peak_order: f64 = "31" as double,
         spectrum_peak_um: f64 = "32" as double,
         /// The swept value this member sits at along a 1D sweep's axis (its log time in s).
