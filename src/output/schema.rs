@@ -222,7 +222,8 @@ proto_message! {
         lyapunov_per_cycle: f64 = "28" as double,
         lyapunov_per_second: f64 = "29" as double,
         lyapunov_cycles: u64 = "30" as uint64,
-        /// Strongest line of the DTE spectrum (f/f_m, µm); 0 without a series.
+        /// Strongest line of the DTE spectrum (f/f_m, µm; the Hann-windowed
+        /// `/sweep/spectrum` since issue 26); 0 without a series.
         spectrum_peak_order: f64 = "31" as double,
         spectrum_peak_um: f64 = "32" as double,
         /// The swept value this member sits at along a 1D sweep's axis (its log time in s).
@@ -276,6 +277,10 @@ proto_message! {
         /// Bin k is at f / f_m = k × order_step.
         order_step: f64 = "6" as double,
         amplitude_um: Vec<f32> = "7" as repeated float,
+        /// The window the series went through: "hann" (amplitude-corrected:
+        /// a line on a bin keeps its amplitude); empty in files written
+        /// before the record's spectrum was windowed (no window).
+        window: String = "8" as string,
     }
 }
 
