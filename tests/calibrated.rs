@@ -1,8 +1,9 @@
 //! The shipped calibrated configuration, `configs/paper-calibrated.toml`, is
-//! the search's best (results/calibration/full/search) and still earns the
-//! verdicts on the fit set that the search recorded for it: its Fig. 4 sweep
-//! is scored again, with the search's plan, on the backend the search ran
-//! on (lavapipe in CI; the verdicts of multistable landmarks may differ on
+//! the search's best (results/calibration/fig4to7/search, Figs. 4–7 at the
+//! paper's 20 rpm step, from the defaults) and still earns the verdicts on
+//! the fit set that the search recorded for it: its Fig. 4 sweep and its
+//! Figs. 5–7 are scored again, with the search's plan, on the backend the
+//! search ran on (lavapipe in CI; the verdicts of multistable landmarks may differ on
 //! another device or in f64, so without a GPU adapter this test skips,
 //! unless GEARSWEEP_REQUIRE_GPU is set).
 
@@ -21,11 +22,13 @@ fn root() -> &'static Path {
 /// The search's evaluations, and the best by fit loss (ties: the first
 /// scored), as `gearsweep calibrate` chooses it.
 fn best_of_search() -> Evaluation {
-    let log =
-        std::fs::read_to_string(root().join("results/calibration/full/search/evaluations.jsonl"))
-            .expect("the full search's evaluations are committed");
+    let log = std::fs::read_to_string(
+        root().join("results/calibration/fig4to7/search/evaluations.jsonl"),
+    )
+    .expect("the full search's evaluations are committed");
     let evaluations: Vec<Evaluation> = log
         .lines()
+        .skip(1) // the split, declared before the first candidate
         .map(|l| serde_json::from_str(l).expect("an evaluation"))
         .collect();
     let mut best = evaluations[0].clone();
@@ -44,12 +47,8 @@ fn the_calibrated_configuration_is_the_searchs_best_and_keeps_its_fit_verdicts()
     let shipped_text = std::fs::read_to_string(&shipped_path).expect("shipped");
     assert!(shipped_text.starts_with("# FITTED"), "labelled FITTED");
     let shipped = Config::from_toml(&shipped_text).expect("a configuration");
-    // The search's base: the defaults with the reading its screening chose.
-    let base = Config::from_toml(
-        &std::fs::read_to_string(root().join("results/calibration/full/search-base.toml"))
-            .expect("the search's base"),
-    )
-    .expect("a configuration");
+    // The search's base: the defaults.
+    let base = Config::default();
     let searched = best
         .candidate
         .config(&base)
@@ -109,14 +108,11 @@ fn the_calibrated_configuration_is_the_searchs_best_and_keeps_its_fit_verdicts()
         assert_eq!(now, Some(*verdict), "{id}: the search recorded {verdict:?}");
         compared += 1;
     }
-    assert_eq!(compared, gearsweep::paper::calibrate::FIT_SET.len());
-    // The shipped search fitted Fig. 4 alone: its fit loss is the Fig. 4
-    // part of this one's (which adds the Figs. 5–7 fit statements).
-    let fig4_fit_loss: f64 = again
-        .statements
-        .iter()
-        .filter(|s| gearsweep::paper::calibrate::is_fit(&s.id))
-        .map(|s| s.penalty())
-        .sum();
-    assert_eq!(fig4_fit_loss, best.fit_loss);
+    assert_eq!(
+        compared,
+        gearsweep::paper::calibrate::FIT_SET.len()
+            + gearsweep::paper::calibrate::SINGLES_FIT_SET.len()
+    );
+    assert_eq!(again.fit_loss, best.fit_loss);
+    assert_eq!(again.held_loss, best.held_loss);
 }

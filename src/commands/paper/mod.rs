@@ -72,8 +72,9 @@ fn figures(args: &PaperArgs) -> Result<Vec<u32>> {
 }
 
 /// The calibration's tables: the screening (DIR/screen) as readings ×
-/// statements, and every DIR/robustness-NAME run as a column of statements
-/// over initial states.
+/// statements, the search (DIR/search: its base beside its best by fit
+/// loss), and every DIR/robustness-NAME run as a column of statements over
+/// initial states; at least one of them must be there.
 fn calibration_tables(dir: &Path) -> Result<String> {
     let refuse = |why: String| -> anyhow::Error {
         UsageError::from(InvalidParameter::refused(
@@ -83,20 +84,44 @@ fn calibration_tables(dir: &Path) -> Result<String> {
         ))
         .into()
     };
-    let (screen, _) = read_log(&dir.join("screen").join("evaluations.jsonl"))?;
-    if screen.is_empty() {
-        return Err(refuse(
-            "needs DIR/screen/evaluations.jsonl, from `gearsweep calibrate --screen --out DIR/screen`".into(),
+    let log_of = |name: &str| -> Result<Vec<Evaluation>> {
+        let path = dir.join(name).join("evaluations.jsonl");
+        if !path.exists() {
+            return Ok(Vec::new());
+        }
+        Ok(read_log(&path)?.0)
+    };
+    let mut s = String::new();
+    let screen = log_of("screen")?;
+    if let Some(first) = screen.first() {
+        s.push_str(&format!(
+            "## Readings × statements\n\nFrom `{}/screen` (`gearsweep calibrate --screen`): each column the defaults with one reading or value changed, scored from its own Fig. 4 sweep ({}). ✓ reproduced, ~ same trend, ✗ not reproduced.\n\n",
+            dir.display(),
+            first.plan
         ));
+        let columns: Vec<(String, &Evaluation)> =
+            screen.iter().map(|e| (e.candidate.label(), e)).collect();
+        s.push_str(&statements_table(&columns));
     }
-    let mut s = format!(
-        "## Readings × statements\n\nFrom `{}/screen` (`gearsweep calibrate --screen`): each column the defaults with one reading or value changed, scored from its own Fig. 4 sweep ({}). ✓ reproduced, ~ same trend, ✗ not reproduced.\n\n",
-        dir.display(),
-        screen[0].plan
-    );
-    let columns: Vec<(String, &Evaluation)> =
-        screen.iter().map(|e| (e.candidate.label(), e)).collect();
-    s.push_str(&statements_table(&columns));
+    let search = log_of("search")?;
+    if let (Some(base), Some(best)) = (
+        search.first(),
+        search
+            .iter()
+            .reduce(|best, e| if e.fit_loss < best.fit_loss { e } else { best }),
+    ) {
+        s.push_str(&format!(
+            "\n## The search\n\nFrom `{}/search` (`gearsweep calibrate`, {} candidates, {}): its base beside its best by fit loss (the FITTED one). ✓ reproduced, ~ same trend, ✗ not reproduced.\n\n",
+            dir.display(),
+            search.len(),
+            base.plan
+        ));
+        let columns = [
+            ("base".to_string(), base),
+            (format!("best: {}", best.candidate.label()), best),
+        ];
+        s.push_str(&statements_table(&columns));
+    }
     let mut robust: Vec<(String, Evaluation)> = Vec::new();
     let mut entries: Vec<PathBuf> = std::fs::read_dir(dir)
         .with_context(|| format!("cannot read {}", dir.display()))?
@@ -122,6 +147,11 @@ fn calibration_tables(dir: &Path) -> Result<String> {
         let columns: Vec<(String, &Evaluation)> =
             robust.iter().map(|(l, e)| (l.clone(), e)).collect();
         s.push_str(&statements_table(&columns));
+    }
+    if s.is_empty() {
+        return Err(refuse(
+            "needs DIR/screen, DIR/search or DIR/robustness-*, each with the evaluations.jsonl of a `gearsweep calibrate` run".into(),
+        ));
     }
     s.push('\n');
     Ok(s)
