@@ -233,10 +233,15 @@ pub(super) fn gather(
                 ),
             );
         } else {
+            let so = if c.verdict == Verdict::Reproduced {
+                "so the law's friction is too weak for it, not the model"
+            } else {
+                "more friction moves it the paper's way, but not to the paper's size"
+            };
             runs.notes.insert(
                 c.id.clone(),
                 format!(
-                    "a constant μ = {FRICTION_MU}, {times:.1}× the Xu law's cap, gives {}: {}, so the law's friction is too weak for it, not the model",
+                    "a constant μ = {FRICTION_MU}, {times:.1}× the Xu law's cap, gives {}: {}; {so}",
                     c.ours,
                     c.verdict.text()
                 ),
