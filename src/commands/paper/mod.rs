@@ -359,10 +359,10 @@ pub fn run(args: &PaperArgs) -> Result<()> {
             c.ours
         );
     }
-    let written = if all {
-        ", causes.json, REPRODUCTION.md"
-    } else {
-        ""
+    let written = match (all, edition.causes) {
+        (true, true) => ", causes.json, REPRODUCTION.md",
+        (true, false) => ", REPRODUCTION.md",
+        _ => "",
     };
     outln!("  wrote {} (numbers.json{written})", out.display());
     Ok(())
