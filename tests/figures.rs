@@ -550,6 +550,8 @@ fn drawn_labels() -> Vec<String> {
     use gearsweep::sweep::maps::MapMetric;
     use gearsweep::sweep::starts::Coordinate;
     let own = [
+        SPEED_LABEL,
+        FREQUENCY_LABEL,
         Q_LABEL,
         SECTION_Q_LABEL,
         RATE_LABEL,
@@ -581,6 +583,7 @@ fn drawn_labels() -> Vec<String> {
 /// in rpm, angles in °, the LLE per mesh period, shares in %.
 #[test]
 fn axis_labels_are_typeset_with_one_unit_per_quantity() {
+    use gearsweep::output::symbols::{FREQUENCY_LABEL, ORDER_LABEL, SPEED_LABEL};
     let labels = drawn_labels();
     assert!(labels.len() > 50, "{}", labels.len());
     for label in &labels {
@@ -609,6 +612,18 @@ fn axis_labels_are_typeset_with_one_unit_per_quantity() {
     assert_eq!(units_of(&|l| l.contains("q\u{307}")), ["m/s"]);
     assert_eq!(units_of(&|l| l.starts_with("DTE q")), ["µm"]);
     assert_eq!(units_of(&|l| l.contains("speed")), ["rpm"]);
+    // One speed label: the sweep key's, typeset, is the orbits', branches'
+    // and Campbell figures' (src/commands/labels.rs checks they use it).
+    for label in labels.iter().filter(|l| l.contains("speed")) {
+        assert_eq!(label, SPEED_LABEL);
+    }
+    // A frequency is in Hz as f, in mesh orders as f / fₘ (the WM frequency
+    // density λ is a number).
+    assert_eq!(
+        units_of(&|l| l.starts_with("frequency")),
+        ["Hz", "mesh orders"]
+    );
+    assert!(FREQUENCY_LABEL.contains("f (Hz)") && ORDER_LABEL.contains("f / fₘ"));
     assert_eq!(units_of(&|l| l.contains("angle")), ["°"]);
     assert_eq!(units_of(&|l| l.contains("LLE")), ["per mesh period"]);
     assert_eq!(

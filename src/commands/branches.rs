@@ -4,6 +4,7 @@ use gearsweep::model::{Config, Variant};
 use gearsweep::output::plot::{Mark, Panel, Plot, Series};
 use gearsweep::output::series_style::{Dash, Stroke};
 use gearsweep::output::sweep_plot::model_colour;
+use gearsweep::output::symbols::{SECTION_Q_LABEL, SPEED_LABEL};
 use gearsweep::sweep::orbits::{section_dte_um, Branch, CloudColumn, CLOUD_POINTS};
 
 use crate::commands::out::outln;
@@ -131,8 +132,8 @@ pub fn plot(
         .collect();
     Plot {
         title: "Branches of periodic orbits: the DTE on the Poincaré section".to_string(),
-        x_label: "input speed n, rpm".to_string(),
-        y_label: "q on the section, µm".to_string(),
+        x_label: SPEED_LABEL.to_string(),
+        y_label: SECTION_Q_LABEL.to_string(),
         panels,
         ..Plot::default()
     }
@@ -229,7 +230,7 @@ pub fn multiplier_plot(branches: &[Branch], models: &[Variant]) -> Plot {
             "Branches of periodic orbits: the largest Floquet multiplier (smooth points; drawn at {MULTIPLIER_CLAMP} where larger)"
         ),
         y_range: Some((0.0, MULTIPLIER_CLAMP * 1.04)),
-        x_label: "input speed n, rpm".to_string(),
+        x_label: SPEED_LABEL.to_string(),
         y_label: "largest |μ|".to_string(),
         panels,
         ..Plot::default()

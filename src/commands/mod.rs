@@ -9,6 +9,8 @@ pub mod docs;
 pub mod ensemble;
 pub mod inspect;
 mod inspect_classes;
+#[cfg(test)]
+mod labels;
 pub mod limits;
 pub mod merge;
 pub mod modes;

@@ -13,6 +13,7 @@ use gearsweep::model::{Config, InvalidParameter, Variant};
 use gearsweep::output::figure::render;
 use gearsweep::output::plot::{Mark, Plot, Series};
 use gearsweep::output::sweep_plot::model_colour;
+use gearsweep::output::symbols::{FREQUENCY_LABEL, SPEED_LABEL};
 
 use crate::cli::{load_config, FigureFlags, ModelChoice, OutputFlags, UsageError};
 use crate::commands::out::{json, outln};
@@ -170,7 +171,7 @@ fn print_resonances(found: &[Resonance], (low, high): (f64, f64)) {
 
 /// The Campbell diagram: each order's line k f_m(n), each natural frequency
 /// as a horizontal line, and the resonances as dots.
-fn campbell(
+pub(crate) fn campbell(
     m: &Modes,
     config: &Config,
     orders: &[f64],
@@ -233,7 +234,7 @@ fn campbell(
             Variant::name(m.model),
             orders_text.join(", ")
         ),
-        ("input speed n, rpm", "frequency, Hz"),
+        (SPEED_LABEL, FREQUENCY_LABEL),
         series,
     );
     plot.x_range = Some((low, high));

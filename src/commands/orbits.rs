@@ -14,6 +14,7 @@ use gearsweep::model::{Config, InvalidParameter};
 use gearsweep::output::figure::render;
 use gearsweep::output::plot::{Mark, Panel, Plot, Series};
 use gearsweep::output::sweep_plot::model_colour;
+use gearsweep::output::symbols::SPEED_LABEL;
 use gearsweep::sweep::grid::parse_numbers;
 use gearsweep::sweep::orbits::{
     self, Afterwards, ContinuationOptions, Crossing, Orbit, OrbitError, OrbitRow, ShootingOptions,
@@ -429,7 +430,11 @@ const CLAMP: f64 = 2.5;
 /// the whole monodromy where it does not split) and of the common-mode
 /// block against the speed, the unit circle's modulus 1 and the located
 /// changes of stability.
-fn stability_plot(rows: &[OrbitRow], crossings: &[Crossing], models: Vec<Variant>) -> Plot {
+pub(crate) fn stability_plot(
+    rows: &[OrbitRow],
+    crossings: &[Crossing],
+    models: Vec<Variant>,
+) -> Plot {
     let panels = models
         .iter()
         .map(|&model| {
@@ -507,7 +512,7 @@ fn stability_plot(rows: &[OrbitRow], crossings: &[Crossing], models: Vec<Variant
     Plot {
         title: format!("Periodic orbits (of any period found): the largest Floquet multiplier, drawn at {CLAMP} where larger"),
         y_range: Some((0.0, CLAMP * 1.04)),
-        x_label: "input speed n, rpm".to_string(),
+        x_label: SPEED_LABEL.to_string(),
         y_label: "largest |μ|".to_string(),
         panels,
         ..Plot::default()

@@ -7,7 +7,8 @@
 //! Fₚ / Fₛ).
 //!
 //! One unit per quantity across figures: DTE q in µm, its rate q̇ = dq/dt in
-//! m/s, speed n in rpm, pressure angles in °, frequency in mesh orders f/fₘ,
+//! m/s, speed n in rpm, pressure angles in °, frequency in mesh orders f/fₘ
+//! (in Hz, f, only where the Campbell diagram draws natural frequencies),
 //! spectra in dB re 1 µm, shares in % of the recorded steps, the LLE per mesh
 //! period. (Start offsets keep the config's units: a rate r′ = dr/dτ in µm per
 //! mesh period, the derivative in τ = t/T marked with a prime, not the dot of
@@ -19,6 +20,13 @@
 //! backend (a build without the `pdf` feature) draws the zero-width mark
 //! without shaping, just right of the q's centre.
 
+/// The swept or drawn speed of gear 1, rpm: the label a speed axis carries
+/// for its 1000-rpm majors (src/output/ticks.rs keys on "(rpm)"), and what
+/// [`typeset`] makes of the sweep key's "gear 1 speed (rpm)".
+pub const SPEED_LABEL: &str = "gear 1 speed n (rpm)";
+/// A frequency in Hz (the Campbell diagram's natural and excitation
+/// frequencies); spectra use mesh orders, [`ORDER_LABEL`].
+pub const FREQUENCY_LABEL: &str = "frequency f (Hz)";
 /// DTE, µm.
 pub const Q_LABEL: &str = "DTE q (µm)";
 /// DTE at the Poincaré section, µm (bifurcation diagrams).
@@ -47,7 +55,7 @@ pub const BACK_SHARE_MAP_LABEL: &str = "back-contact share (% of recorded steps)
 
 /// Whole descriptions drawn with their symbol added.
 const PHRASES: &[(&str, &str)] = &[
-    ("gear 1 speed (rpm)", "gear 1 speed n (rpm)"),
+    ("gear 1 speed (rpm)", SPEED_LABEL),
     (
         "nominal pressure angle (°)",
         "nominal pressure angle α₀ (°)",
