@@ -565,3 +565,69 @@ fn gpu_bench_script_runs_end_to_end_in_its_reduced_size() {
         "the f64 map ran in f64: {f64_map}"
     );
 }
+
+/// The `--check` table names each member by its class as the classifier
+/// names it (issue 26): a member that is not robustly periodic is compared
+/// by its statistics, but one with a negative LLE on the reference is not
+/// listed as "chaotic" (quasi-periodic at 3000 and 8000 rpm on this short
+/// run), and a row called chaotic has a positive reference LLE.
+#[test]
+fn the_check_table_names_members_by_their_class() {
+    use gearsweep::sweep::records::parse_class_label;
+    if !common::gpu_available() {
+        return;
+    }
+    let run = common::gearsweep(&[
+        "sweep",
+        "--backend",
+        "gpu",
+        "--model",
+        "improved",
+        "--speed",
+        "2100,3000,4000,8000",
+        "--transient",
+        "200",
+        "--cycles",
+        "60",
+        "--lyapunov",
+        "--check",
+        "4",
+    ]);
+    let printed = common::text(&run);
+    assert!(run.status.success(), "{printed}");
+    let header = printed
+        .lines()
+        .find(|l| l.trim_start().starts_with("member"))
+        .expect("the check's table");
+    let class_at = header.find("class").expect("a class column");
+    let compared_at = header.find("compared").expect("a compared column");
+    let rows: Vec<&str> = printed
+        .lines()
+        .filter(|l| l.contains("on the reference)"))
+        .collect();
+    assert_eq!(rows.len(), 4, "{printed}");
+    let mut negative_not_periodic = 0;
+    for row in rows {
+        let class = row[class_at..compared_at].trim();
+        let (class, _) = parse_class_label(class).unwrap_or_else(|| panic!("{class}: {row}"));
+        let lle: f64 = row
+            .split("here, ")
+            .nth(1)
+            .and_then(|r| r.split_whitespace().next())
+            .and_then(|v| v.parse().ok())
+            .expect("the reference's LLE");
+        let compared = row[compared_at..].split("  ").next().unwrap_or("");
+        if class == gearsweep::analysis::classify::ResponseClass::Chaotic {
+            assert!(lle > 0.0, "{row}");
+        }
+        if lle < 0.0 && compared.starts_with("statistics") {
+            negative_not_periodic += 1;
+            assert_ne!(
+                class,
+                gearsweep::analysis::classify::ResponseClass::Chaotic,
+                "{row}"
+            );
+        }
+    }
+    assert!(negative_not_periodic >= 1, "{printed}");
+}

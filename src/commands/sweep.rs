@@ -332,7 +332,11 @@ fn finish(
     args: &SweepArgs,
     doc: &mut serde_json::Map<String, serde_json::Value>,
 ) -> Result<()> {
-    print_check(&report.checks, &report.tolerances);
+    let class_of = |r: &MemberRecord| {
+        r.metrics(sweep.base.run.poincare_tolerance, &sweep.base.analysis)
+            .class_label()
+    };
+    print_check(&report.checks, &report.tolerances, &class_of);
     let failures = report.checks.iter().filter(|c| !c.check.passed).count();
     doc.insert("checked".into(), json!(report.checks.len()));
     doc.insert("check_failures".into(), json!(failures));
@@ -432,7 +436,7 @@ pub fn draw_figures(
 }
 
 /// The check's table and verdict (nothing when no member was checked).
-fn print_check(checks: &[Checked], tol: &Tolerances) {
+fn print_check(checks: &[Checked], tol: &Tolerances, class_of: &dyn Fn(&MemberRecord) -> String) {
     if checks.is_empty() {
         return;
     }
@@ -440,7 +444,7 @@ fn print_check(checks: &[Checked], tol: &Tolerances) {
         "  check: {} members re-run on the CPU f64 reference; tolerances: {tol}",
         checks.len()
     );
-    for line in check_table(checks).lines() {
+    for line in check_table(checks, class_of).lines() {
         outln!("   {}", line.trim_end());
     }
     let failures = checks.iter().filter(|c| !c.check.passed).count();
@@ -496,8 +500,13 @@ fn print_axis_summary(models: &[Variant], axis: SweepAxis, points: &[AxisPoint],
     }
 }
 
-/// The check's rows as a table without borders (comfy-table), numbers right-aligned.
-fn check_table(checks: &[Checked]) -> comfy_table::Table {
+/// The check's rows as a table without borders (comfy-table), numbers
+/// right-aligned; `class_of` names a record's class as the classifier does
+/// (the run's Poincaré tolerance and `[analysis]`).
+fn check_table(
+    checks: &[Checked],
+    class_of: &dyn Fn(&MemberRecord) -> String,
+) -> comfy_table::Table {
     use comfy_table::CellAlignment::{Left, Right};
     let mut table = comfy_table::Table::new();
     table.load_style(comfy_table::presets::NOTHING);
@@ -507,7 +516,8 @@ fn check_table(checks: &[Checked]) -> comfy_table::Table {
         "rpm",
         "Ra",
         "D",
-        "regime",
+        "class",
+        "compared",
         "poincaré",
         "shares",
         "LDMF",
@@ -516,14 +526,16 @@ fn check_table(checks: &[Checked]) -> comfy_table::Table {
         "",
     ]);
     for checked in checks {
+        let classes = (class_of(&checked.reference), class_of(&checked.candidate));
         table.add_row(check_row(
             &checked.reference,
             &checked.candidate,
             &checked.check,
+            classes,
         ));
     }
     let alignments = [
-        Right, Left, Right, Right, Right, Left, Right, Right, Right, Right, Left, Left,
+        Right, Left, Right, Right, Right, Left, Left, Right, Right, Right, Right, Left, Left,
     ];
     for (column, alignment) in table.column_iter_mut().zip(alignments) {
         column.set_cell_alignment(alignment);
@@ -535,21 +547,14 @@ fn check_row(
     reference: &MemberRecord,
     candidate: &MemberRecord,
     check: &MemberCheck,
+    classes: (String, String),
 ) -> Vec<String> {
     let s = &reference.spec;
     let opt = |v: Option<f64>| {
         v.map(|x| format!("{x:.2e}"))
             .unwrap_or_else(|| "-".to_string())
     };
-    let regime = if check.diverged.0 || check.diverged.1 {
-        "diverged"
-    } else if check.periodic {
-        "periodic"
-    } else if check.reference_distinct <= 32 {
-        "sensitive"
-    } else {
-        "chaotic"
-    };
+    let (class, compared) = check_regime(check, classes);
     let lle = match (candidate.lyapunov, reference.lyapunov) {
         (Some(c), Some(r)) => format!(
             "(LLE {:.1} /s here, {:.1} /s on the reference)",
@@ -563,7 +568,8 @@ fn check_row(
         s.speed_rpm.to_string(),
         s.ra_um.to_string(),
         s.dim.to_string(),
-        regime.to_string(),
+        class,
+        compared.to_string(),
         opt(check.poincare_error),
         format!("{:.2e}", check.share_error),
         format!("{:.2e}", check.ldmf_error),
@@ -571,4 +577,89 @@ fn check_row(
         (if check.passed { "pass" } else { "FAIL" }).to_string(),
         lle,
     ]
+}
+
+/// A checked member's class and how it was compared. The class is the
+/// reference's as the classifier names it (period-n, quasi-periodic,
+/// chaotic, aperiodic, unresolved, diverged; "(here: …)" where the
+/// candidate's differs), not the check's own split: a member that is not
+/// robustly periodic is compared by its statistics whatever it is classed
+/// ("statistics, not reproduced" where a perturbed reference run left its
+/// orbit), a robustly periodic one by its orbit.
+fn check_regime(
+    check: &MemberCheck,
+    (reference, candidate): (String, String),
+) -> (String, &'static str) {
+    let class = if candidate == reference {
+        reference
+    } else {
+        format!("{reference} (here: {candidate})")
+    };
+    let compared = if check.diverged.0 || check.diverged.1 {
+        "divergence"
+    } else if check.periodic {
+        "orbit"
+    } else if check.sensitive {
+        "statistics, not reproduced"
+    } else {
+        "statistics"
+    };
+    (class, compared)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn check(periodic: bool, sensitive: bool, diverged: (bool, bool)) -> MemberCheck {
+        MemberCheck {
+            index: 0,
+            periodic,
+            sensitive,
+            reference_distinct: if periodic { 1 } else { 64 },
+            poincare_error: None,
+            share_error: 0.0,
+            ldmf_error: 0.0,
+            spread_error: None,
+            diverged,
+            passed: true,
+        }
+    }
+
+    /// A member that is not robustly periodic is named by its class (a
+    /// quasi-periodic member with a negative LLE is not "chaotic"), and how
+    /// it was compared is said apart.
+    #[test]
+    fn the_check_table_names_each_member_by_its_class() {
+        let named = |c: &MemberCheck, r: &str, h: &str| check_regime(c, (r.into(), h.into()));
+        let statistics = check(false, false, (false, false));
+        for class in [
+            "quasi-periodic",
+            "unresolved",
+            "aperiodic",
+            "chaotic",
+            "period-3",
+        ] {
+            assert_eq!(
+                named(&statistics, class, class),
+                (class.to_string(), "statistics")
+            );
+        }
+        assert_eq!(
+            named(&check(false, true, (false, false)), "period-2", "period-2"),
+            ("period-2".to_string(), "statistics, not reproduced")
+        );
+        assert_eq!(
+            named(&check(true, false, (false, false)), "period-1", "period-1"),
+            ("period-1".to_string(), "orbit")
+        );
+        assert_eq!(
+            named(&statistics, "quasi-periodic", "chaotic"),
+            ("quasi-periodic (here: chaotic)".to_string(), "statistics")
+        );
+        assert_eq!(
+            named(&check(false, false, (true, true)), "diverged", "diverged"),
+            ("diverged".to_string(), "divergence")
+        );
+    }
 }
