@@ -218,7 +218,9 @@ impl SectionPoints {
             range(&mut trajectory.records.iter().map(|r| r.dte_um)),
             range(&mut trajectory.records.iter().map(|r| r.dte_rate_m_per_s)),
         );
-        let distinct = crate::analysis::trajectory::distinct_points(
+        // The same rule as the run's class (relative to the set's own
+        // extent), so the figure's count and the summary's agree.
+        let distinct = crate::analysis::trajectory::attractor_distinct_points(
             &points,
             scale,
             config.run.poincare_tolerance,
