@@ -67,7 +67,7 @@ pub fn run(reference_path: &Path, candidate_path: &Path) -> Result<()> {
     }
     let compared = reference.len() - diverged.total();
     outln!(
-        "compared {compared} members ({periodic} periodic, {} chaotic; {points} Poincaré points each); {}",
+        "compared {compared} members ({periodic} periodic, compared on the orbit; {} not periodic, compared by their statistics; {points} Poincaré points each); {}",
         compared - periodic,
         diverged.describe()
     );
@@ -87,6 +87,9 @@ pub fn run(reference_path: &Path, candidate_path: &Path) -> Result<()> {
         "candidate": candidate_path.display().to_string(),
         "compared": compared,
         "periodic": periodic,
+        "not_periodic": compared - periodic,
+        // The same count under its earlier, misleading name (kept for
+        // readers of earlier output).
         "chaotic": compared - periodic,
         "poincare_points": points,
         "diverged": {

@@ -107,7 +107,9 @@ impl std::fmt::Display for MemberCheck {
             ((false, true), _) => "diverged in the reference only",
             (_, true) => "periodic",
             _ if self.sensitive => "sensitive",
-            _ => "chaotic",
+            // Compared by its statistics, whatever its class (a slowly
+            // attracting orbit, a torus or chaos).
+            _ => "not periodic",
         };
         write!(
             f,
