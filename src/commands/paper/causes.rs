@@ -97,9 +97,18 @@ pub(super) fn read_fitted(path: &Path, base: &Config) -> Result<(Config, FitLabe
     }
     let config = crate::cli::load_config(Some(path))?;
     config.validate().map_err(UsageError::from)?;
+    let mut values = changed_values(&base.to_toml(), &config.to_toml());
+    if !gearsweep::paper::table1::departures(&config).is_empty() {
+        // Issue 25, item 2: a value off Table 1 is named so wherever the
+        // fit is.
+        values.push_str(&format!(
+            " ({})",
+            gearsweep::paper::table1::provenance_label(&config)
+        ));
+    }
     let label = FitLabel {
         file: path.display().to_string(),
-        values: changed_values(&base.to_toml(), &config.to_toml()),
+        values,
         figures: figures_of_header(&text),
     };
     Ok((config, label))
