@@ -608,7 +608,10 @@ fn the_check_table_names_members_by_their_class() {
     assert_eq!(rows.len(), 4, "{printed}");
     let mut negative_not_periodic = 0;
     for row in rows {
+        // The reference's class; "(here: X)" follows where the GPU
+        // member's differs.
         let class = row[class_at..compared_at].trim();
+        let class = class.split(" (here:").next().unwrap_or(class);
         let (class, _) = parse_class_label(class).unwrap_or_else(|| panic!("{class}: {row}"));
         let lle: f64 = row
             .split("here, ")

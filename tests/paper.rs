@@ -210,12 +210,24 @@ fn a_baseline_or_calibration_without_its_files_is_refused_before_any_work() {
 fn a_fitted_file_that_is_not_fitted_or_too_many_starts_are_refused_before_any_work() {
     let out = scratch("paper-fitted");
     let symmetric = Path::new(env!("CARGO_MANIFEST_DIR")).join("configs/symmetric.toml");
-    let cases: [(&str, &[&str]); 2] = [
+    let calibrated = Path::new(env!("CARGO_MANIFEST_DIR")).join("configs/paper-calibrated.toml");
+    let cases: [(&str, &[&str]); 4] = [
         (
             "--fitted",
             &["--fitted", symmetric.to_str().expect("utf-8")],
         ),
         ("--starts", &["--starts", "65"]),
+        // Outside the defaults' --fig all they would be ignored.
+        ("--starts", &["--fig", "5", "--starts", "2"]),
+        (
+            "--fitted",
+            &[
+                "--config",
+                calibrated.to_str().expect("utf-8"),
+                "--fitted",
+                calibrated.to_str().expect("utf-8"),
+            ],
+        ),
     ];
     for (flag, extra) in cases {
         let target = out.join(flag.trim_start_matches('-'));
@@ -228,6 +240,76 @@ fn a_fitted_file_that_is_not_fitted_or_too_many_starts_are_refused_before_any_wo
         assert!(stderr.contains(flag), "{flag}: {stderr}");
         assert!(!target.exists(), "{flag}: {} was created", target.display());
     }
+}
+
+/// Issue 25, item 4, end to end on the CPU (a coarse grid, 2 starts): the
+/// defaults' `--fig all` gives every statement of the table one cause of
+/// the documented classes, each start scores every statement once, and the
+/// fit is named with its values off Table 1.
+#[test]
+fn the_defaults_report_gives_every_statement_a_cause() {
+    let out = scratch("paper-causes");
+    let fitted = Path::new(env!("CARGO_MANIFEST_DIR")).join("configs/paper-calibrated.toml");
+    let run = gearsweep(&[
+        "paper",
+        "--backend",
+        "cpu",
+        "--speed-step",
+        "1000",
+        "--speed-max",
+        "4000",
+        "--starts",
+        "2",
+        "--fitted",
+        fitted.to_str().expect("utf-8"),
+        "--out",
+        out.to_str().expect("utf-8"),
+    ]);
+    assert!(run.status.success(), "{}", common::text(&run));
+    let causes: Vec<Value> = serde_json::from_str(
+        &std::fs::read_to_string(out.join("causes.json")).expect("causes.json"),
+    )
+    .expect("JSON");
+    let ids: Vec<&str> = gearsweep::paper::STATEMENTS.iter().map(|s| s.id).collect();
+    assert_eq!(causes.len(), ids.len());
+    let classes = [
+        "reproduced",
+        "multistable",
+        "under_fit",
+        "same_trend",
+        "definition_missing",
+        "structural",
+        "unexplained",
+    ];
+    for c in &causes {
+        let id = c["id"].as_str().expect("id");
+        assert!(ids.contains(&id), "{id}");
+        let class = c["cause"]["cause"].as_str().expect("a cause");
+        assert!(classes.contains(&class), "{id}: {class}");
+        let counts: Vec<u64> = c["starts"]
+            .as_array()
+            .expect("counts over the starts")
+            .iter()
+            .map(|n| n.as_u64().expect("a count"))
+            .collect();
+        assert_eq!(counts.iter().sum::<u64>(), 2, "{id}: {counts:?}");
+    }
+    let report = std::fs::read_to_string(out.join("REPRODUCTION.md")).expect("report");
+    assert!(report.contains("*Third edition:"), "{report}");
+    let section = report
+        .split("## A cause for every statement")
+        .nth(1)
+        .expect("the causes section")
+        .split("\n## ")
+        .next()
+        .expect("up to the next section");
+    let numbered = |l: &&str| {
+        let mut c = l.chars().skip(2);
+        matches!(c.next(), Some('S' | 'C')) && c.next().is_some_and(|d| d.is_ascii_digit())
+    };
+    let rows = section.lines().filter(numbered).count();
+    assert_eq!(rows, ids.len(), "{section}");
+    assert!(section.contains("contradicts Table 1"), "{section}");
 }
 
 /// Issue 27, item 10: Ctrl-C during `paper`'s Fig. 4 sweep said "its

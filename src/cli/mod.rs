@@ -459,8 +459,10 @@ pub struct PaperArgs {
     #[arg(long, value_name = "DIR")]
     pub baseline: Option<PathBuf>,
     /// A `gearsweep calibrate` results directory whose screening
-    /// (DIR/screen) and robustness runs (DIR/robustness-*) REPRODUCTION.md
-    /// tabulates: readings × statements, and each statement over initial states.
+    /// (DIR/screen), search (DIR/search) and robustness runs
+    /// (DIR/robustness-*) REPRODUCTION.md tabulates, each where it is there:
+    /// readings × statements, the search's base beside its best, and each
+    /// statement over initial states.
     #[arg(long, value_name = "DIR")]
     pub calibration: Option<PathBuf>,
     /// Initial states per speed, off the symmetric subspace (an
@@ -468,9 +470,10 @@ pub struct PaperArgs {
     /// Δx1, Δy1 ∈ ±b), from which --fig all scores every statement again:
     /// Fig. 4 at the same speed step and the single runs of Figs. 5–7;
     /// REPRODUCTION.md counts the starts that reproduce each statement
-    /// (the defaults' edition: without --config and --baseline; 0: none)
-    #[arg(long, value_name = "N", default_value_t = 8)]
-    pub starts: u32,
+    /// (the defaults' edition: --fig all without --config and --baseline;
+    /// 0: none) [default: 8]
+    #[arg(long, value_name = "N")]
+    pub starts: Option<u32>,
     /// A FITTED configuration (`gearsweep calibrate`'s best.toml) whose
     /// statements --fig all scores beside the run's (Fig. 4 at the same
     /// speed step, Figs. 5–7), for REPRODUCTION.md's causes: "reproduced

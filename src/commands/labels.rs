@@ -72,6 +72,42 @@ fn speed_ticks(plot: &Plot, size: Size) -> Vec<u32> {
         .collect()
 }
 
+/// The numbers drawn on the lowest row of text of `plot` (the x axis's
+/// tick labels), left to right: the ticks of the speed axis alone, where
+/// the other axis's labels are numbers of the same size (Hz).
+fn x_axis_ticks(plot: &Plot, size: Size) -> Vec<u32> {
+    let (svg, _) = svg_of(plot, size).expect("draws");
+    let attribute = |element: &str, name: &str| -> Option<f64> {
+        let at = element.find(&format!(" {name}=\""))? + name.len() + 3;
+        element[at..].split('"').next()?.parse().ok()
+    };
+    let numbers: Vec<(f64, f64, u32)> = svg
+        .split("<text")
+        .skip(1)
+        .filter_map(|element| {
+            let (head, body) = element.split_once('>')?;
+            let text = body.split_once("</text>")?.0.trim();
+            let value = text
+                .chars()
+                .all(|c| c.is_ascii_digit())
+                .then(|| text.parse().ok())
+                .flatten()?;
+            Some((attribute(head, "y")?, attribute(head, "x")?, value))
+        })
+        .collect();
+    let lowest = numbers
+        .iter()
+        .map(|n| n.0)
+        .fold(f64::NEG_INFINITY, f64::max);
+    let mut row: Vec<(f64, u32)> = numbers
+        .iter()
+        .filter(|n| (n.0 - lowest).abs() < 0.5)
+        .map(|n| (n.1, n.2))
+        .collect();
+    row.sort_by(|a, b| a.0.total_cmp(&b.0));
+    row.into_iter().map(|(_, v)| v).collect()
+}
+
 fn every_1000(from: u32, to: u32, step: usize) -> Vec<u32> {
     (from..=to).step_by(1000 * step).collect()
 }
@@ -113,12 +149,14 @@ fn their_speed_axes_have_a_major_every_1000_rpm() {
             plot.title
         );
     }
-    // The Campbell diagram's y axis is in Hz (thousands too): its speed
-    // labels are the multiples of 1000 from 2000 rpm on, each once.
+    // The Campbell diagram's y axis is in Hz (thousands too): its x axis's
+    // row of labels alone is every 1000 rpm from 2000 on.
     let config = Config::default();
     let campbell = super::modes::campbell(&modes(), &config, &[1.0], (2000.0, 15000.0), &[]);
-    let ticks = speed_ticks(&campbell, Size::TwoColumn);
-    for speed in every_1000(2000, 15000, 1) {
-        assert!(ticks.contains(&speed), "{speed} rpm in {ticks:?}");
-    }
+    assert_eq!(
+        x_axis_ticks(&campbell, Size::TwoColumn),
+        every_1000(2000, 15000, 1),
+        "{}",
+        campbell.title
+    );
 }

@@ -22,15 +22,13 @@
 
 use serde::{Deserialize, Serialize};
 
-use std::collections::BTreeMap;
-
+pub use super::fig4plan::{fig4_sweep, fig4_sweep_of, Fig4Plan, RowsByStart};
 use super::observe::{claims, Evidence, Fig4Sweep, SweepRow};
 use super::score::{Claim, PaperError, Verdict};
-use super::statements::{Source, FIG4_FIRST_SPEED_RPM};
-use crate::model::{Config, InvalidParameter, ModelError, Variant};
+use super::statements::Source;
+use crate::model::{Config, InvalidParameter, ModelError};
 use crate::sweep::keys::{self, Setter};
-use crate::sweep::starts::{Coordinate, DEFAULT_OVER};
-use crate::sweep::{Analysed, Axis, Branches, Grid, Sink, Starts, SweepError, SweepOptions};
+use crate::sweep::Axis;
 
 /// The statements the search fits; every other Fig. 4 statement is held out.
 pub const FIT_SET: &[&str] = &[
@@ -125,7 +123,8 @@ pub fn set_of(id: &str, figures: &str) -> &'static str {
 /// its header (`calibrate`'s best.toml): "4-7", or "4" for a header of
 /// Fig. 4 alone.
 pub fn figures_of_header(header: &str) -> &'static str {
-    if header.contains("Figs. 4-7 statements") {
+    let first = header.lines().next().unwrap_or("");
+    if first.contains("Figs. 4-7 statements") {
         "4-7"
     } else {
         "4"
@@ -363,92 +362,6 @@ fn round6(v: f64) -> f64 {
     }
     let scale = 10f64.powi(5 - v.abs().log10().floor() as i32);
     (v * scale).round() / scale
-}
-
-/// How the Fig. 4 sweep of a candidate is run.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Fig4Plan {
-    pub speed_step_rpm: f64,
-    pub speed_max_rpm: f64,
-    /// Initial states per speed: 1 is the static equilibrium alone; more are
-    /// an Owen-scrambled Sobol set (seed 1) over the box of `--initial`, and
-    /// every statement is then scored on each start's sweep.
-    pub starts: u32,
-    /// The coordinates the starts move: `DEFAULT_OVER` (r, r′: `calibrate
-    /// --initial`) or `OFF_SUBSPACE_OVER` (`paper --starts`).
-    pub over: &'static [Coordinate],
-}
-
-impl Fig4Plan {
-    /// "2000–15000 rpm in 100 rpm steps, 1 start per speed": what a log's
-    /// evaluations were scored with.
-    pub fn label(&self) -> String {
-        format!(
-            "{FIG4_FIRST_SPEED_RPM}–{} rpm in {} rpm steps, {} start{} per speed{}",
-            self.speed_max_rpm,
-            self.speed_step_rpm,
-            self.starts,
-            if self.starts == 1 { "" } else { "s" },
-            if self.starts > 1 && self.over != DEFAULT_OVER {
-                format!(
-                    " over {}",
-                    self.over
-                        .iter()
-                        .map(|c| c.name())
-                        .collect::<Vec<_>>()
-                        .join(", ")
-                )
-            } else {
-                String::new()
-            }
-        )
-    }
-}
-
-/// The Fig. 4 sweep of `config`: the three models along speed, with the
-/// Lyapunov shadow (chaos is decided by the LLE), 100 Poincaré points.
-pub fn fig4_sweep(config: &Config, plan: Fig4Plan) -> Result<crate::sweep::Sweep, ModelError> {
-    let speeds = crate::sweep::grid::parse_numbers(
-        "--speed-step",
-        &format!(
-            "{FIG4_FIRST_SPEED_RPM}:{}:{}",
-            plan.speed_max_rpm, plan.speed_step_rpm
-        ),
-    )?;
-    let starts = if plan.starts > 1 {
-        Starts::sampled_over(plan.starts as u64, 1, plan.over)?
-    } else {
-        Starts::Equilibrium
-    };
-    let grid = Grid::with_starts(
-        vec![Variant::Traditional, Variant::Compared, Variant::Improved],
-        vec![Axis::numbers(keys::SPEED, speeds)],
-        Branches::One,
-        starts,
-        config,
-    )?;
-    let options = SweepOptions {
-        lyapunov: true,
-        ..SweepOptions::default()
-    };
-    Ok(crate::sweep::Sweep::new(grid, config.clone(), &options)?)
-}
-
-/// The rows of a Fig. 4 sweep, one list per initial state (by start index):
-/// start k at every speed is one sweep along speed.
-#[derive(Clone, Debug, Default)]
-pub struct RowsByStart(pub BTreeMap<u32, Vec<SweepRow>>);
-
-impl Sink for RowsByStart {
-    fn accept(&mut self, members: &[Analysed]) -> Result<(), SweepError> {
-        for member in members {
-            self.0
-                .entry(member.record.spec.start)
-                .or_default()
-                .push(SweepRow::of(member));
-        }
-        Ok(())
-    }
 }
 
 /// One statement over the starts of a candidate.

@@ -7,6 +7,7 @@
 
 pub mod calibrate;
 pub mod causes;
+pub mod fig4plan;
 pub mod observe;
 pub mod score;
 pub mod statements;

@@ -20,9 +20,10 @@ use anyhow::Result;
 use gearsweep::model::friction::FrictionLaw;
 use gearsweep::model::{Config, InvalidParameter, Variant};
 use gearsweep::paper::calibrate::{
-    fig4_claims_per_start, fig4_sweep, figures_of_header, Fig4Plan, RowsByStart,
+    fig4_claims_per_start, fig4_sweep_of, figures_of_header, Fig4Plan, RowsByStart,
 };
 use gearsweep::paper::causes::{cause, changed_values, over_starts, Evidence, FitLabel};
+use gearsweep::paper::statements::FIG4_FIRST_SPEED_RPM;
 use gearsweep::paper::{claims, Claim, Fig4Sweep, SweepRow, Verdict};
 use gearsweep::sweep::starts::{Starts, DEFAULT_OVER, OFF_SUBSPACE_OVER};
 use gearsweep::sweep::{Backend, Outcome, Sink};
@@ -45,6 +46,10 @@ const FRICTION_STATEMENTS: &[&str] = &[
     "conclusion2.alpha_rises",
     "conclusion2.friction_suppresses_chaos",
 ];
+
+/// Friction's effect on the chaos onset: cut off when both models are
+/// chaotic from the first speed.
+const ONSET_STATEMENT: &str = "fig4.onset.friction_delays";
 
 /// What `gather` asks for.
 pub(super) struct CauseSettings<'a> {
@@ -96,7 +101,9 @@ pub(super) fn read_fitted(path: &Path, base: &Config) -> Result<(Config, FitLabe
         .into());
     }
     let config = crate::cli::load_config(Some(path))?;
-    config.validate().map_err(UsageError::from)?;
+    config
+        .validate()
+        .map_err(|e| UsageError::from(InvalidParameter::refused("--fitted", path.display(), e)))?;
     let mut values = changed_values(&base.to_toml(), &config.to_toml());
     if !gearsweep::paper::table1::departures(&config).is_empty() {
         // Issue 25, item 2: a value off Table 1 is named so wherever the
@@ -114,14 +121,19 @@ pub(super) fn read_fitted(path: &Path, base: &Config) -> Result<(Config, FitLabe
     Ok((config, label))
 }
 
-/// Rows of a Fig. 4 sweep of `config` under `plan`, by start.
+/// The three models of Fig. 4.
+fn all_models() -> Vec<Variant> {
+    vec![Variant::Traditional, Variant::Compared, Variant::Improved]
+}
+
+/// Rows of a Fig. 4 sweep of `models` of `config` under `plan`, by start.
 fn sweep_rows(
-    config: &Config,
+    (config, models): (&Config, Vec<Variant>),
     plan: Fig4Plan,
     backend: &mut dyn Backend,
     what: &str,
 ) -> Result<RowsByStart> {
-    let sweep = fig4_sweep(config, plan)
+    let sweep = fig4_sweep_of(config, plan, models)
         .map_err(UsageError::from)?
         .with_stop(crate::commands::stop::token());
     outln!("  {what}: {} members ({})", sweep.grid.len(), plan.label());
@@ -147,7 +159,12 @@ fn over_initial_states(
         starts: n,
         over: &OFF_SUBSPACE_OVER,
     };
-    let rows = sweep_rows(settings.base, plan, backend, "Fig. 4 over initial states")?;
+    let rows = sweep_rows(
+        (settings.base, all_models()),
+        plan,
+        backend,
+        "Fig. 4 over initial states",
+    )?;
     let mut per_start = fig4_claims_per_start(&rows, plan, settings.base)?;
     let starts = Starts::sampled_over(n as u64, 1, &OFF_SUBSPACE_OVER).map_err(UsageError::from)?;
     outln!("  Figs. 5–7 from {n} initial states (CPU reference)");
@@ -164,7 +181,7 @@ fn friction_experiment(
     settings: &CauseSettings<'_>,
     rows: &[SweepRow],
     backend: &mut dyn Backend,
-) -> Result<Vec<Claim>> {
+) -> Result<(Vec<Claim>, bool)> {
     let mut config = settings.base.clone();
     config.friction.law = FrictionLaw::Constant;
     config.friction.coefficient = FRICTION_MU;
@@ -174,28 +191,35 @@ fn friction_experiment(
         starts: 1,
         over: &DEFAULT_OVER,
     };
-    let improved = sweep_rows(&config, plan, backend, "friction at μ = 1 over Fig. 4")?;
+    let improved = sweep_rows(
+        (&config, vec![Variant::Improved]),
+        plan,
+        backend,
+        "friction at μ = 1 over Fig. 4 (improved model)",
+    )?;
     let mut merged: Vec<SweepRow> = rows
         .iter()
         .filter(|r| r.point.model != Variant::Improved)
         .copied()
         .collect();
-    merged.extend(
-        improved
-            .0
-            .into_values()
-            .flatten()
-            .filter(|r| r.point.model == Variant::Improved),
-    );
+    merged.extend(improved.0.into_values().flatten());
     let all = claims(&gearsweep::paper::Evidence::Fig4(Fig4Sweep {
         rows: &merged,
         speed_step_rpm: settings.speed_step,
         chaos_lle_per_cycle: settings.base.analysis.chaos_lle_per_cycle,
     }))?;
-    Ok(all
-        .into_iter()
-        .filter(|c| FRICTION_STATEMENTS.contains(&c.id.as_str()))
-        .collect())
+    // Both models chaotic from the sweep's first speed: whether friction
+    // delays the onset cannot be seen (the onset is cut off by the range).
+    let points: Vec<_> = merged.iter().map(|r| r.point).collect();
+    let at_first =
+        |m| gearsweep::sweep::along::chaos_onset(&points, m) == Some(FIG4_FIRST_SPEED_RPM);
+    let censored = at_first(Variant::Improved) && at_first(Variant::Compared);
+    Ok((
+        all.into_iter()
+            .filter(|c| FRICTION_STATEMENTS.contains(&c.id.as_str()))
+            .collect(),
+        censored,
+    ))
 }
 
 /// Runs the evidence `settings` asks for; `rows` are the run's Fig. 4 rows.
@@ -211,6 +235,9 @@ pub(super) fn gather(
     }
     if let Some(path) = settings.fitted {
         let (config, label) = read_fitted(path, settings.base)?;
+        for notice in gearsweep::paper::table1::notices(&config) {
+            crate::commands::out::errln!("notice: --fitted {}: {notice}", path.display());
+        }
         let plan = Fig4Plan {
             speed_step_rpm: settings.speed_step,
             speed_max_rpm: settings.speed_max,
@@ -218,7 +245,7 @@ pub(super) fn gather(
             over: &DEFAULT_OVER,
         };
         let what = format!("Fig. 4 of the FITTED {}", path.display());
-        let rows = sweep_rows(&config, plan, backend, &what)?;
+        let rows = sweep_rows((&config, all_models()), plan, backend, &what)?;
         let mut fitted: Vec<Claim> = fig4_claims_per_start(&rows, plan, &config)?
             .into_iter()
             .flatten()
@@ -230,31 +257,38 @@ pub(super) fn gather(
         fitted.extend(super::singles::claims_5_to_7(&config)?);
         runs.fitted = Some((fitted, label));
     }
-    runs.friction = friction_experiment(settings, rows, backend)?;
+    let (friction, censored) = friction_experiment(settings, rows, backend)?;
+    runs.friction = friction;
     let times = FRICTION_MU / settings.base.friction.max_coefficient;
     for c in &runs.friction {
-        if c.verdict == Verdict::NotReproduced {
+        let note = if c.id == ONSET_STATEMENT && censored {
+            Some(format!(
+                "a constant μ = {FRICTION_MU} gives {}: both models are chaotic from the sweep's first speed, so whether friction delays the onset cannot be seen",
+                c.ours
+            ))
+        } else if c.verdict == Verdict::NotReproduced {
             runs.structural.insert(
                 c.id.clone(),
                 format!(
-                    "friction is all that tells the improved model from the compared one, and even a constant μ = {FRICTION_MU} ({times:.1}× the Xu law's cap) gives {}",
+                    "friction is all that tells the improved model from the compared one, and with every other value as in this run even a constant μ = {FRICTION_MU} ({times:.1}× the Xu law's cap) gives {}",
                     c.ours
                 ),
             );
+            None
         } else {
             let so = if c.verdict == Verdict::Reproduced {
                 "so the law's friction is too weak for it, not the model"
             } else {
                 "more friction moves it the paper's way, but not to the paper's size"
             };
-            runs.notes.insert(
-                c.id.clone(),
-                format!(
-                    "a constant μ = {FRICTION_MU}, {times:.1}× the Xu law's cap, gives {}: {}; {so}",
-                    c.ours,
-                    c.verdict.text()
-                ),
-            );
+            Some(format!(
+                "a constant μ = {FRICTION_MU}, {times:.1}× the Xu law's cap, gives {}: {}; {so}",
+                c.ours,
+                c.verdict.text()
+            ))
+        };
+        if let Some(note) = note {
+            runs.notes.insert(c.id.clone(), note);
         }
     }
     Ok(runs)
@@ -279,8 +313,12 @@ fn row_label(claims: &[Claim], i: usize) -> String {
 pub(super) fn section(claims: &[Claim], runs: &CauseRuns) -> (String, serde_json::Value) {
     let mut s = String::from("## A cause for every statement\n\n");
     s.push_str(&format!(
-        "Each statement gets one cause, the most economical first (gearsweep::paper::causes): *reproduced (defaults)* by this run; *multistable* when some of {} initial states off the symmetric subspace (Δr ∈ ±b0, Δr′ ∈ ±2π b0 per mesh period, Δx1, Δy1 ∈ ±b, an Owen-scrambled Sobol set; Fig. 4 at this run's speed step and Figs. 5–7, each start scored on its own) reproduce it; *reproduced under a labelled fit* when the FITTED configuration does{}; *same trend*; and, not reproduced, *definition missing* (the paper does not define the measure), *structural* (an experiment shows no value of the parameter that decides it produces it) or *unexplained*. S1… are the statements of the first table, C1… the conclusions.\n\n",
-        runs.n_starts,
+        "Each statement gets one cause, the most economical first (gearsweep::paper::causes): *reproduced (defaults)* by this run; *multistable* when some of the {} initial states off the symmetric subspace (Δr ∈ ±b0, Δr′ ∈ ±2π b0 per mesh period, Δx1, Δy1 ∈ ±b, an Owen-scrambled Sobol set; Fig. 4 at this run's speed step and Figs. 5–7, each start scored on its own) reproduce it; *reproduced under a labelled fit* when the FITTED configuration does{}; *same trend*; and, not reproduced, *definition missing* (the paper does not define the measure), *structural* (an experiment shows no value of the parameter that decides it produces it) or *unexplained*. S1… are the statements of the first table, C1… the conclusions.\n\n",
+        if runs.n_starts == 0 {
+            "(none run: `--starts 0`)".to_string()
+        } else {
+            runs.n_starts.to_string()
+        },
         match &runs.fitted {
             Some((_, label)) => format!(" (`{}`: {})", label.file, label.values),
             None => " (none given: `--fitted`)".to_string(),

@@ -32,6 +32,9 @@ use super::select_backend;
 use crate::cli::{PaperArgs, UsageError};
 use crate::commands::out::outln;
 
+/// Initial states per speed of the causes (`--starts`).
+const DEFAULT_STARTS: u32 = 8;
+
 const MODELS: [Variant; 3] = [Variant::Traditional, Variant::Compared, Variant::Improved];
 
 /// The figures `--fig` asks for, after checking `--speed-max` and `--speed-step`.
@@ -52,13 +55,29 @@ fn figures(args: &PaperArgs) -> Result<Vec<u32>> {
         ))
         .into());
     }
-    if args.starts > 64 {
+    if let Some(n) = args.starts.filter(|&n| n > 64) {
         return Err(UsageError::from(InvalidParameter::new(
             "--starts",
-            args.starts,
+            n,
             "0 to 64 initial states per speed",
         ))
         .into());
+    }
+    // The causes are the defaults' edition's: elsewhere these flags would
+    // be ignored, so they are refused.
+    let edition = args.fig == "all" && args.config.is_none() && args.baseline.is_none();
+    for (flag, given) in [
+        ("--starts", args.starts.is_some()),
+        ("--fitted", args.fitted.is_some()),
+    ] {
+        if given && !edition {
+            return Err(UsageError::from(InvalidParameter::new(
+                flag,
+                "given",
+                "only with --fig all and without --config and --baseline (the defaults' report, whose causes it feeds)",
+            ))
+            .into());
+        }
     }
     match args.fig.as_str() {
         "all" => Ok(vec![4, 5, 6, 7]),
@@ -207,6 +226,88 @@ fn edition(args: &PaperArgs) -> Result<report::Edition> {
     })
 }
 
+/// Figs. `figures` into `out`, their claims (and conclusion 3's, with Figs.
+/// 6 and 7) into `claims` and their times into `seconds`; returns the Fig.
+/// 4 rows (empty without Fig. 4), which the causes read.
+fn run_figures(
+    (args, figures, out): (&PaperArgs, &[u32], &Path),
+    (base, style): (
+        &gearsweep::model::Config,
+        &gearsweep::output::figure::FigureStyle,
+    ),
+    backend: &mut dyn gearsweep::sweep::Backend,
+    (claims, seconds): (&mut Vec<Claim>, &mut BTreeMap<String, f64>),
+) -> Result<Vec<gearsweep::paper::SweepRow>> {
+    let (mut dims, mut ras): (Vec<SingleRun>, Vec<SingleRun>) = (Vec::new(), Vec::new());
+    let mut fig4_rows = Vec::new();
+    for fig in figures {
+        let clock = Instant::now();
+        match fig {
+            4 => {
+                let (fig4, rows) = fig4::fig4(
+                    &fig4::Fig4Settings {
+                        out: out,
+                        speed_step: args.speed_step,
+                        speed_max: args.speed_max,
+                        base: base,
+                        style: style,
+                    },
+                    backend,
+                )?;
+                claims.extend(fig4);
+                fig4_rows = rows;
+            }
+            5 => claims.extend(singles::fig5(out, base, style)?),
+            6 => {
+                let (runs, fig6) = singles::fig6(out, base, style)?;
+                dims = runs;
+                claims.extend(fig6);
+            }
+            _ => {
+                let (runs, fig7) = singles::fig7(out, base, style)?;
+                ras = runs;
+                claims.extend(fig7);
+            }
+        }
+        let s = clock.elapsed().as_secs_f64();
+        outln!("    done in {s:.1} s");
+        seconds.insert(format!("fig{fig}"), s);
+    }
+    if !dims.is_empty() && !ras.is_empty() {
+        claims.extend(singles::conclusion3(&dims, &ras)?);
+    }
+    Ok(fig4_rows)
+}
+
+/// The causes' runs (the defaults' edition), `causes.json`, and their
+/// section of REPRODUCTION.md.
+fn causes_report(
+    (args, base, out): (&PaperArgs, &gearsweep::model::Config, &Path),
+    (claims, fig4_rows): (&[Claim], &[gearsweep::paper::SweepRow]),
+    backend: &mut dyn gearsweep::sweep::Backend,
+    seconds: &mut BTreeMap<String, f64>,
+) -> Result<String> {
+    let clock = Instant::now();
+    let runs = causes::gather(
+        &causes::CauseSettings {
+            base,
+            speed_step: args.speed_step,
+            speed_max: args.speed_max,
+            starts: args.starts.unwrap_or(DEFAULT_STARTS),
+            fitted: args.fitted.as_deref(),
+        },
+        fig4_rows,
+        backend,
+    )?;
+    seconds.insert("causes".to_string(), clock.elapsed().as_secs_f64());
+    let (text, json) = causes::section(claims, &runs);
+    write_text(
+        &out.join("causes.json"),
+        &serde_json::to_string_pretty(&json)?,
+    )?;
+    Ok(text)
+}
+
 pub fn run(args: &PaperArgs) -> Result<()> {
     let figures = figures(args)?;
     // Read before the work: a bad --baseline or --calibration costs nothing.
@@ -237,44 +338,12 @@ pub fn run(args: &PaperArgs) -> Result<()> {
     let mut claims: Vec<Claim> = Vec::new();
     let mut seconds = BTreeMap::new();
     let total = Instant::now();
-    let (mut dims, mut ras): (Vec<SingleRun>, Vec<SingleRun>) = (Vec::new(), Vec::new());
-    let mut fig4_rows = Vec::new();
-    for fig in &figures {
-        let clock = Instant::now();
-        match fig {
-            4 => {
-                let (fig4, rows) = fig4::fig4(
-                    &fig4::Fig4Settings {
-                        out: &out,
-                        speed_step: args.speed_step,
-                        speed_max: args.speed_max,
-                        base: &base,
-                        style: &style,
-                    },
-                    backend.as_mut(),
-                )?;
-                claims.extend(fig4);
-                fig4_rows = rows;
-            }
-            5 => claims.extend(singles::fig5(&out, &base, &style)?),
-            6 => {
-                let (runs, fig6) = singles::fig6(&out, &base, &style)?;
-                dims = runs;
-                claims.extend(fig6);
-            }
-            _ => {
-                let (runs, fig7) = singles::fig7(&out, &base, &style)?;
-                ras = runs;
-                claims.extend(fig7);
-            }
-        }
-        let s = clock.elapsed().as_secs_f64();
-        outln!("    done in {s:.1} s");
-        seconds.insert(format!("fig{fig}"), s);
-    }
-    if !dims.is_empty() && !ras.is_empty() {
-        claims.extend(singles::conclusion3(&dims, &ras)?);
-    }
+    let fig4_rows = run_figures(
+        (args, &figures, &out),
+        (&base, &style),
+        backend.as_mut(),
+        (&mut claims, &mut seconds),
+    )?;
     let all = figures.len() == 4;
     let sensitivity_text = if all {
         let clock = Instant::now();
@@ -309,25 +378,12 @@ pub fn run(args: &PaperArgs) -> Result<()> {
     // --fitted, and friction's leverage over Fig. 4.
     edition.causes = all && edition.baseline.is_none() && args.config.is_none();
     let causes_text = if edition.causes {
-        let clock = Instant::now();
-        let runs = causes::gather(
-            &causes::CauseSettings {
-                base: &base,
-                speed_step: args.speed_step,
-                speed_max: args.speed_max,
-                starts: args.starts,
-                fitted: args.fitted.as_deref(),
-            },
-            &fig4_rows,
+        causes_report(
+            (args, &base, &out),
+            (&claims, &fig4_rows),
             backend.as_mut(),
-        )?;
-        seconds.insert("causes".to_string(), clock.elapsed().as_secs_f64());
-        let (text, json) = causes::section(&claims, &runs);
-        write_text(
-            &out.join("causes.json"),
-            &serde_json::to_string_pretty(&json)?,
-        )?;
-        text
+            &mut seconds,
+        )?
     } else {
         String::new()
     };
