@@ -246,11 +246,11 @@ fn run_figures(
             4 => {
                 let (fig4, rows) = fig4::fig4(
                     &fig4::Fig4Settings {
-                        out: out,
+                        out,
                         speed_step: args.speed_step,
                         speed_max: args.speed_max,
-                        base: base,
-                        style: style,
+                        base,
+                        style,
                     },
                     backend,
                 )?;
