@@ -486,25 +486,11 @@ impl Evaluation {
         (per_start, singles): (&[Vec<Claim>], &[Claim]),
         (seconds, member_steps): (f64, u64),
     ) -> Evaluation {
-        let mut statements: Vec<StatementScore> = Vec::new();
-        for claims in per_start {
-            for claim in claims {
-                let index = match statements.iter().position(|s| s.id == claim.id) {
-                    Some(i) => i,
-                    None => {
-                        statements.push(StatementScore {
-                            id: claim.id.clone(),
-                            fit: is_fit(&claim.id),
-                            ours: Vec::new(),
-                            counts: [0; 3],
-                        });
-                        statements.len() - 1
-                    }
-                };
-                let entry = &mut statements[index];
-                entry.ours.push(claim.ours.clone());
-                entry.counts[verdict_slot(claim.verdict)] += 1;
-            }
+        // Each Fig. 4 statement over the starts (one counting rule with
+        // `paper --starts`), marked by the set it is in.
+        let mut statements = super::causes::over_starts(per_start);
+        for s in &mut statements {
+            s.fit = is_fit(&s.id);
         }
         for claim in singles {
             let mut counts = [0; 3];
@@ -548,7 +534,8 @@ impl Evaluation {
     }
 }
 
-fn verdict_slot(verdict: Verdict) -> usize {
+/// The index of `verdict` in [`StatementScore::counts`].
+pub fn verdict_slot(verdict: Verdict) -> usize {
     match verdict {
         Verdict::Reproduced => 0,
         Verdict::SameTrend => 1,

@@ -186,11 +186,7 @@ pub fn over_starts(per_start: &[Vec<Claim>]) -> Vec<StartsEvidence> {
                 }
             };
             out[index].ours.push(claim.ours.clone());
-            out[index].counts[match claim.verdict {
-                Verdict::Reproduced => 0,
-                Verdict::SameTrend => 1,
-                Verdict::NotReproduced => 2,
-            }] += 1;
+            out[index].counts[super::calibrate::verdict_slot(claim.verdict)] += 1;
         }
     }
     out

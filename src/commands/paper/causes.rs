@@ -28,6 +28,7 @@ use gearsweep::paper::{claims, Claim, Fig4Sweep, SweepRow, Verdict};
 use gearsweep::sweep::starts::{Starts, DEFAULT_OVER, OFF_SUBSPACE_OVER};
 use gearsweep::sweep::{Backend, Outcome, Sink};
 
+use super::report::is_conclusion;
 use super::singles::claims_5_to_7_from;
 use crate::cli::{Interrupted, UsageError};
 use crate::commands::out::outln;
@@ -297,12 +298,11 @@ pub(super) fn gather(
 /// The statement's row label: its number in the report's tables (S1…,
 /// conclusions C1…).
 fn row_label(claims: &[Claim], i: usize) -> String {
-    let conclusion = |c: &Claim| c.figure.starts_with("conclusion");
     let n = claims[..=i]
         .iter()
-        .filter(|c| conclusion(c) == conclusion(&claims[i]))
+        .filter(|c| is_conclusion(c) == is_conclusion(&claims[i]))
         .count();
-    if conclusion(&claims[i]) {
+    if is_conclusion(&claims[i]) {
         format!("C{n}")
     } else {
         format!("S{n}")
@@ -328,11 +328,10 @@ pub(super) fn section(claims: &[Claim], runs: &CauseRuns) -> (String, serde_json
     let mut tally: BTreeMap<&'static str, usize> = BTreeMap::new();
     let mut json = Vec::new();
     // The report's order: the statements, then the conclusions.
-    let conclusion = |c: &&Claim| c.figure.starts_with("conclusion");
     let claims: Vec<Claim> = claims
         .iter()
-        .filter(|c| !conclusion(c))
-        .chain(claims.iter().filter(conclusion))
+        .filter(|c| !is_conclusion(c))
+        .chain(claims.iter().filter(|c| is_conclusion(c)))
         .cloned()
         .collect();
     for (i, c) in claims.iter().enumerate() {

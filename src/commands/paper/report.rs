@@ -42,7 +42,8 @@ fn git_commit() -> String {
         .unwrap_or_else(|| "unknown".to_string())
 }
 
-fn is_conclusion(c: &Claim) -> bool {
+/// Whether `c` is one of the paper's conclusions (not a figure's statement).
+pub(super) fn is_conclusion(c: &Claim) -> bool {
     c.figure.starts_with("conclusion")
 }
 
